@@ -1,0 +1,227 @@
+//! The `persys-plan` command line: a thin layer over the library.
+//!
+//! Parsing happens in two stages: clap reads raw flags into the structs
+//! below, then each command turns them into the validated objects the
+//! library needs (a [`Spec`] with its window override, [`Limits`], ...).
+//! Only this module prints or chooses exit codes:
+//! 0 success, 1 a negative answer, 2 invalid input or usage, 3 internal or
+//! solver failure.
+
+mod commands;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use crate::error::InputError;
+use crate::limits::Limits;
+
+/// Exit code for a negative answer (target unreachable, time limit).
+pub const EXIT_NEGATIVE: u8 = 1;
+/// Exit code for invalid input or usage.
+pub const EXIT_INPUT: u8 = 2;
+/// Exit code for internal or solver failures.
+pub const EXIT_INTERNAL: u8 = 3;
+
+const MAIN_EXAMPLES: &str = "\
+Examples:
+  persys-plan check specs/apollo-obstacles.yaml
+  persys-plan kappa specs/apollo-obstacles.yaml --sweep-steps 1..4
+  persys-plan kappa --graph tests/data/d13.txt --method hakimi
+  persys-plan unroll specs/apollo-localization.yaml --format dot | dot -Tsvg > g.svg";
+
+/// Design-time diagnosability planner for perception systems.
+///
+/// Describe modules, rates and candidate consistency tests in a YAML spec;
+/// persys-plan unrolls it over a time window into a temporal diagnostic graph
+/// (PMC model) and computes how many simultaneous faulty executions a runtime
+/// monitor can detect and uniquely identify (kappa), with a certificate.
+#[derive(Parser, Debug)]
+#[command(name = "persys-plan", version, after_help = MAIN_EXAMPLES)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Validate a spec or an edge list and summarise it.
+    #[command(
+        after_help = "Examples:\n  persys-plan check specs/apollo-obstacles.yaml\n  persys-plan check --graph network.txt --json"
+    )]
+    Check(CheckArgs),
+    /// Print the unrolled temporal diagnostic graph.
+    #[command(
+        after_help = "Examples:\n  persys-plan unroll specs/apollo-obstacles.yaml --format json\n  persys-plan unroll specs/apollo-obstacles.yaml --format dot | dot -Tpng > graph.png"
+    )]
+    Unroll(UnrollArgs),
+    /// Compute the diagnosability kappa with a certificate.
+    #[command(
+        after_help = "Examples:\n  persys-plan kappa specs/apollo-obstacles.yaml\n  persys-plan kappa specs/apollo-obstacles.yaml --sweep-steps 1..5\n  persys-plan kappa --graph network.txt --method hakimi --json\n  persys-plan kappa specs/d13.yaml --show-syndrome"
+    )]
+    Kappa(KappaArgs),
+    /// Print shell completions.
+    #[command(
+        after_help = "Example:\n  persys-plan completions bash > /etc/bash_completion.d/persys-plan"
+    )]
+    Completions {
+        /// Shell to generate completions for.
+        shell: clap_complete::Shell,
+    },
+}
+
+/// Where the graph comes from: a spec (unrolled) or a plain edge list.
+#[derive(Args, Debug, Clone)]
+struct InputArgs {
+    /// YAML system spec.
+    #[arg(value_name = "SPEC", required_unless_present = "graph")]
+    spec: Option<PathBuf>,
+    /// Read a plain edge list (`TESTER TESTED` per line) instead of a spec.
+    #[arg(long, value_name = "FILE", conflicts_with = "spec")]
+    graph: Option<PathBuf>,
+    #[command(flatten)]
+    window: WindowArgs,
+    #[command(flatten)]
+    limits: LimitArgs,
+}
+
+#[derive(Args, Debug, Clone)]
+struct WindowArgs {
+    /// Override the window: N periods of the slowest module.
+    #[arg(long, value_name = "N", conflicts_with = "window_s")]
+    steps: Option<u64>,
+    /// Override the window: W seconds.
+    #[arg(long = "window-s", value_name = "W")]
+    window_s: Option<f64>,
+}
+
+#[derive(Args, Debug, Clone)]
+struct LimitArgs {
+    /// Largest unrolled or read graph, in nodes.
+    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT_MAX_NODES)]
+    max_nodes: usize,
+    /// Largest unrolled or read graph, in edges.
+    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT_MAX_EDGES)]
+    max_edges: usize,
+}
+
+impl LimitArgs {
+    fn limits(&self) -> Limits {
+        Limits {
+            max_nodes: self.max_nodes,
+            max_edges: self.max_edges,
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+struct CheckArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Text,
+    Json,
+    Dot,
+}
+
+#[derive(Args, Debug)]
+struct UnrollArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+    /// Same as `--format json`.
+    #[arg(long, conflicts_with = "format")]
+    json: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum MethodArg {
+    /// Exact, polynomial (local augmenting flows).
+    Flow,
+    /// Exact, exponential reference (Hakimi-Amin conditions).
+    Hakimi,
+    /// Certified interval only.
+    Bounds,
+}
+
+#[derive(Args, Debug)]
+struct KappaArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    /// Engine.
+    #[arg(long, value_enum, default_value_t = MethodArg::Flow)]
+    method: MethodArg,
+    /// Print the common syndrome of the certificate pair.
+    #[arg(long)]
+    show_syndrome: bool,
+    /// kappa for each window length A..B (steps, inclusive; `N` = 1..N).
+    #[arg(long, value_name = "A..B", conflicts_with_all = ["steps", "window_s", "graph"])]
+    sweep_steps: Option<String>,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// A failure of a command, mapped to an exit code.
+#[derive(Debug)]
+pub(crate) enum CliError {
+    /// Bad input (exit 2).
+    Input(InputError),
+    /// Internal or solver failure (exit 3).
+    Internal(String),
+}
+
+impl From<InputError> for CliError {
+    fn from(e: InputError) -> Self {
+        CliError::Input(e)
+    }
+}
+
+/// Parses the process arguments, runs the command, returns the exit code.
+pub fn run() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { EXIT_INPUT } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        None => {
+            use clap::CommandFactory;
+            let _ = Cli::command().print_help();
+            return ExitCode::from(EXIT_INPUT);
+        }
+        Some(Command::Check(a)) => commands::check(&a),
+        Some(Command::Unroll(a)) => commands::unroll(&a),
+        Some(Command::Kappa(a)) => commands::kappa(&a),
+        Some(Command::Completions { shell }) => {
+            use clap::CommandFactory;
+            let mut cmd = Cli::command();
+            clap_complete::generate(shell, &mut cmd, "persys-plan", &mut std::io::stdout());
+            Ok(0)
+        }
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(CliError::Input(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_INPUT)
+        }
+        Err(CliError::Internal(msg)) => {
+            eprintln!("internal error: {msg}");
+            ExitCode::from(EXIT_INTERNAL)
+        }
+    }
+}

@@ -1,0 +1,219 @@
+//! Located input errors shared by every reader (spec, edge list, syndrome).
+//!
+//! Bad input is the user's to fix, so an [`InputError`] always names the
+//! input, the line and column when they are known, what was expected, and,
+//! where one helps, a hint. The library never prints: the CLI renders these
+//! with [`std::fmt::Display`] and maps them to exit code 2.
+
+use std::fmt;
+
+/// What kind of problem an [`InputError`] reports.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum InputErrorKind {
+    /// The file could not be read.
+    Io,
+    /// The text is not well-formed (YAML syntax, tokens, encoding).
+    Syntax,
+    /// Well-formed, but the content breaks a rule of the format.
+    Invalid,
+    /// The input would exceed an explicit size limit.
+    Limit {
+        /// What is counted (nodes, edges, bytes, ...).
+        what: &'static str,
+        /// The number the input asks for.
+        requested: u128,
+        /// The limit in force.
+        limit: u128,
+        /// The flag that raises the limit, if any.
+        flag: Option<&'static str>,
+    },
+}
+
+/// A problem with user input, located as precisely as the reader can.
+///
+/// Boxed so that `Result<T, InputError>` stays one pointer wide on the
+/// happy path; the details are reachable through `Deref`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct InputError(Box<InputErrorDetail>);
+
+impl std::ops::Deref for InputError {
+    type Target = InputErrorDetail;
+    fn deref(&self) -> &InputErrorDetail {
+        &self.0
+    }
+}
+
+/// The details of an [`InputError`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct InputErrorDetail {
+    /// The input's name (usually the file path as given).
+    pub origin: String,
+    /// 1-based line, when known.
+    pub line: Option<usize>,
+    /// 1-based column, when known.
+    pub column: Option<usize>,
+    /// What is wrong and what was expected.
+    pub message: String,
+    /// How to fix it, when there is something useful to say.
+    pub hint: Option<String>,
+    /// The category, with structured data for limits.
+    pub kind: InputErrorKind,
+    /// A source excerpt pointing at the problem, when the parser gives one.
+    pub snippet: Option<String>,
+}
+
+impl InputError {
+    fn new(origin: &str, kind: InputErrorKind, message: String) -> Self {
+        InputError(Box::new(InputErrorDetail {
+            origin: origin.to_string(),
+            line: None,
+            column: None,
+            message,
+            hint: None,
+            kind,
+            snippet: None,
+        }))
+    }
+
+    /// An error at a line and column.
+    pub fn at(origin: &str, line: usize, column: usize, message: impl Into<String>) -> Self {
+        let mut e = Self::new(origin, InputErrorKind::Syntax, message.into());
+        e.0.line = Some(line);
+        e.0.column = Some(column);
+        e
+    }
+
+    /// A content error at a line and column (well-formed but invalid).
+    pub fn invalid_at(
+        origin: &str,
+        line: usize,
+        column: usize,
+        message: impl Into<String>,
+    ) -> Self {
+        let mut e = Self::at(origin, line, column, message);
+        e.0.kind = InputErrorKind::Invalid;
+        e
+    }
+
+    /// An error about the input as a whole.
+    pub fn whole(origin: &str, message: impl Into<String>) -> Self {
+        Self::new(origin, InputErrorKind::Invalid, message.into())
+    }
+
+    /// The file could not be read.
+    pub fn io(origin: &str, message: impl Into<String>) -> Self {
+        Self::new(
+            origin,
+            InputErrorKind::Io,
+            format!("cannot read the file: {}", message.into()),
+        )
+        .with_hint("check the path and the file's permissions")
+    }
+
+    /// The file is larger than the readers accept.
+    pub fn file_too_big(origin: &str, limit: u64) -> Self {
+        Self::new(
+            origin,
+            InputErrorKind::Limit {
+                what: "bytes",
+                requested: limit as u128 + 1,
+                limit: limit as u128,
+                flag: None,
+            },
+            format!("the file is larger than the {limit}-byte input limit"),
+        )
+        .with_hint(
+            "inputs this large are not specs or graphs a design review needs; split the system",
+        )
+    }
+
+    /// An explicit size limit would be exceeded.
+    pub fn limit(
+        origin: &str,
+        what: &'static str,
+        requested: u128,
+        limit: u128,
+        flag: &'static str,
+    ) -> Self {
+        Self::new(
+            origin,
+            InputErrorKind::Limit {
+                what,
+                requested,
+                limit,
+                flag: Some(flag),
+            },
+            format!("the input needs {requested} {what}, more than the limit of {limit}"),
+        )
+        .with_hint(format!(
+            "shorten the window or the rates, or raise the limit with {flag} {requested}"
+        ))
+    }
+
+    /// Attaches a hint.
+    pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
+        self.0.hint = Some(hint.into());
+        self
+    }
+
+    /// Sets the line and column if the error has none yet.
+    pub fn located(mut self, line: usize, column: usize) -> Self {
+        if self.0.line.is_none() {
+            self.0.line = Some(line);
+            self.0.column = Some(column);
+        }
+        self
+    }
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.origin)?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+            if let Some(col) = self.column {
+                write!(f, ":{col}")?;
+            }
+        }
+        write!(f, ": {}", self.message)?;
+        if let Some(snippet) = &self.snippet {
+            write!(f, "\n{snippet}")?;
+        }
+        if let Some(hint) = &self.hint {
+            write!(f, "\n  hint: {hint}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// Levenshtein distance, for "did you mean" hints on names.
+pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0; b.len() + 1];
+    for (i, ca) in a.chars().enumerate() {
+        cur[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+/// The closest candidate to `name`, if it is close enough to be a typo.
+pub(crate) fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
+    let limit = (name.chars().count() / 3).max(1) + 1;
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(name, c), c))
+        .filter(|&(d, _)| d <= limit)
+        .min()
+        .map(|(_, c)| c)
+}

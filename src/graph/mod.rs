@@ -1,0 +1,330 @@
+//! The diagnostic graph: who tests whom, stored compactly for the engines.
+//!
+//! A [`DiagGraph`] is a simple directed graph on `n` nodes where an edge
+//! `(u, v)` means "u tests v" (THEORY.md section 1). Edges are kept sorted and
+//! de-duplicated, so an edge has a stable index (its position in
+//! [`DiagGraph::edges`]) that other layers use to attach data, such as the
+//! candidate tests that produce it ([`crate::unroll::UnrolledGraph`]).
+//!
+//! Both adjacency directions are stored in compressed sparse row form because
+//! the kappa engine walks backwards over testers and forwards over tested
+//! nodes in the same inner loop; memory is linear in `n + |E|`.
+
+mod edgelist;
+
+use std::collections::HashMap;
+use std::fmt;
+use std::sync::Arc;
+
+pub(crate) use edgelist::clip as edgelist_clip;
+pub use edgelist::{parse_edge_list, read_edge_list};
+
+/// Index of a node in a [`DiagGraph`] (0-based, dense).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+pub struct NodeId(pub u32);
+
+impl NodeId {
+    /// The index as `usize`, for slicing.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// Errors from building a graph out of raw parts.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GraphError {
+    /// An edge names a node index `>= n`.
+    #[error("edge ({tester}, {tested}) names a node outside 0..{n}")]
+    NodeOutOfRange {
+        /// Tester index.
+        tester: u32,
+        /// Tested index.
+        tested: u32,
+        /// Number of nodes.
+        n: u32,
+    },
+    /// A node would test itself; PMC tests compare two different executions.
+    #[error("node `{name}` tests itself; a test needs two different executions")]
+    SelfLoop {
+        /// Name of the node.
+        name: String,
+    },
+    /// The name list does not match the node count.
+    #[error("{names} names given for {n} nodes")]
+    NameCount {
+        /// Number of names.
+        names: usize,
+        /// Number of nodes.
+        n: usize,
+    },
+    /// Two nodes share a name, which would make reports ambiguous.
+    #[error("two nodes are both named `{name}`")]
+    DuplicateName {
+        /// The repeated name.
+        name: String,
+    },
+    /// More nodes than a `u32` index can hold.
+    #[error("{n} nodes exceed the supported maximum of {max}")]
+    TooLarge {
+        /// Requested number of nodes.
+        n: usize,
+        /// Largest supported number.
+        max: usize,
+    },
+}
+
+/// Borrowed CSR arrays for the flow engine's inner loop.
+pub(crate) struct Csr<'a> {
+    pub in_start: &'a [u32],
+    pub in_nbr: &'a [u32],
+    pub out_start: &'a [u32],
+    pub out_nbr: &'a [u32],
+    pub out_pos: &'a [u32],
+}
+
+/// A directed diagnostic graph with named nodes and sorted, unique edges.
+#[derive(Clone)]
+pub struct DiagGraph {
+    names: Arc<Vec<String>>,
+    edges: Vec<(u32, u32)>,
+    in_start: Vec<u32>,
+    in_nbr: Vec<u32>,
+    out_start: Vec<u32>,
+    out_nbr: Vec<u32>,
+    out_pos: Vec<u32>,
+}
+
+impl fmt::Debug for DiagGraph {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("DiagGraph")
+            .field("nodes", &self.node_count())
+            .field("edges", &self.edges.len())
+            .finish()
+    }
+}
+
+impl DiagGraph {
+    /// Builds a graph from node names and `(tester, tested)` index pairs.
+    ///
+    /// Duplicate edges are merged; self-loops and out-of-range indices are
+    /// errors. Runs in `O(n + |E| log |E|)`.
+    ///
+    /// ```
+    /// use persys_plan::graph::DiagGraph;
+    /// let g = DiagGraph::from_edges(
+    ///     vec!["a".into(), "b".into(), "c".into()],
+    ///     [(0, 1), (1, 2), (2, 0), (0, 1)],
+    /// ).unwrap();
+    /// assert_eq!(g.node_count(), 3);
+    /// assert_eq!(g.edge_count(), 3);
+    /// ```
+    pub fn from_edges(
+        names: Vec<String>,
+        edges: impl IntoIterator<Item = (u32, u32)>,
+    ) -> Result<Self, GraphError> {
+        let n = names.len();
+        if n >= u32::MAX as usize {
+            return Err(GraphError::TooLarge {
+                n,
+                max: u32::MAX as usize - 1,
+            });
+        }
+        {
+            let mut seen: HashMap<&str, ()> = HashMap::with_capacity(n);
+            for name in &names {
+                if seen.insert(name.as_str(), ()).is_some() {
+                    return Err(GraphError::DuplicateName { name: name.clone() });
+                }
+            }
+        }
+        let mut list: Vec<(u32, u32)> = edges.into_iter().collect();
+        for &(u, v) in &list {
+            if u as usize >= n || v as usize >= n {
+                return Err(GraphError::NodeOutOfRange {
+                    tester: u,
+                    tested: v,
+                    n: n as u32,
+                });
+            }
+            if u == v {
+                return Err(GraphError::SelfLoop {
+                    name: names[u as usize].clone(),
+                });
+            }
+        }
+        list.sort_unstable();
+        list.dedup();
+        Ok(Self::from_sorted_unique(Arc::new(names), list))
+    }
+
+    /// Builds from edges already sorted, unique, in range and loop-free.
+    /// Used for subgraphs, whose edges come from a valid graph.
+    pub(crate) fn from_sorted_unique(names: Arc<Vec<String>>, edges: Vec<(u32, u32)>) -> Self {
+        let n = names.len();
+        let m = edges.len();
+        let mut in_start = vec![0u32; n + 1];
+        let mut out_start = vec![0u32; n + 1];
+        for &(u, v) in &edges {
+            in_start[v as usize + 1] += 1;
+            out_start[u as usize + 1] += 1;
+        }
+        for i in 0..n {
+            in_start[i + 1] += in_start[i];
+            out_start[i + 1] += out_start[i];
+        }
+        let mut in_nbr = vec![0u32; m];
+        let mut in_fill = in_start.clone();
+        // Edges are sorted by tester, so each tested node's list comes out
+        // sorted by tester too; out lists are contiguous runs of `edges`.
+        let mut out_nbr = vec![0u32; m];
+        let mut out_pos = vec![0u32; m];
+        for (e, &(u, v)) in edges.iter().enumerate() {
+            let p = in_fill[v as usize];
+            in_nbr[p as usize] = u;
+            in_fill[v as usize] += 1;
+            out_nbr[e] = v;
+            out_pos[e] = p;
+        }
+        DiagGraph {
+            names,
+            edges,
+            in_start,
+            in_nbr,
+            out_start,
+            out_nbr,
+            out_pos,
+        }
+    }
+
+    /// Number of nodes.
+    pub fn node_count(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Number of (distinct) edges.
+    pub fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// All edges as `(tester, tested)` index pairs, sorted.
+    pub fn edges(&self) -> &[(u32, u32)] {
+        &self.edges
+    }
+
+    /// Index of edge `(u, v)` in [`Self::edges`], if present.
+    pub fn edge_index(&self, u: NodeId, v: NodeId) -> Option<usize> {
+        let lo = self.out_start[u.index()] as usize;
+        let hi = self.out_start[u.index() + 1] as usize;
+        self.out_nbr[lo..hi]
+            .binary_search(&v.0)
+            .ok()
+            .map(|i| lo + i)
+    }
+
+    /// Name of a node.
+    pub fn name(&self, v: NodeId) -> &str {
+        &self.names[v.index()]
+    }
+
+    /// All node names, indexed by node.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    pub(crate) fn shared_names(&self) -> Arc<Vec<String>> {
+        Arc::clone(&self.names)
+    }
+
+    /// A map from names to nodes, for readers that resolve names.
+    pub fn name_index(&self) -> HashMap<&str, NodeId> {
+        self.names
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.as_str(), NodeId(i as u32)))
+            .collect()
+    }
+
+    /// Nodes that test `v` (its in-neighbours), sorted.
+    pub fn testers(&self, v: NodeId) -> &[u32] {
+        let lo = self.in_start[v.index()] as usize;
+        let hi = self.in_start[v.index() + 1] as usize;
+        &self.in_nbr[lo..hi]
+    }
+
+    /// Nodes that `u` tests (its out-neighbours), sorted.
+    pub fn tested_by(&self, u: NodeId) -> &[u32] {
+        let lo = self.out_start[u.index()] as usize;
+        let hi = self.out_start[u.index() + 1] as usize;
+        &self.out_nbr[lo..hi]
+    }
+
+    /// In-degree of `v`.
+    pub fn in_degree(&self, v: NodeId) -> usize {
+        (self.in_start[v.index() + 1] - self.in_start[v.index()]) as usize
+    }
+
+    /// Out-degree of `u`.
+    pub fn out_degree(&self, u: NodeId) -> usize {
+        (self.out_start[u.index() + 1] - self.out_start[u.index()]) as usize
+    }
+
+    /// Raw CSR views for the flow engine: (in_start, in_nbr, out_start,
+    /// out_nbr, out_pos), where `out_pos[e]` is the position of edge `e`'s
+    /// tester in the tested node's in-list.
+    pub(crate) fn csr(&self) -> Csr<'_> {
+        Csr {
+            in_start: &self.in_start,
+            in_nbr: &self.in_nbr,
+            out_start: &self.out_start,
+            out_nbr: &self.out_nbr,
+            out_pos: &self.out_pos,
+        }
+    }
+
+    /// The subgraph on the same nodes keeping the edges for which `keep`
+    /// returns true (called with the edge index).
+    pub fn edge_subgraph(&self, mut keep: impl FnMut(usize) -> bool) -> DiagGraph {
+        let edges: Vec<(u32, u32)> = self
+            .edges
+            .iter()
+            .enumerate()
+            .filter(|(e, _)| keep(*e))
+            .map(|(_, &p)| p)
+            .collect();
+        DiagGraph::from_sorted_unique(self.shared_names(), edges)
+    }
+
+    /// Whether `u` tests `v`.
+    pub fn has_edge(&self, u: NodeId, v: NodeId) -> bool {
+        self.edge_index(u, v).is_some()
+    }
+
+    /// Whether the pair `(f1, f2)` of fault sets can produce a common
+    /// syndrome: no edge goes from outside `f1 ∪ f2` into `f1 Δ f2`
+    /// (THEORY.md section 1). `O(n + |E|)`.
+    pub fn indistinguishable(&self, f1: &[NodeId], f2: &[NodeId]) -> bool {
+        let n = self.node_count();
+        let mut in1 = vec![false; n];
+        let mut in2 = vec![false; n];
+        for v in f1 {
+            in1[v.index()] = true;
+        }
+        for v in f2 {
+            in2[v.index()] = true;
+        }
+        self.edges.iter().all(|&(u, w)| {
+            let (u, w) = (u as usize, w as usize);
+            in1[u] || in2[u] || in1[w] == in2[w]
+        })
+    }
+
+    /// A petgraph copy, for interoperability and reference checks.
+    pub fn to_petgraph(&self) -> petgraph::graph::DiGraph<String, ()> {
+        let mut g = petgraph::graph::DiGraph::with_capacity(self.node_count(), self.edge_count());
+        let ids: Vec<_> = self.names.iter().map(|s| g.add_node(s.clone())).collect();
+        for &(u, v) in &self.edges {
+            g.add_edge(ids[u as usize], ids[v as usize], ());
+        }
+        g
+    }
+}

@@ -1,0 +1,293 @@
+//! Exact diagnosability by local augmenting flows (THEORY.md section 3).
+//!
+//! For each node `v`, `m_v = min { |N⁻[S]| - |S|/2 : v ∈ S }` is a minimum
+//! cut in a bipartite network (source → left copies, left → right copies
+//! along closed in-neighbourhoods, right copies → sink with capacity 2).
+//! Starting from the trivial flow that sends each left copy one unit to its
+//! own right copy, the extra flow that can be pushed out of `L_v` is exactly
+//! `2 m_v`, and `kappa = ceil(min_v m_v) - 1`.
+//!
+//! The search for `v` stops once it has pushed `2·best + 2` units, where
+//! `best` is the smallest kappa found so far (initially the upper bound), so
+//! a node that cannot lower kappa costs a handful of short augmenting paths.
+//! Each augmenting path is a breadth-first search that walks backwards over
+//! testers; it usually ends within a few hops, so the work per node depends
+//! on local degrees, not on `n`.
+//!
+//! Complexity: `O(n · (2U + 2) · b)` where `b` is the size of the explored
+//! neighbourhood per path (at worst `O(n + |E|)`), which is within the
+//! `O(|E| n^1.5)` class of Sullivan's (1984) network-flow algorithm; space is
+//! `O(n + |E|)` per worker thread. Flow values are reset through an undo log
+//! and visit marks through a stamp, so no per-node clearing is done.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+
+use crate::graph::{DiagGraph, NodeId};
+
+/// Per-thread scratch space for the augmenting-path search.
+pub(crate) struct Scratch {
+    /// Flow on left→right edges: entry `s < n` is `(L_s, R_s)`, entry
+    /// `n + p` is `(L_s, R_w)` for the tester `w` at in-list position `p`.
+    flow: Vec<u8>,
+    /// Flow from each right copy into the sink (capacity 2).
+    sink: Vec<u8>,
+    undo_flow: Vec<u32>,
+    undo_sink: Vec<u32>,
+    seen_l: Vec<u32>,
+    seen_r: Vec<u32>,
+    stamp: u32,
+    parent: Vec<(u32, u32, u32)>,
+    queue: Vec<u32>,
+}
+
+impl Scratch {
+    pub(crate) fn new(g: &DiagGraph) -> Self {
+        let n = g.node_count();
+        let m = g.edge_count();
+        let mut flow = vec![0u8; n + m];
+        flow[..n].fill(1);
+        Scratch {
+            flow,
+            sink: vec![1u8; n],
+            undo_flow: Vec::new(),
+            undo_sink: Vec::new(),
+            seen_l: vec![0; n],
+            seen_r: vec![0; n],
+            stamp: 0,
+            parent: vec![(0, 0, 0); n],
+            queue: Vec::new(),
+        }
+    }
+
+    fn next_stamp(&mut self) -> u32 {
+        if self.stamp == u32::MAX {
+            self.seen_l.fill(0);
+            self.seen_r.fill(0);
+            self.stamp = 0;
+        }
+        self.stamp += 1;
+        self.stamp
+    }
+
+    /// Restores the trivial flow after a node's search.
+    fn reset(&mut self, n: usize) {
+        for &e in &self.undo_flow {
+            let e = e as usize;
+            self.flow[e] = u8::from(e < n);
+        }
+        for &w in &self.undo_sink {
+            self.sink[w as usize] = 1;
+        }
+        self.undo_flow.clear();
+        self.undo_sink.clear();
+    }
+}
+
+/// Outcome of the search from one node.
+pub(crate) struct NodeFlow {
+    /// Units of extra flow pushed out of `L_v`.
+    pub pushed: usize,
+    /// True if the search ended because no augmenting path was left (so
+    /// `pushed == 2 m_v`); false if it stopped at the limit.
+    pub complete: bool,
+}
+
+/// Pushes augmenting paths out of `L_v`, at most `limit` units. When the
+/// search completes, the left copies reachable in the last search are a
+/// minimising set `S` and are left marked with the current stamp.
+pub(crate) fn push_from(g: &DiagGraph, sc: &mut Scratch, v: u32, limit: usize) -> NodeFlow {
+    let mut pushed = 0;
+    loop {
+        if pushed >= limit {
+            sc.reset(g.node_count());
+            return NodeFlow {
+                pushed,
+                complete: false,
+            };
+        }
+        if !augment(g, sc, v) {
+            sc.reset(g.node_count());
+            return NodeFlow {
+                pushed,
+                complete: true,
+            };
+        }
+        pushed += 1;
+    }
+}
+
+/// Minimising set for `v` after a complete [`push_from`]: the left copies
+/// marked in the last (failed) search.
+pub(crate) fn reachable_set(sc: &Scratch) -> Vec<NodeId> {
+    let mut s: Vec<NodeId> = sc.queue.iter().map(|&x| NodeId(x)).collect();
+    s.sort_unstable();
+    s
+}
+
+/// One breadth-first augmenting-path search from `L_v`; true if a unit
+/// was pushed.
+fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
+    let n = g.node_count() as u32;
+    let crate::graph::Csr {
+        in_start,
+        in_nbr,
+        out_start,
+        out_nbr,
+        out_pos,
+    } = g.csr();
+    let stamp = sc.next_stamp();
+    sc.queue.clear();
+    sc.queue.push(v);
+    sc.seen_l[v as usize] = stamp;
+    let mut head = 0;
+    while head < sc.queue.len() {
+        let s = sc.queue[head];
+        head += 1;
+        let lo = in_start[s as usize];
+        let hi = in_start[s as usize + 1];
+        // Closed in-neighbourhood: s itself (entry s), then its testers.
+        for k in std::iter::once(u32::MAX).chain(lo..hi) {
+            let (e, w) = if k == u32::MAX {
+                (s, s)
+            } else {
+                (n + k, in_nbr[k as usize])
+            };
+            if sc.seen_r[w as usize] == stamp {
+                continue;
+            }
+            sc.seen_r[w as usize] = stamp;
+            if sc.sink[w as usize] < 2 {
+                sc.sink[w as usize] += 1;
+                sc.undo_sink.push(w);
+                sc.flow[e as usize] += 1;
+                sc.undo_flow.push(e);
+                let mut cur = s;
+                while cur != v {
+                    let (prev, ef, eb) = sc.parent[cur as usize];
+                    sc.flow[eb as usize] -= 1;
+                    sc.flow[ef as usize] += 1;
+                    sc.undo_flow.push(eb);
+                    sc.undo_flow.push(ef);
+                    cur = prev;
+                }
+                return true;
+            }
+            // R_w is saturated: continue backwards to the left copies that
+            // send it flow (w itself, and the nodes w tests).
+            if sc.flow[w as usize] > 0 && sc.seen_l[w as usize] != stamp {
+                sc.seen_l[w as usize] = stamp;
+                sc.parent[w as usize] = (s, e, w);
+                sc.queue.push(w);
+            }
+            for j in out_start[w as usize]..out_start[w as usize + 1] {
+                let t = out_nbr[j as usize];
+                let eb = n + out_pos[j as usize];
+                if sc.flow[eb as usize] > 0 && sc.seen_l[t as usize] != stamp {
+                    sc.seen_l[t as usize] = stamp;
+                    sc.parent[t as usize] = (s, e, eb);
+                    sc.queue.push(t);
+                }
+            }
+        }
+    }
+    false
+}
+
+/// Candidate kappa from `pushed = 2 m_v` units: `ceil(m_v) - 1`.
+pub(crate) fn candidate(pushed: usize) -> usize {
+    pushed.div_ceil(2).saturating_sub(1)
+}
+
+/// Result of the parallel sweep: kappa and the smallest node attaining it.
+pub(crate) struct Sweep {
+    pub kappa: usize,
+    /// Smallest node whose own minimum attains kappa, if any did (none only
+    /// when kappa is `floor((n-1)/2)` from `S = V` with `n` even).
+    pub limiting: Option<u32>,
+}
+
+/// Runs the per-node search over all nodes in parallel, pruning with the
+/// best value so far. Deterministic: every node whose minimum equals the
+/// final kappa completes its search whatever the scheduling, so the chosen
+/// node (the smallest such) does not depend on thread count.
+pub(crate) fn sweep(g: &DiagGraph, upper: usize) -> Sweep {
+    let n = g.node_count();
+    let best = AtomicUsize::new(upper);
+    let found: Vec<(u32, usize)> = (0..n as u32)
+        .into_par_iter()
+        .with_min_len(64)
+        .map_init(
+            || Scratch::new(g),
+            |sc, v| {
+                let b = best.load(Ordering::Relaxed);
+                let r = push_from(g, sc, v, 2 * b + 2);
+                if r.complete {
+                    let c = candidate(r.pushed);
+                    best.fetch_min(c, Ordering::Relaxed);
+                    Some((v, c))
+                } else {
+                    None
+                }
+            },
+        )
+        .flatten()
+        .collect();
+    let kappa = found
+        .iter()
+        .map(|&(_, c)| c)
+        .min()
+        .unwrap_or(upper)
+        .min(upper);
+    let limiting = found
+        .iter()
+        .filter(|&&(_, c)| c == kappa)
+        .map(|&(v, _)| v)
+        .min();
+    Sweep { kappa, limiting }
+}
+
+/// The exact minimising set `S ∋ v` of `|N⁻[S]| - |S|/2` (smallest one),
+/// with `2 m_v`.
+pub(crate) fn min_set(g: &DiagGraph, v: u32) -> (Vec<NodeId>, usize) {
+    let mut sc = Scratch::new(g);
+    let r = push_from(g, &mut sc, v, usize::MAX);
+    (reachable_set(&sc), r.pushed)
+}
+
+/// Sets `S` that violate `target`-diagnosability (`ceil(|S|/2) + |∂S| <=
+/// target`), at most one per node and at most `max` in all, from the
+/// smallest nodes up. Used by the planner to generate cuts from every
+/// violated node at once. Deterministic.
+pub fn violated_sets(g: &DiagGraph, target: usize, max: usize) -> Vec<Vec<NodeId>> {
+    let n = g.node_count();
+    // p <= 2·target  <=>  ceil(m_v) - 1 < target.
+    let limit = 2 * target + 1;
+    let violated: Vec<u32> = (0..n as u32)
+        .into_par_iter()
+        .with_min_len(64)
+        .map_init(
+            || Scratch::new(g),
+            |sc, v| {
+                let r = push_from(g, sc, v, limit);
+                r.complete.then_some(v)
+            },
+        )
+        .flatten()
+        .collect();
+    let mut sets: Vec<Vec<NodeId>> = violated
+        .into_par_iter()
+        .take(max)
+        .map_init(
+            || Scratch::new(g),
+            |sc, v| {
+                push_from(g, sc, v, limit);
+                reachable_set(sc)
+            },
+        )
+        .collect();
+    sets.sort();
+    sets.dedup();
+    sets
+}

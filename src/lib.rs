@@ -1,0 +1,49 @@
+//! # persys-plan
+//!
+//! Design-time diagnosability planning for perception systems, after
+//! "Monitoring and Diagnosability of Perception Systems" (Antonante, Spivak,
+//! Carlone, IROS 2021). The pipeline, one module per stage:
+//!
+//! 1. [`spec`] — read and validate a YAML system spec (modules, rates,
+//!    candidate consistency tests, costs).
+//! 2. [`unroll`] — unroll it over a time window into a temporal diagnostic
+//!    graph (one node per module execution, one PMC edge per test instance).
+//! 3. [`graph`] — the compact graph the engines work on (also readable from
+//!    a plain edge list).
+//! 4. [`kappa`] — exact diagnosability with a certificate, a reference, and
+//!    bounds.
+//! 5. [`report`] — text, JSON and DOT renderings.
+//!
+//! ```
+//! use persys_plan::{spec::Spec, unroll::unroll, kappa::kappa, limits::Limits};
+//! let spec = Spec::from_yaml_str(r#"
+//! name: three-sensors
+//! window: { steps: 1 }
+//! modules:
+//!   - { name: lidar, rate_hz: 10 }
+//!   - { name: radar, rate_hz: 10 }
+//!   - { name: camera, rate_hz: 10 }
+//! tests:
+//!   - { name: lidar-radar, between: [lidar, radar] }
+//!   - { name: radar-camera, between: [radar, camera] }
+//!   - { name: camera-lidar, between: [camera, lidar] }
+//! "#, "three.yaml").unwrap();
+//! let unrolled = unroll(&spec, &Limits::default(), "three.yaml").unwrap();
+//! let result = kappa(unrolled.graph()).unwrap();
+//! assert_eq!(result.kappa, Some(1)); // one faulty sensor can be identified
+//! ```
+
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+#![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used))]
+
+pub mod cli;
+pub mod error;
+pub mod graph;
+pub mod kappa;
+pub mod limits;
+pub mod report;
+pub mod spec;
+pub mod unroll;
+
+pub use error::InputError;

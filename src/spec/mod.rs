@@ -1,0 +1,304 @@
+//! The YAML system spec: modules, rates, candidate consistency tests.
+//!
+//! Parsing happens in two stages, as ripgrep does with flags: serde reads the
+//! text into raw, span-carrying types (unknown fields rejected), then
+//! [`validate`](self) turns them into a [`Spec`] whose fields can only hold
+//! valid values. Every rule that fails names the file, the line and column of
+//! the offending value, what was expected, and a hint.
+//!
+//! ```
+//! use persys_plan::spec::Spec;
+//! let spec = Spec::from_yaml_str(r#"
+//! name: pair
+//! window: { steps: 2 }
+//! modules:
+//!   - { name: lidar, rate_hz: 10 }
+//!   - { name: radar, rate_hz: 10 }
+//! tests:
+//!   - { name: lidar-radar, between: [lidar, radar] }
+//! "#, "pair.yaml").unwrap();
+//! assert_eq!(spec.modules().len(), 2);
+//! assert_eq!(spec.tests()[0].cost(), 1.0);
+//! ```
+
+mod raw;
+
+use std::fmt;
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::error::{did_you_mean, InputError};
+use crate::limits::{read_limited, ReadError};
+
+/// Index of a module in [`Spec::modules`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct ModuleId(pub u32);
+
+/// Index of a candidate test in [`Spec::tests`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct TestId(pub u32);
+
+impl TestId {
+    /// The index as `usize`.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// The time window over which the spec is unrolled.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Window {
+    /// `N` periods of the slowest rated module (the canonical form).
+    Steps(u64),
+    /// A window of `W` seconds.
+    Seconds(f64),
+}
+
+impl fmt::Display for Window {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Window::Steps(n) => write!(f, "{n} step{}", if *n == 1 { "" } else { "s" }),
+            Window::Seconds(w) => write!(f, "{w} s"),
+        }
+    }
+}
+
+/// A perception module: runs periodically at `rate_hz`, or once (static).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Module {
+    name: String,
+    rate_hz: Option<f64>,
+    phase_s: f64,
+}
+
+impl Module {
+    /// The module's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Execution rate in Hz; `None` for a static module (one node).
+    pub fn rate_hz(&self) -> Option<f64> {
+        self.rate_hz
+    }
+    /// Time of the first execution, in seconds (0 for static modules).
+    pub fn phase_s(&self) -> f64 {
+        self.phase_s
+    }
+}
+
+/// Which modules a test involves and in which direction it judges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    /// The tester judges the tested module's output: one PMC edge per instance.
+    OneWay {
+        /// Module that runs the check.
+        tester: ModuleId,
+        /// Module whose output is checked.
+        tested: ModuleId,
+    },
+    /// Two modules compare outputs; reliable when either side is fault-free,
+    /// so each instance is two PMC edges (THEORY.md section 4). Instances are
+    /// placed at every execution of `b`, paired with `a`'s latest execution
+    /// at or before it (minus the lag).
+    Symmetric {
+        /// First module (paired by time with `b`'s executions).
+        a: ModuleId,
+        /// Second module (one instance per execution).
+        b: ModuleId,
+    },
+}
+
+/// The label of a test, carried into reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TestKind {
+    /// A module checks that its input is admissible.
+    InputAdmissibility,
+    /// Outputs of two modules are compared.
+    OutputConsistency,
+    /// A module's output is checked against its input.
+    IoConsistency,
+    /// A module's output is checked against its own or another module's
+    /// earlier output.
+    Temporal,
+}
+
+impl TestKind {
+    /// All kinds, in the order they are listed in docs and reports.
+    pub const ALL: [TestKind; 4] = [
+        TestKind::InputAdmissibility,
+        TestKind::OutputConsistency,
+        TestKind::IoConsistency,
+        TestKind::Temporal,
+    ];
+
+    /// The spelling used in specs.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TestKind::InputAdmissibility => "input-admissibility",
+            TestKind::OutputConsistency => "output-consistency",
+            TestKind::IoConsistency => "io-consistency",
+            TestKind::Temporal => "temporal",
+        }
+    }
+}
+
+impl fmt::Display for TestKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A candidate consistency test (a test *type*: selecting it switches on
+/// every one of its unrolled instances).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TestSpec {
+    name: String,
+    direction: Direction,
+    lag: u64,
+    cost: f64,
+    required: bool,
+    kind: Option<TestKind>,
+}
+
+impl TestSpec {
+    /// The test's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Modules involved and direction.
+    pub fn direction(&self) -> Direction {
+        self.direction
+    }
+    /// Lag in tester executions (0 = same time).
+    pub fn lag(&self) -> u64 {
+        self.lag
+    }
+    /// Price of including the test in a design (non-negative).
+    pub fn cost(&self) -> f64 {
+        self.cost
+    }
+    /// Whether every plan must keep this test.
+    pub fn required(&self) -> bool {
+        self.required
+    }
+    /// The report label, if given.
+    pub fn kind(&self) -> Option<TestKind> {
+        self.kind
+    }
+    /// Whether the test is symmetric (`between`).
+    pub fn is_symmetric(&self) -> bool {
+        matches!(self.direction, Direction::Symmetric { .. })
+    }
+}
+
+/// A validated system spec.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Spec {
+    name: String,
+    description: Option<String>,
+    window: Window,
+    modules: Vec<Module>,
+    tests: Vec<TestSpec>,
+}
+
+impl Spec {
+    /// Reads and validates a spec file.
+    pub fn from_path(path: &Path) -> Result<Spec, InputError> {
+        let shown = path.display().to_string();
+        let bytes = read_limited(path).map_err(|e| match e {
+            ReadError::Io(msg) => InputError::io(&shown, msg),
+            ReadError::TooBig { limit } => InputError::file_too_big(&shown, limit),
+        })?;
+        Self::from_yaml_bytes(&bytes, &shown)
+    }
+
+    /// Parses and validates spec bytes; `origin` names them in errors.
+    pub fn from_yaml_bytes(bytes: &[u8], origin: &str) -> Result<Spec, InputError> {
+        let text = std::str::from_utf8(bytes).map_err(|e| {
+            let good = &bytes[..e.valid_up_to()];
+            let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+            let col = good.len() - good.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) + 1;
+            InputError::at(origin, line, col, "the spec is not valid UTF-8")
+                .with_hint("save the spec as UTF-8 text")
+        })?;
+        Self::from_yaml_str(text, origin)
+    }
+
+    /// Parses and validates spec text; `origin` names it in errors.
+    pub fn from_yaml_str(text: &str, origin: &str) -> Result<Spec, InputError> {
+        let blank = text
+            .lines()
+            .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#'));
+        if blank {
+            return Err(InputError::whole(origin, "the spec is empty").with_hint(
+                "a spec needs at least `name`, `modules` and `tests`; see specs/ for examples",
+            ));
+        }
+        let raw = raw::parse(text, origin)?;
+        raw::validate(raw, origin)
+    }
+
+    /// The system's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Free-text description, if any.
+    pub fn description(&self) -> Option<&str> {
+        self.description.as_deref()
+    }
+    /// The unrolling window.
+    pub fn window(&self) -> Window {
+        self.window
+    }
+    /// Modules, in spec order.
+    pub fn modules(&self) -> &[Module] {
+        &self.modules
+    }
+    /// Candidate tests, in spec order.
+    pub fn tests(&self) -> &[TestSpec] {
+        &self.tests
+    }
+    /// A module by id.
+    pub fn module(&self, id: ModuleId) -> &Module {
+        &self.modules[id.0 as usize]
+    }
+    /// A test by id.
+    pub fn test(&self, id: TestId) -> &TestSpec {
+        &self.tests[id.index()]
+    }
+    /// Looks a test up by name.
+    pub fn test_by_name(&self, name: &str) -> Option<TestId> {
+        self.tests
+            .iter()
+            .position(|t| t.name == name)
+            .map(|i| TestId(i as u32))
+    }
+    /// The test named `name`, or an error with a did-you-mean hint (for
+    /// CLI flags such as `--exclude`).
+    pub fn resolve_test(&self, name: &str, flag: &str) -> Result<TestId, InputError> {
+        self.test_by_name(name).ok_or_else(|| {
+            let mut e = InputError::whole(flag, format!("no candidate test named `{name}`"));
+            e = match did_you_mean(name, self.tests.iter().map(|t| t.name.as_str())) {
+                Some(s) => e.with_hint(format!("did you mean `{s}`?")),
+                None => e.with_hint("`persys-plan check SPEC` lists the candidate tests"),
+            };
+            e
+        })
+    }
+    /// The same spec with another window (the `--steps` / `--window-s`
+    /// overrides). The window is validated like the spec's own.
+    pub fn with_window(&self, window: Window) -> Result<Spec, InputError> {
+        raw::check_window(window, "command line")?;
+        let mut s = self.clone();
+        s.window = window;
+        Ok(s)
+    }
+    /// Whether any module has a rate (so the window matters).
+    pub fn has_rated_modules(&self) -> bool {
+        self.modules.iter().any(|m| m.rate_hz.is_some())
+    }
+}

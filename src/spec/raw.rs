@@ -1,0 +1,479 @@
+//! Stage one of spec parsing: span-carrying serde types, then validation.
+
+use std::collections::HashMap;
+
+use serde::Deserialize;
+use serde_saphyr::Spanned;
+
+use super::{Direction, Module, ModuleId, Spec, TestKind, TestSpec, Window};
+use crate::error::{did_you_mean, InputError};
+use crate::graph::edgelist_clip as clip;
+
+/// Largest accepted rate. Above this a "rate" is almost certainly a typo
+/// (ms for Hz); the node limit would stop it anyway, with a worse message.
+const MAX_RATE_HZ: f64 = 1.0e6;
+
+/// A number for an error message: short even for 1e300.
+fn num(v: f64) -> String {
+    if v.is_finite() && v.abs() >= 1e9 {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSpec {
+    name: Spanned<String>,
+    #[serde(default)]
+    description: Option<String>,
+    #[serde(default)]
+    window: Option<Spanned<RawWindow>>,
+    modules: Spanned<Vec<Spanned<RawModule>>>,
+    #[serde(default)]
+    tests: Option<Spanned<Vec<Spanned<RawTest>>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWindow {
+    #[serde(default)]
+    steps: Option<Spanned<f64>>,
+    #[serde(default)]
+    seconds: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawModule {
+    name: Spanned<String>,
+    #[serde(default)]
+    rate_hz: Option<Spanned<f64>>,
+    #[serde(default)]
+    phase_s: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTest {
+    name: Spanned<String>,
+    #[serde(default)]
+    tester: Option<Spanned<String>>,
+    #[serde(default)]
+    tested: Option<Spanned<String>>,
+    #[serde(default)]
+    between: Option<Spanned<Vec<Spanned<String>>>>,
+    #[serde(default)]
+    lag: Option<Spanned<f64>>,
+    #[serde(default)]
+    cost: Option<Spanned<f64>>,
+    #[serde(default)]
+    required: Option<bool>,
+    #[serde(default)]
+    kind: Option<Spanned<String>>,
+}
+
+fn at<T>(origin: &str, s: &Spanned<T>, msg: impl Into<String>) -> InputError {
+    InputError::invalid_at(
+        origin,
+        s.referenced.line() as usize,
+        s.referenced.column() as usize,
+        msg,
+    )
+}
+
+pub(super) fn parse(text: &str, origin: &str) -> Result<RawSpec, InputError> {
+    serde_saphyr::from_str::<RawSpec>(text).map_err(|err| {
+        let plain = err.without_snippet().to_string();
+        // The plain message repeats the location; keep the first line only,
+        // since we print the location ourselves.
+        let first = plain.lines().next().unwrap_or("invalid YAML");
+        let message = match first.rfind(" at line ") {
+            Some(p) if p > 0 => first[..p].to_string(),
+            _ => first.to_string(),
+        };
+        let mut e = match err.location() {
+            Some(loc) if loc.line() > 0 => {
+                InputError::at(origin, loc.line() as usize, loc.column() as usize, message)
+            }
+            _ => InputError::whole(origin, message),
+        };
+        let hint = if plain.contains("unknown field") {
+            "remove the field or fix its spelling; the fields each entry accepts are listed in README.md"
+        } else if plain.contains("missing field") {
+            "add the field; README.md shows a complete example spec"
+        } else {
+            "check the YAML syntax and the value's type against README.md's spec format"
+        };
+        e = e.with_hint(hint);
+        e
+    })
+}
+
+pub(super) fn check_window(w: Window, origin: &str) -> Result<(), InputError> {
+    match w {
+        Window::Steps(0) => {
+            Err(InputError::whole(origin, "the window has 0 steps")
+                .with_hint("use at least 1 step"))
+        }
+        Window::Seconds(s) if !(s.is_finite() && s > 0.0) => Err(InputError::whole(
+            origin,
+            format!("the window must be a positive, finite number of seconds, not {s}"),
+        )),
+        _ => Ok(()),
+    }
+}
+
+fn check_name(origin: &str, s: &Spanned<String>, what: &str) -> Result<String, InputError> {
+    let name = s.value.trim();
+    if name.is_empty() {
+        return Err(at(origin, s, format!("the {what} name is empty")));
+    }
+    if name
+        .chars()
+        .any(|c| c.is_whitespace() || c == '@' || c == '#')
+    {
+        return Err(at(
+            origin,
+            s,
+            format!("the {what} name `{}` contains whitespace, `@` or `#`", clip(name)),
+        )
+        .with_hint("node names are `module@k` and appear in edge-list and syndrome files; use letters, digits, `-` and `_`"));
+    }
+    Ok(name.to_string())
+}
+
+pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
+    let name = raw.name.value.trim().to_string();
+    if name.is_empty() {
+        return Err(at(origin, &raw.name, "the spec's `name` is empty"));
+    }
+
+    // Modules.
+    if raw.modules.value.is_empty() {
+        return Err(
+            at(origin, &raw.modules, "the spec lists no modules").with_hint(
+                "add at least one entry under `modules:`, e.g. `- { name: lidar, rate_hz: 10 }`",
+            ),
+        );
+    }
+    let mut modules = Vec::with_capacity(raw.modules.value.len());
+    let mut module_index: HashMap<String, ModuleId> = HashMap::new();
+    for m in &raw.modules.value {
+        let m = &m.value;
+        let mname = check_name(origin, &m.name, "module")?;
+        if module_index.contains_key(&mname) {
+            return Err(at(
+                origin,
+                &m.name,
+                format!("a second module is named `{mname}`"),
+            )
+            .with_hint("module names must be unique"));
+        }
+        let rate = match &m.rate_hz {
+            None => None,
+            Some(r) => {
+                let v = r.value;
+                if !v.is_finite() || v <= 0.0 {
+                    return Err(at(
+                        origin,
+                        r,
+                        format!(
+                            "module `{mname}`: `rate_hz` must be a positive, finite number, not {}",
+                            num(v)
+                        ),
+                    )
+                    .with_hint("omit `rate_hz` for a static module that runs once"));
+                }
+                if v > MAX_RATE_HZ {
+                    return Err(at(
+                        origin,
+                        r,
+                        format!(
+                            "module `{mname}`: `rate_hz` {} exceeds the supported {MAX_RATE_HZ} Hz",
+                            num(v)
+                        ),
+                    )
+                    .with_hint("rates are in Hz; a 10 ms period is `rate_hz: 100`"));
+                }
+                Some(v)
+            }
+        };
+        let phase = match (&m.phase_s, rate) {
+            (None, _) => 0.0,
+            (Some(p), None) => {
+                return Err(at(
+                    origin,
+                    p,
+                    format!("module `{mname}` has `phase_s` but no `rate_hz`"),
+                )
+                .with_hint("a static module runs once; remove `phase_s` or add `rate_hz`"))
+            }
+            (Some(p), Some(r)) => {
+                let v = p.value;
+                if !v.is_finite() || v < 0.0 || v >= 1.0 / r {
+                    return Err(at(
+                        origin,
+                        p,
+                        format!(
+                            "module `{mname}`: `phase_s` must be in [0, {}) (one period), not {}",
+                            1.0 / r,
+                            num(v)
+                        ),
+                    )
+                    .with_hint(
+                        "the phase is the time of the first execution within the first period",
+                    ));
+                }
+                v
+            }
+        };
+        module_index.insert(mname.clone(), ModuleId(modules.len() as u32));
+        modules.push(Module {
+            name: mname,
+            rate_hz: rate,
+            phase_s: phase,
+        });
+    }
+    let rated = modules.iter().any(|m| m.rate_hz.is_some());
+
+    // Window.
+    let window = match &raw.window {
+        None if rated => {
+            return Err(InputError::whole(origin, "the spec has rated modules but no `window`")
+                .with_hint("add `window: { steps: 2 }` (periods of the slowest module) or `window: { seconds: 0.5 }`"))
+        }
+        None => Window::Steps(1),
+        Some(w) => match (&w.value.steps, &w.value.seconds) {
+            (Some(_), Some(_)) | (None, None) => {
+                return Err(at(origin, w, "`window` needs exactly one of `steps` or `seconds`")
+                    .with_hint("e.g. `window: { steps: 2 }`"))
+            }
+            (Some(s), None) => {
+                let v = s.value;
+                if !v.is_finite() || v < 1.0 || v.fract() != 0.0 {
+                    return Err(at(
+                        origin,
+                        s,
+                        format!("`window.steps` must be a whole number >= 1, not {}", num(v)),
+                    ));
+                }
+                if v > u64::MAX as f64 / 2.0 {
+                    return Err(at(origin, s, format!("`window.steps` {} is too large", num(v))));
+                }
+                Window::Steps(v as u64)
+            }
+            (None, Some(s)) => {
+                let v = s.value;
+                check_window(Window::Seconds(v), origin).map_err(|e| {
+                    e.located(s.referenced.line() as usize, s.referenced.column() as usize)
+                })?;
+                Window::Seconds(v)
+            }
+        },
+    };
+
+    // Tests.
+    let resolve = |s: &Spanned<String>, test: &str| -> Result<ModuleId, InputError> {
+        let key = s.value.trim();
+        module_index.get(key).copied().ok_or_else(|| {
+            let e = at(
+                origin,
+                s,
+                format!("unknown module `{}` in test `{test}`", clip(key)),
+            );
+            match did_you_mean(key, module_index.keys().map(String::as_str)) {
+                Some(m) => e.with_hint(format!("did you mean `{m}`?")),
+                None => e.with_hint(format!("the modules are: {}", modules_list(&module_index))),
+            }
+        })
+    };
+    let mut tests: Vec<TestSpec> = Vec::new();
+    let mut test_names: HashMap<String, ()> = HashMap::new();
+    let raw_tests = raw.tests.map(|t| t.value).unwrap_or_default();
+    for t in &raw_tests {
+        let t = &t.value;
+        let tname = t.name.value.trim().to_string();
+        if tname.is_empty() {
+            return Err(at(origin, &t.name, "a test has an empty name"));
+        }
+        if tname.chars().any(char::is_whitespace) {
+            return Err(at(
+                origin,
+                &t.name,
+                format!("test name `{}` contains whitespace", clip(&tname)),
+            )
+            .with_hint(
+                "use `-` or `_` instead of spaces, so the name can be passed to --exclude",
+            ));
+        }
+        if test_names.insert(tname.clone(), ()).is_some() {
+            return Err(
+                at(origin, &t.name, format!("a second test is named `{tname}`"))
+                    .with_hint("test names must be unique"),
+            );
+        }
+        let lag = match &t.lag {
+            None => 0,
+            Some(l) => {
+                let v = l.value;
+                if !v.is_finite() || v < 0.0 || v.fract() != 0.0 || v > 1.0e15 {
+                    return Err(at(
+                        origin,
+                        l,
+                        format!("test `{tname}`: `lag` must be a whole number >= 0, not {}", num(v)),
+                    )
+                    .with_hint("0 pairs same-time executions; k >= 1 pairs with the tester's execution k steps earlier"));
+                }
+                v as u64
+            }
+        };
+        let direction = match (&t.tester, &t.tested, &t.between) {
+            (Some(a), Some(b), None) => Direction::OneWay {
+                tester: resolve(a, &tname)?,
+                tested: resolve(b, &tname)?,
+            },
+            (None, None, Some(list)) => {
+                if list.value.len() != 2 {
+                    return Err(at(
+                        origin,
+                        list,
+                        format!(
+                            "test `{tname}`: `between` needs exactly two modules, found {}",
+                            list.value.len()
+                        ),
+                    )
+                    .with_hint("write `between: [A, B]`"));
+                }
+                Direction::Symmetric {
+                    a: resolve(&list.value[0], &tname)?,
+                    b: resolve(&list.value[1], &tname)?,
+                }
+            }
+            _ => {
+                return Err(at(
+                    origin,
+                    &t.name,
+                    format!("test `{tname}` needs either `tester` and `tested`, or `between`"),
+                )
+                .with_hint("one-directional: `tester: fusion, tested: lidar`; symmetric: `between: [lidar, radar]`"))
+            }
+        };
+        let (p, q) = match direction {
+            Direction::OneWay { tester, tested } => (tester, tested),
+            Direction::Symmetric { a, b } => (a, b),
+        };
+        if p == q && lag == 0 {
+            return Err(at(
+                origin,
+                &t.name,
+                format!(
+                    "test `{tname}`: module `{}` tests itself with lag 0",
+                    modules[p.0 as usize].name
+                ),
+            )
+            .with_hint(
+                "a module can check itself only against an earlier execution: add `lag: 1`",
+            ));
+        }
+        if lag > 0 {
+            for id in [p, q] {
+                let m = &modules[id.0 as usize];
+                if m.rate_hz.is_none() {
+                    return Err(at(
+                        origin,
+                        &t.name,
+                        format!(
+                            "test `{tname}` has lag {lag} but module `{}` is static (runs once)",
+                            m.name
+                        ),
+                    )
+                    .with_hint(
+                        "lags count earlier executions; give the module a `rate_hz` or use lag 0",
+                    ));
+                }
+            }
+        }
+        let cost = match &t.cost {
+            None => 1.0,
+            Some(c) => {
+                let v = c.value;
+                if !v.is_finite() || v < 0.0 {
+                    return Err(at(
+                        origin,
+                        c,
+                        format!(
+                            "test `{tname}`: `cost` must be a non-negative, finite number, not {}",
+                            num(v)
+                        ),
+                    ));
+                }
+                if v > 1.0e12 {
+                    return Err(at(
+                        origin,
+                        c,
+                        format!("test `{tname}`: `cost` {} is too large", num(v)),
+                    )
+                    .with_hint("costs above 1e12 lose precision in the MILP; rescale them"));
+                }
+                v
+            }
+        };
+        let kind = match &t.kind {
+            None => None,
+            Some(k) => Some(parse_kind(origin, k, &tname)?),
+        };
+        tests.push(TestSpec {
+            name: tname,
+            direction,
+            lag,
+            cost,
+            required: t.required.unwrap_or(false),
+            kind,
+        });
+    }
+    if tests.len() > u16::MAX as usize {
+        return Err(InputError::limit(
+            origin,
+            "candidate tests",
+            tests.len() as u128,
+            u16::MAX as u128,
+            "(none; split the spec)",
+        ));
+    }
+    Ok(Spec {
+        name,
+        description: raw.description,
+        window,
+        modules,
+        tests,
+    })
+}
+
+fn parse_kind(origin: &str, k: &Spanned<String>, test: &str) -> Result<TestKind, InputError> {
+    let key = k.value.trim();
+    TestKind::ALL
+        .into_iter()
+        .find(|kind| kind.as_str() == key)
+        .ok_or_else(|| {
+            let names: Vec<&str> = TestKind::ALL.iter().map(|k| k.as_str()).collect();
+            let e = at(
+                origin,
+                k,
+                format!("test `{test}`: unknown kind `{}`", clip(key)),
+            );
+            match did_you_mean(key, names.iter().copied()) {
+                Some(s) => e.with_hint(format!("did you mean `{s}`?")),
+                None => e.with_hint(format!("the kinds are: {}", names.join(", "))),
+            }
+        })
+}
+
+fn modules_list(index: &HashMap<String, ModuleId>) -> String {
+    let mut names: Vec<(&ModuleId, &String)> = index.iter().map(|(k, v)| (v, k)).collect();
+    names.sort();
+    let shown: Vec<&str> = names.iter().take(12).map(|(_, n)| n.as_str()).collect();
+    let more = if names.len() > 12 { ", …" } else { "" };
+    format!("{}{more}", shown.join(", "))
+}

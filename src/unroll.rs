@@ -1,0 +1,338 @@
+//! Unrolling a spec over its window into a temporal diagnostic graph.
+//!
+//! Every execution of a module in `[0, W)` becomes one node (`module@k`, or
+//! just `module` for a static module), and every instance of a candidate test
+//! becomes one PMC edge (two for a symmetric test). The rules:
+//!
+//! * A rated module with rate `r` and phase `φ` runs at `φ + k/r` for every
+//!   `k >= 0` with `φ + k/r < W`. With `window: { steps: N }`, `W` is `N`
+//!   periods of the slowest rated module.
+//! * A test instance is placed at every execution `j` of the tested module
+//!   (for `between: [A, B]`, of `B`). With lag 0 it is paired with the
+//!   tester's latest execution at or before that time; with lag `k >= 1`,
+//!   with the tester execution `k` steps before that one. Instances without
+//!   such a tester execution (early in the window) are dropped.
+//! * A static tester tests every execution of the tested module; a rated
+//!   tester of a static module tests it at each of its own executions.
+//! * Two tests that produce the same `(tester, tested)` pair give one edge
+//!   that remembers both (THEORY.md section 5 switches an edge on when any of
+//!   its tests is selected).
+//!
+//! Times are compared with a tolerance of 1e-9 s so that 0.1 s and 3/30 s
+//! are the same instant. Sizes are checked against [`Limits`] before any
+//! node or edge is allocated.
+
+use serde::Serialize;
+
+use crate::error::InputError;
+use crate::graph::DiagGraph;
+use crate::limits::Limits;
+use crate::spec::{Direction, ModuleId, Spec, TestId, Window};
+
+/// Time tolerance for "at or before" comparisons, in seconds.
+const TIME_EPS: f64 = 1e-9;
+
+/// What one node of the unrolled graph stands for.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NodeInfo {
+    /// The module this execution belongs to.
+    pub module: ModuleId,
+    /// 0-based execution index within the window.
+    pub index: u64,
+    /// Time of the execution in seconds; `None` for a static module.
+    pub time_s: Option<f64>,
+}
+
+/// A spec unrolled over its window: the graph plus where each node and edge
+/// comes from.
+#[derive(Clone, Debug)]
+pub struct UnrolledGraph {
+    graph: DiagGraph,
+    nodes: Vec<NodeInfo>,
+    /// CSR over edges: the tests producing edge `e` are
+    /// `edge_tests[edge_test_start[e]..edge_test_start[e + 1]]`, sorted.
+    edge_test_start: Vec<u32>,
+    edge_tests: Vec<TestId>,
+    window_s: Option<f64>,
+    test_count: usize,
+}
+
+impl UnrolledGraph {
+    /// The diagnostic graph with every candidate test switched on.
+    pub fn graph(&self) -> &DiagGraph {
+        &self.graph
+    }
+    /// Per-node provenance, indexed like the graph's nodes.
+    pub fn nodes(&self) -> &[NodeInfo] {
+        &self.nodes
+    }
+    /// The tests that produce edge `e` (an index into `graph().edges()`).
+    pub fn edge_tests(&self, e: usize) -> &[TestId] {
+        let lo = self.edge_test_start[e] as usize;
+        let hi = self.edge_test_start[e + 1] as usize;
+        &self.edge_tests[lo..hi]
+    }
+    /// Window length in seconds (`None` when every module is static).
+    pub fn window_s(&self) -> Option<f64> {
+        self.window_s
+    }
+    /// Number of candidate tests of the spec.
+    pub fn test_count(&self) -> usize {
+        self.test_count
+    }
+    /// For each test, the edges it produces (indices into `graph().edges()`).
+    pub fn test_edges(&self) -> Vec<Vec<u32>> {
+        let mut out = vec![Vec::new(); self.test_count];
+        for e in 0..self.graph.edge_count() {
+            for t in self.edge_tests(e) {
+                out[t.index()].push(e as u32);
+            }
+        }
+        out
+    }
+    /// The graph of a design: the edges produced by at least one selected
+    /// test (`selected[t]` for test `t`).
+    pub fn design_graph(&self, selected: &[bool]) -> DiagGraph {
+        self.graph
+            .edge_subgraph(|e| self.edge_tests(e).iter().any(|t| selected[t.index()]))
+    }
+    /// Number of executions of each module (indexed by module).
+    pub fn executions_per_module(&self, module_count: usize) -> Vec<u64> {
+        let mut c = vec![0u64; module_count];
+        for n in &self.nodes {
+            c[n.module.0 as usize] += 1;
+        }
+        c
+    }
+}
+
+/// The window length in seconds implied by a spec (`None` if all static).
+pub fn window_seconds(spec: &Spec) -> Option<f64> {
+    let slowest = spec
+        .modules()
+        .iter()
+        .filter_map(|m| m.rate_hz())
+        .fold(f64::INFINITY, f64::min);
+    if !slowest.is_finite() {
+        return None;
+    }
+    Some(match spec.window() {
+        Window::Steps(n) => n as f64 / slowest,
+        Window::Seconds(w) => w,
+    })
+}
+
+/// Number of executions of a module with `rate` and `phase` in `[0, w)`,
+/// as a float so absurd windows can be rejected before casting.
+fn execution_count(rate: f64, phase: f64, w: f64) -> f64 {
+    let x = (w - phase) * rate;
+    if x <= 0.0 {
+        0.0
+    } else {
+        (x - TIME_EPS * rate.max(1.0)).ceil().max(0.0)
+    }
+}
+
+/// Unrolls `spec` over its window.
+///
+/// Runs in `O(nodes + edges log edges)` time and linear memory; fails with
+/// an [`InputError`] naming the limit when the unrolled graph would exceed
+/// `limits`, or when a module does not run within the window.
+///
+/// ```
+/// use persys_plan::{spec::Spec, unroll::unroll, limits::Limits};
+/// let spec = Spec::from_yaml_str(r#"
+/// name: multirate
+/// window: { steps: 1 }
+/// modules:
+///   - { name: camera, rate_hz: 30 }
+///   - { name: fusion, rate_hz: 10 }
+/// tests:
+///   - { name: fusion-judges-camera, tester: fusion, tested: camera }
+/// "#, "multirate.yaml").unwrap();
+/// let u = unroll(&spec, &Limits::default(), "multirate.yaml").unwrap();
+/// // 3 camera frames and 1 fusion cycle in 0.1 s; fusion@0 checks all three.
+/// assert_eq!(u.graph().node_count(), 4);
+/// assert_eq!(u.graph().edge_count(), 3);
+/// ```
+pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGraph, InputError> {
+    let w = window_seconds(spec);
+    // Execution counts first, in floating point, so a million-step window is
+    // refused before anything is allocated.
+    let mut counts: Vec<u64> = Vec::with_capacity(spec.modules().len());
+    let mut total = 0f64;
+    for m in spec.modules() {
+        let c = match (m.rate_hz(), w) {
+            (Some(r), Some(w)) => execution_count(r, m.phase_s(), w),
+            _ => 1.0,
+        };
+        if c < 1.0 {
+            return Err(InputError::whole(
+                origin,
+                format!(
+                    "module `{}` does not run within the {} s window (first execution at {} s)",
+                    m.name(),
+                    w.unwrap_or(0.0),
+                    m.phase_s()
+                ),
+            )
+            .with_hint("lengthen the window or reduce the module's phase"));
+        }
+        total += c;
+        if total > limits.max_nodes as f64 {
+            return Err(InputError::limit(
+                origin,
+                "nodes",
+                total.min(u128::MAX as f64) as u128,
+                limits.max_nodes as u128,
+                "--max-nodes",
+            ));
+        }
+        counts.push(c as u64);
+    }
+    // An upper bound on edges: one (two if symmetric) per tested execution.
+    let mut edge_bound = 0u128;
+    for t in spec.tests() {
+        let (per, target) = match t.direction() {
+            Direction::OneWay { tester, tested } => {
+                let tested_static = spec.module(tested).rate_hz().is_none();
+                let n = if tested_static {
+                    counts[tester.0 as usize]
+                } else {
+                    counts[tested.0 as usize]
+                };
+                (1u128, n)
+            }
+            Direction::Symmetric { a, b } => {
+                let b_static = spec.module(b).rate_hz().is_none();
+                let n = if b_static {
+                    counts[a.0 as usize]
+                } else {
+                    counts[b.0 as usize]
+                };
+                (2u128, n)
+            }
+        };
+        edge_bound += per * target as u128;
+    }
+    if edge_bound > limits.max_edges as u128 {
+        return Err(InputError::limit(
+            origin,
+            "edges",
+            edge_bound,
+            limits.max_edges as u128,
+            "--max-edges",
+        ));
+    }
+
+    let mut names = Vec::with_capacity(total as usize);
+    let mut nodes = Vec::with_capacity(total as usize);
+    let mut first = Vec::with_capacity(counts.len());
+    for (mi, m) in spec.modules().iter().enumerate() {
+        first.push(nodes.len() as u32);
+        match m.rate_hz() {
+            None => {
+                names.push(m.name().to_string());
+                nodes.push(NodeInfo {
+                    module: ModuleId(mi as u32),
+                    index: 0,
+                    time_s: None,
+                });
+            }
+            Some(r) => {
+                for k in 0..counts[mi] {
+                    names.push(format!("{}@{k}", m.name()));
+                    nodes.push(NodeInfo {
+                        module: ModuleId(mi as u32),
+                        index: k,
+                        time_s: Some(m.phase_s() + k as f64 / r),
+                    });
+                }
+            }
+        }
+    }
+
+    // Latest execution of module `m` at or before time `t`.
+    let latest = |m: ModuleId, t: f64| -> Option<u64> {
+        let module = spec.module(m);
+        let r = module.rate_hz()?;
+        let x = (t - module.phase_s()) * r;
+        if x < -TIME_EPS * r.max(1.0) {
+            return None;
+        }
+        let k = (x + TIME_EPS * r.max(1.0)).floor().max(0.0) as u64;
+        Some(k.min(counts[m.0 as usize] - 1))
+    };
+
+    let mut triples: Vec<(u32, u32, TestId)> = Vec::with_capacity(edge_bound as usize);
+    for (ti, t) in spec.tests().iter().enumerate() {
+        let tid = TestId(ti as u32);
+        let (p, q, sym) = match t.direction() {
+            Direction::OneWay { tester, tested } => (tester, tested, false),
+            Direction::Symmetric { a, b } => (a, b, true),
+        };
+        let mut push = |u: u32, v: u32| {
+            triples.push((u, v, tid));
+            if sym {
+                triples.push((v, u, tid));
+            }
+        };
+        let (mp, mq) = (spec.module(p), spec.module(q));
+        match (mp.rate_hz(), mq.rate_hz()) {
+            (_, None) => {
+                // Static tested module (lag is 0, validated): every
+                // execution of the tester checks it.
+                for i in 0..counts[p.0 as usize] {
+                    let u = first[p.0 as usize] + i as u32;
+                    let v = first[q.0 as usize];
+                    if u != v {
+                        push(u, v);
+                    }
+                }
+            }
+            (None, Some(_)) => {
+                for j in 0..counts[q.0 as usize] {
+                    push(first[p.0 as usize], first[q.0 as usize] + j as u32);
+                }
+            }
+            (Some(_), Some(rq)) => {
+                for j in 0..counts[q.0 as usize] {
+                    let tj = mq.phase_s() + j as f64 / rq;
+                    let Some(i) = latest(p, tj) else { continue };
+                    let Some(i) = i.checked_sub(t.lag()) else {
+                        continue;
+                    };
+                    let u = first[p.0 as usize] + i as u32;
+                    let v = first[q.0 as usize] + j as u32;
+                    // Same module with lag 0 is rejected by validation; a
+                    // lagged self-test never pairs an execution with itself.
+                    if u != v {
+                        push(u, v);
+                    }
+                }
+            }
+        }
+    }
+    triples.sort_unstable();
+    triples.dedup();
+    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(triples.len());
+    let mut edge_test_start = Vec::with_capacity(triples.len() + 1);
+    let mut edge_tests = Vec::with_capacity(triples.len());
+    for &(u, v, t) in &triples {
+        if edges.last() != Some(&(u, v)) {
+            edges.push((u, v));
+            edge_test_start.push(edge_tests.len() as u32);
+        }
+        edge_tests.push(t);
+    }
+    edge_test_start.push(edge_tests.len() as u32);
+    let graph = DiagGraph::from_sorted_unique(std::sync::Arc::new(names), edges);
+    Ok(UnrolledGraph {
+        graph,
+        nodes,
+        edge_test_start,
+        edge_tests,
+        window_s: w,
+        test_count: spec.tests().len(),
+    })
+}

@@ -1,0 +1,3 @@
+# expect: lists no modules
+name: x
+modules: []

@@ -1,0 +1,1 @@
+# expect: the spec is empty

@@ -1,0 +1,5 @@
+# expect: exceeds the supported
+name: x
+window: { steps: 1 }
+modules:
+  - { name: a, rate_hz: 1e300 }

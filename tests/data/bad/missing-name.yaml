@@ -1,0 +1,3 @@
+# expect: missing field `name`
+modules:
+  - { name: a }

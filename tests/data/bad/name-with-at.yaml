@@ -1,0 +1,5 @@
+# expect: contains whitespace, `@` or `#`
+name: x
+window: { steps: 2 }
+modules:
+  - { name: a@1, rate_hz: 10 }

@@ -1,0 +1,5 @@
+# expect: not NaN
+name: x
+window: { steps: 1 }
+modules:
+  - { name: a, rate_hz: .nan }

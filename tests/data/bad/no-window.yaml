@@ -1,0 +1,4 @@
+# expect: no `window`
+name: x
+modules:
+  - { name: a, rate_hz: 10 }

@@ -1,0 +1,3 @@
+name: x
+modules:
+  - { name: "aÿ" }

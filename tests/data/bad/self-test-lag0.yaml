@@ -1,0 +1,7 @@
+# expect: tests itself with lag 0
+name: x
+window: { steps: 1 }
+modules:
+  - { name: a, rate_hz: 10 }
+tests:
+  - { name: t, tester: a, tested: a }

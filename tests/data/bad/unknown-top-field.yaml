@@ -1,0 +1,3 @@
+# expect: unknown field `modlues`
+name: x
+modlues: []

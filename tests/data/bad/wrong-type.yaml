@@ -1,0 +1,5 @@
+# expect: :5:
+name: x
+window: { steps: 1 }
+modules:
+  - { name: a, rate_hz: fast }

@@ -1,0 +1,87 @@
+//! Property tests: the flow engine against the Hakimi-Amin reference and the
+//! definition (brute force over fault-set pairs) on random small digraphs.
+
+use persys_plan::graph::DiagGraph;
+use persys_plan::kappa::brute::kappa_brute;
+use persys_plan::kappa::witness::set_value;
+use persys_plan::kappa::{bounds, is_diagnosable, kappa, kappa_hakimi, violated_sets};
+use proptest::prelude::*;
+
+use crate::common::graph;
+
+/// Random digraphs with 1..=max_n nodes and a random density, so that both
+/// sparse (kappa 0-1) and dense (kappa up to 5) graphs appear.
+fn digraph(max_n: usize) -> impl Strategy<Value = DiagGraph> {
+    (1..=max_n, 0.0f64..1.0).prop_flat_map(|(n, p)| {
+        proptest::collection::vec(proptest::bool::weighted(p.clamp(0.01, 0.99)), n * n).prop_map(
+            move |bits| {
+                let edges = (0..n * n)
+                    .filter(|&i| bits[i] && i / n != i % n)
+                    .map(|i| ((i / n) as u32, (i % n) as u32));
+                graph(n, edges)
+            },
+        )
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn flow_matches_definition_and_hakimi(g in digraph(9)) {
+        let r = kappa(&g).unwrap();
+        let k = r.kappa.unwrap();
+        let (kb, f1, f2) = kappa_brute(&g).unwrap();
+        prop_assert_eq!(k, kb, "flow vs definition");
+        prop_assert!(g.indistinguishable(&f1, &f2));
+        prop_assert_eq!(kappa_hakimi(&g).unwrap(), k, "flow vs hakimi");
+        let b = bounds(&g);
+        prop_assert!(b.lower <= k && k <= b.upper, "bounds {:?} vs {}", b, k);
+        prop_assert_eq!(r.lower_bound, b.lower);
+        let w = r.witness.unwrap();
+        prop_assert!(w.verify(&g), "witness pair must share a syndrome");
+        prop_assert_eq!(w.f1.len(), k + 1);
+        prop_assert!(w.f2.len() == k + 1 || w.f2.len() == k);
+        prop_assert_eq!(set_value(&g, &w.set), k + 1);
+        // The common syndrome is consistent with both sets.
+        let s = w.common_syndrome(&g);
+        for set in [&w.f1, &w.f2] {
+            let faulty: std::collections::HashSet<u32> = set.iter().map(|v| v.0).collect();
+            for (&(u, v), &bit) in g.edges().iter().zip(&s) {
+                if !faulty.contains(&u) {
+                    prop_assert_eq!(bit, faulty.contains(&v));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn flow_matches_hakimi_on_larger_graphs(g in digraph(12)) {
+        let k = kappa(&g).unwrap().kappa.unwrap();
+        prop_assert_eq!(kappa_hakimi(&g).unwrap(), k);
+    }
+
+    #[test]
+    fn adding_an_edge_never_lowers_kappa(g in digraph(10), a in 0u32..10, b in 0u32..10) {
+        let n = g.node_count() as u32;
+        let (a, b) = (a % n, b % n);
+        prop_assume!(a != b);
+        let k = kappa(&g).unwrap().kappa.unwrap();
+        let mut edges = g.edges().to_vec();
+        edges.push((a, b));
+        let h = graph(n as usize, edges);
+        prop_assert!(kappa(&h).unwrap().kappa.unwrap() >= k);
+    }
+
+    #[test]
+    fn violated_sets_agree_with_kappa(g in digraph(10), t in 0usize..5) {
+        let k = kappa(&g).unwrap().kappa.unwrap();
+        let sets = violated_sets(&g, t, 1000);
+        // n >= 2t+1 failures are visible through S = V or S = {v} too.
+        prop_assert_eq!(sets.is_empty(), t <= k, "t={} k={}", t, k);
+        for s in &sets {
+            prop_assert!(set_value(&g, s) <= t);
+        }
+        prop_assert_eq!(is_diagnosable(&g, t), t <= k);
+    }
+}

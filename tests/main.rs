@@ -1,0 +1,8 @@
+//! All integration and property tests share this one binary.
+
+mod common;
+
+mod cli;
+mod families;
+mod kappa_props;
+mod malformed;
