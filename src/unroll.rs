@@ -336,3 +336,132 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
         test_count: spec.tests().len(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(yaml: &str) -> Spec {
+        Spec::from_yaml_str(yaml, "test.yaml").unwrap()
+    }
+
+    fn edges(u: &UnrolledGraph) -> Vec<(String, String)> {
+        let g = u.graph();
+        g.edges()
+            .iter()
+            .map(|&(a, b)| {
+                (
+                    g.name(crate::graph::NodeId(a)).to_string(),
+                    g.name(crate::graph::NodeId(b)).to_string(),
+                )
+            })
+            .collect()
+    }
+
+    fn pair(a: &str, b: &str) -> (String, String) {
+        (a.to_string(), b.to_string())
+    }
+
+    #[test]
+    fn multirate_pairs_with_latest_tester_execution() {
+        // Camera 30 Hz, fusion 10 Hz over 2 steps (0.2 s): 6 frames, 2 cycles.
+        let s = spec(
+            "name: m\nwindow: { steps: 2 }\nmodules:\n  - { name: camera, rate_hz: 30 }\n  - { name: fusion, rate_hz: 10 }\ntests:\n  - { name: c-judges-f, tester: camera, tested: fusion }\n  - { name: f-judges-c, tester: fusion, tested: camera }\n",
+        );
+        let u = unroll(&s, &Limits::default(), "t").unwrap();
+        assert_eq!(u.graph().node_count(), 8);
+        let e = edges(&u);
+        // fusion@1 at 0.1 s is judged by camera@3 (0.1 s, same instant up
+        // to rounding); fusion@0 by camera@0.
+        assert!(e.contains(&pair("camera@0", "fusion@0")));
+        assert!(e.contains(&pair("camera@3", "fusion@1")));
+        // Each camera frame is judged by the latest fusion cycle.
+        for k in 0..3 {
+            assert!(e.contains(&pair("fusion@0", &format!("camera@{k}"))));
+        }
+        for k in 3..6 {
+            assert!(e.contains(&pair("fusion@1", &format!("camera@{k}"))));
+        }
+        assert_eq!(e.len(), 2 + 6);
+    }
+
+    #[test]
+    fn lag_pairs_with_earlier_executions_and_drops_early_ones() {
+        let s = spec(
+            "name: l\nwindow: { steps: 4 }\nmodules:\n  - { name: a, rate_hz: 10 }\ntests:\n  - { name: t2, tester: a, tested: a, lag: 2 }\n",
+        );
+        let u = unroll(&s, &Limits::default(), "t").unwrap();
+        assert_eq!(edges(&u), vec![pair("a@0", "a@2"), pair("a@1", "a@3")]);
+    }
+
+    #[test]
+    fn cross_module_lag_counts_tester_executions() {
+        // Tester at 20 Hz, tested at 10 Hz: for b@1 (0.1 s) the latest a is
+        // a@2; lag 1 gives a@1.
+        let s = spec(
+            "name: x\nwindow: { steps: 2 }\nmodules:\n  - { name: a, rate_hz: 20 }\n  - { name: b, rate_hz: 10 }\ntests:\n  - { name: t, tester: a, tested: b, lag: 1 }\n",
+        );
+        let u = unroll(&s, &Limits::default(), "t").unwrap();
+        assert_eq!(edges(&u), vec![pair("a@1", "b@1")]);
+    }
+
+    #[test]
+    fn phase_shifts_pairing() {
+        // b runs at 0.05, 0.15; a at 0.0, 0.1: b@k is paired with a@k.
+        let s = spec(
+            "name: p\nwindow: { steps: 2 }\nmodules:\n  - { name: a, rate_hz: 10 }\n  - { name: b, rate_hz: 10, phase_s: 0.05 }\ntests:\n  - { name: t, tester: b, tested: a }\n  - { name: r, tester: a, tested: b }\n",
+        );
+        let u = unroll(&s, &Limits::default(), "t").unwrap();
+        let e = edges(&u);
+        // a@0 at 0.0 has no b at or before it; a@1 is judged by b@0.
+        assert!(e.contains(&pair("b@0", "a@1")));
+        assert!(!e.iter().any(|(_, t)| t == "a@0"));
+        assert!(e.contains(&pair("a@0", "b@0")));
+        assert!(e.contains(&pair("a@1", "b@1")));
+        assert_eq!(e.len(), 3);
+    }
+
+    #[test]
+    fn symmetric_tests_give_two_edges_and_shared_edges_merge() {
+        let s = spec(
+            "name: s\nwindow: { steps: 1 }\nmodules:\n  - { name: a, rate_hz: 10 }\n  - { name: b, rate_hz: 10 }\ntests:\n  - { name: ab, between: [a, b] }\n  - { name: a-judges-b, tester: a, tested: b }\n",
+        );
+        let u = unroll(&s, &Limits::default(), "t").unwrap();
+        assert_eq!(edges(&u), vec![pair("a@0", "b@0"), pair("b@0", "a@0")]);
+        let e = u.graph().edge_index(crate::graph::NodeId(0), crate::graph::NodeId(1)).unwrap();
+        assert_eq!(u.edge_tests(e), &[TestId(0), TestId(1)]);
+        assert_eq!(u.test_edges()[0].len(), 2);
+    }
+
+    #[test]
+    fn static_modules_are_single_nodes() {
+        let s = spec(
+            "name: st\nwindow: { steps: 3 }\nmodules:\n  - { name: map }\n  - { name: lidar, rate_hz: 10 }\ntests:\n  - { name: map-judges-lidar, tester: map, tested: lidar }\n  - { name: lidar-judges-map, tester: lidar, tested: map }\n",
+        );
+        let u = unroll(&s, &Limits::default(), "t").unwrap();
+        assert_eq!(u.graph().node_count(), 4);
+        assert_eq!(u.graph().name(crate::graph::NodeId(0)), "map");
+        assert_eq!(u.nodes()[0].time_s, None);
+        assert_eq!(u.graph().edge_count(), 6);
+    }
+
+    #[test]
+    fn seconds_window_and_tolerance() {
+        // 0.3 s at 10 Hz is exactly 3 executions despite 0.3*10 rounding.
+        let s = spec("name: w\nwindow: { seconds: 0.3 }\nmodules:\n  - { name: a, rate_hz: 10 }\n");
+        assert_eq!(unroll(&s, &Limits::default(), "t").unwrap().graph().node_count(), 3);
+        let s = spec("name: w\nwindow: { steps: 7 }\nmodules:\n  - { name: a, rate_hz: 30 }\n  - { name: b, rate_hz: 3 }\n");
+        assert_eq!(unroll(&s, &Limits::default(), "t").unwrap().graph().node_count(), 70 + 7);
+    }
+
+    #[test]
+    fn limits_are_enforced_before_allocation() {
+        let s = spec("name: big\nwindow: { steps: 1000000 }\nmodules:\n  - { name: a, rate_hz: 10 }\n  - { name: b, rate_hz: 1000 }\n");
+        let e = unroll(&s, &Limits::default(), "big.yaml").unwrap_err();
+        assert!(e.to_string().contains("--max-nodes"), "{e}");
+        let small = Limits { max_nodes: 100, max_edges: 3 };
+        let s = spec("name: e\nwindow: { steps: 4 }\nmodules:\n  - { name: a, rate_hz: 10 }\ntests:\n  - { name: t, between: [a, a], lag: 1 }\n");
+        let e = unroll(&s, &small, "e.yaml").unwrap_err();
+        assert!(e.to_string().contains("--max-edges"), "{e}");
+    }
+}
