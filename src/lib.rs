@@ -42,6 +42,7 @@ pub mod error;
 pub mod graph;
 pub mod kappa;
 pub mod limits;
+pub mod plan;
 pub mod report;
 pub mod spec;
 pub mod unroll;

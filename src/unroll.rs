@@ -428,7 +428,10 @@ mod tests {
         );
         let u = unroll(&s, &Limits::default(), "t").unwrap();
         assert_eq!(edges(&u), vec![pair("a@0", "b@0"), pair("b@0", "a@0")]);
-        let e = u.graph().edge_index(crate::graph::NodeId(0), crate::graph::NodeId(1)).unwrap();
+        let e = u
+            .graph()
+            .edge_index(crate::graph::NodeId(0), crate::graph::NodeId(1))
+            .unwrap();
         assert_eq!(u.edge_tests(e), &[TestId(0), TestId(1)]);
         assert_eq!(u.test_edges()[0].len(), 2);
     }
@@ -449,9 +452,21 @@ mod tests {
     fn seconds_window_and_tolerance() {
         // 0.3 s at 10 Hz is exactly 3 executions despite 0.3*10 rounding.
         let s = spec("name: w\nwindow: { seconds: 0.3 }\nmodules:\n  - { name: a, rate_hz: 10 }\n");
-        assert_eq!(unroll(&s, &Limits::default(), "t").unwrap().graph().node_count(), 3);
+        assert_eq!(
+            unroll(&s, &Limits::default(), "t")
+                .unwrap()
+                .graph()
+                .node_count(),
+            3
+        );
         let s = spec("name: w\nwindow: { steps: 7 }\nmodules:\n  - { name: a, rate_hz: 30 }\n  - { name: b, rate_hz: 3 }\n");
-        assert_eq!(unroll(&s, &Limits::default(), "t").unwrap().graph().node_count(), 70 + 7);
+        assert_eq!(
+            unroll(&s, &Limits::default(), "t")
+                .unwrap()
+                .graph()
+                .node_count(),
+            70 + 7
+        );
     }
 
     #[test]
@@ -459,7 +474,10 @@ mod tests {
         let s = spec("name: big\nwindow: { steps: 1000000 }\nmodules:\n  - { name: a, rate_hz: 10 }\n  - { name: b, rate_hz: 1000 }\n");
         let e = unroll(&s, &Limits::default(), "big.yaml").unwrap_err();
         assert!(e.to_string().contains("--max-nodes"), "{e}");
-        let small = Limits { max_nodes: 100, max_edges: 3 };
+        let small = Limits {
+            max_nodes: 100,
+            max_edges: 3,
+        };
         let s = spec("name: e\nwindow: { steps: 4 }\nmodules:\n  - { name: a, rate_hz: 10 }\ntests:\n  - { name: t, between: [a, a], lag: 1 }\n");
         let e = unroll(&s, &small, "e.yaml").unwrap_err();
         assert!(e.to_string().contains("--max-edges"), "{e}");

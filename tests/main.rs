@@ -6,3 +6,4 @@ mod cli;
 mod families;
 mod kappa_props;
 mod malformed;
+mod plan_props;

@@ -2,10 +2,14 @@
 
 use std::time::Instant;
 
-use super::{CheckArgs, CliError, Format, InputArgs, KappaArgs, MethodArg, UnrollArgs};
+use super::{
+    CheckArgs, CliError, Format, InputArgs, KappaArgs, MethodArg, PlanArgs, SolverArg, UnrollArgs,
+    EXIT_NEGATIVE,
+};
 use crate::error::InputError;
 use crate::graph::{read_edge_list, DiagGraph};
 use crate::kappa::{kappa_with, KappaError, Method};
+use crate::plan::{PlanError, PlanSettings, PlanStatus, Planner, SolverChoice};
 use crate::report;
 use crate::spec::{Spec, Window};
 use crate::unroll::{unroll as unroll_spec, UnrolledGraph};
@@ -32,17 +36,24 @@ impl Loaded {
 
 /// The spec with the command line's window override applied.
 pub(crate) fn load_spec(input: &InputArgs) -> Result<(Spec, String), CliError> {
-    let Some(path) = &input.spec else {
+    load_spec_window(input.spec.as_deref(), &input.window)
+}
+
+fn load_spec_window(
+    path: Option<&std::path::Path>,
+    window: &super::WindowArgs,
+) -> Result<(Spec, String), CliError> {
+    let Some(path) = path else {
         return Err(InputError::whole("command line", "no spec given")
             .with_hint("pass a spec file, e.g. specs/apollo-obstacles.yaml")
             .into());
     };
     let origin = path.display().to_string();
     let mut spec = Spec::from_path(path)?;
-    if let Some(n) = input.window.steps {
+    if let Some(n) = window.steps {
         spec = spec.with_window(Window::Steps(n))?;
     }
-    if let Some(w) = input.window.window_s {
+    if let Some(w) = window.window_s {
         spec = spec.with_window(Window::Seconds(w))?;
     }
     Ok((spec, origin))
@@ -404,4 +415,112 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
         print!("{}", report::kappa_text(g, &r, a.show_syndrome));
     }
     Ok(0)
+}
+
+fn plan_error(e: PlanError) -> CliError {
+    match e {
+        PlanError::Input(i) => CliError::Input(i),
+        PlanError::Solver { .. } => CliError::Internal(e.to_string()),
+    }
+}
+
+/// The main job: `persys-plan SPEC --target-kappa K` (or `--pareto`,
+/// `--budget C`).
+pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
+    if a.target_kappa.is_none() && !a.pareto && a.budget.is_none() {
+        return Err(InputError::whole("command line", "a spec was given without a question")
+            .with_hint("add --target-kappa K, --pareto or --budget C; or use a subcommand (check, unroll, kappa)")
+            .into());
+    }
+    if let Some(b) = a.budget {
+        if !(b.is_finite() && b >= 0.0) {
+            return Err(InputError::whole(
+                "--budget",
+                format!("the budget must be a non-negative number, not {b}"),
+            )
+            .into());
+        }
+    }
+    let (spec, origin) = load_spec_window(a.spec.as_deref(), &a.window)?;
+    let unrolled = unroll_spec(&spec, &a.limits.limits(), &origin)?;
+    let resolve = |names: &[String], flag: &str| -> Result<Vec<crate::spec::TestId>, CliError> {
+        names
+            .iter()
+            .map(|n| spec.resolve_test(n, flag).map_err(CliError::from))
+            .collect()
+    };
+    let settings = PlanSettings::new()
+        .with_solver(match a.solver {
+            SolverArg::Highs => SolverChoice::Highs,
+            SolverArg::Cbc => SolverChoice::Cbc,
+        })
+        .with_time_limit(a.time_limit)
+        .with_exclude(resolve(&a.exclude, "--exclude")?)
+        .with_require(resolve(&a.require, "--require")?)
+        .with_verbose(a.verbose && !a.json);
+    let solver = settings_solver_name(a.solver);
+    let mut planner = Planner::new(&spec, &unrolled, &settings).map_err(plan_error)?;
+    if a.pareto {
+        let start = Instant::now();
+        let rows = planner.pareto().map_err(plan_error)?;
+        let (kmax, _) = planner.max_kappa();
+        let doc =
+            report::plan::pareto_json(&spec, &rows, kmax, solver, start.elapsed().as_secs_f64());
+        if a.json {
+            print_json(&doc)?;
+        } else {
+            print!("{}", report::plan::pareto_text(&doc));
+        }
+        let all_optimal = rows.iter().all(|r| r.status == PlanStatus::Optimal);
+        return Ok(if all_optimal { 0 } else { EXIT_NEGATIVE });
+    }
+    let outcome = if let Some(b) = a.budget {
+        match planner.best_within_budget(b).map_err(plan_error)? {
+            Some(o) => o,
+            None => {
+                let msg = format!(
+                    "even the required tests alone cost more than the budget {}",
+                    report::plan::fmt_num(b)
+                );
+                if a.json {
+                    print_json(
+                        &serde_json::json!({"status": "over_budget", "budget": b, "message": msg}),
+                    )?;
+                } else {
+                    println!("status: OVER BUDGET: {msg}");
+                }
+                return Ok(EXIT_NEGATIVE);
+            }
+        }
+    } else {
+        planner
+            .plan(a.target_kappa.unwrap_or(0))
+            .map_err(plan_error)?
+    };
+    if a.json {
+        print_json(&report::plan::plan_json(&spec, &unrolled, &outcome, solver))?;
+    } else {
+        if let Some(b) = a.budget {
+            println!(
+                "largest kappa within budget {}: {}",
+                report::plan::fmt_num(b),
+                outcome.target
+            );
+        }
+        print!(
+            "{}",
+            report::plan::plan_text(&spec, &unrolled, &outcome, solver)
+        );
+    }
+    Ok(match outcome.status {
+        PlanStatus::Optimal => 0,
+        _ => EXIT_NEGATIVE,
+    })
+}
+
+fn settings_solver_name(s: SolverArg) -> &'static str {
+    match s {
+        SolverArg::Highs => "highs",
+        SolverArg::Cbc => "cbc",
+    }
 }

@@ -26,6 +26,9 @@ pub const EXIT_INTERNAL: u8 = 3;
 
 const MAIN_EXAMPLES: &str = "\
 Examples:
+  persys-plan specs/apollo-obstacles.yaml --target-kappa 2
+  persys-plan specs/av-stack.yaml --pareto
+  persys-plan specs/av-stack.yaml --budget 40 --json
   persys-plan check specs/apollo-obstacles.yaml
   persys-plan kappa specs/apollo-obstacles.yaml --sweep-steps 1..4
   persys-plan kappa --graph tests/data/d13.txt --method hakimi
@@ -43,6 +46,56 @@ Examples:
 pub struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    #[command(flatten)]
+    plan: PlanArgs,
+}
+
+/// The main job: `persys-plan SPEC --target-kappa K`.
+#[derive(Args, Debug)]
+struct PlanArgs {
+    /// YAML system spec to plan for.
+    #[arg(value_name = "SPEC")]
+    spec: Option<PathBuf>,
+    /// Find the cheapest test set whose design identifies any K faulty
+    /// executions (K-diagnosable).
+    #[arg(long, value_name = "K", conflicts_with_all = ["pareto", "budget"])]
+    target_kappa: Option<usize>,
+    /// Minimum cost for every kappa from 0 to the largest reachable.
+    #[arg(long, conflicts_with = "budget")]
+    pareto: bool,
+    /// The largest kappa reachable within cost C, with its cheapest design.
+    #[arg(long, value_name = "C")]
+    budget: Option<f64>,
+    #[command(flatten)]
+    window: WindowArgs,
+    #[command(flatten)]
+    limits: LimitArgs,
+    /// MILP solver.
+    #[arg(long, value_enum, default_value_t = SolverArg::Highs)]
+    solver: SolverArg,
+    /// Wall-clock limit for the whole planning loop, in seconds.
+    #[arg(long, value_name = "S", default_value_t = crate::plan::PlanSettings::DEFAULT_TIME_LIMIT_S)]
+    time_limit: f64,
+    /// Remove a candidate test (repeatable).
+    #[arg(long, value_name = "TEST")]
+    exclude: Vec<String>,
+    /// Keep a candidate test in every plan (repeatable).
+    #[arg(long, value_name = "TEST")]
+    require: Vec<String>,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Send the MILP solver's log to stderr.
+    #[arg(long)]
+    verbose: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum SolverArg {
+    /// HiGHS (bundled).
+    Highs,
+    /// COIN-OR CBC (needs the `cbc` cargo feature).
+    Cbc,
 }
 
 #[derive(Subcommand, Debug)]
@@ -198,6 +251,7 @@ pub fn run() -> ExitCode {
         }
     };
     let result = match cli.command {
+        None if cli.plan.spec.is_some() => commands::plan(&cli.plan),
         None => {
             use clap::CommandFactory;
             let _ = Cli::command().print_help();

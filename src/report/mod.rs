@@ -6,6 +6,7 @@
 //! under a `timing` key.
 
 pub mod dot;
+pub mod plan;
 
 use serde::Serialize;
 

@@ -1,0 +1,275 @@
+//! The MILP of THEORY.md section 5 and its LP relaxation, through good_lp.
+//!
+//! Rows are kept solver-independent ([`Rows`]) because good_lp's `solve`
+//! consumes the model: each round rebuilds it from the row set, which costs
+//! nothing measurable next to branch and bound.
+
+use std::collections::HashMap;
+
+use good_lp::{
+    variable, Expression, ProblemVariables, ResolutionError, Solution, SolutionStatus, SolverModel,
+    Variable,
+};
+
+use super::settings::SolverChoice;
+
+/// A term of an in-degree row: one test's variable, or a group variable
+/// `y_T <= sum_{k in T} x_k` standing for "some test of `T` is selected".
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub(crate) enum Term {
+    Test(u32),
+    Group(u32),
+}
+
+/// The row set of the planning MILP, independent of the solver.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Rows {
+    pub costs: Vec<f64>,
+    pub allowed: Vec<bool>,
+    pub fixed: Vec<bool>,
+    pub groups: Vec<Vec<u32>>,
+    group_index: HashMap<Vec<u32>, u32>,
+    /// Distinct in-degree rows (`sum terms >= K`).
+    pub indeg: Vec<Vec<Term>>,
+    indeg_index: HashMap<Vec<Term>, ()>,
+    /// Distinguishability cuts (`sum_{k in cut} x_k >= 1`).
+    pub cuts: Vec<Vec<u32>>,
+    cut_index: HashMap<Vec<u32>, ()>,
+}
+
+impl Rows {
+    pub fn new(costs: Vec<f64>, allowed: Vec<bool>, fixed: Vec<bool>) -> Self {
+        Rows {
+            costs,
+            allowed,
+            fixed,
+            ..Default::default()
+        }
+    }
+
+    /// Adds the in-degree row of one node, given the allowed test sets of
+    /// its incoming edges. Identical rows (common in unrolled graphs) are
+    /// stored once.
+    pub fn add_indeg(&mut self, edge_sets: Vec<Vec<u32>>) {
+        let mut row: Vec<Term> = Vec::with_capacity(edge_sets.len());
+        for set in edge_sets {
+            match set.len() {
+                0 => {}
+                1 => row.push(Term::Test(set[0])),
+                _ => {
+                    let next = self.groups.len() as u32;
+                    let id = *self.group_index.entry(set.clone()).or_insert(next);
+                    if id == next {
+                        self.groups.push(set);
+                    }
+                    row.push(Term::Group(id));
+                }
+            }
+        }
+        row.sort_unstable();
+        if self.indeg_index.insert(row.clone(), ()).is_none() {
+            self.indeg.push(row);
+        }
+    }
+
+    /// Adds a cut; false if it was already present.
+    pub fn add_cut(&mut self, mut cut: Vec<u32>) -> bool {
+        cut.sort_unstable();
+        cut.dedup();
+        if self.cut_index.insert(cut.clone(), ()).is_some() {
+            return false;
+        }
+        self.cuts.push(cut);
+        true
+    }
+}
+
+/// What the MILP solver returned.
+pub(crate) enum MilpOutcome {
+    /// Proven optimal for the current rows.
+    Optimal(Vec<bool>),
+    /// Stopped by the time limit, with the best feasible point if any.
+    TimeLimit(Option<Vec<bool>>),
+    /// The rows admit no design (cannot happen once the full design is
+    /// known to reach the target; reported as a solver fault).
+    Infeasible,
+    /// The solver failed.
+    Error(String),
+}
+
+struct Built {
+    vars: ProblemVariables,
+    x: Vec<Option<Variable>>,
+    constraints: Vec<good_lp::Constraint>,
+    objective: Expression,
+}
+
+fn build(rows: &Rows, target: usize, integer: bool, warm: Option<&[bool]>) -> Built {
+    let mut vars = ProblemVariables::new();
+    let n = rows.costs.len();
+    let mut x: Vec<Option<Variable>> = vec![None; n];
+    for k in 0..n {
+        if !rows.allowed[k] {
+            continue;
+        }
+        let lo = if rows.fixed[k] { 1.0 } else { 0.0 };
+        let mut def = variable().min(lo).max(1.0);
+        if integer {
+            def = def.integer();
+        }
+        if let Some(w) = warm {
+            def = def.initial(if w[k] { 1.0 } else { 0.0 });
+        }
+        x[k] = Some(vars.add(def));
+    }
+    let mut constraints = Vec::new();
+    let sum_of = |set: &[u32]| -> Expression {
+        let mut e = Expression::with_capacity(set.len());
+        for &k in set {
+            if let Some(v) = x[k as usize] {
+                e.add_mul(1.0, v);
+            }
+        }
+        e
+    };
+    let mut y: Vec<Variable> = Vec::with_capacity(rows.groups.len());
+    for g in &rows.groups {
+        let mut def = variable().min(0.0).max(1.0);
+        if let Some(w) = warm {
+            let on = g.iter().any(|&k| w[k as usize]);
+            def = def.initial(if on { 1.0 } else { 0.0 });
+        }
+        let yv = vars.add(def);
+        let mut lhs = sum_of(g);
+        lhs.add_mul(-1.0, yv);
+        constraints.push(lhs.geq(0.0));
+        y.push(yv);
+    }
+    if target > 0 {
+        for row in &rows.indeg {
+            let mut e = Expression::with_capacity(row.len());
+            for t in row {
+                match *t {
+                    Term::Test(k) => {
+                        if let Some(v) = x[k as usize] {
+                            e.add_mul(1.0, v);
+                        }
+                    }
+                    Term::Group(g) => e.add_mul(1.0, y[g as usize]),
+                }
+            }
+            constraints.push(e.geq(target as f64));
+        }
+    }
+    for cut in &rows.cuts {
+        constraints.push(sum_of(cut).geq(1.0));
+    }
+    let mut objective = Expression::with_capacity(n);
+    for k in 0..n {
+        if let Some(v) = x[k] {
+            objective.add_mul(rows.costs[k], v);
+        }
+    }
+    Built {
+        vars,
+        x,
+        constraints,
+        objective,
+    }
+}
+
+fn selection<S: Solution>(x: &[Option<Variable>], s: &S) -> Vec<bool> {
+    x.iter()
+        .map(|v| v.is_some_and(|v| s.value(v) > 0.5))
+        .collect()
+}
+
+/// Solves the MILP for `target` within `time_limit_s` seconds.
+pub(crate) fn solve_milp(
+    rows: &Rows,
+    target: usize,
+    solver: SolverChoice,
+    time_limit_s: f64,
+    verbose: bool,
+    warm: Option<&[bool]>,
+) -> MilpOutcome {
+    let b = build(rows, target, true, warm);
+    let problem = b.vars.minimise(b.objective);
+    let result = match solver {
+        SolverChoice::Highs => {
+            let mut m = good_lp::solvers::highs::highs(problem)
+                .set_threads(1)
+                .set_time_limit(time_limit_s.max(0.001))
+                .set_option("mip_rel_gap", 0.0)
+                .set_option("mip_abs_gap", 1e-9);
+            if verbose {
+                // HiGHS logs to stdout; keep stdout for results.
+                m = m
+                    .set_option("output_flag", true)
+                    .set_option("log_to_console", false)
+                    .set_option("log_file", "/dev/stderr");
+            }
+            for c in b.constraints {
+                m.add_constraint(c);
+            }
+            m.solve().map(|s| (s.status(), selection(&b.x, &s)))
+        }
+        SolverChoice::Cbc => solve_cbc(problem, b.constraints, &b.x, time_limit_s, verbose),
+    };
+    match result {
+        Ok((SolutionStatus::Optimal | SolutionStatus::GapLimit, sel)) => MilpOutcome::Optimal(sel),
+        Ok((SolutionStatus::TimeLimit, sel)) => MilpOutcome::TimeLimit(Some(sel)),
+        Err(ResolutionError::Infeasible) => MilpOutcome::Infeasible,
+        Err(ResolutionError::Other("NoSolutionFound")) => MilpOutcome::TimeLimit(None),
+        Err(e) => MilpOutcome::Error(e.to_string()),
+    }
+}
+
+#[cfg(feature = "cbc")]
+fn solve_cbc(
+    problem: good_lp::variable::UnsolvedProblem,
+    constraints: Vec<good_lp::Constraint>,
+    x: &[Option<Variable>],
+    time_limit_s: f64,
+    verbose: bool,
+) -> Result<(SolutionStatus, Vec<bool>), ResolutionError> {
+    let mut m = good_lp::solvers::coin_cbc::coin_cbc(problem);
+    m.set_parameter("seconds", &format!("{}", time_limit_s.max(0.001)));
+    m.set_parameter("threads", "1");
+    m.set_parameter("ratioGap", "0");
+    if !verbose {
+        m.set_parameter("log", "0");
+    }
+    for c in constraints {
+        m.add_constraint(c);
+    }
+    m.solve().map(|s| (s.status(), selection(x, &s)))
+}
+
+#[cfg(not(feature = "cbc"))]
+fn solve_cbc(
+    _problem: good_lp::variable::UnsolvedProblem,
+    _constraints: Vec<good_lp::Constraint>,
+    _x: &[Option<Variable>],
+    _time_limit_s: f64,
+    _verbose: bool,
+) -> Result<(SolutionStatus, Vec<bool>), ResolutionError> {
+    Err(ResolutionError::Str(
+        "this build has no CBC support (cargo feature `cbc`)".into(),
+    ))
+}
+
+/// The LP relaxation's optimum for `target` (a lower bound on the cost of
+/// every `target`-diagnosable design), solved with Clarabel.
+pub(crate) fn solve_lp(rows: &Rows, target: usize) -> Result<f64, String> {
+    let b = build(rows, target, false, None);
+    let objective = b.objective.clone();
+    let mut m = good_lp::solvers::clarabel::clarabel(b.vars.minimise(b.objective));
+    for c in b.constraints {
+        m.add_constraint(c);
+    }
+    match m.solve() {
+        Ok(s) => Ok(objective.eval_with(&s)),
+        Err(e) => Err(e.to_string()),
+    }
+}

@@ -1,0 +1,51 @@
+//! The exhaustive reference for the planner: every subset of the free
+//! candidate tests, each checked with the kappa engine. `O(2^free)` kappa
+//! computations, so only for small specs (property tests).
+
+use crate::kappa::is_diagnosable;
+use crate::spec::{Spec, TestId};
+use crate::unroll::UnrolledGraph;
+
+/// Largest number of free (neither required nor excluded) tests accepted.
+pub const EXHAUSTIVE_MAX_FREE: usize = 20;
+
+/// Minimum cost of a `target`-diagnosable design and one such design, or
+/// `None` if no subset reaches the target (or there are too many free
+/// tests). `required` and `excluded` are indexed by test.
+pub fn cheapest_exhaustive(
+    spec: &Spec,
+    unrolled: &UnrolledGraph,
+    target: usize,
+    required: &[bool],
+    excluded: &[bool],
+) -> Option<(f64, Vec<TestId>)> {
+    let t = spec.tests().len();
+    let free: Vec<usize> = (0..t).filter(|&k| !required[k] && !excluded[k]).collect();
+    if free.len() > EXHAUSTIVE_MAX_FREE {
+        return None;
+    }
+    let mut best: Option<(f64, Vec<TestId>)> = None;
+    for mask in 0u64..(1u64 << free.len()) {
+        let mut sel: Vec<bool> = (0..t).map(|k| required[k] && !excluded[k]).collect();
+        for (i, &k) in free.iter().enumerate() {
+            if mask & (1 << i) != 0 {
+                sel[k] = true;
+            }
+        }
+        let cost: f64 = (0..t)
+            .filter(|&k| sel[k])
+            .map(|k| spec.tests()[k].cost())
+            .sum();
+        if best.as_ref().is_some_and(|(c, _)| cost >= *c - 1e-12) {
+            continue;
+        }
+        if is_diagnosable(&unrolled.design_graph(&sel), target) {
+            let ids = (0..t)
+                .filter(|&k| sel[k])
+                .map(|k| TestId(k as u32))
+                .collect();
+            best = Some((cost, ids));
+        }
+    }
+    best
+}

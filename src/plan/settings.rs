@@ -1,0 +1,124 @@
+//! Planner settings, built and validated in one place.
+
+use crate::error::InputError;
+use crate::spec::{Spec, TestId};
+
+/// Which MILP solver to use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverChoice {
+    /// HiGHS (bundled, compiled from source; default).
+    #[default]
+    Highs,
+    /// COIN-OR CBC (cargo feature `cbc`).
+    Cbc,
+}
+
+impl SolverChoice {
+    /// The CLI spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SolverChoice::Highs => "highs",
+            SolverChoice::Cbc => "cbc",
+        }
+    }
+}
+
+/// Settings of one planning run. Build with [`PlanSettings::new`] and the
+/// `with_*` methods; [`PlanSettings::validate`] checks them against a spec.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanSettings {
+    pub(crate) solver: SolverChoice,
+    pub(crate) time_limit_s: f64,
+    pub(crate) exclude: Vec<TestId>,
+    pub(crate) require: Vec<TestId>,
+    pub(crate) max_cuts_per_round: usize,
+    pub(crate) verbose: bool,
+}
+
+impl Default for PlanSettings {
+    fn default() -> Self {
+        PlanSettings {
+            solver: SolverChoice::Highs,
+            time_limit_s: Self::DEFAULT_TIME_LIMIT_S,
+            exclude: Vec::new(),
+            require: Vec::new(),
+            max_cuts_per_round: 64,
+            verbose: false,
+        }
+    }
+}
+
+impl PlanSettings {
+    /// Default wall-clock limit for the whole row-generation loop.
+    pub const DEFAULT_TIME_LIMIT_S: f64 = 300.0;
+
+    /// Defaults: HiGHS, 300 s, no exclusions.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Chooses the MILP solver.
+    pub fn with_solver(mut self, s: SolverChoice) -> Self {
+        self.solver = s;
+        self
+    }
+    /// Wall-clock limit in seconds for the whole loop.
+    pub fn with_time_limit(mut self, seconds: f64) -> Self {
+        self.time_limit_s = seconds;
+        self
+    }
+    /// Removes candidates.
+    pub fn with_exclude(mut self, tests: impl IntoIterator<Item = TestId>) -> Self {
+        self.exclude.extend(tests);
+        self
+    }
+    /// Forces candidates into every plan (in addition to `required: true`).
+    pub fn with_require(mut self, tests: impl IntoIterator<Item = TestId>) -> Self {
+        self.require.extend(tests);
+        self
+    }
+    /// How many distinct violated sets become cuts per round (at least 1).
+    pub fn with_max_cuts_per_round(mut self, n: usize) -> Self {
+        self.max_cuts_per_round = n.max(1);
+        self
+    }
+    /// Sends the MILP solver's log to stderr.
+    pub fn with_verbose(mut self, v: bool) -> Self {
+        self.verbose = v;
+        self
+    }
+
+    /// Checks the settings against the spec: a finite positive time limit,
+    /// no test both required and excluded.
+    pub fn validate(&self, spec: &Spec) -> Result<(), InputError> {
+        if !(self.time_limit_s.is_finite() && self.time_limit_s > 0.0) {
+            return Err(InputError::whole(
+                "--time-limit",
+                format!(
+                    "the time limit must be a positive number of seconds, not {}",
+                    self.time_limit_s
+                ),
+            ));
+        }
+        for &t in &self.exclude {
+            if self.require.contains(&t) || spec.test(t).required() {
+                return Err(InputError::whole(
+                    "--exclude",
+                    format!(
+                        "test `{}` is both required and excluded",
+                        spec.test(t).name()
+                    ),
+                )
+                .with_hint("drop it from --exclude, or remove `required: true` / --require"));
+            }
+        }
+        if self.solver == SolverChoice::Cbc && !cfg!(feature = "cbc") {
+            return Err(InputError::whole(
+                "--solver",
+                "this build of persys-plan has no CBC support",
+            )
+            .with_hint("rebuild with `cargo build --features cbc` (needs coinor-libcbc-dev), or use --solver highs"));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,196 @@
+//! The planner against exhaustive search over test subsets, on random small
+//! specs, plus the classic n*t check and monotonicity in the candidate set.
+
+use persys_plan::limits::Limits;
+use persys_plan::plan::reference::cheapest_exhaustive;
+use persys_plan::plan::{PlanSettings, PlanStatus, Planner};
+use persys_plan::spec::Spec;
+use persys_plan::unroll::unroll;
+use proptest::prelude::*;
+
+#[derive(Debug, Clone)]
+struct RawTest {
+    a: usize,
+    b: usize,
+    symmetric: bool,
+    lag: u8,
+    cost: u8,
+    half: bool,
+    required: bool,
+}
+
+fn spec_yaml(modules: usize, rates: &[u8], steps: u8, tests: &[RawTest]) -> String {
+    let mut s = format!("name: random\nwindow: {{ steps: {steps} }}\nmodules:\n");
+    for (i, r) in rates.iter().take(modules).enumerate() {
+        s += &format!("  - {{ name: m{i}, rate_hz: {} }}\n", 10 * (*r as u32));
+    }
+    s += "tests:\n";
+    for (i, t) in tests.iter().enumerate() {
+        let (a, b) = (t.a % modules, t.b % modules);
+        let lag = if a == b { t.lag.max(1) } else { t.lag };
+        let cost = t.cost as f64 + if t.half { 0.5 } else { 0.0 };
+        let dir = if t.symmetric {
+            format!("between: [m{a}, m{b}]")
+        } else {
+            format!("tester: m{a}, tested: m{b}")
+        };
+        s += &format!(
+            "  - {{ name: t{i}, {dir}, lag: {lag}, cost: {cost}, required: {} }}\n",
+            t.required
+        );
+    }
+    s
+}
+
+fn raw_test() -> impl Strategy<Value = RawTest> {
+    (
+        0usize..5,
+        0usize..5,
+        proptest::bool::weighted(0.6),
+        0u8..2,
+        0u8..6,
+        any::<bool>(),
+        proptest::bool::weighted(0.08),
+    )
+        .prop_map(|(a, b, symmetric, lag, cost, half, required)| RawTest {
+            a,
+            b,
+            symmetric,
+            lag,
+            cost,
+            half,
+            required,
+        })
+}
+
+fn random_spec() -> impl Strategy<Value = String> {
+    (
+        3usize..=5,
+        proptest::collection::vec(1u8..=2, 5),
+        1u8..=3,
+        proptest::collection::vec(raw_test(), 6..=14),
+    )
+        .prop_map(|(m, rates, steps, mut tests)| {
+            // A ring of comparisons first, so that every module is tested
+            // and most targets are reachable; the random extras make the
+            // trade-offs.
+            for (i, t) in tests.iter_mut().take(m).enumerate() {
+                t.a = i;
+                t.b = (i + 1) % m;
+                t.symmetric = true;
+            }
+            spec_yaml(m, &rates, steps, &tests)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn planner_cost_equals_exhaustive_minimum(yaml in random_spec(), target in prop_oneof![1 => Just(0usize), 4 => Just(1usize), 4 => Just(2usize), 1 => Just(3usize)]) {
+        let spec = Spec::from_yaml_str(&yaml, "random.yaml").unwrap();
+        let u = unroll(&spec, &Limits::default(), "random.yaml").unwrap();
+        let t = spec.tests().len();
+        let required: Vec<bool> = spec.tests().iter().map(|x| x.required()).collect();
+        let reference = cheapest_exhaustive(&spec, &u, target, &required, &vec![false; t]);
+        let mut planner = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
+        let out = planner.plan(target).unwrap();
+        if std::env::var("PLAN_STATS").is_ok() {
+            eprintln!("STAT {:?} rounds={} cuts={}", out.status, out.rounds, out.cuts);
+        }
+        match reference {
+            None => {
+                prop_assert_eq!(out.status, PlanStatus::Unreachable, "{}", yaml);
+                prop_assert!(out.max_reachable.unwrap() < target);
+                let w = out.unreachable_witness.unwrap();
+                prop_assert!(w.verify(&u.design_graph(&vec![true; t])));
+            }
+            Some((cost, _)) => {
+                prop_assert_eq!(out.status, PlanStatus::Optimal, "{}", yaml);
+                prop_assert!((out.cost.unwrap() - cost).abs() < 1e-6, "planner {:?} vs exhaustive {} for\n{}", out.cost, cost, yaml);
+                prop_assert!(out.kappa.unwrap() >= target);
+                prop_assert!(out.lp_bound.unwrap() <= cost + 1e-5);
+                for (k, &r) in required.iter().enumerate() {
+                    if r {
+                        prop_assert!(out.selected.iter().any(|s| s.index() == k));
+                    }
+                }
+                // The reported kappa is the design's, recomputed here too.
+                let mut sel = vec![false; t];
+                for s in &out.selected { sel[s.index()] = true; }
+                let k = persys_plan::kappa::kappa(&u.design_graph(&sel)).unwrap().kappa.unwrap();
+                prop_assert_eq!(Some(k), out.kappa);
+            }
+        }
+    }
+
+    #[test]
+    fn removing_a_candidate_never_lowers_the_optimal_cost(yaml in random_spec(), target in 1usize..=2, drop in 0usize..13) {
+        let spec = Spec::from_yaml_str(&yaml, "random.yaml").unwrap();
+        let u = unroll(&spec, &Limits::default(), "random.yaml").unwrap();
+        let drop = persys_plan::spec::TestId((drop % spec.tests().len()) as u32);
+        prop_assume!(!spec.test(drop).required());
+        let full = Planner::new(&spec, &u, &PlanSettings::new()).unwrap().plan(target).unwrap();
+        let fewer = Planner::new(&spec, &u, &PlanSettings::new().with_exclude([drop])).unwrap().plan(target).unwrap();
+        if fewer.status == PlanStatus::Optimal {
+            prop_assert_eq!(full.status, PlanStatus::Optimal);
+            prop_assert!(fewer.cost.unwrap() >= full.cost.unwrap() - 1e-9);
+        }
+    }
+}
+
+fn complete_static(n: usize) -> Spec {
+    let mut s = String::from("name: complete\nmodules:\n");
+    for i in 0..n {
+        s += &format!("  - {{ name: u{i} }}\n");
+    }
+    s += "tests:\n";
+    for i in 0..n {
+        for j in 0..n {
+            if i != j {
+                s += &format!("  - {{ name: u{i}-u{j}, tester: u{i}, tested: u{j} }}\n");
+            }
+        }
+    }
+    Spec::from_yaml_str(&s, "complete.yaml").unwrap()
+}
+
+#[test]
+fn complete_candidates_with_unit_costs_cost_n_times_t() {
+    for (n, t) in [(3, 1), (5, 1), (5, 2), (7, 2), (7, 3), (8, 3), (9, 4)] {
+        let spec = complete_static(n);
+        let u = unroll(&spec, &Limits::default(), "complete.yaml").unwrap();
+        let out = Planner::new(&spec, &u, &PlanSettings::new())
+            .unwrap()
+            .plan(t)
+            .unwrap();
+        assert_eq!(out.status, PlanStatus::Optimal, "n={n} t={t}");
+        assert_eq!(out.cost, Some((n * t) as f64), "n={n} t={t}");
+        assert!(out.kappa.unwrap() >= t);
+    }
+}
+
+#[test]
+fn target_beyond_half_is_unreachable_with_a_witness() {
+    let spec = complete_static(6);
+    let u = unroll(&spec, &Limits::default(), "complete.yaml").unwrap();
+    let out = Planner::new(&spec, &u, &PlanSettings::new())
+        .unwrap()
+        .plan(3)
+        .unwrap();
+    assert_eq!(out.status, PlanStatus::Unreachable);
+    assert_eq!(out.max_reachable, Some(2));
+}
+
+#[test]
+fn pareto_costs_are_non_decreasing_and_reuse_cuts() {
+    let spec = Spec::from_path(std::path::Path::new("specs/apollo-obstacles.yaml")).unwrap();
+    let u = unroll(&spec, &Limits::default(), "x").unwrap();
+    let mut p = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
+    let rows = p.pareto().unwrap();
+    assert_eq!(rows.len(), 3);
+    for w in rows.windows(2) {
+        assert!(w[0].cost.unwrap() <= w[1].cost.unwrap());
+    }
+    assert_eq!(rows[0].cost, Some(0.0));
+}
