@@ -19,7 +19,9 @@
 //! every `K`-diagnosable design, optimal; otherwise add the cuts and
 //! re-solve. Each cut excludes the current design, so the loop terminates.
 //! A greedy design (drop the most expensive tests while the target holds)
-//! gives a warm start and the fallback answer if the time limit strikes.
+//! is the fallback answer if the time limit strikes before a proof. It is
+//! not passed to HiGHS as a warm start: with one, HiGHS 1.16 reported a
+//! non-optimal start as optimal on a case the exhaustive property test found.
 //!
 //! **Outcomes are values**: `optimal`, `unreachable` (with the best kappa the
 //! candidates allow and its certificate), `time_limit` (with the best design
@@ -312,7 +314,6 @@ impl<'a> Planner<'a> {
                 self.settings.solver,
                 remaining,
                 self.settings.verbose,
-                Some(&incumbent),
             );
             timing.milp_s += tm.elapsed().as_secs_f64();
             let (sel, proven) = match out {
@@ -370,6 +371,9 @@ impl<'a> Planner<'a> {
                 continue;
             }
         }
+        let tk = Instant::now();
+        let chosen = self.prune_free_tests(chosen, target);
+        timing.kappa_s += tk.elapsed().as_secs_f64();
         let tl = Instant::now();
         let lp_bound = model::solve_lp(&self.rows, target)
             .map(|v| (v * 1e6).round() / 1e6)
@@ -397,6 +401,21 @@ impl<'a> Planner<'a> {
             cuts: self.rows.cuts.len() - cuts_before,
             timing,
         })
+    }
+
+    /// Drops selected zero-cost tests that the target does not need (the
+    /// solver may switch them on for free), in id order. The cost, and so
+    /// optimality, is unchanged; the design gets smaller.
+    fn prune_free_tests(&self, mut sel: Vec<bool>, target: usize) -> Vec<bool> {
+        for k in 0..sel.len() {
+            if sel[k] && !self.fixed[k] && self.spec.tests()[k].cost() == 0.0 {
+                sel[k] = false;
+                if !kappa::is_diagnosable(&self.unrolled.design_graph(&sel), target) {
+                    sel[k] = true;
+                }
+            }
+        }
+        sel
     }
 
     /// The cut of a violated set `S` of `design`: the allowed tests with an

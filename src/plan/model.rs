@@ -104,24 +104,18 @@ struct Built {
     objective: Expression,
 }
 
-fn build(rows: &Rows, target: usize, integer: bool, warm: Option<&[bool]>) -> Built {
+fn build(rows: &Rows, target: usize, integer: bool) -> Built {
     let mut vars = ProblemVariables::new();
     let n = rows.costs.len();
-    let mut x: Vec<Option<Variable>> = vec![None; n];
-    for k in 0..n {
-        if !rows.allowed[k] {
-            continue;
-        }
-        let lo = if rows.fixed[k] { 1.0 } else { 0.0 };
-        let mut def = variable().min(lo).max(1.0);
-        if integer {
-            def = def.integer();
-        }
-        if let Some(w) = warm {
-            def = def.initial(if w[k] { 1.0 } else { 0.0 });
-        }
-        x[k] = Some(vars.add(def));
-    }
+    let x: Vec<Option<Variable>> = (0..n)
+        .map(|k| {
+            rows.allowed[k].then(|| {
+                let lo = if rows.fixed[k] { 1.0 } else { 0.0 };
+                let def = variable().min(lo).max(1.0);
+                vars.add(if integer { def.integer() } else { def })
+            })
+        })
+        .collect();
     let mut constraints = Vec::new();
     let sum_of = |set: &[u32]| -> Expression {
         let mut e = Expression::with_capacity(set.len());
@@ -134,12 +128,7 @@ fn build(rows: &Rows, target: usize, integer: bool, warm: Option<&[bool]>) -> Bu
     };
     let mut y: Vec<Variable> = Vec::with_capacity(rows.groups.len());
     for g in &rows.groups {
-        let mut def = variable().min(0.0).max(1.0);
-        if let Some(w) = warm {
-            let on = g.iter().any(|&k| w[k as usize]);
-            def = def.initial(if on { 1.0 } else { 0.0 });
-        }
-        let yv = vars.add(def);
+        let yv = vars.add(variable().min(0.0).max(1.0));
         let mut lhs = sum_of(g);
         lhs.add_mul(-1.0, yv);
         constraints.push(lhs.geq(0.0));
@@ -165,9 +154,9 @@ fn build(rows: &Rows, target: usize, integer: bool, warm: Option<&[bool]>) -> Bu
         constraints.push(sum_of(cut).geq(1.0));
     }
     let mut objective = Expression::with_capacity(n);
-    for k in 0..n {
-        if let Some(v) = x[k] {
-            objective.add_mul(rows.costs[k], v);
+    for (v, &c) in x.iter().zip(&rows.costs) {
+        if let Some(v) = v {
+            objective.add_mul(c, *v);
         }
     }
     Built {
@@ -191,9 +180,8 @@ pub(crate) fn solve_milp(
     solver: SolverChoice,
     time_limit_s: f64,
     verbose: bool,
-    warm: Option<&[bool]>,
 ) -> MilpOutcome {
-    let b = build(rows, target, true, warm);
+    let b = build(rows, target, true);
     let problem = b.vars.minimise(b.objective);
     let result = match solver {
         SolverChoice::Highs => {
@@ -262,7 +250,7 @@ fn solve_cbc(
 /// The LP relaxation's optimum for `target` (a lower bound on the cost of
 /// every `target`-diagnosable design), solved with Clarabel.
 pub(crate) fn solve_lp(rows: &Rows, target: usize) -> Result<f64, String> {
-    let b = build(rows, target, false, None);
+    let b = build(rows, target, false);
     let objective = b.objective.clone();
     let mut m = good_lp::solvers::clarabel::clarabel(b.vars.minimise(b.objective));
     for c in b.constraints {
