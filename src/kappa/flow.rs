@@ -147,18 +147,19 @@ fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
         head += 1;
         let lo = in_start[s as usize];
         let hi = in_start[s as usize + 1];
-        // Closed in-neighbourhood: s itself (entry s), then its testers.
-        for k in std::iter::once(u32::MAX).chain(lo..hi) {
-            let (e, w) = if k == u32::MAX {
+        let closed = |k: u32| -> (u32, u32) {
+            if k == u32::MAX {
                 (s, s)
             } else {
                 (n + k, in_nbr[k as usize])
-            };
-            if sc.seen_r[w as usize] == stamp {
-                continue;
             }
-            sc.seen_r[w as usize] = stamp;
-            if sc.sink[w as usize] < 2 {
+        };
+        // First pass: a right copy with sink capacity left ends the path
+        // here. Checking all of them before expanding any keeps the common
+        // case (a direct hop) from touching the saturated copies' sources.
+        for k in std::iter::once(u32::MAX).chain(lo..hi) {
+            let (e, w) = closed(k);
+            if sc.seen_r[w as usize] != stamp && sc.sink[w as usize] < 2 {
                 sc.sink[w as usize] += 1;
                 sc.undo_sink.push(w);
                 sc.flow[e as usize] += 1;
@@ -174,8 +175,16 @@ fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
                 }
                 return true;
             }
-            // R_w is saturated: continue backwards to the left copies that
-            // send it flow (w itself, and the nodes w tests).
+        }
+        // Second pass: every right copy here is saturated; continue
+        // backwards to the left copies that send it flow (w itself, and the
+        // nodes w tests).
+        for k in std::iter::once(u32::MAX).chain(lo..hi) {
+            let (e, w) = closed(k);
+            if sc.seen_r[w as usize] == stamp {
+                continue;
+            }
+            sc.seen_r[w as usize] = stamp;
             if sc.flow[w as usize] > 0 && sc.seen_l[w as usize] != stamp {
                 sc.seen_l[w as usize] = stamp;
                 sc.parent[w as usize] = (s, e, w);
@@ -200,6 +209,10 @@ pub(crate) fn candidate(pushed: usize) -> usize {
     pushed.div_ceil(2).saturating_sub(1)
 }
 
+/// Below this many nodes the sweep runs on the calling thread: waking the
+/// pool costs more than the work.
+const PARALLEL_MIN_NODES: usize = 256;
+
 /// Result of the parallel sweep: kappa and the smallest node attaining it.
 pub(crate) struct Sweep {
     pub kappa: usize,
@@ -215,25 +228,28 @@ pub(crate) struct Sweep {
 pub(crate) fn sweep(g: &DiagGraph, upper: usize) -> Sweep {
     let n = g.node_count();
     let best = AtomicUsize::new(upper);
-    let found: Vec<(u32, usize)> = (0..n as u32)
-        .into_par_iter()
-        .with_min_len(64)
-        .map_init(
-            || Scratch::new(g),
-            |sc, v| {
-                let b = best.load(Ordering::Relaxed);
-                let r = push_from(g, sc, v, 2 * b + 2);
-                if r.complete {
-                    let c = candidate(r.pushed);
-                    best.fetch_min(c, Ordering::Relaxed);
-                    Some((v, c))
-                } else {
-                    None
-                }
-            },
-        )
-        .flatten()
-        .collect();
+    let visit = |sc: &mut Scratch, v: u32| {
+        let b = best.load(Ordering::Relaxed);
+        let r = push_from(g, sc, v, 2 * b + 2);
+        if r.complete {
+            let c = candidate(r.pushed);
+            best.fetch_min(c, Ordering::Relaxed);
+            Some((v, c))
+        } else {
+            None
+        }
+    };
+    let found: Vec<(u32, usize)> = if n < PARALLEL_MIN_NODES {
+        let mut sc = Scratch::new(g);
+        (0..n as u32).filter_map(|v| visit(&mut sc, v)).collect()
+    } else {
+        (0..n as u32)
+            .into_par_iter()
+            .with_min_len(64)
+            .map_init(|| Scratch::new(g), visit)
+            .flatten()
+            .collect()
+    };
     let kappa = found
         .iter()
         .map(|&(_, c)| c)
@@ -264,18 +280,18 @@ pub fn violated_sets(g: &DiagGraph, target: usize, max: usize) -> Vec<Vec<NodeId
     let n = g.node_count();
     // p <= 2·target  <=>  ceil(m_v) - 1 < target.
     let limit = 2 * target + 1;
-    let violated: Vec<u32> = (0..n as u32)
-        .into_par_iter()
-        .with_min_len(64)
-        .map_init(
-            || Scratch::new(g),
-            |sc, v| {
-                let r = push_from(g, sc, v, limit);
-                r.complete.then_some(v)
-            },
-        )
-        .flatten()
-        .collect();
+    let visit = |sc: &mut Scratch, v: u32| push_from(g, sc, v, limit).complete.then_some(v);
+    let violated: Vec<u32> = if n < PARALLEL_MIN_NODES {
+        let mut sc = Scratch::new(g);
+        (0..n as u32).filter_map(|v| visit(&mut sc, v)).collect()
+    } else {
+        (0..n as u32)
+            .into_par_iter()
+            .with_min_len(64)
+            .map_init(|| Scratch::new(g), visit)
+            .flatten()
+            .collect()
+    };
     let mut sets: Vec<Vec<NodeId>> = violated
         .into_par_iter()
         .take(max)

@@ -1,0 +1,47 @@
+//! kappa engines: flow against the Hakimi-Amin reference in the same run,
+//! and flow on large graphs.
+
+mod common;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use persys_plan::kappa::{bounds, kappa, kappa_hakimi};
+use std::hint::black_box;
+
+fn flow_vs_hakimi(c: &mut Criterion) {
+    let mut group = c.benchmark_group("flow_vs_hakimi");
+    group.sample_size(10);
+    for n in [16usize, 20, 24] {
+        // Density 0.35 gives kappa around 3-5: the reference has real work.
+        let g = common::random_graph(n, 0.35, 7 + n as u64);
+        let k = kappa(&g).unwrap().kappa.unwrap();
+        assert_eq!(kappa_hakimi(&g).unwrap(), k);
+        group.bench_with_input(BenchmarkId::new("flow", n), &g, |b, g| {
+            b.iter(|| kappa(black_box(g)).unwrap())
+        });
+        group.bench_with_input(BenchmarkId::new("hakimi", n), &g, |b, g| {
+            b.iter(|| kappa_hakimi(black_box(g)).unwrap())
+        });
+        group.bench_with_input(BenchmarkId::new("bounds", n), &g, |b, g| {
+            b.iter(|| bounds(black_box(g)))
+        });
+    }
+    group.finish();
+}
+
+fn flow_large(c: &mut Criterion) {
+    let mut group = c.benchmark_group("flow_large");
+    group.sample_size(10);
+    let q = common::hypercube(12);
+    assert_eq!((q.node_count(), q.edge_count()), (4096, 49152));
+    group.bench_function("hypercube_q12", |b| b.iter(|| kappa(black_box(&q)).unwrap()));
+    // 20 modules, 4 symmetric neighbours each, two temporal self-tests,
+    // 5000 steps: 100,000 nodes and about 1.2 million edges.
+    let (_, u) = common::unrolled(&common::stack_yaml(20, 4, 5000));
+    let g = u.graph();
+    assert!(g.node_count() >= 100_000 && g.edge_count() >= 1_000_000);
+    group.bench_function("stack_100k_nodes", |b| b.iter(|| kappa(black_box(g)).unwrap()));
+    group.finish();
+}
+
+criterion_group!(benches, flow_vs_hakimi, flow_large);
+criterion_main!(benches);
