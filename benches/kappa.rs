@@ -33,13 +33,17 @@ fn flow_large(c: &mut Criterion) {
     group.sample_size(10);
     let q = common::hypercube(12);
     assert_eq!((q.node_count(), q.edge_count()), (4096, 49152));
-    group.bench_function("hypercube_q12", |b| b.iter(|| kappa(black_box(&q)).unwrap()));
+    group.bench_function("hypercube_q12", |b| {
+        b.iter(|| kappa(black_box(&q)).unwrap())
+    });
     // 20 modules, 4 symmetric neighbours each, two temporal self-tests,
     // 5000 steps: 100,000 nodes and about 1.2 million edges.
     let (_, u) = common::unrolled(&common::stack_yaml(20, 4, 5000));
     let g = u.graph();
     assert!(g.node_count() >= 100_000 && g.edge_count() >= 1_000_000);
-    group.bench_function("stack_100k_nodes", |b| b.iter(|| kappa(black_box(g)).unwrap()));
+    group.bench_function("stack_100k_nodes", |b| {
+        b.iter(|| kappa(black_box(g)).unwrap())
+    });
     group.finish();
 }
 

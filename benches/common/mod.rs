@@ -43,7 +43,10 @@ pub fn stack_yaml(modules: usize, offsets: usize, steps: u64) -> String {
     for i in 0..modules {
         for d in 1..=offsets {
             let j = (i + d) % modules;
-            s += &format!("  - {{ name: c{i}-{j}, between: [m{i}, m{j}], cost: {} }}\n", 1 + (i * 7 + d * 3) % 5);
+            s += &format!(
+                "  - {{ name: c{i}-{j}, between: [m{i}, m{j}], cost: {} }}\n",
+                1 + (i * 7 + d * 3) % 5
+            );
         }
         s += &format!("  - {{ name: t{i}, between: [m{i}, m{i}], lag: 1, kind: temporal }}\n");
         s += &format!("  - {{ name: s{i}, between: [m{i}, m{i}], lag: 2, kind: temporal }}\n");
@@ -56,4 +59,36 @@ pub fn unrolled(yaml: &str) -> (Spec, UnrolledGraph) {
     let spec = Spec::from_yaml_str(yaml, "generated.yaml").unwrap();
     let u = unroll(&spec, &Limits::default(), "generated.yaml").unwrap();
     (spec, u)
+}
+
+/// 20 modules at 10 Hz over 100 steps (2,000 nodes) with 60 candidate
+/// tests: a temporal self-test per module and symmetric comparisons with
+/// the neighbours at distance 1 and 3, with seeded random costs.
+pub fn planner_yaml_60() -> String {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let m = 20;
+    let mut s = String::from("name: gen60\nwindow: { steps: 100 }\nmodules:\n");
+    for i in 0..m {
+        s += &format!("  - {{ name: m{i}, rate_hz: 10 }}\n");
+    }
+    s += "tests:\n";
+    let mut k = 0;
+    for i in 0..m {
+        s += &format!(
+            "  - {{ name: t{k}, between: [m{i}, m{i}], lag: 1, kind: temporal, cost: {} }}\n",
+            rng.random_range(1..=4)
+        );
+        k += 1;
+    }
+    for d in [1, 3] {
+        for i in 0..m {
+            let j = (i + d) % m;
+            s += &format!(
+                "  - {{ name: t{k}, between: [m{i}, m{j}], kind: output-consistency, cost: {} }}\n",
+                rng.random_range(1..=6)
+            );
+            k += 1;
+        }
+    }
+    s
 }
