@@ -39,11 +39,14 @@
 
 pub mod cli;
 pub mod error;
+pub mod gen;
 pub mod graph;
+pub mod identify;
 pub mod kappa;
 pub mod limits;
 pub mod plan;
 pub mod report;
+pub mod simulate;
 pub mod spec;
 pub mod unroll;
 

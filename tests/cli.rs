@@ -203,3 +203,262 @@ fn json_is_byte_identical_across_runs_and_threads() {
     assert_eq!(run("1"), run("2"));
     assert_eq!(run("2"), run("2"));
 }
+
+#[test]
+fn main_job_plans_validates_and_reports_json() {
+    let v = json(&[
+        "specs/apollo-obstacles.yaml",
+        "--target-kappa",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(v["status"], "optimal");
+    assert_eq!(v["target_kappa"], 2);
+    assert!(v["kappa"].as_u64().unwrap() >= 2);
+    assert!(v["lp_bound"].as_f64().unwrap() <= v["cost"].as_f64().unwrap() + 1e-6);
+    let sum: f64 = v["selected_tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["cost"].as_f64().unwrap())
+        .sum();
+    assert!((sum - v["cost"].as_f64().unwrap()).abs() < 1e-6);
+    assert_eq!(v["validation"]["passed"], true);
+    for key in ["rounds", "cuts", "witness", "timing"] {
+        assert!(v.get(key).is_some(), "{key}");
+    }
+}
+
+#[test]
+fn unreachable_target_exits_1_with_a_witness() {
+    let out = bin()
+        .args([
+            "specs/apollo-obstacles.yaml",
+            "--target-kappa",
+            "3",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "unreachable");
+    assert_eq!(v["max_reachable"], 2);
+    assert!(!v["witness"]["f1"].as_array().unwrap().is_empty());
+    // K beyond floor((n-1)/2) of the window.
+    bin()
+        .args([
+            "specs/apollo-obstacles.yaml",
+            "--steps",
+            "1",
+            "--target-kappa",
+            "2",
+        ])
+        .assert()
+        .code(1)
+        .stdout(predicate::str::contains("needs at least 5 executions"));
+}
+
+#[test]
+fn require_and_exclude_are_honoured_and_conflicts_rejected() {
+    let v = json(&[
+        "specs/apollo-obstacles.yaml",
+        "--target-kappa",
+        "1",
+        "--require",
+        "radar-camera",
+        "--exclude",
+        "lidar-radar",
+        "--no-validate",
+        "--json",
+    ]);
+    let names: Vec<&str> = v["selected_tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["name"].as_str().unwrap())
+        .collect();
+    assert!(names.contains(&"radar-camera"));
+    assert!(!names.contains(&"lidar-radar"));
+    bin()
+        .args([
+            "specs/apollo-obstacles.yaml",
+            "--target-kappa",
+            "1",
+            "--require",
+            "lidar-radar",
+            "--exclude",
+            "lidar-radar",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("both required and excluded"));
+    bin()
+        .args([
+            "specs/apollo-obstacles.yaml",
+            "--target-kappa",
+            "1",
+            "--exclude",
+            "lidar-radr",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("did you mean `lidar-radar`"));
+    bin().args(["specs/apollo-obstacles.yaml"]).assert().code(2);
+}
+
+#[test]
+fn pareto_and_budget_agree() {
+    let p = json(&["specs/av-stack.yaml", "--pareto", "--json"]);
+    let rows = p["pareto"].as_array().unwrap();
+    assert_eq!(rows.len() as u64, p["max_kappa"].as_u64().unwrap() + 1);
+    let c2 = rows[2]["cost"].as_f64().unwrap();
+    let b = json(&[
+        "specs/av-stack.yaml",
+        "--budget",
+        &c2.to_string(),
+        "--no-validate",
+        "--json",
+    ]);
+    assert!(b["target_kappa"].as_u64().unwrap() >= 2);
+    assert!(b["cost"].as_f64().unwrap() <= c2 + 1e-9);
+    let t = json(&[
+        "specs/av-stack.yaml",
+        "--target-kappa",
+        "2",
+        "--no-validate",
+        "--json",
+    ]);
+    assert_eq!(t["cost"], rows[2]["cost"]);
+}
+
+#[test]
+fn identify_reads_syndromes_and_rejects_bad_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    // K_5 with p1 faulty and lying "pass" everywhere.
+    let g = dir.path().join("k5.txt");
+    let mut edges = String::new();
+    let mut syn = String::new();
+    for u in 0..5 {
+        for v in 0..5 {
+            if u != v {
+                edges += &format!("p{u} p{v}\n");
+                let bit = u != 1 && v == 1;
+                syn += &format!("p{u} p{v} {}\n", u8::from(bit));
+            }
+        }
+    }
+    std::fs::write(&g, edges).unwrap();
+    let s = dir.path().join("s.txt");
+    std::fs::write(&s, &syn).unwrap();
+    let (gs, ss) = (g.to_str().unwrap(), s.to_str().unwrap());
+    let v = json(&["identify", "--graph", gs, "--syndrome", ss, "--json"]);
+    assert_eq!(v["status"], "identified");
+    assert_eq!(v["faulty"], serde_json::json!(["p1"]));
+    assert_eq!(v["detected"], true);
+    assert_eq!(v["bound"], 2);
+    let m = json(&[
+        "identify",
+        "--graph",
+        gs,
+        "--syndrome",
+        ss,
+        "--algorithm",
+        "matching",
+        "--json",
+    ]);
+    assert_eq!(m["faulty"], v["faulty"]);
+    for (name, text, want) in [
+        (
+            "missing.txt",
+            syn.lines().skip(1).collect::<Vec<_>>().join("\n"),
+            "missing",
+        ),
+        ("extra.txt", format!("{syn}p0 p1 0\n"), "given twice"),
+        (
+            "unknown.txt",
+            format!("{syn}p0 p9 0\n"),
+            "unknown node `p9`",
+        ),
+        (
+            "outcome.txt",
+            syn.replacen(" 0\n", " 2\n", 1),
+            "outcome must be 0",
+        ),
+    ] {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        bin()
+            .args(["identify", "--graph", gs, "--syndrome", p.to_str().unwrap()])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(want));
+    }
+}
+
+#[test]
+fn simulate_is_seeded_and_reproducible() {
+    let run = |threads: &str| {
+        let out = bin()
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "simulate",
+                "specs/apollo-obstacles.yaml",
+                "--faults",
+                "0..3",
+                "--trials",
+                "200",
+                "--seed",
+                "9",
+                "--adversary",
+                "worst",
+                "--json",
+            ])
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        let mut v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("timing");
+        v
+    };
+    let a = run("1");
+    assert_eq!(a, run("2"));
+    assert_eq!(a["seed"], 9);
+    let rows = a["rows"].as_array().unwrap();
+    for r in rows.iter().take(3) {
+        assert_eq!(
+            r["exact"], r["trials"],
+            "at most kappa faults must be identified"
+        );
+    }
+}
+
+#[test]
+fn gen_produces_graphs_of_the_requested_kappa() {
+    let out = bin()
+        .args([
+            "gen", "random", "--nodes", "15", "--kappa", "5", "--seed", "4",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("g.txt");
+    std::fs::write(&p, &out.stdout).unwrap();
+    let v = json(&["kappa", "--graph", p.to_str().unwrap(), "--json"]);
+    assert_eq!(v["kappa"], 5);
+    for (args, k) in [
+        (vec!["gen", "hypercube", "--dim", "4"], 4),
+        (vec!["gen", "d1t", "--nodes", "9", "--t", "3"], 3),
+        (vec!["gen", "complete", "--nodes", "9"], 4),
+    ] {
+        let out = bin().args(&args).output().unwrap();
+        std::fs::write(&p, &out.stdout).unwrap();
+        let v = json(&["kappa", "--graph", p.to_str().unwrap(), "--json"]);
+        assert_eq!(v["kappa"], k, "{args:?}");
+    }
+    bin()
+        .args(["gen", "random", "--nodes", "5", "--kappa", "3"])
+        .assert()
+        .code(2);
+}

@@ -4,6 +4,7 @@ mod common;
 
 mod cli;
 mod families;
+mod identify_props;
 mod kappa_props;
 mod malformed;
 mod plan_props;

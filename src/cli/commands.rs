@@ -80,7 +80,7 @@ pub(crate) fn load(input: &InputArgs) -> Result<Loaded, CliError> {
     })
 }
 
-fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
+pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
     let text = serde_json::to_string_pretty(value)
         .map_err(|e| CliError::Internal(format!("cannot serialise JSON: {e}")))?;
     println!("{text}");
@@ -282,7 +282,7 @@ fn method(m: MethodArg) -> Method {
 }
 
 /// Parses `A..B`, `A..=B` or `N` (meaning 1..N), inclusive.
-fn parse_range(s: &str, flag: &str) -> Result<(u64, u64), CliError> {
+pub(crate) fn parse_range(s: &str, flag: &str) -> Result<(u64, u64), CliError> {
     let bad = || {
         CliError::from(
             InputError::whole(flag, format!("`{s}` is not a range"))
@@ -497,8 +497,23 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             .plan(a.target_kappa.unwrap_or(0))
             .map_err(plan_error)?
     };
+    let mut validation_text = None;
+    let mut validation_json = None;
+    if !a.no_validate && outcome.status != PlanStatus::Unreachable {
+        let mut sel = vec![false; spec.tests().len()];
+        for t in &outcome.selected {
+            sel[t.index()] = true;
+        }
+        let design = unrolled.design_graph(&sel);
+        let (doc, text) =
+            super::runtime::validate_design(&design, a.validate_trials, a.seed, a.quiet || a.json)?;
+        validation_json = serde_json::to_value(&doc).ok();
+        validation_text = Some(text);
+    }
     if a.json {
-        print_json(&report::plan::plan_json(&spec, &unrolled, &outcome, solver))?;
+        let mut doc = report::plan::plan_json(&spec, &unrolled, &outcome, solver);
+        doc.validation = validation_json;
+        print_json(&doc)?;
     } else {
         if let Some(b) = a.budget {
             println!(
@@ -511,6 +526,9 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             "{}",
             report::plan::plan_text(&spec, &unrolled, &outcome, solver)
         );
+        if let Some(t) = validation_text {
+            print!("{t}");
+        }
     }
     Ok(match outcome.status {
         PlanStatus::Optimal => 0,

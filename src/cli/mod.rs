@@ -8,6 +8,7 @@
 //! solver failure.
 
 mod commands;
+mod runtime;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -88,6 +89,18 @@ struct PlanArgs {
     /// Send the MILP solver's log to stderr.
     #[arg(long)]
     verbose: bool,
+    /// Skip the validation of the design on synthetic syndromes.
+    #[arg(long)]
+    no_validate: bool,
+    /// Syndromes per fault count in the validation.
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    validate_trials: usize,
+    /// Seed of the validation.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -115,6 +128,26 @@ enum Command {
         after_help = "Examples:\n  persys-plan kappa specs/apollo-obstacles.yaml\n  persys-plan kappa specs/apollo-obstacles.yaml --sweep-steps 1..5\n  persys-plan kappa --graph network.txt --method hakimi --json\n  persys-plan kappa specs/d13.yaml --show-syndrome"
     )]
     Kappa(KappaArgs),
+    /// Identify the faulty executions from a syndrome (test outcomes).
+    #[command(
+        after_help = "Examples:\n  persys-plan identify specs/apollo-obstacles.yaml --syndrome outcomes.txt\n  persys-plan identify --graph net.txt --syndrome s.txt --max-faults 3 --json\n\nSyndrome file: one `TESTER TESTED OUTCOME` line per edge (0 = pass, 1 = fail)."
+    )]
+    Identify(IdentifyArgs),
+    /// Check a design on synthetic syndromes: detection, exact
+    /// identification and ambiguity rates per number of faults.
+    #[command(
+        after_help = "Examples:\n  persys-plan simulate specs/apollo-obstacles.yaml --faults 0..4 --trials 1000 --seed 7\n  persys-plan simulate --graph g15.txt --faults 0..10 --adversary worst --json"
+    )]
+    Simulate(SimulateArgs),
+    /// Generate a graph as an edge list (random with exact kappa, or a
+    /// classic family).
+    #[command(
+        after_help = "Examples:\n  persys-plan gen random --nodes 15 --kappa 5 --seed 1 > g15.txt\n  persys-plan gen hypercube --dim 4\n  persys-plan gen d1t --nodes 7 --t 3\n  persys-plan gen complete --nodes 9"
+    )]
+    Gen {
+        #[command(subcommand)]
+        family: GenFamily,
+    },
     /// Print shell completions.
     #[command(
         after_help = "Example:\n  persys-plan completions bash > /etc/bash_completion.d/persys-plan"
@@ -123,6 +156,111 @@ enum Command {
         /// Shell to generate completions for.
         shell: clap_complete::Shell,
     },
+}
+
+#[derive(Subcommand, Debug)]
+enum GenFamily {
+    /// A random digraph with exactly the given kappa.
+    Random {
+        /// Number of nodes.
+        #[arg(long)]
+        nodes: usize,
+        /// The kappa the graph must have exactly.
+        #[arg(long)]
+        kappa: usize,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+    /// The hypercube Q_d, every link tested both ways.
+    Hypercube {
+        /// Dimension (2^d nodes).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=20))]
+        dim: u32,
+    },
+    /// Preparata's D_{1,t}: unit i tests units i+1..i+t (mod n).
+    D1t {
+        /// Number of units.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        nodes: u64,
+        /// Tests per unit.
+        #[arg(long)]
+        t: usize,
+    },
+    /// The complete digraph K_n.
+    Complete {
+        /// Number of nodes.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=3000))]
+        nodes: u64,
+    },
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum AlgorithmArg {
+    /// Branch and propagate: exact for any bound (default).
+    Search,
+    /// The polynomial implied-fault / vertex-cover identifier (exact for at
+    /// most kappa faults).
+    Matching,
+}
+
+#[derive(Args, Debug)]
+struct IdentifyArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    /// The syndrome file.
+    #[arg(long, value_name = "FILE")]
+    syndrome: PathBuf,
+    /// Bound T on the number of faulty executions (default: the graph's kappa).
+    #[arg(long, value_name = "T")]
+    max_faults: Option<usize>,
+    /// Identification engine.
+    #[arg(long, value_enum, default_value_t = AlgorithmArg::Search)]
+    algorithm: AlgorithmArg,
+    /// Search nodes before identification gives up.
+    #[arg(long, value_name = "N", default_value_t = crate::identify::IdentifySettings::default().max_search_nodes)]
+    max_search_nodes: u64,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum AdversaryArg {
+    Random,
+    Pass,
+    Fail,
+    Worst,
+}
+
+#[derive(Args, Debug)]
+struct SimulateArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    /// Fault counts A..B (inclusive; default 0..kappa+2).
+    #[arg(long, value_name = "A..B")]
+    faults: Option<String>,
+    /// Trials per fault count.
+    #[arg(long, default_value_t = 1000)]
+    trials: usize,
+    /// Random seed (printed with the results).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// How faulty testers report.
+    #[arg(long, value_enum, default_value_t = AdversaryArg::Random)]
+    adversary: AdversaryArg,
+    /// Identification bound T (default: the largest fault count, at least kappa).
+    #[arg(long, value_name = "T")]
+    max_faults: Option<usize>,
+    /// Search nodes before one identification gives up.
+    #[arg(long, value_name = "N", default_value_t = crate::identify::IdentifySettings::default().max_search_nodes)]
+    max_search_nodes: u64,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Where the graph comes from: a spec (unrolled) or a plain edge list.
@@ -260,6 +398,9 @@ pub fn run() -> ExitCode {
         Some(Command::Check(a)) => commands::check(&a),
         Some(Command::Unroll(a)) => commands::unroll(&a),
         Some(Command::Kappa(a)) => commands::kappa(&a),
+        Some(Command::Identify(a)) => runtime::identify(&a),
+        Some(Command::Simulate(a)) => runtime::simulate(&a),
+        Some(Command::Gen { family }) => runtime::gen(&family),
         Some(Command::Completions { shell }) => {
             use clap::CommandFactory;
             let mut cmd = Cli::command();

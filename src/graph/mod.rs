@@ -92,6 +92,9 @@ pub struct DiagGraph {
     out_start: Vec<u32>,
     out_nbr: Vec<u32>,
     out_pos: Vec<u32>,
+    /// Edge index of each in-list position (so syndromes can be read from
+    /// the tested side).
+    in_edge: Vec<u32>,
 }
 
 impl fmt::Debug for DiagGraph {
@@ -178,9 +181,11 @@ impl DiagGraph {
         // sorted by tester too; out lists are contiguous runs of `edges`.
         let mut out_nbr = vec![0u32; m];
         let mut out_pos = vec![0u32; m];
+        let mut in_edge = vec![0u32; m];
         for (e, &(u, v)) in edges.iter().enumerate() {
             let p = in_fill[v as usize];
             in_nbr[p as usize] = u;
+            in_edge[p as usize] = e as u32;
             in_fill[v as usize] += 1;
             out_nbr[e] = v;
             out_pos[e] = p;
@@ -193,6 +198,7 @@ impl DiagGraph {
             out_start,
             out_nbr,
             out_pos,
+            in_edge,
         }
     }
 
@@ -261,6 +267,19 @@ impl DiagGraph {
     /// In-degree of `v`.
     pub fn in_degree(&self, v: NodeId) -> usize {
         (self.in_start[v.index() + 1] - self.in_start[v.index()]) as usize
+    }
+
+    /// Edge indices of the edges into `v`, aligned with [`Self::testers`].
+    pub fn in_edges(&self, v: NodeId) -> &[u32] {
+        let lo = self.in_start[v.index()] as usize;
+        let hi = self.in_start[v.index() + 1] as usize;
+        &self.in_edge[lo..hi]
+    }
+
+    /// Edge indices of the edges out of `u` (a contiguous range, aligned
+    /// with [`Self::tested_by`]).
+    pub fn out_edges(&self, u: NodeId) -> std::ops::Range<usize> {
+        self.out_start[u.index()] as usize..self.out_start[u.index() + 1] as usize
     }
 
     /// Out-degree of `u`.

@@ -53,6 +53,9 @@ pub struct PlanJson {
     pub candidate_edges: usize,
     /// MILP solver.
     pub solver: &'static str,
+    /// Synthetic-syndrome validation of the design (unless skipped).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub validation: Option<serde_json::Value>,
     /// Times in seconds.
     pub timing: PlanTiming,
 }
@@ -98,6 +101,7 @@ pub fn plan_json(
         nodes: g.node_count(),
         candidate_edges: g.edge_count(),
         solver,
+        validation: None,
         timing: o.timing,
     }
 }

@@ -1,0 +1,132 @@
+//! Graph generators: classic families and random graphs of exact kappa.
+
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::graph::DiagGraph;
+use crate::kappa::kappa;
+
+/// Largest node count the random generator accepts (it shuffles all
+/// `n (n - 1)` ordered pairs).
+pub const GEN_MAX_NODES: usize = 3000;
+
+/// Why a graph cannot be generated.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GenError {
+    /// kappa `k` needs at least `2k + 1` nodes.
+    #[error("kappa {k} needs at least {} nodes, not {n}", 2 * k + 1)]
+    TooFewNodes {
+        /// Requested nodes.
+        n: usize,
+        /// Requested kappa.
+        k: usize,
+    },
+    /// Too many nodes for the generator.
+    #[error("{n} nodes exceed the generator's limit of {max}")]
+    TooManyNodes {
+        /// Requested nodes.
+        n: usize,
+        /// Limit.
+        max: usize,
+    },
+}
+
+fn names(prefix: &str, n: usize) -> Vec<String> {
+    (0..n).map(|i| format!("{prefix}{i}")).collect()
+}
+
+fn built(names: Vec<String>, edges: Vec<(u32, u32)>) -> DiagGraph {
+    // Generators only produce in-range, loop-free edges.
+    let mut edges = edges;
+    edges.sort_unstable();
+    edges.dedup();
+    DiagGraph::from_sorted_unique(std::sync::Arc::new(names), edges)
+}
+
+/// A random digraph with exactly kappa `k`: all ordered pairs in a seeded
+/// random order, and the shortest prefix whose graph reaches `k`. Adding an
+/// edge raises kappa by at most one (it changes each `|∂S|` by at most
+/// one) and never lowers it, so that prefix has kappa exactly `k`; binary
+/// search over the prefix length finds it with `O(log n)` kappa runs.
+pub fn random_with_kappa(n: usize, k: usize, seed: u64) -> Result<DiagGraph, GenError> {
+    if n < 2 * k + 1 {
+        return Err(GenError::TooFewNodes { n, k });
+    }
+    if n > GEN_MAX_NODES {
+        return Err(GenError::TooManyNodes {
+            n,
+            max: GEN_MAX_NODES,
+        });
+    }
+    let mut pairs: Vec<(u32, u32)> = (0..n as u32)
+        .flat_map(|u| (0..n as u32).filter(move |&v| v != u).map(move |v| (u, v)))
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    pairs.shuffle(&mut rng);
+    let names = names("p", n);
+    let kappa_of = |len: usize| -> usize {
+        let g = built(names.clone(), pairs[..len].to_vec());
+        kappa(&g).ok().and_then(|r| r.kappa).unwrap_or(0)
+    };
+    // The complete digraph has kappa floor((n-1)/2) >= k.
+    let (mut lo, mut hi) = (0usize, pairs.len());
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if kappa_of(mid) >= k {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    Ok(built(names, pairs[..lo].to_vec()))
+}
+
+/// The hypercube `Q_d`, every link tested both ways (kappa `d` for `d >= 3`).
+pub fn hypercube(d: u32) -> DiagGraph {
+    let n = 1u32 << d;
+    built(
+        names("q", n as usize),
+        (0..n)
+            .flat_map(|u| (0..d).map(move |b| (u, u ^ (1 << b))))
+            .collect(),
+    )
+}
+
+/// Preparata's `D_{1,t}`: unit `i` tests `i+1, ..., i+t` (mod n).
+pub fn d1t(n: usize, t: usize) -> DiagGraph {
+    let nn = n as u32;
+    built(
+        names("u", n),
+        (0..nn)
+            .flat_map(|u| (1..=t.min(n.saturating_sub(1)) as u32).map(move |d| (u, (u + d) % nn)))
+            .collect(),
+    )
+}
+
+/// The complete digraph `K_n`.
+pub fn complete(n: usize) -> DiagGraph {
+    let nn = n as u32;
+    built(
+        names("p", n),
+        (0..nn)
+            .flat_map(|u| (0..nn).filter(move |&v| v != u).map(move |v| (u, v)))
+            .collect(),
+    )
+}
+
+/// An edge list in the `--graph` format.
+pub fn edge_list(g: &DiagGraph, comment: &str) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    for line in comment.lines() {
+        let _ = writeln!(s, "# {line}");
+    }
+    for v in g.names() {
+        let _ = writeln!(s, "{v}");
+    }
+    for &(u, v) in g.edges() {
+        let _ = writeln!(s, "{} {}", g.names()[u as usize], g.names()[v as usize]);
+    }
+    s
+}

@@ -1,0 +1,158 @@
+//! Syndromes and the syndrome file format: one `TESTER TESTED OUTCOME`
+//! line per edge (0 = pass, 1 = fail), `#` comments, blank lines ignored.
+//! Every edge of the graph must appear exactly once.
+
+use std::path::Path;
+
+use crate::error::InputError;
+use crate::graph::{edgelist_clip as clip, DiagGraph, NodeId};
+use crate::limits::{read_limited, ReadError};
+
+/// One outcome per edge of a graph, in `graph.edges()` order
+/// (`true` = failed).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Syndrome {
+    bits: Vec<bool>,
+}
+
+impl Syndrome {
+    /// Wraps outcomes aligned with a graph's edges.
+    pub fn new(bits: Vec<bool>) -> Self {
+        Syndrome { bits }
+    }
+    /// The outcomes.
+    pub fn bits(&self) -> &[bool] {
+        &self.bits
+    }
+    /// The outcome of edge `e`.
+    pub fn failed(&self, e: usize) -> bool {
+        self.bits[e]
+    }
+}
+
+/// Reads a syndrome file for graph `g`.
+pub fn read_syndrome(path: &Path, g: &DiagGraph) -> Result<Syndrome, InputError> {
+    let shown = path.display().to_string();
+    let bytes = read_limited(path).map_err(|e| match e {
+        ReadError::Io(msg) => InputError::io(&shown, msg),
+        ReadError::TooBig { limit } => InputError::file_too_big(&shown, limit),
+    })?;
+    parse_syndrome(&bytes, &shown, g)
+}
+
+/// Parses syndrome text for graph `g`; `origin` names it in errors.
+pub fn parse_syndrome(bytes: &[u8], origin: &str, g: &DiagGraph) -> Result<Syndrome, InputError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let good = &bytes[..e.valid_up_to()];
+        let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+        let col = good.len() - good.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) + 1;
+        InputError::at(origin, line, col, "the file is not valid UTF-8")
+            .with_hint("save the file as UTF-8 text")
+    })?;
+    let index = g.name_index();
+    let m = g.edge_count();
+    let mut bits = vec![false; m];
+    let mut seen_at: Vec<u32> = vec![0; m];
+    for (lineno, raw) in text.lines().enumerate() {
+        let line = lineno + 1;
+        let content = raw.find('#').map_or(raw, |p| &raw[..p]);
+        let mut tokens: Vec<(usize, &str)> = Vec::with_capacity(3);
+        let mut offset = 0;
+        for tok in content.split_whitespace() {
+            let start = content[offset..].find(tok).map_or(offset, |p| offset + p);
+            tokens.push((content[..start].chars().count() + 1, tok));
+            offset = start + tok.len();
+            if tokens.len() > 3 {
+                break;
+            }
+        }
+        if tokens.is_empty() {
+            continue;
+        }
+        if tokens.len() != 3 {
+            let col = tokens.get(3).map_or(1, |t| t.0);
+            return Err(InputError::at(
+                origin,
+                line,
+                col,
+                format!(
+                    "expected `TESTER TESTED OUTCOME`, found {} token{}",
+                    tokens.len().min(4),
+                    if tokens.len() == 1 { "" } else { "s" }
+                ),
+            )
+            .with_hint("one test outcome per line, e.g. `lidar@0 radar@0 1`"));
+        }
+        let node = |(col, name): (usize, &str)| -> Result<NodeId, InputError> {
+            index.get(name).copied().ok_or_else(|| {
+                let e = InputError::invalid_at(
+                    origin,
+                    line,
+                    col,
+                    format!("unknown node `{}`", clip(name)),
+                );
+                match crate::error::did_you_mean(name, index.keys().copied()) {
+                    Some(s) => e.with_hint(format!("did you mean `{s}`?")),
+                    None => e.with_hint("node names are as in `persys-plan unroll`: `module@k`"),
+                }
+            })
+        };
+        let u = node(tokens[0])?;
+        let v = node(tokens[1])?;
+        let outcome = match tokens[2].1 {
+            "0" => false,
+            "1" => true,
+            other => {
+                return Err(InputError::invalid_at(
+                    origin,
+                    line,
+                    tokens[2].0,
+                    format!(
+                        "outcome must be 0 (pass) or 1 (fail), not `{}`",
+                        clip(other)
+                    ),
+                ))
+            }
+        };
+        let Some(e) = g.edge_index(u, v) else {
+            return Err(InputError::invalid_at(
+                origin,
+                line,
+                tokens[0].0,
+                format!("`{} {}` is not a test of this graph", g.name(u), g.name(v)),
+            )
+            .with_hint("list only the edges of the unrolled graph (`persys-plan unroll SPEC`)"));
+        };
+        if seen_at[e] != 0 {
+            return Err(InputError::invalid_at(
+                origin,
+                line,
+                tokens[0].0,
+                format!(
+                    "the outcome of `{} {}` is given twice (first on line {})",
+                    g.name(u),
+                    g.name(v),
+                    seen_at[e]
+                ),
+            ));
+        }
+        seen_at[e] = line as u32;
+        bits[e] = outcome;
+    }
+    let missing: Vec<usize> = (0..m).filter(|&e| seen_at[e] == 0).collect();
+    if let Some(&e) = missing.first() {
+        let (u, v) = g.edges()[e];
+        return Err(InputError::whole(
+            origin,
+            format!(
+                "{} test outcome{} missing, e.g. `{} {}`",
+                missing.len(),
+                if missing.len() == 1 { " is" } else { "s are" },
+                g.name(NodeId(u)),
+                g.name(NodeId(v))
+            ),
+        )
+        .with_hint("a syndrome gives the outcome of every edge of the graph"));
+    }
+    Ok(Syndrome::new(bits))
+}

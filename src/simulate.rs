@@ -1,0 +1,281 @@
+//! Synthetic-syndrome validation: random fault sets, adversarial faulty
+//! testers, identification, and the rates a reviewer needs.
+//!
+//! For each fault count `f` in the range and each trial, a fault set of
+//! size `f` is drawn, a syndrome is produced (fault-free testers truthful,
+//! faulty testers by the adversary model), and the identifier is run with
+//! bound `T`. Every trial has its own random stream derived from the seed,
+//! the fault count and the trial index, so results do not depend on the
+//! number of threads.
+//!
+//! Adversaries: `random` (faulty testers report random bits), `pass`
+//! (always pass), `fail` (always fail), and `worst`: the faulty testers
+//! report what would be true if another fault set `F'` (no larger) were the
+//! faulty one, whenever such an indistinguishable partner exists (THEORY.md
+//! section 2). Partners are searched by removing one faulty node whose
+//! testers are all faulty, or by swapping one faulty node for one fault-free
+//! node; for `f = kappa + 1` the first trial uses the kappa certificate pair
+//! itself. When no partner is found the adversary lies at random. With at
+//! most kappa faults no partner exists, so a wrong identification there is
+//! a bug.
+
+use std::time::Instant;
+
+use rand::seq::index::sample;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::graph::{DiagGraph, NodeId};
+use crate::identify::{
+    identify, syndrome_of, IdentStatus, IdentifySettings, SearchLimit, Syndrome,
+};
+use crate::kappa::Witness;
+
+/// How faulty testers report.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Adversary {
+    /// Random bits.
+    Random,
+    /// Always "pass".
+    Pass,
+    /// Always "fail".
+    Fail,
+    /// Mimic an indistinguishable fault set when one exists.
+    Worst,
+}
+
+impl Adversary {
+    /// The CLI spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Adversary::Random => "random",
+            Adversary::Pass => "pass",
+            Adversary::Fail => "fail",
+            Adversary::Worst => "worst",
+        }
+    }
+}
+
+/// What to simulate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimSettings {
+    /// Smallest fault count.
+    pub min_faults: usize,
+    /// Largest fault count.
+    pub max_faults: usize,
+    /// Trials per fault count.
+    pub trials: usize,
+    /// Seed of every random choice.
+    pub seed: u64,
+    /// Faulty-tester model.
+    pub adversary: Adversary,
+    /// Identification bound `T`.
+    pub bound: usize,
+    /// Identification caps.
+    pub identify: IdentifySettings,
+}
+
+/// Results for one fault count.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SimRow {
+    /// Number of faulty executions.
+    pub faults: usize,
+    /// Trials run.
+    pub trials: usize,
+    /// Trials where some test failed.
+    pub detected: usize,
+    /// Trials identified as exactly the true fault set.
+    pub exact: usize,
+    /// Trials reported ambiguous.
+    pub ambiguous: usize,
+    /// Trials identified as a wrong set.
+    pub wrong: usize,
+    /// Trials with no consistent set within the bound.
+    pub exceeds_bound: usize,
+    /// Trials where the `worst` adversary found an indistinguishable partner.
+    pub adversarial: usize,
+}
+
+/// Identification time statistics for one fault count, in microseconds.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SimTiming {
+    /// Number of faulty executions.
+    pub faults: usize,
+    /// Median time per identification.
+    pub median_us: f64,
+    /// 99th percentile.
+    pub p99_us: f64,
+}
+
+/// A whole simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimReport {
+    /// Per fault count.
+    pub rows: Vec<SimRow>,
+    /// Per fault count.
+    pub timing: Vec<SimTiming>,
+}
+
+fn trial_seed(seed: u64, faults: usize, trial: usize) -> u64 {
+    // SplitMix64 over the three values: independent streams per trial.
+    let mut z = seed
+        ^ (faults as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ (trial as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// An indistinguishable partner `F'` of `F` with `|F'| <= |F|`, by
+/// one-node removal or a one-for-one swap.
+pub fn find_partner(g: &DiagGraph, f: &[NodeId]) -> Option<Vec<NodeId>> {
+    let n = g.node_count();
+    let mut in_f = vec![false; n];
+    for v in f {
+        in_f[v.index()] = true;
+    }
+    for &x in f {
+        let outside: Vec<u32> = g
+            .testers(x)
+            .iter()
+            .copied()
+            .filter(|&u| !in_f[u as usize])
+            .take(2)
+            .collect();
+        match outside.as_slice() {
+            [] => {
+                let p: Vec<NodeId> = f.iter().copied().filter(|&v| v != x).collect();
+                return Some(p);
+            }
+            [y] => {
+                let y = NodeId(*y);
+                if g.testers(y).iter().all(|&u| in_f[u as usize]) {
+                    let mut p: Vec<NodeId> = f.iter().copied().filter(|&v| v != x).collect();
+                    p.push(y);
+                    p.sort_unstable();
+                    return Some(p);
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
+/// The common syndrome of `F` (the truth) and a partner `F'`: fault-free
+/// testers report the truth, faulty ones what is true under `F'`.
+pub fn mimic_syndrome(g: &DiagGraph, f: &[NodeId], partner: &[NodeId]) -> Syndrome {
+    let mut in_p = vec![false; g.node_count()];
+    for v in partner {
+        in_p[v.index()] = true;
+    }
+    syndrome_of(g, f, |_, w, _| in_p[w as usize])
+}
+
+/// Runs the simulation. `progress` is called with the number of trials
+/// finished so far (from worker threads).
+pub fn simulate(
+    g: &DiagGraph,
+    settings: &SimSettings,
+    certificate: Option<&Witness>,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<SimReport, SearchLimit> {
+    let n = g.node_count();
+    let mut rows = Vec::new();
+    let mut timing = Vec::new();
+    let done = std::sync::atomic::AtomicU64::new(0);
+    for f in settings.min_faults..=settings.max_faults.min(n) {
+        let results: Vec<Result<(u8, bool, bool, f64), SearchLimit>> = (0..settings.trials)
+            .into_par_iter()
+            .map(|trial| {
+                let mut rng = ChaCha8Rng::seed_from_u64(trial_seed(settings.seed, f, trial));
+                let mut faulty: Vec<NodeId> = sample(&mut rng, n, f)
+                    .into_iter()
+                    .map(|i| NodeId(i as u32))
+                    .collect();
+                faulty.sort_unstable();
+                let mut adversarial = false;
+                let syndrome = match settings.adversary {
+                    Adversary::Pass => syndrome_of(g, &faulty, |_, _, _| false),
+                    Adversary::Fail => syndrome_of(g, &faulty, |_, _, _| true),
+                    Adversary::Random => syndrome_of(g, &faulty, |_, _, _| rng.random_bool(0.5)),
+                    Adversary::Worst => {
+                        let cert = certificate
+                            .filter(|w| trial == 0 && w.f1.len() == f && w.f2.len() <= f);
+                        let pair = match cert {
+                            Some(w) => {
+                                faulty = w.f1.clone();
+                                Some(w.f2.clone())
+                            }
+                            None => find_partner(g, &faulty),
+                        };
+                        match pair {
+                            Some(p) => {
+                                adversarial = true;
+                                mimic_syndrome(g, &faulty, &p)
+                            }
+                            None => syndrome_of(g, &faulty, |_, _, _| rng.random_bool(0.5)),
+                        }
+                    }
+                };
+                let t0 = Instant::now();
+                let id = identify(g, &syndrome, settings.bound, &settings.identify)?;
+                let us = t0.elapsed().as_secs_f64() * 1e6;
+                let outcome = match id.status {
+                    IdentStatus::Identified if id.faulty == faulty => 0u8,
+                    IdentStatus::Identified => 1,
+                    IdentStatus::Ambiguous => 2,
+                    IdentStatus::ExceedsBound => 3,
+                };
+                let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                if d.is_multiple_of(64) {
+                    progress(d);
+                }
+                Ok((outcome, id.detected, adversarial, us))
+            })
+            .collect();
+        let mut row = SimRow {
+            faults: f,
+            trials: settings.trials,
+            detected: 0,
+            exact: 0,
+            ambiguous: 0,
+            wrong: 0,
+            exceeds_bound: 0,
+            adversarial: 0,
+        };
+        let mut times = Vec::with_capacity(results.len());
+        for r in results {
+            let (outcome, detected, adversarial, us) = r?;
+            row.detected += usize::from(detected);
+            row.adversarial += usize::from(adversarial);
+            match outcome {
+                0 => row.exact += 1,
+                1 => row.wrong += 1,
+                2 => row.ambiguous += 1,
+                _ => row.exceeds_bound += 1,
+            }
+            times.push(us);
+        }
+        times.sort_by(f64::total_cmp);
+        let pick = |q: f64| -> f64 {
+            if times.is_empty() {
+                0.0
+            } else {
+                let i = ((times.len() - 1) as f64 * q).round() as usize;
+                (times[i] * 1000.0).round() / 1000.0
+            }
+        };
+        timing.push(SimTiming {
+            faults: f,
+            median_us: pick(0.5),
+            p99_us: pick(0.99),
+        });
+        rows.push(row);
+    }
+    progress(done.load(std::sync::atomic::Ordering::Relaxed));
+    Ok(SimReport { rows, timing })
+}
