@@ -1,0 +1,88 @@
+//! Identification time: the paper's setting (random 5-diagnosable graphs,
+//! 5 faults) for 11..25 nodes, both engines, and a 10,000-node unrolled
+//! graph against one pass over every edge outcome.
+
+mod common;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use persys_plan::graph::{DiagGraph, NodeId};
+use persys_plan::identify::matching::identify_matching;
+use persys_plan::identify::{identify, syndrome_of, IdentifySettings, Syndrome};
+use rand::seq::index::sample;
+use rand::{Rng, SeedableRng};
+use std::hint::black_box;
+
+fn syndromes(g: &DiagGraph, faults: usize, count: usize, seed: u64) -> Vec<(Vec<NodeId>, Syndrome)> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    (0..count)
+        .map(|_| {
+            let mut f: Vec<NodeId> = sample(&mut rng, g.node_count(), faults).into_iter().map(|i| NodeId(i as u32)).collect();
+            f.sort();
+            let s = syndrome_of(g, &f, |_, _, _| rng.random_bool(0.5));
+            (f, s)
+        })
+        .collect()
+}
+
+fn paper_curve(c: &mut Criterion) {
+    let mut group = c.benchmark_group("identify_kappa5_5faults");
+    let settings = IdentifySettings::default();
+    for n in [11usize, 15, 20, 25] {
+        let g = persys_plan::gen::random_with_kappa(n, 5, 11).unwrap();
+        let cases = syndromes(&g, 5, 64, 5);
+        for (f, s) in &cases {
+            assert_eq!(&identify(&g, s, 5, &settings).unwrap().faulty, f);
+        }
+        let mut i = 0;
+        group.bench_with_input(BenchmarkId::new("search", n), &g, |b, g| {
+            b.iter(|| {
+                i = (i + 1) % cases.len();
+                identify(black_box(g), &cases[i].1, 5, &settings).unwrap()
+            })
+        });
+        let mut j = 0;
+        group.bench_with_input(BenchmarkId::new("matching", n), &g, |b, g| {
+            b.iter(|| {
+                j = (j + 1) % cases.len();
+                identify_matching(black_box(g), &cases[j].1, 5).unwrap()
+            })
+        });
+    }
+    group.finish();
+}
+
+fn large(c: &mut Criterion) {
+    let mut group = c.benchmark_group("identify_10k_nodes");
+    // 20 modules, 4 symmetric neighbours, two temporal self-tests, 500
+    // steps: 10,000 nodes.
+    let (_, u) = common::unrolled(&common::stack_yaml(20, 4, 500));
+    let g = u.graph();
+    assert_eq!(g.node_count(), 10_000);
+    let cases = syndromes(g, 5, 32, 9);
+    let settings = IdentifySettings::default();
+    for (f, s) in &cases {
+        assert_eq!(&identify(g, s, 5, &settings).unwrap().faulty, f);
+    }
+    let mut i = 0;
+    group.bench_function("search_5_faults", |b| {
+        b.iter(|| {
+            i = (i + 1) % cases.len();
+            identify(black_box(g), &cases[i].1, 5, &settings).unwrap()
+        })
+    });
+    // The floor: one pass reading every edge outcome (collecting the failed
+    // tests, which any identifier must look at).
+    let mut j = 0;
+    group.bench_function("one_pass_over_outcomes", |b| {
+        b.iter(|| {
+            j = (j + 1) % cases.len();
+            let s = &cases[j].1;
+            let failed: Vec<(u32, u32)> = g.edges().iter().zip(s.bits()).filter(|(_, &x)| x).map(|(&e, _)| e).collect();
+            black_box(failed)
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, paper_curve, large);
+criterion_main!(benches);
