@@ -12,10 +12,10 @@
 //! (always pass), `fail` (always fail), and `worst`: the faulty testers
 //! report what would be true if another fault set `F'` (no larger) were the
 //! faulty one, whenever such an indistinguishable partner exists (THEORY.md
-//! section 2). Partners are searched by removing one faulty node whose
-//! testers are all faulty, or by swapping one faulty node for one fault-free
-//! node; for `f = kappa + 1` the first trial uses the kappa certificate pair
-//! itself. When no partner is found the adversary lies at random. With at
+//! section 2). Partners are searched among small exchanges (see
+//! [`find_partner`]); for `f = kappa + 1` the first trial uses the kappa
+//! certificate pair itself. When no partner is found the adversary lies at
+//! random. With at
 //! most kappa faults no partner exists, so a wrong identification there is
 //! a bug.
 
@@ -129,40 +129,78 @@ fn trial_seed(seed: u64, faults: usize, trial: usize) -> u64 {
     z ^ (z >> 31)
 }
 
-/// An indistinguishable partner `F'` of `F` with `|F'| <= |F|`, by
-/// one-node removal or a one-for-one swap.
+/// An indistinguishable partner `F'` of `F` with `|F'| <= |F|`, if a small
+/// one exists: for every `X ⊆ F` of up to 3 nodes (at most 400 subsets),
+/// the fault-free nodes `Y` that must be blamed with it (the testers of `X`
+/// outside `F`, closed under their own testers outside `F`) are collected;
+/// if `|Y| <= |X|`, then `F' = (F \ X) ∪ Y` is told apart from `F` by no
+/// test, because every tester of `X ∪ Y` is in `F ∪ Y`.
 pub fn find_partner(g: &DiagGraph, f: &[NodeId]) -> Option<Vec<NodeId>> {
     let n = g.node_count();
     let mut in_f = vec![false; n];
     for v in f {
         in_f[v.index()] = true;
     }
-    for &x in f {
-        let outside: Vec<u32> = g
-            .testers(x)
-            .iter()
-            .copied()
-            .filter(|&u| !in_f[u as usize])
-            .take(2)
-            .collect();
-        match outside.as_slice() {
-            [] => {
-                let p: Vec<NodeId> = f.iter().copied().filter(|&v| v != x).collect();
+    let mut tried = 0;
+    let mut in_y = vec![false; n];
+    for size in 1..=f.len().min(3) {
+        let mut idx: Vec<usize> = (0..size).collect();
+        loop {
+            tried += 1;
+            if tried > 400 {
+                return None;
+            }
+            let x: Vec<NodeId> = idx.iter().map(|&i| f[i]).collect();
+            // Closure of blamed fault-free nodes, abandoned past |X|.
+            let mut y: Vec<u32> = Vec::new();
+            let mut stack: Vec<u32> = Vec::new();
+            for v in &x {
+                stack.extend(g.testers(*v).iter().copied());
+            }
+            let mut ok = true;
+            while let Some(u) = stack.pop() {
+                if in_f[u as usize] || in_y[u as usize] {
+                    continue;
+                }
+                in_y[u as usize] = true;
+                y.push(u);
+                if y.len() > size {
+                    ok = false;
+                    break;
+                }
+                stack.extend(g.testers(NodeId(u)).iter().copied());
+            }
+            for &u in &y {
+                in_y[u as usize] = false;
+            }
+            if ok {
+                let mut p: Vec<NodeId> = f.iter().copied().filter(|v| !x.contains(v)).collect();
+                p.extend(y.iter().map(|&u| NodeId(u)));
+                p.sort_unstable();
                 return Some(p);
             }
-            [y] => {
-                let y = NodeId(*y);
-                if g.testers(y).iter().all(|&u| in_f[u as usize]) {
-                    let mut p: Vec<NodeId> = f.iter().copied().filter(|&v| v != x).collect();
-                    p.push(y);
-                    p.sort_unstable();
-                    return Some(p);
-                }
+            if !next_combination(&mut idx, f.len()) {
+                break;
             }
-            _ => {}
         }
     }
     None
+}
+
+/// Advances `idx` (strictly increasing indices below `n`) to the next
+/// combination in lexicographic order; false after the last one.
+fn next_combination(idx: &mut [usize], n: usize) -> bool {
+    let k = idx.len();
+    for i in (0..k).rev() {
+        if idx[i] < n - k + i {
+            idx[i] += 1;
+            for j in i + 1..k {
+                idx[j] = idx[j - 1] + 1;
+            }
+            return true;
+        }
+    }
+    false
 }
 
 /// The common syndrome of `F` (the truth) and a partner `F'`: fault-free

@@ -167,3 +167,25 @@ fn generated_graphs_have_the_requested_kappa() {
     }
     assert!(persys_plan::gen::random_with_kappa(6, 3, 0).is_err());
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn worst_adversary_partners_are_indistinguishable(g in digraph(10), seed in any::<u64>()) {
+        use persys_plan::simulate::{find_partner, mimic_syndrome};
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let k = kappa(&g).unwrap().kappa.unwrap();
+        let f: Vec<NodeId> = (0..g.node_count() as u32).filter(|_| rng.random_bool(0.4)).map(NodeId).collect();
+        if let Some(p) = find_partner(&g, &f) {
+            prop_assert!(p != f && p.len() <= f.len());
+            prop_assert!(g.indistinguishable(&f, &p));
+            let s = mimic_syndrome(&g, &f, &p);
+            prop_assert!(persys_plan::identify::is_consistent(&g, &s, &f));
+            prop_assert!(persys_plan::identify::is_consistent(&g, &s, &p));
+            // Only possible beyond kappa.
+            prop_assert!(f.len() > k);
+        }
+    }
+}

@@ -8,3 +8,4 @@ mod identify_props;
 mod kappa_props;
 mod malformed;
 mod plan_props;
+mod report;

@@ -193,4 +193,17 @@ fn pareto_costs_are_non_decreasing_and_reuse_cuts() {
         assert!(w[0].cost.unwrap() <= w[1].cost.unwrap());
     }
     assert_eq!(rows[0].cost, Some(0.0));
+    // Cuts from a higher target must not leak into lower ones.
+    let mut q = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
+    q.plan(2).unwrap();
+    let again = q.pareto().unwrap();
+    let costs = |r: &[persys_plan::plan::PlanOutcome]| r.iter().map(|o| o.cost).collect::<Vec<_>>();
+    assert_eq!(costs(&again), costs(&rows));
+    let av = Spec::from_path(std::path::Path::new("specs/av-stack.yaml")).unwrap();
+    let ua = unroll(&av, &Limits::default(), "x").unwrap();
+    let fresh = Planner::new(&av, &ua, &PlanSettings::new()).unwrap().pareto().unwrap();
+    let mut warm = Planner::new(&av, &ua, &PlanSettings::new()).unwrap();
+    warm.plan(3).unwrap();
+    warm.plan(1).unwrap();
+    assert_eq!(costs(&warm.pareto().unwrap()), costs(&fresh));
 }

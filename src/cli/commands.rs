@@ -441,23 +441,17 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             .into());
         }
     }
+    if let Some(dir) = &a.report {
+        if a.pareto || a.budget.is_some() {
+            return Err(InputError::whole("--report", "the report is written for one target")
+                .with_hint("use --report with --target-kappa K (it includes the Pareto curve)")
+                .into());
+        }
+        return report(a, dir);
+    }
     let (spec, origin) = load_spec_window(a.spec.as_deref(), &a.window)?;
     let unrolled = unroll_spec(&spec, &a.limits.limits(), &origin)?;
-    let resolve = |names: &[String], flag: &str| -> Result<Vec<crate::spec::TestId>, CliError> {
-        names
-            .iter()
-            .map(|n| spec.resolve_test(n, flag).map_err(CliError::from))
-            .collect()
-    };
-    let settings = PlanSettings::new()
-        .with_solver(match a.solver {
-            SolverArg::Highs => SolverChoice::Highs,
-            SolverArg::Cbc => SolverChoice::Cbc,
-        })
-        .with_time_limit(a.time_limit)
-        .with_exclude(resolve(&a.exclude, "--exclude")?)
-        .with_require(resolve(&a.require, "--require")?)
-        .with_verbose(a.verbose && !a.json);
+    let settings = plan_settings(a, &spec)?;
     let solver = settings_solver_name(a.solver);
     let mut planner = Planner::new(&spec, &unrolled, &settings).map_err(plan_error)?;
     if a.pareto {
@@ -541,4 +535,93 @@ fn settings_solver_name(s: SolverArg) -> &'static str {
         SolverArg::Highs => "highs",
         SolverArg::Cbc => "cbc",
     }
+}
+
+fn plan_settings(a: &PlanArgs, spec: &Spec) -> Result<PlanSettings, CliError> {
+    let resolve = |names: &[String], flag: &str| -> Result<Vec<crate::spec::TestId>, CliError> {
+        names
+            .iter()
+            .map(|n| spec.resolve_test(n, flag).map_err(CliError::from))
+            .collect()
+    };
+    Ok(PlanSettings::new()
+        .with_solver(match a.solver {
+            SolverArg::Highs => SolverChoice::Highs,
+            SolverArg::Cbc => SolverChoice::Cbc,
+        })
+        .with_time_limit(a.time_limit)
+        .with_exclude(resolve(&a.exclude, "--exclude")?)
+        .with_require(resolve(&a.require, "--require")?)
+        .with_verbose(a.verbose && !a.json))
+}
+
+/// `persys-plan report SPEC --target-kappa K --out DIR` (and `--report DIR`).
+pub(crate) fn report(a: &PlanArgs, dir: &std::path::Path) -> Result<u8, CliError> {
+    use crate::report::evidence::{build_report, write_report, ReportError, ReportInput};
+    use std::io::IsTerminal;
+    let Some(target) = a.target_kappa else {
+        return Err(InputError::whole("command line", "the report needs --target-kappa K")
+            .with_hint("e.g. persys-plan report specs/av-stack.yaml --target-kappa 2 --out report")
+            .into());
+    };
+    let (spec, origin) = load_spec_window(a.spec.as_deref(), &a.window)?;
+    let spec_bytes = a
+        .spec
+        .as_deref()
+        .map(std::fs::read)
+        .transpose()
+        .map_err(|e| CliError::from(InputError::io(&origin, e.to_string())))?
+        .unwrap_or_default();
+    let settings = plan_settings(a, &spec)?;
+    let input = ReportInput {
+        spec: &spec,
+        spec_bytes: &spec_bytes,
+        spec_path: &origin,
+        target,
+        settings: &settings,
+        limits: a.limits.limits(),
+        command_line: std::env::args().collect(),
+        seed: a.seed,
+        trials: a.validate_trials,
+    };
+    let bar = if a.quiet || a.json || !std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new_spinner();
+        b.enable_steady_tick(std::time::Duration::from_millis(120));
+        b
+    };
+    let built = build_report(&input, &|step| bar.set_message(format!("report: {step}")));
+    let result = built.and_then(|ev| write_report(&ev, dir).map(|files| (ev, files)));
+    bar.finish_and_clear();
+    let (ev, files) = result.map_err(|e| match e {
+        ReportError::Input(i) => CliError::Input(i),
+        ReportError::Plan(p) => plan_error(p),
+        other => CliError::Internal(other.to_string()),
+    })?;
+    let unrolled = unroll_spec(&spec, &a.limits.limits(), &origin)?;
+    if a.json {
+        let mut doc = report::plan::plan_json(&spec, &unrolled, &ev.outcome, settings.solver_name());
+        doc.validation = ev.json.validation.as_ref().and_then(|v| serde_json::to_value(v).ok());
+        print_json(&doc)?;
+    } else {
+        print!("{}", report::plan::plan_text(&spec, &unrolled, &ev.outcome, settings.solver_name()));
+        println!("\nevidence report written to {}:", dir.display());
+        for f in &files {
+            println!("  {}", f.display());
+        }
+    }
+    if let Some(v) = &ev.json.validation {
+        if !v.passed {
+            return Err(CliError::Internal(format!(
+                "BUG: the design misidentified syndromes with at most kappa faults (seed {}); see {}",
+                a.seed,
+                dir.join("report.md").display()
+            )));
+        }
+    }
+    Ok(match ev.outcome.status {
+        PlanStatus::Optimal => 0,
+        _ => EXIT_NEGATIVE,
+    })
 }

@@ -101,6 +101,9 @@ struct PlanArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Also write the evidence report into DIR (with --target-kappa).
+    #[arg(long, value_name = "DIR")]
+    report: Option<PathBuf>,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -148,6 +151,9 @@ enum Command {
         #[command(subcommand)]
         family: GenFamily,
     },
+    /// Write the evidence report (HTML, Markdown, JSON, plots, DOT).
+    #[command(after_help = "Examples:\n  persys-plan report specs/av-stack.yaml --target-kappa 2 --out report-av\n  persys-plan report specs/apollo-obstacles.yaml --target-kappa 2 --out r --seed 7 --validate-trials 2000")]
+    Report(ReportArgs),
     /// Print shell completions.
     #[command(
         after_help = "Example:\n  persys-plan completions bash > /etc/bash_completion.d/persys-plan"
@@ -261,6 +267,15 @@ struct SimulateArgs {
     /// Print one JSON document instead of text.
     #[arg(long)]
     json: bool,
+}
+
+#[derive(Args, Debug)]
+struct ReportArgs {
+    #[command(flatten)]
+    plan: PlanArgs,
+    /// Directory to write the report into (created if needed).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
 }
 
 /// Where the graph comes from: a spec (unrolled) or a plain edge list.
@@ -401,6 +416,7 @@ pub fn run() -> ExitCode {
         Some(Command::Identify(a)) => runtime::identify(&a),
         Some(Command::Simulate(a)) => runtime::simulate(&a),
         Some(Command::Gen { family }) => runtime::gen(&family),
+        Some(Command::Report(a)) => commands::report(&a.plan, &a.out),
         Some(Command::Completions { shell }) => {
             use clap::CommandFactory;
             let mut cmd = Cli::command();

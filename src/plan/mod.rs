@@ -153,8 +153,8 @@ pub enum PlanError {
 }
 
 /// A planner over one unrolled spec; keeps its cuts between targets so a
-/// Pareto sweep (increasing targets) reuses them: a cut derived for target
-/// `K` is valid for every larger target.
+/// Pareto sweep reuses them. A cut derived for target `K` is valid for every
+/// target `>= K` and is only used for those.
 pub struct Planner<'a> {
     spec: &'a Spec,
     unrolled: &'a UnrolledGraph,
@@ -295,7 +295,7 @@ impl<'a> Planner<'a> {
         let incumbent = self.greedy(target);
         timing.kappa_s += tk.elapsed().as_secs_f64();
         let incumbent_cost = self.selection_cost(&incumbent);
-        let cuts_before = self.rows.cuts.len();
+        let cuts_before = self.rows.cuts_for(target);
         let mut rounds = 0;
         let status;
         let chosen: Vec<bool>;
@@ -354,7 +354,7 @@ impl<'a> Planner<'a> {
             let mut added = 0;
             for s in &sets {
                 if let Some(cut) = self.cut_for(&design, s) {
-                    if self.rows.add_cut(cut) {
+                    if self.rows.add_cut(cut, target) {
                         added += 1;
                     }
                 }
@@ -398,7 +398,7 @@ impl<'a> Planner<'a> {
             max_reachable: None,
             unreachable_witness: None,
             rounds,
-            cuts: self.rows.cuts.len() - cuts_before,
+            cuts: self.rows.cuts_for(target) - cuts_before,
             timing,
         })
     }

@@ -32,9 +32,11 @@ pub(crate) struct Rows {
     /// Distinct in-degree rows (`sum terms >= K`).
     pub indeg: Vec<Vec<Term>>,
     indeg_index: HashMap<Vec<Term>, ()>,
-    /// Distinguishability cuts (`sum_{k in cut} x_k >= 1`).
-    pub cuts: Vec<Vec<u32>>,
-    cut_index: HashMap<Vec<u32>, ()>,
+    /// Distinguishability cuts (`sum_{k in cut} x_k >= 1`), each with the
+    /// smallest target it was derived for: a cut from a violated set of
+    /// target `K` is valid for every target `>= K`, not below.
+    pub cuts: Vec<(Vec<u32>, usize)>,
+    cut_index: HashMap<Vec<u32>, usize>,
 }
 
 impl Rows {
@@ -72,15 +74,28 @@ impl Rows {
         }
     }
 
-    /// Adds a cut; false if it was already present.
-    pub fn add_cut(&mut self, mut cut: Vec<u32>) -> bool {
+    /// Adds a cut valid for targets `>= target`; false if it was already
+    /// present for a target at most `target`.
+    pub fn add_cut(&mut self, mut cut: Vec<u32>, target: usize) -> bool {
         cut.sort_unstable();
         cut.dedup();
-        if self.cut_index.insert(cut.clone(), ()).is_some() {
-            return false;
+        match self.cut_index.get(&cut) {
+            Some(&i) if self.cuts[i].1 <= target => false,
+            Some(&i) => {
+                self.cuts[i].1 = target;
+                true
+            }
+            None => {
+                self.cut_index.insert(cut.clone(), self.cuts.len());
+                self.cuts.push((cut, target));
+                true
+            }
         }
-        self.cuts.push(cut);
-        true
+    }
+
+    /// Number of cuts valid for `target`.
+    pub fn cuts_for(&self, target: usize) -> usize {
+        self.cuts.iter().filter(|(_, t)| *t <= target).count()
     }
 }
 
@@ -150,8 +165,10 @@ fn build(rows: &Rows, target: usize, integer: bool) -> Built {
             constraints.push(e.geq(target as f64));
         }
     }
-    for cut in &rows.cuts {
-        constraints.push(sum_of(cut).geq(1.0));
+    for (cut, valid_from) in &rows.cuts {
+        if *valid_from <= target {
+            constraints.push(sum_of(cut).geq(1.0));
+        }
     }
     let mut objective = Expression::with_capacity(n);
     for (v, &c) in x.iter().zip(&rows.costs) {

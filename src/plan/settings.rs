@@ -88,6 +88,11 @@ impl PlanSettings {
         self
     }
 
+    /// The solver's CLI name.
+    pub fn solver_name(&self) -> &'static str {
+        self.solver.as_str()
+    }
+
     /// Checks the settings against the spec: a finite positive time limit,
     /// no test both required and excluded.
     pub fn validate(&self, spec: &Spec) -> Result<(), InputError> {

@@ -5,8 +5,11 @@
 //! inputs give byte-identical documents. Everything that measures time sits
 //! under a `timing` key.
 
+pub mod document;
 pub mod dot;
+pub mod evidence;
 pub mod plan;
+pub mod plots;
 
 use serde::Serialize;
 

@@ -1,0 +1,339 @@
+//! The evidence report as Markdown and as one self-contained HTML page.
+//! Both render the same [`EvidenceJson`], section by section.
+
+use std::fmt::Write as _;
+
+use super::evidence::{CertificateJson, EvidenceJson};
+use super::plan::fmt_num;
+use super::plots::Chart;
+use crate::simulate::SimRow;
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn pct(x: usize, n: usize) -> String {
+    format!("{:.1}%", 100.0 * x as f64 / n.max(1) as f64)
+}
+
+/// A table as rows of cells; the first row is the header.
+struct Table(Vec<Vec<String>>);
+
+impl Table {
+    fn md(&self) -> String {
+        let mut s = String::new();
+        for (i, row) in self.0.iter().enumerate() {
+            let cells: Vec<String> = row.iter().map(|c| c.replace('|', "\\|")).collect();
+            let _ = writeln!(s, "| {} |", cells.join(" | "));
+            if i == 0 {
+                let _ = writeln!(s, "|{}", " --- |".repeat(row.len()));
+            }
+        }
+        s
+    }
+    fn html(&self) -> String {
+        let mut s = String::from("<table>\n");
+        for (i, row) in self.0.iter().enumerate() {
+            let tag = if i == 0 { "th" } else { "td" };
+            s.push_str("<tr>");
+            for c in row {
+                let _ = write!(s, "<{tag}>{}</{tag}>", esc(c));
+            }
+            s.push_str("</tr>\n");
+        }
+        s.push_str("</table>\n");
+        s
+    }
+}
+
+/// A section: heading, paragraphs, tables and plots in order.
+enum Block {
+    P(String),
+    T(Table),
+    Plot(String),
+}
+
+struct Section {
+    title: String,
+    blocks: Vec<Block>,
+}
+
+fn summary(j: &EvidenceJson) -> String {
+    let d = &j.design;
+    match (d.status.as_str(), d.kappa, d.cost) {
+        ("unreachable", _, _) => format!(
+            "Target kappa {} is unreachable: with every candidate test the design reaches kappa {} at most.",
+            d.target_kappa, j.full.kappa
+        ),
+        (status, Some(k), Some(c)) => format!(
+            "The chosen design (target kappa {}) identifies any {k} simultaneously faulty execution{} of `{}` \
+             with {} of {} candidate tests at cost {}{}; no design reaching the target costs less than the LP bound {}. \
+             With every candidate test, kappa would be {}.",
+            d.target_kappa,
+            if k == 1 { "" } else { "s" },
+            j.name,
+            d.selected_tests.len(),
+            j.tests.len(),
+            fmt_num(c),
+            if status == "optimal" { " (proven optimal)" } else { " (time limit: optimality not proven)" },
+            d.lp_bound.map_or("-".into(), fmt_num),
+            j.full.kappa
+        ),
+        _ => String::new(),
+    }
+}
+
+fn cert_blocks(c: &CertificateJson) -> Vec<Block> {
+    vec![
+        Block::P(c.explanation.clone()),
+        Block::T(Table(vec![
+            vec!["fault set".into(), "executions".into()],
+            vec!["F1".into(), c.f1.join(", ")],
+            vec!["F2".into(), c.f2.join(", ")],
+            vec!["tests that would separate them".into(), if c.separating_tests.is_empty() { "none among the candidates".into() } else { c.separating_tests.join(", ") }],
+        ])),
+    ]
+}
+
+fn sim_table(rows: &[SimRow]) -> Table {
+    let mut t = vec![vec![
+        "faults".to_string(),
+        "syndromes".into(),
+        "detected".into(),
+        "exact".into(),
+        "ambiguous".into(),
+        "wrong".into(),
+        "exceeds bound".into(),
+    ]];
+    for r in rows {
+        t.push(vec![
+            r.faults.to_string(),
+            r.trials.to_string(),
+            pct(r.detected, r.trials),
+            pct(r.exact, r.trials),
+            pct(r.ambiguous, r.trials),
+            pct(r.wrong, r.trials),
+            pct(r.exceeds_bound, r.trials),
+        ]);
+    }
+    Table(t)
+}
+
+fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
+    let has = |n: &str| plot_names.iter().any(|p| p == n);
+    let mut out = Vec::new();
+    // The system.
+    let mut b = Vec::new();
+    if let Some(d) = &j.description {
+        b.push(Block::P(d.clone()));
+    }
+    b.push(Block::P(format!(
+        "{} modules, {} candidate consistency tests, window {}.",
+        j.modules.len(),
+        j.tests.len(),
+        match (j.window, j.window_s) {
+            (crate::spec::Window::Steps(n), Some(w)) => format!("{n} step{} of the slowest module ({w} s)", if n == 1 { "" } else { "s" }),
+            (crate::spec::Window::Seconds(w), _) => format!("{w} s"),
+            _ => "none (every module is static)".into(),
+        }
+    )));
+    let mut t = vec![vec!["module".to_string(), "rate (Hz)".into(), "executions in the window".into()]];
+    for m in &j.modules {
+        t.push(vec![m.name.clone(), m.rate_hz.map_or("static".into(), |r| r.to_string()), m.executions.to_string()]);
+    }
+    b.push(Block::T(Table(t)));
+    let mut t = vec![vec![
+        "test".to_string(),
+        "kind".into(),
+        "modules".into(),
+        "lag".into(),
+        "cost".into(),
+        "instances".into(),
+        "in design".into(),
+    ]];
+    for x in &j.tests {
+        t.push(vec![
+            x.name.clone(),
+            x.kind.clone().unwrap_or_else(|| "-".into()),
+            x.modules.clone(),
+            x.lag.to_string(),
+            fmt_num(x.cost),
+            x.instances.to_string(),
+            match (x.selected, x.required) {
+                (true, true) => "yes (required)".into(),
+                (true, false) => "yes".into(),
+                _ => String::new(),
+            },
+        ]);
+    }
+    b.push(Block::T(Table(t)));
+    out.push(Section { title: "The system".into(), blocks: b });
+
+    // The unrolled graph.
+    let mut b = vec![Block::P(format!(
+        "Unrolled over the window, the system has {} module executions (nodes) and {} test instances (PMC edges) \
+         when every candidate test runs. A symmetric comparison contributes an edge each way.",
+        j.nodes, j.edges
+    ))];
+    if has("kappa_vs_window") {
+        let mut t = vec![vec!["window (steps)".to_string(), "nodes".into(), "kappa, every candidate".into(), "kappa, chosen design".into()]];
+        for p in &j.window_sweep {
+            t.push(vec![p.steps.to_string(), p.nodes.to_string(), p.kappa_full.to_string(), p.kappa_design.map_or("-".into(), |k| k.to_string())]);
+        }
+        b.push(Block::Plot("kappa_vs_window".into()));
+        b.push(Block::T(Table(t)));
+    }
+    out.push(Section { title: "The unrolled graph".into(), blocks: b });
+
+    // Diagnosability.
+    let mut b = vec![Block::P("Every candidate test switched on:".into())];
+    b.extend(cert_blocks(&j.full));
+    if let Some(c) = &j.design.certificate {
+        b.push(Block::P("The chosen design:".into()));
+        b.extend(cert_blocks(c));
+    }
+    out.push(Section { title: "Diagnosability and its certificates".into(), blocks: b });
+
+    // The design.
+    let d = &j.design;
+    let mut b = vec![Block::P(format!(
+        "Status: {}. Target kappa {}, design kappa {} (recomputed by the kappa engine). Total cost {}, LP lower bound {}. \
+         The row-generation MILP needed {} round{} and {} distinguishability cut{}.",
+        d.status,
+        d.target_kappa,
+        d.kappa.map_or("-".into(), |k| k.to_string()),
+        d.cost.map_or("-".into(), fmt_num),
+        d.lp_bound.map_or("-".into(), fmt_num),
+        d.rounds,
+        if d.rounds == 1 { "" } else { "s" },
+        d.cuts,
+        if d.cuts == 1 { "" } else { "s" }
+    ))];
+    let mut t = vec![vec!["selected test".to_string(), "kind".into(), "cost".into()]];
+    for name in &d.selected_tests {
+        if let Some(x) = j.tests.iter().find(|x| &x.name == name) {
+            t.push(vec![x.name.clone(), x.kind.clone().unwrap_or_else(|| "-".into()), fmt_num(x.cost)]);
+        }
+    }
+    b.push(Block::T(Table(t)));
+    out.push(Section { title: "The chosen design".into(), blocks: b });
+
+    // Pareto.
+    if !j.pareto.is_empty() {
+        let mut b = vec![Block::P("The minimum cost of a design for every reachable kappa, each proven optimal, with the LP lower bound.".into())];
+        if has("pareto") {
+            b.push(Block::Plot("pareto".into()));
+        }
+        let mut t = vec![vec!["kappa".to_string(), "minimum cost".into(), "LP bound".into(), "tests".into()]];
+        for p in &j.pareto {
+            t.push(vec![p.kappa.to_string(), fmt_num(p.cost), fmt_num(p.lp_bound), p.tests.to_string()]);
+        }
+        b.push(Block::T(Table(t)));
+        out.push(Section { title: "Cost against kappa".into(), blocks: b });
+    }
+
+    // Validation.
+    if let Some(v) = &j.validation {
+        let mut b = vec![Block::P(format!(
+            "The chosen design was checked on synthetic syndromes (seed {}, {} per fault count): random fault sets, \
+             fault-free testers truthful, faulty testers lying at random (random adversary) or mimicking another fault set \
+             whenever one is indistinguishable (worst-case adversary). Result: {}.",
+            v.seed,
+            v.trials,
+            if v.passed { "every syndrome with at most kappa faults was identified exactly" } else { "FAILED: some syndrome within kappa was not identified exactly" }
+        ))];
+        if has("identification_rates") {
+            b.push(Block::Plot("identification_rates".into()));
+        }
+        b.push(Block::P("Random adversary:".into()));
+        b.push(Block::T(sim_table(&v.random)));
+        b.push(Block::P("Worst-case adversary:".into()));
+        b.push(Block::T(sim_table(&v.worst)));
+        if has("identification_time") {
+            b.push(Block::Plot("identification_time".into()));
+        }
+        out.push(Section { title: "Validation on synthetic syndromes".into(), blocks: b });
+    }
+
+    // Reproducibility.
+    let r = &j.reproducibility;
+    let mut t = vec![vec!["item".to_string(), "value".into()]];
+    t.push(vec!["tool".into(), format!("persys-plan {}", r.tool_version)]);
+    t.push(vec!["spec".into(), r.spec_path.clone()]);
+    t.push(vec!["spec SHA-256".into(), r.spec_sha256.clone()]);
+    t.push(vec!["command line".into(), r.command_line.join(" ")]);
+    t.push(vec!["seed".into(), r.seed.to_string()]);
+    t.push(vec!["MILP solver".into(), r.solver.clone()]);
+    t.push(vec!["solver versions".into(), r.solver_versions.clone()]);
+    for (k, v) in &r.timings {
+        t.push(vec![k.clone(), format!("{v:.3}")]);
+    }
+    out.push(Section {
+        title: "Reproducibility".into(),
+        blocks: vec![
+            Block::P("Rerunning the command line on a spec with this SHA-256 reproduces every number above except the timings.".into()),
+            Block::T(Table(t)),
+        ],
+    });
+    out
+}
+
+/// The report as Markdown; plots are referenced as the PNG files next to it.
+pub fn markdown(j: &EvidenceJson, charts: &[(String, Chart)]) -> String {
+    let names: Vec<String> = charts.iter().map(|(n, _)| n.clone()).collect();
+    let mut s = format!("# Diagnosability evidence: {}\n\n{}\n\n", j.name, summary(j));
+    for sec in sections(j, &names) {
+        let _ = writeln!(s, "## {}\n", sec.title);
+        for b in sec.blocks {
+            match b {
+                Block::P(p) => {
+                    let _ = writeln!(s, "{p}\n");
+                }
+                Block::T(t) => {
+                    let _ = writeln!(s, "{}", t.md());
+                }
+                Block::Plot(n) => {
+                    let title = charts.iter().find(|(c, _)| *c == n).map_or(n.clone(), |(_, c)| c.title.clone());
+                    let _ = writeln!(s, "![{title}]({n}.png)\n");
+                }
+            }
+        }
+    }
+    s
+}
+
+const CSS: &str = "body{font-family:-apple-system,'Segoe UI',Helvetica,Arial,sans-serif;max-width:1040px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\
+h1{border-bottom:3px solid #1f77b4;padding-bottom:.3em}h2{margin-top:2em;border-bottom:1px solid #ddd;padding-bottom:.2em}\
+.summary{background:#eef5fb;border-left:5px solid #1f77b4;padding:.8em 1em;font-size:1.05em}\
+table{border-collapse:collapse;margin:1em 0;font-size:.92em}th,td{border:1px solid #ccc;padding:.3em .6em;text-align:left;vertical-align:top}\
+th{background:#f3f3f3}tr:nth-child(even) td{background:#fafafa}.plot svg{max-width:100%;height:auto;border:1px solid #eee}";
+
+/// The report as one self-contained HTML page with inline CSS and SVG.
+pub fn html(j: &EvidenceJson, svgs: &[(String, String, String)]) -> String {
+    let names: Vec<String> = svgs.iter().map(|(n, _, _)| n.clone()).collect();
+    let mut s = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>Diagnosability evidence: {}</title>\n<style>{CSS}</style>\n</head>\n<body>\n<h1>Diagnosability evidence: {}</h1>\n<p class=\"summary\">{}</p>\n",
+        esc(&j.name),
+        esc(&j.name),
+        esc(&summary(j))
+    );
+    for sec in sections(j, &names) {
+        let _ = writeln!(s, "<h2>{}</h2>", esc(&sec.title));
+        for b in sec.blocks {
+            match b {
+                Block::P(p) => {
+                    let _ = writeln!(s, "<p>{}</p>", esc(&p));
+                }
+                Block::T(t) => s.push_str(&t.html()),
+                Block::Plot(n) => {
+                    if let Some((_, title, svg)) = svgs.iter().find(|(c, _, _)| *c == n) {
+                        let body = svg.find("<svg").map_or(svg.as_str(), |p| &svg[p..]);
+                        let _ = writeln!(s, "<figure class=\"plot\" aria-label=\"{}\">{body}</figure>", esc(title));
+                    }
+                }
+            }
+        }
+    }
+    s.push_str("</body>\n</html>\n");
+    s
+}
