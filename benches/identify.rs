@@ -12,11 +12,19 @@ use rand::seq::index::sample;
 use rand::{Rng, SeedableRng};
 use std::hint::black_box;
 
-fn syndromes(g: &DiagGraph, faults: usize, count: usize, seed: u64) -> Vec<(Vec<NodeId>, Syndrome)> {
+fn syndromes(
+    g: &DiagGraph,
+    faults: usize,
+    count: usize,
+    seed: u64,
+) -> Vec<(Vec<NodeId>, Syndrome)> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     (0..count)
         .map(|_| {
-            let mut f: Vec<NodeId> = sample(&mut rng, g.node_count(), faults).into_iter().map(|i| NodeId(i as u32)).collect();
+            let mut f: Vec<NodeId> = sample(&mut rng, g.node_count(), faults)
+                .into_iter()
+                .map(|i| NodeId(i as u32))
+                .collect();
             f.sort();
             let s = syndrome_of(g, &f, |_, _, _| rng.random_bool(0.5));
             (f, s)
@@ -77,7 +85,13 @@ fn large(c: &mut Criterion) {
         b.iter(|| {
             j = (j + 1) % cases.len();
             let s = &cases[j].1;
-            let failed: Vec<(u32, u32)> = g.edges().iter().zip(s.bits()).filter(|(_, &x)| x).map(|(&e, _)| e).collect();
+            let failed: Vec<(u32, u32)> = g
+                .edges()
+                .iter()
+                .zip(s.bits())
+                .filter(|(_, &x)| x)
+                .map(|(&e, _)| e)
+                .collect();
             black_box(failed)
         })
     });

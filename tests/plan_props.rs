@@ -201,7 +201,10 @@ fn pareto_costs_are_non_decreasing_and_reuse_cuts() {
     assert_eq!(costs(&again), costs(&rows));
     let av = Spec::from_path(std::path::Path::new("specs/av-stack.yaml")).unwrap();
     let ua = unroll(&av, &Limits::default(), "x").unwrap();
-    let fresh = Planner::new(&av, &ua, &PlanSettings::new()).unwrap().pareto().unwrap();
+    let fresh = Planner::new(&av, &ua, &PlanSettings::new())
+        .unwrap()
+        .pareto()
+        .unwrap();
     let mut warm = Planner::new(&av, &ua, &PlanSettings::new()).unwrap();
     warm.plan(3).unwrap();
     warm.plan(1).unwrap();

@@ -8,10 +8,24 @@ use crate::cli::{bin, json};
 
 fn report(spec: &str, k: &str, dir: &std::path::Path) -> Value {
     let out = bin()
-        .args(["report", spec, "--target-kappa", k, "--out", dir.to_str().unwrap(), "--validate-trials", "100", "--quiet"])
+        .args([
+            "report",
+            spec,
+            "--target-kappa",
+            k,
+            "--out",
+            dir.to_str().unwrap(),
+            "--validate-trials",
+            "100",
+            "--quiet",
+        ])
         .output()
         .unwrap();
-    assert!(out.status.code() == Some(0), "{spec}: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.code() == Some(0),
+        "{spec}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&std::fs::read(dir.join("report.json")).unwrap()).unwrap()
 }
 
@@ -33,16 +47,41 @@ fn reports_agree_with_kappa_and_plan_for_every_bundled_spec() {
         assert_eq!(r["design"]["cost"], plan["cost"], "{spec}");
         assert_eq!(r["design"]["kappa"], plan["kappa"], "{spec}");
         assert_eq!(r["design"]["lp_bound"], plan["lp_bound"], "{spec}");
-        let names: Vec<Value> = plan["selected_tests"].as_array().unwrap().iter().map(|t| t["name"].clone()).collect();
-        assert_eq!(r["design"]["selected_tests"].as_array().unwrap(), &names, "{spec}");
+        let names: Vec<Value> = plan["selected_tests"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t["name"].clone())
+            .collect();
+        assert_eq!(
+            r["design"]["selected_tests"].as_array().unwrap(),
+            &names,
+            "{spec}"
+        );
         assert_eq!(r["validation"]["passed"], true);
-        for f in ["report.html", "report.md", "graph.dot", "pareto.png", "pareto.svg", "identification_rates.png"] {
+        for f in [
+            "report.html",
+            "report.md",
+            "graph.dot",
+            "pareto.png",
+            "pareto.svg",
+            "identification_rates.png",
+        ] {
             assert!(dir.path().join(f).exists(), "{spec}: {f}");
         }
         let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
         assert!(html.contains("<svg"), "plots are inline");
-        for fetch in ["src=\"http", "href=\"http", "@import", "<script src", "<link"] {
-            assert!(!html.contains(fetch), "{spec}: the page must not fetch anything ({fetch})");
+        for fetch in [
+            "src=\"http",
+            "href=\"http",
+            "@import",
+            "<script src",
+            "<link",
+        ] {
+            assert!(
+                !html.contains(fetch),
+                "{spec}: the page must not fetch anything ({fetch})"
+            );
         }
         let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
         assert!(md.contains("## Diagnosability and its certificates"));
@@ -56,7 +95,10 @@ fn two_runs_differ_only_in_reproducibility() {
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     let mut ra = report("specs/apollo-obstacles.yaml", "2", a.path());
     let mut rb = report("specs/apollo-obstacles.yaml", "2", b.path());
-    assert_eq!(ra["reproducibility"]["spec_sha256"], rb["reproducibility"]["spec_sha256"]);
+    assert_eq!(
+        ra["reproducibility"]["spec_sha256"],
+        rb["reproducibility"]["spec_sha256"]
+    );
     ra.as_object_mut().unwrap().remove("reproducibility");
     rb.as_object_mut().unwrap().remove("reproducibility");
     assert_eq!(ra, rb);
@@ -68,12 +110,18 @@ fn two_runs_differ_only_in_reproducibility() {
 fn solver_versions_match_the_lock_file() {
     let lock = std::fs::read_to_string("Cargo.lock").unwrap();
     let version = |name: &str| {
-        let i = lock.find(&format!("name = \"{name}\"\nversion = \"")).unwrap_or_else(|| panic!("{name} not locked"));
+        let i = lock
+            .find(&format!("name = \"{name}\"\nversion = \""))
+            .unwrap_or_else(|| panic!("{name} not locked"));
         let rest = &lock[i + name.len() + 19..];
         rest[..rest.find('"').unwrap()].to_string()
     };
     let s = persys_plan::report::evidence::SOLVER_VERSIONS;
     for name in ["highs-sys", "good_lp", "clarabel"] {
-        assert!(s.contains(&version(name)), "{name} {} not in `{s}`", version(name));
+        assert!(
+            s.contains(&version(name)),
+            "{name} {} not in `{s}`",
+            version(name)
+        );
     }
 }

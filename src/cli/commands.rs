@@ -443,9 +443,11 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     }
     if let Some(dir) = &a.report {
         if a.pareto || a.budget.is_some() {
-            return Err(InputError::whole("--report", "the report is written for one target")
-                .with_hint("use --report with --target-kappa K (it includes the Pareto curve)")
-                .into());
+            return Err(
+                InputError::whole("--report", "the report is written for one target")
+                    .with_hint("use --report with --target-kappa K (it includes the Pareto curve)")
+                    .into(),
+            );
         }
         return report(a, dir);
     }
@@ -560,9 +562,13 @@ pub(crate) fn report(a: &PlanArgs, dir: &std::path::Path) -> Result<u8, CliError
     use crate::report::evidence::{build_report, write_report, ReportError, ReportInput};
     use std::io::IsTerminal;
     let Some(target) = a.target_kappa else {
-        return Err(InputError::whole("command line", "the report needs --target-kappa K")
-            .with_hint("e.g. persys-plan report specs/av-stack.yaml --target-kappa 2 --out report")
-            .into());
+        return Err(
+            InputError::whole("command line", "the report needs --target-kappa K")
+                .with_hint(
+                    "e.g. persys-plan report specs/av-stack.yaml --target-kappa 2 --out report",
+                )
+                .into(),
+        );
     };
     let (spec, origin) = load_spec_window(a.spec.as_deref(), &a.window)?;
     let spec_bytes = a
@@ -601,11 +607,19 @@ pub(crate) fn report(a: &PlanArgs, dir: &std::path::Path) -> Result<u8, CliError
     })?;
     let unrolled = unroll_spec(&spec, &a.limits.limits(), &origin)?;
     if a.json {
-        let mut doc = report::plan::plan_json(&spec, &unrolled, &ev.outcome, settings.solver_name());
-        doc.validation = ev.json.validation.as_ref().and_then(|v| serde_json::to_value(v).ok());
+        let mut doc =
+            report::plan::plan_json(&spec, &unrolled, &ev.outcome, settings.solver_name());
+        doc.validation = ev
+            .json
+            .validation
+            .as_ref()
+            .and_then(|v| serde_json::to_value(v).ok());
         print_json(&doc)?;
     } else {
-        print!("{}", report::plan::plan_text(&spec, &unrolled, &ev.outcome, settings.solver_name()));
+        print!(
+            "{}",
+            report::plan::plan_text(&spec, &unrolled, &ev.outcome, settings.solver_name())
+        );
         println!("\nevidence report written to {}:", dir.display());
         for f in &files {
             println!("  {}", f.display());

@@ -152,7 +152,9 @@ enum Command {
         family: GenFamily,
     },
     /// Write the evidence report (HTML, Markdown, JSON, plots, DOT).
-    #[command(after_help = "Examples:\n  persys-plan report specs/av-stack.yaml --target-kappa 2 --out report-av\n  persys-plan report specs/apollo-obstacles.yaml --target-kappa 2 --out r --seed 7 --validate-trials 2000")]
+    #[command(
+        after_help = "Examples:\n  persys-plan report specs/av-stack.yaml --target-kappa 2 --out report-av\n  persys-plan report specs/apollo-obstacles.yaml --target-kappa 2 --out r --seed 7 --validate-trials 2000"
+    )]
     Report(ReportArgs),
     /// Print shell completions.
     #[command(

@@ -9,7 +9,10 @@ use super::plots::Chart;
 use crate::simulate::SimRow;
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn pct(x: usize, n: usize) -> String {
@@ -66,7 +69,7 @@ fn summary(j: &EvidenceJson) -> String {
             d.target_kappa, j.full.kappa
         ),
         (status, Some(k), Some(c)) => format!(
-            "The chosen design (target kappa {}) identifies any {k} simultaneously faulty execution{} of `{}` \
+            "The chosen design (target kappa {}) identifies any {k} simultaneously faulty execution{} of {} \
              with {} of {} candidate tests at cost {}{}; no design reaching the target costs less than the LP bound {}. \
              With every candidate test, kappa would be {}.",
             d.target_kappa,
@@ -90,7 +93,14 @@ fn cert_blocks(c: &CertificateJson) -> Vec<Block> {
             vec!["fault set".into(), "executions".into()],
             vec!["F1".into(), c.f1.join(", ")],
             vec!["F2".into(), c.f2.join(", ")],
-            vec!["tests that would separate them".into(), if c.separating_tests.is_empty() { "none among the candidates".into() } else { c.separating_tests.join(", ") }],
+            vec![
+                "tests that would separate them".into(),
+                if c.separating_tests.is_empty() {
+                    "none among the candidates".into()
+                } else {
+                    c.separating_tests.join(", ")
+                },
+            ],
         ])),
     ]
 }
@@ -132,14 +142,25 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         j.modules.len(),
         j.tests.len(),
         match (j.window, j.window_s) {
-            (crate::spec::Window::Steps(n), Some(w)) => format!("{n} step{} of the slowest module ({w} s)", if n == 1 { "" } else { "s" }),
+            (crate::spec::Window::Steps(n), Some(w)) => format!(
+                "{n} step{} of the slowest module ({w} s)",
+                if n == 1 { "" } else { "s" }
+            ),
             (crate::spec::Window::Seconds(w), _) => format!("{w} s"),
             _ => "none (every module is static)".into(),
         }
     )));
-    let mut t = vec![vec!["module".to_string(), "rate (Hz)".into(), "executions in the window".into()]];
+    let mut t = vec![vec![
+        "module".to_string(),
+        "rate (Hz)".into(),
+        "executions in the window".into(),
+    ]];
     for m in &j.modules {
-        t.push(vec![m.name.clone(), m.rate_hz.map_or("static".into(), |r| r.to_string()), m.executions.to_string()]);
+        t.push(vec![
+            m.name.clone(),
+            m.rate_hz.map_or("static".into(), |r| r.to_string()),
+            m.executions.to_string(),
+        ]);
     }
     b.push(Block::T(Table(t)));
     let mut t = vec![vec![
@@ -167,7 +188,10 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         ]);
     }
     b.push(Block::T(Table(t)));
-    out.push(Section { title: "The system".into(), blocks: b });
+    out.push(Section {
+        title: "The system".into(),
+        blocks: b,
+    });
 
     // The unrolled graph.
     let mut b = vec![Block::P(format!(
@@ -176,14 +200,27 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         j.nodes, j.edges
     ))];
     if has("kappa_vs_window") {
-        let mut t = vec![vec!["window (steps)".to_string(), "nodes".into(), "kappa, every candidate".into(), "kappa, chosen design".into()]];
+        let mut t = vec![vec![
+            "window (steps)".to_string(),
+            "nodes".into(),
+            "kappa, every candidate".into(),
+            "kappa, chosen design".into(),
+        ]];
         for p in &j.window_sweep {
-            t.push(vec![p.steps.to_string(), p.nodes.to_string(), p.kappa_full.to_string(), p.kappa_design.map_or("-".into(), |k| k.to_string())]);
+            t.push(vec![
+                p.steps.to_string(),
+                p.nodes.to_string(),
+                p.kappa_full.to_string(),
+                p.kappa_design.map_or("-".into(), |k| k.to_string()),
+            ]);
         }
         b.push(Block::Plot("kappa_vs_window".into()));
         b.push(Block::T(Table(t)));
     }
-    out.push(Section { title: "The unrolled graph".into(), blocks: b });
+    out.push(Section {
+        title: "The unrolled graph".into(),
+        blocks: b,
+    });
 
     // Diagnosability.
     let mut b = vec![Block::P("Every candidate test switched on:".into())];
@@ -192,7 +229,10 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         b.push(Block::P("The chosen design:".into()));
         b.extend(cert_blocks(c));
     }
-    out.push(Section { title: "Diagnosability and its certificates".into(), blocks: b });
+    out.push(Section {
+        title: "Diagnosability and its certificates".into(),
+        blocks: b,
+    });
 
     // The design.
     let d = &j.design;
@@ -209,14 +249,25 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         d.cuts,
         if d.cuts == 1 { "" } else { "s" }
     ))];
-    let mut t = vec![vec!["selected test".to_string(), "kind".into(), "cost".into()]];
+    let mut t = vec![vec![
+        "selected test".to_string(),
+        "kind".into(),
+        "cost".into(),
+    ]];
     for name in &d.selected_tests {
         if let Some(x) = j.tests.iter().find(|x| &x.name == name) {
-            t.push(vec![x.name.clone(), x.kind.clone().unwrap_or_else(|| "-".into()), fmt_num(x.cost)]);
+            t.push(vec![
+                x.name.clone(),
+                x.kind.clone().unwrap_or_else(|| "-".into()),
+                fmt_num(x.cost),
+            ]);
         }
     }
     b.push(Block::T(Table(t)));
-    out.push(Section { title: "The chosen design".into(), blocks: b });
+    out.push(Section {
+        title: "The chosen design".into(),
+        blocks: b,
+    });
 
     // Pareto.
     if !j.pareto.is_empty() {
@@ -224,12 +275,25 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         if has("pareto") {
             b.push(Block::Plot("pareto".into()));
         }
-        let mut t = vec![vec!["kappa".to_string(), "minimum cost".into(), "LP bound".into(), "tests".into()]];
+        let mut t = vec![vec![
+            "kappa".to_string(),
+            "minimum cost".into(),
+            "LP bound".into(),
+            "tests".into(),
+        ]];
         for p in &j.pareto {
-            t.push(vec![p.kappa.to_string(), fmt_num(p.cost), fmt_num(p.lp_bound), p.tests.to_string()]);
+            t.push(vec![
+                p.kappa.to_string(),
+                fmt_num(p.cost),
+                fmt_num(p.lp_bound),
+                p.tests.to_string(),
+            ]);
         }
         b.push(Block::T(Table(t)));
-        out.push(Section { title: "Cost against kappa".into(), blocks: b });
+        out.push(Section {
+            title: "Cost against kappa".into(),
+            blocks: b,
+        });
     }
 
     // Validation.
@@ -252,13 +316,19 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         if has("identification_time") {
             b.push(Block::Plot("identification_time".into()));
         }
-        out.push(Section { title: "Validation on synthetic syndromes".into(), blocks: b });
+        out.push(Section {
+            title: "Validation on synthetic syndromes".into(),
+            blocks: b,
+        });
     }
 
     // Reproducibility.
     let r = &j.reproducibility;
     let mut t = vec![vec!["item".to_string(), "value".into()]];
-    t.push(vec!["tool".into(), format!("persys-plan {}", r.tool_version)]);
+    t.push(vec![
+        "tool".into(),
+        format!("persys-plan {}", r.tool_version),
+    ]);
     t.push(vec!["spec".into(), r.spec_path.clone()]);
     t.push(vec!["spec SHA-256".into(), r.spec_sha256.clone()]);
     t.push(vec!["command line".into(), r.command_line.join(" ")]);
@@ -281,7 +351,11 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
 /// The report as Markdown; plots are referenced as the PNG files next to it.
 pub fn markdown(j: &EvidenceJson, charts: &[(String, Chart)]) -> String {
     let names: Vec<String> = charts.iter().map(|(n, _)| n.clone()).collect();
-    let mut s = format!("# Diagnosability evidence: {}\n\n{}\n\n", j.name, summary(j));
+    let mut s = format!(
+        "# Diagnosability evidence: {}\n\n{}\n\n",
+        j.name,
+        summary(j)
+    );
     for sec in sections(j, &names) {
         let _ = writeln!(s, "## {}\n", sec.title);
         for b in sec.blocks {
@@ -293,7 +367,10 @@ pub fn markdown(j: &EvidenceJson, charts: &[(String, Chart)]) -> String {
                     let _ = writeln!(s, "{}", t.md());
                 }
                 Block::Plot(n) => {
-                    let title = charts.iter().find(|(c, _)| *c == n).map_or(n.clone(), |(_, c)| c.title.clone());
+                    let title = charts
+                        .iter()
+                        .find(|(c, _)| *c == n)
+                        .map_or(n.clone(), |(_, c)| c.title.clone());
                     let _ = writeln!(s, "![{title}]({n}.png)\n");
                 }
             }
@@ -328,7 +405,11 @@ pub fn html(j: &EvidenceJson, svgs: &[(String, String, String)]) -> String {
                 Block::Plot(n) => {
                     if let Some((_, title, svg)) = svgs.iter().find(|(c, _, _)| *c == n) {
                         let body = svg.find("<svg").map_or(svg.as_str(), |p| &svg[p..]);
-                        let _ = writeln!(s, "<figure class=\"plot\" aria-label=\"{}\">{body}</figure>", esc(title));
+                        let _ = writeln!(
+                            s,
+                            "<figure class=\"plot\" aria-label=\"{}\">{body}</figure>",
+                            esc(title)
+                        );
                     }
                 }
             }

@@ -28,7 +28,8 @@ use crate::unroll::{unroll, UnrolledGraph};
 
 /// The solvers and their versions, as locked in Cargo.lock (a test checks
 /// this string against the lock file).
-pub const SOLVER_VERSIONS: &str = "HiGHS 1.16 via highs-sys 1.16.0 and good_lp 1.15.3; Clarabel 0.11.1";
+pub const SOLVER_VERSIONS: &str =
+    "HiGHS 1.16 via highs-sys 1.16.0 and good_lp 1.15.3; Clarabel 0.11.1";
 
 /// What to build a report for.
 pub struct ReportInput<'a> {
@@ -285,12 +286,20 @@ fn separating(u: &UnrolledGraph, spec: &Spec, w: &Witness, exclude: &[bool]) -> 
     for (e, &(a, b)) in g.edges().iter().enumerate() {
         let (a, b) = (a as usize, b as usize);
         if !in1[a] && !in2[a] && in1[b] != in2[b] {
-            tests.extend(u.edge_tests(e).iter().copied().filter(|t| !exclude[t.index()]));
+            tests.extend(
+                u.edge_tests(e)
+                    .iter()
+                    .copied()
+                    .filter(|t| !exclude[t.index()]),
+            );
         }
     }
     tests.sort_unstable();
     tests.dedup();
-    tests.iter().map(|&t| spec.test(t).name().to_string()).collect()
+    tests
+        .iter()
+        .map(|&t| spec.test(t).name().to_string())
+        .collect()
 }
 
 fn set_words(g: &DiagGraph, s: &[NodeId]) -> String {
@@ -302,7 +311,13 @@ fn set_words(g: &DiagGraph, s: &[NodeId]) -> String {
     }
 }
 
-fn certificate(g: &DiagGraph, k: usize, w: &Witness, separating_tests: Vec<String>, what: &str) -> CertificateJson {
+fn certificate(
+    g: &DiagGraph,
+    k: usize,
+    w: &Witness,
+    separating_tests: Vec<String>,
+    what: &str,
+) -> CertificateJson {
     let mut explanation = format!(
         "{what} has kappa {k}: any {k} simultaneously faulty execution{} can be identified, but not every {}. \
          If {{{}}} were faulty, or alternatively {{{}}}, every test would report exactly the same outcomes: \
@@ -336,9 +351,21 @@ fn kappa_of(g: &DiagGraph) -> (usize, Witness) {
     match kappa::kappa(g) {
         Ok(r) => {
             let k = r.kappa.unwrap_or(0);
-            (k, r.witness.unwrap_or_else(|| Witness::from_set(g, &[NodeId(0)])))
+            (
+                k,
+                r.witness
+                    .unwrap_or_else(|| Witness::from_set(g, &[NodeId(0)])),
+            )
         }
-        Err(_) => (0, Witness { f1: vec![], f2: vec![], set: vec![], boundary: vec![] }),
+        Err(_) => (
+            0,
+            Witness {
+                f1: vec![],
+                f2: vec![],
+                set: vec![],
+                boundary: vec![],
+            },
+        ),
     }
 }
 
@@ -351,7 +378,10 @@ fn selection(spec: &Spec, selected: &[TestId]) -> Vec<bool> {
 }
 
 /// Builds the report. `progress` is told which step is running.
-pub fn build_report(input: &ReportInput<'_>, progress: &dyn Fn(&str)) -> Result<Evidence, ReportError> {
+pub fn build_report(
+    input: &ReportInput<'_>,
+    progress: &dyn Fn(&str),
+) -> Result<Evidence, ReportError> {
     let spec = input.spec;
     let mut timings: Vec<(String, f64)> = Vec::new();
     let t = Instant::now();
@@ -362,7 +392,13 @@ pub fn build_report(input: &ReportInput<'_>, progress: &dyn Fn(&str)) -> Result<
     progress("kappa of the full candidate set");
     let t = Instant::now();
     let (k_full, w_full) = kappa_of(g);
-    let full = certificate(g, k_full, &w_full, separating(&u, spec, &w_full, &vec![false; spec.tests().len()]), "The full candidate set");
+    let full = certificate(
+        g,
+        k_full,
+        &w_full,
+        separating(&u, spec, &w_full, &vec![false; spec.tests().len()]),
+        "The full candidate set",
+    );
     timings.push(("kappa_full_s".into(), t.elapsed().as_secs_f64()));
 
     progress("planning");
@@ -380,11 +416,21 @@ pub fn build_report(input: &ReportInput<'_>, progress: &dyn Fn(&str)) -> Result<
         cost: outcome.cost,
         lp_bound: outcome.lp_bound,
         kappa: outcome.kappa,
-        selected_tests: outcome.selected.iter().map(|&t| spec.test(t).name().to_string()).collect(),
+        selected_tests: outcome
+            .selected
+            .iter()
+            .map(|&t| spec.test(t).name().to_string())
+            .collect(),
         rounds: outcome.rounds,
         cuts: outcome.cuts,
         certificate: has_design.then(|| {
-            certificate(&design_graph, k_design, &w_design, separating(&u, spec, &w_design, &sel), "The chosen design")
+            certificate(
+                &design_graph,
+                k_design,
+                &w_design,
+                separating(&u, spec, &w_design, &sel),
+                "The chosen design",
+            )
         }),
     };
 
@@ -416,8 +462,12 @@ pub fn build_report(input: &ReportInput<'_>, progress: &dyn Fn(&str)) -> Result<
         // One fault count for the whole time curve: the design's kappa.
         let faults = k_design.max(1);
         for steps in 1..=last {
-            let Ok(s) = spec.with_window(Window::Steps(steps)) else { break };
-            let Ok(ui) = unroll(&s, &input.limits, input.spec_path) else { break };
+            let Ok(s) = spec.with_window(Window::Steps(steps)) else {
+                break;
+            };
+            let Ok(ui) = unroll(&s, &input.limits, input.spec_path) else {
+                break;
+            };
             if ui.graph().node_count() > 50_000 {
                 break;
             }
@@ -428,7 +478,12 @@ pub fn build_report(input: &ReportInput<'_>, progress: &dyn Fn(&str)) -> Result<
             } else {
                 (None, None)
             };
-            window_sweep.push(WindowPoint { steps, nodes: ui.graph().node_count(), kappa_full: kf, kappa_design: kd });
+            window_sweep.push(WindowPoint {
+                steps,
+                nodes: ui.graph().node_count(),
+                kappa_full: kf,
+                kappa_design: kd,
+            });
             if let Some(dg) = dg.filter(|d| d.node_count() > faults) {
                 let settings = SimSettings {
                     min_faults: faults,
@@ -441,7 +496,12 @@ pub fn build_report(input: &ReportInput<'_>, progress: &dyn Fn(&str)) -> Result<
                 };
                 let r = simulate(&dg, &settings, None, &|_| {})?;
                 if let Some(tm) = r.timing.first() {
-                    identification_time.push(TimePoint { steps, nodes: dg.node_count(), faults, median_us: tm.median_us });
+                    identification_time.push(TimePoint {
+                        steps,
+                        nodes: dg.node_count(),
+                        faults,
+                        median_us: tm.median_us,
+                    });
                 }
             }
         }
@@ -470,7 +530,13 @@ pub fn build_report(input: &ReportInput<'_>, progress: &dyn Fn(&str)) -> Result<
             .chain(&worst.rows)
             .filter(|r| r.faults <= k_design)
             .all(|r| r.exact == r.trials);
-        Some(ValidationJson { seed: input.seed, trials: input.trials, random: random.rows, worst: worst.rows, passed })
+        Some(ValidationJson {
+            seed: input.seed,
+            trials: input.trials,
+            random: random.rows,
+            worst: worst.rows,
+            passed,
+        })
     } else {
         None
     };
@@ -488,7 +554,11 @@ pub fn build_report(input: &ReportInput<'_>, progress: &dyn Fn(&str)) -> Result<
             .modules()
             .iter()
             .zip(&execs)
-            .map(|(m, &c)| ModuleRow { name: m.name().to_string(), rate_hz: m.rate_hz(), executions: c })
+            .map(|(m, &c)| ModuleRow {
+                name: m.name().to_string(),
+                rate_hz: m.rate_hz(),
+                executions: c,
+            })
             .collect(),
         tests: spec
             .tests()
@@ -496,8 +566,14 @@ pub fn build_report(input: &ReportInput<'_>, progress: &dyn Fn(&str)) -> Result<
             .enumerate()
             .map(|(i, t)| {
                 let modules = match t.direction() {
-                    Direction::OneWay { tester, tested } => format!("{} -> {}", spec.module(tester).name(), spec.module(tested).name()),
-                    Direction::Symmetric { a, b } => format!("{} <-> {}", spec.module(a).name(), spec.module(b).name()),
+                    Direction::OneWay { tester, tested } => format!(
+                        "{} -> {}",
+                        spec.module(tester).name(),
+                        spec.module(tested).name()
+                    ),
+                    Direction::Symmetric { a, b } => {
+                        format!("{} <-> {}", spec.module(a).name(), spec.module(b).name())
+                    }
                 };
                 TestRow {
                     name: t.name().to_string(),
@@ -532,7 +608,12 @@ pub fn build_report(input: &ReportInput<'_>, progress: &dyn Fn(&str)) -> Result<
     };
     let charts = charts(&json);
     let dot = design_dot(spec, &u, &sel, has_design.then_some(&w_design));
-    Ok(Evidence { json, charts, dot, outcome })
+    Ok(Evidence {
+        json,
+        charts,
+        dot,
+        outcome,
+    })
 }
 
 fn hex(bytes: &[u8]) -> String {
@@ -544,17 +625,30 @@ fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
     if !j.window_sweep.is_empty() {
         let mut series = vec![Series {
             label: "every candidate test".into(),
-            points: j.window_sweep.iter().map(|p| (p.steps as f64, p.kappa_full as f64)).collect(),
+            points: j
+                .window_sweep
+                .iter()
+                .map(|p| (p.steps as f64, p.kappa_full as f64))
+                .collect(),
             dashed: true,
         }];
         if j.window_sweep.iter().all(|p| p.kappa_design.is_some()) {
             series.push(Series {
                 label: "chosen design".into(),
-                points: j.window_sweep.iter().map(|p| (p.steps as f64, p.kappa_design.unwrap_or(0) as f64)).collect(),
+                points: j
+                    .window_sweep
+                    .iter()
+                    .map(|p| (p.steps as f64, p.kappa_design.unwrap_or(0) as f64))
+                    .collect(),
                 dashed: false,
             });
         }
-        let kmax = j.window_sweep.iter().map(|p| p.kappa_full).max().unwrap_or(1) as f64;
+        let kmax = j
+            .window_sweep
+            .iter()
+            .map(|p| p.kappa_full)
+            .max()
+            .unwrap_or(1) as f64;
         out.push((
             "kappa_vs_window".into(),
             Chart {
@@ -577,8 +671,20 @@ fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
                 x_label: "target kappa (faulty executions identifiable)".into(),
                 y_label: "cost of the test set (spec cost units)".into(),
                 series: vec![
-                    Series { label: "optimal design (MILP)".into(), points: j.pareto.iter().map(|p| (p.kappa as f64, p.cost)).collect(), dashed: false },
-                    Series { label: "LP lower bound".into(), points: j.pareto.iter().map(|p| (p.kappa as f64, p.lp_bound)).collect(), dashed: true },
+                    Series {
+                        label: "optimal design (MILP)".into(),
+                        points: j.pareto.iter().map(|p| (p.kappa as f64, p.cost)).collect(),
+                        dashed: false,
+                    },
+                    Series {
+                        label: "LP lower bound".into(),
+                        points: j
+                            .pareto
+                            .iter()
+                            .map(|p| (p.kappa as f64, p.lp_bound))
+                            .collect(),
+                        dashed: true,
+                    },
                 ],
                 integer_x: true,
                 integer_y: false,
@@ -589,7 +695,14 @@ fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
     }
     if let Some(v) = &j.validation {
         let pct = |rows: &[SimRow], f: fn(&SimRow) -> usize| -> Vec<(f64, f64)> {
-            rows.iter().map(|r| (r.faults as f64, 100.0 * f(r) as f64 / r.trials.max(1) as f64)).collect()
+            rows.iter()
+                .map(|r| {
+                    (
+                        r.faults as f64,
+                        100.0 * f(r) as f64 / r.trials.max(1) as f64,
+                    )
+                })
+                .collect()
         };
         out.push((
             "identification_rates".into(),
@@ -598,11 +711,31 @@ fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
                 x_label: "number of faulty executions".into(),
                 y_label: "share of syndromes (%)".into(),
                 series: vec![
-                    Series { label: "exact, random adversary".into(), points: pct(&v.random, |r| r.exact), dashed: false },
-                    Series { label: "exact, worst-case adversary".into(), points: pct(&v.worst, |r| r.exact), dashed: false },
-                    Series { label: "ambiguous, worst-case".into(), points: pct(&v.worst, |r| r.ambiguous), dashed: true },
-                    Series { label: "wrong, worst-case".into(), points: pct(&v.worst, |r| r.wrong), dashed: true },
-                    Series { label: "detected, random adversary".into(), points: pct(&v.random, |r| r.detected), dashed: true },
+                    Series {
+                        label: "exact, random adversary".into(),
+                        points: pct(&v.random, |r| r.exact),
+                        dashed: false,
+                    },
+                    Series {
+                        label: "exact, worst-case adversary".into(),
+                        points: pct(&v.worst, |r| r.exact),
+                        dashed: false,
+                    },
+                    Series {
+                        label: "ambiguous, worst-case".into(),
+                        points: pct(&v.worst, |r| r.ambiguous),
+                        dashed: true,
+                    },
+                    Series {
+                        label: "wrong, worst-case".into(),
+                        points: pct(&v.worst, |r| r.wrong),
+                        dashed: true,
+                    },
+                    Series {
+                        label: "detected, random adversary".into(),
+                        points: pct(&v.random, |r| r.detected),
+                        dashed: true,
+                    },
                 ],
                 integer_x: true,
                 integer_y: false,
@@ -660,9 +793,17 @@ fn design_dot(spec: &Spec, u: &UnrolledGraph, sel: &[bool], w: Option<&Witness>)
     let mut s = String::new();
     let _ = writeln!(s, "digraph {} {{", q(spec.name()));
     let _ = writeln!(s, "  rankdir=LR;\n  node [shape=box, style=filled, fillcolor=white, fontname=\"Helvetica\"];\n  edge [fontname=\"Helvetica\", fontsize=9];");
-    let _ = writeln!(s, "  // Certificate: F1 only = salmon, F2 only = lightblue, both = plum.");
+    let _ = writeln!(
+        s,
+        "  // Certificate: F1 only = salmon, F2 only = lightblue, both = plum."
+    );
     for (mi, m) in spec.modules().iter().enumerate() {
-        let _ = writeln!(s, "  subgraph {} {{\n    label={};", q(&format!("cluster_{mi}")), q(m.name()));
+        let _ = writeln!(
+            s,
+            "  subgraph {} {{\n    label={};",
+            q(&format!("cluster_{mi}")),
+            q(m.name())
+        );
         for (i, n) in u.nodes().iter().enumerate() {
             if n.module.0 as usize == mi {
                 let fill = match cert[i] {
@@ -677,7 +818,12 @@ fn design_dot(spec: &Spec, u: &UnrolledGraph, sel: &[bool], w: Option<&Witness>)
         let _ = writeln!(s, "  }}");
     }
     for (e, &(a, b)) in g.edges().iter().enumerate() {
-        let tests: Vec<TestId> = u.edge_tests(e).iter().copied().filter(|t| sel[t.index()]).collect();
+        let tests: Vec<TestId> = u
+            .edge_tests(e)
+            .iter()
+            .copied()
+            .filter(|t| sel[t.index()])
+            .collect();
         let Some(first) = tests.first() else { continue };
         let color = spec
             .test(*first)
@@ -700,7 +846,10 @@ fn design_dot(spec: &Spec, u: &UnrolledGraph, sel: &[bool], w: Option<&Witness>)
 }
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> ReportError {
-    ReportError::Io { path: path.display().to_string(), message: e.to_string() }
+    ReportError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
 }
 
 /// Writes `report.html`, `report.md`, `report.json`, the plots (SVG and

@@ -67,7 +67,11 @@ fn register_font() {
     FONT.call_once(|| {
         // Both styles map to DejaVu Sans; failure leaves plotters' default,
         // which only matters for text metrics.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
         let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
     });
 }
@@ -84,7 +88,12 @@ pub struct PlotError {
 
 fn ranges(chart: &Chart) -> ((f64, f64), (f64, f64)) {
     let pts = chart.series.iter().flat_map(|s| s.points.iter());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for &(x, y) in pts {
         x0 = x0.min(x);
         x1 = x1.max(x);
@@ -100,20 +109,30 @@ fn ranges(chart: &Chart) -> ((f64, f64), (f64, f64)) {
     }
     let (y0, y1) = chart.y_range.unwrap_or_else(|| {
         let lo = y0.min(0.0);
-        let hi = if y1 - lo < 1e-9 { lo + 1.0 } else { y1 + (y1 - lo) * 0.08 };
+        let hi = if y1 - lo < 1e-9 {
+            lo + 1.0
+        } else {
+            y1 + (y1 - lo) * 0.08
+        };
         (lo, hi)
     });
     ((x0, x1), (y0, y1))
 }
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, chart: &Chart) -> Result<(), String>
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let ((x0, x1), (y0, y1)) = ranges(chart);
     let mut c = ChartBuilder::on(&root)
-        .caption(&chart.title, ("sans-serif", 26).into_font().style(FontStyle::Bold))
+        .caption(
+            &chart.title,
+            ("sans-serif", 26).into_font().style(FontStyle::Bold),
+        )
         .margin(18)
         .x_label_area_size(58)
         .y_label_area_size(78)
@@ -127,18 +146,24 @@ where
             format!("{x}")
         }
     };
-    let n_x = if integer_x { ((x1 - x0).round() as usize + 1).clamp(2, 12) } else { 8 };
+    let n_x = if integer_x {
+        ((x1 - x0).round() as usize + 1).clamp(2, 12)
+    } else {
+        8
+    };
     let integer_y = chart.integer_y;
     let y_fmt = move |y: &f64| {
-        if integer_y {
-            format!("{}", y.round() as i64)
-        } else if y.abs() >= 100.0 || y.fract() == 0.0 {
+        if integer_y || y.abs() >= 100.0 || y.fract() == 0.0 {
             format!("{}", y.round() as i64)
         } else {
             format!("{y:.1}")
         }
     };
-    let n_y = if integer_y { ((y1 - y0).round() as usize + 1).clamp(2, 12) } else { 10 };
+    let n_y = if integer_y {
+        ((y1 - y0).round() as usize + 1).clamp(2, 12)
+    } else {
+        10
+    };
     c.configure_mesh()
         .x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
@@ -162,10 +187,15 @@ where
             c.draw_series(LineSeries::new(points.clone(), style))
                 .map_err(|e| e.to_string())?
         };
-        anno.label(s.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3)));
-        c.draw_series(points.iter().map(|&(x, y)| Circle::new((x, y), 5, color.filled())))
-            .map_err(|e| e.to_string())?;
+        anno.label(s.label.clone()).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
+        });
+        c.draw_series(
+            points
+                .iter()
+                .map(|&(x, y)| Circle::new((x, y), 5, color.filled())),
+        )
+        .map_err(|e| e.to_string())?;
     }
     c.configure_series_labels()
         .label_font(("sans-serif", 17))
