@@ -3,9 +3,11 @@
 mod common;
 
 mod cli;
+mod determinism;
 mod families;
 mod identify_props;
 mod kappa_props;
 mod malformed;
+mod no_panic;
 mod plan_props;
 mod report;

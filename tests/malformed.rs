@@ -35,6 +35,13 @@ fn bad_inputs_exit_2_with_a_located_message() {
         let args: Vec<String> = match ext {
             "yaml" => vec!["check".into(), path.display().to_string()],
             "txt" => vec!["check".into(), "--graph".into(), path.display().to_string()],
+            "syn" => vec![
+                "identify".into(),
+                "--graph".into(),
+                "tests/data/ok/k5.txt".into(),
+                "--syndrome".into(),
+                path.display().to_string(),
+            ],
             _ => continue,
         };
         let want = expectation(&path);
@@ -54,5 +61,134 @@ fn bad_inputs_exit_2_with_a_located_message() {
         );
         checked += 1;
     }
-    assert!(checked >= 20, "only {checked} bad inputs");
+    assert!(checked >= 40, "only {checked} bad inputs");
+}
+
+#[test]
+fn the_good_syndrome_of_the_corpus_is_accepted() {
+    bin()
+        .args([
+            "identify",
+            "--graph",
+            "tests/data/ok/k5.txt",
+            "--syndrome",
+            "tests/data/ok/k5-p1-faulty.syn",
+        ])
+        .assert()
+        .success()
+        .stdout(predicates::str::contains("faulty: p1"));
+}
+
+/// Inputs too large to commit, generated here: a 50 MB line in each format,
+/// and graphs beyond the limits given on the command line.
+#[test]
+fn huge_generated_inputs_are_refused_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let long = "x".repeat(50 * 1024 * 1024);
+    let cases: Vec<(&str, String, Vec<&str>, &str)> = vec![
+        (
+            "line.yaml",
+            format!("name: {long}\nmodules:\n  - {{ name: a }}\n"),
+            vec!["check"],
+            "contains",
+        ),
+        (
+            "line.txt",
+            format!("a {long} c\n"),
+            vec!["check", "--graph"],
+            "third token",
+        ),
+        (
+            "line2.txt",
+            format!("{long} b\n{long}x c d\n"),
+            vec!["check", "--graph"],
+            "third token",
+        ),
+    ];
+    for (name, text, args, _want) in &cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let mut a: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+        a.push(p.display().to_string());
+        let out = bin().args(&a).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        if name.ends_with(".yaml") {
+            // A 50 MB name is valid YAML; what matters is no panic and a
+            // short message if rejected.
+            assert!(
+                out.status.code() == Some(0) || out.status.code() == Some(2),
+                "{name}: {stderr}"
+            );
+        } else {
+            assert_eq!(out.status.code(), Some(2), "{name}");
+        }
+        assert!(!stderr.contains("panicked"));
+        assert!(
+            stderr.len() < 4000,
+            "{name}: the message must fit a screen, got {} bytes",
+            stderr.len()
+        );
+    }
+    // Limits from the command line.
+    let p = dir.path().join("ring.txt");
+    let ring: String = (0..1000)
+        .map(|i| format!("n{i} n{}\n", (i + 1) % 1000))
+        .collect();
+    std::fs::write(&p, ring).unwrap();
+    bin()
+        .args([
+            "check",
+            "--graph",
+            p.to_str().unwrap(),
+            "--max-nodes",
+            "100",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("--max-nodes"));
+    bin()
+        .args(["check", "--graph", p.to_str().unwrap(), "--max-edges", "10"])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("--max-edges"));
+    bin()
+        .args(["check", "specs/av-stack.yaml", "--steps", "1000000"])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("--max-nodes"));
+    bin()
+        .args([
+            "kappa",
+            "--graph",
+            p.to_str().unwrap(),
+            "--method",
+            "hakimi",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("at most 64 nodes"));
+}
+
+/// Valid but hostile: cycles of lagged tests, a module testing itself at
+/// every lag, a window of one execution. They must simply work.
+#[test]
+fn hostile_but_valid_specs_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let specs = [
+        "name: cycle\nwindow: { steps: 4 }\nmodules:\n  - { name: a, rate_hz: 10 }\n  - { name: b, rate_hz: 10 }\n  - { name: c, rate_hz: 10 }\ntests:\n  - { name: ab, tester: a, tested: b, lag: 1 }\n  - { name: bc, tester: b, tested: c, lag: 1 }\n  - { name: ca, tester: c, tested: a, lag: 1 }\n",
+        "name: lags\nwindow: { steps: 6 }\nmodules:\n  - { name: a, rate_hz: 10 }\ntests:\n  - { name: l1, between: [a, a], lag: 1 }\n  - { name: l2, between: [a, a], lag: 2 }\n  - { name: l9, between: [a, a], lag: 9 }\n",
+        "name: tiny\nwindow: { seconds: 0.001 }\nmodules:\n  - { name: a, rate_hz: 10 }\n",
+    ];
+    for (i, s) in specs.iter().enumerate() {
+        let p = dir.path().join(format!("s{i}.yaml"));
+        std::fs::write(&p, s).unwrap();
+        let ps = p.to_str().unwrap();
+        bin().args(["check", ps]).assert().success();
+        bin().args(["kappa", ps]).assert().success();
+        let out = bin()
+            .args([ps, "--target-kappa", "1", "--no-validate"])
+            .output()
+            .unwrap();
+        assert!(matches!(out.status.code(), Some(0) | Some(1)), "{s}");
+    }
 }

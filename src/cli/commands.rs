@@ -467,6 +467,9 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         } else {
             print!("{}", report::plan::pareto_text(&doc));
         }
+        if rows.iter().any(|r| r.solver_error.is_some()) {
+            return Ok(super::EXIT_INTERNAL);
+        }
         let all_optimal = rows.iter().all(|r| r.status == PlanStatus::Optimal);
         return Ok(if all_optimal { 0 } else { EXIT_NEGATIVE });
     }
@@ -526,10 +529,19 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             print!("{t}");
         }
     }
-    Ok(match outcome.status {
+    Ok(plan_exit_code(&outcome))
+}
+
+/// 0 optimal, 1 unreachable or time limit, 3 when a solver failed (the
+/// result, if any, has been printed).
+fn plan_exit_code(o: &crate::plan::PlanOutcome) -> u8 {
+    if o.solver_error.is_some() {
+        return super::EXIT_INTERNAL;
+    }
+    match o.status {
         PlanStatus::Optimal => 0,
         _ => EXIT_NEGATIVE,
-    })
+    }
 }
 
 fn settings_solver_name(s: SolverArg) -> &'static str {
@@ -546,7 +558,7 @@ fn plan_settings(a: &PlanArgs, spec: &Spec) -> Result<PlanSettings, CliError> {
             .map(|n| spec.resolve_test(n, flag).map_err(CliError::from))
             .collect()
     };
-    Ok(PlanSettings::new()
+    let mut s = PlanSettings::new()
         .with_solver(match a.solver {
             SolverArg::Highs => SolverChoice::Highs,
             SolverArg::Cbc => SolverChoice::Cbc,
@@ -554,7 +566,14 @@ fn plan_settings(a: &PlanArgs, spec: &Spec) -> Result<PlanSettings, CliError> {
         .with_time_limit(a.time_limit)
         .with_exclude(resolve(&a.exclude, "--exclude")?)
         .with_require(resolve(&a.require, "--require")?)
-        .with_verbose(a.verbose && !a.json))
+        .with_verbose(a.verbose && !a.json);
+    if let Some(f) = a.inject_fault {
+        s = s.with_injected_fault(match f {
+            super::FaultArg::Milp => crate::plan::settings::InjectedFault::Milp,
+            super::FaultArg::Lp => crate::plan::settings::InjectedFault::Lp,
+        });
+    }
+    Ok(s)
 }
 
 /// `persys-plan report SPEC --target-kappa K --out DIR` (and `--report DIR`).
@@ -634,8 +653,5 @@ pub(crate) fn report(a: &PlanArgs, dir: &std::path::Path) -> Result<u8, CliError
             )));
         }
     }
-    Ok(match ev.outcome.status {
-        PlanStatus::Optimal => 0,
-        _ => EXIT_NEGATIVE,
-    })
+    Ok(plan_exit_code(&ev.outcome))
 }

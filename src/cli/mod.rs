@@ -101,9 +101,18 @@ struct PlanArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Simulate a solver failure (for testing the failure paths).
+    #[arg(long, value_enum, hide = true)]
+    inject_fault: Option<FaultArg>,
     /// Also write the evidence report into DIR (with --target-kappa).
     #[arg(long, value_name = "DIR")]
     report: Option<PathBuf>,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum FaultArg {
+    Milp,
+    Lp,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

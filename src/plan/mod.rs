@@ -78,6 +78,8 @@ pub enum PlanStatus {
     Unreachable,
     /// The time limit struck before optimality was proven.
     TimeLimit,
+    /// The MILP solver failed; the best design found so far is reported.
+    SolverError,
 }
 
 impl PlanStatus {
@@ -87,6 +89,7 @@ impl PlanStatus {
             PlanStatus::Optimal => "optimal",
             PlanStatus::Unreachable => "unreachable",
             PlanStatus::TimeLimit => "time_limit",
+            PlanStatus::SolverError => "solver_error",
         }
     }
 }
@@ -132,6 +135,9 @@ pub struct PlanOutcome {
     pub rounds: usize,
     /// Distinguishability cuts added in this run.
     pub cuts: usize,
+    /// A solver failure that did not prevent an answer (a MILP error with a
+    /// fallback design, or an LP bound that could not be computed).
+    pub solver_error: Option<String>,
     /// Times.
     pub timing: PlanTiming,
 }
@@ -289,6 +295,7 @@ impl<'a> Planner<'a> {
                 unreachable_witness: Some(w),
                 rounds: 0,
                 cuts: 0,
+                solver_error: None,
                 timing,
             });
         }
@@ -299,6 +306,7 @@ impl<'a> Planner<'a> {
         let mut rounds = 0;
         let status;
         let chosen: Vec<bool>;
+        let mut solver_error = None;
         loop {
             rounds += 1;
             let remaining = self.settings.time_limit_s - start.elapsed().as_secs_f64();
@@ -308,13 +316,18 @@ impl<'a> Planner<'a> {
                 break;
             }
             let tm = Instant::now();
-            let out = model::solve_milp(
-                &self.rows,
-                target,
-                self.settings.solver,
-                remaining,
-                self.settings.verbose,
-            );
+            let out = match self.settings.fault {
+                Some(settings::InjectedFault::Milp) => {
+                    MilpOutcome::Error("injected MILP failure".into())
+                }
+                _ => model::solve_milp(
+                    &self.rows,
+                    target,
+                    self.settings.solver,
+                    remaining,
+                    self.settings.verbose,
+                ),
+            };
             timing.milp_s += tm.elapsed().as_secs_f64();
             let (sel, proven) = match out {
                 MilpOutcome::Optimal(sel) => (sel, true),
@@ -331,10 +344,12 @@ impl<'a> Planner<'a> {
                     })
                 }
                 MilpOutcome::Error(message) => {
-                    return Err(PlanError::Solver {
-                        solver: self.settings.solver.as_str(),
-                        message,
-                    })
+                    // Keep the greedy design (it reaches the target) so the
+                    // user still gets an answer, marked as a solver failure.
+                    status = PlanStatus::SolverError;
+                    solver_error = Some(format!("{}: {message}", self.settings.solver.as_str()));
+                    chosen = incumbent.clone();
+                    break;
                 }
             };
             let tk = Instant::now();
@@ -375,12 +390,23 @@ impl<'a> Planner<'a> {
         let chosen = self.prune_free_tests(chosen, target);
         timing.kappa_s += tk.elapsed().as_secs_f64();
         let tl = Instant::now();
-        let lp_bound = model::solve_lp(&self.rows, target)
-            .map(|v| (v * 1e6).round() / 1e6)
-            .map_err(|message| PlanError::Solver {
-                solver: "clarabel",
-                message,
-            })?;
+        let lp = match self.settings.fault {
+            Some(settings::InjectedFault::Lp) => Err("injected LP failure".to_string()),
+            _ => model::solve_lp(&self.rows, target),
+        };
+        let lp_bound = match lp {
+            Ok(v) => Some((v * 1e6).round() / 1e6),
+            Err(message) => {
+                let msg = format!("clarabel (LP bound): {message}");
+                solver_error = Some(match solver_error {
+                    Some(prev) => format!("{prev}; {msg}"),
+                    None => msg,
+                });
+                // The design keeps its status (the MILP proof does not need
+                // the bound); only the bound is missing.
+                None
+            }
+        };
         timing.lp_s = tl.elapsed().as_secs_f64();
         let tk = Instant::now();
         let design = self.unrolled.design_graph(&chosen);
@@ -392,13 +418,14 @@ impl<'a> Planner<'a> {
             target,
             cost: Some(self.selection_cost(&chosen)),
             selected: Self::ids(&chosen),
-            lp_bound: Some(lp_bound),
+            lp_bound,
             kappa: Some(k),
             design_witness: Some(w),
             max_reachable: None,
             unreachable_witness: None,
             rounds,
             cuts: self.rows.cuts_for(target) - cuts_before,
+            solver_error,
             timing,
         })
     }

@@ -34,6 +34,17 @@ pub struct PlanSettings {
     pub(crate) require: Vec<TestId>,
     pub(crate) max_cuts_per_round: usize,
     pub(crate) verbose: bool,
+    pub(crate) fault: Option<InjectedFault>,
+}
+
+/// A solver failure to simulate, for testing the failure paths.
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InjectedFault {
+    /// Every MILP solve fails.
+    Milp,
+    /// The LP bound fails.
+    Lp,
 }
 
 impl Default for PlanSettings {
@@ -45,6 +56,7 @@ impl Default for PlanSettings {
             require: Vec::new(),
             max_cuts_per_round: 64,
             verbose: false,
+            fault: None,
         }
     }
 }
@@ -80,6 +92,12 @@ impl PlanSettings {
     /// How many distinct violated sets become cuts per round (at least 1).
     pub fn with_max_cuts_per_round(mut self, n: usize) -> Self {
         self.max_cuts_per_round = n.max(1);
+        self
+    }
+    /// Makes the solvers fail on purpose (tests of the failure paths).
+    #[doc(hidden)]
+    pub fn with_injected_fault(mut self, fault: InjectedFault) -> Self {
+        self.fault = Some(fault);
         self
     }
     /// Sends the MILP solver's log to stderr.

@@ -53,6 +53,8 @@ pub struct PlanJson {
     pub candidate_edges: usize,
     /// MILP solver.
     pub solver: &'static str,
+    /// A solver failure, when one happened (the exit code is then 3).
+    pub solver_error: Option<String>,
     /// Synthetic-syndrome validation of the design (unless skipped).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub validation: Option<serde_json::Value>,
@@ -101,6 +103,7 @@ pub fn plan_json(
         nodes: g.node_count(),
         candidate_edges: g.edge_count(),
         solver,
+        solver_error: o.solver_error.clone(),
         validation: None,
         timing: o.timing,
     }
@@ -156,11 +159,11 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: &str) 
                 );
             }
         }
-        PlanStatus::Optimal | PlanStatus::TimeLimit => {
-            let status = if o.status == PlanStatus::Optimal {
-                "optimal (proven)"
-            } else {
-                "TIME LIMIT: best design found, optimality not proven"
+        PlanStatus::Optimal | PlanStatus::TimeLimit | PlanStatus::SolverError => {
+            let status = match o.status {
+                PlanStatus::Optimal => "optimal (proven)",
+                PlanStatus::TimeLimit => "TIME LIMIT: best design found, optimality not proven",
+                _ => "SOLVER ERROR: best design found, optimality not proven",
             };
             let _ = writeln!(s, "status: {status}");
             let _ = writeln!(
@@ -201,6 +204,9 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: &str) 
                 let _ = writeln!(s, "  F2 = {}", set_text(g, &wit.f2, 16));
             }
         }
+    }
+    if let Some(e) = &o.solver_error {
+        let _ = writeln!(s, "\nsolver failure: {e}");
     }
     let t = &o.timing;
     let _ = writeln!(

@@ -89,6 +89,11 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<RawSpec, InputError> {
         // The plain message repeats the location; keep the first line only,
         // since we print the location ourselves.
         let first = plain.lines().next().unwrap_or("invalid YAML");
+        // serde-saphyr's advice names its Rust API, which users cannot set.
+        let first = first
+            .split(", set DuplicateKeyPolicy")
+            .next()
+            .unwrap_or(first);
         let message = match first.rfind(" at line ") {
             Some(p) if p > 0 => first[..p].to_string(),
             _ => first.to_string(),
@@ -99,7 +104,9 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<RawSpec, InputError> {
             }
             _ => InputError::whole(origin, message),
         };
-        let hint = if plain.contains("unknown field") {
+        let hint = if plain.contains("duplicate mapping key") {
+            "each key may appear once in an entry; remove the repeated one"
+        } else if plain.contains("unknown field") {
             "remove the field or fix its spelling; the fields each entry accepts are listed in README.md"
         } else if plain.contains("missing field") {
             "add the field; README.md shows a complete example spec"

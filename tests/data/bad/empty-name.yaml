@@ -1,0 +1,4 @@
+# expect: the spec's `name` is empty
+name: ""
+modules:
+  - { name: a }

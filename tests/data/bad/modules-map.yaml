@@ -1,0 +1,4 @@
+# expect: :4:
+name: x
+modules:
+  a: { rate_hz: 10 }

@@ -1,0 +1,2 @@
+# expect: not valid UTF-8
+name: Ã(

@@ -1,0 +1,8 @@
+# expect: :8:
+name: x
+window: { steps: 1 }
+modules:
+  - { name: a, rate_hz: 10 }
+  - { name: b, rate_hz: 10 }
+tests:
+  - { name: t, between: [a, b], required: maybe }

@@ -1,0 +1,4 @@
+# expect: :4:
+name: x
+modules:
+	- { name: a }

@@ -1,0 +1,5 @@
+# expect: :5:
+name: x
+modules:
+  - { name: a }
+tests: 7

@@ -1,0 +1,5 @@
+# expect: positive, finite number of seconds
+name: x
+window: { seconds: 0 }
+modules:
+  - { name: a, rate_hz: 10 }

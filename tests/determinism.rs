@@ -1,0 +1,117 @@
+//! Every command's JSON is byte-identical across runs and thread counts,
+//! outside the fields grouped under `timing` (and the report's
+//! `reproducibility` section).
+
+use serde_json::Value;
+
+use crate::cli::bin;
+
+fn strip(mut v: Value) -> Value {
+    if let Some(o) = v.as_object_mut() {
+        o.remove("timing");
+        o.remove("reproducibility");
+        for (_, child) in o.iter_mut() {
+            *child = strip(child.take());
+        }
+    } else if let Some(a) = v.as_array_mut() {
+        for child in a.iter_mut() {
+            *child = strip(child.take());
+        }
+    }
+    v
+}
+
+fn run(args: &[&str], threads: &str) -> String {
+    let out = bin()
+        .env("RAYON_NUM_THREADS", threads)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        matches!(out.status.code(), Some(0) | Some(1)),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{args:?}: {e}"));
+    serde_json::to_string(&strip(v)).unwrap()
+}
+
+#[test]
+fn every_command_is_deterministic() {
+    let mut cases: Vec<Vec<&str>> = Vec::new();
+    for spec in [
+        "specs/apollo-obstacles.yaml",
+        "specs/apollo-localization.yaml",
+        "specs/d13-seven-units.yaml",
+        "specs/av-stack.yaml",
+    ] {
+        cases.push(vec!["check", spec, "--json"]);
+        cases.push(vec!["unroll", spec, "--format", "json"]);
+        cases.push(vec!["kappa", spec, "--json", "--show-syndrome"]);
+        cases.push(vec!["kappa", spec, "--json", "--method", "bounds"]);
+        cases.push(vec![
+            spec,
+            "--target-kappa",
+            "2",
+            "--json",
+            "--validate-trials",
+            "200",
+        ]);
+        cases.push(vec![spec, "--pareto", "--json"]);
+        cases.push(vec![spec, "--budget", "20", "--json", "--no-validate"]);
+        cases.push(vec![
+            "simulate",
+            spec,
+            "--trials",
+            "100",
+            "--seed",
+            "3",
+            "--adversary",
+            "worst",
+            "--json",
+        ]);
+    }
+    cases.push(vec![
+        "kappa",
+        "specs/apollo-obstacles.yaml",
+        "--sweep-steps",
+        "1..4",
+        "--json",
+    ]);
+    cases.push(vec![
+        "kappa",
+        "specs/d13-seven-units.yaml",
+        "--method",
+        "hakimi",
+        "--json",
+    ]);
+    cases.push(vec![
+        "identify",
+        "--graph",
+        "tests/data/ok/k5.txt",
+        "--syndrome",
+        "tests/data/ok/k5-p1-faulty.syn",
+        "--json",
+    ]);
+    for args in &cases {
+        let a = run(args, "1");
+        let b = run(args, "2");
+        assert_eq!(a, b, "{args:?} differs between 1 and 2 threads");
+        assert_eq!(b, run(args, "2"), "{args:?} differs between runs");
+    }
+}
+
+#[test]
+fn gen_is_deterministic() {
+    let out = |seed: &str| {
+        bin()
+            .args([
+                "gen", "random", "--nodes", "20", "--kappa", "4", "--seed", seed,
+            ])
+            .output()
+            .unwrap()
+            .stdout
+    };
+    assert_eq!(out("5"), out("5"));
+    assert_ne!(out("5"), out("6"));
+}
