@@ -49,6 +49,11 @@ fn main() {
             spec.name(),
             out.max_reachable.unwrap_or(0)
         ),
-        PlanStatus::TimeLimit => println!("time limit: best design costs {:?}", out.cost),
+        PlanStatus::TimeLimit | PlanStatus::SolverError => println!(
+            "{}: best design found costs {:?} (optimality not proven: {})",
+            spec.name(),
+            out.cost,
+            out.solver_error.as_deref().unwrap_or("time limit")
+        ),
     }
 }
