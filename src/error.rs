@@ -127,7 +127,8 @@ impl InputError {
         )
     }
 
-    /// An explicit size limit would be exceeded.
+    /// An explicit size limit would be exceeded. `flag` is the option that
+    /// raises it (starting with `--`) or, for fixed limits, advice.
     pub fn limit(
         origin: &str,
         what: &'static str,
@@ -141,13 +142,15 @@ impl InputError {
                 what,
                 requested,
                 limit,
-                flag: Some(flag),
+                flag: flag.starts_with("--").then_some(flag),
             },
             format!("the input needs {requested} {what}, more than the limit of {limit}"),
         )
-        .with_hint(format!(
-            "shorten the window or the rates, or raise the limit with {flag} {requested}"
-        ))
+        .with_hint(if flag.starts_with("--") {
+            format!("raise the limit with {flag} {requested}, or make the input smaller")
+        } else {
+            flag.to_string()
+        })
     }
 
     /// Attaches a hint.

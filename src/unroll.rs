@@ -180,13 +180,17 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
         }
         total += c;
         if total > limits.max_nodes as f64 {
+            let requested = total.min(u128::MAX as f64) as u128;
             return Err(InputError::limit(
                 origin,
                 "nodes",
-                total.min(u128::MAX as f64) as u128,
+                requested,
                 limits.max_nodes as u128,
                 "--max-nodes",
-            ));
+            )
+            .with_hint(format!(
+                "shorten the window (--steps) or lower the rates, or raise the limit with --max-nodes {requested}"
+            )));
         }
         counts.push(c as u64);
     }
@@ -222,7 +226,10 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
             edge_bound,
             limits.max_edges as u128,
             "--max-edges",
-        ));
+        )
+        .with_hint(format!(
+            "shorten the window (--steps), or raise the limit with --max-edges {edge_bound}"
+        )));
     }
 
     let mut names = Vec::with_capacity(total as usize);

@@ -467,7 +467,15 @@ fn gen_produces_graphs_of_the_requested_kappa() {
 fn solver_failures_exit_3_and_still_show_the_design() {
     for fault in ["milp", "lp"] {
         let out = bin()
-            .args(["specs/av-stack.yaml", "--target-kappa", "2", "--no-validate", "--json", "--inject-fault", fault])
+            .args([
+                "specs/av-stack.yaml",
+                "--target-kappa",
+                "2",
+                "--no-validate",
+                "--json",
+                "--inject-fault",
+                fault,
+            ])
             .output()
             .unwrap();
         assert_eq!(out.status.code(), Some(3), "{fault}");
@@ -476,8 +484,27 @@ fn solver_failures_exit_3_and_still_show_the_design() {
         assert!(v["kappa"].as_u64().unwrap() >= 2);
         assert!(!v["selected_tests"].as_array().unwrap().is_empty());
     }
-    let out = bin().args(["specs/av-stack.yaml", "--target-kappa", "2", "--no-validate", "--time-limit", "0.000000001"]).output().unwrap();
+    let out = bin()
+        .args([
+            "specs/av-stack.yaml",
+            "--target-kappa",
+            "2",
+            "--no-validate",
+            "--time-limit",
+            "0.000000001",
+        ])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stdout).contains("TIME LIMIT"));
-    bin().args(["specs/av-stack.yaml", "--target-kappa", "2", "--time-limit", "-1"]).assert().code(2);
+    bin()
+        .args([
+            "specs/av-stack.yaml",
+            "--target-kappa",
+            "2",
+            "--time-limit",
+            "-1",
+        ])
+        .assert()
+        .code(2);
 }

@@ -216,22 +216,39 @@ fn solver_faults_keep_a_verified_partial_result() {
     use persys_plan::plan::settings::InjectedFault;
     let spec = Spec::from_path(std::path::Path::new("specs/av-stack.yaml")).unwrap();
     let u = unroll(&spec, &Limits::default(), "x").unwrap();
-    let milp = Planner::new(&spec, &u, &PlanSettings::new().with_injected_fault(InjectedFault::Milp))
-        .unwrap()
-        .plan(2)
-        .unwrap();
+    let milp = Planner::new(
+        &spec,
+        &u,
+        &PlanSettings::new().with_injected_fault(InjectedFault::Milp),
+    )
+    .unwrap()
+    .plan(2)
+    .unwrap();
     assert_eq!(milp.status, PlanStatus::SolverError);
     assert!(milp.solver_error.as_deref().unwrap().contains("injected"));
-    assert!(milp.kappa.unwrap() >= 2, "the fallback design still reaches the target");
-    let lp = Planner::new(&spec, &u, &PlanSettings::new().with_injected_fault(InjectedFault::Lp))
+    assert!(
+        milp.kappa.unwrap() >= 2,
+        "the fallback design still reaches the target"
+    );
+    let lp = Planner::new(
+        &spec,
+        &u,
+        &PlanSettings::new().with_injected_fault(InjectedFault::Lp),
+    )
+    .unwrap()
+    .plan(2)
+    .unwrap();
+    assert_eq!(lp.status, PlanStatus::Optimal);
+    assert_eq!(lp.lp_bound, None);
+    let ok = Planner::new(&spec, &u, &PlanSettings::new())
         .unwrap()
         .plan(2)
         .unwrap();
-    assert_eq!(lp.status, PlanStatus::Optimal);
-    assert_eq!(lp.lp_bound, None);
-    let ok = Planner::new(&spec, &u, &PlanSettings::new()).unwrap().plan(2).unwrap();
     assert_eq!(lp.cost, ok.cost);
-    let timed = Planner::new(&spec, &u, &PlanSettings::new().with_time_limit(1e-9)).unwrap().plan(2).unwrap();
+    let timed = Planner::new(&spec, &u, &PlanSettings::new().with_time_limit(1e-9))
+        .unwrap()
+        .plan(2)
+        .unwrap();
     assert_eq!(timed.status, PlanStatus::TimeLimit);
     assert!(timed.kappa.unwrap() >= 2);
     assert!(timed.cost.unwrap() >= ok.cost.unwrap());

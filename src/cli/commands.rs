@@ -342,7 +342,7 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
                 "window lengths",
                 (hi - lo + 1) as u128,
                 MAX_SWEEP as u128,
-                "(none; sweep in pieces)",
+                "sweep in several smaller ranges",
             )
             .into());
         }
@@ -457,9 +457,26 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     let solver = settings_solver_name(a.solver);
     let mut planner = Planner::new(&spec, &unrolled, &settings).map_err(plan_error)?;
     if a.pareto {
+        use std::io::IsTerminal;
         let start = Instant::now();
-        let rows = planner.pareto().map_err(plan_error)?;
         let (kmax, _) = planner.max_kappa();
+        let bar = if a.quiet || !std::io::stderr().is_terminal() {
+            indicatif::ProgressBar::hidden()
+        } else {
+            let b = indicatif::ProgressBar::new(kmax as u64 + 1);
+            if let Ok(style) =
+                indicatif::ProgressStyle::with_template("Pareto sweep [{bar:30}] kappa {pos}/{len}")
+            {
+                b.set_style(style);
+            }
+            b
+        };
+        let mut rows = Vec::with_capacity(kmax + 1);
+        for k in 0..=kmax {
+            rows.push(planner.plan(k).map_err(plan_error)?);
+            bar.inc(1);
+        }
+        bar.finish_and_clear();
         let doc =
             report::plan::pareto_json(&spec, &rows, kmax, solver, start.elapsed().as_secs_f64());
         if a.json {

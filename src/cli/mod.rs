@@ -159,6 +159,9 @@ enum Command {
     Gen {
         #[command(subcommand)]
         family: GenFamily,
+        /// Print the graph as one JSON document (`{"comment", "nodes", "edges"}`).
+        #[arg(long, global = true)]
+        json: bool,
     },
     /// Write the evidence report (HTML, Markdown, JSON, plots, DOT).
     #[command(
@@ -178,6 +181,9 @@ enum Command {
 #[derive(Subcommand, Debug)]
 enum GenFamily {
     /// A random digraph with exactly the given kappa.
+    #[command(
+        after_help = "Example:\n  persys-plan gen random --nodes 15 --kappa 5 --seed 1 > g15.txt"
+    )]
     Random {
         /// Number of nodes.
         #[arg(long)]
@@ -190,12 +196,16 @@ enum GenFamily {
         seed: u64,
     },
     /// The hypercube Q_d, every link tested both ways.
+    #[command(
+        after_help = "Example:\n  persys-plan gen hypercube --dim 4 | persys-plan kappa --graph /dev/stdin"
+    )]
     Hypercube {
-        /// Dimension (2^d nodes).
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=20))]
+        /// Dimension (2^d nodes, at most 16).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16))]
         dim: u32,
     },
     /// Preparata's D_{1,t}: unit i tests units i+1..i+t (mod n).
+    #[command(after_help = "Example:\n  persys-plan gen d1t --nodes 7 --t 3")]
     D1t {
         /// Number of units.
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
@@ -205,6 +215,7 @@ enum GenFamily {
         t: usize,
     },
     /// The complete digraph K_n.
+    #[command(after_help = "Example:\n  persys-plan gen complete --nodes 9")]
     Complete {
         /// Number of nodes.
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=3000))]
@@ -426,7 +437,7 @@ pub fn run() -> ExitCode {
         Some(Command::Kappa(a)) => commands::kappa(&a),
         Some(Command::Identify(a)) => runtime::identify(&a),
         Some(Command::Simulate(a)) => runtime::simulate(&a),
-        Some(Command::Gen { family }) => runtime::gen(&family),
+        Some(Command::Gen { family, json }) => runtime::gen(&family, json),
         Some(Command::Report(a)) => commands::report(&a.plan, &a.out),
         Some(Command::Completions { shell }) => {
             use clap::CommandFactory;

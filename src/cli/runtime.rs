@@ -284,7 +284,7 @@ pub(crate) fn simulate(a: &SimulateArgs) -> Result<u8, CliError> {
             "syndromes",
             (hi - lo + 1) as u128 * a.trials as u128,
             MAX_TRIALS,
-            "(none; split the run)",
+            "lower --trials or narrow --faults",
         )
         .into());
     }
@@ -396,7 +396,7 @@ pub(crate) fn sim_text(
     s
 }
 
-pub(crate) fn gen(family: &GenFamily) -> Result<u8, CliError> {
+pub(crate) fn gen(family: &GenFamily, json: bool) -> Result<u8, CliError> {
     let (g, comment) = match *family {
         GenFamily::Random { nodes, kappa, seed } => (
             gen::random_with_kappa(nodes, kappa, seed).map_err(|e| CliError::from(InputError::whole("gen random", e.to_string())))?,
@@ -407,11 +407,35 @@ pub(crate) fn gen(family: &GenFamily) -> Result<u8, CliError> {
             if t as u64 >= nodes {
                 return Err(InputError::whole("gen d1t", format!("t = {t} must be below the number of units ({nodes})")).into());
             }
+            let edges = nodes as u128 * t as u128;
+            let max = crate::limits::Limits::DEFAULT_MAX_EDGES as u128;
+            if edges > max {
+                return Err(InputError::limit("gen d1t", "edges", edges, max, "lower --nodes or --t").into());
+            }
             (gen::d1t(nodes as usize, t), format!("Preparata D_1,{t} on {nodes} units (persys-plan gen)"))
         }
         GenFamily::Complete { nodes } => (gen::complete(nodes as usize), format!("complete digraph K_{nodes} (persys-plan gen)")),
     };
-    print!("{}", gen::edge_list(&g, &comment));
+    if json {
+        #[derive(Serialize)]
+        struct GraphJson<'a> {
+            comment: &'a str,
+            nodes: &'a [String],
+            edges: Vec<[&'a str; 2]>,
+        }
+        let names = g.names();
+        print_json(&GraphJson {
+            comment: &comment,
+            nodes: names,
+            edges: g
+                .edges()
+                .iter()
+                .map(|&(u, v)| [names[u as usize].as_str(), names[v as usize].as_str()])
+                .collect(),
+        })?;
+    } else {
+        print!("{}", gen::edge_list(&g, &comment));
+    }
     Ok(0)
 }
 

@@ -446,7 +446,7 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
             "candidate tests",
             tests.len() as u128,
             u16::MAX as u128,
-            "(none; split the spec)",
+            "split the spec into parts",
         ));
     }
     Ok(Spec {
