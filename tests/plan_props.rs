@@ -253,3 +253,33 @@ fn solver_faults_keep_a_verified_partial_result() {
     assert!(timed.kappa.unwrap() >= 2);
     assert!(timed.cost.unwrap() >= ok.cost.unwrap());
 }
+
+/// CBC (cargo feature `cbc`) gives the same optimal costs as HiGHS.
+#[cfg(feature = "cbc")]
+#[test]
+fn cbc_agrees_with_highs() {
+    use persys_plan::plan::SolverChoice;
+    for path in [
+        "specs/apollo-obstacles.yaml",
+        "specs/av-stack.yaml",
+        "specs/d13-seven-units.yaml",
+    ] {
+        let spec = Spec::from_path(std::path::Path::new(path)).unwrap();
+        let u = unroll(&spec, &Limits::default(), path).unwrap();
+        let h = Planner::new(&spec, &u, &PlanSettings::new())
+            .unwrap()
+            .pareto()
+            .unwrap();
+        let c = Planner::new(
+            &spec,
+            &u,
+            &PlanSettings::new().with_solver(SolverChoice::Cbc),
+        )
+        .unwrap()
+        .pareto()
+        .unwrap();
+        let costs =
+            |r: &[persys_plan::plan::PlanOutcome]| r.iter().map(|o| o.cost).collect::<Vec<_>>();
+        assert_eq!(costs(&h), costs(&c), "{path}");
+    }
+}
