@@ -348,6 +348,24 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
         }
         let (spec, origin) = load_spec(&a.input)?;
         let limits = a.input.limits.limits();
+        // The largest window must fit the limits, and the whole sweep may
+        // visit at most ten times the node limit, so a long range fails
+        // fast instead of running for hours.
+        let largest = unroll_spec(&spec.with_window(Window::Steps(hi))?, &limits, &origin)?;
+        let budget = 10 * limits.max_nodes as u128;
+        let estimate = largest.graph().node_count() as u128 * (hi - lo + 1) as u128 / 2;
+        if estimate > budget {
+            return Err(InputError::limit(
+                "--sweep-steps",
+                "nodes over the whole sweep",
+                estimate,
+                budget,
+                "--max-nodes",
+            )
+            .with_hint("sweep a shorter range, or raise --max-nodes (the sweep may visit ten times that)")
+            .into());
+        }
+        drop(largest);
         let start = Instant::now();
         let mut rows = Vec::new();
         for steps in lo..=hi {
