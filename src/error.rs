@@ -220,3 +220,16 @@ pub(crate) fn did_you_mean<'a>(
         .min()
         .map(|(_, c)| c)
 }
+
+/// The bytes as UTF-8, or an error at the line and column of the first
+/// invalid byte.
+pub(crate) fn decode_utf8<'a>(bytes: &'a [u8], origin: &str) -> Result<&'a str, InputError> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let good = &bytes[..e.valid_up_to()];
+        let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+        let start = good.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+        let col = String::from_utf8_lossy(&good[start..]).chars().count() + 1;
+        InputError::at(origin, line, col, "the file is not valid UTF-8")
+            .with_hint("save the file as UTF-8 text")
+    })
+}

@@ -35,8 +35,23 @@ impl Default for Limits {
     }
 }
 
+/// Reads an input file, refusing files over [`Limits::MAX_FILE_BYTES`];
+/// returns the bytes and the path as shown in messages.
+pub(crate) fn read_input(
+    path: &std::path::Path,
+) -> Result<(Vec<u8>, String), crate::error::InputError> {
+    let shown = path.display().to_string();
+    match read_limited(path) {
+        Ok(b) => Ok((b, shown)),
+        Err(ReadError::Io(msg)) => Err(crate::error::InputError::io(&shown, msg)),
+        Err(ReadError::TooBig { limit }) => {
+            Err(crate::error::InputError::file_too_big(&shown, limit))
+        }
+    }
+}
+
 /// Reads a file into bytes, refusing files over [`Limits::MAX_FILE_BYTES`].
-pub(crate) fn read_limited(path: &std::path::Path) -> Result<Vec<u8>, ReadError> {
+fn read_limited(path: &std::path::Path) -> Result<Vec<u8>, ReadError> {
     use std::io::Read;
     let file = std::fs::File::open(path).map_err(|e| ReadError::Io(e.to_string()))?;
     let mut buf = Vec::new();
@@ -53,7 +68,7 @@ pub(crate) fn read_limited(path: &std::path::Path) -> Result<Vec<u8>, ReadError>
 
 /// Why a file could not be read.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub(crate) enum ReadError {
+enum ReadError {
     Io(String),
     TooBig { limit: u64 },
 }

@@ -362,7 +362,9 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
                 budget,
                 "--max-nodes",
             )
-            .with_hint("sweep a shorter range, or raise --max-nodes (the sweep may visit ten times that)")
+            .with_hint(
+                "sweep a shorter range, or raise --max-nodes (the sweep may visit ten times that)",
+            )
             .into());
         }
         drop(largest);

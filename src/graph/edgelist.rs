@@ -12,15 +12,11 @@ use std::path::Path;
 
 use super::DiagGraph;
 use crate::error::InputError;
-use crate::limits::{read_limited, Limits, ReadError};
+use crate::limits::{read_input, Limits};
 
 /// Reads an edge-list file. See [`parse_edge_list`].
 pub fn read_edge_list(path: &Path, limits: &Limits) -> Result<DiagGraph, InputError> {
-    let shown = path.display().to_string();
-    let bytes = read_limited(path).map_err(|e| match e {
-        ReadError::Io(msg) => InputError::io(&shown, msg),
-        ReadError::TooBig { limit } => InputError::file_too_big(&shown, limit),
-    })?;
+    let (bytes, shown) = read_input(path)?;
     parse_edge_list(&bytes, &shown, limits)
 }
 
@@ -37,13 +33,7 @@ pub fn parse_edge_list(
     origin: &str,
     limits: &Limits,
 ) -> Result<DiagGraph, InputError> {
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        let good = &bytes[..e.valid_up_to()];
-        let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
-        let col = good.len() - good.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) + 1;
-        InputError::at(origin, line, col, "the file is not valid UTF-8")
-            .with_hint("save the file as UTF-8 text")
-    })?;
+    let text = crate::error::decode_utf8(bytes, origin)?;
     let mut names: Vec<String> = Vec::new();
     let mut index: HashMap<&str, u32> = HashMap::new();
     let mut edges: Vec<(u32, u32)> = Vec::new();

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::error::InputError;
 use crate::graph::{edgelist_clip as clip, DiagGraph, NodeId};
-use crate::limits::{read_limited, ReadError};
+use crate::limits::read_input;
 
 /// One outcome per edge of a graph, in `graph.edges()` order
 /// (`true` = failed).
@@ -32,23 +32,13 @@ impl Syndrome {
 
 /// Reads a syndrome file for graph `g`.
 pub fn read_syndrome(path: &Path, g: &DiagGraph) -> Result<Syndrome, InputError> {
-    let shown = path.display().to_string();
-    let bytes = read_limited(path).map_err(|e| match e {
-        ReadError::Io(msg) => InputError::io(&shown, msg),
-        ReadError::TooBig { limit } => InputError::file_too_big(&shown, limit),
-    })?;
+    let (bytes, shown) = read_input(path)?;
     parse_syndrome(&bytes, &shown, g)
 }
 
 /// Parses syndrome text for graph `g`; `origin` names it in errors.
 pub fn parse_syndrome(bytes: &[u8], origin: &str, g: &DiagGraph) -> Result<Syndrome, InputError> {
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        let good = &bytes[..e.valid_up_to()];
-        let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
-        let col = good.len() - good.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) + 1;
-        InputError::at(origin, line, col, "the file is not valid UTF-8")
-            .with_hint("save the file as UTF-8 text")
-    })?;
+    let text = crate::error::decode_utf8(bytes, origin)?;
     let index = g.name_index();
     let m = g.edge_count();
     let mut bits = vec![false; m];

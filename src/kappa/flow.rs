@@ -213,6 +213,33 @@ pub(crate) fn candidate(pushed: usize) -> usize {
 /// pool costs more than the work.
 const PARALLEL_MIN_NODES: usize = 256;
 
+fn nodes(n: usize) -> Vec<u32> {
+    (0..n as u32).collect()
+}
+
+/// `visit` over `nodes` with one scratch per worker, keeping the `Some`
+/// results in node order; on the calling thread for small graphs.
+fn filter_nodes<T: Send>(
+    g: &DiagGraph,
+    nodes: Vec<u32>,
+    visit: impl Fn(&mut Scratch, u32) -> Option<T> + Sync + Send,
+) -> Vec<T> {
+    if g.node_count() < PARALLEL_MIN_NODES {
+        let mut sc = Scratch::new(g);
+        nodes
+            .into_iter()
+            .filter_map(|v| visit(&mut sc, v))
+            .collect()
+    } else {
+        nodes
+            .into_par_iter()
+            .with_min_len(64)
+            .map_init(|| Scratch::new(g), visit)
+            .flatten()
+            .collect()
+    }
+}
+
 /// Result of the parallel sweep: kappa and the smallest node attaining it.
 pub(crate) struct Sweep {
     pub kappa: usize,
@@ -239,17 +266,7 @@ pub(crate) fn sweep(g: &DiagGraph, upper: usize) -> Sweep {
             None
         }
     };
-    let found: Vec<(u32, usize)> = if n < PARALLEL_MIN_NODES {
-        let mut sc = Scratch::new(g);
-        (0..n as u32).filter_map(|v| visit(&mut sc, v)).collect()
-    } else {
-        (0..n as u32)
-            .into_par_iter()
-            .with_min_len(64)
-            .map_init(|| Scratch::new(g), visit)
-            .flatten()
-            .collect()
-    };
+    let found: Vec<(u32, usize)> = filter_nodes(g, nodes(n), visit);
     let kappa = found
         .iter()
         .map(|&(_, c)| c)
@@ -281,28 +298,12 @@ pub fn violated_sets(g: &DiagGraph, target: usize, max: usize) -> Vec<Vec<NodeId
     // p <= 2·target  <=>  ceil(m_v) - 1 < target.
     let limit = 2 * target + 1;
     let visit = |sc: &mut Scratch, v: u32| push_from(g, sc, v, limit).complete.then_some(v);
-    let violated: Vec<u32> = if n < PARALLEL_MIN_NODES {
-        let mut sc = Scratch::new(g);
-        (0..n as u32).filter_map(|v| visit(&mut sc, v)).collect()
-    } else {
-        (0..n as u32)
-            .into_par_iter()
-            .with_min_len(64)
-            .map_init(|| Scratch::new(g), visit)
-            .flatten()
-            .collect()
-    };
-    let mut sets: Vec<Vec<NodeId>> = violated
-        .into_par_iter()
-        .take(max)
-        .map_init(
-            || Scratch::new(g),
-            |sc, v| {
-                push_from(g, sc, v, limit);
-                reachable_set(sc)
-            },
-        )
-        .collect();
+    let violated: Vec<u32> = filter_nodes(g, nodes(n), visit);
+    let mut sets: Vec<Vec<NodeId>> =
+        filter_nodes(g, violated.into_iter().take(max).collect(), |sc, v| {
+            push_from(g, sc, v, limit);
+            Some(reachable_set(sc))
+        });
     sets.sort();
     sets.dedup();
     sets

@@ -7,7 +7,7 @@ use crate::spec::Spec;
 use crate::unroll::UnrolledGraph;
 
 /// Quotes a string for DOT.
-fn q(s: &str) -> String {
+pub(crate) fn q(s: &str) -> String {
     format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
 }
 

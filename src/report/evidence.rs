@@ -780,7 +780,7 @@ const KIND_COLORS: [(&str, &str); 4] = [
 
 fn design_dot(spec: &Spec, u: &UnrolledGraph, sel: &[bool], w: Option<&Witness>) -> String {
     let g = u.graph();
-    let q = |s: &str| format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""));
+    let q = super::dot::q;
     let mut cert = vec![0u8; g.node_count()];
     if let Some(w) = w {
         for v in &w.f1 {

@@ -29,7 +29,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use crate::error::{did_you_mean, InputError};
-use crate::limits::{read_limited, ReadError};
+use crate::limits::read_input;
 
 /// Index of a module in [`Spec::modules`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
@@ -208,23 +208,13 @@ pub struct Spec {
 impl Spec {
     /// Reads and validates a spec file.
     pub fn from_path(path: &Path) -> Result<Spec, InputError> {
-        let shown = path.display().to_string();
-        let bytes = read_limited(path).map_err(|e| match e {
-            ReadError::Io(msg) => InputError::io(&shown, msg),
-            ReadError::TooBig { limit } => InputError::file_too_big(&shown, limit),
-        })?;
+        let (bytes, shown) = read_input(path)?;
         Self::from_yaml_bytes(&bytes, &shown)
     }
 
     /// Parses and validates spec bytes; `origin` names them in errors.
     pub fn from_yaml_bytes(bytes: &[u8], origin: &str) -> Result<Spec, InputError> {
-        let text = std::str::from_utf8(bytes).map_err(|e| {
-            let good = &bytes[..e.valid_up_to()];
-            let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
-            let col = good.len() - good.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) + 1;
-            InputError::at(origin, line, col, "the spec is not valid UTF-8")
-                .with_hint("save the spec as UTF-8 text")
-        })?;
+        let text = crate::error::decode_utf8(bytes, origin)?;
         Self::from_yaml_str(text, origin)
     }
 
