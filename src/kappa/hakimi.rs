@@ -14,9 +14,11 @@
 
 use crate::graph::{DiagGraph, NodeId};
 
-/// Largest estimated number of subset-node operations the reference accepts
-/// (about a minute on one core of the development machine).
-pub const HAKIMI_MAX_WORK: u128 = 30_000_000_000;
+/// Largest estimated number of subset-node operations the reference accepts.
+/// Measured on the 2-core development machine (release build): a random
+/// 30-node graph of kappa 7 (estimate 2.1e10) finishes in 7.2 s, about
+/// 2.9e9 steps a second, so this limit is about 50 s.
+pub const HAKIMI_MAX_WORK: u128 = 150_000_000_000;
 
 /// Largest node count the bit-mask reference can represent.
 pub const HAKIMI_MAX_NODES: usize = 64;
