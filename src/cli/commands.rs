@@ -189,11 +189,7 @@ fn check_text(doc: &report::CheckJson, spec: &Spec) -> String {
         "test", "kind", "modules", "lag", "cost", "instances"
     );
     for t in &doc.tests {
-        let mods = if t.direction == "symmetric" {
-            format!("{} <-> {}", t.modules[0], t.modules[1])
-        } else {
-            format!("{} -> {}", t.modules[0], t.modules[1])
-        };
+        let mods = t.modules_text();
         let req = if t.required { " (required)" } else { "" };
         let _ = writeln!(
             s,

@@ -74,9 +74,9 @@ fn summary(j: &EvidenceJson) -> String {
              With every candidate test, kappa would be {}.",
             d.target_kappa,
             if k == 1 { "" } else { "s" },
-            j.name,
+            j.system.name,
             d.selected_tests.len(),
-            j.tests.len(),
+            j.system.tests.len(),
             fmt_num(c),
             if status == "optimal" { " (proven optimal)" } else { " (time limit: optimality not proven)" },
             d.lp_bound.map_or("-".into(), fmt_num),
@@ -139,9 +139,9 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
     }
     b.push(Block::P(format!(
         "{} modules, {} candidate consistency tests, window {}.",
-        j.modules.len(),
-        j.tests.len(),
-        match (j.window, j.window_s) {
+        j.system.modules.len(),
+        j.system.tests.len(),
+        match (j.system.window, j.system.window_s) {
             (crate::spec::Window::Steps(n), Some(w)) => format!(
                 "{n} step{} of the slowest module ({w} s)",
                 if n == 1 { "" } else { "s" }
@@ -155,7 +155,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         "rate (Hz)".into(),
         "executions in the window".into(),
     ]];
-    for m in &j.modules {
+    for m in &j.system.modules {
         t.push(vec![
             m.name.clone(),
             m.rate_hz.map_or("static".into(), |r| r.to_string()),
@@ -172,15 +172,15 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         "instances".into(),
         "in design".into(),
     ]];
-    for x in &j.tests {
+    for x in &j.system.tests {
         t.push(vec![
             x.name.clone(),
             x.kind.clone().unwrap_or_else(|| "-".into()),
-            x.modules.clone(),
+            x.modules_text(),
             x.lag.to_string(),
             fmt_num(x.cost),
             x.instances.to_string(),
-            match (x.selected, x.required) {
+            match (j.design.selected_tests.contains(&x.name), x.required) {
                 (true, true) => "yes (required)".into(),
                 (true, false) => "yes".into(),
                 _ => String::new(),
@@ -197,7 +197,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
     let mut b = vec![Block::P(format!(
         "Unrolled over the window, the system has {} module executions (nodes) and {} test instances (PMC edges) \
          when every candidate test runs. A symmetric comparison contributes an edge each way.",
-        j.nodes, j.edges
+        j.system.nodes, j.system.edges
     ))];
     if has("kappa_vs_window") {
         let mut t = vec![vec![
@@ -255,7 +255,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         "cost".into(),
     ]];
     for name in &d.selected_tests {
-        if let Some(x) = j.tests.iter().find(|x| &x.name == name) {
+        if let Some(x) = j.system.tests.iter().find(|x| &x.name == name) {
             t.push(vec![
                 x.name.clone(),
                 x.kind.clone().unwrap_or_else(|| "-".into()),
@@ -353,7 +353,7 @@ pub fn markdown(j: &EvidenceJson, charts: &[(String, Chart)]) -> String {
     let names: Vec<String> = charts.iter().map(|(n, _)| n.clone()).collect();
     let mut s = format!(
         "# Diagnosability evidence: {}\n\n{}\n\n",
-        j.name,
+        j.system.name,
         summary(j)
     );
     for sec in sections(j, &names) {
@@ -390,8 +390,8 @@ pub fn html(j: &EvidenceJson, svgs: &[(String, String, String)]) -> String {
     let names: Vec<String> = svgs.iter().map(|(n, _, _)| n.clone()).collect();
     let mut s = format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>Diagnosability evidence: {}</title>\n<style>{CSS}</style>\n</head>\n<body>\n<h1>Diagnosability evidence: {}</h1>\n<p class=\"summary\">{}</p>\n",
-        esc(&j.name),
-        esc(&j.name),
+        esc(&j.system.name),
+        esc(&j.system.name),
         esc(&summary(j))
     );
     for sec in sections(j, &names) {

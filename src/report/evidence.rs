@@ -15,15 +15,15 @@ use std::time::Instant;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
+use super::names;
 use super::plots::{self, Chart, Legend, Series};
-use super::{names, round9};
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::IdentifySettings;
 use crate::kappa::{self, Witness};
 use crate::limits::Limits;
 use crate::plan::{PlanError, PlanOutcome, PlanSettings, PlanStatus, Planner};
 use crate::simulate::{simulate, Adversary, SimRow, SimSettings};
-use crate::spec::{Direction, Spec, TestId, Window};
+use crate::spec::{Spec, TestId, Window};
 use crate::unroll::{unroll, UnrolledGraph};
 
 /// The solvers and their versions, as locked in Cargo.lock (a test checks
@@ -76,38 +76,6 @@ pub enum ReportError {
     /// Identification hit its search cap during validation.
     #[error(transparent)]
     Search(#[from] crate::identify::SearchLimit),
-}
-
-/// A module row.
-#[derive(Serialize, Clone)]
-pub struct ModuleRow {
-    /// Name.
-    pub name: String,
-    /// Rate (`null` = static).
-    pub rate_hz: Option<f64>,
-    /// Executions in the window.
-    pub executions: u64,
-}
-
-/// A candidate test row.
-#[derive(Serialize, Clone)]
-pub struct TestRow {
-    /// Name.
-    pub name: String,
-    /// Kind label.
-    pub kind: Option<String>,
-    /// `A -> B` or `A <-> B`.
-    pub modules: String,
-    /// Lag.
-    pub lag: u64,
-    /// Cost.
-    pub cost: f64,
-    /// Required in every plan.
-    pub required: bool,
-    /// Selected in the chosen design.
-    pub selected: bool,
-    /// PMC edges in the window.
-    pub instances: usize,
 }
 
 /// A certificate in names and words.
@@ -230,22 +198,12 @@ pub struct Reproducibility {
 pub struct EvidenceJson {
     /// Format identifier.
     pub schema: &'static str,
-    /// System name.
-    pub name: String,
     /// Description.
     pub description: Option<String>,
-    /// Window as written.
-    pub window: Window,
-    /// Window in seconds.
-    pub window_s: Option<f64>,
-    /// Modules.
-    pub modules: Vec<ModuleRow>,
-    /// Candidate tests.
-    pub tests: Vec<TestRow>,
-    /// Unrolled nodes.
-    pub nodes: usize,
-    /// Unrolled edges with every candidate.
-    pub edges: usize,
+    /// The system as `persys-plan check --json` describes it (name, window,
+    /// modules, candidate tests, nodes, edges).
+    #[serde(flatten)]
+    pub system: super::CheckJson,
     /// Certificate of the full candidate set.
     pub full: CertificateJson,
     /// The chosen design.
@@ -542,53 +500,10 @@ pub fn build_report(
     };
     timings.push(("validation_s".into(), t.elapsed().as_secs_f64()));
 
-    let execs = u.executions_per_module(spec.modules().len());
-    let per_test = u.test_edges();
     let json = EvidenceJson {
         schema: "persys-plan-report/1",
-        name: spec.name().to_string(),
         description: spec.description().map(|d| d.trim().to_string()),
-        window: spec.window(),
-        window_s: u.window_s().map(round9),
-        modules: spec
-            .modules()
-            .iter()
-            .zip(&execs)
-            .map(|(m, &c)| ModuleRow {
-                name: m.name().to_string(),
-                rate_hz: m.rate_hz(),
-                executions: c,
-            })
-            .collect(),
-        tests: spec
-            .tests()
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                let modules = match t.direction() {
-                    Direction::OneWay { tester, tested } => format!(
-                        "{} -> {}",
-                        spec.module(tester).name(),
-                        spec.module(tested).name()
-                    ),
-                    Direction::Symmetric { a, b } => {
-                        format!("{} <-> {}", spec.module(a).name(), spec.module(b).name())
-                    }
-                };
-                TestRow {
-                    name: t.name().to_string(),
-                    kind: t.kind().map(|k| k.as_str().to_string()),
-                    modules,
-                    lag: t.lag(),
-                    cost: t.cost(),
-                    required: t.required(),
-                    selected: sel[i],
-                    instances: per_test[i].len(),
-                }
-            })
-            .collect(),
-        nodes: g.node_count(),
-        edges: g.edge_count(),
+        system: super::check_json(spec, &u),
         full,
         design,
         pareto,
@@ -652,7 +567,7 @@ fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
         out.push((
             "kappa_vs_window".into(),
             Chart {
-                title: format!("{}: diagnosability against window length", j.name),
+                title: format!("{}: diagnosability against window length", j.system.name),
                 x_label: "window length (steps of the slowest module)".into(),
                 y_label: "kappa (faulty executions identifiable)".into(),
                 series,
@@ -667,7 +582,7 @@ fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
         out.push((
             "pareto".into(),
             Chart {
-                title: format!("{}: minimum test cost against target kappa", j.name),
+                title: format!("{}: minimum test cost against target kappa", j.system.name),
                 x_label: "target kappa (faulty executions identifiable)".into(),
                 y_label: "cost of the test set (spec cost units)".into(),
                 series: vec![
@@ -707,7 +622,7 @@ fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
         out.push((
             "identification_rates".into(),
             Chart {
-                title: format!("{}: identification on synthetic syndromes", j.name),
+                title: format!("{}: identification on synthetic syndromes", j.system.name),
                 x_label: "number of faulty executions".into(),
                 y_label: "share of syndromes (%)".into(),
                 series: vec![
@@ -749,7 +664,7 @@ fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
         out.push((
             "identification_time".into(),
             Chart {
-                title: format!("{}: identification time against graph size", j.name),
+                title: format!("{}: identification time against graph size", j.system.name),
                 x_label: "executions in the unrolled design graph (nodes)".into(),
                 y_label: "median time per identification (µs)".into(),
                 series: vec![Series {

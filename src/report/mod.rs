@@ -107,7 +107,7 @@ pub fn round9(x: f64) -> f64 {
 }
 
 /// A module line in the `check` JSON.
-#[derive(Serialize)]
+#[derive(Serialize, Clone)]
 pub struct ModuleJson {
     /// Name.
     pub name: String,
@@ -120,7 +120,7 @@ pub struct ModuleJson {
 }
 
 /// A test line in the `check` JSON.
-#[derive(Serialize)]
+#[derive(Serialize, Clone)]
 pub struct TestJson {
     /// Name.
     pub name: String,
@@ -140,8 +140,20 @@ pub struct TestJson {
     pub instances: usize,
 }
 
+impl TestJson {
+    /// `A -> B` for a one-way test, `A <-> B` for a symmetric one.
+    pub fn modules_text(&self) -> String {
+        let arrow = if self.direction == "symmetric" {
+            "<->"
+        } else {
+            "->"
+        };
+        format!("{} {arrow} {}", self.modules[0], self.modules[1])
+    }
+}
+
 /// The `check` JSON document for a spec.
-#[derive(Serialize)]
+#[derive(Serialize, Clone)]
 pub struct CheckJson {
     /// Spec name.
     pub name: String,
