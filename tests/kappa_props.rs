@@ -64,8 +64,9 @@ proptest! {
     #[test]
     fn adding_an_edge_never_lowers_kappa(g in digraph(10), a in 0u32..10, b in 0u32..10) {
         let n = g.node_count() as u32;
-        let (a, b) = (a % n, b % n);
-        prop_assume!(a != b);
+        prop_assume!(n >= 2);
+        // b differs from a by construction.
+        let (a, b) = (a % n, (a + 1 + b % (n - 1)) % n);
         let k = kappa(&g).unwrap().kappa.unwrap();
         let mut edges = g.edges().to_vec();
         edges.push((a, b));

@@ -40,6 +40,11 @@ pub(crate) struct Scratch {
     stamp: u32,
     parent: Vec<(u32, u32, u32)>,
     queue: Vec<u32>,
+    /// Per left copy, the first entry of its closed in-neighbourhood whose
+    /// right copy may still reach the sink. Sink flows only grow during one
+    /// node's search, so saturated entries never need a second look.
+    cursor: Vec<u32>,
+    undo_cursor: Vec<u32>,
 }
 
 impl Scratch {
@@ -58,6 +63,8 @@ impl Scratch {
             stamp: 0,
             parent: vec![(0, 0, 0); n],
             queue: Vec::new(),
+            cursor: vec![0; n],
+            undo_cursor: Vec::new(),
         }
     }
 
@@ -80,8 +87,12 @@ impl Scratch {
         for &w in &self.undo_sink {
             self.sink[w as usize] = 1;
         }
+        for &s in &self.undo_cursor {
+            self.cursor[s as usize] = 0;
+        }
         self.undo_flow.clear();
         self.undo_sink.clear();
+        self.undo_cursor.clear();
     }
 }
 
@@ -156,25 +167,45 @@ fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
         };
         // First pass: a right copy with sink capacity left ends the path
         // here. Checking all of them before expanding any keeps the common
-        // case (a direct hop) from touching the saturated copies' sources.
-        for k in std::iter::once(u32::MAX).chain(lo..hi) {
-            let (e, w) = closed(k);
-            if sc.seen_r[w as usize] != stamp && sc.sink[w as usize] < 2 {
-                sc.sink[w as usize] += 1;
-                sc.undo_sink.push(w);
-                sc.flow[e as usize] += 1;
-                sc.undo_flow.push(e);
-                let mut cur = s;
-                while cur != v {
-                    let (prev, ef, eb) = sc.parent[cur as usize];
-                    sc.flow[eb as usize] -= 1;
-                    sc.flow[ef as usize] += 1;
-                    sc.undo_flow.push(eb);
-                    sc.undo_flow.push(ef);
-                    cur = prev;
-                }
-                return true;
+        // case (a direct hop) from touching the saturated copies' sources;
+        // the cursor skips the copies already found saturated.
+        let len = hi - lo + 1;
+        let start = sc.cursor[s as usize];
+        let mut c = start;
+        let mut hit = None;
+        while c < len {
+            let (e, w) = if c == 0 {
+                (s, s)
+            } else {
+                (n + lo + c - 1, in_nbr[(lo + c - 1) as usize])
+            };
+            if sc.sink[w as usize] < 2 {
+                hit = Some((e, w));
+                break;
             }
+            c += 1;
+        }
+        if c != start {
+            if start == 0 {
+                sc.undo_cursor.push(s);
+            }
+            sc.cursor[s as usize] = c;
+        }
+        if let Some((e, w)) = hit {
+            sc.sink[w as usize] += 1;
+            sc.undo_sink.push(w);
+            sc.flow[e as usize] += 1;
+            sc.undo_flow.push(e);
+            let mut cur = s;
+            while cur != v {
+                let (prev, ef, eb) = sc.parent[cur as usize];
+                sc.flow[eb as usize] -= 1;
+                sc.flow[ef as usize] += 1;
+                sc.undo_flow.push(eb);
+                sc.undo_flow.push(ef);
+                cur = prev;
+            }
+            return true;
         }
         // Second pass: every right copy here is saturated; continue
         // backwards to the left copies that send it flow (w itself, and the
@@ -243,41 +274,70 @@ fn filter_nodes<T: Send>(
 /// Result of the parallel sweep: kappa and the smallest node attaining it.
 pub(crate) struct Sweep {
     pub kappa: usize,
-    /// Smallest node whose own minimum attains kappa, if any did (none only
-    /// when kappa is `floor((n-1)/2)` from `S = V` with `n` even).
+    /// Smallest node whose own minimum attains kappa when kappa is below
+    /// the upper bound; `None` when kappa equals the upper bound, whose
+    /// certificate is immediate (a node of least in-degree, or `S = V`).
     pub limiting: Option<u32>,
 }
 
 /// Runs the per-node search over all nodes in parallel, pruning with the
-/// best value so far. Deterministic: every node whose minimum equals the
-/// final kappa completes its search whatever the scheduling, so the chosen
-/// node (the smallest such) does not depend on thread count.
+/// best value so far, in two phases:
+///
+/// 1. each node pushes at most `2·best + 1` units, so only a node that
+///    lowers `best` completes its search (a tie stops one unit early and
+///    never runs the expensive failing search);
+/// 2. if kappa is below the upper bound, the smallest node attaining it is
+///    found in node order with the limit `2·kappa + 3`.
+///
+/// Both results are independent of scheduling, so the output does not
+/// depend on the thread count.
 pub(crate) fn sweep(g: &DiagGraph, upper: usize) -> Sweep {
     let n = g.node_count();
+    if upper == 0 {
+        return Sweep {
+            kappa: 0,
+            limiting: None,
+        };
+    }
     let best = AtomicUsize::new(upper);
     let visit = |sc: &mut Scratch, v: u32| {
         let b = best.load(Ordering::Relaxed);
-        let r = push_from(g, sc, v, 2 * b + 2);
-        if r.complete {
+        if b == 0 {
+            return None;
+        }
+        // p <= 2b  <=>  ceil(p/2) - 1 < b.
+        let r = push_from(g, sc, v, 2 * b + 1);
+        r.complete.then(|| {
             let c = candidate(r.pushed);
             best.fetch_min(c, Ordering::Relaxed);
-            Some((v, c))
-        } else {
-            None
-        }
+            c
+        })
     };
-    let found: Vec<(u32, usize)> = filter_nodes(g, nodes(n), visit);
-    let kappa = found
-        .iter()
-        .map(|&(_, c)| c)
+    let kappa = filter_nodes(g, nodes(n), visit)
+        .into_iter()
         .min()
         .unwrap_or(upper)
         .min(upper);
-    let limiting = found
-        .iter()
-        .filter(|&&(_, c)| c == kappa)
-        .map(|&(v, _)| v)
-        .min();
+    if kappa == upper {
+        return Sweep {
+            kappa,
+            limiting: None,
+        };
+    }
+    // p <= 2·kappa + 2  <=>  the node's own minimum is at most kappa.
+    let limit = 2 * kappa + 3;
+    let attains = |sc: &mut Scratch, v: u32| push_from(g, sc, v, limit).complete;
+    let limiting = if n < PARALLEL_MIN_NODES {
+        let mut sc = Scratch::new(g);
+        (0..n as u32).find(|&v| attains(&mut sc, v))
+    } else {
+        (0..n as u32)
+            .into_par_iter()
+            .with_min_len(64)
+            .map_init(|| Scratch::new(g), |sc, v| attains(sc, v).then_some(v))
+            .find_first(Option::is_some)
+            .flatten()
+    };
     Sweep { kappa, limiting }
 }
 

@@ -104,10 +104,12 @@ pub fn kappa(g: &DiagGraph) -> Result<KappaResult, KappaError> {
     }
     let b = bounds(g);
     let sweep = flow::sweep(g, b.upper);
-    let set = match sweep.limiting {
-        Some(v) => flow::min_set(g, v).0,
-        // kappa = floor((n-1)/2) attained by S = V only (n even).
-        None => (0..g.node_count() as u32).map(NodeId).collect(),
+    let set = match (sweep.limiting, bounds::upper_bound(g)) {
+        (Some(v), _) => flow::min_set(g, v).0,
+        // kappa is the upper bound: a node of least in-degree, S = {v},
+        // or S = V when floor((n-1)/2) is the smaller.
+        (None, (_, Some(v))) => vec![v],
+        (None, (_, None)) => (0..g.node_count() as u32).map(NodeId).collect(),
     };
     let witness = Witness::from_set(g, &set);
     Ok(KappaResult {
