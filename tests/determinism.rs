@@ -115,3 +115,21 @@ fn gen_is_deterministic() {
     assert_eq!(out("5"), out("5"));
     assert_ne!(out("5"), out("6"));
 }
+
+#[test]
+fn report_json_is_identical_across_thread_counts() {
+    let read = |threads: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let out = bin()
+            .env("RAYON_NUM_THREADS", threads)
+            .args(["report", "specs/av-stack.yaml", "--target-kappa", "2", "--validate-trials", "100", "--quiet", "--out"])
+            .arg(dir.path())
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        let v: Value = serde_json::from_slice(&std::fs::read(dir.path().join("report.json")).unwrap()).unwrap();
+        let dot = std::fs::read_to_string(dir.path().join("graph.dot")).unwrap();
+        (serde_json::to_string(&strip(v)).unwrap(), dot)
+    };
+    assert_eq!(read("1"), read("2"));
+}
