@@ -122,12 +122,23 @@ fn report_json_is_identical_across_thread_counts() {
         let dir = tempfile::tempdir().unwrap();
         let out = bin()
             .env("RAYON_NUM_THREADS", threads)
-            .args(["report", "specs/av-stack.yaml", "--target-kappa", "2", "--validate-trials", "100", "--quiet", "--out"])
+            .args([
+                "report",
+                "specs/av-stack.yaml",
+                "--target-kappa",
+                "2",
+                "--validate-trials",
+                "100",
+                "--quiet",
+                "--out",
+            ])
             .arg(dir.path())
             .output()
             .unwrap();
         assert!(out.status.success());
-        let v: Value = serde_json::from_slice(&std::fs::read(dir.path().join("report.json")).unwrap()).unwrap();
+        let v: Value =
+            serde_json::from_slice(&std::fs::read(dir.path().join("report.json")).unwrap())
+                .unwrap();
         let dot = std::fs::read_to_string(dir.path().join("graph.dot")).unwrap();
         (serde_json::to_string(&strip(v)).unwrap(), dot)
     };

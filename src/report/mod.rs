@@ -358,15 +358,26 @@ pub fn kappa_text(g: &DiagGraph, r: &KappaResult, show_syndrome: bool) -> String
         );
         let _ = writeln!(s, "  F1 = {}", set_text(g, &w.f1, 24));
         let _ = writeln!(s, "  F2 = {}", set_text(g, &w.f2, 24));
-        let _ = writeln!(
-            s,
-            "limited by S = {}: its only testers outside S are {} (ceil({}/2) + {} = {})",
-            set_text(g, &w.set, 12),
-            set_text(g, &w.boundary, 12),
-            w.set.len(),
-            w.boundary.len(),
-            w.set.len().div_ceil(2) + w.boundary.len()
-        );
+        let value = w.set.len().div_ceil(2) + w.boundary.len();
+        if w.boundary.is_empty() {
+            let _ = writeln!(
+                s,
+                "limited by S = {}: nothing outside S tests it (ceil({}/2) = {})",
+                set_text(g, &w.set, 12),
+                w.set.len(),
+                value
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                "limited by S = {}: its only testers outside S are {} (ceil({}/2) + {} = {})",
+                set_text(g, &w.set, 12),
+                set_text(g, &w.boundary, 12),
+                w.set.len(),
+                w.boundary.len(),
+                value
+            );
+        }
         if show_syndrome {
             let _ = writeln!(s, "common syndrome (TESTER TESTED OUTCOME):");
             for b in syndrome_bits(g, &w.common_syndrome(g)) {
