@@ -11,3 +11,4 @@ mod malformed;
 mod no_panic;
 mod plan_props;
 mod report;
+mod unroll_props;
