@@ -124,6 +124,10 @@ impl State<'_> {
 struct Frame {
     trail_len: usize,
     u: u32,
+    /// Index of the branching test in the failed list: every earlier test
+    /// is covered here, and both branches cover this one, so children scan
+    /// from the next index (coverage only grows along a path).
+    edge: usize,
     /// 0: branch "u faulty" not tried yet; 1: "u fault-free" not tried yet;
     /// 2: done.
     next: u8,
@@ -179,17 +183,24 @@ pub fn minimum_sets(
     let mut descend = true;
     loop {
         if descend {
-            visited += 1;
+            let from = frames.last().map_or(0, |f| f.edge + 1);
+            let uncovered = failed[from.min(failed.len())..]
+                .iter()
+                .position(|&(u, v)| {
+                    st.status[u as usize] != FAULTY && st.status[v as usize] != FAULTY
+                })
+                .map(|i| from + i);
+            // A search node, plus one for every 64 tests scanned, counts
+            // against the cap, so huge syndromes cannot run unbounded.
+            let scanned = uncovered.map_or(failed.len().saturating_sub(from), |i| i - from + 1);
+            visited += 1 + scanned as u64 / 64;
             if visited > settings.max_search_nodes {
                 return Err(SearchLimit {
                     limit: settings.max_search_nodes,
                     bound: t,
                 });
             }
-            let uncovered = failed.iter().find(|&&(u, v)| {
-                st.status[u as usize] != FAULTY && st.status[v as usize] != FAULTY
-            });
-            match uncovered {
+            match uncovered.map(|i| (i, failed[i])) {
                 None => {
                     if st.count < st.bound || out.sets.is_empty() {
                         if st.count < st.bound {
@@ -204,9 +215,10 @@ pub fn minimum_sets(
                         out.truncated = true;
                     }
                 }
-                Some(&(u, _)) => frames.push(Frame {
+                Some((edge, (u, _))) => frames.push(Frame {
                     trail_len: st.trail.len(),
                     u,
+                    edge,
                     next: 0,
                 }),
             }
