@@ -470,7 +470,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     let (spec, origin) = load_spec_window(a.spec.as_deref(), &a.window)?;
     let unrolled = unroll_spec(&spec, &a.limits.limits(), &origin)?;
     let settings = plan_settings(a, &spec)?;
-    let solver = settings_solver_name(a.solver);
+    let solver = settings.solver_name();
     let mut planner = Planner::new(&spec, &unrolled, &settings).map_err(plan_error)?;
     if a.pareto {
         use std::io::IsTerminal;
@@ -574,13 +574,6 @@ fn plan_exit_code(o: &crate::plan::PlanOutcome) -> u8 {
     match o.status {
         PlanStatus::Optimal => 0,
         _ => EXIT_NEGATIVE,
-    }
-}
-
-fn settings_solver_name(s: SolverArg) -> &'static str {
-    match s {
-        SolverArg::Highs => "highs",
-        SolverArg::Cbc => "cbc",
     }
 }
 
