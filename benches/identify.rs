@@ -23,7 +23,7 @@ fn syndromes(
         .map(|_| {
             let mut f: Vec<NodeId> = sample(&mut rng, g.node_count(), faults)
                 .into_iter()
-                .map(|i| NodeId(i as u32))
+                .filter_map(|i| g.node(i))
                 .collect();
             f.sort();
             let s = syndrome_of(g, &f, |_, _, _| rng.random_bool(0.5));

@@ -13,7 +13,7 @@ fn flow_vs_hakimi(c: &mut Criterion) {
     for n in [16usize, 20, 24] {
         // Density 0.35 gives kappa around 3-5: the reference has real work.
         let g = common::random_graph(n, 0.35, 7 + n as u64);
-        let k = kappa(&g).unwrap().kappa.unwrap();
+        let k = kappa(&g).unwrap().kappa();
         assert_eq!(kappa_hakimi(&g).unwrap(), k);
         group.bench_with_input(BenchmarkId::new("flow", n), &g, |b, g| {
             b.iter(|| kappa(black_box(g)).unwrap())

@@ -4,7 +4,8 @@
 //! Run with `cargo run --example kappa_certificate`.
 
 use persys_plan::graph::DiagGraph;
-use persys_plan::kappa::{kappa, kappa_hakimi};
+use persys_plan::analysis::certified_kappa;
+use persys_plan::kappa::kappa_hakimi;
 
 fn main() {
     // Three sensors compare outputs pairwise; a fusion node judges each of
@@ -30,23 +31,21 @@ fn main() {
         (2, 4), // who checks the watchdog
     ];
     let g = DiagGraph::from_edges(names, edges).expect("valid graph");
-    let r = kappa(&g).expect("non-empty graph");
-    let k = r.kappa.unwrap_or(0);
-    println!(
-        "kappa = {k} (bounds [{}, {}])",
-        r.lower_bound, r.upper_bound
-    );
+    // The analysis layer checks the certificate before returning it.
+    let r = certified_kappa(&g).expect("non-empty graph");
+    let k = r.kappa();
+    let b = r.bounds();
+    println!("kappa = {k} (bounds [{}, {}])", b.lower, b.upper);
     println!(
         "Hakimi-Amin reference agrees: {}",
         kappa_hakimi(&g).ok() == Some(k)
     );
-    if let Some(w) = &r.witness {
-        let show = |s: &[persys_plan::graph::NodeId]| {
-            s.iter().map(|&v| g.name(v)).collect::<Vec<_>>().join(", ")
-        };
-        println!("these fault sets share a syndrome, so kappa < {}:", k + 1);
-        println!("  F1 = {{{}}}", show(&w.f1));
-        println!("  F2 = {{{}}}", show(&w.f2));
-        println!("independent check: {}", w.verify(&g));
-    }
+    let w = r.witness();
+    let show = |s: &[persys_plan::graph::NodeId]| {
+        s.iter().map(|&v| g.name(v)).collect::<Vec<_>>().join(", ")
+    };
+    println!("these fault sets share a syndrome, so kappa < {}:", k + 1);
+    println!("  F1 = {{{}}}", show(w.f1()));
+    println!("  F2 = {{{}}}", show(w.f2()));
+    println!("independent check: {}", w.verify(&g));
 }

@@ -1,11 +1,11 @@
-//! Plan the cheapest test set for a bundled spec and read the result.
+//! Plan the cheapest test set for a bundled spec and read the result,
+//! through the analysis layer the command line uses.
 //!
 //! Run with `cargo run --example plan_from_spec -- specs/av-stack.yaml 2`.
 
+use persys_plan::analysis::{planner, Loaded};
 use persys_plan::limits::Limits;
-use persys_plan::plan::{PlanSettings, PlanStatus, Planner};
-use persys_plan::spec::Spec;
-use persys_plan::unroll::unroll;
+use persys_plan::plan::{PlanResult, PlanSettings};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -13,47 +13,46 @@ fn main() {
         .next()
         .unwrap_or_else(|| "specs/apollo-obstacles.yaml".into());
     let target: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(2);
-    let spec = match Spec::from_path(std::path::Path::new(&path)) {
-        Ok(s) => s,
+    let loaded = match Loaded::spec_file(std::path::Path::new(&path), None, Limits::default()) {
+        Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");
             std::process::exit(2);
         }
     };
-    let unrolled = match unroll(&spec, &Limits::default(), &path) {
-        Ok(u) => u,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(2);
-        }
-    };
-    let mut planner = Planner::new(&spec, &unrolled, &PlanSettings::new()).expect("valid settings");
+    let spec = loaded.spec().expect("a spec file loads as a spec");
+    let mut planner = planner(&loaded, &PlanSettings::new()).expect("valid settings");
     let out = planner.plan(target).expect("solver available");
-    match out.status {
-        PlanStatus::Optimal => {
+    match out.result() {
+        PlanResult::Optimal { design, lp_bound } => {
             println!(
-                "{}: kappa {} reached with {} tests at cost {} (LP bound {})",
+                "{}: kappa {} reached with {} tests at cost {} (LP bound {:?})",
                 spec.name(),
-                out.kappa.unwrap_or(0),
-                out.selected.len(),
-                out.cost.unwrap_or(0.0),
-                out.lp_bound.unwrap_or(0.0)
+                design.kappa().kappa(),
+                design.selected().len(),
+                design.cost(),
+                lp_bound.value()
             );
-            for t in &out.selected {
-                let test = spec.test(*t);
-                println!("  {:<32} cost {}", test.name(), test.cost());
+            for &t in design.selected() {
+                let test = spec.test(t);
+                let req = if design.is_required(t) { " (required)" } else { "" };
+                println!("  {:<32} cost {}{req}", test.name(), test.cost());
             }
         }
-        PlanStatus::Unreachable => println!(
+        PlanResult::Unreachable { max_reachable, .. } => println!(
             "{}: kappa {target} is unreachable; the candidates reach {}",
             spec.name(),
-            out.max_reachable.unwrap_or(0)
+            max_reachable.kappa()
         ),
-        PlanStatus::TimeLimit | PlanStatus::SolverError => println!(
-            "{}: best design found costs {:?} (optimality not proven: {})",
+        PlanResult::TimeLimit { design, .. } => println!(
+            "{}: best design found costs {} (time limit: optimality not proven)",
             spec.name(),
-            out.cost,
-            out.solver_error.as_deref().unwrap_or("time limit")
+            design.cost()
+        ),
+        PlanResult::SolverFailed { design, error, .. } => println!(
+            "{}: fallback design costs {} (solver failed: {error}; optimality not proven)",
+            spec.name(),
+            design.cost()
         ),
     }
 }

@@ -1,7 +1,11 @@
-//! Graph generators: classic families and random graphs of exact kappa.
+//! Generators: classic graph families, random graphs (of exact kappa or
+//! of a given density) and generated specs.
+//!
+//! This is the one generator module: the `gen` command, the property tests
+//! and the benches all draw their inputs from here, each seeded.
 
 use rand::seq::SliceRandom;
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::graph::DiagGraph;
@@ -67,7 +71,7 @@ pub fn random_with_kappa(n: usize, k: usize, seed: u64) -> Result<DiagGraph, Gen
     let names = names("p", n);
     let kappa_of = |len: usize| -> usize {
         let g = built(names.clone(), pairs[..len].to_vec());
-        kappa(&g).ok().and_then(|r| r.kappa).unwrap_or(0)
+        kappa(&g).map_or(0, |r| r.kappa())
     };
     // The complete digraph has kappa floor((n-1)/2) >= k.
     let (mut lo, mut hi) = (0usize, pairs.len());
@@ -127,6 +131,112 @@ pub fn edge_list(g: &DiagGraph, comment: &str) -> String {
     }
     for &(u, v) in g.edges() {
         let _ = writeln!(s, "{} {}", g.names()[u as usize], g.names()[v as usize]);
+    }
+    s
+}
+
+/// A seeded random digraph on `p0..p{n-1}`: each ordered pair is an edge
+/// with probability `p` (clamped to `[0, 1]`).
+pub fn random_digraph(n: usize, p: f64, seed: u64) -> DiagGraph {
+    let p = if p.is_nan() { 0.0 } else { p.clamp(0.0, 1.0) };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut edges = Vec::new();
+    for u in 0..n as u32 {
+        for v in 0..n as u32 {
+            if u != v && rng.random_bool(p) {
+                edges.push((u, v));
+            }
+        }
+    }
+    built(names("p", n), edges)
+}
+
+/// A directed ring on `p0..p{n-1}`: `p{i}` tests `p{i+1}`.
+pub fn ring(n: usize) -> DiagGraph {
+    let nn = n as u32;
+    built(
+        names("p", n),
+        (0..nn)
+            .map(|u| (u, (u + 1) % nn))
+            .filter(|&(u, v)| u != v)
+            .collect(),
+    )
+}
+
+/// Two complete digraphs on `m` nodes sharing node `p0`.
+pub fn two_cliques(m: usize) -> DiagGraph {
+    let n = (2 * m).saturating_sub(1);
+    let a: Vec<u32> = (0..m as u32).collect();
+    let b: Vec<u32> = std::iter::once(0).chain(m as u32..n as u32).collect();
+    let mut edges = Vec::new();
+    for side in [&a, &b] {
+        for &u in side.iter() {
+            for &v in side.iter() {
+                if u != v {
+                    edges.push((u, v));
+                }
+            }
+        }
+    }
+    built(names("p", n), edges)
+}
+
+/// A spec of `modules` modules at 10 Hz over `steps` steps: each compared
+/// (symmetric) with the next `offsets` modules, and with its own previous
+/// two outputs (temporal tests with lag 1 and 2). Costs 1 to 5 by a fixed
+/// rule, so the spec is the same every time.
+pub fn stack_yaml(modules: usize, offsets: usize, steps: u64) -> String {
+    use std::fmt::Write;
+    let mut s = format!("name: stack\nwindow: {{ steps: {steps} }}\nmodules:\n");
+    for i in 0..modules {
+        let _ = writeln!(s, "  - {{ name: m{i}, rate_hz: 10 }}");
+    }
+    s += "tests:\n";
+    for i in 0..modules {
+        for d in 1..=offsets {
+            let j = (i + d) % modules;
+            let _ = writeln!(
+                s,
+                "  - {{ name: c{i}-{j}, between: [m{i}, m{j}], cost: {} }}",
+                1 + (i * 7 + d * 3) % 5
+            );
+        }
+        let _ = writeln!(s, "  - {{ name: t{i}, between: [m{i}, m{i}], lag: 1, kind: temporal }}");
+        let _ = writeln!(s, "  - {{ name: s{i}, between: [m{i}, m{i}], lag: 2, kind: temporal }}");
+    }
+    s
+}
+
+/// A seeded planning spec: `modules` modules at 10 Hz over `steps` steps,
+/// a temporal self-test per module and symmetric comparisons with the
+/// neighbours at each distance in `distances`, with random costs.
+pub fn ring_stack_yaml(modules: usize, distances: &[usize], steps: u64, seed: u64) -> String {
+    use std::fmt::Write;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut s = format!("name: ring-stack\nwindow: {{ steps: {steps} }}\nmodules:\n");
+    for i in 0..modules {
+        let _ = writeln!(s, "  - {{ name: m{i}, rate_hz: 10 }}");
+    }
+    s += "tests:\n";
+    let mut k = 0;
+    for i in 0..modules {
+        let _ = writeln!(
+            s,
+            "  - {{ name: t{k}, between: [m{i}, m{i}], lag: 1, kind: temporal, cost: {} }}",
+            rng.random_range(1..=4)
+        );
+        k += 1;
+    }
+    for &d in distances {
+        for i in 0..modules {
+            let j = (i + d) % modules.max(1);
+            let _ = writeln!(
+                s,
+                "  - {{ name: t{k}, between: [m{i}, m{j}], kind: output-consistency, cost: {} }}",
+                rng.random_range(1..=6)
+            );
+            k += 1;
+        }
     }
     s
 }

@@ -5,14 +5,29 @@
 //! Carlone, IROS 2021). The pipeline, one module per stage:
 //!
 //! 1. [`spec`] — read and validate a YAML system spec (modules, rates,
-//!    candidate consistency tests, costs).
+//!    candidate consistency tests, costs), with located errors.
 //! 2. [`unroll`] — unroll it over a time window into a temporal diagnostic
 //!    graph (one node per module execution, one PMC edge per test instance).
 //! 3. [`graph`] — the compact graph the engines work on (also readable from
 //!    a plain edge list).
-//! 4. [`kappa`] — exact diagnosability with a certificate, a reference, and
-//!    bounds.
-//! 5. [`report`] — text, JSON and DOT renderings.
+//! 4. [`kappa`] — exact diagnosability with a certificate, the Hakimi–Amin
+//!    reference, brute force, and cheap bounds.
+//! 5. [`plan`] — the cheapest test set reaching a target kappa: a
+//!    row-generation MILP (HiGHS), its LP bound (Clarabel), an exhaustive
+//!    reference.
+//! 6. [`identify`] and [`simulate`] — the runtime identifier (syndrome to
+//!    faulty executions) and synthetic-syndrome validation.
+//! 7. [`analysis`] — the workflow every front end shares: load once,
+//!    unroll once, certified kappa, planning, one validation policy, window
+//!    sweeps, the evidence report's data.
+//! 8. [`report`] — rendering only: text, JSON documents (with schemas), DOT,
+//!    the evidence report (Markdown, HTML, plots with the `plots` feature).
+//!
+//! Beside them: [`gen`] (graph families and random graphs of exact kappa),
+//! [`limits`] (explicit size limits) and [`error`] (located input errors).
+//! The command line is a thin binary over this library (feature `cli`,
+//! default); the library builds on the engines alone with
+//! `--no-default-features`. The mathematics is in `docs/theory.md`.
 //!
 //! ```
 //! use persys_plan::{spec::Spec, unroll::unroll, kappa::kappa, limits::Limits};
@@ -30,7 +45,8 @@
 //! "#, "three.yaml").unwrap();
 //! let unrolled = unroll(&spec, &Limits::default(), "three.yaml").unwrap();
 //! let result = kappa(unrolled.graph()).unwrap();
-//! assert_eq!(result.kappa, Some(1)); // one faulty sensor can be identified
+//! assert_eq!(result.kappa(), 1); // one faulty sensor can be identified
+//! assert!(result.witness().verify(unrolled.graph())); // and not two
 //! ```
 
 #![forbid(unsafe_code)]
@@ -38,13 +54,14 @@
 // Nothing a user passes may panic the library: no unwrap/expect outside tests.
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
-pub mod cli;
+pub mod analysis;
 pub mod error;
 pub mod gen;
 pub mod graph;
 pub mod identify;
 pub mod kappa;
 pub mod limits;
+pub mod naming;
 pub mod plan;
 pub mod report;
 pub mod simulate;

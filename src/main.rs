@@ -1,5 +1,8 @@
-//! The `persys-plan` binary: everything lives in the library's `cli` module.
+//! The `persys-plan` binary. The command line lives here, outside the
+//! library, so the library's API and build never include clap or indicatif.
+
+mod cli;
 
 fn main() -> std::process::ExitCode {
-    persys_plan::cli::run()
+    cli::run()
 }

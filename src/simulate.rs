@@ -29,12 +29,12 @@ use serde::Serialize;
 
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::{
-    identify, syndrome_of, IdentStatus, IdentifySettings, SearchLimit, Syndrome,
+    identify, syndrome_of, IdentStatus, IdentifyError, IdentifySettings, Syndrome,
 };
 use crate::kappa::Witness;
 
 /// How faulty testers report.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Adversary {
     /// Random bits.
@@ -79,7 +79,7 @@ pub struct SimSettings {
 }
 
 /// Results for one fault count.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct SimRow {
     /// Number of faulty executions.
     pub faults: usize,
@@ -100,7 +100,7 @@ pub struct SimRow {
 }
 
 /// Identification time statistics for one fault count, in microseconds.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct SimTiming {
     /// Number of faulty executions.
     pub faults: usize,
@@ -220,13 +220,13 @@ pub fn simulate(
     settings: &SimSettings,
     certificate: Option<&Witness>,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<SimReport, SearchLimit> {
+) -> Result<SimReport, IdentifyError> {
     let n = g.node_count();
     let mut rows = Vec::new();
     let mut timing = Vec::new();
     let done = std::sync::atomic::AtomicU64::new(0);
     for f in settings.min_faults..=settings.max_faults.min(n) {
-        let results: Vec<Result<(u8, bool, bool, f64), SearchLimit>> = (0..settings.trials)
+        let results: Vec<Result<(u8, bool, bool, f64), IdentifyError>> = (0..settings.trials)
             .into_par_iter()
             .map(|trial| {
                 let mut rng = ChaCha8Rng::seed_from_u64(trial_seed(settings.seed, f, trial));
@@ -242,11 +242,11 @@ pub fn simulate(
                     Adversary::Random => syndrome_of(g, &faulty, |_, _, _| rng.random_bool(0.5)),
                     Adversary::Worst => {
                         let cert = certificate
-                            .filter(|w| trial == 0 && w.f1.len() == f && w.f2.len() <= f);
+                            .filter(|w| trial == 0 && w.f1().len() == f && w.f2().len() <= f);
                         let pair = match cert {
                             Some(w) => {
-                                faulty = w.f1.clone();
-                                Some(w.f2.clone())
+                                faulty = w.f1().to_vec();
+                                Some(w.f2().to_vec())
                             }
                             None => find_partner(g, &faulty),
                         };

@@ -7,10 +7,10 @@ use crate::common::*;
 
 fn exact(g: &persys_plan::graph::DiagGraph) -> usize {
     let r = kappa(g).unwrap();
-    let w = r.witness.as_ref().unwrap();
+    let w = r.witness();
     assert!(w.verify(g), "witness must be indistinguishable");
-    assert_eq!(w.f1.len(), r.kappa.unwrap() + 1);
-    r.kappa.unwrap()
+    assert_eq!(w.f1().len(), r.kappa() + 1);
+    r.kappa()
 }
 
 #[test]
@@ -62,15 +62,15 @@ fn two_cliques_sharing_a_node_fall_below_the_upper_bound() {
     for m in 4..=6 {
         let g = two_cliques(m);
         let r = kappa(&g).unwrap();
-        let k = r.kappa.unwrap();
+        let k = r.kappa();
         assert!(
-            k < r.upper_bound,
+            k < r.bounds().upper,
             "m={m}: kappa {k} upper {}",
-            r.upper_bound
+            r.bounds().upper
         );
         assert_eq!(k, (m - 1).div_ceil(2), "m={m}");
         assert_eq!(kappa_hakimi(&g).unwrap(), k);
-        assert!(r.witness.unwrap().verify(&g));
+        assert!(r.witness().verify(&g));
     }
 }
 
@@ -78,8 +78,8 @@ fn two_cliques_sharing_a_node_fall_below_the_upper_bound() {
 fn isolated_node_gives_zero_with_witness() {
     let g = graph(4, [(0, 1), (1, 0), (1, 2), (2, 1)]);
     let r = kappa(&g).unwrap();
-    assert_eq!(r.kappa, Some(0));
-    let w = r.witness.unwrap();
+    assert_eq!(r.kappa(), 0);
+    let w = r.witness();
     assert!(w.verify(&g));
     assert_eq!(w.set, vec![persys_plan::graph::NodeId(3)]);
 }

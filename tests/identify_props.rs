@@ -71,7 +71,7 @@ proptest! {
     #[test]
     fn up_to_kappa_faults_are_identified_exactly(g in digraph(11), seed in any::<u64>(), adversary in 0u8..3) {
         use rand::{Rng, SeedableRng, seq::SliceRandom};
-        let k = kappa(&g).unwrap().kappa.unwrap();
+        let k = kappa(&g).unwrap().kappa();
         prop_assume!(k >= 1);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let f_count = rng.random_range(0..=k);
@@ -176,7 +176,7 @@ proptest! {
         use persys_plan::simulate::{find_partner, mimic_syndrome};
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let k = kappa(&g).unwrap().kappa.unwrap();
+        let k = kappa(&g).unwrap().kappa();
         let f: Vec<NodeId> = (0..g.node_count() as u32).filter(|_| rng.random_bool(0.4)).map(NodeId).collect();
         if let Some(p) = find_partner(&g, &f) {
             prop_assert!(p != f && p.len() <= f.len());

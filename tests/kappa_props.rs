@@ -30,18 +30,18 @@ proptest! {
     #[test]
     fn flow_matches_definition_and_hakimi(g in digraph(9)) {
         let r = kappa(&g).unwrap();
-        let k = r.kappa.unwrap();
+        let k = r.kappa();
         let (kb, f1, f2) = kappa_brute(&g).unwrap();
         prop_assert_eq!(k, kb, "flow vs definition");
         prop_assert!(g.indistinguishable(&f1, &f2));
         prop_assert_eq!(kappa_hakimi(&g).unwrap(), k, "flow vs hakimi");
         let b = bounds(&g);
         prop_assert!(b.lower <= k && k <= b.upper, "bounds {:?} vs {}", b, k);
-        prop_assert_eq!(r.lower_bound, b.lower);
-        let w = r.witness.unwrap();
+        prop_assert_eq!(r.bounds().lower, b.lower);
+        let w = r.witness();
         prop_assert!(w.verify(&g), "witness pair must share a syndrome");
-        prop_assert_eq!(w.f1.len(), k + 1);
-        prop_assert!(w.f2.len() == k + 1 || w.f2.len() == k);
+        prop_assert_eq!(w.f1().len(), k + 1);
+        prop_assert!(w.f2().len() == k + 1 || w.f2().len() == k);
         prop_assert_eq!(set_value(&g, &w.set), k + 1);
         // The common syndrome is consistent with both sets.
         let s = w.common_syndrome(&g);
@@ -57,7 +57,7 @@ proptest! {
 
     #[test]
     fn flow_matches_hakimi_on_larger_graphs(g in digraph(12)) {
-        let k = kappa(&g).unwrap().kappa.unwrap();
+        let k = kappa(&g).unwrap().kappa();
         prop_assert_eq!(kappa_hakimi(&g).unwrap(), k);
     }
 
@@ -67,16 +67,16 @@ proptest! {
         prop_assume!(n >= 2);
         // b differs from a by construction.
         let (a, b) = (a % n, (a + 1 + b % (n - 1)) % n);
-        let k = kappa(&g).unwrap().kappa.unwrap();
+        let k = kappa(&g).unwrap().kappa();
         let mut edges = g.edges().to_vec();
         edges.push((a, b));
         let h = graph(n as usize, edges);
-        prop_assert!(kappa(&h).unwrap().kappa.unwrap() >= k);
+        prop_assert!(kappa(&h).unwrap().kappa() >= k);
     }
 
     #[test]
     fn violated_sets_agree_with_kappa(g in digraph(10), t in 0usize..5) {
-        let k = kappa(&g).unwrap().kappa.unwrap();
+        let k = kappa(&g).unwrap().kappa();
         let sets = violated_sets(&g, t, 1000);
         // n >= 2t+1 failures are visible through S = V or S = {v} too.
         prop_assert_eq!(sets.is_empty(), t <= k, "t={} k={}", t, k);
@@ -84,5 +84,51 @@ proptest! {
             prop_assert!(set_value(&g, s) <= t);
         }
         prop_assert_eq!(is_diagnosable(&g, t), t <= k);
+    }
+}
+
+/// The per-node flow against an independent max-flow (petgraph's Dinic) on
+/// the network of docs/theory.md §3: source -> L_s (1, or unbounded for
+/// the forced node v), L_s -> R_w for w in N⁻[s] (unbounded), R_w -> sink
+/// (2). Its maximum flow is n + 2 m_v.
+fn dinic_twice_m(g: &DiagGraph, v: usize) -> usize {
+    use petgraph::graph::Graph;
+    let n = g.node_count();
+    let big = 4 * n + 4;
+    let mut net = Graph::<(), usize>::new();
+    let source = net.add_node(());
+    let sink = net.add_node(());
+    let left: Vec<_> = (0..n).map(|_| net.add_node(())).collect();
+    let right: Vec<_> = (0..n).map(|_| net.add_node(())).collect();
+    for s in 0..n {
+        net.add_edge(source, left[s], if s == v { big } else { 1 });
+        net.add_edge(left[s], right[s], big);
+        net.add_edge(right[s], sink, 2);
+    }
+    for &(u, w) in g.edges() {
+        // u tests w: u is in N⁻[w], so L_w -> R_u.
+        net.add_edge(left[w as usize], right[u as usize], big);
+    }
+    let (flow, _) = petgraph::algo::dinics(&net, source, sink);
+    flow - n
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn per_node_flow_matches_dinic(g in digraph(10)) {
+        use persys_plan::kappa::flow::local_minimum;
+        let mut least = usize::MAX;
+        for v in g.node_ids() {
+            let (twice, set) = local_minimum(&g, v).unwrap();
+            prop_assert_eq!(twice, dinic_twice_m(&g, v.index()), "node {}", v.index());
+            prop_assert!(set.contains(&v));
+            // The set attains the value: |S| + 2 |∂S| = 2 m_v.
+            let boundary = persys_plan::kappa::witness::boundary(&g, &set);
+            prop_assert_eq!(set.len() + 2 * boundary.len(), twice);
+            least = least.min(twice);
+        }
+        prop_assert_eq!(least.div_ceil(2) - 1, kappa(&g).unwrap().kappa());
     }
 }

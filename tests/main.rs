@@ -11,4 +11,5 @@ mod malformed;
 mod no_panic;
 mod plan_props;
 mod report;
+mod structure;
 mod unroll_props;

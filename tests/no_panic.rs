@@ -117,7 +117,7 @@ proptest! {
         let _ = Spec::from_yaml_str(&text, "x.yaml");
         if let Ok(g) = parse_edge_list(text.as_bytes(), "x.txt", &small()) {
             let r = persys_plan::kappa::kappa(&g).unwrap();
-            prop_assert!(r.witness.unwrap().verify(&g));
+            prop_assert!(r.witness().verify(&g));
         }
         let g = crate::common::complete(3);
         let _ = parse_syndrome(text.as_bytes(), "x.syn", &g);
@@ -128,7 +128,7 @@ proptest! {
         if let Ok(spec) = Spec::from_yaml_str(&doc, "x.yaml") {
             if let Ok(u) = persys_plan::unroll::unroll(&spec, &small(), "x.yaml") {
                 let r = persys_plan::kappa::kappa(u.graph()).unwrap();
-                prop_assert!(r.witness.unwrap().verify(u.graph()));
+                prop_assert!(r.witness().verify(u.graph()));
             }
         }
     }

@@ -108,7 +108,7 @@ proptest! {
             Some((cost, _)) => {
                 prop_assert_eq!(out.status, PlanStatus::Optimal, "{}", yaml);
                 prop_assert!((out.cost.unwrap() - cost).abs() < 1e-6, "planner {:?} vs exhaustive {} for\n{}", out.cost, cost, yaml);
-                prop_assert!(out.kappa.unwrap() >= target);
+                prop_assert!(out.kappa().unwrap() >= target);
                 prop_assert!(out.lp_bound.unwrap() <= cost + 1e-5);
                 for (k, &r) in required.iter().enumerate() {
                     if r {
@@ -118,7 +118,7 @@ proptest! {
                 // The reported kappa is the design's, recomputed here too.
                 let mut sel = vec![false; t];
                 for s in &out.selected { sel[s.index()] = true; }
-                let k = persys_plan::kappa::kappa(&u.design_graph(&sel)).unwrap().kappa.unwrap();
+                let k = persys_plan::kappa::kappa(&u.design_graph(&sel)).unwrap().kappa();
                 prop_assert_eq!(Some(k), out.kappa);
             }
         }
@@ -166,7 +166,7 @@ fn complete_candidates_with_unit_costs_cost_n_times_t() {
             .unwrap();
         assert_eq!(out.status, PlanStatus::Optimal, "n={n} t={t}");
         assert_eq!(out.cost, Some((n * t) as f64), "n={n} t={t}");
-        assert!(out.kappa.unwrap() >= t);
+        assert!(out.kappa().unwrap() >= t);
     }
 }
 
@@ -227,7 +227,7 @@ fn solver_faults_keep_a_verified_partial_result() {
     assert_eq!(milp.status, PlanStatus::SolverError);
     assert!(milp.solver_error.as_deref().unwrap().contains("injected"));
     assert!(
-        milp.kappa.unwrap() >= 2,
+        milp.kappa().unwrap() >= 2,
         "the fallback design still reaches the target"
     );
     let lp = Planner::new(
@@ -250,7 +250,7 @@ fn solver_faults_keep_a_verified_partial_result() {
         .plan(2)
         .unwrap();
     assert_eq!(timed.status, PlanStatus::TimeLimit);
-    assert!(timed.kappa.unwrap() >= 2);
+    assert!(timed.kappa().unwrap() >= 2);
     assert!(timed.cost.unwrap() >= ok.cost.unwrap());
 }
 

@@ -76,10 +76,19 @@ pub fn parse_edge_list(
             }
         }
         let mut ids = [0u32; 2];
-        for (k, &(_, tok)) in tokens.iter().enumerate() {
+        for (k, &(col, tok)) in tokens.iter().enumerate() {
             ids[k] = match index.get(tok) {
                 Some(&id) => id,
                 None => {
+                    if let Some(problem) = crate::naming::name_problem(tok, true) {
+                        return Err(InputError::at(
+                            origin,
+                            line,
+                            col,
+                            format!("node name `{}` is not valid: {problem}", clip(tok)),
+                        )
+                        .with_hint(crate::naming::NAME_HINT));
+                    }
                     if names.len() >= limits.max_nodes {
                         return Err(InputError::limit(
                             origin,

@@ -20,8 +20,12 @@ pub(crate) use edgelist::clip as edgelist_clip;
 pub use edgelist::{parse_edge_list, read_edge_list};
 
 /// Index of a node in a [`DiagGraph`] (0-based, dense).
+///
+/// The field is private: a `NodeId` comes from a graph ([`DiagGraph::node`],
+/// [`DiagGraph::node_ids`], [`DiagGraph::node_by_name`]), so a caller cannot
+/// make one that points outside the graph it came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
-pub struct NodeId(pub u32);
+pub struct NodeId(pub(crate) u32);
 
 impl NodeId {
     /// The index as `usize`, for slicing.
@@ -337,13 +341,22 @@ impl DiagGraph {
         })
     }
 
-    /// A petgraph copy, for interoperability and reference checks.
-    pub fn to_petgraph(&self) -> petgraph::graph::DiGraph<String, ()> {
-        let mut g = petgraph::graph::DiGraph::with_capacity(self.node_count(), self.edge_count());
-        let ids: Vec<_> = self.names.iter().map(|s| g.add_node(s.clone())).collect();
-        for &(u, v) in &self.edges {
-            g.add_edge(ids[u as usize], ids[v as usize], ());
-        }
-        g
+    /// The node with index `i`, if the graph has one.
+    pub fn node(&self, i: usize) -> Option<NodeId> {
+        (i < self.node_count()).then_some(NodeId(i as u32))
+    }
+
+    /// Every node, in index order.
+    pub fn node_ids(&self) -> impl ExactSizeIterator<Item = NodeId> + '_ {
+        (0..self.node_count() as u32).map(NodeId)
+    }
+
+    /// The node with this name, if any (`O(n)`; use [`Self::name_index`]
+    /// for many look-ups).
+    pub fn node_by_name(&self, name: &str) -> Option<NodeId> {
+        self.names
+            .iter()
+            .position(|s| s == name)
+            .map(|i| NodeId(i as u32))
     }
 }

@@ -30,6 +30,9 @@ const FAULTY: u8 = 2;
 /// The fault set, if at most `t` nodes are faulty and `g` is
 /// `t`-diagnosable; `None` when the result is not consistent.
 pub fn identify_matching(g: &DiagGraph, syndrome: &Syndrome, t: usize) -> Option<Vec<NodeId>> {
+    if !syndrome.fits(g) {
+        return None;
+    }
     let n = g.node_count();
     let bits = syndrome.bits();
     let mut certain = vec![false; n];

@@ -30,7 +30,7 @@ mod syndrome;
 use serde::Serialize;
 
 use crate::graph::{DiagGraph, NodeId};
-pub use syndrome::{parse_syndrome, read_syndrome, Syndrome};
+pub use syndrome::{parse_syndrome, read_syndrome, Syndrome, SyndromeLengthError};
 
 /// How an identification ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -92,6 +92,17 @@ impl Default for IdentifySettings {
     }
 }
 
+/// Why identification gave no answer.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum IdentifyError {
+    /// The search hit its cap.
+    #[error(transparent)]
+    SearchLimit(#[from] SearchLimit),
+    /// The syndrome belongs to another graph.
+    #[error(transparent)]
+    Syndrome(#[from] SyndromeLengthError),
+}
+
 /// The search exceeded [`IdentifySettings::max_search_nodes`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("the identification search visited more than {limit} search nodes (bound T = {bound})")]
@@ -114,16 +125,23 @@ pub struct SearchLimit {
 /// let faulty = [1u32];
 /// // Fault-free testers tell the truth; the faulty one says "pass".
 /// let bits = g.edges().iter().map(|&(u, v)| !faulty.contains(&u) && faulty.contains(&v)).collect();
-/// let id = identify(&g, &Syndrome::new(bits), 2, &IdentifySettings::default()).unwrap();
+/// let id = identify(&g, &Syndrome::new(&g, bits).unwrap(), 2, &IdentifySettings::default()).unwrap();
 /// assert_eq!(id.status, IdentStatus::Identified);
-/// assert_eq!(id.faulty.iter().map(|v| v.0).collect::<Vec<_>>(), vec![1]);
+/// assert_eq!(id.faulty.iter().map(|v| v.index()).collect::<Vec<_>>(), vec![1]);
 /// ```
 pub fn identify(
     g: &DiagGraph,
     syndrome: &Syndrome,
     t: usize,
     settings: &IdentifySettings,
-) -> Result<Identification, SearchLimit> {
+) -> Result<Identification, IdentifyError> {
+    if !syndrome.fits(g) {
+        return Err(SyndromeLengthError {
+            expected: g.edge_count(),
+            found: syndrome.bits().len(),
+        }
+        .into());
+    }
     let detected = syndrome.bits().iter().any(|&b| b);
     let found = search::minimum_sets(g, syndrome, t, settings)?;
     Ok(from_sets(detected, found, t, settings))
@@ -187,7 +205,7 @@ pub fn syndrome_of(
     for v in faulty {
         f[v.index()] = true;
     }
-    Syndrome::new(
+    Syndrome::from_bits(
         g.edges()
             .iter()
             .map(|&(u, w)| {

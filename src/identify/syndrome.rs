@@ -15,10 +15,35 @@ pub struct Syndrome {
     bits: Vec<bool>,
 }
 
+/// Outcomes that do not fit the graph they are meant for.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{found} outcomes given for a graph with {expected} edges")]
+pub struct SyndromeLengthError {
+    /// Edges of the graph.
+    pub expected: usize,
+    /// Outcomes given.
+    pub found: usize,
+}
+
 impl Syndrome {
-    /// Wraps outcomes aligned with a graph's edges.
-    pub fn new(bits: Vec<bool>) -> Self {
+    /// Wraps outcomes aligned with `g`'s edges (`g.edges()` order); one per
+    /// edge, or an error.
+    pub fn new(g: &DiagGraph, bits: Vec<bool>) -> Result<Self, SyndromeLengthError> {
+        if bits.len() != g.edge_count() {
+            return Err(SyndromeLengthError {
+                expected: g.edge_count(),
+                found: bits.len(),
+            });
+        }
+        Ok(Syndrome { bits })
+    }
+    /// Outcomes already known to be one per edge.
+    pub(crate) fn from_bits(bits: Vec<bool>) -> Self {
         Syndrome { bits }
+    }
+    /// Whether the syndrome has one outcome per edge of `g`.
+    pub fn fits(&self, g: &DiagGraph) -> bool {
+        self.bits.len() == g.edge_count()
     }
     /// The outcomes.
     pub fn bits(&self) -> &[bool] {
@@ -74,6 +99,15 @@ pub fn parse_syndrome(bytes: &[u8], origin: &str, g: &DiagGraph) -> Result<Syndr
             .with_hint("one test outcome per line, e.g. `lidar@0 radar@0 1`"));
         }
         let node = |(col, name): (usize, &str)| -> Result<NodeId, InputError> {
+            if let Some(problem) = crate::naming::name_problem(name, true) {
+                return Err(InputError::invalid_at(
+                    origin,
+                    line,
+                    col,
+                    format!("node name `{}` is not valid: {problem}", clip(name)),
+                )
+                .with_hint(crate::naming::NAME_HINT));
+            }
             index.get(name).copied().ok_or_else(|| {
                 let e = InputError::invalid_at(
                     origin,
@@ -144,5 +178,5 @@ pub fn parse_syndrome(bytes: &[u8], origin: &str, g: &DiagGraph) -> Result<Syndr
         )
         .with_hint("a syndrome gives the outcome of every edge of the graph"));
     }
-    Ok(Syndrome::new(bits))
+    Ok(Syndrome::from_bits(bits))
 }

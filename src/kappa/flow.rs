@@ -349,6 +349,18 @@ pub(crate) fn min_set(g: &DiagGraph, v: u32) -> (Vec<NodeId>, usize) {
     (reachable_set(&sc), r.pushed)
 }
 
+/// The local quantity behind kappa at one node: `2 m_v`, twice the least
+/// `|S|/2 + |∂S|` over the sets `S` that contain `v`, with the smallest
+/// minimising set. kappa is `ceil(min_v m_v) - 1` (docs/theory.md §3).
+/// `None` when `v` is not a node of `g`.
+pub fn local_minimum(g: &DiagGraph, v: NodeId) -> Option<(usize, Vec<NodeId>)> {
+    if v.index() >= g.node_count() {
+        return None;
+    }
+    let (set, twice) = min_set(g, v.0);
+    Some((twice, set))
+}
+
 /// Sets `S` that violate `target`-diagnosability (`ceil(|S|/2) + |∂S| <=
 /// target`), at most one per node and at most `max` in all, from the
 /// smallest nodes up. Used by the planner to generate cuts from every

@@ -14,10 +14,10 @@
 //! let names = (0..5).map(|i| format!("p{i}")).collect();
 //! let g = DiagGraph::from_edges(names, (0..5u32).map(|i| (i, (i + 1) % 5))).unwrap();
 //! let r = kappa(&g).unwrap();
-//! assert_eq!(r.kappa, Some(1));
-//! let w = r.witness.as_ref().unwrap();
+//! assert_eq!(r.kappa(), 1);
+//! let w = r.witness();
 //! assert!(w.verify(&g));          // the pair really shares a syndrome
-//! assert_eq!(w.f1.len(), 2);      // and has kappa + 1 nodes
+//! assert_eq!(w.f1().len(), 2);    // and has kappa + 1 nodes
 //! ```
 
 pub mod bounds;
@@ -69,27 +69,82 @@ pub enum KappaError {
     Hakimi(#[from] HakimiError),
 }
 
-/// The diagnosability of a graph with its evidence.
+/// The exact diagnosability of a graph with its evidence, from the flow
+/// engine: the value, the certified interval around it, and the witness
+/// pair that shows it cannot be higher.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct KappaResult {
-    /// The exact diagnosability, or `None` when only bounds were computed
-    /// and they differ.
-    pub kappa: Option<usize>,
-    /// The engine used.
-    pub method: Method,
-    /// Certified upper bound `min(δ⁻, floor((n-1)/2))`.
-    pub upper_bound: usize,
-    /// Certified lower bound ([`bounds`]).
-    pub lower_bound: usize,
-    /// Two fault sets of size at most kappa + 1 with a common syndrome
-    /// (flow engine only).
-    pub witness: Option<Witness>,
+pub struct Kappa {
+    kappa: usize,
+    bounds: KappaBounds,
+    witness: Witness,
 }
 
-impl KappaResult {
+impl Kappa {
+    /// The exact diagnosability.
+    pub fn kappa(&self) -> usize {
+        self.kappa
+    }
+    /// The cheap certified interval `[lower, upper]` (it contains kappa).
+    pub fn bounds(&self) -> KappaBounds {
+        self.bounds
+    }
+    /// Two fault sets of size at most kappa + 1 with a common syndrome.
+    pub fn witness(&self) -> &Witness {
+        &self.witness
+    }
     /// The nodes whose local structure limits kappa: the witness set `S`.
     pub fn limiting_nodes(&self) -> &[NodeId] {
-        self.witness.as_ref().map_or(&[], |w| &w.set)
+        self.witness.set()
+    }
+}
+
+/// What one engine established about kappa. Each variant holds exactly the
+/// evidence its engine produces.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum KappaAnswer {
+    /// The flow engine: exact, with a witness pair.
+    Flow(Kappa),
+    /// The Hakimi–Amin reference: exact, no witness.
+    Hakimi {
+        /// The exact diagnosability.
+        kappa: usize,
+        /// The cheap certified interval.
+        bounds: KappaBounds,
+    },
+    /// Only the cheap certified interval (exact when its ends meet).
+    Bounds(KappaBounds),
+}
+
+impl KappaAnswer {
+    /// The engine that produced the answer.
+    pub fn method(&self) -> Method {
+        match self {
+            KappaAnswer::Flow(_) => Method::Flow,
+            KappaAnswer::Hakimi { .. } => Method::Hakimi,
+            KappaAnswer::Bounds(_) => Method::Bounds,
+        }
+    }
+    /// The exact value, when the engine determined it.
+    pub fn exact(&self) -> Option<usize> {
+        match self {
+            KappaAnswer::Flow(k) => Some(k.kappa),
+            KappaAnswer::Hakimi { kappa, .. } => Some(*kappa),
+            KappaAnswer::Bounds(b) => (b.lower == b.upper).then_some(b.lower),
+        }
+    }
+    /// The certified interval.
+    pub fn bounds(&self) -> KappaBounds {
+        match self {
+            KappaAnswer::Flow(k) => k.bounds,
+            KappaAnswer::Hakimi { bounds, .. } | KappaAnswer::Bounds(bounds) => *bounds,
+        }
+    }
+    /// The witness pair, when the engine produced one.
+    pub fn witness(&self) -> Option<&Witness> {
+        match self {
+            KappaAnswer::Flow(k) => Some(&k.witness),
+            _ => None,
+        }
     }
 }
 
@@ -98,7 +153,7 @@ impl KappaResult {
 ///
 /// Time: see [`flow`]; in practice linear in `n` times a small local factor.
 /// Space: `O(n + |E|)` per thread.
-pub fn kappa(g: &DiagGraph) -> Result<KappaResult, KappaError> {
+pub fn kappa(g: &DiagGraph) -> Result<Kappa, KappaError> {
     if g.node_count() == 0 {
         return Err(KappaError::Empty);
     }
@@ -109,46 +164,27 @@ pub fn kappa(g: &DiagGraph) -> Result<KappaResult, KappaError> {
         // kappa is the upper bound: a node of least in-degree, S = {v},
         // or S = V when floor((n-1)/2) is the smaller.
         (None, (_, Some(v))) => vec![v],
-        (None, (_, None)) => (0..g.node_count() as u32).map(NodeId).collect(),
+        (None, (_, None)) => g.node_ids().collect(),
     };
-    let witness = Witness::from_set(g, &set);
-    Ok(KappaResult {
-        kappa: Some(sweep.kappa),
-        method: Method::Flow,
-        upper_bound: b.upper,
-        lower_bound: b.lower,
-        witness: Some(witness),
+    Ok(Kappa {
+        kappa: sweep.kappa,
+        bounds: b,
+        witness: Witness::from_set(g, &set),
     })
 }
 
 /// kappa by the chosen method.
-pub fn kappa_with(g: &DiagGraph, method: Method) -> Result<KappaResult, KappaError> {
+pub fn kappa_with(g: &DiagGraph, method: Method) -> Result<KappaAnswer, KappaError> {
     if g.node_count() == 0 {
         return Err(KappaError::Empty);
     }
     match method {
-        Method::Flow => kappa(g),
-        Method::Hakimi => {
-            let b = bounds(g);
-            let k = kappa_hakimi(g)?;
-            Ok(KappaResult {
-                kappa: Some(k),
-                method,
-                upper_bound: b.upper,
-                lower_bound: b.lower,
-                witness: None,
-            })
-        }
-        Method::Bounds => {
-            let b = bounds(g);
-            Ok(KappaResult {
-                kappa: (b.lower == b.upper).then_some(b.lower),
-                method,
-                upper_bound: b.upper,
-                lower_bound: b.lower,
-                witness: None,
-            })
-        }
+        Method::Flow => kappa(g).map(KappaAnswer::Flow),
+        Method::Hakimi => Ok(KappaAnswer::Hakimi {
+            kappa: kappa_hakimi(g)?,
+            bounds: bounds(g),
+        }),
+        Method::Bounds => Ok(KappaAnswer::Bounds(bounds(g))),
     }
 }
 

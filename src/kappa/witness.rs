@@ -21,15 +21,10 @@ use crate::graph::{DiagGraph, NodeId};
 /// syndrome, and the set `S = F1 Δ F2`-core they were built from.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Witness {
-    /// First fault set (sorted).
-    pub f1: Vec<NodeId>,
-    /// Second fault set (sorted).
-    pub f2: Vec<NodeId>,
-    /// The minimising set `S` (sorted): these executions are observed by
-    /// too few testers outside themselves.
-    pub set: Vec<NodeId>,
-    /// `∂S`: the testers of `S` outside `S` (sorted), faulty in both sets.
-    pub boundary: Vec<NodeId>,
+    f1: Vec<NodeId>,
+    f2: Vec<NodeId>,
+    set: Vec<NodeId>,
+    boundary: Vec<NodeId>,
 }
 
 /// `∂S = N⁻(S) \ S`, sorted.
@@ -58,6 +53,29 @@ pub fn set_value(g: &DiagGraph, set: &[NodeId]) -> usize {
 }
 
 impl Witness {
+    /// First fault set (sorted).
+    pub fn f1(&self) -> &[NodeId] {
+        &self.f1
+    }
+    /// Second fault set (sorted).
+    pub fn f2(&self) -> &[NodeId] {
+        &self.f2
+    }
+    /// The minimising set `S` (sorted): these executions are observed by
+    /// too few testers outside themselves.
+    pub fn set(&self) -> &[NodeId] {
+        &self.set
+    }
+    /// `∂S`: the testers of `S` outside `S` (sorted), faulty in both sets.
+    pub fn boundary(&self) -> &[NodeId] {
+        &self.boundary
+    }
+    /// `ceil(|S|/2) + |∂S|`: the value that bounds kappa (kappa + 1 for a
+    /// minimising set).
+    pub fn value(&self) -> usize {
+        self.set.len().div_ceil(2) + self.boundary.len()
+    }
+
     /// Builds the certificate pair from a non-empty set `S`.
     pub fn from_set(g: &DiagGraph, set: &[NodeId]) -> Witness {
         let mut set = set.to_vec();

@@ -19,9 +19,20 @@
 //! every `K`-diagnosable design, optimal; otherwise add the cuts and
 //! re-solve. Each cut excludes the current design, so the loop terminates.
 //! A greedy design (drop the most expensive tests while the target holds)
-//! is the fallback answer if the time limit strikes before a proof. It is
-//! not passed to HiGHS as a warm start: with one, HiGHS 1.16 reported a
-//! non-optimal start as optimal on a case the exhaustive property test found.
+//! is the fallback answer if the time limit strikes or the solver fails
+//! before a proof; it is computed only then. It is not passed to HiGHS as a
+//! warm start: with one, HiGHS 1.16 reported a non-optimal start as optimal
+//! on a case the exhaustive property test found.
+//!
+//! **The LP bound** ([`LpBound`]) is the optimum of the LP relaxation of the
+//! in-degree rows alone (every execution needs `K` distinct selected
+//! testers), with required and excluded tests fixed. Every `K`-diagnosable
+//! design satisfies those rows, so no such design costs less. It depends on
+//! the spec, the window, the target and the fixings only, never on the cuts
+//! a mode happened to generate, so `--target-kappa`, `--pareto` and
+//! `--budget` report the same number. It is rounded *down* to 6 decimals
+//! after a relative margin of 1e-7 for the interior-point solver's accuracy,
+//! so rounding never lifts it above the true LP value.
 //!
 //! **Outcomes are values**: `optimal`, `unreachable` (with the best kappa the
 //! candidates allow and its certificate), `time_limit` (with the best design
@@ -47,11 +58,12 @@
 //! let u = unroll(&spec, &Limits::default(), "triangle.yaml").unwrap();
 //! let mut planner = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
 //! let out = planner.plan(1).unwrap();
-//! assert_eq!(out.status, PlanStatus::Optimal);
-//! assert_eq!(out.cost, Some(2.0)); // the comparisons ab and bc suffice
-//! assert_eq!(out.kappa, Some(1));
+//! assert_eq!(out.status(), PlanStatus::Optimal);
+//! assert_eq!(out.cost(), Some(2.0)); // the comparisons ab and bc suffice
+//! assert_eq!(out.kappa(), Some(1));
 //! ```
 
+mod error;
 mod model;
 pub mod reference;
 pub mod settings;
@@ -62,14 +74,16 @@ use serde::Serialize;
 
 use crate::error::InputError;
 use crate::graph::{DiagGraph, NodeId};
-use crate::kappa::{self, violated_sets, witness, Witness};
+use crate::kappa::{self, violated_sets, witness, Kappa};
 use crate::spec::{Spec, TestId};
 use crate::unroll::UnrolledGraph;
 use model::{MilpOutcome, Rows};
+pub use error::{PlanError, SolverError, SolverStage};
 pub use settings::{PlanSettings, SolverChoice};
 
-/// How a planning run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+/// How a planning run ended: the kind of a [`PlanResult`], for tables and
+/// exit codes. The evidence lives in the [`PlanResult`] variant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum PlanStatus {
     /// The design reaches the target and no cheaper design does.
@@ -95,7 +109,7 @@ impl PlanStatus {
 }
 
 /// Wall-clock times of a planning run, in seconds.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct PlanTiming {
     /// The whole run.
     pub total_s: f64,
@@ -103,59 +117,233 @@ pub struct PlanTiming {
     pub milp_s: f64,
     /// The LP relaxation for the bound.
     pub lp_s: f64,
-    /// The kappa oracle (violated sets, final kappa).
+    /// The kappa oracle (violated sets, final kappa, fallback design).
     pub kappa_s: f64,
 }
 
-/// The result of planning for one target.
+/// The LP lower bound on the cost of any design reaching the target (see
+/// the module documentation for exactly what it is).
 #[derive(Clone, Debug, PartialEq)]
-pub struct PlanOutcome {
-    /// How the run ended.
-    pub status: PlanStatus,
-    /// The target kappa.
-    pub target: usize,
-    /// The chosen tests (for `optimal`, and the best design found for
-    /// `time_limit`), sorted by id.
-    pub selected: Vec<TestId>,
-    /// Total cost of `selected`.
-    pub cost: Option<f64>,
-    /// Optimum of the LP relaxation of the final row set: no design that
-    /// reaches the target costs less.
-    pub lp_bound: Option<f64>,
-    /// kappa of the chosen design, recomputed by the kappa engine.
-    pub kappa: Option<usize>,
-    /// Certificate of the chosen design's kappa (why it is not higher).
-    pub design_witness: Option<Witness>,
-    /// For `unreachable`: kappa of the design with every allowed test.
-    pub max_reachable: Option<usize>,
-    /// For `unreachable`: the certificate of that maximum (two fault sets
-    /// of size at most `max_reachable + 1` that no allowed test separates).
-    pub unreachable_witness: Option<Witness>,
-    /// Solve rounds of the row-generation loop.
-    pub rounds: usize,
-    /// Distinguishability cuts added in this run.
-    pub cuts: usize,
-    /// A solver failure that did not prevent an answer (a MILP error with a
-    /// fallback design, or an LP bound that could not be computed).
-    pub solver_error: Option<String>,
-    /// Times.
-    pub timing: PlanTiming,
+pub enum LpBound {
+    /// The bound, rounded down.
+    Bound(f64),
+    /// The LP solver failed; the design's status does not depend on it.
+    Failed(SolverError),
 }
 
-/// Why planning failed (as opposed to an outcome such as `unreachable`).
-#[derive(Debug, thiserror::Error)]
-pub enum PlanError {
-    /// Bad settings or names.
-    #[error(transparent)]
-    Input(#[from] InputError),
-    /// The MILP or LP solver failed.
-    #[error("the {solver} solver failed: {message}")]
-    Solver {
-        /// Which solver.
-        solver: &'static str,
-        /// Its message.
-        message: String,
+impl LpBound {
+    /// The bound, if it was computed.
+    pub fn value(&self) -> Option<f64> {
+        match self {
+            LpBound::Bound(v) => Some(*v),
+            LpBound::Failed(_) => None,
+        }
+    }
+}
+
+/// A design: selected tests, their cost, and the design's kappa recomputed
+/// by the kappa engine (with its witness).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Design {
+    selected: Vec<TestId>,
+    required: Vec<TestId>,
+    cost: f64,
+    kappa: Kappa,
+}
+
+impl Design {
+    /// The selected tests, sorted by id.
+    pub fn selected(&self) -> &[TestId] {
+        &self.selected
+    }
+    /// Whether test `t` was forced into the design (`required: true` in
+    /// the spec or `--require`).
+    pub fn is_required(&self, t: TestId) -> bool {
+        self.required.binary_search(&t).is_ok()
+    }
+    /// Total cost of the selected tests.
+    pub fn cost(&self) -> f64 {
+        self.cost
+    }
+    /// The design's kappa with its certificate (recomputed, never assumed).
+    pub fn kappa(&self) -> &Kappa {
+        &self.kappa
+    }
+    /// The selection as one flag per candidate test.
+    pub fn selection(&self, test_count: usize) -> Vec<bool> {
+        let mut sel = vec![false; test_count];
+        for t in &self.selected {
+            if let Some(x) = sel.get_mut(t.index()) {
+                *x = true;
+            }
+        }
+        sel
+    }
+}
+
+/// The result of planning for one target; each variant carries exactly the
+/// evidence of its outcome.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlanResult {
+    /// The design reaches the target and is proven the cheapest.
+    Optimal {
+        /// The design.
+        design: Design,
+        /// The LP lower bound.
+        lp_bound: LpBound,
     },
+    /// The time limit struck: the best design found (it reaches the target;
+    /// optimality not proven).
+    TimeLimit {
+        /// The design.
+        design: Design,
+        /// The LP lower bound.
+        lp_bound: LpBound,
+    },
+    /// The MILP solver failed: the greedy fallback design (it reaches the
+    /// target; optimality not proven).
+    SolverFailed {
+        /// The fallback design.
+        design: Design,
+        /// What failed.
+        error: SolverError,
+        /// The LP lower bound.
+        lp_bound: LpBound,
+    },
+    /// No subset of the allowed candidates reaches the target.
+    Unreachable {
+        /// kappa of the design with every allowed test, with the witness
+        /// pair that no allowed test separates.
+        max_reachable: Kappa,
+        /// Whether the window simply has too few executions
+        /// (`n < 2K + 1`).
+        too_few_nodes: bool,
+    },
+}
+
+/// The result of planning for one target, with the run's statistics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanOutcome {
+    target: usize,
+    result: PlanResult,
+    rounds: usize,
+    cuts: usize,
+    timing: PlanTiming,
+}
+
+impl PlanOutcome {
+    /// The target kappa.
+    pub fn target(&self) -> usize {
+        self.target
+    }
+    /// The outcome with its evidence.
+    pub fn result(&self) -> &PlanResult {
+        &self.result
+    }
+    /// The kind of outcome.
+    pub fn status(&self) -> PlanStatus {
+        match self.result {
+            PlanResult::Optimal { .. } => PlanStatus::Optimal,
+            PlanResult::TimeLimit { .. } => PlanStatus::TimeLimit,
+            PlanResult::SolverFailed { .. } => PlanStatus::SolverError,
+            PlanResult::Unreachable { .. } => PlanStatus::Unreachable,
+        }
+    }
+    /// The design, for every outcome but `unreachable`.
+    pub fn design(&self) -> Option<&Design> {
+        match &self.result {
+            PlanResult::Optimal { design, .. }
+            | PlanResult::TimeLimit { design, .. }
+            | PlanResult::SolverFailed { design, .. } => Some(design),
+            PlanResult::Unreachable { .. } => None,
+        }
+    }
+    /// The LP bound, when there is a design and the LP solved.
+    pub fn lp_bound(&self) -> Option<f64> {
+        match &self.result {
+            PlanResult::Optimal { lp_bound, .. }
+            | PlanResult::TimeLimit { lp_bound, .. }
+            | PlanResult::SolverFailed { lp_bound, .. } => lp_bound.value(),
+            PlanResult::Unreachable { .. } => None,
+        }
+    }
+    /// Every solver failure of the run (MILP and LP).
+    pub fn solver_errors(&self) -> Vec<&SolverError> {
+        let mut out = Vec::new();
+        match &self.result {
+            PlanResult::SolverFailed {
+                error, lp_bound, ..
+            } => {
+                out.push(error);
+                if let LpBound::Failed(e) = lp_bound {
+                    out.push(e);
+                }
+            }
+            PlanResult::Optimal { lp_bound, .. } | PlanResult::TimeLimit { lp_bound, .. } => {
+                if let LpBound::Failed(e) = lp_bound {
+                    out.push(e);
+                }
+            }
+            PlanResult::Unreachable { .. } => {}
+        }
+        out
+    }
+    /// The design's cost, when there is a design.
+    pub fn cost(&self) -> Option<f64> {
+        self.design().map(Design::cost)
+    }
+    /// The design's kappa, when there is a design.
+    pub fn kappa(&self) -> Option<usize> {
+        self.design().map(|d| d.kappa().kappa())
+    }
+    /// The selected tests (empty when unreachable).
+    pub fn selected(&self) -> &[TestId] {
+        self.design().map_or(&[], Design::selected)
+    }
+    /// Solve rounds of the row-generation loop.
+    pub fn rounds(&self) -> usize {
+        self.rounds
+    }
+    /// Distinguishability cuts added in this run.
+    pub fn cuts(&self) -> usize {
+        self.cuts
+    }
+    /// Times.
+    pub fn timing(&self) -> PlanTiming {
+        self.timing
+    }
+}
+
+/// The answer to "the largest kappa within a budget".
+#[derive(Clone, Debug, PartialEq)]
+pub enum BudgetOutcome {
+    /// The design is optimal for its target, costs at most the budget, and
+    /// the next target is proven to cost more (or is unreachable).
+    Largest(PlanOutcome),
+    /// The design reaches its target within the budget, but planning for
+    /// `unknown_from` stopped without a proof (time limit or solver
+    /// failure), so a larger kappa within budget is not ruled out.
+    AtLeast {
+        /// The best design known to fit the budget.
+        plan: PlanOutcome,
+        /// The first target whose cost within budget is unknown.
+        unknown_from: usize,
+    },
+    /// The required tests alone cost more than the budget.
+    OverBudget {
+        /// Cost of the required tests.
+        required_cost: f64,
+    },
+}
+
+impl BudgetOutcome {
+    /// The design's plan, unless the required tests alone are over budget.
+    pub fn plan(&self) -> Option<&PlanOutcome> {
+        match self {
+            BudgetOutcome::Largest(p) | BudgetOutcome::AtLeast { plan: p, .. } => Some(p),
+            BudgetOutcome::OverBudget { .. } => None,
+        }
+    }
 }
 
 /// A planner over one unrolled spec; keeps its cuts between targets so a
@@ -169,7 +357,14 @@ pub struct Planner<'a> {
     fixed: Vec<bool>,
     rows: Rows,
     full: DiagGraph,
-    full_kappa: Option<(usize, Witness)>,
+    full_kappa: Option<Kappa>,
+}
+
+/// Rounds an LP optimum down so that solver accuracy and decimal rounding
+/// never lift it above the true value.
+fn sound_lp_bound(v: f64) -> f64 {
+    let margin = 1e-7 * v.abs().max(1.0);
+    (((v - margin) * 1e6).floor() / 1e6).max(0.0)
 }
 
 impl<'a> Planner<'a> {
@@ -180,6 +375,14 @@ impl<'a> Planner<'a> {
         settings: &PlanSettings,
     ) -> Result<Self, PlanError> {
         settings.validate(spec)?;
+        if unrolled.graph().node_count() == 0 || unrolled.test_count() != spec.tests().len() {
+            return Err(InputError::whole(
+                "planner",
+                "the unrolled graph has no executions, or was not unrolled from this spec",
+            )
+            .with_hint("check the window: every module must run at least once in it")
+            .into());
+        }
         let t = spec.tests().len();
         let mut allowed = vec![true; t];
         for &e in &settings.exclude {
@@ -190,25 +393,7 @@ impl<'a> Planner<'a> {
             fixed[r.index()] = true;
         }
         let costs = spec.tests().iter().map(|x| x.cost()).collect();
-        let mut rows = Rows::new(costs, allowed.clone(), fixed.clone());
-        let g = unrolled.graph();
-        for v in 0..g.node_count() as u32 {
-            let lo_sets: Vec<Vec<u32>> = g
-                .testers(NodeId(v))
-                .iter()
-                .filter_map(|&u| {
-                    let e = g.edge_index(NodeId(u), NodeId(v))?;
-                    let set: Vec<u32> = unrolled
-                        .edge_tests(e)
-                        .iter()
-                        .filter(|k| allowed[k.index()])
-                        .map(|k| k.0)
-                        .collect();
-                    (!set.is_empty()).then_some(set)
-                })
-                .collect();
-            rows.add_indeg(lo_sets);
-        }
+        let rows = Self::indegree_rows(unrolled, Rows::new(costs, allowed.clone(), fixed.clone()));
         let full = unrolled.design_graph(&allowed);
         Ok(Planner {
             spec,
@@ -222,14 +407,37 @@ impl<'a> Planner<'a> {
         })
     }
 
-    /// kappa of the design with every allowed test, with its certificate.
-    pub fn max_kappa(&mut self) -> (usize, Witness) {
-        if let Some(x) = &self.full_kappa {
-            return x.clone();
+    /// One in-degree row per node: its testers, each as the set of allowed
+    /// tests producing that edge.
+    fn indegree_rows(unrolled: &UnrolledGraph, mut rows: Rows) -> Rows {
+        let g = unrolled.graph();
+        for v in g.node_ids() {
+            let sets: Vec<Vec<u32>> = g
+                .in_edges(v)
+                .iter()
+                .filter_map(|&e| {
+                    let set: Vec<u32> = unrolled
+                        .edge_tests(e as usize)
+                        .iter()
+                        .filter(|k| rows.allowed[k.index()])
+                        .map(|k| k.0)
+                        .collect();
+                    (!set.is_empty()).then_some(set)
+                })
+                .collect();
+            rows.add_indeg(sets);
         }
-        let x = design_kappa(&self.full);
+        rows
+    }
+
+    /// kappa of the design with every allowed test, with its certificate.
+    pub fn max_kappa(&mut self) -> Result<Kappa, PlanError> {
+        if let Some(x) = &self.full_kappa {
+            return Ok(x.clone());
+        }
+        let x = graph_kappa(&self.full)?;
         self.full_kappa = Some(x.clone());
-        x
+        Ok(x)
     }
 
     fn selection_cost(&self, sel: &[bool]) -> f64 {
@@ -246,6 +454,11 @@ impl<'a> Planner<'a> {
             .filter(|(_, &on)| on)
             .map(|(k, _)| TestId(k as u32))
             .collect()
+    }
+
+    /// Cost of the tests every plan must keep.
+    pub fn required_cost(&self) -> f64 {
+        self.selection_cost(&self.fixed)
     }
 
     /// Greedy: from every allowed test, drop tests from the most expensive
@@ -268,57 +481,102 @@ impl<'a> Planner<'a> {
         sel
     }
 
+    fn design(&self, sel: &[bool]) -> Result<Design, PlanError> {
+        let kappa = graph_kappa(&self.unrolled.design_graph(sel))?;
+        let selected = Self::ids(sel);
+        let required = selected
+            .iter()
+            .copied()
+            .filter(|t| self.fixed[t.index()])
+            .collect();
+        Ok(Design {
+            cost: self.selection_cost(sel),
+            selected,
+            required,
+            kappa,
+        })
+    }
+
     /// The cheapest design reaching `target`.
     pub fn plan(&mut self, target: usize) -> Result<PlanOutcome, PlanError> {
         let start = Instant::now();
         let mut timing = PlanTiming::default();
         let n = self.unrolled.graph().node_count();
         let tk = Instant::now();
-        let reachable = if n > 2 * target {
-            kappa::is_diagnosable(&self.full, target)
-        } else {
-            false
-        };
+        let reachable = n > 2 * target && kappa::is_diagnosable(&self.full, target);
         if !reachable {
-            let (k, w) = self.max_kappa();
+            let max_reachable = self.max_kappa()?;
             timing.kappa_s = tk.elapsed().as_secs_f64();
             timing.total_s = start.elapsed().as_secs_f64();
             return Ok(PlanOutcome {
-                status: PlanStatus::Unreachable,
                 target,
-                selected: Vec::new(),
-                cost: None,
-                lp_bound: None,
-                kappa: None,
-                design_witness: None,
-                max_reachable: Some(k),
-                unreachable_witness: Some(w),
+                result: PlanResult::Unreachable {
+                    max_reachable,
+                    too_few_nodes: n <= 2 * target,
+                },
                 rounds: 0,
                 cuts: 0,
-                solver_error: None,
                 timing,
             });
         }
-        let incumbent = self.greedy(target);
         timing.kappa_s += tk.elapsed().as_secs_f64();
-        let incumbent_cost = self.selection_cost(&incumbent);
         let cuts_before = self.rows.cuts_for(target);
+        let (ended, rounds) = self.row_generation(target, start, &mut timing)?;
+        let tk = Instant::now();
+        let chosen = match &ended {
+            Ended::Proven(sel) | Ended::Unproven(sel) => {
+                let sel = match &ended {
+                    Ended::Unproven(_) => self.better_of(sel.clone(), target),
+                    _ => sel.clone(),
+                };
+                self.prune_free_tests(sel, target)
+            }
+            Ended::NoPoint | Ended::Failed(_) => self.greedy(target),
+        };
+        let design = self.design(&chosen)?;
+        timing.kappa_s += tk.elapsed().as_secs_f64();
+        let tl = Instant::now();
+        let lp_bound = self.lp_bound(target, design.cost());
+        timing.lp_s = tl.elapsed().as_secs_f64();
+        let result = match ended {
+            Ended::Proven(_) => PlanResult::Optimal { design, lp_bound },
+            Ended::Unproven(_) | Ended::NoPoint => PlanResult::TimeLimit { design, lp_bound },
+            Ended::Failed(error) => PlanResult::SolverFailed {
+                design,
+                error,
+                lp_bound,
+            },
+        };
+        timing.total_s = start.elapsed().as_secs_f64();
+        Ok(PlanOutcome {
+            target,
+            result,
+            rounds,
+            cuts: self.rows.cuts_for(target) - cuts_before,
+            timing,
+        })
+    }
+
+    /// The row-generation loop: solve, check the design with the flow
+    /// engine, add the cuts of its violated sets, repeat.
+    fn row_generation(
+        &mut self,
+        target: usize,
+        start: Instant,
+        timing: &mut PlanTiming,
+    ) -> Result<(Ended, usize), PlanError> {
+        let solver = self.settings.solver.as_str();
         let mut rounds = 0;
-        let status;
-        let chosen: Vec<bool>;
-        let mut solver_error = None;
         loop {
             rounds += 1;
             let remaining = self.settings.time_limit_s - start.elapsed().as_secs_f64();
             if remaining <= 0.0 {
-                status = PlanStatus::TimeLimit;
-                chosen = incumbent.clone();
-                break;
+                return Ok((Ended::NoPoint, rounds));
             }
             let tm = Instant::now();
             let out = match self.settings.fault {
                 Some(settings::InjectedFault::Milp) => {
-                    MilpOutcome::Error("injected MILP failure".into())
+                    MilpOutcome::Failed(SolverError::Injected(SolverStage::Milp))
                 }
                 _ => model::solve_milp(
                     &self.rows,
@@ -332,39 +590,25 @@ impl<'a> Planner<'a> {
             let (sel, proven) = match out {
                 MilpOutcome::Optimal(sel) => (sel, true),
                 MilpOutcome::TimeLimit(Some(sel)) => (sel, false),
-                MilpOutcome::TimeLimit(None) => {
-                    status = PlanStatus::TimeLimit;
-                    chosen = incumbent.clone();
-                    break;
-                }
+                MilpOutcome::TimeLimit(None) => return Ok((Ended::NoPoint, rounds)),
                 MilpOutcome::Infeasible => {
-                    return Err(PlanError::Solver {
-                        solver: self.settings.solver.as_str(),
-                        message: "the MILP is infeasible although the full candidate set reaches the target; this is a bug".into(),
-                    })
+                    return Err(SolverError::InfeasibleModel { solver }.into())
                 }
-                MilpOutcome::Error(message) => {
-                    // Keep the greedy design (it reaches the target) so the
-                    // user still gets an answer, marked as a solver failure.
-                    status = PlanStatus::SolverError;
-                    solver_error = Some(format!("{}: {message}", self.settings.solver.as_str()));
-                    chosen = incumbent.clone();
-                    break;
-                }
+                // Keep going with a fallback design (it reaches the target)
+                // so the user still gets an answer, marked as a failure.
+                MilpOutcome::Failed(e) => return Ok((Ended::Failed(e), rounds)),
             };
             let tk = Instant::now();
             let design = self.unrolled.design_graph(&sel);
             let sets = violated_sets(&design, target, self.settings.max_cuts_per_round);
             timing.kappa_s += tk.elapsed().as_secs_f64();
             if sets.is_empty() {
-                status = if proven {
-                    PlanStatus::Optimal
+                let ended = if proven {
+                    Ended::Proven(sel)
                 } else {
-                    PlanStatus::TimeLimit
+                    Ended::Unproven(sel)
                 };
-                let better = self.selection_cost(&sel) <= incumbent_cost;
-                chosen = if proven || better { sel } else { incumbent };
-                break;
+                return Ok((ended, rounds));
             }
             let mut added = 0;
             for s in &sets {
@@ -375,59 +619,36 @@ impl<'a> Planner<'a> {
                 }
             }
             if added == 0 {
-                return Err(PlanError::Solver {
-                    solver: self.settings.solver.as_str(),
-                    message: "row generation produced no new cut; this is a bug".into(),
-                });
-            }
-            if !proven {
-                // A time-limited point that is not K-diagnosable: keep going
-                // with the cuts while time remains.
-                continue;
+                return Err(SolverError::NoNewCut.into());
             }
         }
-        let tk = Instant::now();
-        let chosen = self.prune_free_tests(chosen, target);
-        timing.kappa_s += tk.elapsed().as_secs_f64();
-        let tl = Instant::now();
-        let lp = match self.settings.fault {
-            Some(settings::InjectedFault::Lp) => Err("injected LP failure".to_string()),
-            _ => model::solve_lp(&self.rows, target),
-        };
-        let lp_bound = match lp {
-            Ok(v) => Some((v * 1e6).round() / 1e6),
-            Err(message) => {
-                let msg = format!("clarabel (LP bound): {message}");
-                solver_error = Some(match solver_error {
-                    Some(prev) => format!("{prev}; {msg}"),
-                    None => msg,
-                });
-                // The design keeps its status (the MILP proof does not need
-                // the bound); only the bound is missing.
-                None
-            }
-        };
-        timing.lp_s = tl.elapsed().as_secs_f64();
-        let tk = Instant::now();
-        let design = self.unrolled.design_graph(&chosen);
-        let (k, w) = design_kappa(&design);
-        timing.kappa_s += tk.elapsed().as_secs_f64();
-        timing.total_s = start.elapsed().as_secs_f64();
-        Ok(PlanOutcome {
-            status,
-            target,
-            cost: Some(self.selection_cost(&chosen)),
-            selected: Self::ids(&chosen),
-            lp_bound,
-            kappa: Some(k),
-            design_witness: Some(w),
-            max_reachable: None,
-            unreachable_witness: None,
-            rounds,
-            cuts: self.rows.cuts_for(target) - cuts_before,
-            solver_error,
-            timing,
-        })
+    }
+
+    /// A time-limited MILP point that reaches the target, or the greedy
+    /// design when that is cheaper.
+    fn better_of(&self, sel: Vec<bool>, target: usize) -> Vec<bool> {
+        let greedy = self.greedy(target);
+        if self.selection_cost(&greedy) < self.selection_cost(&sel) {
+            greedy
+        } else {
+            sel
+        }
+    }
+
+    /// The LP bound for `target`: the in-degree rows only (see the module
+    /// documentation), never above the design's cost.
+    fn lp_bound(&self, target: usize, cost: f64) -> LpBound {
+        if let Some(settings::InjectedFault::Lp) = self.settings.fault {
+            return LpBound::Failed(SolverError::Injected(SolverStage::Lp));
+        }
+        match model::solve_lp(&self.rows, target) {
+            Ok(v) => LpBound::Bound(sound_lp_bound(v).min(cost)),
+            Err(message) => LpBound::Failed(SolverError::Failed {
+                solver: "clarabel",
+                stage: SolverStage::Lp,
+                message,
+            }),
+        }
     }
 
     /// Drops selected zero-cost tests that the target does not need (the
@@ -458,50 +679,79 @@ impl<'a> Planner<'a> {
         }
         let mut cut = Vec::new();
         for &w in s {
-            for &u in g.testers(w) {
+            for (&u, &e) in g.testers(w).iter().zip(g.in_edges(w)) {
                 if inside[u as usize] {
                     continue;
                 }
-                if let Some(e) = g.edge_index(NodeId(u), w) {
-                    cut.extend(
-                        self.unrolled
-                            .edge_tests(e)
-                            .iter()
-                            .filter(|k| self.allowed[k.index()])
-                            .map(|k| k.0),
-                    );
-                }
+                cut.extend(
+                    self.unrolled
+                        .edge_tests(e as usize)
+                        .iter()
+                        .filter(|k| self.allowed[k.index()])
+                        .map(|k| k.0),
+                );
             }
         }
         (!cut.is_empty()).then_some(cut)
     }
 
     /// The minimum cost for every target from 0 to the largest reachable,
-    /// reusing cuts between targets.
-    pub fn pareto(&mut self) -> Result<Vec<PlanOutcome>, PlanError> {
-        let (kmax, _) = self.max_kappa();
-        (0..=kmax).map(|k| self.plan(k)).collect()
+    /// reusing cuts between targets. `progress(done, total)` is called after
+    /// each target.
+    pub fn pareto(&mut self, progress: &dyn Fn(usize, usize)) -> Result<Vec<PlanOutcome>, PlanError> {
+        let kmax = self.max_kappa()?.kappa();
+        let mut rows = Vec::with_capacity(kmax + 1);
+        for k in 0..=kmax {
+            rows.push(self.plan(k)?);
+            progress(k + 1, kmax + 1);
+        }
+        Ok(rows)
     }
 
     /// The largest target reachable within `budget`, with its cheapest
-    /// design; `None` when even target 0 (the required tests) costs more.
-    pub fn best_within_budget(&mut self, budget: f64) -> Result<Option<PlanOutcome>, PlanError> {
-        let (kmax, _) = self.max_kappa();
-        let mut best = None;
+    /// design. Never returns a design that costs more than the budget.
+    pub fn best_within_budget(
+        &mut self,
+        budget: f64,
+        progress: &dyn Fn(usize, usize),
+    ) -> Result<BudgetOutcome, PlanError> {
+        const EPS: f64 = 1e-9;
+        let required_cost = self.required_cost();
+        if required_cost > budget + EPS {
+            return Ok(BudgetOutcome::OverBudget { required_cost });
+        }
+        let kmax = self.max_kappa()?.kappa();
+        let mut best: Option<PlanOutcome> = None;
         for k in 0..=kmax {
             let out = self.plan(k)?;
-            match (out.status, out.cost) {
-                (PlanStatus::Optimal, Some(c)) if c <= budget + 1e-9 => best = Some(out),
-                (PlanStatus::Optimal, _) => break,
-                // Without a proof we cannot say the next target is out of
-                // budget; report what we have.
-                _ => {
-                    best = best.or(Some(out));
-                    break;
+            progress(k + 1, kmax + 1);
+            let fits = out.cost().is_some_and(|c| c <= budget + EPS);
+            match (out.status(), fits) {
+                (PlanStatus::Optimal, true) => best = Some(out),
+                (PlanStatus::Optimal, false) | (PlanStatus::Unreachable, _) => break,
+                // No proof: a design that fits still shows its target is
+                // reachable within budget; what lies above is unknown.
+                (_, true) => {
+                    return Ok(BudgetOutcome::AtLeast {
+                        plan: out,
+                        unknown_from: k + 1,
+                    })
+                }
+                (_, false) => {
+                    return Ok(match best {
+                        Some(plan) => BudgetOutcome::AtLeast {
+                            plan,
+                            unknown_from: k,
+                        },
+                        None => BudgetOutcome::OverBudget { required_cost },
+                    })
                 }
             }
         }
-        Ok(best)
+        Ok(match best {
+            Some(plan) => BudgetOutcome::Largest(plan),
+            None => BudgetOutcome::OverBudget { required_cost },
+        })
     }
 
     /// The settings in force.
@@ -510,22 +760,22 @@ impl<'a> Planner<'a> {
     }
 }
 
-/// kappa and certificate of a design graph (`n >= 1`).
-fn design_kappa(g: &DiagGraph) -> (usize, Witness) {
-    match kappa::kappa(g) {
-        Ok(r) => (
-            r.kappa.unwrap_or(0),
-            r.witness
-                .unwrap_or_else(|| Witness::from_set(g, &[NodeId(0)])),
-        ),
-        Err(_) => (
-            0,
-            Witness {
-                f1: vec![],
-                f2: vec![],
-                set: vec![],
-                boundary: vec![],
-            },
-        ),
-    }
+/// How the row-generation loop ended.
+enum Ended {
+    /// A proven-optimal, `K`-diagnosable selection.
+    Proven(Vec<bool>),
+    /// A `K`-diagnosable selection without an optimality proof.
+    Unproven(Vec<bool>),
+    /// The time limit struck before any usable selection.
+    NoPoint,
+    /// The MILP solver failed.
+    Failed(SolverError),
+}
+
+/// kappa of a graph the planner built (same nodes as the unrolled graph,
+/// which [`Planner::new`] checked is not empty).
+fn graph_kappa(g: &DiagGraph) -> Result<Kappa, PlanError> {
+    kappa::kappa(g).map_err(|e| {
+        PlanError::Input(InputError::whole("planner", e.to_string()))
+    })
 }

@@ -109,7 +109,7 @@ pub(crate) enum MilpOutcome {
     /// known to reach the target; reported as a solver fault).
     Infeasible,
     /// The solver failed.
-    Error(String),
+    Failed(super::error::SolverError),
 }
 
 struct Built {
@@ -119,7 +119,7 @@ struct Built {
     objective: Expression,
 }
 
-fn build(rows: &Rows, target: usize, integer: bool) -> Built {
+fn build(rows: &Rows, target: usize, integer: bool, with_cuts: bool) -> Built {
     let mut vars = ProblemVariables::new();
     let n = rows.costs.len();
     let x: Vec<Option<Variable>> = (0..n)
@@ -166,7 +166,7 @@ fn build(rows: &Rows, target: usize, integer: bool) -> Built {
         }
     }
     for (cut, valid_from) in &rows.cuts {
-        if *valid_from <= target {
+        if with_cuts && *valid_from <= target {
             constraints.push(sum_of(cut).geq(1.0));
         }
     }
@@ -198,7 +198,7 @@ pub(crate) fn solve_milp(
     time_limit_s: f64,
     verbose: bool,
 ) -> MilpOutcome {
-    let b = build(rows, target, true);
+    let b = build(rows, target, true, true);
     let problem = b.vars.minimise(b.objective);
     let result = match solver {
         SolverChoice::Highs => {
@@ -226,7 +226,11 @@ pub(crate) fn solve_milp(
         Ok((SolutionStatus::TimeLimit, sel)) => MilpOutcome::TimeLimit(Some(sel)),
         Err(ResolutionError::Infeasible) => MilpOutcome::Infeasible,
         Err(ResolutionError::Other("NoSolutionFound")) => MilpOutcome::TimeLimit(None),
-        Err(e) => MilpOutcome::Error(e.to_string()),
+        Err(e) => MilpOutcome::Failed(super::error::SolverError::Failed {
+            solver: solver.as_str(),
+            stage: super::error::SolverStage::Milp,
+            message: e.to_string(),
+        }),
     }
 }
 
@@ -264,10 +268,12 @@ fn solve_cbc(
     ))
 }
 
-/// The LP relaxation's optimum for `target` (a lower bound on the cost of
-/// every `target`-diagnosable design), solved with Clarabel.
+/// The optimum of the LP relaxation of the in-degree rows for `target`
+/// (cuts left out, so the value does not depend on which cuts a mode
+/// generated), solved with Clarabel: a lower bound on the cost of every
+/// `target`-diagnosable design.
 pub(crate) fn solve_lp(rows: &Rows, target: usize) -> Result<f64, String> {
-    let b = build(rows, target, false);
+    let b = build(rows, target, false, false);
     let objective = b.objective.clone();
     let mut m = good_lp::solvers::clarabel::clarabel(b.vars.minimise(b.objective));
     for c in b.constraints {

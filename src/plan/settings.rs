@@ -4,7 +4,7 @@ use crate::error::InputError;
 use crate::spec::{Spec, TestId};
 
 /// Which MILP solver to use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SolverChoice {
     /// HiGHS (bundled, compiled from source; default).
@@ -106,6 +106,11 @@ impl PlanSettings {
         self
     }
 
+    /// The MILP solver chosen.
+    pub fn solver(&self) -> SolverChoice {
+        self.solver
+    }
+
     /// The solver's CLI name.
     pub fn solver_name(&self) -> &'static str {
         self.solver.as_str()
@@ -122,6 +127,23 @@ impl PlanSettings {
                     self.time_limit_s
                 ),
             ));
+        }
+        let count = spec.tests().len();
+        if let Some(t) = self
+            .exclude
+            .iter()
+            .chain(&self.require)
+            .find(|t| t.index() >= count)
+        {
+            return Err(InputError::whole(
+                "plan settings",
+                format!(
+                    "test id {} is not a test of spec `{}` ({count} tests)",
+                    t.index(),
+                    spec.name()
+                ),
+            )
+            .with_hint("take test ids from the spec the planner runs on (Spec::test_by_name)"));
         }
         for &t in &self.exclude {
             if self.require.contains(&t) || spec.test(t).required() {

@@ -4,9 +4,9 @@
 use std::fmt::Write as _;
 
 use super::evidence::{CertificateJson, EvidenceJson};
-use super::plan::fmt_num;
-use super::plots::Chart;
-use crate::simulate::SimRow;
+use super::format::fmt_num;
+use super::json::SimRowJson;
+use crate::plan::PlanStatus;
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -15,8 +15,9 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// A count with its share, never rounded to 0% or 100% unless exact.
 fn pct(x: usize, n: usize) -> String {
-    format!("{:.1}%", 100.0 * x as f64 / n.max(1) as f64)
+    format!("{x} ({})", super::format::share(x, n))
 }
 
 /// A table as rows of cells; the first row is the header.
@@ -63,14 +64,15 @@ struct Section {
 
 fn summary(j: &EvidenceJson) -> String {
     let d = &j.design;
-    match (d.status.as_str(), d.kappa, d.cost) {
-        ("unreachable", _, _) => format!(
+    match (d.status, d.kappa, d.cost) {
+        (PlanStatus::Unreachable, _, _) => format!(
             "Target kappa {} is unreachable: with every candidate test the design reaches kappa {} at most.",
             d.target_kappa, j.full.kappa
         ),
         (status, Some(k), Some(c)) => format!(
             "The chosen design (target kappa {}) identifies any {k} simultaneously faulty execution{} of {} \
-             with {} of {} candidate tests at cost {}{}; no design reaching the target costs less than the LP bound {}. \
+             with {} of {} candidate tests at cost {}{}; no design reaching the target costs less than the LP bound {} \
+             (the LP relaxation of the in-degree rows). \
              With every candidate test, kappa would be {}.",
             d.target_kappa,
             if k == 1 { "" } else { "s" },
@@ -78,7 +80,11 @@ fn summary(j: &EvidenceJson) -> String {
             d.selected_tests.len(),
             j.system.tests.len(),
             fmt_num(c),
-            if status == "optimal" { " (proven optimal)" } else { " (time limit: optimality not proven)" },
+            match status {
+                PlanStatus::Optimal => " (proven optimal)",
+                PlanStatus::SolverError => " (solver failure: optimality not proven)",
+                _ => " (time limit: optimality not proven)",
+            },
             d.lp_bound.map_or("-".into(), fmt_num),
             j.full.kappa
         ),
@@ -105,7 +111,7 @@ fn cert_blocks(c: &CertificateJson) -> Vec<Block> {
     ]
 }
 
-fn sim_table(rows: &[SimRow]) -> Table {
+fn sim_table(rows: &[SimRowJson]) -> Table {
     let mut t = vec![vec![
         "faults".to_string(),
         "syndromes".into(),
@@ -115,7 +121,7 @@ fn sim_table(rows: &[SimRow]) -> Table {
         "wrong".into(),
         "exceeds bound".into(),
     ]];
-    for r in rows {
+    for r in rows.iter().map(|r| &r.row) {
         t.push(vec![
             r.faults.to_string(),
             r.trials.to_string(),
@@ -180,10 +186,10 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
             x.lag.to_string(),
             fmt_num(x.cost),
             x.instances.to_string(),
-            match (j.design.selected_tests.contains(&x.name), x.required) {
-                (true, true) => "yes (required)".into(),
-                (true, false) => "yes".into(),
-                _ => String::new(),
+            match j.design.selected_tests.iter().find(|s| s.name == x.name) {
+                Some(s) if s.required => "yes (required)".into(),
+                Some(_) => "yes".into(),
+                None => String::new(),
             },
         ]);
     }
@@ -239,7 +245,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
     let mut b = vec![Block::P(format!(
         "Status: {}. Target kappa {}, design kappa {} (recomputed by the kappa engine). Total cost {}, LP lower bound {}. \
          The row-generation MILP needed {} round{} and {} distinguishability cut{}.",
-        d.status,
+        d.status.as_str(),
         d.target_kappa,
         d.kappa.map_or("-".into(), |k| k.to_string()),
         d.cost.map_or("-".into(), fmt_num),
@@ -253,15 +259,15 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         "selected test".to_string(),
         "kind".into(),
         "cost".into(),
+        "required".into(),
     ]];
-    for name in &d.selected_tests {
-        if let Some(x) = j.system.tests.iter().find(|x| &x.name == name) {
-            t.push(vec![
-                x.name.clone(),
-                x.kind.clone().unwrap_or_else(|| "-".into()),
-                fmt_num(x.cost),
-            ]);
-        }
+    for x in &d.selected_tests {
+        t.push(vec![
+            x.name.clone(),
+            x.kind.clone().unwrap_or_else(|| "-".into()),
+            fmt_num(x.cost),
+            if x.required { "yes".into() } else { String::new() },
+        ]);
     }
     b.push(Block::T(Table(t)));
     out.push(Section {
@@ -299,20 +305,32 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
     // Validation.
     if let Some(v) = &j.validation {
         let mut b = vec![Block::P(format!(
-            "The chosen design was checked on synthetic syndromes (seed {}, {} per fault count): random fault sets, \
-             fault-free testers truthful, faulty testers lying at random (random adversary) or mimicking another fault set \
-             whenever one is indistinguishable (worst-case adversary). Result: {}.",
+            "The chosen design was checked on synthetic syndromes (seed {}, {} per fault count), with the identifier's \
+             bound T set to the design's kappa ({}), as a deployed monitor would use it. Within the bound, fault sets of \
+             0 to {} executions were drawn at random, fault-free testers truthful and faulty testers lying at random. \
+             Result: {}.",
             v.seed,
             v.trials,
+            v.bound,
+            v.design_kappa,
             if v.passed { "every syndrome with at most kappa faults was identified exactly" } else { "FAILED: some syndrome within kappa was not identified exactly" }
         ))];
         if has("identification_rates") {
             b.push(Block::Plot("identification_rates".into()));
         }
-        b.push(Block::P("Random adversary:".into()));
-        b.push(Block::T(sim_table(&v.random)));
-        b.push(Block::P("Worst-case adversary:".into()));
-        b.push(Block::T(sim_table(&v.worst)));
+        b.push(Block::P("Within the bound (random adversary):".into()));
+        b.push(Block::T(sim_table(&v.within)));
+        if !v.beyond.is_empty() {
+            b.push(Block::P(format!(
+                "Beyond the bound (more than {} faulty executions, so the monitor's assumption is violated), with the \
+                 worst-case adversary: faulty testers mimic another fault set whenever the search finds an \
+                 indistinguishable one. `exceeds bound` and `ambiguous` mean the monitor noticed it could not answer; \
+                 `wrong` counts syndromes it identified confidently as the wrong set. These rows measure, they do not \
+                 pass or fail: no design can identify more than kappa faults in the worst case.",
+                v.design_kappa
+            )));
+            b.push(Block::T(sim_table(&v.beyond)));
+        }
         if has("identification_time") {
             b.push(Block::Plot("identification_time".into()));
         }
@@ -335,8 +353,8 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
     t.push(vec!["seed".into(), r.seed.to_string()]);
     t.push(vec!["MILP solver".into(), r.solver.clone()]);
     t.push(vec!["solver versions".into(), r.solver_versions.clone()]);
-    for (k, v) in &r.timings {
-        t.push(vec![k.clone(), format!("{v:.3}")]);
+    for st in &r.timings {
+        t.push(vec![st.step.clone(), format!("{:.3}", st.seconds)]);
     }
     out.push(Section {
         title: "Reproducibility".into(),
@@ -348,8 +366,9 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
     out
 }
 
-/// The report as Markdown; plots are referenced as the PNG files next to it.
-pub fn markdown(j: &EvidenceJson, charts: &[(String, Chart)]) -> String {
+/// The report as Markdown; plots (`(file stem, title)`) are referenced as
+/// the PNG files next to it.
+pub fn markdown(j: &EvidenceJson, charts: &[(String, String)]) -> String {
     let names: Vec<String> = charts.iter().map(|(n, _)| n.clone()).collect();
     let mut s = format!(
         "# Diagnosability evidence: {}\n\n{}\n\n",
@@ -370,7 +389,7 @@ pub fn markdown(j: &EvidenceJson, charts: &[(String, Chart)]) -> String {
                     let title = charts
                         .iter()
                         .find(|(c, _)| *c == n)
-                        .map_or(n.clone(), |(_, c)| c.title.clone());
+                        .map_or(n.clone(), |(_, t)| t.clone());
                     let _ = writeln!(s, "![{title}]({n}.png)\n");
                 }
             }

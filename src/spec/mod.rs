@@ -33,11 +33,11 @@ use crate::limits::read_input;
 
 /// Index of a module in [`Spec::modules`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-pub struct ModuleId(pub u32);
+pub struct ModuleId(pub(crate) u32);
 
 /// Index of a candidate test in [`Spec::tests`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-pub struct TestId(pub u32);
+pub struct TestId(pub(crate) u32);
 
 impl TestId {
     /// The index as `usize`.
@@ -46,8 +46,15 @@ impl TestId {
     }
 }
 
+impl ModuleId {
+    /// The index as `usize`.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
 /// The time window over which the spec is unrolled.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Window {
     /// `N` periods of the slowest rated module (the canonical form).
@@ -259,6 +266,14 @@ impl Spec {
     /// A test by id.
     pub fn test(&self, id: TestId) -> &TestSpec {
         &self.tests[id.index()]
+    }
+    /// Every test id, in spec order.
+    pub fn test_ids(&self) -> impl ExactSizeIterator<Item = TestId> + '_ {
+        (0..self.tests.len() as u32).map(TestId)
+    }
+    /// The test with index `i`, if the spec has one.
+    pub fn test_id(&self, i: usize) -> Option<TestId> {
+        (i < self.tests.len()).then_some(TestId(i as u32))
     }
     /// Looks a test up by name.
     pub fn test_by_name(&self, name: &str) -> Option<TestId> {

@@ -137,16 +137,13 @@ fn check_name(origin: &str, s: &Spanned<String>, what: &str) -> Result<String, I
     if name.is_empty() {
         return Err(at(origin, s, format!("the {what} name is empty")));
     }
-    if name
-        .chars()
-        .any(|c| c.is_whitespace() || c == '@' || c == '#')
-    {
+    if let Some(problem) = crate::naming::name_problem(name, false) {
         return Err(at(
             origin,
             s,
-            format!("the {what} name `{}` contains whitespace, `@` or `#`", clip(name)),
+            format!("the {what} name `{}` is not valid: {problem}", clip(name)),
         )
-        .with_hint("node names are `module@k` and appear in edge-list and syndrome files; use letters, digits, `-` and `_`"));
+        .with_hint(format!("node names are `module@k` and appear in edge-list and syndrome files; {}", crate::naming::NAME_HINT)));
     }
     Ok(name.to_string())
 }

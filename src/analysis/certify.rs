@@ -1,0 +1,37 @@
+//! kappa with a certificate that is checked before it is returned.
+
+use super::error::AnalysisError;
+use crate::error::InputError;
+use crate::graph::DiagGraph;
+use crate::kappa::{self, Kappa, KappaError};
+
+/// kappa by the flow engine, with its witness pair checked against the
+/// graph (different sets, at most kappa + 1 nodes each, a common syndrome).
+/// A witness that fails its check is reported as an internal error, never
+/// printed as a certificate.
+pub fn certified_kappa(g: &DiagGraph) -> Result<Kappa, AnalysisError> {
+    let k = kappa::kappa(g).map_err(|e| match e {
+        KappaError::Empty => AnalysisError::Input(
+            InputError::whole("input", e.to_string())
+                .with_hint("a graph needs at least one node (one module execution)"),
+        ),
+        other => AnalysisError::Internal(other.to_string()),
+    })?;
+    check_certificate(g, &k)?;
+    Ok(k)
+}
+
+/// Checks that `k`'s witness certifies `kappa < k.kappa() + 1` on `g`.
+pub fn check_certificate(g: &DiagGraph, k: &Kappa) -> Result<(), AnalysisError> {
+    let w = k.witness();
+    let max = k.kappa() + 1;
+    if !w.verify(g) || w.f1().len() > max || w.f2().len() > max {
+        return Err(AnalysisError::Internal(format!(
+            "the witness pair for kappa = {} does not verify (sizes {} and {}); please report this with the input",
+            k.kappa(),
+            w.f1().len(),
+            w.f2().len()
+        )));
+    }
+    Ok(())
+}

@@ -1,0 +1,41 @@
+//! Errors and progress reporting of the analysis stage.
+
+use crate::error::InputError;
+use crate::identify::IdentifyError;
+use crate::plan::PlanError;
+
+/// Why an analysis step gave no answer (outcomes such as `unreachable` or
+/// `ambiguous` are values, not errors).
+#[derive(Debug, thiserror::Error)]
+pub enum AnalysisError {
+    /// Bad input: a file, a name, a limit.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The planner failed (bad settings or a solver failure without answer).
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    /// Identification gave up (its search cap).
+    #[error(transparent)]
+    Identify(#[from] IdentifyError),
+    /// A result failed its own check: a bug in persys-plan.
+    #[error("internal check failed: {0}")]
+    Internal(String),
+}
+
+/// How far a long step has got, for progress displays.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Progress<'a> {
+    /// What is running.
+    pub step: &'a str,
+    /// Units done.
+    pub done: u64,
+    /// Units in all (0 when unknown).
+    pub total: u64,
+}
+
+/// A progress callback; called from worker threads too.
+pub type ProgressFn<'a> = &'a (dyn Fn(Progress<'_>) + Sync);
+
+/// A callback that ignores progress.
+pub fn no_progress(_: Progress<'_>) {}
+

@@ -1,0 +1,155 @@
+//! Loading an input once: read the bytes, hash them, parse, apply the
+//! window override, unroll within the limits.
+
+use std::path::Path;
+
+use sha2::{Digest, Sha256};
+
+use crate::error::InputError;
+use crate::graph::{parse_edge_list, DiagGraph};
+use crate::limits::{read_input, Limits};
+use crate::spec::{Spec, Window};
+use crate::unroll::{unroll, UnrolledGraph};
+
+/// Where an input came from: its name in messages, its bytes and their
+/// SHA-256 (so a report can say exactly which file it analysed).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Source {
+    origin: String,
+    bytes: Vec<u8>,
+    sha256: String,
+}
+
+impl Source {
+    fn new(bytes: Vec<u8>, origin: &str) -> Self {
+        let sha256 = Sha256::digest(&bytes)
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        Source {
+            origin: origin.to_string(),
+            bytes,
+            sha256,
+        }
+    }
+    /// The input's name in messages (a path as given, or a label).
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+    /// The bytes read.
+    pub fn bytes(&self) -> &[u8] {
+        &self.bytes
+    }
+    /// SHA-256 of the bytes, lower-case hex.
+    pub fn sha256(&self) -> &str {
+        &self.sha256
+    }
+}
+
+/// What was loaded: a spec with its unrolled graph, or a plain graph.
+#[derive(Clone, Debug)]
+pub enum Model {
+    /// A YAML spec, validated and unrolled over its window.
+    Spec {
+        /// The spec, window override applied.
+        spec: Box<Spec>,
+        /// Its temporal diagnostic graph.
+        unrolled: Box<UnrolledGraph>,
+    },
+    /// An edge list.
+    Graph(DiagGraph),
+}
+
+/// An input loaded once, with its source and the limits it was read under.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    source: Source,
+    model: Model,
+    limits: Limits,
+}
+
+impl Loaded {
+    /// Reads, validates and unrolls a spec file; `window` overrides the
+    /// spec's own window.
+    pub fn spec_file(
+        path: &Path,
+        window: Option<Window>,
+        limits: Limits,
+    ) -> Result<Loaded, InputError> {
+        let (bytes, shown) = read_input(path)?;
+        Self::spec_bytes(bytes, &shown, window, limits)
+    }
+
+    /// Validates and unrolls spec bytes; `origin` names them in errors.
+    pub fn spec_bytes(
+        bytes: Vec<u8>,
+        origin: &str,
+        window: Option<Window>,
+        limits: Limits,
+    ) -> Result<Loaded, InputError> {
+        let mut spec = Spec::from_yaml_bytes(&bytes, origin)?;
+        if let Some(w) = window {
+            spec = spec.with_window(w)?;
+        }
+        let unrolled = unroll(&spec, &limits, origin)?;
+        Ok(Loaded {
+            source: Source::new(bytes, origin),
+            model: Model::Spec {
+                spec: Box::new(spec),
+                unrolled: Box::new(unrolled),
+            },
+            limits,
+        })
+    }
+
+    /// Reads an edge-list file.
+    pub fn edge_list_file(path: &Path, limits: Limits) -> Result<Loaded, InputError> {
+        let (bytes, shown) = read_input(path)?;
+        Self::edge_list_bytes(bytes, &shown, limits)
+    }
+
+    /// Parses edge-list bytes; `origin` names them in errors.
+    pub fn edge_list_bytes(
+        bytes: Vec<u8>,
+        origin: &str,
+        limits: Limits,
+    ) -> Result<Loaded, InputError> {
+        let graph = parse_edge_list(&bytes, origin, &limits)?;
+        Ok(Loaded {
+            source: Source::new(bytes, origin),
+            model: Model::Graph(graph),
+            limits,
+        })
+    }
+
+    /// The graph the engines work on.
+    pub fn graph(&self) -> &DiagGraph {
+        match &self.model {
+            Model::Spec { unrolled, .. } => unrolled.graph(),
+            Model::Graph(g) => g,
+        }
+    }
+    /// What was loaded.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+    /// The spec, if the input was one.
+    pub fn spec(&self) -> Option<&Spec> {
+        self.spec_and_graph().map(|(s, _)| s)
+    }
+    /// The spec and its unrolled graph, if the input was a spec.
+    pub fn spec_and_graph(&self) -> Option<(&Spec, &UnrolledGraph)> {
+        match &self.model {
+            Model::Spec { spec, unrolled } => Some((spec, unrolled)),
+            Model::Graph(_) => None,
+        }
+    }
+    /// Where the input came from.
+    pub fn source(&self) -> &Source {
+        &self.source
+    }
+    /// The size limits it was loaded under.
+    pub fn limits(&self) -> Limits {
+        self.limits
+    }
+}

@@ -1,0 +1,54 @@
+//! The workflow stage: everything a front end does, done once.
+//!
+//! The engines below this stage each answer one question (unroll a spec,
+//! compute kappa, plan, identify, simulate). Every front end needs the same
+//! sequence of them: load the input once (its origin, bytes, hash and the
+//! size limits), unroll it once, compute kappa with a certificate that is
+//! checked before anyone sees it, plan, validate the design on synthetic
+//! syndromes under one policy, sweep the window, and gather the evidence
+//! report's data. This module owns that sequence, so the command line, the
+//! evidence report, the examples and the Python bindings call it instead of
+//! re-implementing a step. It never prints; long steps take a progress
+//! callback.
+//!
+//! ```
+//! use persys_plan::analysis::{certified_kappa, Loaded};
+//! use persys_plan::limits::Limits;
+//! let yaml = br#"
+//! name: three
+//! window: { steps: 1 }
+//! modules:
+//!   - { name: a, rate_hz: 10 }
+//!   - { name: b, rate_hz: 10 }
+//!   - { name: c, rate_hz: 10 }
+//! tests:
+//!   - { name: ab, between: [a, b] }
+//!   - { name: bc, between: [b, c] }
+//!   - { name: ca, between: [c, a] }
+//! "#;
+//! let loaded = Loaded::spec_bytes(yaml.to_vec(), "three.yaml", None, Limits::default()).unwrap();
+//! let k = certified_kappa(loaded.graph()).unwrap();
+//! assert_eq!(k.kappa(), 1);
+//! assert_eq!(loaded.source().sha256().len(), 64);
+//! ```
+
+mod certify;
+mod error;
+mod evidence;
+mod load;
+mod planning;
+mod runtime;
+mod sweep;
+mod validate;
+
+pub use certify::{certified_kappa, check_certificate};
+pub use error::{no_progress, AnalysisError, Progress, ProgressFn};
+pub use planning::planner;
+pub use evidence::{build_evidence, DesignEvidence, Evidence, EvidenceSettings, TimePoint};
+pub use load::{Loaded, Model, Source};
+pub use runtime::{
+    identify_syndrome, simulate_graph, Algorithm, IdentifyRun, SimRequest, SimulationRun,
+    MAX_TRIALS,
+};
+pub use sweep::{window_sweep, SweepOptions, SweepPoint, MAX_SWEEP};
+pub use validate::{validate_design, Validation, ValidationPolicy};

@@ -1,0 +1,196 @@
+//! Identification and simulation on a loaded graph, with the defaults the
+//! front ends share (the bound defaults to kappa; fault ranges and trial
+//! counts are checked against explicit limits).
+
+use std::time::Instant;
+
+use super::certify::certified_kappa;
+use super::error::{AnalysisError, Progress, ProgressFn};
+use crate::error::InputError;
+use crate::graph::DiagGraph;
+use crate::identify::matching::identify_matching;
+use crate::identify::{identify, IdentStatus, Identification, IdentifySettings, Syndrome};
+use crate::kappa::Kappa;
+use crate::simulate::{simulate, Adversary, SimReport, SimSettings};
+
+/// Which identification engine to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Algorithm {
+    /// Branch and propagate: exact for any bound (default).
+    #[default]
+    Search,
+    /// The polynomial implied-fault / vertex-cover identifier, exact for at
+    /// most kappa faults (refused for a larger bound).
+    Matching,
+}
+
+impl Algorithm {
+    /// The CLI / JSON spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Algorithm::Search => "search",
+            Algorithm::Matching => "matching",
+        }
+    }
+}
+
+/// One identification with its context.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IdentifyRun {
+    /// kappa of the graph.
+    pub kappa: usize,
+    /// The bound `T` used.
+    pub bound: usize,
+    /// The engine used.
+    pub algorithm: Algorithm,
+    /// The answer.
+    pub identification: Identification,
+    /// Seconds spent identifying (not computing kappa).
+    pub identify_s: f64,
+}
+
+/// Identifies the faulty nodes of `g` from `syndrome`, with bound
+/// `bound` (default: kappa).
+pub fn identify_syndrome(
+    g: &DiagGraph,
+    syndrome: &Syndrome,
+    bound: Option<usize>,
+    algorithm: Algorithm,
+    settings: &IdentifySettings,
+) -> Result<IdentifyRun, AnalysisError> {
+    let kappa = certified_kappa(g)?.kappa();
+    let t = bound.unwrap_or(kappa);
+    let t0 = Instant::now();
+    let identification = match algorithm {
+        Algorithm::Search => identify(g, syndrome, t, settings)?,
+        Algorithm::Matching => {
+            if t > kappa {
+                return Err(InputError::whole(
+                    "--algorithm matching",
+                    format!("the matching identifier is exact only for at most kappa = {kappa} faults, not T = {t}"),
+                )
+                .with_hint("use --algorithm search to go beyond kappa")
+                .into());
+            }
+            let detected = syndrome.bits().iter().any(|&b| b);
+            let (status, faulty) = match identify_matching(g, syndrome, t) {
+                Some(f) => (IdentStatus::Identified, f),
+                None => (IdentStatus::ExceedsBound, Vec::new()),
+            };
+            Identification {
+                detected,
+                status,
+                candidates: if faulty.is_empty() && status == IdentStatus::ExceedsBound {
+                    Vec::new()
+                } else {
+                    vec![faulty.clone()]
+                },
+                faulty,
+                candidates_truncated: false,
+                bound: t,
+            }
+        }
+    };
+    Ok(IdentifyRun {
+        kappa,
+        bound: t,
+        algorithm,
+        identification,
+        identify_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// Most syndromes one simulation run generates.
+pub const MAX_TRIALS: u128 = 100_000_000;
+
+/// What to simulate; `None` fields take the defaults.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimRequest {
+    /// Fault counts `lo..=hi` (default `0..=kappa + 2`, capped at `n`).
+    pub faults: Option<(usize, usize)>,
+    /// Trials per fault count.
+    pub trials: usize,
+    /// Seed.
+    pub seed: u64,
+    /// How faulty testers report.
+    pub adversary: Adversary,
+    /// Identification bound (default: the largest fault count, at least
+    /// kappa).
+    pub bound: Option<usize>,
+    /// Identification caps.
+    pub identify: IdentifySettings,
+}
+
+/// A simulation with its context.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulationRun {
+    /// kappa of the graph, with its certificate.
+    pub kappa: Kappa,
+    /// The settings actually used.
+    pub settings: SimSettings,
+    /// The rows.
+    pub report: SimReport,
+    /// Seconds for the whole run.
+    pub total_s: f64,
+}
+
+impl SimulationRun {
+    /// Wrong identifications with at most kappa faults: always 0 unless
+    /// persys-plan has a bug.
+    pub fn wrong_within_kappa(&self) -> usize {
+        self.report
+            .rows
+            .iter()
+            .filter(|r| r.faults <= self.kappa.kappa())
+            .map(|r| r.wrong)
+            .sum()
+    }
+}
+
+/// Runs a simulation on `g`.
+pub fn simulate_graph(
+    g: &DiagGraph,
+    request: &SimRequest,
+    progress: ProgressFn<'_>,
+) -> Result<SimulationRun, AnalysisError> {
+    let k = certified_kappa(g)?;
+    let kappa = k.kappa();
+    let (lo, hi) = request
+        .faults
+        .unwrap_or((0, (kappa + 2).min(g.node_count())));
+    let counts = (hi.min(g.node_count()) + 1).saturating_sub(lo) as u128;
+    if counts * request.trials as u128 > MAX_TRIALS {
+        return Err(InputError::limit(
+            "--trials",
+            "syndromes",
+            counts * request.trials as u128,
+            MAX_TRIALS,
+            "lower --trials or narrow --faults",
+        )
+        .into());
+    }
+    let settings = SimSettings {
+        min_faults: lo,
+        max_faults: hi,
+        trials: request.trials,
+        seed: request.seed,
+        adversary: request.adversary,
+        bound: request.bound.unwrap_or(hi.max(kappa)),
+        identify: request.identify,
+    };
+    let total = counts as u64 * request.trials as u64;
+    let start = Instant::now();
+    let report = simulate(g, &settings, Some(k.witness()), &|d| {
+        progress(Progress {
+            step: "simulating",
+            done: d,
+            total,
+        })
+    })?;
+    Ok(SimulationRun {
+        kappa: k,
+        settings,
+        report,
+        total_s: start.elapsed().as_secs_f64(),
+    })
+}

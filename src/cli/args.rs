@@ -1,0 +1,403 @@
+//! The command line's shape: clap structs and the help texts, nothing else.
+//!
+//! Every example in an `after_help` text is run by a test from the
+//! repository root (`tests/cli_help.rs`), so each must name files that exist
+//! in the repository, use no shell pipes or redirections, and write only
+//! outside the repository.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use persys_plan::identify::IdentifySettings;
+use persys_plan::limits::Limits;
+use persys_plan::plan::PlanSettings;
+
+/// The main command's examples.
+pub(crate) const MAIN_EXAMPLES: &str = "\
+Examples:
+  persys-plan specs/apollo-obstacles.yaml --target-kappa 2
+  persys-plan specs/av-stack.yaml --pareto
+  persys-plan specs/av-stack.yaml --budget 40 --json
+  persys-plan specs/av-stack.yaml --target-kappa 2 --require camera_front-lidar
+  persys-plan check specs/apollo-obstacles.yaml
+  persys-plan kappa specs/apollo-obstacles.yaml --sweep-steps 1..4
+  persys-plan kappa --graph examples/data/k5.txt --method hakimi";
+
+/// Design-time diagnosability planner for perception systems.
+///
+/// Describe modules, rates and candidate consistency tests in a YAML spec;
+/// persys-plan unrolls it over a time window into a temporal diagnostic graph
+/// (PMC model) and computes how many simultaneous faulty executions a runtime
+/// monitor can detect and uniquely identify (kappa), with a certificate.
+///
+/// Exit codes: 0 success; 1 a negative answer (target unreachable, time
+/// limit, ambiguous or over-budget); 2 invalid input or usage; 3 internal or
+/// solver failure. When stdout is closed early (e.g. `| head`), output stops
+/// quietly and the exit code is the one the command would have had.
+#[derive(Parser, Debug)]
+#[command(name = "persys-plan", version, after_help = MAIN_EXAMPLES)]
+#[command(args_conflicts_with_subcommands = true)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    #[command(flatten)]
+    pub plan: PlanArgs,
+}
+
+/// The main job: `persys-plan SPEC --target-kappa K`.
+#[derive(Args, Debug)]
+pub(crate) struct PlanArgs {
+    /// YAML system spec to plan for.
+    #[arg(value_name = "SPEC")]
+    pub spec: Option<PathBuf>,
+    /// Find the cheapest test set whose design identifies any K faulty
+    /// executions (K-diagnosable).
+    #[arg(long, value_name = "K", conflicts_with_all = ["pareto", "budget"])]
+    pub target_kappa: Option<usize>,
+    /// Minimum cost for every kappa from 0 to the largest reachable.
+    #[arg(long, conflicts_with = "budget")]
+    pub pareto: bool,
+    /// The largest kappa reachable within cost C, with its cheapest design.
+    #[arg(long, value_name = "C")]
+    pub budget: Option<f64>,
+    /// Skip the validation of the design on synthetic syndromes.
+    #[arg(long)]
+    pub no_validate: bool,
+    /// Also write the evidence report into DIR (needs --target-kappa).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["pareto", "budget"])]
+    pub report: Option<PathBuf>,
+    #[command(flatten)]
+    pub options: PlanOptions,
+}
+
+/// Options the main job and `report` share.
+#[derive(Args, Debug, Clone)]
+pub(crate) struct PlanOptions {
+    #[command(flatten)]
+    pub window: WindowArgs,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+    /// MILP solver.
+    #[arg(long, value_enum, default_value_t = SolverArg::Highs)]
+    pub solver: SolverArg,
+    /// Wall-clock limit for the whole planning loop, in seconds.
+    #[arg(long, value_name = "S", default_value_t = PlanSettings::DEFAULT_TIME_LIMIT_S)]
+    pub time_limit: f64,
+    /// Remove a candidate test (repeatable).
+    #[arg(long, value_name = "TEST")]
+    pub exclude: Vec<String>,
+    /// Keep a candidate test in every plan (repeatable).
+    #[arg(long, value_name = "TEST")]
+    pub require: Vec<String>,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Send the MILP solver's log to stderr.
+    #[arg(long)]
+    pub verbose: bool,
+    /// Syndromes per fault count in the validation.
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    pub validate_trials: usize,
+    /// Seed of the validation.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Simulate a solver failure (for testing the failure paths).
+    #[arg(long, value_enum, hide = true)]
+    pub inject_fault: Option<FaultArg>,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum FaultArg {
+    Milp,
+    Lp,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum SolverArg {
+    /// HiGHS (bundled).
+    Highs,
+    /// COIN-OR CBC (needs the `cbc` cargo feature).
+    Cbc,
+}
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum Command {
+    /// Validate a spec or an edge list and summarise it.
+    #[command(
+        after_help = "Examples:\n  persys-plan check specs/apollo-obstacles.yaml\n  persys-plan check --graph examples/data/k5.txt --json"
+    )]
+    Check(CheckArgs),
+    /// Print the unrolled temporal diagnostic graph.
+    #[command(
+        after_help = "Examples:\n  persys-plan unroll specs/apollo-obstacles.yaml --format json\n  persys-plan unroll specs/apollo-localization.yaml --format dot"
+    )]
+    Unroll(UnrollArgs),
+    /// Compute the diagnosability kappa with a certificate.
+    #[command(
+        after_help = "Examples:\n  persys-plan kappa specs/apollo-obstacles.yaml\n  persys-plan kappa specs/apollo-obstacles.yaml --sweep-steps 1..5\n  persys-plan kappa --graph examples/data/k5.txt --method hakimi --json\n  persys-plan kappa specs/d13-seven-units.yaml --show-syndrome"
+    )]
+    Kappa(KappaArgs),
+    /// Identify the faulty executions from a syndrome (test outcomes).
+    #[command(
+        after_help = "Examples:\n  persys-plan identify --graph examples/data/k5.txt --syndrome examples/data/k5-p1-faulty.syn\n  persys-plan identify --graph examples/data/k5.txt --syndrome examples/data/k5-p1-faulty.syn --max-faults 2 --json\n\nSyndrome file: one `TESTER TESTED OUTCOME` line per edge (0 = pass, 1 = fail)."
+    )]
+    Identify(IdentifyArgs),
+    /// Check a design on synthetic syndromes: detection, exact
+    /// identification and ambiguity rates per number of faults.
+    #[command(
+        after_help = "Examples:\n  persys-plan simulate specs/apollo-obstacles.yaml --faults 0..4 --trials 1000 --seed 7\n  persys-plan simulate --graph examples/data/k5.txt --faults 0..3 --adversary worst --json"
+    )]
+    Simulate(SimulateArgs),
+    /// Generate a graph as an edge list (random with exact kappa, or a
+    /// classic family).
+    #[command(
+        after_help = "Examples:\n  persys-plan gen random --nodes 15 --kappa 5 --seed 1\n  persys-plan gen hypercube --dim 4\n  persys-plan gen d1t --nodes 7 --t 3\n  persys-plan gen complete --nodes 9 --json"
+    )]
+    Gen {
+        #[command(subcommand)]
+        family: GenFamily,
+        /// Print the graph as one JSON document (`persys-plan/graph/1`).
+        #[arg(long, global = true)]
+        json: bool,
+    },
+    /// Write the evidence report (HTML, Markdown, JSON, plots, DOT).
+    #[command(
+        after_help = "Examples:\n  persys-plan report specs/av-stack.yaml --target-kappa 2 --out /tmp/persys-plan-report-av\n  persys-plan report specs/apollo-obstacles.yaml --target-kappa 2 --out /tmp/persys-plan-report-obstacles --seed 7 --validate-trials 200"
+    )]
+    Report(ReportArgs),
+    /// Print shell completions.
+    #[command(after_help = "Example:\n  persys-plan completions bash")]
+    Completions {
+        /// Shell to generate completions for.
+        shell: clap_complete::Shell,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum GenFamily {
+    /// A random digraph with exactly the given kappa.
+    #[command(after_help = "Example:\n  persys-plan gen random --nodes 15 --kappa 5 --seed 1")]
+    Random {
+        /// Number of nodes.
+        #[arg(long)]
+        nodes: usize,
+        /// The kappa the graph must have exactly.
+        #[arg(long)]
+        kappa: usize,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+    /// The hypercube Q_d, every link tested both ways.
+    #[command(after_help = "Example:\n  persys-plan gen hypercube --dim 4")]
+    Hypercube {
+        /// Dimension (2^d nodes, at most 16).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16))]
+        dim: u32,
+    },
+    /// Preparata's D_{1,t}: unit i tests units i+1..i+t (mod n).
+    #[command(after_help = "Example:\n  persys-plan gen d1t --nodes 7 --t 3")]
+    D1t {
+        /// Number of units.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        nodes: u64,
+        /// Tests per unit.
+        #[arg(long)]
+        t: usize,
+    },
+    /// The complete digraph K_n.
+    #[command(after_help = "Example:\n  persys-plan gen complete --nodes 9")]
+    Complete {
+        /// Number of nodes.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=3000))]
+        nodes: u64,
+    },
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum AlgorithmArg {
+    /// Branch and propagate: exact for any bound (default).
+    Search,
+    /// The polynomial implied-fault / vertex-cover identifier (exact for at
+    /// most kappa faults).
+    Matching,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct IdentifyArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// The syndrome file.
+    #[arg(long, value_name = "FILE")]
+    pub syndrome: PathBuf,
+    /// Bound T on the number of faulty executions (default: the graph's kappa).
+    #[arg(long, value_name = "T")]
+    pub max_faults: Option<usize>,
+    /// Identification engine.
+    #[arg(long, value_enum, default_value_t = AlgorithmArg::Search)]
+    pub algorithm: AlgorithmArg,
+    /// Search nodes before identification gives up.
+    #[arg(long, value_name = "N", default_value_t = IdentifySettings::default().max_search_nodes)]
+    pub max_search_nodes: u64,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum AdversaryArg {
+    Random,
+    Pass,
+    Fail,
+    Worst,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct SimulateArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Fault counts A..B (inclusive; default 0..kappa+2).
+    #[arg(long, value_name = "A..B")]
+    pub faults: Option<String>,
+    /// Trials per fault count.
+    #[arg(long, default_value_t = 1000)]
+    pub trials: usize,
+    /// Random seed (printed with the results).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// How faulty testers report.
+    #[arg(long, value_enum, default_value_t = AdversaryArg::Random)]
+    pub adversary: AdversaryArg,
+    /// Identification bound T (default: the largest fault count, at least kappa).
+    #[arg(long, value_name = "T")]
+    pub max_faults: Option<usize>,
+    /// Search nodes before one identification gives up.
+    #[arg(long, value_name = "N", default_value_t = IdentifySettings::default().max_search_nodes)]
+    pub max_search_nodes: u64,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `persys-plan report SPEC --target-kappa K --out DIR`.
+#[derive(Args, Debug)]
+pub(crate) struct ReportArgs {
+    /// YAML system spec.
+    #[arg(value_name = "SPEC")]
+    pub spec: PathBuf,
+    /// The target kappa the report plans for.
+    #[arg(long, value_name = "K")]
+    pub target_kappa: usize,
+    /// Directory to write the report into (created if needed).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub options: PlanOptions,
+}
+
+/// Where the graph comes from: a spec (unrolled) or a plain edge list.
+#[derive(Args, Debug, Clone)]
+pub(crate) struct InputArgs {
+    /// YAML system spec.
+    #[arg(value_name = "SPEC", required_unless_present = "graph")]
+    pub spec: Option<PathBuf>,
+    /// Read a plain edge list (`TESTER TESTED` per line) instead of a spec.
+    #[arg(long, value_name = "FILE", conflicts_with = "spec")]
+    pub graph: Option<PathBuf>,
+    #[command(flatten)]
+    pub window: WindowArgs,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+#[derive(Args, Debug, Clone)]
+pub(crate) struct WindowArgs {
+    /// Override the window: N periods of the slowest module.
+    #[arg(long, value_name = "N", conflicts_with = "window_s")]
+    pub steps: Option<u64>,
+    /// Override the window: W seconds.
+    #[arg(long = "window-s", value_name = "W")]
+    pub window_s: Option<f64>,
+}
+
+#[derive(Args, Debug, Clone)]
+pub(crate) struct LimitArgs {
+    /// Largest unrolled or read graph, in nodes.
+    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT_MAX_NODES)]
+    pub max_nodes: usize,
+    /// Largest unrolled or read graph, in edges.
+    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT_MAX_EDGES)]
+    pub max_edges: usize,
+}
+
+impl LimitArgs {
+    pub fn limits(&self) -> Limits {
+        Limits {
+            max_nodes: self.max_nodes,
+            max_edges: self.max_edges,
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct CheckArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Format {
+    Text,
+    Json,
+    Dot,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct UnrollArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Same as `--format json`.
+    #[arg(long, conflicts_with = "format")]
+    pub json: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum MethodArg {
+    /// Exact, polynomial (local augmenting flows).
+    Flow,
+    /// Exact, exponential reference (Hakimi-Amin conditions).
+    Hakimi,
+    /// Certified interval only.
+    Bounds,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct KappaArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Engine.
+    #[arg(long, value_enum, default_value_t = MethodArg::Flow)]
+    pub method: MethodArg,
+    /// Print the common syndrome of the certificate pair.
+    #[arg(long)]
+    pub show_syndrome: bool,
+    /// kappa for each window length A..B (steps, inclusive; `N` = 1..N).
+    #[arg(long, value_name = "A..B", conflicts_with_all = ["steps", "window_s", "graph"])]
+    pub sweep_steps: Option<String>,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,187 @@
+//! What every command shares: exit codes, the error type, stdout that
+//! tolerates a closed pipe, loading through the analysis layer, progress
+//! bars.
+
+use std::io::{IsTerminal, Write};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use persys_plan::analysis::{AnalysisError, Loaded, Progress};
+use persys_plan::error::InputError;
+use persys_plan::plan::PlanError;
+use persys_plan::spec::Window;
+
+use super::args::{InputArgs, WindowArgs};
+
+/// Exit code for a negative answer (target unreachable, time limit,
+/// ambiguous identification, over budget).
+pub(crate) const EXIT_NEGATIVE: u8 = 1;
+/// Exit code for invalid input or usage.
+pub(crate) const EXIT_INPUT: u8 = 2;
+/// Exit code for internal or solver failures.
+pub(crate) const EXIT_INTERNAL: u8 = 3;
+
+/// A failure of a command, mapped to an exit code.
+#[derive(Debug)]
+pub(crate) enum CliError {
+    /// Bad input (exit 2).
+    Input(InputError),
+    /// Internal or solver failure (exit 3).
+    Internal(String),
+}
+
+impl From<InputError> for CliError {
+    fn from(e: InputError) -> Self {
+        CliError::Input(e)
+    }
+}
+
+impl From<PlanError> for CliError {
+    fn from(e: PlanError) -> Self {
+        match e {
+            PlanError::Input(i) => CliError::Input(i),
+            other => CliError::Internal(other.to_string()),
+        }
+    }
+}
+
+impl From<AnalysisError> for CliError {
+    fn from(e: AnalysisError) -> Self {
+        match e {
+            AnalysisError::Input(i) => CliError::Input(i),
+            AnalysisError::Plan(p) => p.into(),
+            AnalysisError::Identify(i) => CliError::Input(
+                InputError::whole("identification", i.to_string()).with_hint(
+                    "the bound T makes the search exponential; lower --max-faults or raise --max-search-nodes",
+                ),
+            ),
+            other => CliError::Internal(other.to_string()),
+        }
+    }
+}
+
+/// Set once stdout has been closed by the reader: nothing more is written.
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// Writes `text` to stdout. A closed pipe (the reader exited, as `head`
+/// does) is not an error: output stops and the command finishes with the
+/// exit code it would have had. Any other write error is internal.
+pub(crate) fn out(text: &str) -> Result<(), CliError> {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Ok(());
+    }
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            Ok(())
+        }
+        Err(e) => Err(CliError::Internal(format!("cannot write to stdout: {e}"))),
+    }
+}
+
+/// Prints one JSON document (pretty, newline-terminated).
+pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
+    let mut text = serde_json::to_string_pretty(value)
+        .map_err(|e| CliError::Internal(format!("cannot serialise JSON: {e}")))?;
+    text.push('\n');
+    out(&text)
+}
+
+/// The window override the flags ask for, if any.
+pub(crate) fn window(w: &WindowArgs) -> Option<Window> {
+    match (w.steps, w.window_s) {
+        (Some(n), _) => Some(Window::Steps(n)),
+        (None, Some(s)) => Some(Window::Seconds(s)),
+        (None, None) => None,
+    }
+}
+
+/// Loads a spec file through the analysis layer.
+pub(crate) fn load_spec(
+    path: &Path,
+    w: &WindowArgs,
+    limits: persys_plan::limits::Limits,
+) -> Result<Loaded, CliError> {
+    Ok(Loaded::spec_file(path, window(w), limits)?)
+}
+
+/// Loads a spec or an edge list.
+pub(crate) fn load(input: &InputArgs) -> Result<Loaded, CliError> {
+    let limits = input.limits.limits();
+    if let Some(path) = &input.graph {
+        if window(&input.window).is_some() {
+            return Err(InputError::whole(
+                "command line",
+                "--steps and --window-s apply to specs, not to --graph edge lists",
+            )
+            .into());
+        }
+        return Ok(Loaded::edge_list_file(path, limits)?);
+    }
+    let Some(path) = &input.spec else {
+        return Err(InputError::whole("command line", "no spec given")
+            .with_hint("pass a spec file, e.g. specs/apollo-obstacles.yaml")
+            .into());
+    };
+    load_spec(path, &input.window, limits)
+}
+
+/// Parses `A..B`, `A..=B` or `N` (meaning `min..N`), inclusive, with
+/// `min <= A <= B`.
+pub(crate) fn parse_range(s: &str, flag: &str, min: u64) -> Result<(u64, u64), CliError> {
+    let bad = || {
+        CliError::from(
+            InputError::whole(flag, format!("`{s}` is not a range")).with_hint(format!(
+                "write A..B with whole numbers {min} <= A <= B, e.g. {min}..5"
+            )),
+        )
+    };
+    let (a, b) = match s.split_once("..") {
+        Some((a, b)) => {
+            let b = b.strip_prefix('=').unwrap_or(b);
+            (
+                a.trim().parse::<u64>().map_err(|_| bad())?,
+                b.trim().parse::<u64>().map_err(|_| bad())?,
+            )
+        }
+        None => (min.max(1), s.trim().parse::<u64>().map_err(|_| bad())?),
+    };
+    if a < min || a > b {
+        return Err(bad());
+    }
+    Ok((a, b))
+}
+
+/// A progress bar on stderr, hidden when stderr is not a terminal or the
+/// user asked for quiet; [`Bar::report`] adapts the analysis layer's
+/// progress callback.
+pub(crate) struct Bar(indicatif::ProgressBar);
+
+impl Bar {
+    pub(crate) fn new(quiet: bool) -> Bar {
+        if quiet || !std::io::stderr().is_terminal() {
+            return Bar(indicatif::ProgressBar::hidden());
+        }
+        let b = indicatif::ProgressBar::new(0);
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} ({eta})")
+        {
+            b.set_style(style);
+        }
+        Bar(b)
+    }
+
+    pub(crate) fn report(&self, p: Progress<'_>) {
+        if self.0.length() != Some(p.total) {
+            self.0.set_length(p.total);
+        }
+        self.0.set_message(p.step.to_string());
+        self.0.set_position(p.done);
+    }
+
+    pub(crate) fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}

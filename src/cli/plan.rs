@@ -1,0 +1,283 @@
+//! The main job (`persys-plan SPEC --target-kappa K`, `--pareto`,
+//! `--budget C`) and the evidence report.
+
+use std::path::Path;
+use std::time::Instant;
+
+use persys_plan::analysis::{
+    build_evidence, planner, validate_design, EvidenceSettings, Loaded, Validation,
+    ValidationPolicy,
+};
+use persys_plan::error::InputError;
+use persys_plan::plan::{
+    settings::InjectedFault, PlanOutcome, PlanSettings, PlanStatus, SolverChoice,
+};
+use persys_plan::report::evidence::{evidence_json, Provenance};
+use persys_plan::report::write::{write_report, ReportError};
+use persys_plan::report::{dot, json, text};
+use persys_plan::spec::{Spec, TestId};
+
+use super::args::{FaultArg, PlanArgs, PlanOptions, ReportArgs, SolverArg};
+use super::common::{load_spec, out, print_json, Bar, CliError, EXIT_INTERNAL, EXIT_NEGATIVE};
+
+/// Planner settings from the flags, test names resolved against the spec.
+fn plan_settings(o: &PlanOptions, spec: &Spec) -> Result<PlanSettings, CliError> {
+    let resolve = |names: &[String], flag: &str| -> Result<Vec<TestId>, CliError> {
+        names
+            .iter()
+            .map(|n| spec.resolve_test(n, flag).map_err(CliError::from))
+            .collect()
+    };
+    let mut s = PlanSettings::new()
+        .with_solver(match o.solver {
+            SolverArg::Highs => SolverChoice::Highs,
+            SolverArg::Cbc => SolverChoice::Cbc,
+        })
+        .with_time_limit(o.time_limit)
+        .with_exclude(resolve(&o.exclude, "--exclude")?)
+        .with_require(resolve(&o.require, "--require")?)
+        .with_verbose(o.verbose && !o.json);
+    if let Some(f) = o.inject_fault {
+        s = s.with_injected_fault(match f {
+            FaultArg::Milp => InjectedFault::Milp,
+            FaultArg::Lp => InjectedFault::Lp,
+        });
+    }
+    Ok(s)
+}
+
+fn policy(o: &PlanOptions) -> ValidationPolicy {
+    ValidationPolicy {
+        trials: o.validate_trials,
+        seed: o.seed,
+        ..ValidationPolicy::default()
+    }
+}
+
+/// 0 optimal, 1 unreachable or time limit, 3 when a solver failed (the
+/// result, if any, has been printed).
+fn exit_code(o: &PlanOutcome) -> u8 {
+    if !o.solver_errors().is_empty() {
+        return EXIT_INTERNAL;
+    }
+    match o.status() {
+        PlanStatus::Optimal => 0,
+        _ => EXIT_NEGATIVE,
+    }
+}
+
+/// A validation that misidentified a syndrome within kappa is a bug in
+/// persys-plan, reported after the results have been printed.
+fn validation_bug(v: Option<&Validation>, seed: u64) -> Result<(), CliError> {
+    match v {
+        Some(v) if !v.passed() => Err(CliError::Internal(format!(
+            "BUG: the design misidentified {} syndrome(s) with at most kappa = {} faults (seed {seed}); please report this with the spec",
+            v.misidentified(),
+            v.design_kappa
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// The main job.
+pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
+    let Some(path) = &a.spec else {
+        return Err(InputError::whole("command line", "no spec given").into());
+    };
+    if a.target_kappa.is_none() && !a.pareto && a.budget.is_none() {
+        return Err(InputError::whole("command line", "a spec was given without a question")
+            .with_hint("add --target-kappa K, --pareto or --budget C; or use a subcommand (check, unroll, kappa)")
+            .into());
+    }
+    if let Some(b) = a.budget {
+        if !(b.is_finite() && b >= 0.0) {
+            return Err(InputError::whole(
+                "--budget",
+                format!("the budget must be a non-negative number, not {b}"),
+            )
+            .into());
+        }
+    }
+    if let (Some(dir), Some(target)) = (&a.report, a.target_kappa) {
+        return report(path, target, dir, &a.options);
+    }
+    if a.report.is_some() {
+        return Err(
+            InputError::whole("--report", "the report is written for one target")
+                .with_hint("use --report with --target-kappa K (it includes the Pareto curve)")
+                .into(),
+        );
+    }
+    let o = &a.options;
+    let loaded = load_spec(path, &o.window, o.limits.limits())?;
+    let spec = loaded.spec().ok_or_else(|| CliError::Internal("spec expected".into()))?;
+    let settings = plan_settings(o, spec)?;
+    if a.pareto {
+        return pareto(&loaded, &settings, o);
+    }
+    let mut planner = planner(&loaded, &settings)?;
+    let bar = Bar::new(o.quiet || o.json);
+    let (outcome, budget) = match a.budget {
+        Some(b) => {
+            let answer = planner.best_within_budget(b, &|done, total| {
+                bar.report(persys_plan::analysis::Progress {
+                    step: "planning within budget",
+                    done: done as u64,
+                    total: total as u64,
+                })
+            });
+            bar.finish();
+            let answer = answer?;
+            let Some(plan) = answer.plan().cloned() else {
+                if o.json {
+                    print_json(&json::over_budget_json(b, planner.required_cost()))?;
+                } else {
+                    out(&text::budget_text(&answer, b))?;
+                }
+                return Ok(EXIT_NEGATIVE);
+            };
+            (plan, Some((answer, b)))
+        }
+        None => (planner.plan(a.target_kappa.unwrap_or(0))?, None),
+    };
+    let validation = match (a.no_validate, outcome.design(), loaded.spec_and_graph()) {
+        (false, Some(d), Some((spec, u))) => {
+            let design = u.design_graph(&d.selection(spec.tests().len()));
+            let bar = Bar::new(o.quiet || o.json);
+            let v = validate_design(&design, d.kappa(), policy(o), &|p| bar.report(p));
+            bar.finish();
+            Some(v?)
+        }
+        _ => None,
+    };
+    let Some((spec, u)) = loaded.spec_and_graph() else {
+        return Err(CliError::Internal("spec expected".into()));
+    };
+    if o.json {
+        let doc = match &budget {
+            Some((b, c)) => json::budget_plan_json(
+                spec,
+                u,
+                b,
+                *c,
+                settings.solver(),
+                validation.as_ref(),
+            ),
+            None => Some(json::plan_json(
+                spec,
+                u,
+                &outcome,
+                settings.solver(),
+                validation.as_ref(),
+            )),
+        };
+        if let Some(doc) = doc {
+            print_json(&doc)?;
+        }
+    } else {
+        let mut s = String::new();
+        if let Some((b, c)) = &budget {
+            s += &text::budget_text(b, *c);
+        }
+        s += &text::plan_text(spec, u, &outcome, settings.solver());
+        if let Some(v) = &validation {
+            s += &text::validation_text(v);
+        }
+        out(&s)?;
+    }
+    validation_bug(validation.as_ref(), o.seed)?;
+    Ok(exit_code(&outcome))
+}
+
+fn pareto(loaded: &Loaded, settings: &PlanSettings, o: &PlanOptions) -> Result<u8, CliError> {
+    let start = Instant::now();
+    let mut planner = planner(loaded, settings)?;
+    let bar = Bar::new(o.quiet || o.json);
+    let rows = planner.pareto(&|done, total| {
+        bar.report(persys_plan::analysis::Progress {
+            step: "Pareto sweep",
+            done: done as u64,
+            total: total as u64,
+        })
+    });
+    bar.finish();
+    let rows = rows?;
+    let spec = loaded.spec().ok_or_else(|| CliError::Internal("spec expected".into()))?;
+    let doc = json::pareto_json(spec, &rows, settings.solver(), start.elapsed().as_secs_f64());
+    if o.json {
+        print_json(&doc)?;
+    } else {
+        out(&text::pareto_text(&doc))?;
+    }
+    if rows.iter().any(|r| !r.solver_errors().is_empty()) {
+        return Ok(EXIT_INTERNAL);
+    }
+    let all_optimal = rows.iter().all(|r| r.status() == PlanStatus::Optimal);
+    Ok(if all_optimal { 0 } else { EXIT_NEGATIVE })
+}
+
+/// `persys-plan report SPEC --target-kappa K --out DIR`.
+pub(crate) fn report_command(a: &ReportArgs) -> Result<u8, CliError> {
+    report(&a.spec, a.target_kappa, &a.out, &a.options)
+}
+
+fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8, CliError> {
+    let loaded = load_spec(path, &o.window, o.limits.limits())?;
+    let Some((spec, u)) = loaded.spec_and_graph() else {
+        return Err(CliError::Internal("spec expected".into()));
+    };
+    let settings = EvidenceSettings {
+        target,
+        plan: plan_settings(o, spec)?,
+        validation: policy(o),
+    };
+    let bar = Bar::new(o.quiet || o.json);
+    let ev = build_evidence(&loaded, &settings, &|p| bar.report(p));
+    bar.finish();
+    let ev = ev?;
+    let prov = Provenance {
+        command_line: std::env::args().collect(),
+        settings: &settings.plan,
+        seed: o.seed,
+    };
+    let doc = evidence_json(&loaded, &ev, &prov)
+        .ok_or_else(|| CliError::Internal("the evidence report needs a spec".into()))?;
+    let graph_dot = match &ev.design {
+        Some(d) => dot::design_dot(
+            spec,
+            u,
+            &d.selection,
+            ev.plan.design().map(|x| x.kappa().witness()),
+        ),
+        None => dot::unrolled_dot(spec, u),
+    };
+    let files = write_report(&doc, &graph_dot, dir).map_err(|e| match e {
+        ReportError::Io { .. } => CliError::Input(InputError::io(
+            &dir.display().to_string(),
+            e.to_string(),
+        )),
+        other => CliError::Internal(other.to_string()),
+    })?;
+    let solver = settings.plan.solver();
+    if o.json {
+        print_json(&json::plan_json(
+            spec,
+            u,
+            &ev.plan,
+            solver,
+            ev.validation.as_ref(),
+        ))?;
+    } else {
+        let mut s = text::plan_text(spec, u, &ev.plan, solver);
+        if let Some(v) = &ev.validation {
+            s += &text::validation_text(v);
+        }
+        s += &format!("\nevidence report written to {}:\n", dir.display());
+        for f in &files {
+            s += &format!("  {}\n", f.display());
+        }
+        out(&s)?;
+    }
+    validation_bug(ev.validation.as_ref(), o.seed)?;
+    Ok(exit_code(&ev.plan))
+}

@@ -1,0 +1,942 @@
+//! Every JSON document the tool writes, defined in one place.
+//!
+//! Each document is a serde struct whose field order is the output order,
+//! so the same inputs give byte-identical JSON. Each carries a `schema`
+//! field, `persys-plan/<document>/<version>`, and has a JSON Schema
+//! generated from the same struct ([`schemas`]) and committed under
+//! `schemas/` (a test fails when a committed schema is stale). Everything
+//! that measures time sits under a `timing` key (or, in the evidence
+//! report, under `reproducibility`).
+//!
+//! The builders take finished values from [`crate::analysis`] and the
+//! engines; they compute nothing but names and rates.
+
+use schemars::JsonSchema;
+use serde::Serialize;
+
+use super::format::{fmt_num, names, round6, round9};
+use crate::analysis::{IdentifyRun, SimulationRun, SweepPoint, Validation};
+use crate::graph::{DiagGraph, NodeId};
+use crate::kappa::{KappaAnswer, Witness};
+use crate::plan::{BudgetOutcome, Design, PlanOutcome, PlanResult, PlanTiming, SolverChoice};
+use crate::simulate::{SimRow, SimTiming};
+use crate::spec::{Direction, Spec, Window};
+use crate::unroll::UnrolledGraph;
+
+/// Schema identifiers, one per document.
+pub mod ids {
+    /// `check` on a spec.
+    pub const CHECK: &str = "persys-plan/check/1";
+    /// `check` on an edge list.
+    pub const CHECK_GRAPH: &str = "persys-plan/check-graph/1";
+    /// `unroll --format json`.
+    pub const UNROLL: &str = "persys-plan/unroll/1";
+    /// `kappa --json`.
+    pub const KAPPA: &str = "persys-plan/kappa/1";
+    /// `kappa --sweep-steps --json`.
+    pub const KAPPA_SWEEP: &str = "persys-plan/kappa-sweep/1";
+    /// The main job (`--target-kappa`, `--budget`, `report --json`).
+    pub const PLAN: &str = "persys-plan/plan/1";
+    /// `--budget` when the required tests alone exceed the budget.
+    pub const OVER_BUDGET: &str = "persys-plan/over-budget/1";
+    /// `--pareto --json`.
+    pub const PARETO: &str = "persys-plan/pareto/1";
+    /// `identify --json`.
+    pub const IDENTIFY: &str = "persys-plan/identify/1";
+    /// `simulate --json`.
+    pub const SIMULATE: &str = "persys-plan/simulate/1";
+    /// `gen ... --json`.
+    pub const GRAPH: &str = "persys-plan/graph/1";
+    /// `report.json` of the evidence report.
+    pub const REPORT: &str = "persys-plan/report/2";
+}
+
+// ---------------------------------------------------------------- check
+
+/// A module line in the `check` document.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct ModuleJson {
+    /// Name.
+    pub name: String,
+    /// Rate in Hz (`null` = static).
+    pub rate_hz: Option<f64>,
+    /// Phase in seconds.
+    pub phase_s: f64,
+    /// Executions in the window.
+    pub executions: u64,
+}
+
+/// A test line in the `check` document.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct TestJson {
+    /// Name.
+    pub name: String,
+    /// Kind label, if given.
+    pub kind: Option<String>,
+    /// `one-way` or `symmetric`.
+    pub direction: &'static str,
+    /// The modules (tester then tested, or the two compared).
+    pub modules: [String; 2],
+    /// Lag in tester executions.
+    pub lag: u64,
+    /// Cost.
+    pub cost: f64,
+    /// Whether the spec marks it `required: true`.
+    pub required: bool,
+    /// PMC edges this test produces in the window.
+    pub instances: usize,
+}
+
+impl TestJson {
+    /// `A -> B` for a one-way test, `A <-> B` for a symmetric one.
+    pub fn modules_text(&self) -> String {
+        let arrow = if self.direction == "symmetric" {
+            "<->"
+        } else {
+            "->"
+        };
+        format!("{} {arrow} {}", self.modules[0], self.modules[1])
+    }
+}
+
+/// The system as `check` describes it (also embedded in `report.json`).
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct SystemJson {
+    /// Spec name.
+    pub name: String,
+    /// Window as written (`{"steps": N}` or `{"seconds": W}`).
+    pub window: Window,
+    /// Window length in seconds (`null` if every module is static).
+    pub window_s: Option<f64>,
+    /// Modules with their execution counts.
+    pub modules: Vec<ModuleJson>,
+    /// Candidate tests with their instance counts.
+    pub tests: Vec<TestJson>,
+    /// Nodes after unrolling.
+    pub nodes: usize,
+    /// Edges after unrolling (merged).
+    pub edges: usize,
+}
+
+/// The `check` document for a spec.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct CheckJson {
+    /// `persys-plan/check/1`.
+    pub schema: &'static str,
+    /// The system.
+    #[serde(flatten)]
+    pub system: SystemJson,
+}
+
+/// Builds the system description of an unrolled spec.
+pub fn system_json(spec: &Spec, u: &UnrolledGraph) -> SystemJson {
+    let execs = u.executions_per_module(spec.modules().len());
+    let per_test = u.test_edges();
+    SystemJson {
+        name: spec.name().to_string(),
+        window: spec.window(),
+        window_s: u.window_s().map(round9),
+        modules: spec
+            .modules()
+            .iter()
+            .zip(&execs)
+            .map(|(m, &c)| ModuleJson {
+                name: m.name().to_string(),
+                rate_hz: m.rate_hz(),
+                phase_s: m.phase_s(),
+                executions: c,
+            })
+            .collect(),
+        tests: spec
+            .tests()
+            .iter()
+            .zip(&per_test)
+            .map(|(t, edges)| {
+                let (dir, a, b) = match t.direction() {
+                    Direction::OneWay { tester, tested } => ("one-way", tester, tested),
+                    Direction::Symmetric { a, b } => ("symmetric", a, b),
+                };
+                TestJson {
+                    name: t.name().to_string(),
+                    kind: t.kind().map(|k| k.as_str().to_string()),
+                    direction: dir,
+                    modules: [
+                        spec.module(a).name().to_string(),
+                        spec.module(b).name().to_string(),
+                    ],
+                    lag: t.lag(),
+                    cost: t.cost(),
+                    required: t.required(),
+                    instances: edges.len(),
+                }
+            })
+            .collect(),
+        nodes: u.graph().node_count(),
+        edges: u.graph().edge_count(),
+    }
+}
+
+/// Builds the `check` document.
+pub fn check_json(spec: &Spec, u: &UnrolledGraph) -> CheckJson {
+    CheckJson {
+        schema: ids::CHECK,
+        system: system_json(spec, u),
+    }
+}
+
+/// The `check` document for an edge list.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct GraphCheckJson {
+    /// `persys-plan/check-graph/1`.
+    pub schema: &'static str,
+    /// Always `edge-list`.
+    pub source: &'static str,
+    /// Nodes.
+    pub nodes: usize,
+    /// Edges (merged).
+    pub edges: usize,
+    /// Nodes with no edge at all.
+    pub isolated_nodes: usize,
+    /// Least in-degree (an upper bound on kappa).
+    pub min_in_degree: usize,
+}
+
+/// Builds the edge-list `check` document.
+pub fn graph_check_json(g: &DiagGraph) -> GraphCheckJson {
+    GraphCheckJson {
+        schema: ids::CHECK_GRAPH,
+        source: "edge-list",
+        nodes: g.node_count(),
+        edges: g.edge_count(),
+        isolated_nodes: g
+            .node_ids()
+            .filter(|&v| g.in_degree(v) == 0 && g.out_degree(v) == 0)
+            .count(),
+        min_in_degree: g.node_ids().map(|v| g.in_degree(v)).min().unwrap_or(0),
+    }
+}
+
+// --------------------------------------------------------------- unroll
+
+/// One node in the `unroll` document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct NodeJson {
+    /// Node name (`module@k`).
+    pub name: String,
+    /// Module name.
+    pub module: String,
+    /// Execution index.
+    pub index: u64,
+    /// Execution time in seconds (`null` for static modules).
+    pub time_s: Option<f64>,
+}
+
+/// One edge in the `unroll` document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct EdgeJson {
+    /// Tester node name.
+    pub tester: String,
+    /// Tested node name.
+    pub tested: String,
+    /// Names of the candidate tests producing this edge.
+    pub tests: Vec<String>,
+}
+
+/// The `unroll --format json` document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct UnrollJson {
+    /// `persys-plan/unroll/1`.
+    pub schema: &'static str,
+    /// Every execution in the window.
+    pub nodes: Vec<NodeJson>,
+    /// Every edge, with the tests that produce it.
+    pub edges: Vec<EdgeJson>,
+}
+
+/// Builds the `unroll` document.
+pub fn unroll_json(spec: &Spec, u: &UnrolledGraph) -> UnrollJson {
+    let g = u.graph();
+    UnrollJson {
+        schema: ids::UNROLL,
+        nodes: u
+            .nodes()
+            .iter()
+            .zip(g.node_ids())
+            .map(|(n, v)| NodeJson {
+                name: g.name(v).to_string(),
+                module: spec.module(n.module).name().to_string(),
+                index: n.index,
+                time_s: n.time_s.map(round9),
+            })
+            .collect(),
+        edges: g
+            .edges()
+            .iter()
+            .enumerate()
+            .map(|(e, &(a, b))| EdgeJson {
+                tester: g.name(NodeId(a)).to_string(),
+                tested: g.name(NodeId(b)).to_string(),
+                tests: u
+                    .edge_tests(e)
+                    .iter()
+                    .map(|&t| spec.test(t).name().to_string())
+                    .collect(),
+            })
+            .collect(),
+    }
+}
+
+// ---------------------------------------------------------------- kappa
+
+/// A witness pair in names.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct WitnessJson {
+    /// First fault set.
+    pub f1: Vec<String>,
+    /// Second fault set.
+    pub f2: Vec<String>,
+}
+
+/// A witness pair in names.
+pub fn witness_json(g: &DiagGraph, w: &Witness) -> WitnessJson {
+    WitnessJson {
+        f1: names(g, w.f1()),
+        f2: names(g, w.f2()),
+    }
+}
+
+/// One syndrome bit.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct SyndromeBit {
+    /// Tester node.
+    pub tester: String,
+    /// Tested node.
+    pub tested: String,
+    /// 0 = pass, 1 = fail.
+    pub outcome: u8,
+}
+
+/// A syndrome as named bits.
+pub fn syndrome_bits(g: &DiagGraph, s: &[bool]) -> Vec<SyndromeBit> {
+    g.edges()
+        .iter()
+        .zip(s)
+        .map(|(&(a, b), &bit)| SyndromeBit {
+            tester: g.name(NodeId(a)).to_string(),
+            tested: g.name(NodeId(b)).to_string(),
+            outcome: u8::from(bit),
+        })
+        .collect()
+}
+
+/// Timing of a kappa run.
+#[derive(Serialize, Debug, Clone, Copy, JsonSchema)]
+pub struct KappaTiming {
+    /// Seconds spent reading and unrolling the input.
+    pub load_s: f64,
+    /// Seconds spent computing kappa.
+    pub kappa_s: f64,
+}
+
+/// The `kappa --json` document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct KappaJson {
+    /// `persys-plan/kappa/1`.
+    pub schema: &'static str,
+    /// Exact kappa (`null` with `--method bounds` when the bounds differ).
+    pub kappa: Option<usize>,
+    /// Nodes of the graph.
+    pub nodes: usize,
+    /// Edges of the graph.
+    pub edges: usize,
+    /// `flow`, `hakimi` or `bounds`.
+    pub method: &'static str,
+    /// Certified upper bound.
+    pub upper_bound: usize,
+    /// Certified lower bound.
+    pub lower_bound: usize,
+    /// Two fault sets that no test tells apart (flow only).
+    pub witness: Option<WitnessJson>,
+    /// The nodes whose local structure limits kappa (flow only).
+    pub limiting_nodes: Vec<String>,
+    /// The common syndrome of the witness pair (with `--show-syndrome`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub syndrome: Option<Vec<SyndromeBit>>,
+    /// Wall-clock times.
+    pub timing: KappaTiming,
+}
+
+/// Builds the `kappa` document.
+pub fn kappa_json(
+    g: &DiagGraph,
+    r: &KappaAnswer,
+    show_syndrome: bool,
+    timing: KappaTiming,
+) -> KappaJson {
+    let b = r.bounds();
+    KappaJson {
+        schema: ids::KAPPA,
+        kappa: r.exact(),
+        nodes: g.node_count(),
+        edges: g.edge_count(),
+        method: r.method().as_str(),
+        upper_bound: b.upper,
+        lower_bound: b.lower,
+        witness: r.witness().map(|w| witness_json(g, w)),
+        limiting_nodes: r.witness().map_or_else(Vec::new, |w| names(g, w.set())),
+        syndrome: match (show_syndrome, r.witness()) {
+            (true, Some(w)) => Some(syndrome_bits(g, &w.common_syndrome(g))),
+            _ => None,
+        },
+        timing,
+    }
+}
+
+/// One row of the window sweep.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct SweepRowJson {
+    /// Window length in steps.
+    pub steps: u64,
+    /// Window length in seconds.
+    pub window_s: Option<f64>,
+    /// Nodes.
+    pub nodes: usize,
+    /// Edges.
+    pub edges: usize,
+    /// Exact kappa (`null` when only differing bounds are known).
+    pub kappa: Option<usize>,
+    /// Certified lower bound.
+    pub lower_bound: usize,
+    /// Certified upper bound.
+    pub upper_bound: usize,
+}
+
+/// Timing of a sweep.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct SweepTiming {
+    /// Seconds for the whole sweep.
+    pub total_s: f64,
+}
+
+/// The `kappa --sweep-steps --json` document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct SweepJson {
+    /// `persys-plan/kappa-sweep/1`.
+    pub schema: &'static str,
+    /// Spec name.
+    pub name: String,
+    /// Engine.
+    pub method: &'static str,
+    /// One row per window length.
+    pub sweep: Vec<SweepRowJson>,
+    /// Times.
+    pub timing: SweepTiming,
+}
+
+/// Builds the sweep document.
+pub fn sweep_json(spec: &Spec, method: &'static str, points: &[SweepPoint], total_s: f64) -> SweepJson {
+    SweepJson {
+        schema: ids::KAPPA_SWEEP,
+        name: spec.name().to_string(),
+        method,
+        sweep: points
+            .iter()
+            .map(|p| {
+                let b = p.answer.bounds();
+                SweepRowJson {
+                    steps: p.steps,
+                    window_s: p.window_s.map(round9),
+                    nodes: p.nodes,
+                    edges: p.edges,
+                    kappa: p.answer.exact(),
+                    lower_bound: b.lower,
+                    upper_bound: b.upper,
+                }
+            })
+            .collect(),
+        timing: SweepTiming { total_s },
+    }
+}
+
+// ----------------------------------------------------------- simulation
+
+/// One simulation row with its rates (exact quotients, never rounded up).
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct SimRowJson {
+    /// The counts.
+    #[serde(flatten)]
+    pub row: SimRow,
+    /// `detected / trials`.
+    pub detection_rate: f64,
+    /// `exact / trials`.
+    pub exact_rate: f64,
+    /// `ambiguous / trials`.
+    pub ambiguous_rate: f64,
+    /// `wrong / trials`.
+    pub wrong_rate: f64,
+}
+
+fn rate(x: usize, n: usize) -> f64 {
+    if n == 0 {
+        0.0
+    } else {
+        x as f64 / n as f64
+    }
+}
+
+/// Rows with their rates.
+pub fn rows_json(rows: &[SimRow]) -> Vec<SimRowJson> {
+    rows.iter()
+        .map(|r| SimRowJson {
+            row: r.clone(),
+            detection_rate: rate(r.detected, r.trials),
+            exact_rate: rate(r.exact, r.trials),
+            ambiguous_rate: rate(r.ambiguous, r.trials),
+            wrong_rate: rate(r.wrong, r.trials),
+        })
+        .collect()
+}
+
+/// The validation of a design (the same in the main job and the report).
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct ValidationJson {
+    /// Seed of every random choice.
+    pub seed: u64,
+    /// Syndromes per fault count.
+    pub trials: usize,
+    /// kappa of the design.
+    pub design_kappa: usize,
+    /// The identifier's bound T (the design's kappa).
+    pub bound: usize,
+    /// Every syndrome with at most kappa faults identified exactly.
+    pub passed: bool,
+    /// Random adversary, 0..=kappa faults.
+    pub within: Vec<SimRowJson>,
+    /// Worst-case adversary beyond kappa (bound assumption violated).
+    pub beyond: Vec<SimRowJson>,
+}
+
+/// Builds the validation document.
+pub fn validation_json(v: &Validation) -> ValidationJson {
+    ValidationJson {
+        seed: v.policy.seed,
+        trials: v.policy.trials,
+        design_kappa: v.design_kappa,
+        bound: v.design_kappa,
+        passed: v.passed(),
+        within: rows_json(&v.within.rows),
+        beyond: rows_json(&v.beyond.rows),
+    }
+}
+
+/// Timing of a simulation.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct SimTimingJson {
+    /// Seconds for the whole run.
+    pub total_s: f64,
+    /// Identification time per fault count.
+    pub per_faults: Vec<SimTiming>,
+}
+
+/// The `simulate --json` document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct SimulateJson {
+    /// `persys-plan/simulate/1`.
+    pub schema: &'static str,
+    /// Nodes.
+    pub nodes: usize,
+    /// Edges.
+    pub edges: usize,
+    /// kappa of the graph.
+    pub kappa: usize,
+    /// Identification bound T.
+    pub bound: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Faulty-tester model.
+    pub adversary: &'static str,
+    /// Trials per fault count.
+    pub trials: usize,
+    /// One row per fault count.
+    pub rows: Vec<SimRowJson>,
+    /// Times.
+    pub timing: SimTimingJson,
+}
+
+/// Builds the `simulate` document.
+pub fn simulate_json(g: &DiagGraph, run: &SimulationRun) -> SimulateJson {
+    SimulateJson {
+        schema: ids::SIMULATE,
+        nodes: g.node_count(),
+        edges: g.edge_count(),
+        kappa: run.kappa.kappa(),
+        bound: run.settings.bound,
+        seed: run.settings.seed,
+        adversary: run.settings.adversary.as_str(),
+        trials: run.settings.trials,
+        rows: rows_json(&run.report.rows),
+        timing: SimTimingJson {
+            total_s: run.total_s,
+            per_faults: run.report.timing.clone(),
+        },
+    }
+}
+
+/// Timing of an identification.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct IdentifyTiming {
+    /// Seconds spent identifying.
+    pub identify_s: f64,
+}
+
+/// The `identify --json` document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct IdentifyJson {
+    /// `persys-plan/identify/1`.
+    pub schema: &'static str,
+    /// Some test failed.
+    pub detected: bool,
+    /// `identified`, `ambiguous` or `exceeds_bound`.
+    pub status: &'static str,
+    /// The faulty executions (identified), or those in every candidate
+    /// (ambiguous).
+    pub faulty: Vec<String>,
+    /// The minimum consistent fault sets found.
+    pub candidates: Vec<Vec<String>>,
+    /// More candidates exist than are listed.
+    pub candidates_truncated: bool,
+    /// The bound T.
+    pub bound: usize,
+    /// kappa of the graph.
+    pub kappa: usize,
+    /// `search` or `matching`.
+    pub algorithm: &'static str,
+    /// Times.
+    pub timing: IdentifyTiming,
+}
+
+/// Builds the `identify` document.
+pub fn identify_json(g: &DiagGraph, run: &IdentifyRun) -> IdentifyJson {
+    let id = &run.identification;
+    IdentifyJson {
+        schema: ids::IDENTIFY,
+        detected: id.detected,
+        status: id.status.as_str(),
+        faulty: names(g, &id.faulty),
+        candidates: id.candidates.iter().map(|c| names(g, c)).collect(),
+        candidates_truncated: id.candidates_truncated,
+        bound: run.bound,
+        kappa: run.kappa,
+        algorithm: run.algorithm.as_str(),
+        timing: IdentifyTiming {
+            identify_s: run.identify_s,
+        },
+    }
+}
+
+/// The `gen --json` document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct GraphJson {
+    /// `persys-plan/graph/1`.
+    pub schema: &'static str,
+    /// What the graph is.
+    pub comment: String,
+    /// Node names.
+    pub nodes: Vec<String>,
+    /// `[tester, tested]` pairs.
+    pub edges: Vec<[String; 2]>,
+}
+
+/// Builds the `gen --json` document.
+pub fn graph_json(g: &DiagGraph, comment: &str) -> GraphJson {
+    let n = g.names();
+    GraphJson {
+        schema: ids::GRAPH,
+        comment: comment.to_string(),
+        nodes: n.to_vec(),
+        edges: g
+            .edges()
+            .iter()
+            .map(|&(u, v)| [n[u as usize].clone(), n[v as usize].clone()])
+            .collect(),
+    }
+}
+
+// ----------------------------------------------------------------- plan
+
+/// A selected test.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct SelectedTestJson {
+    /// Name.
+    pub name: String,
+    /// Cost.
+    pub cost: f64,
+    /// Kind label, if any.
+    pub kind: Option<String>,
+    /// Forced into the design (`required: true` or `--require`).
+    pub required: bool,
+}
+
+/// The selected tests of a design.
+pub fn selected_json(spec: &Spec, d: &Design) -> Vec<SelectedTestJson> {
+    d.selected()
+        .iter()
+        .map(|&t| {
+            let x = spec.test(t);
+            SelectedTestJson {
+                name: x.name().to_string(),
+                cost: x.cost(),
+                kind: x.kind().map(|k| k.as_str().to_string()),
+                required: d.is_required(t),
+            }
+        })
+        .collect()
+}
+
+/// The budget question, when `--budget` asked it.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct BudgetJson {
+    /// The budget.
+    pub budget: f64,
+    /// `largest` (target kappa is the largest within budget, proven) or
+    /// `at_least` (a larger kappa within budget is not ruled out).
+    pub answer: &'static str,
+    /// For `at_least`: the first target whose cost within budget is unknown.
+    pub unknown_from: Option<usize>,
+}
+
+/// The main job's document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct PlanJson {
+    /// `persys-plan/plan/1`.
+    pub schema: &'static str,
+    /// `optimal`, `unreachable`, `time_limit` or `solver_error`.
+    pub status: &'static str,
+    /// The target kappa.
+    pub target_kappa: usize,
+    /// Total cost of the selected tests (`null` if unreachable).
+    pub cost: Option<f64>,
+    /// LP lower bound on the cost of any design reaching the target: the LP
+    /// relaxation of the in-degree rows, rounded down (`null` if
+    /// unreachable or the LP failed).
+    pub lp_bound: Option<f64>,
+    /// kappa of the selected design, recomputed (`null` if unreachable).
+    pub kappa: Option<usize>,
+    /// The selected tests.
+    pub selected_tests: Vec<SelectedTestJson>,
+    /// Solve rounds.
+    pub rounds: usize,
+    /// Cuts added.
+    pub cuts: usize,
+    /// With a design: why its kappa is not higher; unreachable: why the
+    /// target cannot be reached.
+    pub witness: WitnessJson,
+    /// For `unreachable`: the largest kappa the allowed candidates reach.
+    pub max_reachable: Option<usize>,
+    /// Nodes of the unrolled graph.
+    pub nodes: usize,
+    /// Edges of the unrolled graph with every candidate.
+    pub candidate_edges: usize,
+    /// MILP solver.
+    pub solver: SolverChoice,
+    /// Solver failures, joined (the exit code is then 3).
+    pub solver_error: Option<String>,
+    /// The budget question, with `--budget`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub budget: Option<BudgetJson>,
+    /// Validation of the design on synthetic syndromes (unless skipped).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub validation: Option<ValidationJson>,
+    /// Times in seconds.
+    pub timing: PlanTiming,
+}
+
+fn join_errors(o: &PlanOutcome) -> Option<String> {
+    let errs = o.solver_errors();
+    (!errs.is_empty()).then(|| {
+        errs.iter()
+            .map(|e| e.to_string())
+            .collect::<Vec<_>>()
+            .join("; ")
+    })
+}
+
+/// Builds the main job's document.
+pub fn plan_json(
+    spec: &Spec,
+    u: &UnrolledGraph,
+    o: &PlanOutcome,
+    solver: SolverChoice,
+    validation: Option<&Validation>,
+) -> PlanJson {
+    let g = u.graph();
+    let (witness, max_reachable) = match o.result() {
+        PlanResult::Unreachable { max_reachable, .. } => (
+            witness_json(g, max_reachable.witness()),
+            Some(max_reachable.kappa()),
+        ),
+        PlanResult::Optimal { design, .. }
+        | PlanResult::TimeLimit { design, .. }
+        | PlanResult::SolverFailed { design, .. } => {
+            (witness_json(g, design.kappa().witness()), None)
+        }
+    };
+    PlanJson {
+        schema: ids::PLAN,
+        status: o.status().as_str(),
+        target_kappa: o.target(),
+        cost: o.cost().map(round6),
+        lp_bound: o.lp_bound(),
+        kappa: o.kappa(),
+        selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
+        rounds: o.rounds(),
+        cuts: o.cuts(),
+        witness,
+        max_reachable,
+        nodes: g.node_count(),
+        candidate_edges: g.edge_count(),
+        solver,
+        solver_error: join_errors(o),
+        budget: None,
+        validation: validation.map(validation_json),
+        timing: o.timing(),
+    }
+}
+
+/// The `--budget` document when a design fits: the plan document with the
+/// budget answer.
+pub fn budget_plan_json(
+    spec: &Spec,
+    u: &UnrolledGraph,
+    b: &BudgetOutcome,
+    budget: f64,
+    solver: SolverChoice,
+    validation: Option<&Validation>,
+) -> Option<PlanJson> {
+    let (o, answer, unknown_from) = match b {
+        BudgetOutcome::Largest(o) => (o, "largest", None),
+        BudgetOutcome::AtLeast { plan, unknown_from } => (plan, "at_least", Some(*unknown_from)),
+        BudgetOutcome::OverBudget { .. } => return None,
+    };
+    let mut doc = plan_json(spec, u, o, solver, validation);
+    doc.budget = Some(BudgetJson {
+        budget,
+        answer,
+        unknown_from,
+    });
+    Some(doc)
+}
+
+/// `--budget` when even the required tests cost more.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct OverBudgetJson {
+    /// `persys-plan/over-budget/1`.
+    pub schema: &'static str,
+    /// Always `over_budget`.
+    pub status: &'static str,
+    /// The budget.
+    pub budget: f64,
+    /// Cost of the required tests.
+    pub required_cost: f64,
+    /// In words.
+    pub message: String,
+}
+
+/// Builds the over-budget document.
+pub fn over_budget_json(budget: f64, required_cost: f64) -> OverBudgetJson {
+    OverBudgetJson {
+        schema: ids::OVER_BUDGET,
+        status: "over_budget",
+        budget,
+        required_cost,
+        message: format!(
+            "the required tests alone cost {}, more than the budget {}",
+            fmt_num(required_cost),
+            fmt_num(budget)
+        ),
+    }
+}
+
+/// One row of the Pareto document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct ParetoRow {
+    /// Target kappa.
+    pub target_kappa: usize,
+    /// Status of that target.
+    pub status: &'static str,
+    /// Minimum cost.
+    pub cost: Option<f64>,
+    /// LP bound (the same number `--target-kappa` reports).
+    pub lp_bound: Option<f64>,
+    /// kappa of the design (may exceed the target).
+    pub kappa: Option<usize>,
+    /// The selected tests.
+    pub selected_tests: Vec<SelectedTestJson>,
+    /// Rounds for this target.
+    pub rounds: usize,
+    /// Cuts added for this target.
+    pub cuts: usize,
+}
+
+/// Times of a Pareto sweep.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct ParetoTiming {
+    /// The whole sweep.
+    pub total_s: f64,
+    /// Per target, in order.
+    pub per_target_s: Vec<f64>,
+}
+
+/// The `--pareto --json` document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct ParetoJson {
+    /// `persys-plan/pareto/1`.
+    pub schema: &'static str,
+    /// Spec name.
+    pub name: String,
+    /// Largest kappa reachable with every allowed candidate.
+    pub max_kappa: usize,
+    /// One row per target from 0 to `max_kappa`.
+    pub pareto: Vec<ParetoRow>,
+    /// MILP solver.
+    pub solver: SolverChoice,
+    /// Solver failures, joined, if any row had one.
+    pub solver_error: Option<String>,
+    /// Times in seconds.
+    pub timing: ParetoTiming,
+}
+
+/// Builds the Pareto document.
+pub fn pareto_json(
+    spec: &Spec,
+    rows: &[PlanOutcome],
+    solver: SolverChoice,
+    total_s: f64,
+) -> ParetoJson {
+    let errors: Vec<String> = rows.iter().filter_map(join_errors).collect();
+    ParetoJson {
+        schema: ids::PARETO,
+        name: spec.name().to_string(),
+        max_kappa: rows.len().saturating_sub(1),
+        pareto: rows
+            .iter()
+            .map(|o| ParetoRow {
+                target_kappa: o.target(),
+                status: o.status().as_str(),
+                cost: o.cost().map(round6),
+                lp_bound: o.lp_bound(),
+                kappa: o.kappa(),
+                selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
+                rounds: o.rounds(),
+                cuts: o.cuts(),
+            })
+            .collect(),
+        solver,
+        solver_error: (!errors.is_empty()).then(|| errors.join("; ")),
+        timing: ParetoTiming {
+            total_s,
+            per_target_s: rows.iter().map(|o| o.timing().total_s).collect(),
+        },
+    }
+}
+

@@ -1,0 +1,441 @@
+//! Terminal renderings. Each takes a finished value (or the JSON document
+//! built from it, so text and JSON cannot disagree) and lays it out.
+
+use std::fmt::Write;
+
+use super::json::{syndrome_bits, CheckJson, IdentifyJson, ParetoJson, SweepJson};
+use super::format::{fmt_num, set_text, share};
+use crate::analysis::{SimulationRun, Validation};
+use crate::graph::{DiagGraph, NodeId};
+use crate::identify::IdentStatus;
+use crate::kappa::{KappaAnswer, Witness};
+use crate::plan::{BudgetOutcome, PlanOutcome, PlanResult, SolverChoice};
+use crate::simulate::SimReport;
+use crate::spec::Spec;
+use crate::unroll::UnrolledGraph;
+
+/// Human-readable kappa report.
+pub fn kappa_text(g: &DiagGraph, r: &KappaAnswer, show_syndrome: bool) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let b = r.bounds();
+    match r.exact() {
+        Some(k) => {
+            let _ = writeln!(
+                s,
+                "kappa = {k}  (method {}; certified bounds [{}, {}])",
+                r.method().as_str(),
+                b.lower,
+                b.upper
+            );
+            let _ = writeln!(
+                s,
+                "any {k} simultaneous faulty execution{} can be detected and uniquely identified",
+                if k == 1 { "" } else { "s" }
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "kappa in [{}, {}]  (method bounds; use --method flow for the exact value)",
+                b.lower, b.upper
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "graph: {} nodes, {} edges",
+        g.node_count(),
+        g.edge_count()
+    );
+    if let (Some(w), Some(k)) = (r.witness(), r.exact()) {
+        let _ = writeln!(
+            s,
+            "certificate: these two fault sets produce a common syndrome, so kappa < {}:",
+            k + 1
+        );
+        let _ = writeln!(s, "  F1 = {}", set_text(g, w.f1(), 24));
+        let _ = writeln!(s, "  F2 = {}", set_text(g, w.f2(), 24));
+        let value = w.value();
+        if w.boundary().is_empty() {
+            let _ = writeln!(
+                s,
+                "limited by S = {}: nothing outside S tests it (ceil({}/2) = {})",
+                set_text(g, w.set(), 12),
+                w.set().len(),
+                value
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                "limited by S = {}: its only testers outside S are {} (ceil({}/2) + {} = {})",
+                set_text(g, w.set(), 12),
+                set_text(g, w.boundary(), 12),
+                w.set().len(),
+                w.boundary().len(),
+                value
+            );
+        }
+        if show_syndrome {
+            let _ = writeln!(s, "common syndrome (TESTER TESTED OUTCOME):");
+            for b in syndrome_bits(g, &w.common_syndrome(g)) {
+                let _ = writeln!(s, "{} {} {}", b.tester, b.tested, b.outcome);
+            }
+        }
+    }
+    s
+}
+
+
+/// The `check` summary of a spec.
+pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
+    let sys = &doc.system;
+    let mut s = String::new();
+    let _ = writeln!(s, "ok: spec `{}`", sys.name);
+    if let Some(d) = spec.description() {
+        let _ = writeln!(s, "  {}", d.trim());
+    }
+    match sys.window_s {
+        Some(w) => {
+            let _ = writeln!(s, "window: {} = {} s", spec.window(), w);
+        }
+        None => {
+            let _ = writeln!(s, "window: none (every module is static)");
+        }
+    }
+    let _ = writeln!(s, "\nmodules ({}):", sys.modules.len());
+    let w = sys.modules.iter().map(|m| m.name.len()).max().unwrap_or(4).max(6);
+    let _ = writeln!(s, "  {:<w$}  {:>9}  {:>8}  {:>10}", "module", "rate_hz", "phase_s", "executions");
+    for m in &sys.modules {
+        let rate = m.rate_hz.map_or("static".to_string(), |r| format!("{r}"));
+        let _ = writeln!(s, "  {:<w$}  {:>9}  {:>8}  {:>10}", m.name, rate, m.phase_s, m.executions);
+    }
+    let _ = writeln!(s, "\ncandidate tests ({}):", sys.tests.len());
+    let w = sys.tests.iter().map(|t| t.name.len()).max().unwrap_or(4).max(4);
+    let _ = writeln!(
+        s,
+        "  {:<w$}  {:<19}  {:<28}  {:>3}  {:>8}  {:>9}",
+        "test", "kind", "modules", "lag", "cost", "instances"
+    );
+    for t in &sys.tests {
+        let req = if t.required { " (required)" } else { "" };
+        let _ = writeln!(
+            s,
+            "  {:<w$}  {:<19}  {:<28}  {:>3}  {:>8}  {:>9}{req}",
+            t.name,
+            t.kind.as_deref().unwrap_or("-"),
+            t.modules_text(),
+            t.lag,
+            fmt_num(t.cost),
+            t.instances
+        );
+    }
+    let _ = writeln!(s, "\nunrolled graph: {} nodes, {} edges", sys.nodes, sys.edges);
+    s
+}
+
+/// The `unroll` edge list of a spec, each edge with its tests.
+pub fn unroll_text(spec: &Spec, u: &UnrolledGraph) -> String {
+    let g = u.graph();
+    let mut s = format!("{}: {} nodes, {} edges\n", spec.name(), g.node_count(), g.edge_count());
+    for (e, &(a, b)) in g.edges().iter().enumerate() {
+        let tests: Vec<&str> = u.edge_tests(e).iter().map(|&t| spec.test(t).name()).collect();
+        let _ = writeln!(s, "{} {}  # {}", g.name(NodeId(a)), g.name(NodeId(b)), tests.join(", "));
+    }
+    s
+}
+
+/// The window sweep table.
+pub fn sweep_text(doc: &SweepJson) -> String {
+    let mut s = format!("kappa of `{}` against window length (method {})\n", doc.name, doc.method);
+    let _ = writeln!(
+        s,
+        "{:>6}  {:>10}  {:>8}  {:>9}  {:>6}  {:>9}",
+        "steps", "window_s", "nodes", "edges", "kappa", "bounds"
+    );
+    for r in &doc.sweep {
+        let _ = writeln!(
+            s,
+            "{:>6}  {:>10}  {:>8}  {:>9}  {:>6}  {:>9}",
+            r.steps,
+            r.window_s.map_or("-".into(), |w| w.to_string()),
+            r.nodes,
+            r.edges,
+            r.kappa.map_or("?".into(), |k| k.to_string()),
+            format!("[{}, {}]", r.lower_bound, r.upper_bound)
+        );
+    }
+    s
+}
+
+fn witness_lines(s: &mut String, g: &DiagGraph, w: &Witness, indent: &str, max: usize) {
+    let _ = writeln!(s, "{indent}F1 = {}", set_text(g, w.f1(), max));
+    let _ = writeln!(s, "{indent}F2 = {}", set_text(g, w.f2(), max));
+}
+
+/// The main job's answer for one target.
+pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: SolverChoice) -> String {
+    let g = u.graph();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "plan for `{}` over {} ({} executions, {} candidate edges), target kappa {}",
+        spec.name(),
+        spec.window(),
+        g.node_count(),
+        g.edge_count(),
+        o.target()
+    );
+    match o.result() {
+        PlanResult::Unreachable {
+            max_reachable,
+            too_few_nodes,
+        } => {
+            let k = max_reachable.kappa();
+            let w = max_reachable.witness();
+            let _ = writeln!(s, "status: UNREACHABLE");
+            if *too_few_nodes {
+                let _ = writeln!(
+                    s,
+                    "  kappa {} needs at least {} executions; the window has {} (lengthen it with --steps)",
+                    o.target(),
+                    2 * o.target() + 1,
+                    g.node_count()
+                );
+            }
+            let _ = writeln!(s, "  with every allowed candidate test the design reaches kappa {k}");
+            let _ = writeln!(
+                s,
+                "  these fault sets share a syndrome under every allowed candidate test, so kappa {} is impossible:",
+                k + 1
+            );
+            witness_lines(&mut s, g, w, "    ", 24);
+            let _ = writeln!(
+                s,
+                "  executions {} are tested from outside only by {}; add candidate tests into them",
+                set_text(g, w.set(), 12),
+                set_text(g, w.boundary(), 12)
+            );
+        }
+        PlanResult::Optimal { design, .. }
+        | PlanResult::TimeLimit { design, .. }
+        | PlanResult::SolverFailed { design, .. } => {
+            let status = match o.result() {
+                PlanResult::Optimal { .. } => "optimal (proven)",
+                PlanResult::TimeLimit { .. } => "TIME LIMIT: best design found, optimality not proven",
+                _ => "SOLVER ERROR: fallback design, optimality not proven",
+            };
+            let _ = writeln!(s, "status: {status}");
+            let _ = writeln!(
+                s,
+                "cost {}   LP lower bound {}   kappa of the design {}",
+                fmt_num(design.cost()),
+                o.lp_bound().map_or("-".into(), fmt_num),
+                design.kappa().kappa()
+            );
+            let _ = writeln!(s, "\nselected tests ({} of {}):", design.selected().len(), spec.tests().len());
+            let w = design
+                .selected()
+                .iter()
+                .map(|&t| spec.test(t).name().len())
+                .max()
+                .unwrap_or(4)
+                .max(4);
+            let _ = writeln!(s, "  {:<w$}  {:<19}  {:>8}", "test", "kind", "cost");
+            for &t in design.selected() {
+                let x = spec.test(t);
+                let req = if design.is_required(t) { "  (required)" } else { "" };
+                let _ = writeln!(
+                    s,
+                    "  {:<w$}  {:<19}  {:>8}{req}",
+                    x.name(),
+                    x.kind().map_or("-", |k| k.as_str()),
+                    fmt_num(x.cost())
+                );
+            }
+            let k = design.kappa().kappa();
+            let _ = writeln!(s, "\nwhy the design's kappa is {k}, not {}:", k + 1);
+            witness_lines(&mut s, g, design.kappa().witness(), "  ", 16);
+        }
+    }
+    for e in o.solver_errors() {
+        let _ = writeln!(s, "\nsolver failure: {e}");
+    }
+    let t = o.timing();
+    let _ = writeln!(
+        s,
+        "\nsolver {}: {} round{}, {} cut{}, {:.3} s (MILP {:.3} s, LP {:.3} s, kappa {:.3} s)",
+        solver.as_str(),
+        o.rounds(),
+        if o.rounds() == 1 { "" } else { "s" },
+        o.cuts(),
+        if o.cuts() == 1 { "" } else { "s" },
+        t.total_s,
+        t.milp_s,
+        t.lp_s,
+        t.kappa_s
+    );
+    s
+}
+
+/// The first line of a `--budget` answer, in words.
+pub fn budget_text(b: &BudgetOutcome, budget: f64) -> String {
+    match b {
+        BudgetOutcome::Largest(o) => format!(
+            "largest kappa within budget {}: {} (proven: target {} costs more or is unreachable)\n",
+            fmt_num(budget),
+            o.target(),
+            o.target() + 1
+        ),
+        BudgetOutcome::AtLeast { plan, unknown_from } => format!(
+            "kappa at least {} within budget {}; whether kappa {} fits is UNKNOWN (planning stopped without proof)\n",
+            plan.target(),
+            fmt_num(budget),
+            unknown_from
+        ),
+        BudgetOutcome::OverBudget { required_cost } => format!(
+            "status: OVER BUDGET: the required tests alone cost {}, more than the budget {}\n",
+            fmt_num(*required_cost),
+            fmt_num(budget)
+        ),
+    }
+}
+
+/// The identification answer in words.
+pub fn identify_text(doc: &IdentifyJson, status: IdentStatus) -> String {
+    let mut s = String::new();
+    let list = |v: &[String]| if v.is_empty() { "none".to_string() } else { v.join(", ") };
+    let _ = writeln!(
+        s,
+        "detected: {}",
+        if doc.detected { "yes (some test failed)" } else { "no (every test passed)" }
+    );
+    let (t, k) = (doc.bound, doc.kappa);
+    match status {
+        IdentStatus::Identified => {
+            let _ = writeln!(s, "status: identified (the unique minimum consistent fault set, bound T = {t}, kappa = {k})");
+            let _ = writeln!(s, "faulty: {}", list(&doc.faulty));
+        }
+        IdentStatus::Ambiguous => {
+            let _ = writeln!(
+                s,
+                "status: AMBIGUOUS: {}{} minimum consistent fault sets of size {}; not guessing",
+                doc.candidates.len(),
+                if doc.candidates_truncated { "+" } else { "" },
+                doc.candidates.first().map_or(0, Vec::len)
+            );
+            let _ = writeln!(s, "faulty in every candidate: {}", list(&doc.faulty));
+            for (i, c) in doc.candidates.iter().enumerate() {
+                let _ = writeln!(s, "  candidate {}: {}", i + 1, c.join(", "));
+            }
+        }
+        IdentStatus::ExceedsBound => {
+            let _ = writeln!(s, "status: EXCEEDS BOUND: no fault set of at most {t} executions explains these outcomes");
+            let _ = writeln!(s, "  more than {t} executions are faulty; raise --max-faults to search further");
+        }
+    }
+    s
+}
+
+/// A simulation table: counts, with shares that never round to 0% or 100%.
+pub fn sim_table(report: &SimReport) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:>6}  {:>7}  {:>9}  {:>8}  {:>9}  {:>7}  {:>8}  {:>10}  {:>8}",
+        "faults", "trials", "detected", "exact", "ambiguous", "wrong", "exceeds", "median_us", "p99_us"
+    );
+    for (r, t) in report.rows.iter().zip(&report.timing) {
+        let pct = |x: usize| share(x, r.trials);
+        let _ = writeln!(
+            s,
+            "{:>6}  {:>7}  {:>9}  {:>8}  {:>9}  {:>7}  {:>8}  {:>10}  {:>8}",
+            r.faults,
+            r.trials,
+            pct(r.detected),
+            pct(r.exact),
+            pct(r.ambiguous),
+            pct(r.wrong),
+            pct(r.exceeds_bound),
+            t.median_us,
+            t.p99_us
+        );
+    }
+    s
+}
+
+/// `simulate`'s output.
+pub fn simulate_text(run: &SimulationRun) -> String {
+    let st = &run.settings;
+    format!(
+        "synthetic syndromes: adversary {}, seed {}, kappa {}, bound T = {}\n{}",
+        st.adversary.as_str(),
+        st.seed,
+        run.kappa.kappa(),
+        st.bound,
+        sim_table(&run.report)
+    )
+}
+
+/// The main job's validation line(s): counts, each view labelled.
+pub fn validation_text(v: &Validation) -> String {
+    let k = v.design_kappa;
+    let total: usize = v.within.rows.iter().map(|r| r.trials).sum();
+    let exact: usize = v.within.rows.iter().map(|r| r.exact).sum();
+    let mut s = format!(
+        "validation (seed {}, bound T = kappa = {k}): {exact} of {total} random-adversary syndromes with 0..{k} faults identified exactly\n",
+        v.policy.seed
+    );
+    for r in &v.beyond.rows {
+        let _ = writeln!(
+            s,
+            "  beyond kappa, {} faults (bound assumption violated), worst-case adversary: {} of {} flagged (exceeds bound {}, ambiguous {}), {} confidently wrong, {} exact; {} with an indistinguishable partner found",
+            r.faults,
+            r.exceeds_bound + r.ambiguous,
+            r.trials,
+            r.exceeds_bound,
+            r.ambiguous,
+            r.wrong,
+            r.exact,
+            r.adversarial
+        );
+    }
+    s
+}
+
+/// The Pareto table as text.
+pub fn pareto_text(doc: &ParetoJson) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "minimum cost against target kappa for `{}` (max reachable {})",
+        doc.name, doc.max_kappa
+    );
+    let _ = writeln!(
+        s,
+        "{:>6}  {:>12}  {:>10}  {:>10}  {:>6}  {:>6}  tests",
+        "kappa", "status", "cost", "LP bound", "tests", "rounds"
+    );
+    for r in &doc.pareto {
+        let _ = writeln!(
+            s,
+            "{:>6}  {:>12}  {:>10}  {:>10}  {:>6}  {:>6}  {}",
+            r.target_kappa,
+            r.status,
+            r.cost.map_or("-".into(), fmt_num),
+            r.lp_bound.map_or("-".into(), fmt_num),
+            r.selected_tests.len(),
+            r.rounds,
+            r.selected_tests.iter().map(|t| if t.required { format!("{} (required)", t.name) } else { t.name.clone() }).collect::<Vec<_>>().join(", ")
+        );
+    }
+    if let Some(e) = &doc.solver_error {
+        let _ = writeln!(s, "solver failure: {e}");
+    }
+    let _ = writeln!(
+        s,
+        "LP bound: the LP relaxation of the in-degree rows, rounded down (the same number --target-kappa reports)"
+    );
+    let _ = writeln!(s, "total {:.3} s", doc.timing.total_s);
+    s
+}

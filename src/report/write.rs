@@ -1,0 +1,223 @@
+//! Writes the evidence report's files (needs the `plots` feature for the
+//! SVG and PNG charts).
+
+use std::path::{Path, PathBuf};
+
+use super::evidence::EvidenceJson;
+use super::json::SimRowJson;
+use super::plots::{self, Chart, Legend, Series};
+use crate::simulate::SimRow;
+
+/// Why a report could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A plot failed.
+    #[error(transparent)]
+    Plot(#[from] plots::PlotError),
+    /// The output directory could not be written.
+    #[error("cannot write {path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The OS message.
+        message: String,
+    },
+}
+
+/// The report's charts, by file stem.
+pub fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
+    let mut out = Vec::new();
+    if !j.window_sweep.is_empty() {
+        let mut series = vec![Series {
+            label: "every candidate test".into(),
+            points: j
+                .window_sweep
+                .iter()
+                .map(|p| (p.steps as f64, p.kappa_full as f64))
+                .collect(),
+            dashed: true,
+        }];
+        if j.window_sweep.iter().all(|p| p.kappa_design.is_some()) {
+            series.push(Series {
+                label: "chosen design".into(),
+                points: j
+                    .window_sweep
+                    .iter()
+                    .map(|p| (p.steps as f64, p.kappa_design.unwrap_or(0) as f64))
+                    .collect(),
+                dashed: false,
+            });
+        }
+        let kmax = j
+            .window_sweep
+            .iter()
+            .map(|p| p.kappa_full)
+            .max()
+            .unwrap_or(1) as f64;
+        out.push((
+            "kappa_vs_window".into(),
+            Chart {
+                title: format!("{}: diagnosability against window length", j.system.name),
+                x_label: "window length (steps of the slowest module)".into(),
+                y_label: "kappa (faulty executions identifiable)".into(),
+                series,
+                integer_x: true,
+                integer_y: true,
+                y_range: Some((0.0, kmax + 1.0)),
+                legend: Legend::LowerRight,
+            },
+        ));
+    }
+    if !j.pareto.is_empty() {
+        out.push((
+            "pareto".into(),
+            Chart {
+                title: format!("{}: minimum test cost against target kappa", j.system.name),
+                x_label: "target kappa (faulty executions identifiable)".into(),
+                y_label: "cost of the test set (spec cost units)".into(),
+                series: vec![
+                    Series {
+                        label: "optimal design (MILP)".into(),
+                        points: j.pareto.iter().map(|p| (p.kappa as f64, p.cost)).collect(),
+                        dashed: false,
+                    },
+                    Series {
+                        label: "LP lower bound".into(),
+                        points: j
+                            .pareto
+                            .iter()
+                            .map(|p| (p.kappa as f64, p.lp_bound))
+                            .collect(),
+                        dashed: true,
+                    },
+                ],
+                integer_x: true,
+                integer_y: false,
+                y_range: None,
+                legend: Legend::UpperLeft,
+            },
+        ));
+    }
+    if let Some(v) = &j.validation {
+        let pct = |rows: &[SimRowJson], f: fn(&SimRow) -> usize| -> Vec<(f64, f64)> {
+            rows.iter()
+                .map(|r| {
+                    (
+                        r.row.faults as f64,
+                        100.0 * f(&r.row) as f64 / r.row.trials.max(1) as f64,
+                    )
+                })
+                .collect()
+        };
+        out.push((
+            "identification_rates".into(),
+            Chart {
+                title: format!("{}: identification on synthetic syndromes", j.system.name),
+                x_label: "number of faulty executions".into(),
+                y_label: "share of syndromes (%)".into(),
+                series: vec![
+                    Series {
+                        label: "exact, random adversary (within kappa)".into(),
+                        points: pct(&v.within, |r| r.exact),
+                        dashed: false,
+                    },
+                    Series {
+                        label: "exact, worst-case adversary (beyond kappa)".into(),
+                        points: pct(&v.beyond, |r| r.exact),
+                        dashed: false,
+                    },
+                    Series {
+                        label: "flagged (ambiguous or exceeds bound), worst-case".into(),
+                        points: pct(&v.beyond, |r| r.ambiguous + r.exceeds_bound),
+                        dashed: true,
+                    },
+                    Series {
+                        label: "confidently wrong, worst-case".into(),
+                        points: pct(&v.beyond, |r| r.wrong),
+                        dashed: true,
+                    },
+                    Series {
+                        label: "detected, random adversary".into(),
+                        points: pct(&v.within, |r| r.detected),
+                        dashed: true,
+                    },
+                ],
+                integer_x: true,
+                integer_y: false,
+                y_range: Some((0.0, 105.0)),
+                legend: Legend::MiddleRight,
+            },
+        ));
+    }
+    let tp = &j.reproducibility.identification_time;
+    if !tp.is_empty() {
+        out.push((
+            "identification_time".into(),
+            Chart {
+                title: format!("{}: identification time against graph size", j.system.name),
+                x_label: "executions in the unrolled design graph (nodes)".into(),
+                y_label: "median time per identification (µs)".into(),
+                series: vec![Series {
+                    label: format!(
+                        "{} faulty execution{} per syndrome",
+                        tp[0].faults,
+                        if tp[0].faults == 1 { "" } else { "s" }
+                    ),
+                    points: tp.iter().map(|p| (p.nodes as f64, p.median_us)).collect(),
+                    dashed: false,
+                }],
+                integer_x: false,
+                integer_y: false,
+                y_range: None,
+                legend: Legend::LowerRight,
+            },
+        ));
+    }
+    out
+}
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> ReportError {
+    ReportError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// Writes `report.html`, `report.md`, `report.json`, the plots (SVG and
+/// PNG) and `graph.dot` into `dir` (created if needed). Returns the files.
+pub fn write_report(
+    doc: &EvidenceJson,
+    dot: &str,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, ReportError> {
+    let charts = charts(doc);
+    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    let mut files = Vec::new();
+    let mut svgs = Vec::new();
+    for (stem, chart) in &charts {
+        let svg = plots::to_svg(chart)?;
+        let p = dir.join(format!("{stem}.svg"));
+        std::fs::write(&p, &svg).map_err(|e| io_err(&p, e))?;
+        files.push(p);
+        let p = dir.join(format!("{stem}.png"));
+        plots::to_png(chart, &p)?;
+        files.push(p);
+        svgs.push((stem.clone(), chart.title.clone(), svg));
+    }
+    let json = serde_json::to_string_pretty(doc).map_err(|e| io_err(dir, e))?;
+    let titles: Vec<(String, String)> = charts
+        .iter()
+        .map(|(n, c)| (n.clone(), c.title.clone()))
+        .collect();
+    for (name, text) in [
+        ("report.json", json + "\n"),
+        ("report.md", super::document::markdown(doc, &titles)),
+        ("report.html", super::document::html(doc, &svgs)),
+        ("graph.dot", dot.to_string()),
+    ] {
+        let p = dir.join(name);
+        std::fs::write(&p, text).map_err(|e| io_err(&p, e))?;
+        files.push(p);
+    }
+    Ok(files)
+}
