@@ -55,14 +55,22 @@ fn generated(c: &mut Criterion) {
         .unwrap();
     eprintln!(
         "gen60 K=3: {:?}, cost {:?}, {} rounds, {} cuts",
-        out.status(), out.cost(), out.rounds(), out.cuts()
+        out.status(),
+        out.cost(),
+        out.rounds(),
+        out.cuts()
     );
     let pareto = Planner::new(&spec, &u, &PlanSettings::new())
         .unwrap()
         .pareto(&|_, _| {})
         .unwrap();
     for o in &pareto {
-        eprintln!("gen60 K={}: {} rounds, {} cuts", o.target(), o.rounds(), o.cuts());
+        eprintln!(
+            "gen60 K={}: {} rounds, {} cuts",
+            o.target(),
+            o.rounds(),
+            o.cuts()
+        );
     }
     group.bench_function("gen60_2000_nodes_k3", |b| {
         b.iter(|| {

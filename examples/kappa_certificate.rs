@@ -3,8 +3,8 @@
 //!
 //! Run with `cargo run --example kappa_certificate`.
 
-use persys_plan::graph::DiagGraph;
 use persys_plan::analysis::certified_kappa;
+use persys_plan::graph::DiagGraph;
 use persys_plan::kappa::kappa_hakimi;
 
 fn main() {

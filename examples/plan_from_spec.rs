@@ -35,7 +35,11 @@ fn main() {
             );
             for &t in design.selected() {
                 let test = spec.test(t);
-                let req = if design.is_required(t) { " (required)" } else { "" };
+                let req = if design.is_required(t) {
+                    " (required)"
+                } else {
+                    ""
+                };
                 println!("  {:<32} cost {}{req}", test.name(), test.cost());
             }
         }

@@ -201,8 +201,14 @@ pub fn stack_yaml(modules: usize, offsets: usize, steps: u64) -> String {
                 1 + (i * 7 + d * 3) % 5
             );
         }
-        let _ = writeln!(s, "  - {{ name: t{i}, between: [m{i}, m{i}], lag: 1, kind: temporal }}");
-        let _ = writeln!(s, "  - {{ name: s{i}, between: [m{i}, m{i}], lag: 2, kind: temporal }}");
+        let _ = writeln!(
+            s,
+            "  - {{ name: t{i}, between: [m{i}, m{i}], lag: 1, kind: temporal }}"
+        );
+        let _ = writeln!(
+            s,
+            "  - {{ name: s{i}, between: [m{i}, m{i}], lag: 2, kind: temporal }}"
+        );
     }
     s
 }

@@ -37,3 +37,14 @@ pub(crate) fn name_problem(name: &str, allow_at: bool) -> Option<String> {
 
 /// The hint that goes with a refused name.
 pub(crate) const NAME_HINT: &str = "names are 1 to 128 characters without whitespace, control characters or `#` (module and test names also without `@`); use letters, digits, `-`, `_` and `.`";
+
+/// Shortens a token for an error message so a 50 MB line stays one screen.
+pub(crate) fn clip(s: &str) -> String {
+    const MAX: usize = 60;
+    if s.chars().count() <= MAX {
+        s.to_string()
+    } else {
+        let head: String = s.chars().take(MAX).collect();
+        format!("{head}…")
+    }
+}

@@ -11,7 +11,7 @@
 //! Adversaries: `random` (faulty testers report random bits), `pass`
 //! (always pass), `fail` (always fail), and `worst`: the faulty testers
 //! report what would be true if another fault set `F'` (no larger) were the
-//! faulty one, whenever such an indistinguishable partner exists (THEORY.md
+//! faulty one, whenever such an indistinguishable partner exists (docs/theory.md
 //! section 2). Partners are searched among small exchanges (see
 //! [`find_partner`]); for `f = kappa + 1` the first trial uses the kappa
 //! certificate pair itself. When no partner is found the adversary lies at

@@ -15,7 +15,7 @@
 //! * A static tester tests every execution of the tested module; a rated
 //!   tester of a static module tests it at each of its own executions.
 //! * Two tests that produce the same `(tester, tested)` pair give one edge
-//!   that remembers both (THEORY.md section 5 switches an edge on when any of
+//!   that remembers both (docs/theory.md §5 switches an edge on when any of
 //!   its tests is selected).
 //!
 //! Times are compared with a tolerance of 1e-9 s so that 0.1 s and 3/30 s
@@ -157,8 +157,21 @@ fn execution_count(rate: f64, phase: f64, w: f64) -> f64 {
 /// ```
 pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGraph, InputError> {
     let w = window_seconds(spec);
-    // Execution counts first, in floating point, so a million-step window is
-    // refused before anything is allocated.
+    let counts = execution_counts(spec, w, limits, origin)?;
+    let edge_bound = check_edge_bound(spec, &counts, limits, origin)?;
+    let (names, nodes, first) = executions(spec, &counts);
+    let triples = instances(spec, &counts, &first, edge_bound);
+    Ok(assemble(spec, w, names, nodes, triples))
+}
+
+/// Executions per module, checked against the node limit in floating point
+/// first, so a million-step window is refused before anything is allocated.
+fn execution_counts(
+    spec: &Spec,
+    w: Option<f64>,
+    limits: &Limits,
+    origin: &str,
+) -> Result<Vec<u64>, InputError> {
     let mut counts: Vec<u64> = Vec::with_capacity(spec.modules().len());
     let mut total = 0f64;
     for m in spec.modules() {
@@ -194,7 +207,17 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
         }
         counts.push(c as u64);
     }
-    // An upper bound on edges: one (two if symmetric) per tested execution.
+    Ok(counts)
+}
+
+/// An upper bound on edges (one, or two if symmetric, per tested
+/// execution), checked against the edge limit before any edge is built.
+fn check_edge_bound(
+    spec: &Spec,
+    counts: &[u64],
+    limits: &Limits,
+    origin: &str,
+) -> Result<u128, InputError> {
     let mut edge_bound = 0u128;
     for t in spec.tests() {
         let (per, target) = match t.direction() {
@@ -232,6 +255,12 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
         )));
     }
 
+    Ok(edge_bound)
+}
+
+/// One node per execution: names, node info, and each module's first node.
+fn executions(spec: &Spec, counts: &[u64]) -> (Vec<String>, Vec<NodeInfo>, Vec<u32>) {
+    let total: u64 = counts.iter().sum();
     let mut names = Vec::with_capacity(total as usize);
     let mut nodes = Vec::with_capacity(total as usize);
     let mut first = Vec::with_capacity(counts.len());
@@ -259,6 +288,17 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
         }
     }
 
+    (names, nodes, first)
+}
+
+/// Every test instance as `(tester, tested, test)`, by the pairing rules
+/// (docs/theory.md §4).
+fn instances(
+    spec: &Spec,
+    counts: &[u64],
+    first: &[u32],
+    edge_bound: u128,
+) -> Vec<(u32, u32, TestId)> {
     // Latest execution of module `m` at or before time `t`.
     let latest = |m: ModuleId, t: f64| -> Option<u64> {
         let module = spec.module(m);
@@ -320,6 +360,17 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
             }
         }
     }
+    triples
+}
+
+/// Merges instances into edges that remember their tests.
+fn assemble(
+    spec: &Spec,
+    w: Option<f64>,
+    names: Vec<String>,
+    nodes: Vec<NodeInfo>,
+    mut triples: Vec<(u32, u32, TestId)>,
+) -> UnrolledGraph {
     triples.sort_unstable();
     triples.dedup();
     let mut edges: Vec<(u32, u32)> = Vec::with_capacity(triples.len());
@@ -334,14 +385,14 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
     }
     edge_test_start.push(edge_tests.len() as u32);
     let graph = DiagGraph::from_sorted_unique(std::sync::Arc::new(names), edges);
-    Ok(UnrolledGraph {
+    UnrolledGraph {
         graph,
         nodes,
         edge_test_start,
         edge_tests,
         window_s: w,
         test_count: spec.tests().len(),
-    })
+    }
 }
 
 #[cfg(test)]

@@ -508,3 +508,34 @@ fn solver_failures_exit_3_and_still_show_the_design() {
         .assert()
         .code(2);
 }
+
+/// `persys-plan unroll SPEC | head -1`: the reader closes the pipe early;
+/// the program stops quietly with the command's own exit code (0).
+#[test]
+fn closed_stdout_ends_quietly() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let exe = assert_cmd::cargo::cargo_bin("persys-plan");
+    for args in [
+        vec!["unroll", "specs/av-stack.yaml"],
+        vec!["unroll", "specs/av-stack.yaml", "--format", "json"],
+        vec!["gen", "complete", "--nodes", "300"],
+    ] {
+        let mut child = std::process::Command::new(&exe)
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut first = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut first)
+            .unwrap();
+        assert!(!first.is_empty());
+        // The reader is dropped here: the pipe is closed.
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+        assert!(stderr.is_empty(), "{args:?}: {stderr}");
+    }
+}

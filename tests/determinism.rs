@@ -144,3 +144,40 @@ fn report_json_is_identical_across_thread_counts() {
     };
     assert_eq!(read("1"), read("2"));
 }
+
+/// Above the parallel threshold (256 nodes) the flow sweep runs on the
+/// thread pool; the answer and its certificate must not depend on the
+/// number of threads. Checked on graphs from 300 to 2,000 nodes, sparse
+/// enough that many nodes tie for the minimum.
+#[test]
+fn kappa_is_identical_on_1_and_2_threads_above_the_parallel_threshold() {
+    use persys_plan::kappa::kappa;
+    let pool = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
+    let (one, two) = (pool(1), pool(2));
+    let mut graphs = vec![
+        persys_plan::gen::random_digraph(300, 0.02, 1),
+        persys_plan::gen::random_digraph(800, 0.01, 2),
+        persys_plan::gen::hypercube(9),
+        persys_plan::gen::d1t(2000, 3),
+    ];
+    let (_, u) = {
+        let yaml = persys_plan::gen::stack_yaml(12, 3, 40);
+        let spec = persys_plan::spec::Spec::from_yaml_str(&yaml, "s.yaml").unwrap();
+        let u = persys_plan::unroll::unroll(&spec, &Default::default(), "s.yaml").unwrap();
+        (spec, u)
+    };
+    graphs.push(u.graph().clone());
+    for g in &graphs {
+        assert!(g.node_count() >= 256);
+        let a = one.install(|| kappa(g).unwrap());
+        let b = two.install(|| kappa(g).unwrap());
+        assert_eq!(a, b, "{} nodes: 1 vs 2 threads", g.node_count());
+        let sets = |n| pool(n).install(|| persys_plan::kappa::violated_sets(g, a.kappa() + 1, 50));
+        assert_eq!(sets(1), sets(2), "violated sets, {} nodes", g.node_count());
+    }
+}

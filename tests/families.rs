@@ -81,13 +81,13 @@ fn isolated_node_gives_zero_with_witness() {
     assert_eq!(r.kappa(), 0);
     let w = r.witness();
     assert!(w.verify(&g));
-    assert_eq!(w.set, vec![persys_plan::graph::NodeId(3)]);
+    assert_eq!(w.set(), [g.node(3).unwrap()]);
 }
 
 #[test]
 fn single_node_and_empty_graph() {
     let g = graph(1, []);
-    assert_eq!(kappa(&g).unwrap().kappa, Some(0));
+    assert_eq!(kappa(&g).unwrap().kappa(), 0);
     let e = graph(0, []);
     assert!(kappa(&e).is_err());
 }

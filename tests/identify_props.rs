@@ -41,9 +41,9 @@ proptest! {
         // Half the cases: a random syndrome; half: one produced by a random
         // fault set with random lies, so consistent sets exist.
         let s = if seed % 2 == 0 {
-            Syndrome::new((0..g.edge_count()).map(|_| rng.random_bool(0.3)).collect())
+            Syndrome::new(&g, (0..g.edge_count()).map(|_| rng.random_bool(0.3)).collect()).unwrap()
         } else {
-            let f: Vec<NodeId> = (0..g.node_count() as u32).filter(|_| rng.random_bool(0.25)).map(NodeId).collect();
+            let f: Vec<NodeId> = g.node_ids().filter(|_| rng.random_bool(0.25)).collect();
             syndrome_of(&g, &f, |_, _, _| rng.random_bool(0.5))
         };
         let want = minimum_sets_brute(&g, &s, t).unwrap();
@@ -77,7 +77,7 @@ proptest! {
         let f_count = rng.random_range(0..=k);
         let mut nodes: Vec<u32> = (0..g.node_count() as u32).collect();
         nodes.shuffle(&mut rng);
-        let mut f: Vec<NodeId> = nodes[..f_count].iter().map(|&v| NodeId(v)).collect();
+        let mut f: Vec<NodeId> = nodes[..f_count].iter().filter_map(|&v| g.node(v as usize)).collect();
         f.sort();
         let s = syndrome_of(&g, &f, |_, _, _| match adversary {
             0 => rng.random_bool(0.5),
@@ -103,7 +103,7 @@ fn paper_experiment_small_scale() {
     use persys_plan::simulate::{simulate, Adversary, SimSettings};
     for seed in 0..20u64 {
         let g = persys_plan::gen::random_with_kappa(15, 5, seed).unwrap();
-        assert_eq!(kappa(&g).unwrap().kappa, Some(5));
+        assert_eq!(kappa(&g).unwrap().kappa(), 5);
         for adversary in [
             Adversary::Random,
             Adversary::Pass,
@@ -147,7 +147,7 @@ fn worst_adversary_defeats_identification_beyond_kappa() {
     // In a directed ring (kappa 1) two consecutive faulty units can hide
     // the second one behind the first.
     let g = crate::common::ring(6);
-    let f = vec![NodeId(1), NodeId(2)];
+    let f = vec![g.node(1).unwrap(), g.node(2).unwrap()];
     let p = find_partner(&g, &f).expect("partner");
     assert!(g.indistinguishable(&f, &p) && p.len() <= 2 && p != f);
     let s = mimic_syndrome(&g, &f, &p);
@@ -162,7 +162,7 @@ fn generated_graphs_have_the_requested_kappa() {
     for (n, k) in [(7, 3), (11, 2), (15, 5), (40, 6)] {
         for seed in 0..3 {
             let g = persys_plan::gen::random_with_kappa(n, k, seed).unwrap();
-            assert_eq!(kappa(&g).unwrap().kappa, Some(k), "n={n} k={k} seed={seed}");
+            assert_eq!(kappa(&g).unwrap().kappa(), k, "n={n} k={k} seed={seed}");
         }
     }
     assert!(persys_plan::gen::random_with_kappa(6, 3, 0).is_err());
@@ -177,7 +177,7 @@ proptest! {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let k = kappa(&g).unwrap().kappa();
-        let f: Vec<NodeId> = (0..g.node_count() as u32).filter(|_| rng.random_bool(0.4)).map(NodeId).collect();
+        let f: Vec<NodeId> = g.node_ids().filter(|_| rng.random_bool(0.4)).collect();
         if let Some(p) = find_partner(&g, &f) {
             prop_assert!(p != f && p.len() <= f.len());
             prop_assert!(g.indistinguishable(&f, &p));

@@ -42,11 +42,11 @@ proptest! {
         prop_assert!(w.verify(&g), "witness pair must share a syndrome");
         prop_assert_eq!(w.f1().len(), k + 1);
         prop_assert!(w.f2().len() == k + 1 || w.f2().len() == k);
-        prop_assert_eq!(set_value(&g, &w.set), k + 1);
+        prop_assert_eq!(set_value(&g, w.set()), k + 1);
         // The common syndrome is consistent with both sets.
         let s = w.common_syndrome(&g);
-        for set in [&w.f1, &w.f2] {
-            let faulty: std::collections::HashSet<u32> = set.iter().map(|v| v.0).collect();
+        for set in [w.f1(), w.f2()] {
+            let faulty: std::collections::HashSet<u32> = set.iter().map(|v| v.index() as u32).collect();
             for (&(u, v), &bit) in g.edges().iter().zip(&s) {
                 if !faulty.contains(&u) {
                     prop_assert_eq!(bit, faulty.contains(&v));

@@ -3,6 +3,7 @@
 mod common;
 
 mod cli;
+mod cli_help;
 mod determinism;
 mod families;
 mod identify_props;
@@ -11,5 +12,6 @@ mod malformed;
 mod no_panic;
 mod plan_props;
 mod report;
+mod schemas;
 mod structure;
 mod unroll_props;

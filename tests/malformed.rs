@@ -6,19 +6,28 @@ use std::path::Path;
 
 use crate::cli::bin;
 
-fn expectation(path: &Path) -> String {
+/// Every fragment the message must contain: each `# expect:` line of the
+/// case (or each line of its `.expect` file).
+fn expectations(path: &Path) -> Vec<String> {
     let side = path.with_extension("expect");
-    if side.exists() {
-        return std::fs::read_to_string(side).unwrap().trim().to_string();
-    }
-    let text = std::fs::read(path).unwrap();
-    let first = String::from_utf8_lossy(&text);
-    let first = first.lines().next().unwrap_or("");
-    first
-        .strip_prefix("# expect:")
-        .unwrap_or_else(|| panic!("{} lacks an expect line", path.display()))
-        .trim()
-        .to_string()
+    let found: Vec<String> = if side.exists() {
+        std::fs::read_to_string(side)
+            .unwrap()
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .map(str::to_string)
+            .collect()
+    } else {
+        let text = std::fs::read(path).unwrap();
+        String::from_utf8_lossy(&text)
+            .lines()
+            .filter_map(|l| l.strip_prefix("# expect:"))
+            .map(|l| l.trim().to_string())
+            .collect()
+    };
+    assert!(!found.is_empty(), "{} lacks an expect line", path.display());
+    found
 }
 
 #[test]
@@ -44,7 +53,7 @@ fn bad_inputs_exit_2_with_a_located_message() {
             ],
             _ => continue,
         };
-        let want = expectation(&path);
+        let wants = expectations(&path);
         let out = bin().args(&args).output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{}: {stderr}", path.display());
@@ -54,11 +63,13 @@ fn bad_inputs_exit_2_with_a_located_message() {
             "{}: message must name the file: {stderr}",
             path.display()
         );
-        assert!(
-            stderr.contains(&want),
-            "{}: expected `{want}` in: {stderr}",
-            path.display()
-        );
+        for want in &wants {
+            assert!(
+                stderr.contains(want.as_str()),
+                "{}: expected `{want}` in: {stderr}",
+                path.display()
+            );
+        }
         checked += 1;
     }
     assert!(checked >= 40, "only {checked} bad inputs");
@@ -85,12 +96,13 @@ fn the_good_syndrome_of_the_corpus_is_accepted() {
 fn huge_generated_inputs_are_refused_cleanly() {
     let dir = tempfile::tempdir().unwrap();
     let long = "x".repeat(50 * 1024 * 1024);
+    let nul = "\0\0\0";
     let cases: Vec<(&str, String, Vec<&str>, &str)> = vec![
         (
             "line.yaml",
             format!("name: {long}\nmodules:\n  - {{ name: a }}\n"),
             vec!["check"],
-            "contains",
+            "at most 128 are allowed",
         ),
         (
             "line.txt",
@@ -102,27 +114,32 @@ fn huge_generated_inputs_are_refused_cleanly() {
             "line2.txt",
             format!("{long} b\n{long}x c d\n"),
             vec!["check", "--graph"],
-            "third token",
+            "at most 128 are allowed",
+        ),
+        (
+            "nul.txt",
+            format!("a b\n{nul} a\n"),
+            vec!["check", "--graph"],
+            "U+0000",
         ),
     ];
-    for (name, text, args, _want) in &cases {
+    for (name, text, args, want) in &cases {
         let p = dir.path().join(name);
         std::fs::write(&p, text).unwrap();
         let mut a: Vec<String> = args.iter().map(|s| s.to_string()).collect();
         a.push(p.display().to_string());
         let out = bin().args(&a).output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
-        if name.ends_with(".yaml") {
-            // A 50 MB name is valid YAML; what matters is no panic and a
-            // short message if rejected.
-            assert!(
-                out.status.code() == Some(0) || out.status.code() == Some(2),
-                "{name}: {stderr}"
-            );
-        } else {
-            assert_eq!(out.status.code(), Some(2), "{name}");
-        }
-        assert!(!stderr.contains("panicked"));
+        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+        assert!(
+            stderr.contains(want),
+            "{name}: expected `{want}` in: {stderr}"
+        );
+        assert!(
+            stderr.contains(&p.display().to_string()),
+            "{name}: the message must name the file: {stderr}"
+        );
         assert!(
             stderr.len() < 4000,
             "{name}: the message must fit a screen, got {} bytes",

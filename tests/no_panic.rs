@@ -2,7 +2,7 @@
 //! documents built from the spec vocabulary (so they reach validation and
 //! unrolling, not just the parser).
 
-use persys_plan::graph::parse_edge_list;
+use persys_plan::graph::edgelist::parse_edge_list;
 use persys_plan::identify::parse_syndrome;
 use persys_plan::limits::Limits;
 use persys_plan::spec::Spec;

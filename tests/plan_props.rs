@@ -3,7 +3,7 @@
 
 use persys_plan::limits::Limits;
 use persys_plan::plan::reference::cheapest_exhaustive;
-use persys_plan::plan::{PlanSettings, PlanStatus, Planner};
+use persys_plan::plan::{PlanResult, PlanSettings, PlanStatus, Planner};
 use persys_plan::spec::Spec;
 use persys_plan::unroll::unroll;
 use proptest::prelude::*;
@@ -96,30 +96,32 @@ proptest! {
         let mut planner = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
         let out = planner.plan(target).unwrap();
         if std::env::var("PLAN_STATS").is_ok() {
-            eprintln!("STAT {:?} rounds={} cuts={}", out.status, out.rounds, out.cuts);
+            eprintln!("STAT {:?} rounds={} cuts={}", out.status(), out.rounds(), out.cuts());
         }
         match reference {
             None => {
-                prop_assert_eq!(out.status, PlanStatus::Unreachable, "{}", yaml);
-                prop_assert!(out.max_reachable.unwrap() < target);
-                let w = out.unreachable_witness.unwrap();
-                prop_assert!(w.verify(&u.design_graph(&vec![true; t])));
+                prop_assert_eq!(out.status(), PlanStatus::Unreachable, "{}", yaml);
+                let PlanResult::Unreachable { max_reachable, .. } = out.result() else {
+                    return Err(TestCaseError::fail("unreachable without its evidence"));
+                };
+                prop_assert!(max_reachable.kappa() < target);
+                prop_assert!(max_reachable.witness().verify(&u.design_graph(&vec![true; t])));
             }
             Some((cost, _)) => {
-                prop_assert_eq!(out.status, PlanStatus::Optimal, "{}", yaml);
-                prop_assert!((out.cost.unwrap() - cost).abs() < 1e-6, "planner {:?} vs exhaustive {} for\n{}", out.cost, cost, yaml);
+                prop_assert_eq!(out.status(), PlanStatus::Optimal, "{}", yaml);
+                prop_assert!((out.cost().unwrap() - cost).abs() < 1e-6, "planner {:?} vs exhaustive {} for\n{}", out.cost(), cost, yaml);
                 prop_assert!(out.kappa().unwrap() >= target);
-                prop_assert!(out.lp_bound.unwrap() <= cost + 1e-5);
+                prop_assert!(out.lp_bound().unwrap() <= cost + 1e-5);
                 for (k, &r) in required.iter().enumerate() {
                     if r {
-                        prop_assert!(out.selected.iter().any(|s| s.index() == k));
+                        prop_assert!(out.selected().iter().any(|s| s.index() == k));
                     }
                 }
                 // The reported kappa is the design's, recomputed here too.
                 let mut sel = vec![false; t];
-                for s in &out.selected { sel[s.index()] = true; }
+                for s in out.selected() { sel[s.index()] = true; }
                 let k = persys_plan::kappa::kappa(&u.design_graph(&sel)).unwrap().kappa();
-                prop_assert_eq!(Some(k), out.kappa);
+                prop_assert_eq!(Some(k), out.kappa());
             }
         }
     }
@@ -128,13 +130,13 @@ proptest! {
     fn removing_a_candidate_never_lowers_the_optimal_cost(yaml in random_spec(), target in 1usize..=2, drop in 0usize..13) {
         let spec = Spec::from_yaml_str(&yaml, "random.yaml").unwrap();
         let u = unroll(&spec, &Limits::default(), "random.yaml").unwrap();
-        let drop = persys_plan::spec::TestId((drop % spec.tests().len()) as u32);
+        let drop = spec.test_id(drop % spec.tests().len()).unwrap();
         prop_assume!(!spec.test(drop).required());
         let full = Planner::new(&spec, &u, &PlanSettings::new()).unwrap().plan(target).unwrap();
         let fewer = Planner::new(&spec, &u, &PlanSettings::new().with_exclude([drop])).unwrap().plan(target).unwrap();
-        if fewer.status == PlanStatus::Optimal {
-            prop_assert_eq!(full.status, PlanStatus::Optimal);
-            prop_assert!(fewer.cost.unwrap() >= full.cost.unwrap() - 1e-9);
+        if fewer.status() == PlanStatus::Optimal {
+            prop_assert_eq!(full.status(), PlanStatus::Optimal);
+            prop_assert!(fewer.cost().unwrap() >= full.cost().unwrap() - 1e-9);
         }
     }
 }
@@ -164,8 +166,8 @@ fn complete_candidates_with_unit_costs_cost_n_times_t() {
             .unwrap()
             .plan(t)
             .unwrap();
-        assert_eq!(out.status, PlanStatus::Optimal, "n={n} t={t}");
-        assert_eq!(out.cost, Some((n * t) as f64), "n={n} t={t}");
+        assert_eq!(out.status(), PlanStatus::Optimal, "n={n} t={t}");
+        assert_eq!(out.cost(), Some((n * t) as f64), "n={n} t={t}");
         assert!(out.kappa().unwrap() >= t);
     }
 }
@@ -178,8 +180,11 @@ fn target_beyond_half_is_unreachable_with_a_witness() {
         .unwrap()
         .plan(3)
         .unwrap();
-    assert_eq!(out.status, PlanStatus::Unreachable);
-    assert_eq!(out.max_reachable, Some(2));
+    assert_eq!(out.status(), PlanStatus::Unreachable);
+    let PlanResult::Unreachable { max_reachable, .. } = out.result() else {
+        panic!("unreachable without its evidence")
+    };
+    assert_eq!(max_reachable.kappa(), 2);
 }
 
 #[test]
@@ -187,28 +192,29 @@ fn pareto_costs_are_non_decreasing_and_reuse_cuts() {
     let spec = Spec::from_path(std::path::Path::new("specs/apollo-obstacles.yaml")).unwrap();
     let u = unroll(&spec, &Limits::default(), "x").unwrap();
     let mut p = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
-    let rows = p.pareto().unwrap();
+    let rows = p.pareto(&|_, _| {}).unwrap();
     assert_eq!(rows.len(), 3);
     for w in rows.windows(2) {
-        assert!(w[0].cost.unwrap() <= w[1].cost.unwrap());
+        assert!(w[0].cost().unwrap() <= w[1].cost().unwrap());
     }
-    assert_eq!(rows[0].cost, Some(0.0));
+    assert_eq!(rows[0].cost(), Some(0.0));
     // Cuts from a higher target must not leak into lower ones.
     let mut q = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
     q.plan(2).unwrap();
-    let again = q.pareto().unwrap();
-    let costs = |r: &[persys_plan::plan::PlanOutcome]| r.iter().map(|o| o.cost).collect::<Vec<_>>();
+    let again = q.pareto(&|_, _| {}).unwrap();
+    let costs =
+        |r: &[persys_plan::plan::PlanOutcome]| r.iter().map(|o| o.cost()).collect::<Vec<_>>();
     assert_eq!(costs(&again), costs(&rows));
     let av = Spec::from_path(std::path::Path::new("specs/av-stack.yaml")).unwrap();
     let ua = unroll(&av, &Limits::default(), "x").unwrap();
     let fresh = Planner::new(&av, &ua, &PlanSettings::new())
         .unwrap()
-        .pareto()
+        .pareto(&|_, _| {})
         .unwrap();
     let mut warm = Planner::new(&av, &ua, &PlanSettings::new()).unwrap();
     warm.plan(3).unwrap();
     warm.plan(1).unwrap();
-    assert_eq!(costs(&warm.pareto().unwrap()), costs(&fresh));
+    assert_eq!(costs(&warm.pareto(&|_, _| {}).unwrap()), costs(&fresh));
 }
 
 #[test]
@@ -224,8 +230,11 @@ fn solver_faults_keep_a_verified_partial_result() {
     .unwrap()
     .plan(2)
     .unwrap();
-    assert_eq!(milp.status, PlanStatus::SolverError);
-    assert!(milp.solver_error.as_deref().unwrap().contains("injected"));
+    assert_eq!(milp.status(), PlanStatus::SolverError);
+    assert!(milp
+        .solver_errors()
+        .iter()
+        .any(|e| e.to_string().contains("injected")));
     assert!(
         milp.kappa().unwrap() >= 2,
         "the fallback design still reaches the target"
@@ -238,20 +247,20 @@ fn solver_faults_keep_a_verified_partial_result() {
     .unwrap()
     .plan(2)
     .unwrap();
-    assert_eq!(lp.status, PlanStatus::Optimal);
-    assert_eq!(lp.lp_bound, None);
+    assert_eq!(lp.status(), PlanStatus::Optimal);
+    assert_eq!(lp.lp_bound(), None);
     let ok = Planner::new(&spec, &u, &PlanSettings::new())
         .unwrap()
         .plan(2)
         .unwrap();
-    assert_eq!(lp.cost, ok.cost);
+    assert_eq!(lp.cost(), ok.cost());
     let timed = Planner::new(&spec, &u, &PlanSettings::new().with_time_limit(1e-9))
         .unwrap()
         .plan(2)
         .unwrap();
-    assert_eq!(timed.status, PlanStatus::TimeLimit);
+    assert_eq!(timed.status(), PlanStatus::TimeLimit);
     assert!(timed.kappa().unwrap() >= 2);
-    assert!(timed.cost.unwrap() >= ok.cost.unwrap());
+    assert!(timed.cost().unwrap() >= ok.cost().unwrap());
 }
 
 /// CBC (cargo feature `cbc`) gives the same optimal costs as HiGHS.
@@ -268,7 +277,7 @@ fn cbc_agrees_with_highs() {
         let u = unroll(&spec, &Limits::default(), path).unwrap();
         let h = Planner::new(&spec, &u, &PlanSettings::new())
             .unwrap()
-            .pareto()
+            .pareto(&|_, _| {})
             .unwrap();
         let c = Planner::new(
             &spec,
@@ -276,10 +285,10 @@ fn cbc_agrees_with_highs() {
             &PlanSettings::new().with_solver(SolverChoice::Cbc),
         )
         .unwrap()
-        .pareto()
+        .pareto(&|_, _| {})
         .unwrap();
         let costs =
-            |r: &[persys_plan::plan::PlanOutcome]| r.iter().map(|o| o.cost).collect::<Vec<_>>();
+            |r: &[persys_plan::plan::PlanOutcome]| r.iter().map(|o| o.cost()).collect::<Vec<_>>();
         assert_eq!(costs(&h), costs(&c), "{path}");
     }
 }

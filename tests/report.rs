@@ -47,15 +47,10 @@ fn reports_agree_with_kappa_and_plan_for_every_bundled_spec() {
         assert_eq!(r["design"]["cost"], plan["cost"], "{spec}");
         assert_eq!(r["design"]["kappa"], plan["kappa"], "{spec}");
         assert_eq!(r["design"]["lp_bound"], plan["lp_bound"], "{spec}");
-        let names: Vec<Value> = plan["selected_tests"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|t| t["name"].clone())
-            .collect();
+        // The report lists the selected tests exactly as the plan does
+        // (name, cost, kind, required).
         assert_eq!(
-            r["design"]["selected_tests"].as_array().unwrap(),
-            &names,
+            r["design"]["selected_tests"], plan["selected_tests"],
             "{spec}"
         );
         assert_eq!(r["validation"]["passed"], true);

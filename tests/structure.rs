@@ -281,7 +281,12 @@ fn loops(graph: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Vec<Vec<String
         names.iter().enumerate().map(|(i, n)| (*n, i)).collect();
     let adj: Vec<Vec<usize>> = names
         .iter()
-        .map(|n| graph[*n].iter().filter_map(|t| index_of.get(t).copied()).collect())
+        .map(|n| {
+            graph[*n]
+                .iter()
+                .filter_map(|t| index_of.get(t).copied())
+                .collect()
+        })
         .collect();
     let n = names.len();
     let (mut index, mut low, mut on) = (vec![usize::MAX; n], vec![0; n], vec![false; n]);
@@ -289,7 +294,13 @@ fn loops(graph: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Vec<Vec<String
     fn visit(
         v: usize,
         adj: &[Vec<usize>],
-        st: &mut (&mut Vec<usize>, &mut Vec<usize>, &mut Vec<bool>, &mut Vec<usize>, &mut usize),
+        st: &mut (
+            &mut Vec<usize>,
+            &mut Vec<usize>,
+            &mut Vec<bool>,
+            &mut Vec<usize>,
+            &mut usize,
+        ),
         out: &mut Vec<Vec<usize>>,
     ) {
         st.0[v] = *st.4;
@@ -337,8 +348,11 @@ fn no_import_loops_in_src() {
     let g = import_graph();
     // The checker itself must see the edges it is meant to judge.
     assert!(
-        g[&vec!["bin".to_string(), "cli".to_string(), "plan".to_string()]]
-            .contains(&vec!["bin".to_string(), "cli".to_string(), "common".to_string()]),
+        g[&vec!["bin".to_string(), "cli".to_string(), "plan".to_string()]].contains(&vec![
+            "bin".to_string(),
+            "cli".to_string(),
+            "common".to_string()
+        ]),
         "the import graph misses a known edge: {g:?}"
     );
     let found = loops(&g);
@@ -356,7 +370,10 @@ fn loop_detector_finds_a_planted_loop() {
     assert_eq!(loops(&g).len(), 1);
     let mut paths = Vec::new();
     expand("", "super::{args::{A, B}, common::C as D}", &mut paths);
-    assert_eq!(paths, ["super::args::A", "super::args::B", "super::common::C"]);
+    assert_eq!(
+        paths,
+        ["super::args::A", "super::args::B", "super::common::C"]
+    );
 }
 
 #[test]
@@ -395,9 +412,14 @@ fn repository_stands_on_its_own() {
         if f == this {
             continue;
         }
-        let text = std::fs::read_to_string(&f).unwrap();
+        let bytes = std::fs::read(&f).unwrap();
+        let text = String::from_utf8_lossy(&bytes);
         for bad in ["../shared", "shared/design", "THEORY.md"] {
-            assert!(!text.contains(bad), "{} refers to {bad}, outside the repository", f.display());
+            assert!(
+                !text.contains(bad),
+                "{} refers to {bad}, outside the repository",
+                f.display()
+            );
         }
     }
 }

@@ -47,7 +47,7 @@ proptest! {
         // Executions per module, with times, straight from the node table.
         let mut execs: Vec<Vec<(u32, f64)>> = vec![Vec::new(); spec.modules().len()];
         for (i, n) in u.nodes().iter().enumerate() {
-            execs[n.module.0 as usize].push((i as u32, n.time_s.unwrap()));
+            execs[n.module.index()].push((i as u32, n.time_s.unwrap()));
         }
         // The window: steps periods of the slowest module; count check.
         let slowest = spec.modules().iter().filter_map(|m| m.rate_hz()).fold(f64::INFINITY, f64::min);
@@ -63,11 +63,11 @@ proptest! {
                 Direction::OneWay { tester, tested } => (tester, tested, false),
                 Direction::Symmetric { a, b } => (a, b, true),
             };
-            for &(v, tv) in &execs[q.0 as usize] {
-                let latest = execs[p.0 as usize].iter().rposition(|&(_, tu)| tu <= tv + 1e-9);
+            for &(v, tv) in &execs[q.index()] {
+                let latest = execs[p.index()].iter().rposition(|&(_, tu)| tu <= tv + 1e-9);
                 let Some(i) = latest else { continue };
                 let Some(i) = i.checked_sub(t.lag() as usize) else { continue };
-                let u_node = execs[p.0 as usize][i].0;
+                let u_node = execs[p.index()][i].0;
                 if u_node != v {
                     want.insert((u_node, v));
                     if sym {

@@ -38,4 +38,3 @@ pub type ProgressFn<'a> = &'a (dyn Fn(Progress<'_>) + Sync);
 
 /// A callback that ignores progress.
 pub fn no_progress(_: Progress<'_>) {}
-

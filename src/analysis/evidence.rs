@@ -166,7 +166,8 @@ pub fn build_evidence(
         })
     };
     let mut timings: Vec<(String, f64)> = Vec::new();
-    let mut timed = |name: &str, t: Instant| timings.push((name.to_string(), t.elapsed().as_secs_f64()));
+    let mut timed =
+        |name: &str, t: Instant| timings.push((name.to_string(), t.elapsed().as_secs_f64()));
 
     step("kappa of the full candidate set");
     let t = Instant::now();

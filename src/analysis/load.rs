@@ -6,7 +6,8 @@ use std::path::Path;
 use sha2::{Digest, Sha256};
 
 use crate::error::InputError;
-use crate::graph::{parse_edge_list, DiagGraph};
+use crate::graph::edgelist::parse_edge_list;
+use crate::graph::DiagGraph;
 use crate::limits::{read_input, Limits};
 use crate::spec::{Spec, Window};
 use crate::unroll::{unroll, UnrolledGraph};

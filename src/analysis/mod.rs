@@ -43,9 +43,9 @@ mod validate;
 
 pub use certify::{certified_kappa, check_certificate};
 pub use error::{no_progress, AnalysisError, Progress, ProgressFn};
-pub use planning::planner;
 pub use evidence::{build_evidence, DesignEvidence, Evidence, EvidenceSettings, TimePoint};
 pub use load::{Loaded, Model, Source};
+pub use planning::planner;
 pub use runtime::{
     identify_syndrome, simulate_graph, Algorithm, IdentifyRun, SimRequest, SimulationRun,
     MAX_TRIALS,

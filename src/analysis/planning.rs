@@ -12,8 +12,11 @@ pub fn planner<'a>(
     settings: &PlanSettings,
 ) -> Result<Planner<'a>, AnalysisError> {
     let (spec, unrolled) = loaded.spec_and_graph().ok_or_else(|| {
-        InputError::whole(loaded.source().origin(), "planning needs a spec, not an edge list")
-            .with_hint("an edge list has no candidate tests to choose from")
+        InputError::whole(
+            loaded.source().origin(),
+            "planning needs a spec, not an edge list",
+        )
+        .with_hint("an edge list has no candidate tests to choose from")
     })?;
     Ok(Planner::new(spec, unrolled, settings)?)
 }

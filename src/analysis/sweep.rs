@@ -59,11 +59,20 @@ pub(crate) fn answer(
 /// Checks a sweep's size before any work: at most [`MAX_SWEEP`] lengths,
 /// the largest window within the limits, and at most ten times the node
 /// limit visited over the whole sweep, so a long range fails fast.
-fn check_sweep(spec: &Spec, origin: &str, limits: &Limits, lo: u64, hi: u64) -> Result<(), AnalysisError> {
+fn check_sweep(
+    spec: &Spec,
+    origin: &str,
+    limits: &Limits,
+    lo: u64,
+    hi: u64,
+) -> Result<(), AnalysisError> {
     if lo == 0 || lo > hi {
-        return Err(InputError::whole("--sweep-steps", format!("{lo}..{hi} is not a range of window lengths"))
-            .with_hint("write A..B with whole numbers 1 <= A <= B, e.g. 1..5")
-            .into());
+        return Err(InputError::whole(
+            "--sweep-steps",
+            format!("{lo}..{hi} is not a range of window lengths"),
+        )
+        .with_hint("write A..B with whole numbers 1 <= A <= B, e.g. 1..5")
+        .into());
     }
     let count = hi - lo + 1;
     if count > MAX_SWEEP {
@@ -87,7 +96,9 @@ fn check_sweep(spec: &Spec, origin: &str, limits: &Limits, lo: u64, hi: u64) -> 
             budget,
             "--max-nodes",
         )
-        .with_hint("sweep a shorter range, or raise --max-nodes (the sweep may visit ten times that)")
+        .with_hint(
+            "sweep a shorter range, or raise --max-nodes (the sweep may visit ten times that)",
+        )
         .into());
     }
     Ok(())

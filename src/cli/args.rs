@@ -143,7 +143,7 @@ pub(crate) enum Command {
     Kappa(KappaArgs),
     /// Identify the faulty executions from a syndrome (test outcomes).
     #[command(
-        after_help = "Examples:\n  persys-plan identify --graph examples/data/k5.txt --syndrome examples/data/k5-p1-faulty.syn\n  persys-plan identify --graph examples/data/k5.txt --syndrome examples/data/k5-p1-faulty.syn --max-faults 2 --json\n\nSyndrome file: one `TESTER TESTED OUTCOME` line per edge (0 = pass, 1 = fail)."
+        after_help = "Examples:\n  persys-plan identify --graph examples/data/k5.txt --syndrome examples/data/k5.syn\n  persys-plan identify --graph examples/data/k5.txt --syndrome examples/data/k5.syn --json\n\nSyndrome file: one `TESTER TESTED OUTCOME` line per edge (0 = pass, 1 = fail)."
     )]
     Identify(IdentifyArgs),
     /// Check a design on synthetic syndromes: detection, exact
@@ -166,7 +166,7 @@ pub(crate) enum Command {
     },
     /// Write the evidence report (HTML, Markdown, JSON, plots, DOT).
     #[command(
-        after_help = "Examples:\n  persys-plan report specs/av-stack.yaml --target-kappa 2 --out /tmp/persys-plan-report-av\n  persys-plan report specs/apollo-obstacles.yaml --target-kappa 2 --out /tmp/persys-plan-report-obstacles --seed 7 --validate-trials 200"
+        after_help = "Examples:\n  persys-plan report specs/av-stack.yaml --target-kappa 2 --out /tmp/pp-av\n  persys-plan report specs/apollo-obstacles.yaml --target-kappa 2 --out /tmp/pp-obs --seed 7"
     )]
     Report(ReportArgs),
     /// Print shell completions.

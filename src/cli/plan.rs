@@ -110,7 +110,9 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     }
     let o = &a.options;
     let loaded = load_spec(path, &o.window, o.limits.limits())?;
-    let spec = loaded.spec().ok_or_else(|| CliError::Internal("spec expected".into()))?;
+    let spec = loaded
+        .spec()
+        .ok_or_else(|| CliError::Internal("spec expected".into()))?;
     let settings = plan_settings(o, spec)?;
     if a.pareto {
         return pareto(&loaded, &settings, o);
@@ -155,14 +157,9 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     };
     if o.json {
         let doc = match &budget {
-            Some((b, c)) => json::budget_plan_json(
-                spec,
-                u,
-                b,
-                *c,
-                settings.solver(),
-                validation.as_ref(),
-            ),
+            Some((b, c)) => {
+                json::budget_plan_json(spec, u, b, *c, settings.solver(), validation.as_ref())
+            }
             None => Some(json::plan_json(
                 spec,
                 u,
@@ -202,8 +199,15 @@ fn pareto(loaded: &Loaded, settings: &PlanSettings, o: &PlanOptions) -> Result<u
     });
     bar.finish();
     let rows = rows?;
-    let spec = loaded.spec().ok_or_else(|| CliError::Internal("spec expected".into()))?;
-    let doc = json::pareto_json(spec, &rows, settings.solver(), start.elapsed().as_secs_f64());
+    let spec = loaded
+        .spec()
+        .ok_or_else(|| CliError::Internal("spec expected".into()))?;
+    let doc = json::pareto_json(
+        spec,
+        &rows,
+        settings.solver(),
+        start.elapsed().as_secs_f64(),
+    );
     if o.json {
         print_json(&doc)?;
     } else {
@@ -252,10 +256,9 @@ fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8,
         None => dot::unrolled_dot(spec, u),
     };
     let files = write_report(&doc, &graph_dot, dir).map_err(|e| match e {
-        ReportError::Io { .. } => CliError::Input(InputError::io(
-            &dir.display().to_string(),
-            e.to_string(),
-        )),
+        ReportError::Io { .. } => {
+            CliError::Input(InputError::io(&dir.display().to_string(), e.to_string()))
+        }
         other => CliError::Internal(other.to_string()),
     })?;
     let solver = settings.plan.solver();

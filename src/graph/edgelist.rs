@@ -1,8 +1,9 @@
 //! The plain edge-list format: one `TESTER TESTED` pair per line.
 //!
 //! This is the interchange format for classic PMC processor networks and for
-//! cross-checking the engines against other tools. Names are any tokens
-//! without whitespace; `#` starts a comment; blank lines are ignored; a line
+//! cross-checking the engines against other tools. Names follow the one
+//! naming rule of [`crate::naming`] (as in specs and syndromes, so a bad
+//! name is refused with its line and column); `#` starts a comment; blank lines are ignored; a line
 //! with a single name declares a node (so isolated nodes can be written).
 //! Duplicate edges are merged; self-loops are rejected because a PMC test
 //! needs two different units.
@@ -13,6 +14,7 @@ use std::path::Path;
 use super::DiagGraph;
 use crate::error::InputError;
 use crate::limits::{read_input, Limits};
+use crate::naming::clip;
 
 /// Reads an edge-list file. See [`parse_edge_list`].
 pub fn read_edge_list(path: &Path, limits: &Limits) -> Result<DiagGraph, InputError> {
@@ -23,7 +25,7 @@ pub fn read_edge_list(path: &Path, limits: &Limits) -> Result<DiagGraph, InputEr
 /// Parses edge-list text. `origin` names the input in error messages.
 ///
 /// ```
-/// use persys_plan::graph::parse_edge_list;
+/// use persys_plan::graph::edgelist::parse_edge_list;
 /// use persys_plan::limits::Limits;
 /// let g = parse_edge_list(b"# ring\na b\nb c\nc a\nd\n", "ring.txt", &Limits::default()).unwrap();
 /// assert_eq!((g.node_count(), g.edge_count()), (4, 3));
@@ -135,15 +137,4 @@ pub fn parse_edge_list(
         );
     }
     DiagGraph::from_edges(names, edges).map_err(|e| InputError::whole(origin, e.to_string()))
-}
-
-/// Shortens a token for an error message so a 50 MB line stays one screen.
-pub(crate) fn clip(s: &str) -> String {
-    const MAX: usize = 60;
-    if s.chars().count() <= MAX {
-        s.to_string()
-    } else {
-        let head: String = s.chars().take(MAX).collect();
-        format!("{head}…")
-    }
 }

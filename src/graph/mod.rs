@@ -1,7 +1,7 @@
 //! The diagnostic graph: who tests whom, stored compactly for the engines.
 //!
 //! A [`DiagGraph`] is a simple directed graph on `n` nodes where an edge
-//! `(u, v)` means "u tests v" (THEORY.md section 1). Edges are kept sorted and
+//! `(u, v)` means "u tests v" (docs/theory.md §1). Edges are kept sorted and
 //! de-duplicated, so an edge has a stable index (its position in
 //! [`DiagGraph::edges`]) that other layers use to attach data, such as the
 //! candidate tests that produce it ([`crate::unroll::UnrolledGraph`]).
@@ -10,14 +10,11 @@
 //! the kappa engine walks backwards over testers and forwards over tested
 //! nodes in the same inner loop; memory is linear in `n + |E|`.
 
-mod edgelist;
+pub mod edgelist;
 
 use std::collections::HashMap;
 use std::fmt;
 use std::sync::Arc;
-
-pub(crate) use edgelist::clip as edgelist_clip;
-pub use edgelist::{parse_edge_list, read_edge_list};
 
 /// Index of a node in a [`DiagGraph`] (0-based, dense).
 ///
@@ -324,7 +321,7 @@ impl DiagGraph {
 
     /// Whether the pair `(f1, f2)` of fault sets can produce a common
     /// syndrome: no edge goes from outside `f1 ∪ f2` into `f1 Δ f2`
-    /// (THEORY.md section 1). `O(n + |E|)`.
+    /// (docs/theory.md §1). `O(n + |E|)`.
     pub fn indistinguishable(&self, f1: &[NodeId], f2: &[NodeId]) -> bool {
         let n = self.node_count();
         let mut in1 = vec![false; n];

@@ -1,5 +1,5 @@
 //! The polynomial identifier for at most kappa faults (after Dahbura and
-//! Masson, 1984; THEORY.md section 6).
+//! Masson, 1984; docs/theory.md §6).
 //!
 //! 1. For every node `u`, assume `u` fault-free and propagate what follows
 //!    (a fault-free node's verdicts are true; a node that fails a fault-free

@@ -1,5 +1,5 @@
 //! Runtime identification: from a syndrome to the faulty executions
-//! (THEORY.md section 6).
+//! (docs/theory.md §6).
 //!
 //! A syndrome is one outcome per edge (`true` = the test failed). A fault
 //! set `F` is consistent with it when every test run by a node outside `F`

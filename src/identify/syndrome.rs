@@ -5,8 +5,9 @@
 use std::path::Path;
 
 use crate::error::InputError;
-use crate::graph::{edgelist_clip as clip, DiagGraph, NodeId};
+use crate::graph::{DiagGraph, NodeId};
 use crate::limits::read_input;
+use crate::naming::clip;
 
 /// One outcome per edge of a graph, in `graph.edges()` order
 /// (`true` = failed).

@@ -1,7 +1,7 @@
 //! Cheap certified bounds on kappa, in `O(n + |E| log d)`.
 //!
 //! **Upper bound.** `U = min(δ⁻, floor((n - 1) / 2))` where `δ⁻` is the
-//! least in-degree: the closed form (THEORY.md section 2) evaluated at
+//! least in-degree: the closed form (docs/theory.md §2) evaluated at
 //! `S = {v}` gives `kappa <= indeg(v)`, and at `S = V` gives
 //! `kappa <= ceil(n/2) - 1 = floor((n-1)/2)`.
 //!

@@ -1,4 +1,4 @@
-//! Exact diagnosability by local augmenting flows (THEORY.md section 3).
+//! Exact diagnosability by local augmenting flows (docs/theory.md §3).
 //!
 //! For each node `v`, `m_v = min { |N⁻[S]| - |S|/2 : v ∈ S }` is a minimum
 //! cut in a bipartite network (source → left copies, left → right copies

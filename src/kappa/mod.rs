@@ -1,7 +1,7 @@
 //! Diagnosability kappa: exact engines, a reference, bounds, certificates.
 //!
 //! * [`kappa`] — the default exact engine (local augmenting flows,
-//!   THEORY.md section 3), with a [`Witness`] certificate.
+//!   docs/theory.md §3), with a [`Witness`] certificate.
 //! * [`hakimi::kappa_hakimi`] — the Hakimi–Amin conditions checked
 //!   directly; exponential, the independent reference.
 //! * [`brute::kappa_brute`] — the definition, for tiny graphs in tests.

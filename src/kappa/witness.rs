@@ -1,6 +1,6 @@
 //! Certificates: a pair of fault sets that no test tells apart.
 //!
-//! From a set `S` with `ceil(|S|/2) + |∂S| = kappa + 1` (THEORY.md section
+//! From a set `S` with `ceil(|S|/2) + |∂S| = kappa + 1` (docs/theory.md section
 //! 2), split `S` into `A` (the first `ceil(|S|/2)` nodes) and `B`, put
 //! `C = ∂S`, `F1 = A ∪ C`, `F2 = B ∪ C`. Every tester of `S` outside `S` is
 //! in `C ⊆ F1 ∩ F2`, so the pair produces a common syndrome and the graph is

@@ -53,4 +53,3 @@ pub enum PlanError {
     #[error(transparent)]
     Solver(#[from] SolverError),
 }
-

@@ -1,5 +1,5 @@
 //! The planner: the cheapest set of candidate tests whose unrolled graph is
-//! `K`-diagnosable, proven optimal (THEORY.md section 5).
+//! `K`-diagnosable, proven optimal (docs/theory.md §5).
 //!
 //! **Formulation.** A binary `x_k` per candidate test (selecting a test
 //! switches on all of its unrolled edges), minimising `sum c_k x_k`, with
@@ -9,7 +9,7 @@
 //!   distinct testers (`y_T <= sum_{k in T} x_k` for an edge produced by
 //!   several tests `T`);
 //! * distinguishability cuts, added lazily: for a set `S` with
-//!   `ceil(|S|/2) + |∂S| <= K` in the current design, the pair of THEORY.md
+//!   `ceil(|S|/2) + |∂S| <= K` in the current design, the pair of docs/theory.md
 //!   section 2 has sizes `<= K` and must be told apart, so some selected
 //!   test must have an edge from outside `S ∪ ∂S` into `S`.
 //!
@@ -77,8 +77,8 @@ use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::{self, violated_sets, witness, Kappa};
 use crate::spec::{Spec, TestId};
 use crate::unroll::UnrolledGraph;
-use model::{MilpOutcome, Rows};
 pub use error::{PlanError, SolverError, SolverStage};
+use model::{MilpOutcome, Rows};
 pub use settings::{PlanSettings, SolverChoice};
 
 /// How a planning run ended: the kind of a [`PlanResult`], for tables and
@@ -698,7 +698,10 @@ impl<'a> Planner<'a> {
     /// The minimum cost for every target from 0 to the largest reachable,
     /// reusing cuts between targets. `progress(done, total)` is called after
     /// each target.
-    pub fn pareto(&mut self, progress: &dyn Fn(usize, usize)) -> Result<Vec<PlanOutcome>, PlanError> {
+    pub fn pareto(
+        &mut self,
+        progress: &dyn Fn(usize, usize),
+    ) -> Result<Vec<PlanOutcome>, PlanError> {
         let kmax = self.max_kappa()?.kappa();
         let mut rows = Vec::with_capacity(kmax + 1);
         for k in 0..=kmax {
@@ -775,7 +778,5 @@ enum Ended {
 /// kappa of a graph the planner built (same nodes as the unrolled graph,
 /// which [`Planner::new`] checked is not empty).
 fn graph_kappa(g: &DiagGraph) -> Result<Kappa, PlanError> {
-    kappa::kappa(g).map_err(|e| {
-        PlanError::Input(InputError::whole("planner", e.to_string()))
-    })
+    kappa::kappa(g).map_err(|e| PlanError::Input(InputError::whole("planner", e.to_string())))
 }

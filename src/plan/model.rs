@@ -1,4 +1,4 @@
-//! The MILP of THEORY.md section 5 and its LP relaxation, through good_lp.
+//! The MILP of docs/theory.md §5 and its LP relaxation, through good_lp.
 //!
 //! Rows are kept solver-independent ([`Rows`]) because good_lp's `solve`
 //! consumes the model: each round rebuilds it from the row set, which costs

@@ -137,8 +137,20 @@ fn sim_table(rows: &[SimRowJson]) -> Table {
 
 fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
     let has = |n: &str| plot_names.iter().any(|p| p == n);
-    let mut out = Vec::new();
-    // The system.
+    let mut out = vec![
+        system_section(j),
+        graph_section(j, &has),
+        certificates_section(j),
+        design_section(j),
+    ];
+    out.extend(pareto_section(j, &has));
+    out.extend(validation_section(j, &has));
+    out.push(reproducibility_section(j));
+    out
+}
+
+/// The system: modules and candidate tests.
+fn system_section(j: &EvidenceJson) -> Section {
     let mut b = Vec::new();
     if let Some(d) = &j.description {
         b.push(Block::P(d.clone()));
@@ -194,12 +206,14 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         ]);
     }
     b.push(Block::T(Table(t)));
-    out.push(Section {
+    Section {
         title: "The system".into(),
         blocks: b,
-    });
+    }
+}
 
-    // The unrolled graph.
+/// The unrolled graph and kappa against the window.
+fn graph_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
     let mut b = vec![Block::P(format!(
         "Unrolled over the window, the system has {} module executions (nodes) and {} test instances (PMC edges) \
          when every candidate test runs. A symmetric comparison contributes an edge each way.",
@@ -223,24 +237,28 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         b.push(Block::Plot("kappa_vs_window".into()));
         b.push(Block::T(Table(t)));
     }
-    out.push(Section {
+    Section {
         title: "The unrolled graph".into(),
         blocks: b,
-    });
+    }
+}
 
-    // Diagnosability.
+/// Diagnosability with the certificates.
+fn certificates_section(j: &EvidenceJson) -> Section {
     let mut b = vec![Block::P("Every candidate test switched on:".into())];
     b.extend(cert_blocks(&j.full));
     if let Some(c) = &j.design.certificate {
         b.push(Block::P("The chosen design:".into()));
         b.extend(cert_blocks(c));
     }
-    out.push(Section {
+    Section {
         title: "Diagnosability and its certificates".into(),
         blocks: b,
-    });
+    }
+}
 
-    // The design.
+/// The chosen design.
+fn design_section(j: &EvidenceJson) -> Section {
     let d = &j.design;
     let mut b = vec![Block::P(format!(
         "Status: {}. Target kappa {}, design kappa {} (recomputed by the kappa engine). Total cost {}, LP lower bound {}. \
@@ -266,45 +284,54 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
             x.name.clone(),
             x.kind.clone().unwrap_or_else(|| "-".into()),
             fmt_num(x.cost),
-            if x.required { "yes".into() } else { String::new() },
+            if x.required {
+                "yes".into()
+            } else {
+                String::new()
+            },
         ]);
     }
     b.push(Block::T(Table(t)));
-    out.push(Section {
+    Section {
         title: "The chosen design".into(),
         blocks: b,
-    });
-
-    // Pareto.
-    if !j.pareto.is_empty() {
-        let mut b = vec![Block::P("The minimum cost of a design for every reachable kappa, each proven optimal, with the LP lower bound.".into())];
-        if has("pareto") {
-            b.push(Block::Plot("pareto".into()));
-        }
-        let mut t = vec![vec![
-            "kappa".to_string(),
-            "minimum cost".into(),
-            "LP bound".into(),
-            "tests".into(),
-        ]];
-        for p in &j.pareto {
-            t.push(vec![
-                p.kappa.to_string(),
-                fmt_num(p.cost),
-                fmt_num(p.lp_bound),
-                p.tests.to_string(),
-            ]);
-        }
-        b.push(Block::T(Table(t)));
-        out.push(Section {
-            title: "Cost against kappa".into(),
-            blocks: b,
-        });
     }
+}
 
-    // Validation.
-    if let Some(v) = &j.validation {
-        let mut b = vec![Block::P(format!(
+/// Cost against kappa.
+fn pareto_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Section> {
+    if j.pareto.is_empty() {
+        return None;
+    }
+    let mut b = vec![Block::P("The minimum cost of a design for every reachable kappa, each proven optimal, with the LP lower bound.".into())];
+    if has("pareto") {
+        b.push(Block::Plot("pareto".into()));
+    }
+    let mut t = vec![vec![
+        "kappa".to_string(),
+        "minimum cost".into(),
+        "LP bound".into(),
+        "tests".into(),
+    ]];
+    for p in &j.pareto {
+        t.push(vec![
+            p.kappa.to_string(),
+            fmt_num(p.cost),
+            fmt_num(p.lp_bound),
+            p.tests.to_string(),
+        ]);
+    }
+    b.push(Block::T(Table(t)));
+    Some(Section {
+        title: "Cost against kappa".into(),
+        blocks: b,
+    })
+}
+
+/// Validation on synthetic syndromes.
+fn validation_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Section> {
+    let v = j.validation.as_ref()?;
+    let mut b = vec![Block::P(format!(
             "The chosen design was checked on synthetic syndromes (seed {}, {} per fault count), with the identifier's \
              bound T set to the design's kappa ({}), as a deployed monitor would use it. Within the bound, fault sets of \
              0 to {} executions were drawn at random, fault-free testers truthful and faulty testers lying at random. \
@@ -315,13 +342,13 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
             v.design_kappa,
             if v.passed { "every syndrome with at most kappa faults was identified exactly" } else { "FAILED: some syndrome within kappa was not identified exactly" }
         ))];
-        if has("identification_rates") {
-            b.push(Block::Plot("identification_rates".into()));
-        }
-        b.push(Block::P("Within the bound (random adversary):".into()));
-        b.push(Block::T(sim_table(&v.within)));
-        if !v.beyond.is_empty() {
-            b.push(Block::P(format!(
+    if has("identification_rates") {
+        b.push(Block::Plot("identification_rates".into()));
+    }
+    b.push(Block::P("Within the bound (random adversary):".into()));
+    b.push(Block::T(sim_table(&v.within)));
+    if !v.beyond.is_empty() {
+        b.push(Block::P(format!(
                 "Beyond the bound (more than {} faulty executions, so the monitor's assumption is violated), with the \
                  worst-case adversary: faulty testers mimic another fault set whenever the search finds an \
                  indistinguishable one. `exceeds bound` and `ambiguous` mean the monitor noticed it could not answer; \
@@ -329,18 +356,19 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
                  pass or fail: no design can identify more than kappa faults in the worst case.",
                 v.design_kappa
             )));
-            b.push(Block::T(sim_table(&v.beyond)));
-        }
-        if has("identification_time") {
-            b.push(Block::Plot("identification_time".into()));
-        }
-        out.push(Section {
-            title: "Validation on synthetic syndromes".into(),
-            blocks: b,
-        });
+        b.push(Block::T(sim_table(&v.beyond)));
     }
+    if has("identification_time") {
+        b.push(Block::Plot("identification_time".into()));
+    }
+    Some(Section {
+        title: "Validation on synthetic syndromes".into(),
+        blocks: b,
+    })
+}
 
-    // Reproducibility.
+/// How to reproduce the report.
+fn reproducibility_section(j: &EvidenceJson) -> Section {
     let r = &j.reproducibility;
     let mut t = vec![vec!["item".to_string(), "value".into()]];
     t.push(vec![
@@ -356,14 +384,13 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
     for st in &r.timings {
         t.push(vec![st.step.clone(), format!("{:.3}", st.seconds)]);
     }
-    out.push(Section {
+    Section {
         title: "Reproducibility".into(),
         blocks: vec![
             Block::P("Rerunning the command line on a spec with this SHA-256 reproduces every number above except the timings.".into()),
             Block::T(Table(t)),
         ],
-    });
-    out
+    }
 }
 
 /// The report as Markdown; plots (`(file stem, title)`) are referenced as

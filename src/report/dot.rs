@@ -71,7 +71,7 @@ const KIND_COLORS: [(&str, &str); 4] = [
 /// the design's edges coloured by test kind.
 pub fn design_dot(spec: &Spec, u: &UnrolledGraph, sel: &[bool], w: Option<&Witness>) -> String {
     let g = u.graph();
-        let mut cert = vec![0u8; g.node_count()];
+    let mut cert = vec![0u8; g.node_count()];
     if let Some(w) = w {
         for v in w.f1() {
             cert[v.index()] |= 1;
@@ -134,4 +134,3 @@ pub fn design_dot(spec: &Spec, u: &UnrolledGraph, sel: &[bool], w: Option<&Witne
     s.push_str("}\n");
     s
 }
-

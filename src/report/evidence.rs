@@ -14,8 +14,10 @@ use std::fmt::Write as _;
 use schemars::JsonSchema;
 use serde::Serialize;
 
-use super::json::{ids, selected_json, system_json, validation_json, SelectedTestJson, SystemJson, ValidationJson};
 use super::format::{names, round6};
+use super::json::{
+    ids, selected_json, system_json, validation_json, SelectedTestJson, SystemJson, ValidationJson,
+};
 use crate::analysis::{Evidence, Loaded};
 use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::Witness;
@@ -161,7 +163,6 @@ pub struct EvidenceJson {
     pub reproducibility: Reproducibility,
 }
 
-
 fn set_words(g: &DiagGraph, s: &[NodeId]) -> String {
     let v = names(g, s);
     if v.is_empty() {
@@ -208,7 +209,10 @@ fn certificate(
 }
 
 fn test_names(spec: &Spec, tests: &[TestId]) -> Vec<String> {
-    tests.iter().map(|&t| spec.test(t).name().to_string()).collect()
+    tests
+        .iter()
+        .map(|&t| spec.test(t).name().to_string())
+        .collect()
 }
 
 /// What the report records about how it was made.
@@ -223,10 +227,20 @@ pub struct Provenance<'a> {
 }
 
 /// Builds `report.json`'s document from finished evidence.
-pub fn evidence_json(loaded: &Loaded, ev: &Evidence, prov: &Provenance<'_>) -> Option<EvidenceJson> {
+pub fn evidence_json(
+    loaded: &Loaded,
+    ev: &Evidence,
+    prov: &Provenance<'_>,
+) -> Option<EvidenceJson> {
     let (spec, u) = loaded.spec_and_graph()?;
     let g = u.graph();
-    let full = certificate(g, ev.full.kappa(), ev.full.witness(), Vec::new(), "The full candidate set");
+    let full = certificate(
+        g,
+        ev.full.kappa(),
+        ev.full.witness(),
+        Vec::new(),
+        "The full candidate set",
+    );
     let o = &ev.plan;
     let design = DesignJson {
         status: o.status(),

@@ -434,7 +434,12 @@ pub struct SweepJson {
 }
 
 /// Builds the sweep document.
-pub fn sweep_json(spec: &Spec, method: &'static str, points: &[SweepPoint], total_s: f64) -> SweepJson {
+pub fn sweep_json(
+    spec: &Spec,
+    method: &'static str,
+    points: &[SweepPoint],
+    total_s: f64,
+) -> SweepJson {
     SweepJson {
         schema: ids::KAPPA_SWEEP,
         name: spec.name().to_string(),
@@ -939,4 +944,3 @@ pub fn pareto_json(
         },
     }
 }
-

@@ -19,12 +19,18 @@ pub fn schemas() -> Vec<(&'static str, serde_json::Value)> {
     let stem = |id: &'static str| id.split('/').nth(1).unwrap_or(id);
     vec![
         (stem(ids::CHECK), one::<CheckJson>(ids::CHECK)),
-        (stem(ids::CHECK_GRAPH), one::<GraphCheckJson>(ids::CHECK_GRAPH)),
+        (
+            stem(ids::CHECK_GRAPH),
+            one::<GraphCheckJson>(ids::CHECK_GRAPH),
+        ),
         (stem(ids::UNROLL), one::<UnrollJson>(ids::UNROLL)),
         (stem(ids::KAPPA), one::<KappaJson>(ids::KAPPA)),
         (stem(ids::KAPPA_SWEEP), one::<SweepJson>(ids::KAPPA_SWEEP)),
         (stem(ids::PLAN), one::<PlanJson>(ids::PLAN)),
-        (stem(ids::OVER_BUDGET), one::<OverBudgetJson>(ids::OVER_BUDGET)),
+        (
+            stem(ids::OVER_BUDGET),
+            one::<OverBudgetJson>(ids::OVER_BUDGET),
+        ),
         (stem(ids::PARETO), one::<ParetoJson>(ids::PARETO)),
         (stem(ids::IDENTIFY), one::<IdentifyJson>(ids::IDENTIFY)),
         (stem(ids::SIMULATE), one::<SimulateJson>(ids::SIMULATE)),

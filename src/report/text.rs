@@ -3,8 +3,8 @@
 
 use std::fmt::Write;
 
-use super::json::{syndrome_bits, CheckJson, IdentifyJson, ParetoJson, SweepJson};
 use super::format::{fmt_num, set_text, share};
+use super::json::{syndrome_bits, CheckJson, IdentifyJson, ParetoJson, SweepJson};
 use crate::analysis::{SimulationRun, Validation};
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::IdentStatus;
@@ -86,7 +86,6 @@ pub fn kappa_text(g: &DiagGraph, r: &KappaAnswer, show_syndrome: bool) -> String
     s
 }
 
-
 /// The `check` summary of a spec.
 pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
     let sys = &doc.system;
@@ -104,14 +103,34 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
         }
     }
     let _ = writeln!(s, "\nmodules ({}):", sys.modules.len());
-    let w = sys.modules.iter().map(|m| m.name.len()).max().unwrap_or(4).max(6);
-    let _ = writeln!(s, "  {:<w$}  {:>9}  {:>8}  {:>10}", "module", "rate_hz", "phase_s", "executions");
+    let w = sys
+        .modules
+        .iter()
+        .map(|m| m.name.len())
+        .max()
+        .unwrap_or(4)
+        .max(6);
+    let _ = writeln!(
+        s,
+        "  {:<w$}  {:>9}  {:>8}  {:>10}",
+        "module", "rate_hz", "phase_s", "executions"
+    );
     for m in &sys.modules {
         let rate = m.rate_hz.map_or("static".to_string(), |r| format!("{r}"));
-        let _ = writeln!(s, "  {:<w$}  {:>9}  {:>8}  {:>10}", m.name, rate, m.phase_s, m.executions);
+        let _ = writeln!(
+            s,
+            "  {:<w$}  {:>9}  {:>8}  {:>10}",
+            m.name, rate, m.phase_s, m.executions
+        );
     }
     let _ = writeln!(s, "\ncandidate tests ({}):", sys.tests.len());
-    let w = sys.tests.iter().map(|t| t.name.len()).max().unwrap_or(4).max(4);
+    let w = sys
+        .tests
+        .iter()
+        .map(|t| t.name.len())
+        .max()
+        .unwrap_or(4)
+        .max(4);
     let _ = writeln!(
         s,
         "  {:<w$}  {:<19}  {:<28}  {:>3}  {:>8}  {:>9}",
@@ -130,24 +149,46 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
             t.instances
         );
     }
-    let _ = writeln!(s, "\nunrolled graph: {} nodes, {} edges", sys.nodes, sys.edges);
+    let _ = writeln!(
+        s,
+        "\nunrolled graph: {} nodes, {} edges",
+        sys.nodes, sys.edges
+    );
     s
 }
 
 /// The `unroll` edge list of a spec, each edge with its tests.
 pub fn unroll_text(spec: &Spec, u: &UnrolledGraph) -> String {
     let g = u.graph();
-    let mut s = format!("{}: {} nodes, {} edges\n", spec.name(), g.node_count(), g.edge_count());
+    let mut s = format!(
+        "{}: {} nodes, {} edges\n",
+        spec.name(),
+        g.node_count(),
+        g.edge_count()
+    );
     for (e, &(a, b)) in g.edges().iter().enumerate() {
-        let tests: Vec<&str> = u.edge_tests(e).iter().map(|&t| spec.test(t).name()).collect();
-        let _ = writeln!(s, "{} {}  # {}", g.name(NodeId(a)), g.name(NodeId(b)), tests.join(", "));
+        let tests: Vec<&str> = u
+            .edge_tests(e)
+            .iter()
+            .map(|&t| spec.test(t).name())
+            .collect();
+        let _ = writeln!(
+            s,
+            "{} {}  # {}",
+            g.name(NodeId(a)),
+            g.name(NodeId(b)),
+            tests.join(", ")
+        );
     }
     s
 }
 
 /// The window sweep table.
 pub fn sweep_text(doc: &SweepJson) -> String {
-    let mut s = format!("kappa of `{}` against window length (method {})\n", doc.name, doc.method);
+    let mut s = format!(
+        "kappa of `{}` against window length (method {})\n",
+        doc.name, doc.method
+    );
     let _ = writeln!(
         s,
         "{:>6}  {:>10}  {:>8}  {:>9}  {:>6}  {:>9}",
@@ -203,7 +244,10 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
                     g.node_count()
                 );
             }
-            let _ = writeln!(s, "  with every allowed candidate test the design reaches kappa {k}");
+            let _ = writeln!(
+                s,
+                "  with every allowed candidate test the design reaches kappa {k}"
+            );
             let _ = writeln!(
                 s,
                 "  these fault sets share a syndrome under every allowed candidate test, so kappa {} is impossible:",
@@ -222,7 +266,9 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
         | PlanResult::SolverFailed { design, .. } => {
             let status = match o.result() {
                 PlanResult::Optimal { .. } => "optimal (proven)",
-                PlanResult::TimeLimit { .. } => "TIME LIMIT: best design found, optimality not proven",
+                PlanResult::TimeLimit { .. } => {
+                    "TIME LIMIT: best design found, optimality not proven"
+                }
                 _ => "SOLVER ERROR: fallback design, optimality not proven",
             };
             let _ = writeln!(s, "status: {status}");
@@ -233,7 +279,12 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
                 o.lp_bound().map_or("-".into(), fmt_num),
                 design.kappa().kappa()
             );
-            let _ = writeln!(s, "\nselected tests ({} of {}):", design.selected().len(), spec.tests().len());
+            let _ = writeln!(
+                s,
+                "\nselected tests ({} of {}):",
+                design.selected().len(),
+                spec.tests().len()
+            );
             let w = design
                 .selected()
                 .iter()
@@ -244,7 +295,11 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
             let _ = writeln!(s, "  {:<w$}  {:<19}  {:>8}", "test", "kind", "cost");
             for &t in design.selected() {
                 let x = spec.test(t);
-                let req = if design.is_required(t) { "  (required)" } else { "" };
+                let req = if design.is_required(t) {
+                    "  (required)"
+                } else {
+                    ""
+                };
                 let _ = writeln!(
                     s,
                     "  {:<w$}  {:<19}  {:>8}{req}",
@@ -304,11 +359,21 @@ pub fn budget_text(b: &BudgetOutcome, budget: f64) -> String {
 /// The identification answer in words.
 pub fn identify_text(doc: &IdentifyJson, status: IdentStatus) -> String {
     let mut s = String::new();
-    let list = |v: &[String]| if v.is_empty() { "none".to_string() } else { v.join(", ") };
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
     let _ = writeln!(
         s,
         "detected: {}",
-        if doc.detected { "yes (some test failed)" } else { "no (every test passed)" }
+        if doc.detected {
+            "yes (some test failed)"
+        } else {
+            "no (every test passed)"
+        }
     );
     let (t, k) = (doc.bound, doc.kappa);
     match status {
@@ -331,7 +396,10 @@ pub fn identify_text(doc: &IdentifyJson, status: IdentStatus) -> String {
         }
         IdentStatus::ExceedsBound => {
             let _ = writeln!(s, "status: EXCEEDS BOUND: no fault set of at most {t} executions explains these outcomes");
-            let _ = writeln!(s, "  more than {t} executions are faulty; raise --max-faults to search further");
+            let _ = writeln!(
+                s,
+                "  more than {t} executions are faulty; raise --max-faults to search further"
+            );
         }
     }
     s
@@ -343,7 +411,15 @@ pub fn sim_table(report: &SimReport) -> String {
     let _ = writeln!(
         s,
         "{:>6}  {:>7}  {:>9}  {:>8}  {:>9}  {:>7}  {:>8}  {:>10}  {:>8}",
-        "faults", "trials", "detected", "exact", "ambiguous", "wrong", "exceeds", "median_us", "p99_us"
+        "faults",
+        "trials",
+        "detected",
+        "exact",
+        "ambiguous",
+        "wrong",
+        "exceeds",
+        "median_us",
+        "p99_us"
     );
     for (r, t) in report.rows.iter().zip(&report.timing) {
         let pct = |x: usize| share(x, r.trials);
@@ -426,7 +502,15 @@ pub fn pareto_text(doc: &ParetoJson) -> String {
             r.lp_bound.map_or("-".into(), fmt_num),
             r.selected_tests.len(),
             r.rounds,
-            r.selected_tests.iter().map(|t| if t.required { format!("{} (required)", t.name) } else { t.name.clone() }).collect::<Vec<_>>().join(", ")
+            r.selected_tests
+                .iter()
+                .map(|t| if t.required {
+                    format!("{} (required)", t.name)
+                } else {
+                    t.name.clone()
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
         );
     }
     if let Some(e) = &doc.solver_error {

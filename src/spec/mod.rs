@@ -107,7 +107,7 @@ pub enum Direction {
         tested: ModuleId,
     },
     /// Two modules compare outputs; reliable when either side is fault-free,
-    /// so each instance is two PMC edges (THEORY.md section 4). Instances are
+    /// so each instance is two PMC edges (docs/theory.md §4). Instances are
     /// placed at every execution of `b`, paired with `a`'s latest execution
     /// at or before it (minus the lag).
     Symmetric {

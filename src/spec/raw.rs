@@ -7,7 +7,7 @@ use serde_saphyr::Spanned;
 
 use super::{Direction, Module, ModuleId, Spec, TestKind, TestSpec, Window};
 use crate::error::{did_you_mean, InputError};
-use crate::graph::edgelist_clip as clip;
+use crate::naming::clip;
 
 /// Largest accepted rate. Above this a "rate" is almost certainly a typo
 /// (ms for Hz); the node limit would stop it anyway, with a worse message.
@@ -143,7 +143,10 @@ fn check_name(origin: &str, s: &Spanned<String>, what: &str) -> Result<String, I
             s,
             format!("the {what} name `{}` is not valid: {problem}", clip(name)),
         )
-        .with_hint(format!("node names are `module@k` and appear in edge-list and syndrome files; {}", crate::naming::NAME_HINT)));
+        .with_hint(format!(
+            "node names are `module@k` and appear in edge-list and syndrome files; {}",
+            crate::naming::NAME_HINT
+        )));
     }
     Ok(name.to_string())
 }
@@ -152,6 +155,18 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
     let name = raw.name.value.trim().to_string();
     if name.is_empty() {
         return Err(at(origin, &raw.name, "the spec's `name` is empty"));
+    }
+    let chars = name.chars().count();
+    if chars > crate::naming::MAX_NAME_CHARS {
+        return Err(at(
+            origin,
+            &raw.name,
+            format!(
+                "the spec's `name` has {chars} characters; at most {} are allowed",
+                crate::naming::MAX_NAME_CHARS
+            ),
+        )
+        .with_hint("put longer text in `description`"));
     }
 
     // Modules.

@@ -1,4 +1,4 @@
-# expect: contains whitespace, `@` or `#`
+# expect: the name contains `@`
 name: x
 window: { steps: 2 }
 modules:
