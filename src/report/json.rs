@@ -3,7 +3,7 @@
 //! Each document is a serde struct whose field order is the output order,
 //! so the same inputs give byte-identical JSON. Each carries a `schema`
 //! field, `persys-plan/<document>/<version>`, and has a JSON Schema
-//! generated from the same struct ([`schemas`]) and committed under
+//! generated from the same struct ([`super::schema::schemas`]) and committed under
 //! `schemas/` (a test fails when a committed schema is stale). Everything
 //! that measures time sits under a `timing` key (or, in the evidence
 //! report, under `reproducibility`).
