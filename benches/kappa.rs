@@ -47,5 +47,54 @@ fn flow_large(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, flow_vs_hakimi, flow_large);
+/// The two-sided certificate beside kappa itself, in the same run: kappa,
+/// producing the lower certificate, checking it (the library's checker),
+/// and the certificate file's size per node.
+fn certificate(c: &mut Criterion) {
+    use persys_plan::kappa::certificate::{check_both, lower_certificate, CertificateFile};
+    let mut group = c.benchmark_group("certificate");
+    group.sample_size(10);
+    let mut cases = vec![(
+        "stack_100k_nodes".to_string(),
+        common::unrolled(&common::stack_yaml(20, 4, 5000))
+            .1
+            .graph()
+            .clone(),
+    )];
+    for spec in ["specs/av-stack.yaml", "specs/apollo-obstacles.yaml"] {
+        let s = persys_plan::spec::Spec::from_path(std::path::Path::new(spec)).unwrap();
+        let u = persys_plan::unroll::unroll(&s, &Default::default(), spec).unwrap();
+        cases.push((s.name().to_string(), u.graph().clone()));
+    }
+    for (name, g) in &cases {
+        let k = kappa(g).unwrap();
+        let lower = lower_certificate(g, k.kappa()).unwrap();
+        let file = CertificateFile::new(g, k.witness(), &lower);
+        let bytes = serde_json::to_vec(&file).unwrap().len();
+        eprintln!(
+            "{name}: {} nodes, {} edges, kappa {}, certificate {} bytes ({:.0} bytes per node, {} moves)",
+            g.node_count(),
+            g.edge_count(),
+            k.kappa(),
+            bytes,
+            bytes as f64 / g.node_count() as f64,
+            lower.move_count()
+        );
+        group.bench_function(BenchmarkId::new("kappa", name), |b| {
+            b.iter(|| kappa(black_box(g)).unwrap())
+        });
+        group.bench_function(BenchmarkId::new("lower_certificate", name), |b| {
+            b.iter(|| lower_certificate(black_box(g), k.kappa()).unwrap())
+        });
+        group.bench_function(BenchmarkId::new("check_both", name), |b| {
+            b.iter(|| check_both(black_box(g), k.witness(), &lower).unwrap())
+        });
+        group.bench_function(BenchmarkId::new("verify_file", name), |b| {
+            b.iter(|| black_box(&file).verify().unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, flow_vs_hakimi, flow_large, certificate);
 criterion_main!(benches);

@@ -539,3 +539,81 @@ fn closed_stdout_ends_quietly() {
         assert!(stderr.is_empty(), "{args:?}: {stderr}");
     }
 }
+
+/// A test forced with `--require` is recorded as required in JSON, in the
+/// text table, in the Pareto table and in the report.
+#[test]
+fn required_tests_are_recorded_everywhere() {
+    let spec = "specs/av-stack.yaml";
+    let forced = "camera_front-lidar";
+    let doc = json(&[
+        spec,
+        "--target-kappa",
+        "2",
+        "--require",
+        forced,
+        "--no-validate",
+        "--json",
+    ]);
+    let tests = doc["selected_tests"].as_array().unwrap();
+    let t = tests
+        .iter()
+        .find(|t| t["name"] == forced)
+        .expect("the forced test is selected");
+    assert_eq!(t["required"], true);
+    assert!(tests
+        .iter()
+        .filter(|t| t["name"] != forced)
+        .all(|t| t["required"] == false));
+    let out = bin()
+        .args([
+            spec,
+            "--target-kappa",
+            "2",
+            "--require",
+            forced,
+            "--no-validate",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text.lines().find(|l| l.contains(forced)).expect("listed");
+    assert!(line.contains("(required)"), "{line}");
+    let pareto = bin()
+        .args([spec, "--pareto", "--require", forced])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&pareto.stdout).contains(&format!("{forced} (required)")));
+    let dir = tempfile::tempdir().unwrap();
+    bin()
+        .args([
+            "report",
+            spec,
+            "--target-kappa",
+            "2",
+            "--require",
+            forced,
+            "--validate-trials",
+            "20",
+            "--out",
+        ])
+        .arg(dir.path())
+        .assert()
+        .success();
+    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(
+        md.lines().any(|l| l.contains(forced) && l.contains("yes")),
+        "report marks it"
+    );
+    let r: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap())
+            .unwrap();
+    let t = r["design"]["selected_tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["name"] == forced)
+        .cloned()
+        .unwrap();
+    assert_eq!(t["required"], true);
+}

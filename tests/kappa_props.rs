@@ -11,7 +11,7 @@ use crate::common::graph;
 
 /// Random digraphs with 1..=max_n nodes and a random density, so that both
 /// sparse (kappa 0-1) and dense (kappa up to 5) graphs appear.
-fn digraph(max_n: usize) -> impl Strategy<Value = DiagGraph> {
+pub fn digraph(max_n: usize) -> impl Strategy<Value = DiagGraph> {
     (1..=max_n, 0.0f64..1.0).prop_flat_map(|(n, p)| {
         proptest::collection::vec(proptest::bool::weighted(p.clamp(0.01, 0.99)), n * n).prop_map(
             move |bits| {

@@ -2,6 +2,7 @@
 
 mod common;
 
+mod certificate_props;
 mod cli;
 mod cli_help;
 mod determinism;

@@ -292,3 +292,82 @@ fn cbc_agrees_with_highs() {
         assert_eq!(costs(&h), costs(&c), "{path}");
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(60))]
+
+    /// The LP bound is one quantity: the same number from a fresh planner,
+    /// a warm one (holding cuts of a higher target), the Pareto sweep and
+    /// the budget answer; and never above the optimum.
+    #[test]
+    fn lp_bound_is_the_same_in_every_mode(yaml in random_spec(), target in 0usize..=2, budget in 0.0f64..25.0) {
+        let spec = Spec::from_yaml_str(&yaml, "random.yaml").unwrap();
+        let u = unroll(&spec, &Limits::default(), "random.yaml").unwrap();
+        let fresh = || Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
+        let single = fresh().plan(target).unwrap();
+        let mut warm = fresh();
+        warm.plan(target + 1).unwrap();
+        prop_assert_eq!(warm.plan(target).unwrap().lp_bound(), single.lp_bound());
+        let rows = fresh().pareto(&|_, _| {}).unwrap();
+        if let Some(row) = rows.get(target) {
+            prop_assert_eq!(row.lp_bound(), single.lp_bound());
+        }
+        for row in &rows {
+            if let (Some(lp), Some(cost)) = (row.lp_bound(), row.cost()) {
+                prop_assert!(lp <= cost + 1e-9, "LP bound {} above the optimum {}", lp, cost);
+            }
+        }
+        let answer = fresh().best_within_budget(budget, &|_, _| {}).unwrap();
+        if let Some(p) = answer.plan() {
+            prop_assert_eq!(p.lp_bound(), rows[p.target()].lp_bound());
+        }
+    }
+
+    /// A budget answer never costs more than the budget, also when planning
+    /// stops on its time limit; "largest" is proven by the next target; and
+    /// "over budget" only when the required tests alone cost more.
+    #[test]
+    fn budget_answers_never_exceed_the_budget(yaml in random_spec(), budget in 0.0f64..25.0, hurried in any::<bool>()) {
+        use persys_plan::plan::BudgetOutcome;
+        let spec = Spec::from_yaml_str(&yaml, "random.yaml").unwrap();
+        let u = unroll(&spec, &Limits::default(), "random.yaml").unwrap();
+        let settings = if hurried { PlanSettings::new().with_time_limit(1e-9) } else { PlanSettings::new() };
+        let mut planner = Planner::new(&spec, &u, &settings).unwrap();
+        let required: f64 = spec.tests().iter().filter(|t| t.required()).map(|t| t.cost()).sum();
+        match planner.best_within_budget(budget, &|_, _| {}).unwrap() {
+            BudgetOutcome::Largest(p) => {
+                prop_assert!(p.cost().unwrap() <= budget + 1e-9);
+                prop_assert_eq!(p.status(), PlanStatus::Optimal);
+                let next = Planner::new(&spec, &u, &PlanSettings::new()).unwrap().plan(p.target() + 1).unwrap();
+                prop_assert!(
+                    next.status() == PlanStatus::Unreachable || next.cost().unwrap() > budget,
+                    "target {} fits the budget too", p.target() + 1
+                );
+            }
+            BudgetOutcome::AtLeast { plan, unknown_from } => {
+                prop_assert!(plan.cost().unwrap() <= budget + 1e-9);
+                prop_assert!(unknown_from >= plan.target());
+                prop_assert!(hurried, "no time limit, yet no proof");
+            }
+            BudgetOutcome::OverBudget { required_cost } => {
+                prop_assert!((required_cost - required).abs() < 1e-9);
+                prop_assert!(required_cost > budget);
+            }
+        }
+    }
+}
+
+#[test]
+fn target_zero_is_the_required_tests_alone() {
+    let spec = Spec::from_path(std::path::Path::new("specs/av-stack.yaml")).unwrap();
+    let u = unroll(&spec, &Limits::default(), "x").unwrap();
+    let req = spec.test_by_name("camera_front-lidar").unwrap();
+    let out = Planner::new(&spec, &u, &PlanSettings::new().with_require([req]))
+        .unwrap()
+        .plan(0)
+        .unwrap();
+    assert_eq!(out.status(), PlanStatus::Optimal);
+    assert_eq!(out.selected(), [req]);
+    assert!(out.design().unwrap().is_required(req));
+    assert_eq!(out.cost(), Some(spec.test(req).cost()));
+}

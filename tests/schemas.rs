@@ -110,6 +110,7 @@ fn schemas_match_what_the_cli_prints() {
             "--json",
         ],
         vec!["gen", "complete", "--nodes", "4", "--json"],
+        vec!["verify", "examples/data/k5.cert.json", "--json"],
     ];
     let mut seen = std::collections::BTreeSet::new();
     let dir = tempfile::tempdir().unwrap();
@@ -137,6 +138,11 @@ fn schemas_match_what_the_cli_prints() {
     assert!(report.status.success());
     let text = std::fs::read_to_string(dir.path().join("report.json")).unwrap();
     docs.push(("report.json".into(), serde_json::from_str(&text).unwrap()));
+    let text = std::fs::read_to_string(dir.path().join("certificate.json")).unwrap();
+    docs.push((
+        "certificate.json".into(),
+        serde_json::from_str(&text).unwrap(),
+    ));
     for (args, v) in &docs {
         let id = v["schema"]
             .as_str()

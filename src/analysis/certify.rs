@@ -3,6 +3,9 @@
 use super::error::AnalysisError;
 use crate::error::InputError;
 use crate::graph::DiagGraph;
+use crate::kappa::certificate::{
+    check_both, lower_certificate, CertificateFile, CertificateSource, LowerCertificate,
+};
 use crate::kappa::{self, Kappa, KappaError};
 
 /// kappa by the flow engine, with its witness pair checked against the
@@ -34,4 +37,38 @@ pub fn check_certificate(g: &DiagGraph, k: &Kappa) -> Result<(), AnalysisError> 
         )));
     }
     Ok(())
+}
+
+/// kappa with both halves of its certificate: the witness pair (kappa is
+/// not higher) and one flow assignment per node (kappa is not lower), each
+/// checked by the library's checkers before it is returned.
+pub fn two_sided(g: &DiagGraph) -> Result<(Kappa, LowerCertificate), AnalysisError> {
+    let k = certified_kappa(g)?;
+    let lower = lower_for(g, &k)?;
+    Ok((k, lower))
+}
+
+/// The lower certificate of an already computed (and checked) kappa.
+pub fn lower_for(g: &DiagGraph, k: &Kappa) -> Result<LowerCertificate, AnalysisError> {
+    let lower = lower_certificate(g, k.kappa()).ok_or_else(|| {
+        AnalysisError::Internal(format!(
+            "no lower certificate for kappa >= {}; please report this with the input",
+            k.kappa()
+        ))
+    })?;
+    check_both(g, k.witness(), &lower)
+        .map_err(|e| AnalysisError::Internal(format!("the certificate does not verify: {e}")))?;
+    Ok(lower)
+}
+
+/// The certificate file of `g` (kappa `k`), with its provenance.
+pub fn certificate_file(
+    g: &DiagGraph,
+    k: &Kappa,
+    source: Option<CertificateSource>,
+) -> Result<CertificateFile, AnalysisError> {
+    let lower = lower_for(g, k)?;
+    let mut file = CertificateFile::new(g, k.witness(), &lower);
+    file.source = source;
+    Ok(file)
 }

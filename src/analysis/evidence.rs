@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use super::certify::{certified_kappa, check_certificate};
+use super::certify::{check_certificate, lower_for, two_sided};
 use super::error::{AnalysisError, Progress, ProgressFn};
 use super::load::Loaded;
 use super::planning::planner;
@@ -12,7 +12,9 @@ use super::validate::{validate_design, Validation, ValidationPolicy};
 use crate::error::InputError;
 use crate::graph::DiagGraph;
 use crate::identify::IdentifySettings;
+use crate::kappa::certificate::LowerCertificate;
 use crate::kappa::{Kappa, Method, Witness};
+use crate::plan::reference::cheapest_exhaustive;
 use crate::plan::{PlanOutcome, PlanSettings};
 use crate::simulate::{simulate, Adversary, SimSettings};
 use crate::spec::{Spec, TestId, Window};
@@ -29,7 +31,8 @@ pub struct EvidenceSettings {
     pub validation: ValidationPolicy,
 }
 
-/// The chosen design's graph and what separates its certificate pair.
+/// What the report shows about the chosen design (its plan is
+/// [`Evidence::plan`]).
 #[derive(Clone, Debug)]
 pub struct DesignEvidence {
     /// One flag per candidate test.
@@ -38,7 +41,21 @@ pub struct DesignEvidence {
     pub graph: DiagGraph,
     /// Candidate tests outside the design that would separate its pair.
     pub separating: Vec<TestId>,
+    /// The design's validation on synthetic syndromes.
+    pub validation: Validation,
+    /// Identification time against graph size.
+    pub identification_time: Vec<TimePoint>,
+    /// The lower half of the design's certificate (checked).
+    pub lower: LowerCertificate,
+    /// The exhaustive cross-check: the minimum cost over every subset of
+    /// the free candidate tests, when there are at most
+    /// [`EXHAUSTIVE_CROSS_CHECK_MAX_FREE`] of them.
+    pub exhaustive_cost: Option<f64>,
 }
+
+/// Most free candidate tests for which the report cross-checks the
+/// planner's optimum by trying every subset (2^12 kappa computations).
+pub const EXHAUSTIVE_CROSS_CHECK_MAX_FREE: usize = 12;
 
 /// Identification time at one window length.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,18 +75,17 @@ pub struct TimePoint {
 pub struct Evidence {
     /// kappa of the full candidate set, with its certificate.
     pub full: Kappa,
+    /// The lower half of the full candidate set's certificate (checked).
+    pub full_lower: LowerCertificate,
     /// The planning outcome for the target.
     pub plan: PlanOutcome,
-    /// The design's graph, when the target was reached.
+    /// The design's evidence: present exactly when the plan has a design
+    /// (every status but `unreachable`).
     pub design: Option<DesignEvidence>,
     /// The cheapest design for every reachable kappa.
     pub pareto: Vec<PlanOutcome>,
     /// kappa against window length (full candidates and the design).
     pub sweep: Vec<SweepPoint>,
-    /// The design's validation on synthetic syndromes.
-    pub validation: Option<Validation>,
-    /// Identification time against graph size.
-    pub identification_time: Vec<TimePoint>,
     /// Seconds per step (reproducibility section only).
     pub timings: Vec<(String, f64)>,
 }
@@ -96,6 +112,25 @@ fn separating(u: &UnrolledGraph, w: &Witness, skip: &[bool]) -> Vec<TestId> {
     tests.sort_unstable();
     tests.dedup();
     tests
+}
+
+/// The cheapest design by trying every subset of the free tests, when
+/// there are few enough.
+fn exhaustive(spec: &Spec, u: &UnrolledGraph, plan: &PlanSettings, target: usize) -> Option<f64> {
+    let t = spec.tests().len();
+    let mut required: Vec<bool> = spec.tests().iter().map(|x| x.required()).collect();
+    let mut excluded = vec![false; t];
+    for &r in plan.required_tests() {
+        required[r.index()] = true;
+    }
+    for &e in plan.excluded_tests() {
+        excluded[e.index()] = true;
+    }
+    let free = (0..t).filter(|&k| !required[k] && !excluded[k]).count();
+    if free > EXHAUSTIVE_CROSS_CHECK_MAX_FREE {
+        return None;
+    }
+    cheapest_exhaustive(spec, u, target, &required, &excluded).map(|(c, _)| c)
 }
 
 /// Window lengths the report sweeps: a few beyond the spec's own.
@@ -171,7 +206,7 @@ pub fn build_evidence(
 
     step("kappa of the full candidate set");
     let t = Instant::now();
-    let full = certified_kappa(u.graph())?;
+    let (full, full_lower) = two_sided(u.graph())?;
     timed("kappa_full_s", t);
 
     step("planning");
@@ -179,20 +214,7 @@ pub fn build_evidence(
     let mut planner = planner(loaded, &settings.plan)?;
     let plan = planner.plan(settings.target)?;
     timed("plan_s", t);
-    let design = match plan.design() {
-        Some(d) => {
-            let selection = d.selection(spec.tests().len());
-            let graph = u.design_graph(&selection);
-            check_certificate(&graph, d.kappa())?;
-            let separating = separating(u, d.kappa().witness(), &selection);
-            Some(DesignEvidence {
-                selection,
-                graph,
-                separating,
-            })
-        }
-        None => None,
-    };
+    let selection = plan.design().map(|d| d.selection(spec.tests().len()));
 
     step("Pareto curve");
     let t = Instant::now();
@@ -202,11 +224,10 @@ pub fn build_evidence(
     step("window sweep");
     let t = Instant::now();
     let mut sweep = Vec::new();
-    let mut identification_time = Vec::new();
     if spec.has_rated_modules() {
         let options = SweepOptions {
             method: Method::Flow,
-            design: design.as_ref().map(|d| d.selection.as_slice()),
+            design: selection.as_deref(),
             stop_above_nodes: Some(SWEEP_MAX_NODES),
         };
         sweep = window_sweep(
@@ -217,40 +238,48 @@ pub fn build_evidence(
             &options,
             progress,
         )?;
-        if let (Some(d), Some(pd)) = (plan.design(), &design) {
-            identification_time = identification_times(
+    }
+    timed("window_sweep_s", t);
+
+    let design = match (plan.design(), selection) {
+        (Some(d), Some(selection)) => {
+            let graph = u.design_graph(&selection);
+            check_certificate(&graph, d.kappa())?;
+            let separating = separating(u, d.kappa().witness(), &selection);
+            let identification_time = identification_times(
                 spec,
                 loaded,
-                &pd.selection,
+                &selection,
                 &sweep,
                 d.kappa().kappa().max(1),
                 settings.validation.seed,
             )?;
+            step("validation on synthetic syndromes");
+            let t = Instant::now();
+            let validation = validate_design(&graph, d.kappa(), settings.validation, progress)?;
+            timed("validation_s", t);
+            let lower = lower_for(&graph, d.kappa())?;
+            let exhaustive_cost = exhaustive(spec, u, &settings.plan, settings.target);
+            Some(DesignEvidence {
+                selection,
+                graph,
+                separating,
+                validation,
+                identification_time,
+                lower,
+                exhaustive_cost,
+            })
         }
-    }
-    timed("window_sweep_s", t);
-
-    step("validation on synthetic syndromes");
-    let t = Instant::now();
-    let validation = match (plan.design(), &design) {
-        (Some(d), Some(pd)) => Some(validate_design(
-            &pd.graph,
-            d.kappa(),
-            settings.validation,
-            progress,
-        )?),
         _ => None,
     };
-    timed("validation_s", t);
 
     Ok(Evidence {
         full,
+        full_lower,
         plan,
         design,
         pareto,
         sweep,
-        validation,
-        identification_time,
         timings,
     })
 }

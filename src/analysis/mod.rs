@@ -40,10 +40,14 @@ mod planning;
 mod runtime;
 mod sweep;
 mod validate;
+mod verify;
 
-pub use certify::{certified_kappa, check_certificate};
+pub use certify::{certificate_file, certified_kappa, check_certificate, lower_for, two_sided};
 pub use error::{no_progress, AnalysisError, Progress, ProgressFn};
-pub use evidence::{build_evidence, DesignEvidence, Evidence, EvidenceSettings, TimePoint};
+pub use evidence::{
+    build_evidence, DesignEvidence, Evidence, EvidenceSettings, TimePoint,
+    EXHAUSTIVE_CROSS_CHECK_MAX_FREE,
+};
 pub use load::{Loaded, Model, Source};
 pub use planning::planner;
 pub use runtime::{
@@ -52,3 +56,4 @@ pub use runtime::{
 };
 pub use sweep::{window_sweep, SweepOptions, SweepPoint, MAX_SWEEP};
 pub use validate::{validate_design, Validation, ValidationPolicy};
+pub use verify::{verify_certificate, Verdict};

@@ -22,7 +22,8 @@ Examples:
   persys-plan specs/av-stack.yaml --target-kappa 2 --require camera_front-lidar
   persys-plan check specs/apollo-obstacles.yaml
   persys-plan kappa specs/apollo-obstacles.yaml --sweep-steps 1..4
-  persys-plan kappa --graph examples/data/k5.txt --method hakimi";
+  persys-plan kappa --graph examples/data/k5.txt --method hakimi
+  persys-plan kappa specs/apollo-obstacles.yaml --certificate /tmp/pp-cert.json";
 
 /// Design-time diagnosability planner for perception systems.
 ///
@@ -64,6 +65,10 @@ pub(crate) struct PlanArgs {
     /// Skip the validation of the design on synthetic syndromes.
     #[arg(long)]
     pub no_validate: bool,
+    /// Write the design's two-sided certificate to FILE (needs
+    /// --target-kappa).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["pareto", "budget"])]
+    pub certificate: Option<PathBuf>,
     /// Also write the evidence report into DIR (needs --target-kappa).
     #[arg(long, value_name = "DIR", conflicts_with_all = ["pareto", "budget"])]
     pub report: Option<PathBuf>,
@@ -141,6 +146,12 @@ pub(crate) enum Command {
         after_help = "Examples:\n  persys-plan kappa specs/apollo-obstacles.yaml\n  persys-plan kappa specs/apollo-obstacles.yaml --sweep-steps 1..5\n  persys-plan kappa --graph examples/data/k5.txt --method hakimi --json\n  persys-plan kappa specs/d13-seven-units.yaml --show-syndrome"
     )]
     Kappa(KappaArgs),
+    /// Check a certificate file: both halves, and optionally that it is the
+    /// certificate of a given spec or edge list.
+    #[command(
+        after_help = "Examples:\n  persys-plan verify examples/data/k5.cert.json\n  persys-plan verify examples/data/k5.cert.json --graph examples/data/k5.txt\n\nExit 0 when valid, 1 with the first violation in words when not."
+    )]
+    Verify(VerifyArgs),
     /// Identify the faulty executions from a syndrome (test outcomes).
     #[command(
         after_help = "Examples:\n  persys-plan identify --graph examples/data/k5.txt --syndrome examples/data/k5.syn\n  persys-plan identify --graph examples/data/k5.txt --syndrome examples/data/k5.syn --json\n\nSyndrome file: one `TESTER TESTED OUTCOME` line per edge (0 = pass, 1 = fail)."
@@ -347,6 +358,26 @@ impl LimitArgs {
 }
 
 #[derive(Args, Debug)]
+pub(crate) struct VerifyArgs {
+    /// The certificate file.
+    #[arg(value_name = "CERT")]
+    pub certificate: PathBuf,
+    /// The spec the certificate claims to certify (its unrolled graph).
+    #[arg(value_name = "SPEC", conflicts_with = "graph")]
+    pub spec: Option<PathBuf>,
+    /// The edge list the certificate claims to certify.
+    #[arg(long, value_name = "FILE")]
+    pub graph: Option<PathBuf>,
+    #[command(flatten)]
+    pub window: WindowArgs,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
 pub(crate) struct CheckArgs {
     #[command(flatten)]
     pub input: InputArgs,
@@ -395,8 +426,12 @@ pub(crate) struct KappaArgs {
     #[arg(long)]
     pub show_syndrome: bool,
     /// kappa for each window length A..B (steps, inclusive; `N` = 1..N).
-    #[arg(long, value_name = "A..B", conflicts_with_all = ["steps", "window_s", "graph"])]
+    #[arg(long, value_name = "A..B", conflicts_with_all = ["steps", "window_s", "graph", "certificate"])]
     pub sweep_steps: Option<String>,
+    /// Write the two-sided certificate (kappa is not higher, and not
+    /// lower) to FILE, for `persys-plan verify` or an independent checker.
+    #[arg(long, value_name = "FILE")]
+    pub certificate: Option<PathBuf>,
     /// Print one JSON document instead of text.
     #[arg(long)]
     pub json: bool,

@@ -2,14 +2,18 @@
 
 use std::time::Instant;
 
-use persys_plan::analysis::{window_sweep, Model, SweepOptions};
+use persys_plan::analysis::{
+    verify_certificate, window_sweep, Loaded, Model, SweepOptions, Verdict,
+};
 use persys_plan::error::InputError;
 use persys_plan::kappa::{kappa_with, KappaError, Method};
 use persys_plan::report::{dot, json, text};
 use persys_plan::spec::Spec;
 
-use super::args::{CheckArgs, Format, KappaArgs, MethodArg, UnrollArgs};
-use super::common::{load, out, parse_range, print_json, Bar, CliError};
+use super::args::{CheckArgs, Format, KappaArgs, MethodArg, UnrollArgs, VerifyArgs};
+use super::common::{
+    load, load_spec, out, parse_range, print_json, write_certificate, Bar, CliError, EXIT_NEGATIVE,
+};
 
 pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
     let loaded = load(&a.input)?;
@@ -136,6 +140,9 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
             ));
         }
     }
+    if let Some(path) = &a.certificate {
+        write_certificate(&loaded, path, None)?;
+    }
     if a.json {
         print_json(&json::kappa_json(
             g,
@@ -147,4 +154,31 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
         out(&text::kappa_text(g, &r, a.show_syndrome))?;
     }
     Ok(0)
+}
+
+/// `persys-plan verify CERT [SPEC | --graph FILE]`.
+pub(crate) fn verify(a: &VerifyArgs) -> Result<u8, CliError> {
+    let origin = a.certificate.display().to_string();
+    let bytes =
+        std::fs::read(&a.certificate).map_err(|e| InputError::io(&origin, e.to_string()))?;
+    let against = match (&a.spec, &a.graph) {
+        (Some(spec), _) => Some(load_spec(spec, &a.window, a.limits.limits())?),
+        (None, Some(graph)) => Some(Loaded::edge_list_file(graph, a.limits.limits())?),
+        (None, None) => None,
+    };
+    let verdict = verify_certificate(&bytes, &origin, against.as_ref())?;
+    let doc = json::verify_json(
+        &origin,
+        against.as_ref().map(|l| l.source().origin()),
+        &verdict,
+    );
+    if a.json {
+        print_json(&doc)?;
+    } else {
+        out(&text::verify_text(&doc))?;
+    }
+    Ok(match verdict {
+        Verdict::Valid { .. } => 0,
+        Verdict::Invalid(_) => EXIT_NEGATIVE,
+    })
 }

@@ -6,8 +6,9 @@ use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use persys_plan::analysis::{AnalysisError, Loaded, Progress};
+use persys_plan::analysis::{certificate_file, certified_kappa, AnalysisError, Loaded, Progress};
 use persys_plan::error::InputError;
+use persys_plan::kappa::certificate::CertificateSource;
 use persys_plan::plan::PlanError;
 use persys_plan::spec::Window;
 
@@ -90,6 +91,16 @@ pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError>
         .map_err(|e| CliError::Internal(format!("cannot serialise JSON: {e}")))?;
     text.push('\n');
     out(&text)
+}
+
+/// Writes one JSON document to a file, compact (certificates of large
+/// windows stay small) and newline-terminated.
+pub(crate) fn write_json_file<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), CliError> {
+    let mut text = serde_json::to_string(value)
+        .map_err(|e| CliError::Internal(format!("cannot serialise JSON: {e}")))?;
+    text.push('\n');
+    std::fs::write(path, text)
+        .map_err(|e| CliError::Input(InputError::io(&path.display().to_string(), e.to_string())))
 }
 
 /// The window override the flags ask for, if any.
@@ -187,4 +198,31 @@ impl Bar {
     pub(crate) fn finish(&self) {
         self.0.finish_and_clear();
     }
+}
+
+/// Computes, checks and writes the two-sided certificate of a loaded
+/// input's graph (or of `design`, a design graph of it, with its tests).
+pub(crate) fn write_certificate(
+    loaded: &Loaded,
+    path: &std::path::Path,
+    design: Option<(
+        &persys_plan::graph::DiagGraph,
+        &persys_plan::kappa::Kappa,
+        Vec<String>,
+    )>,
+) -> Result<(), CliError> {
+    let source = CertificateSource {
+        origin: loaded.source().origin().to_string(),
+        sha256: loaded.source().sha256().to_string(),
+        design_tests: design.as_ref().map(|d| d.2.clone()),
+        tool: format!("persys-plan {}", env!("CARGO_PKG_VERSION")),
+    };
+    let file = match design {
+        Some((g, k, _)) => certificate_file(g, k, Some(source))?,
+        None => {
+            let k = certified_kappa(loaded.graph())?;
+            certificate_file(loaded.graph(), &k, Some(source))?
+        }
+    };
+    write_json_file(path, &file)
 }

@@ -43,6 +43,7 @@ pub fn run() -> ExitCode {
         Some(Command::Check(a)) => commands::check(&a),
         Some(Command::Unroll(a)) => commands::unroll(&a),
         Some(Command::Kappa(a)) => commands::kappa(&a),
+        Some(Command::Verify(a)) => commands::verify(&a),
         Some(Command::Identify(a)) => runtime::identify(&a),
         Some(Command::Simulate(a)) => runtime::simulate(&a),
         Some(Command::Gen { family, json }) => runtime::gen(&family, json),

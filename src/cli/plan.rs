@@ -5,20 +5,26 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    build_evidence, planner, validate_design, EvidenceSettings, Loaded, Validation,
+    build_evidence, planner, validate_design, Evidence, EvidenceSettings, Loaded, Validation,
     ValidationPolicy,
 };
 use persys_plan::error::InputError;
+use persys_plan::kappa::certificate::{CertificateFile, CertificateSource};
 use persys_plan::plan::{
     settings::InjectedFault, PlanOutcome, PlanSettings, PlanStatus, SolverChoice,
 };
-use persys_plan::report::evidence::{evidence_json, Provenance};
+use persys_plan::report::evidence::{
+    evidence_json, Provenance, DESIGN_CERTIFICATE_FILE, FULL_CERTIFICATE_FILE,
+};
 use persys_plan::report::write::{write_report, ReportError};
 use persys_plan::report::{dot, json, text};
 use persys_plan::spec::{Spec, TestId};
 
 use super::args::{FaultArg, PlanArgs, PlanOptions, ReportArgs, SolverArg};
-use super::common::{load_spec, out, print_json, Bar, CliError, EXIT_INTERNAL, EXIT_NEGATIVE};
+use super::common::{
+    load_spec, out, print_json, write_certificate, write_json_file, Bar, CliError, EXIT_INTERNAL,
+    EXIT_NEGATIVE,
+};
 
 /// Planner settings from the flags, test names resolved against the spec.
 fn plan_settings(o: &PlanOptions, spec: &Spec) -> Result<PlanSettings, CliError> {
@@ -142,6 +148,9 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         }
         None => (planner.plan(a.target_kappa.unwrap_or(0))?, None),
     };
+    if let Some(path) = &a.certificate {
+        design_certificate(&loaded, &outcome, path)?;
+    }
     let validation = match (a.no_validate, outcome.design(), loaded.spec_and_graph()) {
         (false, Some(d), Some((spec, u))) => {
             let design = u.design_graph(&d.selection(spec.tests().len()));
@@ -184,6 +193,54 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     }
     validation_bug(validation.as_ref(), o.seed)?;
     Ok(exit_code(&outcome))
+}
+
+/// Writes the certificate of a plan's design (its kappa, both halves).
+/// An unreachable target has no design: nothing is written and the
+/// output says why.
+fn design_certificate(loaded: &Loaded, o: &PlanOutcome, path: &Path) -> Result<bool, CliError> {
+    let (Some(d), Some((spec, u))) = (o.design(), loaded.spec_and_graph()) else {
+        eprintln!(
+            "note: no certificate written to {}: target kappa {} is unreachable, so there is no design",
+            path.display(),
+            o.target()
+        );
+        return Ok(false);
+    };
+    let g = u.design_graph(&d.selection(spec.tests().len()));
+    let tests = d
+        .selected()
+        .iter()
+        .map(|&t| spec.test(t).name().to_string())
+        .collect();
+    write_certificate(loaded, path, Some((&g, d.kappa(), tests)))?;
+    Ok(true)
+}
+
+/// The certificate files beside the report: the full candidate set's and
+/// the design's, from the checked certificates the evidence holds.
+fn report_certificates(loaded: &Loaded, ev: &Evidence) -> Vec<(&'static str, CertificateFile)> {
+    let source = |design_tests| CertificateSource {
+        origin: loaded.source().origin().to_string(),
+        sha256: loaded.source().sha256().to_string(),
+        design_tests,
+        tool: format!("persys-plan {}", env!("CARGO_PKG_VERSION")),
+    };
+    let mut out = Vec::new();
+    let mut full = CertificateFile::new(loaded.graph(), ev.full.witness(), &ev.full_lower);
+    full.source = Some(source(None));
+    out.push((FULL_CERTIFICATE_FILE, full));
+    if let (Some(d), Some(de), Some(spec)) = (ev.plan.design(), &ev.design, loaded.spec()) {
+        let tests = d
+            .selected()
+            .iter()
+            .map(|&t| spec.test(t).name().to_string())
+            .collect();
+        let mut file = CertificateFile::new(&de.graph, d.kappa().witness(), &de.lower);
+        file.source = Some(source(Some(tests)));
+        out.push((DESIGN_CERTIFICATE_FILE, file));
+    }
+    out
 }
 
 fn pareto(loaded: &Loaded, settings: &PlanSettings, o: &PlanOptions) -> Result<u8, CliError> {
@@ -255,12 +312,17 @@ fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8,
         ),
         None => dot::unrolled_dot(spec, u),
     };
-    let files = write_report(&doc, &graph_dot, dir).map_err(|e| match e {
+    let mut files = write_report(&doc, &graph_dot, dir).map_err(|e| match e {
         ReportError::Io { .. } => {
             CliError::Input(InputError::io(&dir.display().to_string(), e.to_string()))
         }
         other => CliError::Internal(other.to_string()),
     })?;
+    for (name, file) in report_certificates(&loaded, &ev) {
+        let path = dir.join(name);
+        write_json_file(&path, &file)?;
+        files.push(path);
+    }
     let solver = settings.plan.solver();
     if o.json {
         print_json(&json::plan_json(
@@ -268,11 +330,11 @@ fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8,
             u,
             &ev.plan,
             solver,
-            ev.validation.as_ref(),
+            ev.design.as_ref().map(|d| &d.validation),
         ))?;
     } else {
         let mut s = text::plan_text(spec, u, &ev.plan, solver);
-        if let Some(v) = &ev.validation {
+        if let Some(v) = ev.design.as_ref().map(|d| &d.validation) {
             s += &text::validation_text(v);
         }
         s += &format!("\nevidence report written to {}:\n", dir.display());
@@ -281,6 +343,6 @@ fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8,
         }
         out(&s)?;
     }
-    validation_bug(ev.validation.as_ref(), o.seed)?;
+    validation_bug(ev.design.as_ref().map(|d| &d.validation), o.seed)?;
     Ok(exit_code(&ev.plan))
 }

@@ -349,6 +349,71 @@ pub(crate) fn min_set(g: &DiagGraph, v: u32) -> (Vec<NodeId>, usize) {
     (reachable_set(&sc), r.pushed)
 }
 
+/// The flow assignment that certifies `kappa >= k` at node `v`
+/// (docs/theory.md §7), in compact form: the targets of `v`'s `2k + 2`
+/// units (`v` itself or its testers, each at most twice) and the moves
+/// `(u, w)` of the other nodes whose one unit goes to a tester `w` instead
+/// of to themselves. `None` when no such assignment exists, i.e. when
+/// `m_v <= k`. It is the flow after `2k + 1` augmenting paths from `L_v`,
+/// read before the scratch is reset.
+pub(crate) fn node_assignment(
+    g: &DiagGraph,
+    sc: &mut Scratch,
+    v: u32,
+    k: usize,
+) -> Option<(Vec<u32>, Vec<(u32, u32)>)> {
+    let n = g.node_count();
+    let need = 2 * k + 1;
+    let mut pushed = 0;
+    while pushed < need && augment(g, sc, v) {
+        pushed += 1;
+    }
+    if pushed < need {
+        sc.reset(n);
+        return None;
+    }
+    let crate::graph::Csr {
+        in_start, in_nbr, ..
+    } = g.csr();
+    let mut units: Vec<u32> = vec![v; usize::from(sc.flow[v as usize])];
+    let mut moves = Vec::new();
+    let mut changed: Vec<u32> = sc
+        .undo_flow
+        .iter()
+        .copied()
+        .filter(|&e| e as usize >= n)
+        .collect();
+    changed.sort_unstable();
+    changed.dedup();
+    for e in changed {
+        let f = sc.flow[e as usize];
+        if f == 0 {
+            continue;
+        }
+        let p = e - n as u32;
+        // The left copy owning in-list position p.
+        let s = (in_start.partition_point(|&x| x <= p) - 1) as u32;
+        let w = in_nbr[p as usize];
+        if s == v {
+            units.extend(std::iter::repeat_n(w, usize::from(f)));
+        } else {
+            moves.push((s, w));
+        }
+    }
+    sc.reset(n);
+    units.sort_unstable();
+    moves.sort_unstable();
+    Some((units, moves))
+}
+
+/// [`node_assignment`] for every node, in node order (in parallel above
+/// the threshold); `None` if some node has none.
+pub(crate) fn assignments(g: &DiagGraph, k: usize) -> Option<Vec<(Vec<u32>, Vec<(u32, u32)>)>> {
+    let n = g.node_count();
+    let found = filter_nodes(g, nodes(n), |sc, v| Some(node_assignment(g, sc, v, k)));
+    found.into_iter().collect()
+}
+
 /// The local quantity behind kappa at one node: `2 m_v`, twice the least
 /// `|S|/2 + |∂S|` over the sets `S` that contain `v`, with the smallest
 /// minimising set. kappa is `ceil(min_v m_v) - 1` (docs/theory.md §3).

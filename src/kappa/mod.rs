@@ -22,6 +22,7 @@
 
 pub mod bounds;
 pub mod brute;
+pub mod certificate;
 pub mod flow;
 pub mod hakimi;
 pub mod witness;

@@ -521,7 +521,13 @@ impl<'a> Planner<'a> {
         }
         timing.kappa_s += tk.elapsed().as_secs_f64();
         let cuts_before = self.rows.cuts_for(target);
-        let (ended, rounds) = self.row_generation(target, start, &mut timing)?;
+        let (ended, rounds) = if target == 0 {
+            // Every design is 0-diagnosable, so the required tests alone
+            // are optimal: no solver is needed (and none can fail).
+            (Ended::Proven(self.fixed.clone()), 0)
+        } else {
+            self.row_generation(target, start, &mut timing)?
+        };
         let tk = Instant::now();
         let chosen = match &ended {
             Ended::Proven(sel) | Ended::Unproven(sel) => {

@@ -106,6 +106,14 @@ impl PlanSettings {
         self
     }
 
+    /// Tests forced into every plan with [`PlanSettings::with_require`].
+    pub fn required_tests(&self) -> &[TestId] {
+        &self.require
+    }
+    /// Tests removed with [`PlanSettings::with_exclude`].
+    pub fn excluded_tests(&self) -> &[TestId] {
+        &self.exclude
+    }
     /// The MILP solver chosen.
     pub fn solver(&self) -> SolverChoice {
         self.solver

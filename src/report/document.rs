@@ -55,6 +55,10 @@ enum Block {
     P(String),
     T(Table),
     Plot(String),
+    /// Preformatted text (the embedded spec).
+    Code(String),
+    /// A bulleted list.
+    List(Vec<String>),
 }
 
 struct Section {
@@ -145,8 +149,62 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
     ];
     out.extend(pareto_section(j, &has));
     out.extend(validation_section(j, &has));
+    out.push(claims_section(j));
+    out.push(assumptions_section(j));
     out.push(reproducibility_section(j));
     out
+}
+
+fn longest_backtick_run(text: &str) -> usize {
+    let (mut best, mut run) = (0, 0);
+    for c in text.chars() {
+        run = if c == '`' { run + 1 } else { 0 };
+        best = best.max(run);
+    }
+    best
+}
+
+/// Each headline number with how it is established.
+fn claims_section(j: &EvidenceJson) -> Section {
+    let mut t = vec![vec![
+        "claim".to_string(),
+        "established by".into(),
+        "checks".into(),
+        "evidence file".into(),
+    ]];
+    for c in &j.claims {
+        t.push(vec![
+            c.claim.clone(),
+            c.established_by.clone(),
+            c.checks.join("; "),
+            c.evidence_file.clone().unwrap_or_default(),
+        ]);
+    }
+    Section {
+        title: "Claims and their checks".into(),
+        blocks: vec![
+            Block::P("Every number in the summary, with the argument that establishes it and the checks run on it. The certificate files beside this report can be checked without persys-plan: `python3 tools/check_certificate.py FILE` (a standard-library script in the persys-plan repository, sharing no code with the tool).".into()),
+            Block::T(Table(t)),
+        ],
+    }
+}
+
+/// Assumptions, limitations and the spec itself.
+fn assumptions_section(j: &EvidenceJson) -> Section {
+    Section {
+        title: "Assumptions, limitations and the spec".into(),
+        blocks: vec![
+            Block::P("Every claim above holds under these assumptions:".into()),
+            Block::List(j.assumptions.clone()),
+            Block::P("What the tool does not claim, and known failure modes:".into()),
+            Block::List(j.limitations.clone()),
+            Block::P(format!(
+                "The spec analysed (SHA-256 {}):",
+                j.reproducibility.spec_sha256
+            )),
+            Block::Code(j.spec_text.clone()),
+        ],
+    }
 }
 
 /// The system: modules and candidate tests.
@@ -189,6 +247,7 @@ fn system_section(j: &EvidenceJson) -> Section {
         "cost".into(),
         "instances".into(),
         "in design".into(),
+        "spec line".into(),
     ]];
     for x in &j.system.tests {
         t.push(vec![
@@ -203,6 +262,7 @@ fn system_section(j: &EvidenceJson) -> Section {
                 Some(_) => "yes".into(),
                 None => String::new(),
             },
+            x.line.to_string(),
         ]);
     }
     b.push(Block::T(Table(t)));
@@ -381,6 +441,9 @@ fn reproducibility_section(j: &EvidenceJson) -> Section {
     t.push(vec!["seed".into(), r.seed.to_string()]);
     t.push(vec!["MILP solver".into(), r.solver.clone()]);
     t.push(vec!["solver versions".into(), r.solver_versions.clone()]);
+    t.push(vec!["git commit".into(), r.git_commit.clone()]);
+    t.push(vec!["compiler".into(), r.rustc.clone()]);
+    t.push(vec!["platform".into(), r.platform.clone()]);
     for st in &r.timings {
         t.push(vec![st.step.clone(), format!("{:.3}", st.seconds)]);
     }
@@ -411,6 +474,17 @@ pub fn markdown(j: &EvidenceJson, charts: &[(String, String)]) -> String {
                 }
                 Block::T(t) => {
                     let _ = writeln!(s, "{}", t.md());
+                }
+                Block::Code(c) => {
+                    // A fence longer than any backtick run in the text.
+                    let fence = "`".repeat(longest_backtick_run(&c).max(2) + 1);
+                    let _ = writeln!(s, "{fence}yaml\n{}\n{fence}\n", c.trim_end());
+                }
+                Block::List(items) => {
+                    for i in items {
+                        let _ = writeln!(s, "- {i}");
+                    }
+                    s.push('\n');
                 }
                 Block::Plot(n) => {
                     let title = charts
@@ -448,6 +522,16 @@ pub fn html(j: &EvidenceJson, svgs: &[(String, String, String)]) -> String {
                     let _ = writeln!(s, "<p>{}</p>", esc(&p));
                 }
                 Block::T(t) => s.push_str(&t.html()),
+                Block::Code(c) => {
+                    let _ = writeln!(s, "<pre><code>{}</code></pre>", esc(&c));
+                }
+                Block::List(items) => {
+                    s.push_str("<ul>");
+                    for i in items {
+                        let _ = write!(s, "<li>{}</li>", esc(&i));
+                    }
+                    s.push_str("</ul>\n");
+                }
                 Block::Plot(n) => {
                     if let Some((_, title, svg)) = svgs.iter().find(|(c, _, _)| *c == n) {
                         let body = svg.find("<svg").map_or(svg.as_str(), |p| &svg[p..]);

@@ -132,6 +132,12 @@ pub struct Reproducibility {
     pub solver: String,
     /// Solver versions.
     pub solver_versions: String,
+    /// The git commit the tool was built from.
+    pub git_commit: String,
+    /// The compiler that built the tool.
+    pub rustc: String,
+    /// The platform (architecture and operating system).
+    pub platform: String,
     /// Seconds per step.
     pub timings: Vec<StepTime>,
     /// Identification time against graph size.
@@ -159,9 +165,50 @@ pub struct EvidenceJson {
     pub window_sweep: Vec<WindowPoint>,
     /// Synthetic-syndrome validation (the main job's policy).
     pub validation: Option<ValidationJson>,
+    /// Each headline number with how it is established.
+    pub claims: Vec<ClaimJson>,
+    /// What every claim assumes.
+    pub assumptions: Vec<String>,
+    /// What the tool does not claim, and known failure modes.
+    pub limitations: Vec<String>,
+    /// The spec as analysed (its bytes as text), for traceability.
+    pub spec_text: String,
     /// Reproducibility.
     pub reproducibility: Reproducibility,
 }
+
+/// One claim of the report and its evidence.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct ClaimJson {
+    /// What is claimed.
+    pub claim: String,
+    /// How it is established.
+    pub established_by: String,
+    /// The checks run on it, each with its verdict.
+    pub checks: Vec<String>,
+    /// A file beside the report a reviewer can check independently.
+    pub evidence_file: Option<String>,
+}
+
+/// The assumptions every claim rests on.
+pub const ASSUMPTIONS: &[&str] = &[
+    "PMC semantics: a fault-free tester reports the truth about the execution it tests; a faulty tester may report anything, including the truth.",
+    "Tests are complete: a test run by a fault-free tester detects every fault of the tested execution (a test that can miss a fault is not modelled).",
+    "A symmetric comparison fails whenever exactly one side is faulty and is reliable whenever either side is fault-free, so it counts as two one-way tests.",
+    "Fault granularity: each module execution is faulty or not on its own (intermittent faults); kappa counts faulty executions in the window.",
+    "Unrolling: a rated module runs at phase + k / rate for every k in the window [0, W); a test instance sits on each execution of the tested module and pairs with the tester's latest execution at or before it (or `lag` executions earlier), times compared with a tolerance of 1e-9 s.",
+    "Window edges: instances whose tester execution would fall before the window are dropped, so the first executions are tested less; kappa is computed for the window as unrolled.",
+    "Costs are the spec's numbers, added up; their unit is whatever the spec's authors chose (the tool only compares sums).",
+];
+
+/// What the tool does not claim, and known failure modes.
+pub const LIMITATIONS: &[&str] = &[
+    "kappa is a worst-case guarantee for at most kappa faulty executions in the window; beyond it the monitor may be ambiguous or, with adversarial faults, wrong (the validation's beyond-kappa rows measure this on synthetic syndromes, they do not bound it).",
+    "The model is only as good as the spec: a missing dependency between modules, a test that is not complete, or a rate that differs at run time invalidates the numbers. Mitigation: review the spec's test list against the architecture; the report embeds the spec text and its SHA-256.",
+    "Optimality is proven with respect to the MILP solver's answer: row generation stops only when the chosen design is checked K-diagnosable by the kappa engine, and the MILP optimum is a lower bound because every row is necessary; a solver bug could still make the claimed optimum too high (never an infeasible design). Mitigation: the exhaustive cross-check for small candidate sets, and the LP bound.",
+    "kappa rests on the flow engine, but is certified on both sides: the certificate files can be checked without persys-plan (tools/check_certificate.py), so kappa does not depend on trusting the engine.",
+    "Timings in the reproducibility block depend on the machine; every other number is reproducible from the spec, the command line and the seed.",
+];
 
 fn set_words(g: &DiagGraph, s: &[NodeId]) -> String {
     let v = names(g, s);
@@ -287,6 +334,7 @@ pub fn evidence_json(
             })
         })
         .collect();
+    let claims = claims(ev, &full);
     Some(EvidenceJson {
         schema: ids::REPORT,
         description: spec.description().map(|d| d.trim().to_string()),
@@ -295,7 +343,11 @@ pub fn evidence_json(
         design,
         pareto,
         window_sweep,
-        validation: ev.validation.as_ref().map(validation_json),
+        validation: ev.design.as_ref().map(|d| validation_json(&d.validation)),
+        claims,
+        assumptions: ASSUMPTIONS.iter().map(|s| s.to_string()).collect(),
+        limitations: LIMITATIONS.iter().map(|s| s.to_string()).collect(),
+        spec_text: String::from_utf8_lossy(loaded.source().bytes()).into_owned(),
         reproducibility: Reproducibility {
             tool_version: env!("CARGO_PKG_VERSION").to_string(),
             spec_sha256: loaded.source().sha256().to_string(),
@@ -304,6 +356,9 @@ pub fn evidence_json(
             seed: prov.seed,
             solver: prov.settings.solver_name().to_string(),
             solver_versions: SOLVER_VERSIONS.to_string(),
+            git_commit: env!("PERSYS_PLAN_GIT_COMMIT").to_string(),
+            rustc: env!("PERSYS_PLAN_RUSTC").to_string(),
+            platform: format!("{}-{}", std::env::consts::ARCH, std::env::consts::OS),
             timings: ev
                 .timings
                 .iter()
@@ -313,8 +368,9 @@ pub fn evidence_json(
                 })
                 .collect(),
             identification_time: ev
-                .identification_time
+                .design
                 .iter()
+                .flat_map(|d| &d.identification_time)
                 .map(|t| TimePoint {
                     steps: t.steps,
                     nodes: t.nodes,
@@ -324,4 +380,120 @@ pub fn evidence_json(
                 .collect(),
         },
     })
+}
+
+/// File names of the certificates written beside the report.
+pub const FULL_CERTIFICATE_FILE: &str = "certificate-full.json";
+/// The design's certificate file beside the report.
+pub const DESIGN_CERTIFICATE_FILE: &str = "certificate.json";
+
+fn claims(ev: &Evidence, full: &CertificateJson) -> Vec<ClaimJson> {
+    let two_sided = |k: usize, moves: usize| {
+        format!(
+            "a two-sided certificate: two fault sets of at most {} executions that no fault-free tester tells apart (kappa is not higher), and for every execution a flow assignment ({moves} moved units in all) showing kappa is not lower",
+            k + 1
+        )
+    };
+    let mut out = vec![ClaimJson {
+        claim: format!("With every candidate test, kappa = {}.", full.kappa),
+        established_by: two_sided(full.kappa, ev.full_lower.move_count()),
+        checks: vec![
+            "both halves checked by persys-plan's certificate checker: valid".into(),
+            format!(
+                "independent check: python3 tools/check_certificate.py {FULL_CERTIFICATE_FILE}"
+            ),
+        ],
+        evidence_file: Some(FULL_CERTIFICATE_FILE.into()),
+    }];
+    let o = &ev.plan;
+    match (o.design(), &ev.design) {
+        (Some(d), Some(de)) => {
+            out.push(ClaimJson {
+                claim: format!(
+                    "The chosen design ({} tests) has kappa = {} (target {}).",
+                    d.selected().len(),
+                    d.kappa().kappa(),
+                    o.target()
+                ),
+                established_by: two_sided(d.kappa().kappa(), de.lower.move_count()),
+                checks: vec![
+                    "both halves checked by persys-plan's certificate checker: valid".into(),
+                    format!("independent check: python3 tools/check_certificate.py {DESIGN_CERTIFICATE_FILE}"),
+                    match &de.validation.passed() {
+                        true => "every synthetic syndrome with at most kappa faults identified exactly".into(),
+                        false => "FAILED: a synthetic syndrome within kappa was misidentified".into(),
+                    },
+                ],
+                evidence_file: Some(DESIGN_CERTIFICATE_FILE.into()),
+            });
+            let mut checks = vec![format!(
+                "row generation: {} MILP round{}, {} cut{}; the design was recomputed K-diagnosable by the kappa engine",
+                o.rounds(),
+                if o.rounds() == 1 { "" } else { "s" },
+                o.cuts(),
+                if o.cuts() == 1 { "" } else { "s" }
+            )];
+            checks.push(match de.exhaustive_cost {
+                Some(c) if (c - d.cost()).abs() <= 1e-6 => format!(
+                    "exhaustive cross-check over every subset of the free candidate tests: minimum {} (agrees)",
+                    super::format::fmt_num(c)
+                ),
+                Some(c) => format!(
+                    "exhaustive cross-check over every subset of the free candidate tests: minimum {} (DISAGREES)",
+                    super::format::fmt_num(c)
+                ),
+                None => format!(
+                    "no exhaustive cross-check: more than {} free candidate tests",
+                    crate::analysis::EXHAUSTIVE_CROSS_CHECK_MAX_FREE
+                ),
+            });
+            let (claim, by) = match o.status() {
+                PlanStatus::Optimal => (
+                    format!(
+                        "No design reaching kappa {} costs less than {}.",
+                        o.target(),
+                        super::format::fmt_num(d.cost())
+                    ),
+                    "the MILP over the in-degree rows and the distinguishability cuts (HiGHS) is solved to optimality; every row is necessary for any K-diagnosable design, so its optimum is a lower bound, and the design attaining it is K-diagnosable".to_string(),
+                ),
+                status => (
+                    format!(
+                        "The design costs {}; whether a cheaper one exists is NOT established (status {}).",
+                        super::format::fmt_num(d.cost()),
+                        status.as_str()
+                    ),
+                    "planning stopped before an optimality proof".to_string(),
+                ),
+            };
+            out.push(ClaimJson {
+                claim,
+                established_by: by,
+                checks,
+                evidence_file: None,
+            });
+            if let Some(lp) = o.lp_bound() {
+                out.push(ClaimJson {
+                    claim: format!(
+                        "Every design reaching kappa {} costs at least {} (LP bound; gap to the design {}).",
+                        o.target(),
+                        super::format::fmt_num(lp),
+                        super::format::fmt_num(round6((d.cost() - lp).max(0.0)))
+                    ),
+                    established_by: "the LP relaxation of the in-degree rows (Clarabel), lowered by a relative 1e-7 and rounded down, so never above the true LP value".into(),
+                    checks: vec![format!(
+                        "LP bound <= design cost: {}",
+                        if lp <= d.cost() + 1e-9 { "holds" } else { "FAILS" }
+                    )],
+                    evidence_file: None,
+                });
+            }
+        }
+        _ => out.push(ClaimJson {
+            claim: format!("kappa {} cannot be reached with the candidate tests.", o.target()),
+            established_by: "the full candidate set's certificate: its kappa is below the target, and adding tests can only be done from the candidates".into(),
+            checks: vec![format!("see {FULL_CERTIFICATE_FILE}")],
+            evidence_file: Some(FULL_CERTIFICATE_FILE.into()),
+        }),
+    }
+    out
 }

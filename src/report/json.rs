@@ -15,7 +15,7 @@ use schemars::JsonSchema;
 use serde::Serialize;
 
 use super::format::{fmt_num, names, round6, round9};
-use crate::analysis::{IdentifyRun, SimulationRun, SweepPoint, Validation};
+use crate::analysis::{IdentifyRun, SimulationRun, SweepPoint, Validation, Verdict};
 use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::{KappaAnswer, Witness};
 use crate::plan::{BudgetOutcome, Design, PlanOutcome, PlanResult, PlanTiming, SolverChoice};
@@ -49,6 +49,10 @@ pub mod ids {
     pub const GRAPH: &str = "persys-plan/graph/1";
     /// `report.json` of the evidence report.
     pub const REPORT: &str = "persys-plan/report/2";
+    /// `verify`.
+    pub const VERIFY: &str = "persys-plan/verify/1";
+    /// A certificate file (`kappa --certificate`).
+    pub const CERTIFICATE: &str = "persys-plan/certificate/1";
 }
 
 // ---------------------------------------------------------------- check
@@ -85,6 +89,8 @@ pub struct TestJson {
     pub required: bool,
     /// PMC edges this test produces in the window.
     pub instances: usize,
+    /// The spec line that names the test.
+    pub line: usize,
 }
 
 impl TestJson {
@@ -168,6 +174,7 @@ pub fn system_json(spec: &Spec, u: &UnrolledGraph) -> SystemJson {
                     cost: t.cost(),
                     required: t.required(),
                     instances: edges.len(),
+                    line: t.line(),
                 }
             })
             .collect(),
@@ -942,5 +949,48 @@ pub fn pareto_json(
             total_s,
             per_target_s: rows.iter().map(|o| o.timing().total_s).collect(),
         },
+    }
+}
+
+/// The `verify --json` document.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct VerifyJson {
+    /// `persys-plan/verify/1`.
+    pub schema: &'static str,
+    /// The certificate file checked.
+    pub certificate: String,
+    /// The input it was compared with, if any.
+    pub against: Option<String>,
+    /// Both halves hold (and the graph is the input's).
+    pub valid: bool,
+    /// The certified kappa (when valid).
+    pub kappa: Option<usize>,
+    /// Nodes of the certified graph (when valid).
+    pub nodes: Option<usize>,
+    /// Edges of the certified graph (when valid).
+    pub edges: Option<usize>,
+    /// The first violation, in words (when invalid).
+    pub violation: Option<String>,
+}
+
+/// Builds the `verify` document.
+pub fn verify_json(certificate: &str, against: Option<&str>, v: &Verdict) -> VerifyJson {
+    let (valid, kappa, nodes, edges, violation) = match v {
+        Verdict::Valid {
+            kappa,
+            nodes,
+            edges,
+        } => (true, Some(*kappa), Some(*nodes), Some(*edges), None),
+        Verdict::Invalid(why) => (false, None, None, None, Some(why.clone())),
+    };
+    VerifyJson {
+        schema: ids::VERIFY,
+        certificate: certificate.to_string(),
+        against: against.map(str::to_string),
+        valid,
+        kappa,
+        nodes,
+        edges,
+        violation,
     }
 }

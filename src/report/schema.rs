@@ -36,5 +36,10 @@ pub fn schemas() -> Vec<(&'static str, serde_json::Value)> {
         (stem(ids::SIMULATE), one::<SimulateJson>(ids::SIMULATE)),
         (stem(ids::GRAPH), one::<GraphJson>(ids::GRAPH)),
         (stem(ids::REPORT), one::<EvidenceJson>(ids::REPORT)),
+        (stem(ids::VERIFY), one::<VerifyJson>(ids::VERIFY)),
+        (
+            stem(ids::CERTIFICATE),
+            one::<crate::kappa::certificate::CertificateFile>(ids::CERTIFICATE),
+        ),
     ]
 }

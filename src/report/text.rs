@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use super::format::{fmt_num, set_text, share};
-use super::json::{syndrome_bits, CheckJson, IdentifyJson, ParetoJson, SweepJson};
+use super::json::{syndrome_bits, CheckJson, IdentifyJson, ParetoJson, SweepJson, VerifyJson};
 use crate::analysis::{SimulationRun, Validation};
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::IdentStatus;
@@ -522,4 +522,22 @@ pub fn pareto_text(doc: &ParetoJson) -> String {
     );
     let _ = writeln!(s, "total {:.3} s", doc.timing.total_s);
     s
+}
+
+/// `verify`'s verdict in words.
+pub fn verify_text(doc: &VerifyJson) -> String {
+    let against = doc.against.as_ref().map_or(String::new(), |a| {
+        format!(", and its graph is exactly that of {a}")
+    });
+    match (&doc.violation, doc.kappa) {
+        (None, Some(k)) => format!(
+            "VALID: {} certifies kappa = {k} exactly ({} nodes, {} edges): the pair shows kappa < {}, and every node's assignment shows kappa >= {k}{against}\n",
+            doc.certificate,
+            doc.nodes.unwrap_or(0),
+            doc.edges.unwrap_or(0),
+            k + 1
+        ),
+        (Some(why), _) => format!("INVALID: {}: {why}\n", doc.certificate),
+        (None, None) => format!("INVALID: {}\n", doc.certificate),
+    }
 }

@@ -169,9 +169,18 @@ pub struct TestSpec {
     cost: f64,
     required: bool,
     kind: Option<TestKind>,
+    /// Line of the test's `name` in the spec file (1-based), for tracing
+    /// a report row back to the spec.
+    #[serde(skip)]
+    line: usize,
 }
 
 impl TestSpec {
+    /// The line of the spec file that names this test (1-based; 0 for a
+    /// spec not read from text).
+    pub fn line(&self) -> usize {
+        self.line
+    }
     /// The test's name.
     pub fn name(&self) -> &str {
         &self.name

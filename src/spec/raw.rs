@@ -450,6 +450,7 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
             cost,
             required: t.required.unwrap_or(false),
             kind,
+            line: t.name.referenced.line() as usize,
         });
     }
     if tests.len() > u16::MAX as usize {

@@ -1,0 +1,250 @@
+//! Two-sided certificates: they verify on random graphs and unrolled specs
+//! with the library's checker and with the independent Python checker;
+//! every tampering is rejected; a claim one above kappa has none.
+
+use persys_plan::graph::DiagGraph;
+use persys_plan::kappa::certificate::{
+    check_both, check_lower, lower_certificate, CertificateFile, LowerCertificate, NodeAssignment,
+};
+use persys_plan::kappa::kappa;
+use proptest::prelude::*;
+
+use crate::cli::bin;
+use crate::kappa_props::digraph;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn certificates_verify_and_claims_above_kappa_have_none(g in digraph(10)) {
+        let k = kappa(&g).unwrap();
+        let lower = lower_certificate(&g, k.kappa()).expect("a certificate for kappa itself");
+        prop_assert!(check_both(&g, k.witness(), &lower).is_ok());
+        prop_assert!(lower_certificate(&g, k.kappa() + 1).is_none(), "no certificate above kappa");
+        // A certificate for every smaller claim too (kappa >= j for j < kappa).
+        for j in 0..k.kappa() {
+            let c = lower_certificate(&g, j).unwrap();
+            prop_assert!(check_lower(&g, &c).is_ok());
+        }
+        // The file round-trips through JSON and verifies on its own.
+        let file = CertificateFile::new(&g, k.witness(), &lower);
+        let text = serde_json::to_string(&file).unwrap();
+        let back: CertificateFile = serde_json::from_str(&text).unwrap();
+        prop_assert!(back.verify().is_ok());
+    }
+
+    /// A hand-made claim one above kappa fails, however its units are
+    /// placed: two more units on v (or on a tester) overload some node or
+    /// leave the neighbourhood.
+    #[test]
+    fn a_hand_made_claim_one_higher_fails(g in digraph(9), pick in any::<u64>()) {
+        let k = kappa(&g).unwrap();
+        let lower = lower_certificate(&g, k.kappa()).unwrap();
+        let nodes: Vec<NodeAssignment> = lower
+            .nodes()
+            .iter()
+            .map(|a| {
+                let mut units = a.units().to_vec();
+                let testers = g.testers(a.node());
+                let extra = if testers.is_empty() {
+                    a.node()
+                } else {
+                    g.node(testers[(pick as usize) % testers.len()] as usize).unwrap()
+                };
+                units.push(extra);
+                units.push(a.node());
+                NodeAssignment::new(a.node(), units, a.moves().to_vec())
+            })
+            .collect();
+        let forged = LowerCertificate::new(k.kappa() + 1, nodes);
+        prop_assert!(check_lower(&g, &forged).is_err());
+    }
+
+    /// Every single-field change of one node's assignment that breaks the
+    /// rules is rejected.
+    #[test]
+    fn tampered_assignments_are_rejected(g in digraph(9), which in any::<u64>()) {
+        let k = kappa(&g).unwrap();
+        prop_assume!(k.kappa() >= 1);
+        let lower = lower_certificate(&g, k.kappa()).unwrap();
+        let n = g.node_count();
+        let i = (which as usize) % n;
+        let a = &lower.nodes()[i];
+        let v = a.node();
+        let with = |units: Vec<_>, moves: Vec<_>| {
+            let mut nodes = lower.nodes().to_vec();
+            nodes[i] = NodeAssignment::new(v, units, moves);
+            LowerCertificate::new(k.kappa(), nodes)
+        };
+        // One unit short.
+        let mut short = a.units().to_vec();
+        short.pop();
+        prop_assert!(check_lower(&g, &with(short, a.moves().to_vec())).is_err());
+        // A unit on a node that neither is v nor tests it.
+        if let Some(x) = g.node_ids().find(|&x| x != v && !g.has_edge(x, v)) {
+            let mut units = a.units().to_vec();
+            units[0] = x;
+            prop_assert!(check_lower(&g, &with(units, a.moves().to_vec())).is_err());
+        }
+        // Three units on v.
+        let mut heavy = a.units().to_vec();
+        heavy[..3].fill(v);
+        prop_assert!(check_lower(&g, &with(heavy, a.moves().to_vec())).is_err());
+        // A move to a non-tester.
+        if let Some(&(u, _)) = a.moves().first() {
+            if let Some(x) = g.node_ids().find(|&x| x != u && !g.has_edge(x, u)) {
+                let mut moves = a.moves().to_vec();
+                moves[0] = (u, x);
+                prop_assert!(check_lower(&g, &with(a.units().to_vec(), moves)).is_err());
+            }
+        }
+        // The assignments out of node order.
+        if n >= 2 {
+            let mut nodes = lower.nodes().to_vec();
+            nodes.swap(0, 1);
+            prop_assert!(check_lower(&g, &LowerCertificate::new(k.kappa(), nodes)).is_err());
+        }
+    }
+}
+
+fn python() -> Option<&'static str> {
+    ["python3", "python"].into_iter().find(|p| {
+        std::process::Command::new(p)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    })
+}
+
+/// Every bundled spec's certificate (full candidates and a design) passes
+/// `verify` and the independent checker; a tampered one fails both.
+#[test]
+fn bundled_certificates_pass_both_checkers() {
+    let dir = tempfile::tempdir().unwrap();
+    let checker = concat!(env!("CARGO_MANIFEST_DIR"), "/tools/check_certificate.py");
+    for spec in [
+        "specs/apollo-obstacles.yaml",
+        "specs/apollo-localization.yaml",
+        "specs/d13-seven-units.yaml",
+        "specs/av-stack.yaml",
+    ] {
+        let full = dir.path().join("full.json");
+        let design = dir.path().join("design.json");
+        bin()
+            .args(["kappa", spec, "--certificate"])
+            .arg(&full)
+            .assert()
+            .success();
+        let code = bin()
+            .args([
+                spec,
+                "--target-kappa",
+                "1",
+                "--no-validate",
+                "--certificate",
+            ])
+            .arg(&design)
+            .output()
+            .unwrap()
+            .status
+            .code();
+        assert!(matches!(code, Some(0) | Some(1)), "{spec}");
+        for cert in [&full, &design] {
+            if !cert.exists() {
+                continue;
+            }
+            bin().arg("verify").arg(cert).assert().success();
+            if let Some(py) = python() {
+                let out = std::process::Command::new(py)
+                    .arg(checker)
+                    .arg(cert)
+                    .output()
+                    .unwrap();
+                assert!(
+                    out.status.success(),
+                    "{spec}: {}",
+                    String::from_utf8_lossy(&out.stdout)
+                );
+                assert!(String::from_utf8_lossy(&out.stdout).starts_with("VALID"));
+            }
+        }
+        // The full certificate is the spec's; the design's is not.
+        bin().arg("verify").arg(&full).arg(spec).assert().success();
+        if design.exists() {
+            bin()
+                .arg("verify")
+                .arg(&design)
+                .arg(spec)
+                .assert()
+                .code(1)
+                .stdout(predicates::str::contains(
+                    "missing from the certificate's graph",
+                ));
+        }
+        // Tamper: drop the last unit of the first node.
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&full).unwrap()).unwrap();
+        v["lower"][0]["units"].as_array_mut().unwrap().pop();
+        let bad = dir.path().join("bad.json");
+        std::fs::write(&bad, serde_json::to_string(&v).unwrap()).unwrap();
+        bin()
+            .arg("verify")
+            .arg(&bad)
+            .assert()
+            .code(1)
+            .stdout(predicates::str::contains("INVALID"));
+        if let Some(py) = python() {
+            let out = std::process::Command::new(py)
+                .arg(checker)
+                .arg(&bad)
+                .output()
+                .unwrap();
+            assert_eq!(out.status.code(), Some(1), "{spec}");
+        }
+    }
+}
+
+/// The independent checker's own tests (tampered certificates) pass.
+#[test]
+fn independent_checker_tests_pass() {
+    let Some(py) = python() else {
+        eprintln!("python3 not found: the independent checker's tests are run by CI");
+        return;
+    };
+    let out = std::process::Command::new(py)
+        .args([
+            "-m",
+            "unittest",
+            "discover",
+            "-s",
+            "tools",
+            "-p",
+            "test_*.py",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A graph whose certificate is large enough to be interesting: sizes per
+/// node stay small (the augmenting paths are local).
+#[test]
+fn certificates_stay_compact_on_an_unrolled_window() {
+    let yaml = persys_plan::gen::stack_yaml(20, 3, 50);
+    let spec = persys_plan::spec::Spec::from_yaml_str(&yaml, "s.yaml").unwrap();
+    let u = persys_plan::unroll::unroll(&spec, &Default::default(), "s.yaml").unwrap();
+    let g: &DiagGraph = u.graph();
+    let k = kappa(g).unwrap();
+    let lower = lower_certificate(g, k.kappa()).unwrap();
+    assert!(check_both(g, k.witness(), &lower).is_ok());
+    let per_node = lower.move_count() as f64 / g.node_count() as f64;
+    assert!(
+        per_node < 4.0 * (k.kappa() as f64 + 1.0),
+        "{per_node} moves per node"
+    );
+}

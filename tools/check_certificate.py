@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""Independent checker for persys-plan certificate files.
+
+It shares no code with persys-plan and uses only the Python standard
+library, so a reviewer can read all of it. Given a certificate file, it
+checks that the graph it lists has diagnosability exactly K under the PMC
+model, using nothing but the definitions below (docs/theory.md sections 1,
+2 and 7):
+
+* Upper half (kappa <= K): two different fault sets F1, F2 of at most K + 1
+  nodes such that no edge goes from a node outside F1 | F2 into F1 ^ F2.
+  Then some syndrome is consistent with both, so not every K + 1 faults can
+  be identified.
+
+* Lower half (kappa >= K): for every node v, an assignment in which every
+  node u != v sends one unit to a node of N[u] = {u} | testers(u) (to u
+  itself unless a move (u, w) sends it to a tester w of u), v sends 2K + 2
+  units into N[v], and no node receives more than 2 units. Summing over any
+  set S containing v gives 2 |N[S]| >= |S| + 2K + 1, which is exactly the
+  condition for kappa >= K.
+
+Usage: check_certificate.py CERT.json
+Prints VALID or INVALID with the first violation; exit 0 when valid, 1 when
+invalid, 2 when the file cannot be read as JSON.
+"""
+
+import json
+import sys
+
+FORMAT = "persys-plan-certificate/1"
+
+
+class Invalid(Exception):
+    """The certificate does not prove what it claims."""
+
+
+def _names(value, what):
+    if not isinstance(value, list) or not all(isinstance(x, str) for x in value):
+        raise Invalid(f"{what} must be a list of node names")
+    return value
+
+
+def _pairs(value, what):
+    if not isinstance(value, list):
+        raise Invalid(f"{what} must be a list of [name, name] pairs")
+    out = []
+    for p in value:
+        if not (isinstance(p, list) and len(p) == 2 and all(isinstance(x, str) for x in p)):
+            raise Invalid(f"{what} must be a list of [name, name] pairs, found {p!r}")
+        out.append((p[0], p[1]))
+    return out
+
+
+def read_graph(cert):
+    """Returns (nodes, edges, testers) with testers[v] = set of u testing v."""
+    graph = cert.get("graph")
+    if not isinstance(graph, dict):
+        raise Invalid("missing `graph`")
+    nodes = _names(graph.get("nodes"), "graph.nodes")
+    if len(set(nodes)) != len(nodes):
+        raise Invalid("graph.nodes lists a node twice")
+    known = set(nodes)
+    edges = set()
+    for u, w in _pairs(graph.get("edges"), "graph.edges"):
+        if u not in known or w not in known:
+            raise Invalid(f"edge {u} -> {w} names a node not in graph.nodes")
+        if u == w:
+            raise Invalid(f"edge {u} -> {w} is a self-loop")
+        edges.add((u, w))
+    testers = {v: set() for v in nodes}
+    for u, w in edges:
+        testers[w].add(u)
+    return nodes, edges, testers
+
+
+def check_upper(k, cert, nodes, edges):
+    upper = cert.get("upper")
+    if not isinstance(upper, dict):
+        raise Invalid("missing `upper`")
+    f1 = _names(upper.get("f1"), "upper.f1")
+    f2 = _names(upper.get("f2"), "upper.f2")
+    known = set(nodes)
+    for x in f1 + f2:
+        if x not in known:
+            raise Invalid(f"upper pair names `{x}`, which is not a node")
+    a, b = set(f1), set(f2)
+    if len(a) != len(f1) or len(b) != len(f2):
+        raise Invalid("upper pair lists a node twice in one set")
+    if a == b:
+        raise Invalid("upper pair: F1 and F2 are the same set")
+    for name, s in (("F1", a), ("F2", b)):
+        if len(s) > k + 1:
+            raise Invalid(f"upper pair: {name} has {len(s)} nodes, more than kappa + 1 = {k + 1}")
+    union, diff = a | b, a ^ b
+    for u, w in sorted(edges):
+        if u not in union and w in diff:
+            raise Invalid(
+                f"upper pair is told apart: {u} is in neither set and tests {w}, which is in exactly one"
+            )
+
+
+def check_node(k, entry, known, edges, testers):
+    """Checks one node's assignment; returns the node's name."""
+    if not isinstance(entry, dict):
+        raise Invalid("each entry of `lower` must be an object")
+    v = entry.get("node")
+    if not isinstance(v, str) or v not in known:
+        raise Invalid(f"lower: unknown node {v!r}")
+    units = _names(entry.get("units"), f"lower[{v}].units")
+    moves = _pairs(entry.get("moves"), f"lower[{v}].moves")
+    if len(units) != 2 * k + 2:
+        raise Invalid(f"node {v}: {len(units)} units, expected 2K + 2 = {2 * k + 2}")
+    load = {}
+    for t in units:
+        if t != v and t not in testers[v]:
+            raise Invalid(f"node {v}: unit to {t}, which is neither {v} nor a tester of {v}")
+        load[t] = load.get(t, 0) + 1
+    moved = set()
+    for u, w in moves:
+        if u not in known or w not in known:
+            raise Invalid(f"node {v}: move {u} -> {w} names an unknown node")
+        if (w, u) not in edges:
+            raise Invalid(f"node {v}: move {u} -> {w}, but {w} does not test {u}")
+        if u == v or u in moved:
+            raise Invalid(f"node {v}: {u} moves more than one unit")
+        moved.add(u)
+        load[w] = load.get(w, 0) + 1
+    # Every other node keeps its own unit unless it moved.
+    for x in set(load) | moved:
+        total = load.get(x, 0) + (1 if x != v and x not in moved else 0)
+        if total > 2:
+            raise Invalid(f"node {v}: {x} receives {total} units, more than 2")
+    return v
+
+
+def check_lower(k, cert, nodes, edges, testers):
+    lower = cert.get("lower")
+    if not isinstance(lower, list):
+        raise Invalid("missing `lower`")
+    known = set(nodes)
+    seen = set()
+    for entry in lower:
+        v = check_node(k, entry, known, edges, testers)
+        if v in seen:
+            raise Invalid(f"lower: node {v} has two assignments")
+        seen.add(v)
+    missing = known - seen
+    if missing:
+        raise Invalid(f"lower: node {sorted(missing)[0]} has no assignment")
+
+
+def check(cert):
+    """Raises Invalid with the first violation; returns (K, nodes, edges)."""
+    if not isinstance(cert, dict):
+        raise Invalid("a certificate is a JSON object")
+    if cert.get("format") != FORMAT:
+        raise Invalid(f"format is {cert.get('format')!r}, not {FORMAT!r}")
+    k = cert.get("kappa")
+    if not isinstance(k, int) or isinstance(k, bool) or k < 0:
+        raise Invalid("kappa must be a non-negative integer")
+    nodes, edges, testers = read_graph(cert)
+    check_upper(k, cert, nodes, edges)
+    check_lower(k, cert, nodes, edges, testers)
+    return k, len(nodes), len(edges)
+
+
+def main(argv):
+    if len(argv) != 2:
+        print("usage: check_certificate.py CERT.json", file=sys.stderr)
+        return 2
+    try:
+        with open(argv[1], encoding="utf-8") as f:
+            cert = json.load(f)
+    except (OSError, ValueError) as e:
+        print(f"error: cannot read {argv[1]}: {e}", file=sys.stderr)
+        return 2
+    try:
+        k, n, m = check(cert)
+    except Invalid as e:
+        print(f"INVALID: {e}")
+        return 1
+    print(f"VALID: kappa = {k} exactly ({n} nodes, {m} edges)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,126 @@
+"""Tests of the independent certificate checker: the committed certificates
+are valid, and every kind of tampering is rejected.
+
+Run: python3 -m unittest discover -s tools -p 'test_*.py'
+"""
+
+import copy
+import json
+import os
+import unittest
+
+import check_certificate as cc
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def load(name):
+    with open(os.path.join(ROOT, "examples", "data", name), encoding="utf-8") as f:
+        return json.load(f)
+
+
+def testers(cert):
+    t = {v: set() for v in cert["graph"]["nodes"]}
+    for u, w in cert["graph"]["edges"]:
+        t[w].add(u)
+    return t
+
+
+class Valid(unittest.TestCase):
+    def test_committed_certificates_are_valid(self):
+        for name in ("k5.cert.json", "d7.cert.json"):
+            cert = load(name)
+            k, n, _ = cc.check(cert)
+            self.assertEqual(k, cert["kappa"], name)
+            self.assertEqual(n, len(cert["graph"]["nodes"]))
+
+
+class Tampered(unittest.TestCase):
+    def setUp(self):
+        self.cert = load("d7.cert.json")
+        cc.check(self.cert)
+        self.k = self.cert["kappa"]
+        self.assertGreaterEqual(self.k, 1)
+
+    def rejected(self, cert, fragment):
+        with self.assertRaises(cc.Invalid) as ctx:
+            cc.check(cert)
+        self.assertIn(fragment, str(ctx.exception))
+
+    def entry_with_tester_unit(self, cert):
+        for e in cert["lower"]:
+            for t in e["units"]:
+                if t != e["node"]:
+                    return e, t
+        self.fail("no unit on a tester")
+
+    def test_unit_moved_to_a_non_tester(self):
+        c = copy.deepcopy(self.cert)
+        e, t = self.entry_with_tester_unit(c)
+        v = e["node"]
+        outsider = next(x for x in c["graph"]["nodes"] if x != v and x not in testers(c)[v])
+        e["units"][e["units"].index(t)] = outsider
+        self.rejected(c, "neither")
+
+    def test_move_to_a_non_tester(self):
+        c = copy.deepcopy(self.cert)
+        e = next(e for e in c["lower"] if e["moves"])
+        u, _ = e["moves"][0]
+        outsider = next(x for x in c["graph"]["nodes"] if x != u and x not in testers(c)[u])
+        e["moves"][0] = [u, outsider]
+        self.rejected(c, "does not test")
+
+    def test_a_load_of_three(self):
+        c = copy.deepcopy(self.cert)
+        e = c["lower"][0]
+        e["units"][:3] = [e["node"]] * 3
+        self.rejected(c, "receives")
+
+    def test_one_unit_short(self):
+        c = copy.deepcopy(self.cert)
+        c["lower"][2]["units"].pop()
+        self.rejected(c, "units, expected")
+
+    def test_a_node_without_assignment(self):
+        c = copy.deepcopy(self.cert)
+        c["lower"].pop()
+        self.rejected(c, "has no assignment")
+
+    def test_a_pair_that_a_fault_free_tester_separates(self):
+        c = copy.deepcopy(self.cert)
+        v = c["graph"]["nodes"][0]
+        c["upper"] = {"f1": [v], "f2": []}
+        self.rejected(c, "told apart")
+
+    def test_a_pair_too_large(self):
+        c = copy.deepcopy(self.cert)
+        c["upper"]["f1"] = c["graph"]["nodes"][: self.k + 2]
+        self.rejected(c, "more than kappa + 1")
+
+    def test_a_graph_edge_removed(self):
+        c = copy.deepcopy(self.cert)
+        e, t = self.entry_with_tester_unit(c)
+        c["graph"]["edges"].remove([t, e["node"]])
+        with self.assertRaises(cc.Invalid):
+            cc.check(c)
+
+    def test_a_claim_one_higher(self):
+        c = copy.deepcopy(self.cert)
+        c["kappa"] = self.k + 1
+        with self.assertRaises(cc.Invalid):
+            cc.check(c)
+
+    def test_a_claim_one_lower(self):
+        c = copy.deepcopy(self.cert)
+        c["kappa"] = self.k - 1
+        with self.assertRaises(cc.Invalid):
+            cc.check(c)
+
+    def test_wrong_format(self):
+        c = copy.deepcopy(self.cert)
+        c["format"] = "persys-plan-certificate/0"
+        self.rejected(c, "format")
+
+
+if __name__ == "__main__":
+    unittest.main()
