@@ -349,6 +349,10 @@ pub(crate) fn min_set(g: &DiagGraph, v: u32) -> (Vec<NodeId>, usize) {
     (reachable_set(&sc), r.pushed)
 }
 
+/// One node's assignment by index: the targets of its units, and the
+/// moves `(u, w)`.
+pub(crate) type RawAssignment = (Vec<u32>, Vec<(u32, u32)>);
+
 /// The flow assignment that certifies `kappa >= k` at node `v`
 /// (docs/theory.md §7), in compact form: the targets of `v`'s `2k + 2`
 /// units (`v` itself or its testers, each at most twice) and the moves
@@ -361,7 +365,7 @@ pub(crate) fn node_assignment(
     sc: &mut Scratch,
     v: u32,
     k: usize,
-) -> Option<(Vec<u32>, Vec<(u32, u32)>)> {
+) -> Option<RawAssignment> {
     let n = g.node_count();
     let need = 2 * k + 1;
     let mut pushed = 0;
@@ -408,7 +412,7 @@ pub(crate) fn node_assignment(
 
 /// [`node_assignment`] for every node, in node order (in parallel above
 /// the threshold); `None` if some node has none.
-pub(crate) fn assignments(g: &DiagGraph, k: usize) -> Option<Vec<(Vec<u32>, Vec<(u32, u32)>)>> {
+pub(crate) fn assignments(g: &DiagGraph, k: usize) -> Option<Vec<RawAssignment>> {
     let n = g.node_count();
     let found = filter_nodes(g, nodes(n), |sc, v| Some(node_assignment(g, sc, v, k)));
     found.into_iter().collect()
