@@ -26,154 +26,181 @@ pub enum ReportError {
 
 /// The report's charts, by file stem.
 pub fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
-    let mut out = Vec::new();
-    if !j.window_sweep.is_empty() {
-        let mut series = vec![Series {
-            label: "every candidate test".into(),
+    [
+        window_chart(j),
+        pareto_chart(j),
+        rates_chart(j),
+        time_chart(j),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
+/// The chart of kappa against window length, if there is data for it.
+fn window_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
+    if j.window_sweep.is_empty() {
+        return None;
+    }
+    let mut series = vec![Series {
+        label: "every candidate test".into(),
+        points: j
+            .window_sweep
+            .iter()
+            .map(|p| (p.steps as f64, p.kappa_full as f64))
+            .collect(),
+        dashed: true,
+    }];
+    if j.window_sweep.iter().all(|p| p.kappa_design.is_some()) {
+        series.push(Series {
+            label: "chosen design".into(),
             points: j
                 .window_sweep
                 .iter()
-                .map(|p| (p.steps as f64, p.kappa_full as f64))
+                .map(|p| (p.steps as f64, p.kappa_design.unwrap_or(0) as f64))
                 .collect(),
-            dashed: true,
-        }];
-        if j.window_sweep.iter().all(|p| p.kappa_design.is_some()) {
-            series.push(Series {
-                label: "chosen design".into(),
-                points: j
-                    .window_sweep
-                    .iter()
-                    .map(|p| (p.steps as f64, p.kappa_design.unwrap_or(0) as f64))
-                    .collect(),
-                dashed: false,
-            });
-        }
-        let kmax = j
-            .window_sweep
-            .iter()
-            .map(|p| p.kappa_full)
-            .max()
-            .unwrap_or(1) as f64;
-        out.push((
-            "kappa_vs_window".into(),
-            Chart {
-                title: format!("{}: diagnosability against window length", j.system.name),
-                x_label: "window length (steps of the slowest module)".into(),
-                y_label: "kappa (faulty executions identifiable)".into(),
-                series,
-                integer_x: true,
-                integer_y: true,
-                y_range: Some((0.0, kmax + 1.0)),
-                legend: Legend::LowerRight,
-            },
-        ));
+            dashed: false,
+        });
     }
-    if !j.pareto.is_empty() {
-        out.push((
-            "pareto".into(),
-            Chart {
-                title: format!("{}: minimum test cost against target kappa", j.system.name),
-                x_label: "target kappa (faulty executions identifiable)".into(),
-                y_label: "cost of the test set (spec cost units)".into(),
-                series: vec![
-                    Series {
-                        label: "optimal design (MILP)".into(),
-                        points: j.pareto.iter().map(|p| (p.kappa as f64, p.cost)).collect(),
-                        dashed: false,
-                    },
-                    Series {
-                        label: "LP lower bound".into(),
-                        points: j
-                            .pareto
-                            .iter()
-                            .map(|p| (p.kappa as f64, p.lp_bound))
-                            .collect(),
-                        dashed: true,
-                    },
-                ],
-                integer_x: true,
-                integer_y: false,
-                y_range: None,
-                legend: Legend::UpperLeft,
-            },
-        ));
+    let kmax = j
+        .window_sweep
+        .iter()
+        .map(|p| p.kappa_full)
+        .max()
+        .unwrap_or(1) as f64;
+    Some((
+        "kappa_vs_window".into(),
+        Chart {
+            title: format!("{}: diagnosability against window length", j.system.name),
+            x_label: "window length (steps of the slowest module)".into(),
+            y_label: "kappa (faulty executions identifiable)".into(),
+            series,
+            integer_x: true,
+            integer_y: true,
+            y_range: Some((0.0, kmax + 1.0)),
+            legend: Legend::LowerRight,
+        },
+    ))
+}
+
+/// The chart of cost against kappa, if there is data for it.
+fn pareto_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
+    if j.pareto.is_empty() {
+        return None;
     }
-    if let Some(v) = &j.validation {
-        let pct = |rows: &[SimRowJson], f: fn(&SimRow) -> usize| -> Vec<(f64, f64)> {
-            rows.iter()
-                .map(|r| {
-                    (
-                        r.row.faults as f64,
-                        100.0 * f(&r.row) as f64 / r.row.trials.max(1) as f64,
-                    )
-                })
-                .collect()
-        };
-        out.push((
-            "identification_rates".into(),
-            Chart {
-                title: format!("{}: identification on synthetic syndromes", j.system.name),
-                x_label: "number of faulty executions".into(),
-                y_label: "share of syndromes (%)".into(),
-                series: vec![
-                    Series {
-                        label: "exact, random adversary (within kappa)".into(),
-                        points: pct(&v.within, |r| r.exact),
-                        dashed: false,
-                    },
-                    Series {
-                        label: "exact, worst-case adversary (beyond kappa)".into(),
-                        points: pct(&v.beyond, |r| r.exact),
-                        dashed: false,
-                    },
-                    Series {
-                        label: "flagged (ambiguous or exceeds bound), worst-case".into(),
-                        points: pct(&v.beyond, |r| r.ambiguous + r.exceeds_bound),
-                        dashed: true,
-                    },
-                    Series {
-                        label: "confidently wrong, worst-case".into(),
-                        points: pct(&v.beyond, |r| r.wrong),
-                        dashed: true,
-                    },
-                    Series {
-                        label: "detected, random adversary".into(),
-                        points: pct(&v.within, |r| r.detected),
-                        dashed: true,
-                    },
-                ],
-                integer_x: true,
-                integer_y: false,
-                y_range: Some((0.0, 105.0)),
-                legend: Legend::MiddleRight,
-            },
-        ));
-    }
-    let tp = &j.reproducibility.identification_time;
-    if !tp.is_empty() {
-        out.push((
-            "identification_time".into(),
-            Chart {
-                title: format!("{}: identification time against graph size", j.system.name),
-                x_label: "executions in the unrolled design graph (nodes)".into(),
-                y_label: "median time per identification (µs)".into(),
-                series: vec![Series {
-                    label: format!(
-                        "{} faulty execution{} per syndrome",
-                        tp[0].faults,
-                        if tp[0].faults == 1 { "" } else { "s" }
-                    ),
-                    points: tp.iter().map(|p| (p.nodes as f64, p.median_us)).collect(),
+    Some((
+        "pareto".into(),
+        Chart {
+            title: format!("{}: minimum test cost against target kappa", j.system.name),
+            x_label: "target kappa (faulty executions identifiable)".into(),
+            y_label: "cost of the test set (spec cost units)".into(),
+            series: vec![
+                Series {
+                    label: "optimal design (MILP)".into(),
+                    points: j.pareto.iter().map(|p| (p.kappa as f64, p.cost)).collect(),
                     dashed: false,
-                }],
-                integer_x: false,
-                integer_y: false,
-                y_range: None,
-                legend: Legend::LowerRight,
-            },
-        ));
+                },
+                Series {
+                    label: "LP lower bound".into(),
+                    points: j
+                        .pareto
+                        .iter()
+                        .map(|p| (p.kappa as f64, p.lp_bound))
+                        .collect(),
+                    dashed: true,
+                },
+            ],
+            integer_x: true,
+            integer_y: false,
+            y_range: None,
+            legend: Legend::UpperLeft,
+        },
+    ))
+}
+
+/// The chart of identification rates of the validation, if there is data for it.
+fn rates_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
+    let Some(v) = &j.validation else {
+        return None;
+    };
+    let pct = |rows: &[SimRowJson], f: fn(&SimRow) -> usize| -> Vec<(f64, f64)> {
+        rows.iter()
+            .map(|r| {
+                (
+                    r.row.faults as f64,
+                    100.0 * f(&r.row) as f64 / r.row.trials.max(1) as f64,
+                )
+            })
+            .collect()
+    };
+    Some((
+        "identification_rates".into(),
+        Chart {
+            title: format!("{}: identification on synthetic syndromes", j.system.name),
+            x_label: "number of faulty executions".into(),
+            y_label: "share of syndromes (%)".into(),
+            series: vec![
+                Series {
+                    label: "exact, random adversary (within kappa)".into(),
+                    points: pct(&v.within, |r| r.exact),
+                    dashed: false,
+                },
+                Series {
+                    label: "exact, worst-case adversary (beyond kappa)".into(),
+                    points: pct(&v.beyond, |r| r.exact),
+                    dashed: false,
+                },
+                Series {
+                    label: "flagged (ambiguous or exceeds bound), worst-case".into(),
+                    points: pct(&v.beyond, |r| r.ambiguous + r.exceeds_bound),
+                    dashed: true,
+                },
+                Series {
+                    label: "confidently wrong, worst-case".into(),
+                    points: pct(&v.beyond, |r| r.wrong),
+                    dashed: true,
+                },
+                Series {
+                    label: "detected, random adversary".into(),
+                    points: pct(&v.within, |r| r.detected),
+                    dashed: true,
+                },
+            ],
+            integer_x: true,
+            integer_y: false,
+            y_range: Some((0.0, 105.0)),
+            legend: Legend::MiddleRight,
+        },
+    ))
+}
+
+/// The chart of identification time against graph size, if there is data for it.
+fn time_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
+    let tp = &j.reproducibility.identification_time;
+    if tp.is_empty() {
+        return None;
     }
-    out
+    Some((
+        "identification_time".into(),
+        Chart {
+            title: format!("{}: identification time against graph size", j.system.name),
+            x_label: "executions in the unrolled design graph (nodes)".into(),
+            y_label: "median time per identification (µs)".into(),
+            series: vec![Series {
+                label: format!(
+                    "{} faulty execution{} per syndrome",
+                    tp[0].faults,
+                    if tp[0].faults == 1 { "" } else { "s" }
+                ),
+                points: tp.iter().map(|p| (p.nodes as f64, p.median_us)).collect(),
+                dashed: false,
+            }],
+            integer_x: false,
+            integer_y: false,
+            y_range: None,
+            legend: Legend::LowerRight,
+        },
+    ))
 }
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> ReportError {
