@@ -1,6 +1,10 @@
 //! The `persys-plan` binary. The command line lives here, outside the
 //! library, so the library's API and build never include clap or indicatif.
 
+#![forbid(unsafe_code)]
+// As in the library: no unwrap/expect outside tests; input errors are values.
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
+
 mod cli;
 
 fn main() -> std::process::ExitCode {

@@ -84,11 +84,8 @@ pub fn lower_certificate(g: &DiagGraph, k: usize) -> Option<LowerCertificate> {
         .enumerate()
         .map(|(v, (units, moves))| NodeAssignment {
             node: NodeId(v as u32),
-            units: units.into_iter().map(NodeId).collect(),
-            moves: moves
-                .into_iter()
-                .map(|(u, w)| (NodeId(u), NodeId(w)))
-                .collect(),
+            units,
+            moves,
         })
         .collect();
     Some(LowerCertificate { k, nodes })

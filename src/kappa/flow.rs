@@ -349,9 +349,9 @@ pub(crate) fn min_set(g: &DiagGraph, v: u32) -> (Vec<NodeId>, usize) {
     (reachable_set(&sc), r.pushed)
 }
 
-/// One node's assignment by index: the targets of its units, and the
-/// moves `(u, w)`.
-pub(crate) type RawAssignment = (Vec<u32>, Vec<(u32, u32)>);
+/// One node's assignment: the targets of its units, and the moves
+/// `(u, w)`.
+pub(crate) type RawAssignment = (Vec<NodeId>, Vec<(NodeId, NodeId)>);
 
 /// The flow assignment that certifies `kappa >= k` at node `v`
 /// (docs/theory.md §7), in compact form: the targets of `v`'s `2k + 2`
@@ -363,6 +363,7 @@ pub(crate) type RawAssignment = (Vec<u32>, Vec<(u32, u32)>);
 pub(crate) fn node_assignment(
     g: &DiagGraph,
     sc: &mut Scratch,
+    owner: &[u32],
     v: u32,
     k: usize,
 ) -> Option<RawAssignment> {
@@ -376,34 +377,26 @@ pub(crate) fn node_assignment(
         sc.reset(n);
         return None;
     }
-    let crate::graph::Csr {
-        in_start, in_nbr, ..
-    } = g.csr();
-    let mut units: Vec<u32> = vec![v; usize::from(sc.flow[v as usize])];
+    let in_nbr = g.csr().in_nbr;
+    let mut units: Vec<NodeId> = vec![NodeId(v); usize::from(sc.flow[v as usize])];
     let mut moves = Vec::new();
-    let mut changed: Vec<u32> = sc
-        .undo_flow
-        .iter()
-        .copied()
-        .filter(|&e| e as usize >= n)
-        .collect();
-    changed.sort_unstable();
-    changed.dedup();
-    for e in changed {
-        let f = sc.flow[e as usize];
-        if f == 0 {
+    // The undo log lists every changed tester entry, some several times;
+    // an entry is read once, when its flow is first seen positive.
+    for i in 0..sc.undo_flow.len() {
+        let e = sc.undo_flow[i] as usize;
+        if e < n || sc.flow[e] == 0 {
             continue;
         }
-        let p = e - n as u32;
-        // The left copy owning in-list position p.
-        let s = (in_start.partition_point(|&x| x <= p) - 1) as u32;
-        let w = in_nbr[p as usize];
+        let f = std::mem::replace(&mut sc.flow[e], 0);
+        let p = e - n;
+        let (s, w) = (owner[p], NodeId(in_nbr[p]));
         if s == v {
             units.extend(std::iter::repeat_n(w, usize::from(f)));
         } else {
-            moves.push((s, w));
+            moves.push((NodeId(s), w));
         }
     }
+    // Every changed entry is restored by the reset, zeroed ones included.
     sc.reset(n);
     units.sort_unstable();
     moves.sort_unstable();
@@ -414,7 +407,13 @@ pub(crate) fn node_assignment(
 /// the threshold); `None` if some node has none.
 pub(crate) fn assignments(g: &DiagGraph, k: usize) -> Option<Vec<RawAssignment>> {
     let n = g.node_count();
-    let found = filter_nodes(g, nodes(n), |sc, v| Some(node_assignment(g, sc, v, k)));
+    // owner[p]: the node whose in-list holds position p.
+    let in_start = g.csr().in_start;
+    let mut owner = vec![0u32; g.edge_count()];
+    for s in 0..n {
+        owner[in_start[s] as usize..in_start[s + 1] as usize].fill(s as u32);
+    }
+    let found = filter_nodes(g, nodes(n), |sc, v| Some(node_assignment(g, sc, &owner, v, k)));
     found.into_iter().collect()
 }
 
