@@ -51,7 +51,9 @@ fn flow_large(c: &mut Criterion) {
 /// producing the lower certificate, checking it (the library's checker),
 /// and the certificate file's size per node.
 fn certificate(c: &mut Criterion) {
-    use persys_plan::kappa::certificate::{check_both, lower_certificate, CertificateFile};
+    use persys_plan::kappa::certificate::{
+        check_both, kappa_with_certificate, lower_certificate, CertificateFile,
+    };
     let mut group = c.benchmark_group("certificate");
     group.sample_size(10);
     let mut cases = vec![(
@@ -82,6 +84,9 @@ fn certificate(c: &mut Criterion) {
         );
         group.bench_function(BenchmarkId::new("kappa", name), |b| {
             b.iter(|| kappa(black_box(g)).unwrap())
+        });
+        group.bench_function(BenchmarkId::new("kappa_with_certificate", name), |b| {
+            b.iter(|| kappa_with_certificate(black_box(g)).unwrap())
         });
         group.bench_function(BenchmarkId::new("lower_certificate", name), |b| {
             b.iter(|| lower_certificate(black_box(g), k.kappa()).unwrap())

@@ -26,6 +26,10 @@ proptest! {
             let c = lower_certificate(&g, j).unwrap();
             prop_assert!(check_lower(&g, &c).is_ok());
         }
+        // The one-sweep certificate agrees with kappa and verifies.
+        let (k2, lower2) = persys_plan::kappa::certificate::kappa_with_certificate(&g).unwrap();
+        prop_assert_eq!(&k2, &k);
+        prop_assert!(check_both(&g, k2.witness(), &lower2).is_ok());
         // The file round-trips through JSON and verifies on its own.
         let file = CertificateFile::new(&g, k.witness(), &lower);
         let text = serde_json::to_string(&file).unwrap();

@@ -179,5 +179,24 @@ fn kappa_is_identical_on_1_and_2_threads_above_the_parallel_threshold() {
         assert_eq!(a, b, "{} nodes: 1 vs 2 threads", g.node_count());
         let sets = |n| pool(n).install(|| persys_plan::kappa::violated_sets(g, a.kappa() + 1, 50));
         assert_eq!(sets(1), sets(2), "violated sets, {} nodes", g.node_count());
+        // The one-sweep certificate: the same on both pools, and valid.
+        use persys_plan::kappa::certificate::{
+            check_both, kappa_with_certificate, lower_certificate,
+        };
+        let (k1, l1) = one.install(|| kappa_with_certificate(g).unwrap());
+        let (k2, l2) = two.install(|| kappa_with_certificate(g).unwrap());
+        assert_eq!(
+            (&k1, &l1),
+            (&k2, &l2),
+            "certificate, {} nodes",
+            g.node_count()
+        );
+        assert_eq!(k1, a);
+        assert!(check_both(g, k1.witness(), &l1).is_ok());
+        assert_eq!(
+            Some(l1),
+            lower_certificate(g, a.kappa()),
+            "one sweep = two-step"
+        );
     }
 }

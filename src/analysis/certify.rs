@@ -4,7 +4,8 @@ use super::error::AnalysisError;
 use crate::error::InputError;
 use crate::graph::DiagGraph;
 use crate::kappa::certificate::{
-    check_both, lower_certificate, CertificateFile, CertificateSource, LowerCertificate,
+    check_both, kappa_with_certificate, lower_certificate, CertificateFile, CertificateSource,
+    LowerCertificate,
 };
 use crate::kappa::{self, Kappa, KappaError};
 
@@ -43,8 +44,16 @@ pub fn check_certificate(g: &DiagGraph, k: &Kappa) -> Result<(), AnalysisError> 
 /// not higher) and one flow assignment per node (kappa is not lower), each
 /// checked by the library's checkers before it is returned.
 pub fn two_sided(g: &DiagGraph) -> Result<(Kappa, LowerCertificate), AnalysisError> {
-    let k = certified_kappa(g)?;
-    let lower = lower_for(g, &k)?;
+    let (k, lower) = kappa_with_certificate(g).map_err(|e| match e {
+        KappaError::Empty => AnalysisError::Input(
+            InputError::whole("input", e.to_string())
+                .with_hint("a graph needs at least one node (one module execution)"),
+        ),
+        other => AnalysisError::Internal(other.to_string()),
+    })?;
+    check_certificate(g, &k)?;
+    check_both(g, k.witness(), &lower)
+        .map_err(|e| AnalysisError::Internal(format!("the certificate does not verify: {e}")))?;
     Ok((k, lower))
 }
 

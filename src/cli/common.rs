@@ -6,9 +6,9 @@ use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use persys_plan::analysis::{certificate_file, certified_kappa, AnalysisError, Loaded, Progress};
+use persys_plan::analysis::{certificate_file, two_sided, AnalysisError, Loaded, Progress};
 use persys_plan::error::InputError;
-use persys_plan::kappa::certificate::CertificateSource;
+use persys_plan::kappa::certificate::{CertificateFile, CertificateSource};
 use persys_plan::plan::PlanError;
 use persys_plan::spec::Window;
 
@@ -220,8 +220,11 @@ pub(crate) fn write_certificate(
     let file = match design {
         Some((g, k, _)) => certificate_file(g, k, Some(source))?,
         None => {
-            let k = certified_kappa(loaded.graph())?;
-            certificate_file(loaded.graph(), &k, Some(source))?
+            // One sweep gives kappa and both halves, each checked.
+            let (k, lower) = two_sided(loaded.graph())?;
+            let mut file = CertificateFile::new(loaded.graph(), k.witness(), &lower);
+            file.source = Some(source);
+            file
         }
     };
     write_json_file(path, &file)

@@ -91,6 +91,30 @@ pub fn lower_certificate(g: &DiagGraph, k: usize) -> Option<LowerCertificate> {
     Some(LowerCertificate { k, nodes })
 }
 
+/// kappa with both halves of its certificate, from one sweep of the flow
+/// engine (the flows it builds to compute kappa are the assignments, read
+/// before they are reset), so certifying costs far less than a second
+/// kappa. Errors only on the empty graph.
+pub fn kappa_with_certificate(
+    g: &DiagGraph,
+) -> Result<(super::Kappa, LowerCertificate), super::KappaError> {
+    let (k, all) = super::kappa_and_assignments(g)?;
+    let nodes = all
+        .into_iter()
+        .enumerate()
+        .map(|(v, (units, moves))| NodeAssignment {
+            node: NodeId(v as u32),
+            units,
+            moves,
+        })
+        .collect();
+    let lower = LowerCertificate {
+        k: k.kappa(),
+        nodes,
+    };
+    Ok((k, lower))
+}
+
 /// Why a certificate does not certify what it claims, in words.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum CertificateViolation {

@@ -324,10 +324,18 @@ pub(crate) fn sweep(g: &DiagGraph, upper: usize) -> Sweep {
             limiting: None,
         };
     }
+    let limiting = limiting_node(g, kappa);
+    Sweep { kappa, limiting }
+}
+
+/// The smallest node whose own minimum is at most `kappa` (in node order,
+/// so independent of scheduling).
+pub(crate) fn limiting_node(g: &DiagGraph, kappa: usize) -> Option<u32> {
+    let n = g.node_count();
     // p <= 2·kappa + 2  <=>  the node's own minimum is at most kappa.
     let limit = 2 * kappa + 3;
     let attains = |sc: &mut Scratch, v: u32| push_from(g, sc, v, limit).complete;
-    let limiting = if n < PARALLEL_MIN_NODES {
+    if n < PARALLEL_MIN_NODES {
         let mut sc = Scratch::new(g);
         (0..n as u32).find(|&v| attains(&mut sc, v))
     } else {
@@ -337,8 +345,7 @@ pub(crate) fn sweep(g: &DiagGraph, upper: usize) -> Sweep {
             .map_init(|| Scratch::new(g), |sc, v| attains(sc, v).then_some(v))
             .find_first(Option::is_some)
             .flatten()
-    };
-    Sweep { kappa, limiting }
+    }
 }
 
 /// The exact minimising set `S ∋ v` of `|N⁻[S]| - |S|/2` (smallest one),
@@ -377,6 +384,16 @@ pub(crate) fn node_assignment(
         sc.reset(n);
         return None;
     }
+    let a = extract(g, sc, owner, v);
+    sc.reset(n);
+    Some(a)
+}
+
+/// Reads the current flow of `v`'s search as an assignment (all the units
+/// pushed so far, plus `v`'s own). Zeroes the tester entries it reads; the
+/// caller resets the scratch afterwards.
+fn extract(g: &DiagGraph, sc: &mut Scratch, owner: &[u32], v: u32) -> RawAssignment {
+    let n = g.node_count();
     let in_nbr = g.csr().in_nbr;
     let mut units: Vec<NodeId> = vec![NodeId(v); usize::from(sc.flow[v as usize])];
     let mut moves = Vec::new();
@@ -396,24 +413,82 @@ pub(crate) fn node_assignment(
             moves.push((NodeId(s), w));
         }
     }
-    // Every changed entry is restored by the reset, zeroed ones included.
-    sc.reset(n);
     units.sort_unstable();
     moves.sort_unstable();
-    Some((units, moves))
+    (units, moves)
+}
+
+/// owner[p]: the node whose in-list holds position `p`.
+fn in_list_owners(g: &DiagGraph) -> Vec<u32> {
+    let in_start = g.csr().in_start;
+    let mut owner = vec![0u32; g.edge_count()];
+    for s in 0..g.node_count() {
+        owner[in_start[s] as usize..in_start[s + 1] as usize].fill(s as u32);
+    }
+    owner
+}
+
+/// kappa together with every node's assignment for it, in one sweep: the
+/// flow each node's search builds anyway is read before it is reset, so
+/// certifying costs the reading, not a second search. As in [`sweep`], a
+/// node pushes at most `2b + 1` units with `b` the best value so far, and
+/// `b` never falls below the final kappa `K`; nodes that pushed exactly
+/// `2K + 1` keep the flow read, the others (visited early) are searched
+/// again with that limit.
+pub(crate) fn sweep_with_assignments(g: &DiagGraph, upper: usize) -> (usize, Vec<RawAssignment>) {
+    let n = g.node_count();
+    let owner = in_list_owners(g);
+    let best = AtomicUsize::new(upper);
+    let visit = |sc: &mut Scratch, v: u32| {
+        let b = best.load(Ordering::Relaxed);
+        let limit = 2 * b + 1;
+        let mut pushed = 0;
+        while pushed < limit && augment(g, sc, v) {
+            pushed += 1;
+        }
+        if pushed < limit {
+            best.fetch_min(candidate(pushed), Ordering::Relaxed);
+        }
+        let a = extract(g, sc, &owner, v);
+        sc.reset(n);
+        Some((pushed, a))
+    };
+    let recorded = filter_nodes(g, nodes(n), visit);
+    let k = best.load(Ordering::Relaxed).min(upper);
+    // The canonical assignment of a node is its flow after exactly 2k + 1
+    // augmenting paths (each path search is deterministic). A node whose
+    // search ran further, because it was visited while the best value was
+    // still above k (which depends on scheduling), is searched again, so
+    // the certificate is the same on any number of threads.
+    let redo: Vec<u32> = recorded
+        .iter()
+        .enumerate()
+        .filter(|(_, (p, _))| *p != 2 * k + 1)
+        .map(|(v, _)| v as u32)
+        .collect();
+    let again = filter_nodes(g, redo.clone(), |sc, v| {
+        Some(node_assignment(g, sc, &owner, v, k))
+    });
+    let mut all: Vec<RawAssignment> = recorded.into_iter().map(|(_, a)| a).collect();
+    for (v, a) in redo.into_iter().zip(again) {
+        match a {
+            Some(a) => all[v as usize] = a,
+            // Cannot happen (every node has m_v > k); the flow read in the
+            // sweep, cut to 2k + 2 units, is still a valid assignment.
+            None => all[v as usize].0.truncate(2 * k + 2),
+        }
+    }
+    (k, all)
 }
 
 /// [`node_assignment`] for every node, in node order (in parallel above
 /// the threshold); `None` if some node has none.
 pub(crate) fn assignments(g: &DiagGraph, k: usize) -> Option<Vec<RawAssignment>> {
     let n = g.node_count();
-    // owner[p]: the node whose in-list holds position p.
-    let in_start = g.csr().in_start;
-    let mut owner = vec![0u32; g.edge_count()];
-    for s in 0..n {
-        owner[in_start[s] as usize..in_start[s + 1] as usize].fill(s as u32);
-    }
-    let found = filter_nodes(g, nodes(n), |sc, v| Some(node_assignment(g, sc, &owner, v, k)));
+    let owner = in_list_owners(g);
+    let found = filter_nodes(g, nodes(n), |sc, v| {
+        Some(node_assignment(g, sc, &owner, v, k))
+    });
     found.into_iter().collect()
 }
 

@@ -160,18 +160,41 @@ pub fn kappa(g: &DiagGraph) -> Result<Kappa, KappaError> {
     }
     let b = bounds(g);
     let sweep = flow::sweep(g, b.upper);
-    let set = match (sweep.limiting, bounds::upper_bound(g)) {
+    Ok(with_witness(g, b, sweep.kappa, sweep.limiting))
+}
+
+/// kappa from its value and limiting node, with the witness pair.
+fn with_witness(g: &DiagGraph, b: KappaBounds, kappa: usize, limiting: Option<u32>) -> Kappa {
+    let set = match (limiting, bounds::upper_bound(g)) {
         (Some(v), _) => flow::min_set(g, v).0,
         // kappa is the upper bound: a node of least in-degree, S = {v},
         // or S = V when floor((n-1)/2) is the smaller.
         (None, (_, Some(v))) => vec![v],
         (None, (_, None)) => g.node_ids().collect(),
     };
-    Ok(Kappa {
-        kappa: sweep.kappa,
+    Kappa {
+        kappa,
         bounds: b,
         witness: Witness::from_set(g, &set),
-    })
+    }
+}
+
+/// kappa with every node's assignment (the lower half of its certificate),
+/// from one sweep: see [`certificate::kappa_with_certificate`].
+pub(crate) fn kappa_and_assignments(
+    g: &DiagGraph,
+) -> Result<(Kappa, Vec<flow::RawAssignment>), KappaError> {
+    if g.node_count() == 0 {
+        return Err(KappaError::Empty);
+    }
+    let b = bounds(g);
+    let (k, all) = flow::sweep_with_assignments(g, b.upper);
+    let limiting = if k < b.upper {
+        flow::limiting_node(g, k)
+    } else {
+        None
+    };
+    Ok((with_witness(g, b, k, limiting), all))
 }
 
 /// kappa by the chosen method.
