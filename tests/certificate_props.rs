@@ -252,3 +252,25 @@ fn certificates_stay_compact_on_an_unrolled_window() {
         "{per_node} moves per node"
     );
 }
+
+/// Names that JSON must escape cannot be borrowed from the file; the
+/// owned reading takes over and the verdict is the same.
+#[test]
+fn escaped_names_verify_too() {
+    let names: Vec<String> = ["a\"q", "b\\s", "c/d", "é"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let edges = (0..4u32).flat_map(|u| (0..4u32).filter(move |&v| v != u).map(move |v| (u, v)));
+    let g = DiagGraph::from_edges(names, edges).unwrap();
+    let k = kappa(&g).unwrap();
+    let lower = lower_certificate(&g, k.kappa()).unwrap();
+    let text = serde_json::to_vec(&CertificateFile::new(&g, k.witness(), &lower)).unwrap();
+    let (back, kk) = CertificateFile::verify_json(&text).unwrap().unwrap();
+    assert_eq!((back.node_count(), kk), (4, k.kappa()));
+    // And a tampered one is still caught on that path.
+    let mut v: serde_json::Value = serde_json::from_slice(&text).unwrap();
+    v["lower"][1]["units"].as_array_mut().unwrap().pop();
+    let bad = serde_json::to_vec(&v).unwrap();
+    assert!(CertificateFile::verify_json(&bad).unwrap().is_err());
+}

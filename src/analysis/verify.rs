@@ -33,7 +33,7 @@ pub fn verify_certificate(
     origin: &str,
     against: Option<&Loaded>,
 ) -> Result<Verdict, InputError> {
-    let file: CertificateFile = serde_json::from_slice(bytes).map_err(|e| {
+    let checked = CertificateFile::verify_json(bytes).map_err(|e| {
         InputError::at(
             origin,
             e.line(),
@@ -42,8 +42,8 @@ pub fn verify_certificate(
         )
         .with_hint("write one with `persys-plan kappa SPEC --certificate FILE`")
     })?;
-    let g = match file.verify() {
-        Ok(g) => g,
+    let (g, kappa) = match checked {
+        Ok(x) => x,
         Err(v) => return Ok(Verdict::Invalid(v.to_string())),
     };
     if let Some(input) = against {
@@ -52,7 +52,7 @@ pub fn verify_certificate(
         }
     }
     Ok(Verdict::Valid {
-        kappa: file.kappa,
+        kappa,
         nodes: g.node_count(),
         edges: g.edge_count(),
     })

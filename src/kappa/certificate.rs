@@ -211,85 +211,114 @@ pub enum CertificateViolation {
 /// no node moving twice, no load above 2. Linear in the certificate.
 pub fn check_lower(g: &DiagGraph, cert: &LowerCertificate) -> Result<(), CertificateViolation> {
     let n = g.node_count();
-    let name = |v: NodeId| g.name(v).to_string();
     if cert.nodes.len() != n {
         return Err(CertificateViolation::NodeMismatch {
             expected: format!("{n} nodes"),
             found: format!("{} nodes", cert.nodes.len()),
         });
     }
-    let need = 2 * cert.k + 2;
-    // Loads are counted only on the nodes an assignment touches, then
-    // cleared, so the check stays linear in the certificate.
-    let mut load = vec![0usize; n];
-    let mut moved = vec![false; n];
-    for (i, a) in cert.nodes.iter().enumerate() {
-        let v = a.node;
-        if v.index() != i {
-            return Err(CertificateViolation::NodeMismatch {
-                expected: format!("node `{}`", name(NodeId(i as u32))),
-                found: format!(
-                    "node `{}`",
-                    if v.index() < n { name(v) } else { "?".into() }
-                ),
-            });
+    let check = |i: usize| check_node(g, cert.k, i, &cert.nodes[i]);
+    // Nodes are independent; the first violation in node order is the one
+    // reported, whatever the thread count.
+    if n < 4096 {
+        (0..n).try_for_each(check)
+    } else {
+        use rayon::prelude::*;
+        (0..n)
+            .into_par_iter()
+            .with_min_len(512)
+            .map(check)
+            .find_first(Result::is_err)
+            .unwrap_or(Ok(()))
+    }
+}
+
+/// One node's assignment; works on the few nodes it touches (sorted small
+/// lists, no per-graph arrays), so nodes can be checked in parallel.
+fn check_node(
+    g: &DiagGraph,
+    k: usize,
+    i: usize,
+    a: &NodeAssignment,
+) -> Result<(), CertificateViolation> {
+    let n = g.node_count();
+    let name = |v: NodeId| {
+        if v.index() < n {
+            g.name(v).to_string()
+        } else {
+            "?".into()
         }
-        if a.units.len() != need {
-            return Err(CertificateViolation::UnitCount {
+    };
+    let v = a.node;
+    if v.index() != i {
+        return Err(CertificateViolation::NodeMismatch {
+            expected: format!("node `{}`", name(NodeId(i as u32))),
+            found: format!("node `{}`", name(v)),
+        });
+    }
+    let need = 2 * k + 2;
+    if a.units.len() != need {
+        return Err(CertificateViolation::UnitCount {
+            node: name(v),
+            k,
+            expected: need,
+            found: a.units.len(),
+        });
+    }
+    for &t in &a.units {
+        if t.index() >= n || (t != v && !g.has_edge(t, v)) {
+            return Err(CertificateViolation::UnitNotInNeighbourhood {
                 node: name(v),
-                k: cert.k,
-                expected: need,
-                found: a.units.len(),
+                target: name(t),
             });
         }
-        let mut touched: Vec<NodeId> = Vec::with_capacity(need + 2 * a.moves.len());
-        for &t in &a.units {
-            if t.index() >= n || (t != v && !g.has_edge(t, v)) {
-                return Err(CertificateViolation::UnitNotInNeighbourhood {
-                    node: name(v),
-                    target: if t.index() < n { name(t) } else { "?".into() },
-                });
-            }
-            load[t.index()] += 1;
-            touched.push(t);
+    }
+    let mut moved: Vec<NodeId> = Vec::with_capacity(a.moves.len());
+    for &(u, w) in &a.moves {
+        if u.index() >= n || w.index() >= n || !g.has_edge(w, u) {
+            return Err(CertificateViolation::MoveNotToTester {
+                node: name(v),
+                from: name(u),
+                to: name(w),
+            });
         }
-        for &(u, w) in &a.moves {
-            if u.index() >= n || w.index() >= n || !g.has_edge(w, u) {
-                return Err(CertificateViolation::MoveNotToTester {
-                    node: name(v),
-                    from: if u.index() < n { name(u) } else { "?".into() },
-                    to: if w.index() < n { name(w) } else { "?".into() },
-                });
-            }
-            if u == v || moved[u.index()] {
-                return Err(CertificateViolation::MovedTwice {
-                    node: name(v),
-                    from: name(u),
-                });
-            }
-            moved[u.index()] = true;
-            load[w.index()] += 1;
-            touched.push(w);
-            touched.push(u);
+        if u == v {
+            return Err(CertificateViolation::MovedTwice {
+                node: name(v),
+                from: name(u),
+            });
         }
-        // Every other node keeps its unit on itself unless it moved.
-        let trivial = |x: NodeId| usize::from(x != v && !moved[x.index()]);
-        let mut result = Ok(());
-        for &x in &touched {
-            let total = load[x.index()] + trivial(x);
-            if total > 2 && result.is_ok() {
-                result = Err(CertificateViolation::Overloaded {
-                    node: name(v),
-                    target: name(x),
-                    load: total,
-                });
-            }
+        moved.push(u);
+    }
+    moved.sort_unstable();
+    if let Some(w) = moved.windows(2).find(|w| w[0] == w[1]) {
+        return Err(CertificateViolation::MovedTwice {
+            node: name(v),
+            from: name(w[0]),
+        });
+    }
+    // Loads on every node that receives something: its units and moves in,
+    // plus its own unit unless it is v or moved it away. Nodes receiving
+    // nothing keep at most their own unit.
+    let mut received: Vec<NodeId> = a.units.clone();
+    received.extend(a.moves.iter().map(|&(_, w)| w));
+    received.sort_unstable();
+    let mut j = 0;
+    while j < received.len() {
+        let x = received[j];
+        let mut count = 0;
+        while j < received.len() && received[j] == x {
+            count += 1;
+            j += 1;
         }
-        for &x in &touched {
-            load[x.index()] = 0;
-            moved[x.index()] = false;
+        let own = usize::from(x != v && moved.binary_search(&x).is_err());
+        if count + own > 2 {
+            return Err(CertificateViolation::Overloaded {
+                node: name(v),
+                target: name(x),
+                load: count + own,
+            });
         }
-        result?;
     }
     Ok(())
 }
@@ -302,27 +331,36 @@ pub fn check_upper(
     f1: &[NodeId],
     f2: &[NodeId],
 ) -> Result<(), CertificateViolation> {
-    let a: HashSet<NodeId> = f1.iter().copied().collect();
-    let b: HashSet<NodeId> = f2.iter().copied().collect();
-    if a == b {
+    let n = g.node_count();
+    let (mut in1, mut in2) = (vec![false; n], vec![false; n]);
+    for (mark, set) in [(&mut in1, f1), (&mut in2, f2)] {
+        for v in set {
+            if let Some(m) = mark.get_mut(v.index()) {
+                *m = true;
+            }
+        }
+    }
+    let distinct = |s: &[NodeId]| s.iter().collect::<HashSet<_>>().len();
+    if in1 == in2 {
         return Err(CertificateViolation::PairEqual);
     }
-    for (which, s) in [("f1", &a), ("f2", &b)] {
-        if s.len() > k + 1 {
+    for (which, s) in [("f1", f1), ("f2", f2)] {
+        let size = distinct(s);
+        if size > k + 1 {
             return Err(CertificateViolation::PairTooLarge {
                 which,
-                size: s.len(),
+                size,
                 max: k + 1,
             });
         }
     }
     for &(u, w) in g.edges() {
-        let (u, w) = (NodeId(u), NodeId(w));
-        let outside = !a.contains(&u) && !b.contains(&u);
-        if outside && (a.contains(&w) != b.contains(&w)) {
+        let (u, w) = (u as usize, w as usize);
+        let outside = !in1[u] && !in2[u];
+        if outside && in1[w] != in2[w] {
             return Err(CertificateViolation::PairSeparated {
-                tester: g.name(u).to_string(),
-                tested: g.name(w).to_string(),
+                tester: g.name(NodeId(u as u32)).to_string(),
+                tested: g.name(NodeId(w as u32)).to_string(),
             });
         }
     }
@@ -454,6 +492,97 @@ impl CertificateFile {
     /// Checks the file on its own: a well-formed graph, then both halves.
     /// Returns the certificate's graph.
     pub fn verify(&self) -> Result<DiagGraph, CertificateViolation> {
+        View::of(self).verify()
+    }
+
+    /// Reads and checks a certificate from JSON bytes. Names are borrowed
+    /// from the input where possible (a large window's file holds millions
+    /// of them). The outer error is a file that is not a certificate at
+    /// all; the inner one, a certificate that does not hold.
+    pub fn verify_json(
+        bytes: &[u8],
+    ) -> Result<Result<(DiagGraph, usize), CertificateViolation>, serde_json::Error> {
+        // One UTF-8 check for the whole file instead of one per name; names
+        // with JSON escapes cannot be borrowed, so those files are read
+        // owned.
+        if let Ok(text) = std::str::from_utf8(bytes) {
+            if let Ok(view) = serde_json::from_str::<View<'_>>(text) {
+                return Ok(view.verify().map(|g| (g, view.kappa)));
+            }
+        }
+        let owned: CertificateFile = serde_json::from_slice(bytes)?;
+        Ok(owned.verify().map(|g| (g, owned.kappa)))
+    }
+}
+
+/// A certificate with borrowed names: what [`CertificateFile::verify`]
+/// checks, read straight from the input or viewed from an owned file.
+#[derive(serde::Deserialize)]
+struct View<'a> {
+    format: &'a str,
+    #[serde(borrow)]
+    graph: ViewGraph<'a>,
+    kappa: usize,
+    #[serde(borrow)]
+    upper: ViewPair<'a>,
+    #[serde(borrow)]
+    lower: Vec<ViewNode<'a>>,
+}
+
+#[derive(serde::Deserialize)]
+struct ViewGraph<'a> {
+    #[serde(borrow)]
+    nodes: Vec<&'a str>,
+    #[serde(borrow)]
+    edges: Vec<[&'a str; 2]>,
+}
+
+#[derive(serde::Deserialize)]
+struct ViewPair<'a> {
+    #[serde(borrow)]
+    f1: Vec<&'a str>,
+    #[serde(borrow)]
+    f2: Vec<&'a str>,
+}
+
+#[derive(serde::Deserialize)]
+struct ViewNode<'a> {
+    node: &'a str,
+    #[serde(borrow)]
+    units: Vec<&'a str>,
+    #[serde(borrow)]
+    moves: Vec<[&'a str; 2]>,
+}
+
+impl<'a> View<'a> {
+    fn of(f: &'a CertificateFile) -> Self {
+        let strs = |v: &'a [String]| v.iter().map(String::as_str).collect();
+        let pairs =
+            |v: &'a [[String; 2]]| v.iter().map(|[a, b]| [a.as_str(), b.as_str()]).collect();
+        View {
+            format: &f.format,
+            graph: ViewGraph {
+                nodes: strs(&f.graph.nodes),
+                edges: pairs(&f.graph.edges),
+            },
+            kappa: f.kappa,
+            upper: ViewPair {
+                f1: strs(&f.upper.f1),
+                f2: strs(&f.upper.f2),
+            },
+            lower: f
+                .lower
+                .iter()
+                .map(|a| ViewNode {
+                    node: &a.node,
+                    units: strs(&a.units),
+                    moves: pairs(&a.moves),
+                })
+                .collect(),
+        }
+    }
+
+    fn verify(&self) -> Result<DiagGraph, CertificateViolation> {
         let bad = |what: String| CertificateViolation::Malformed(what);
         if self.format != CERTIFICATE_FORMAT {
             return Err(bad(format!(
@@ -461,9 +590,10 @@ impl CertificateFile {
                 self.format
             )));
         }
-        let mut index = std::collections::HashMap::with_capacity(self.graph.nodes.len());
-        for (i, name) in self.graph.nodes.iter().enumerate() {
-            if index.insert(name.as_str(), i as u32).is_some() {
+        let mut index: rustc_hash::FxHashMap<&str, u32> = rustc_hash::FxHashMap::default();
+        index.reserve(self.graph.nodes.len());
+        for (i, &name) in self.graph.nodes.iter().enumerate() {
+            if index.insert(name, i as u32).is_some() {
                 return Err(bad(format!("node `{name}` is listed twice")));
             }
         }
@@ -478,26 +608,36 @@ impl CertificateFile {
         for [u, w] in &self.graph.edges {
             edges.push((id(u, "an edge")?.0, id(w, "an edge")?.0));
         }
-        let g = DiagGraph::from_edges(self.graph.nodes.clone(), edges)
-            .map_err(|e| bad(e.to_string()))?;
-        let ids = |names: &[String], what: &str| -> Result<Vec<NodeId>, CertificateViolation> {
+        let names = self.graph.nodes.iter().map(|s| s.to_string()).collect();
+        let g = DiagGraph::from_edges(names, edges).map_err(|e| bad(e.to_string()))?;
+        let ids = |names: &[&str], what: &str| -> Result<Vec<NodeId>, CertificateViolation> {
             names.iter().map(|s| id(s, what)).collect()
         };
         let f1 = ids(&self.upper.f1, "the upper pair")?;
         let f2 = ids(&self.upper.f2, "the upper pair")?;
         check_upper(&g, self.kappa, &f1, &f2)?;
-        let mut nodes = Vec::with_capacity(self.lower.len());
-        for a in &self.lower {
+        // Names resolved in parallel; the first error in file order is the
+        // one reported.
+        let resolve = |a: &ViewNode<'_>| -> Result<NodeAssignment, CertificateViolation> {
             let mut moves = Vec::with_capacity(a.moves.len());
             for [u, w] in &a.moves {
                 moves.push((id(u, "a move")?, id(w, "a move")?));
             }
-            nodes.push(NodeAssignment {
-                node: id(&a.node, "the lower certificate")?,
+            Ok(NodeAssignment {
+                node: id(a.node, "the lower certificate")?,
                 units: ids(&a.units, "a unit")?,
                 moves,
-            });
-        }
+            })
+        };
+        let resolved: Vec<Result<NodeAssignment, CertificateViolation>> = {
+            use rayon::prelude::*;
+            self.lower
+                .par_iter()
+                .with_min_len(1024)
+                .map(resolve)
+                .collect()
+        };
+        let nodes = resolved.into_iter().collect::<Result<Vec<_>, _>>()?;
         check_lower(
             &g,
             &LowerCertificate {
