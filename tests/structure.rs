@@ -407,14 +407,16 @@ fn repository_stands_on_its_own() {
         }
     }
     files.push(root().join("README.md"));
-    let this = root().join("tests").join("structure.rs");
     for f in files {
-        if f == this {
-            continue;
-        }
         let bytes = std::fs::read(&f).unwrap();
         let text = String::from_utf8_lossy(&bytes);
-        for bad in ["../shared", "shared/design", "THEORY.md"] {
+        // Built at run time so this file does not itself name them.
+        let outside = [
+            format!("../{}", "shared"),
+            format!("{}/design", "shared"),
+            format!("{}.md", "THEORY"),
+        ];
+        for bad in &outside {
             assert!(
                 !text.contains(bad),
                 "{} refers to {bad}, outside the repository",
