@@ -9,18 +9,24 @@ use crate::kappa::certificate::{
 };
 use crate::kappa::{self, Kappa, KappaError};
 
-/// kappa by the flow engine, with its witness pair checked against the
-/// graph (different sets, at most kappa + 1 nodes each, a common syndrome).
-/// A witness that fails its check is reported as an internal error, never
-/// printed as a certificate.
-pub fn certified_kappa(g: &DiagGraph) -> Result<Kappa, AnalysisError> {
-    let k = kappa::kappa(g).map_err(|e| match e {
+/// The flow engine refuses only the empty graph (bad input); anything
+/// else would be a bug.
+fn kappa_error(e: KappaError) -> AnalysisError {
+    match e {
         KappaError::Empty => AnalysisError::Input(
             InputError::whole("input", e.to_string())
                 .with_hint("a graph needs at least one node (one module execution)"),
         ),
         other => AnalysisError::Internal(other.to_string()),
-    })?;
+    }
+}
+
+/// kappa by the flow engine, with its witness pair checked against the
+/// graph (different sets, at most kappa + 1 nodes each, a common syndrome).
+/// A witness that fails its check is reported as an internal error, never
+/// printed as a certificate.
+pub fn certified_kappa(g: &DiagGraph) -> Result<Kappa, AnalysisError> {
+    let k = kappa::kappa(g).map_err(kappa_error)?;
     check_certificate(g, &k)?;
     Ok(k)
 }
@@ -44,13 +50,7 @@ pub fn check_certificate(g: &DiagGraph, k: &Kappa) -> Result<(), AnalysisError> 
 /// not higher) and one flow assignment per node (kappa is not lower), each
 /// checked by the library's checkers before it is returned.
 pub fn two_sided(g: &DiagGraph) -> Result<(Kappa, LowerCertificate), AnalysisError> {
-    let (k, lower) = kappa_with_certificate(g).map_err(|e| match e {
-        KappaError::Empty => AnalysisError::Input(
-            InputError::whole("input", e.to_string())
-                .with_hint("a graph needs at least one node (one module execution)"),
-        ),
-        other => AnalysisError::Internal(other.to_string()),
-    })?;
+    let (k, lower) = kappa_with_certificate(g).map_err(kappa_error)?;
     check_certificate(g, &k)?;
     check_both(g, k.witness(), &lower)
         .map_err(|e| AnalysisError::Internal(format!("the certificate does not verify: {e}")))?;

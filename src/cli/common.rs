@@ -195,6 +195,15 @@ impl Bar {
         self.0.set_position(p.done);
     }
 
+    /// The planner's progress: `done` of `total` targets.
+    pub(crate) fn targets(&self, step: &str, done: usize, total: usize) {
+        self.report(Progress {
+            step,
+            done: done as u64,
+            total: total as u64,
+        });
+    }
+
     pub(crate) fn finish(&self) {
         self.0.finish_and_clear();
     }

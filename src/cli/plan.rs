@@ -127,13 +127,8 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     let bar = Bar::new(o.quiet || o.json);
     let (outcome, budget) = match a.budget {
         Some(b) => {
-            let answer = planner.best_within_budget(b, &|done, total| {
-                bar.report(persys_plan::analysis::Progress {
-                    step: "planning within budget",
-                    done: done as u64,
-                    total: total as u64,
-                })
-            });
+            let answer =
+                planner.best_within_budget(b, &|d, t| bar.targets("planning within budget", d, t));
             bar.finish();
             let answer = answer?;
             let Some(plan) = answer.plan().cloned() else {
@@ -247,13 +242,7 @@ fn pareto(loaded: &Loaded, settings: &PlanSettings, o: &PlanOptions) -> Result<u
     let start = Instant::now();
     let mut planner = planner(loaded, settings)?;
     let bar = Bar::new(o.quiet || o.json);
-    let rows = planner.pareto(&|done, total| {
-        bar.report(persys_plan::analysis::Progress {
-            step: "Pareto sweep",
-            done: done as u64,
-            total: total as u64,
-        })
-    });
+    let rows = planner.pareto(&|d, t| bar.targets("Pareto sweep", d, t));
     bar.finish();
     let rows = rows?;
     let spec = loaded

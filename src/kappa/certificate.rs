@@ -78,7 +78,11 @@ impl LowerCertificate {
 /// Builds the certificate that `kappa(g) >= k` from the flow engine, or
 /// `None` when `kappa(g) < k` (no certificate exists).
 pub fn lower_certificate(g: &DiagGraph, k: usize) -> Option<LowerCertificate> {
-    let all = assignments(g, k)?;
+    Some(from_raw(k, assignments(g, k)?))
+}
+
+/// A certificate from the flow engine's assignments, in node order.
+fn from_raw(k: usize, all: Vec<super::flow::RawAssignment>) -> LowerCertificate {
     let nodes = all
         .into_iter()
         .enumerate()
@@ -88,7 +92,7 @@ pub fn lower_certificate(g: &DiagGraph, k: usize) -> Option<LowerCertificate> {
             moves,
         })
         .collect();
-    Some(LowerCertificate { k, nodes })
+    LowerCertificate { k, nodes }
 }
 
 /// kappa with both halves of its certificate, from one sweep of the flow
@@ -99,19 +103,7 @@ pub fn kappa_with_certificate(
     g: &DiagGraph,
 ) -> Result<(super::Kappa, LowerCertificate), super::KappaError> {
     let (k, all) = super::kappa_and_assignments(g)?;
-    let nodes = all
-        .into_iter()
-        .enumerate()
-        .map(|(v, (units, moves))| NodeAssignment {
-            node: NodeId(v as u32),
-            units,
-            moves,
-        })
-        .collect();
-    let lower = LowerCertificate {
-        k: k.kappa(),
-        nodes,
-    };
+    let lower = from_raw(k.kappa(), all);
     Ok((k, lower))
 }
 
