@@ -1,23 +1,24 @@
 //! Synthetic-syndrome validation: random fault sets, adversarial faulty
 //! testers, identification, and the rates a reviewer needs.
 //!
-//! For each fault count `f` in the range and each trial, a fault set of
-//! size `f` is drawn, a syndrome is produced (fault-free testers truthful,
-//! faulty testers by the adversary model), and the identifier is run with
-//! bound `T`. Every trial has its own random stream derived from the seed,
-//! the fault count and the trial index, so results do not depend on the
-//! number of threads.
+//! For each fault count `f` in the range, fault sets of size `f` are drawn
+//! at random (or, with [`SimSettings::exhaustive`], every one of them is
+//! taken in turn), a syndrome is produced (fault-free testers truthful,
+//! faulty testers by the adversary model, each outcome dropped with
+//! probability [`SimSettings::missing`]), and the sound identifier is run
+//! with bound `T`. Every trial has its own random stream derived from the
+//! seed, the fault count and the trial index, so results do not depend on
+//! the number of threads.
 //!
 //! Adversaries: `random` (faulty testers report random bits), `pass`
-//! (always pass), `fail` (always fail), and `worst`: the faulty testers
-//! report what would be true if another fault set `F'` (no larger) were the
-//! faulty one, whenever such an indistinguishable partner exists (docs/theory.md
-//! section 2). Partners are searched among small exchanges (see
-//! [`find_partner`]); for `f = kappa + 1` the first trial uses the kappa
-//! certificate pair itself. When no partner is found the adversary lies at
-//! random. With at
-//! most kappa faults no partner exists, so a wrong identification there is
-//! a bug.
+//! (always pass), `fail` (always fail), and `worst`, the exact worst case
+//! (docs/theory.md §9): for each fault set `F` it decides exactly whether
+//! some `F' != F` with `|F'| <= T` is told apart from `F` by no test that
+//! ran; if so the faulty testers report what would be true under `F'`,
+//! otherwise no lie can confuse a sound identifier and they lie at random.
+//!
+//! Because the identifier is sound, a trial whose true fault count is at
+//! most `T` is never identified wrongly, whatever the adversary.
 
 use std::time::Instant;
 
@@ -28,10 +29,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::graph::{DiagGraph, NodeId};
+use crate::identify::search::Searcher;
 use crate::identify::{
-    identify, syndrome_of, IdentStatus, IdentifyError, IdentifySettings, Syndrome,
+    identify, syndrome_of, IdentStatus, IdentifySettings, SearchLimit, Syndrome,
 };
-use crate::kappa::Witness;
 
 /// How faulty testers report.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
@@ -43,7 +44,8 @@ pub enum Adversary {
     Pass,
     /// Always "fail".
     Fail,
-    /// Mimic an indistinguishable fault set when one exists.
+    /// The exact worst case: mimic an indistinguishable fault set within
+    /// the bound whenever one exists.
     Worst,
 }
 
@@ -66,7 +68,7 @@ pub struct SimSettings {
     pub min_faults: usize,
     /// Largest fault count.
     pub max_faults: usize,
-    /// Trials per fault count.
+    /// Trials per fault count (ignored when `exhaustive`).
     pub trials: usize,
     /// Seed of every random choice.
     pub seed: u64,
@@ -74,8 +76,35 @@ pub struct SimSettings {
     pub adversary: Adversary,
     /// Identification bound `T`.
     pub bound: usize,
-    /// Identification caps.
+    /// Identification caps (also the cap of the worst-case partner search).
     pub identify: IdentifySettings,
+    /// Probability that an outcome is missing (the test did not run).
+    pub missing: f64,
+    /// Every fault set of each size instead of `trials` random ones.
+    pub exhaustive: bool,
+}
+
+impl SimSettings {
+    /// Settings with no missing outcomes and sampled fault sets.
+    pub fn sampled(
+        faults: (usize, usize),
+        trials: usize,
+        seed: u64,
+        adversary: Adversary,
+        bound: usize,
+    ) -> Self {
+        SimSettings {
+            min_faults: faults.0,
+            max_faults: faults.1,
+            trials,
+            seed,
+            adversary,
+            bound,
+            identify: IdentifySettings::default(),
+            missing: 0.0,
+            exhaustive: false,
+        }
+    }
 }
 
 /// Results for one fault count.
@@ -83,7 +112,7 @@ pub struct SimSettings {
 pub struct SimRow {
     /// Number of faulty executions.
     pub faults: usize,
-    /// Trials run.
+    /// Trials run (every fault set of this size when exhaustive).
     pub trials: usize,
     /// Trials where some test failed.
     pub detected: usize,
@@ -91,12 +120,18 @@ pub struct SimRow {
     pub exact: usize,
     /// Trials reported ambiguous.
     pub ambiguous: usize,
-    /// Trials identified as a wrong set.
+    /// Trials identified as a wrong set (impossible while `faults <= bound`).
     pub wrong: usize,
     /// Trials with no consistent set within the bound.
     pub exceeds_bound: usize,
-    /// Trials where the `worst` adversary found an indistinguishable partner.
-    pub adversarial: usize,
+    /// Trials where a search cap was reached (identification or partner
+    /// search): no conclusion.
+    pub search_limit: usize,
+    /// Trials where the `worst` adversary found an indistinguishable
+    /// partner `F'` within the bound (0 for the other adversaries).
+    pub partner_found: usize,
+    /// Outcomes dropped as missing, over all trials.
+    pub missing_outcomes: u64,
 }
 
 /// Identification time statistics for one fault count, in microseconds.
@@ -129,78 +164,83 @@ fn trial_seed(seed: u64, faults: usize, trial: usize) -> u64 {
     z ^ (z >> 31)
 }
 
-/// An indistinguishable partner `F'` of `F` with `|F'| <= |F|`, if a small
-/// one exists: for every `X ⊆ F` of up to 3 nodes (at most 400 subsets),
-/// the fault-free nodes `Y` that must be blamed with it (the testers of `X`
-/// outside `F`, closed under their own testers outside `F`) are collected;
-/// if `|Y| <= |X|`, then `F' = (F \ X) ∪ Y` is told apart from `F` by no
-/// test, because every tester of `X ∪ Y` is in `F ∪ Y`.
-pub fn find_partner(g: &DiagGraph, f: &[NodeId]) -> Option<Vec<NodeId>> {
-    let n = g.node_count();
-    let mut in_f = vec![false; n];
+/// Exactly decides whether some `F' != F` with `|F'| <= t` shares a
+/// syndrome with `F` (docs/theory.md §9) and returns one: the faulty
+/// testers' outcomes are free, every other test that ran (not marked in
+/// `dropped`) tells the truth about `F`, and `F'` must be consistent with
+/// that. `Err` when the search cap is reached.
+pub fn exact_partner(
+    g: &DiagGraph,
+    f: &[NodeId],
+    dropped: Option<&[bool]>,
+    t: usize,
+    settings: &IdentifySettings,
+) -> Result<Option<Vec<NodeId>>, SearchLimit> {
+    let mut in_f = vec![false; g.node_count()];
     for v in f {
         in_f[v.index()] = true;
     }
-    let mut tried = 0;
-    let mut in_y = vec![false; n];
-    for size in 1..=f.len().min(3) {
-        let mut idx: Vec<usize> = (0..size).collect();
-        loop {
-            tried += 1;
-            if tried > 400 {
-                return None;
-            }
-            let x: Vec<NodeId> = idx.iter().map(|&i| f[i]).collect();
-            // Closure of blamed fault-free nodes, abandoned past |X|.
-            let mut y: Vec<u32> = Vec::new();
-            let mut stack: Vec<u32> = Vec::new();
-            for v in &x {
-                stack.extend(g.testers(*v).iter().copied());
-            }
-            let mut ok = true;
-            while let Some(u) = stack.pop() {
-                if in_f[u as usize] || in_y[u as usize] {
-                    continue;
-                }
-                in_y[u as usize] = true;
-                y.push(u);
-                if y.len() > size {
-                    ok = false;
-                    break;
-                }
-                stack.extend(g.testers(NodeId(u)).iter().copied());
-            }
-            for &u in &y {
-                in_y[u as usize] = false;
-            }
-            if ok {
-                let mut p: Vec<NodeId> = f.iter().copied().filter(|v| !x.contains(v)).collect();
-                p.extend(y.iter().map(|&u| NodeId(u)));
-                p.sort_unstable();
-                return Some(p);
-            }
-            if !next_combination(&mut idx, f.len()) {
-                break;
+    let mut partial = syndrome_of(g, f, |_, _, _| false);
+    let edges = g.edges();
+    partial.drop_where(|e| in_f[edges[e].0 as usize] || dropped.is_some_and(|d| d[e]));
+    let mut searcher = Searcher::new(g, &partial, t, settings);
+    let mut sorted = f.to_vec();
+    sorted.sort_unstable();
+    // The minimum sets first: beyond the bound any of them will do.
+    let min = searcher.minimum(2)?;
+    if let Some(p) = min.sets.into_iter().find(|p| *p != sorted) {
+        return Ok(Some(p));
+    }
+    // F' differs from F on some node: fault-free in F' for one of F ...
+    for &v in &sorted {
+        if let Some(p) = searcher.with_status(v, false)? {
+            return Ok(Some(p));
+        }
+    }
+    // ... or faulty in F' for one outside F.
+    for v in g.node_ids() {
+        if !in_f[v.index()] {
+            if let Some(p) = searcher.with_status(v, true)? {
+                return Ok(Some(p));
             }
         }
     }
-    None
+    Ok(None)
 }
 
-/// Advances `idx` (strictly increasing indices below `n`) to the next
-/// combination in lexicographic order; false after the last one.
-fn next_combination(idx: &mut [usize], n: usize) -> bool {
-    let k = idx.len();
-    for i in (0..k).rev() {
-        if idx[i] < n - k + i {
-            idx[i] += 1;
-            for j in i + 1..k {
-                idx[j] = idx[j - 1] + 1;
-            }
-            return true;
-        }
+/// The number of `k`-subsets of `n` items, or `None` past `u128`.
+pub fn binomial(n: usize, k: usize) -> Option<u128> {
+    if k > n {
+        return Some(0);
     }
-    false
+    let k = k.min(n - k);
+    let mut c: u128 = 1;
+    for i in 0..k {
+        c = c.checked_mul((n - i) as u128)? / (i as u128 + 1);
+    }
+    Some(c)
+}
+
+/// The `rank`-th `k`-subset of `0..n` in lexicographic order
+/// (`rank < binomial(n, k)`).
+fn unrank(n: usize, k: usize, mut rank: u128) -> Vec<NodeId> {
+    let mut out = Vec::with_capacity(k);
+    let mut next = 0usize;
+    for left in (1..=k).rev() {
+        // Sets starting with `c` number binomial(n - c - 1, left - 1).
+        let mut c = next;
+        loop {
+            let with_c = binomial(n - c - 1, left - 1).unwrap_or(u128::MAX);
+            if rank < with_c {
+                break;
+            }
+            rank -= with_c;
+            c += 1;
+        }
+        out.push(NodeId(c as u32));
+        next = c + 1;
+    }
+    out
 }
 
 /// The common syndrome of `F` (the truth) and a partner `F'`: fault-free
@@ -213,90 +253,158 @@ pub fn mimic_syndrome(g: &DiagGraph, f: &[NodeId], partner: &[NodeId]) -> Syndro
     syndrome_of(g, f, |_, w, _| in_p[w as usize])
 }
 
+/// How one trial ended.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Outcome {
+    Exact,
+    Wrong,
+    Ambiguous,
+    Exceeds,
+    Limit,
+}
+
+struct Trial {
+    outcome: Outcome,
+    detected: bool,
+    partner: bool,
+    missing: usize,
+    us: f64,
+}
+
+fn run_trial(g: &DiagGraph, settings: &SimSettings, f: usize, trial: usize) -> Trial {
+    let n = g.node_count();
+    let mut rng = ChaCha8Rng::seed_from_u64(trial_seed(settings.seed, f, trial));
+    let faulty: Vec<NodeId> = if settings.exhaustive {
+        unrank(n, f, trial as u128)
+    } else {
+        let mut v: Vec<NodeId> = sample(&mut rng, n, f)
+            .into_iter()
+            .map(|i| NodeId(i as u32))
+            .collect();
+        v.sort_unstable();
+        v
+    };
+    // Out-of-range probabilities are refused by the analysis layer; here
+    // they only must not panic.
+    let p = if settings.missing.is_finite() {
+        settings.missing.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let dropped: Option<Vec<bool>> =
+        (p > 0.0).then(|| (0..g.edge_count()).map(|_| rng.random_bool(p)).collect());
+    let mut partner = false;
+    let mut syndrome = match settings.adversary {
+        Adversary::Pass => syndrome_of(g, &faulty, |_, _, _| false),
+        Adversary::Fail => syndrome_of(g, &faulty, |_, _, _| true),
+        Adversary::Random => syndrome_of(g, &faulty, |_, _, _| rng.random_bool(0.5)),
+        Adversary::Worst => {
+            match exact_partner(g, &faulty, dropped.as_deref(), settings.bound, &settings.identify) {
+                Ok(Some(p)) => {
+                    partner = true;
+                    mimic_syndrome(g, &faulty, &p)
+                }
+                Ok(None) => syndrome_of(g, &faulty, |_, _, _| rng.random_bool(0.5)),
+                Err(_) => {
+                    return Trial {
+                        outcome: Outcome::Limit,
+                        detected: false,
+                        partner: false,
+                        missing: 0,
+                        us: 0.0,
+                    }
+                }
+            }
+        }
+    };
+    if let Some(d) = &dropped {
+        syndrome.drop_where(|e| d[e]);
+    }
+    let t0 = Instant::now();
+    let id = identify(g, &syndrome, settings.bound, &settings.identify);
+    let us = t0.elapsed().as_secs_f64() * 1e6;
+    let (outcome, detected) = match id {
+        Ok(id) => (
+            match id.status {
+                IdentStatus::Identified if id.faulty == faulty => Outcome::Exact,
+                IdentStatus::Identified => Outcome::Wrong,
+                IdentStatus::Ambiguous => Outcome::Ambiguous,
+                IdentStatus::ExceedsBound => Outcome::Exceeds,
+                IdentStatus::SearchLimit => Outcome::Limit,
+            },
+            id.detected,
+        ),
+        // The syndrome is built for `g`, so its length always fits.
+        Err(_) => (Outcome::Limit, false),
+    };
+    Trial {
+        outcome,
+        detected,
+        partner,
+        missing: syndrome.missing_count(),
+        us,
+    }
+}
+
+/// Trials per fault count `f`: `settings.trials`, or every fault set when
+/// exhaustive (`None` past `usize`).
+pub fn trials_for(n: usize, f: usize, settings: &SimSettings) -> Option<usize> {
+    if settings.exhaustive {
+        binomial(n, f).and_then(|c| usize::try_from(c).ok())
+    } else {
+        Some(settings.trials)
+    }
+}
+
 /// Runs the simulation. `progress` is called with the number of trials
 /// finished so far (from worker threads).
 pub fn simulate(
     g: &DiagGraph,
     settings: &SimSettings,
-    certificate: Option<&Witness>,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<SimReport, IdentifyError> {
+) -> SimReport {
     let n = g.node_count();
     let mut rows = Vec::new();
     let mut timing = Vec::new();
     let done = std::sync::atomic::AtomicU64::new(0);
     for f in settings.min_faults..=settings.max_faults.min(n) {
-        let results: Vec<Result<(u8, bool, bool, f64), IdentifyError>> = (0..settings.trials)
+        let trials = trials_for(n, f, settings).unwrap_or(0);
+        let results: Vec<Trial> = (0..trials)
             .into_par_iter()
             .map(|trial| {
-                let mut rng = ChaCha8Rng::seed_from_u64(trial_seed(settings.seed, f, trial));
-                let mut faulty: Vec<NodeId> = sample(&mut rng, n, f)
-                    .into_iter()
-                    .map(|i| NodeId(i as u32))
-                    .collect();
-                faulty.sort_unstable();
-                let mut adversarial = false;
-                let syndrome = match settings.adversary {
-                    Adversary::Pass => syndrome_of(g, &faulty, |_, _, _| false),
-                    Adversary::Fail => syndrome_of(g, &faulty, |_, _, _| true),
-                    Adversary::Random => syndrome_of(g, &faulty, |_, _, _| rng.random_bool(0.5)),
-                    Adversary::Worst => {
-                        let cert = certificate
-                            .filter(|w| trial == 0 && w.f1().len() == f && w.f2().len() <= f);
-                        let pair = match cert {
-                            Some(w) => {
-                                faulty = w.f1().to_vec();
-                                Some(w.f2().to_vec())
-                            }
-                            None => find_partner(g, &faulty),
-                        };
-                        match pair {
-                            Some(p) => {
-                                adversarial = true;
-                                mimic_syndrome(g, &faulty, &p)
-                            }
-                            None => syndrome_of(g, &faulty, |_, _, _| rng.random_bool(0.5)),
-                        }
-                    }
-                };
-                let t0 = Instant::now();
-                let id = identify(g, &syndrome, settings.bound, &settings.identify)?;
-                let us = t0.elapsed().as_secs_f64() * 1e6;
-                let outcome = match id.status {
-                    IdentStatus::Identified if id.faulty == faulty => 0u8,
-                    IdentStatus::Identified => 1,
-                    IdentStatus::Ambiguous => 2,
-                    IdentStatus::ExceedsBound => 3,
-                };
+                let r = run_trial(g, settings, f, trial);
                 let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 if d.is_multiple_of(64) {
                     progress(d);
                 }
-                Ok((outcome, id.detected, adversarial, us))
+                r
             })
             .collect();
         let mut row = SimRow {
             faults: f,
-            trials: settings.trials,
+            trials,
             detected: 0,
             exact: 0,
             ambiguous: 0,
             wrong: 0,
             exceeds_bound: 0,
-            adversarial: 0,
+            search_limit: 0,
+            partner_found: 0,
+            missing_outcomes: 0,
         };
         let mut times = Vec::with_capacity(results.len());
         for r in results {
-            let (outcome, detected, adversarial, us) = r?;
-            row.detected += usize::from(detected);
-            row.adversarial += usize::from(adversarial);
-            match outcome {
-                0 => row.exact += 1,
-                1 => row.wrong += 1,
-                2 => row.ambiguous += 1,
-                _ => row.exceeds_bound += 1,
+            row.detected += usize::from(r.detected);
+            row.partner_found += usize::from(r.partner);
+            row.missing_outcomes += r.missing as u64;
+            match r.outcome {
+                Outcome::Exact => row.exact += 1,
+                Outcome::Wrong => row.wrong += 1,
+                Outcome::Ambiguous => row.ambiguous += 1,
+                Outcome::Exceeds => row.exceeds_bound += 1,
+                Outcome::Limit => row.search_limit += 1,
             }
-            times.push(us);
+            times.push(r.us);
         }
         times.sort_by(f64::total_cmp);
         let pick = |q: f64| -> f64 {
@@ -315,5 +423,5 @@ pub fn simulate(
         rows.push(row);
     }
     progress(done.load(std::sync::atomic::Ordering::Relaxed));
-    Ok(SimReport { rows, timing })
+    SimReport { rows, timing }
 }

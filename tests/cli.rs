@@ -424,12 +424,38 @@ fn simulate_is_seeded_and_reproducible() {
     let a = run("1");
     assert_eq!(a, run("2"));
     assert_eq!(a["seed"], 9);
+    // The bound defaults to the largest fault count (3): the identifier is
+    // sound there, so nothing is wrong and every trial is exact or
+    // ambiguous, the ambiguous ones exactly those with a worst-case partner.
+    assert_eq!(a["bound"], 3);
     let rows = a["rows"].as_array().unwrap();
-    for r in rows.iter().take(3) {
-        assert_eq!(
-            r["exact"], r["trials"],
-            "at most kappa faults must be identified"
-        );
+    assert_eq!(rows.len(), 4);
+    for r in rows {
+        assert_eq!(r["wrong"], 0, "{r}");
+        let sum = r["exact"].as_u64().unwrap() + r["ambiguous"].as_u64().unwrap();
+        assert_eq!(Some(sum), r["trials"].as_u64(), "{r}");
+        assert_eq!(r["ambiguous"], r["partner_found"], "{r}");
+    }
+    // With T = kappa = 2, at most two faults are always identified exactly.
+    let out = bin()
+        .args([
+            "simulate",
+            "specs/apollo-obstacles.yaml",
+            "--faults",
+            "0..2",
+            "--max-faults",
+            "2",
+            "--trials",
+            "200",
+            "--adversary",
+            "worst",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for r in v["rows"].as_array().unwrap() {
+        assert_eq!(r["exact"], r["trials"], "at most kappa faults: {r}");
     }
 }
 

@@ -51,14 +51,12 @@ proptest! {
         let mut sets = got.sets.clone();
         sets.sort();
         prop_assert_eq!(&sets, &want);
+        // Sound statuses are checked against brute force below; here only
+        // that no status is claimed without a consistent set behind it.
         let id = identify(&g, &s, t, &IdentifySettings::default()).unwrap();
-        let status = match want.len() { 0 => IdentStatus::ExceedsBound, 1 => IdentStatus::Identified, _ => IdentStatus::Ambiguous };
-        prop_assert_eq!(id.status, status);
-        if status == IdentStatus::Ambiguous {
-            // The agreed nodes are in every minimum set.
-            for v in &id.faulty {
-                prop_assert!(want.iter().all(|s| s.contains(v)));
-            }
+        prop_assert_eq!(id.status == IdentStatus::ExceedsBound, want.is_empty());
+        for v in &id.faulty {
+            prop_assert!(want.iter().all(|s| s.contains(v)));
         }
         // The matching identifier, when it answers, gives a consistent set
         // of size <= t, which with a unique minimum of size <= kappa is it.
@@ -96,8 +94,9 @@ proptest! {
 }
 
 /// The source paper's experiment at small scale: 20 random 5-diagnosable
-/// graphs with 15 nodes, 0..10 faults: every fault set of at most 5 nodes is
-/// identified exactly, whatever the faulty testers say.
+/// graphs with 15 nodes. With `T = kappa = 5`, every fault set of at most 5
+/// nodes is identified exactly, whatever the faulty testers say; with
+/// `T = 10`, nothing up to 10 faults is ever identified wrongly.
 #[test]
 fn paper_experiment_small_scale() {
     use persys_plan::simulate::{simulate, Adversary, SimSettings};
@@ -110,31 +109,23 @@ fn paper_experiment_small_scale() {
             Adversary::Fail,
             Adversary::Worst,
         ] {
-            let settings = SimSettings {
-                min_faults: 0,
-                max_faults: 10,
-                trials: 25,
-                seed,
-                adversary,
-                bound: 10,
-                identify: IdentifySettings::default(),
-            };
-            let r = simulate(&g, &settings, None, &|_| {}).unwrap();
-            for row in &r.rows {
-                if row.faults <= 5 {
-                    assert_eq!(
-                        row.exact, row.trials,
-                        "seed {seed} {adversary:?} faults {}",
-                        row.faults
-                    );
-                }
-                assert_eq!(
-                    row.exact + row.wrong + row.ambiguous + row.exceeds_bound,
-                    row.trials
-                );
+            let at_kappa = SimSettings::sampled((0, 5), 25, seed, adversary, 5);
+            for row in &simulate(&g, &at_kappa, &|_| {}).rows {
+                assert_eq!(row.exact, row.trials, "seed {seed} {adversary:?} {row:?}");
+                assert_eq!(row.partner_found, 0, "no partner within kappa");
+            }
+            let wide = SimSettings::sampled((0, 10), 25, seed, adversary, 10);
+            for row in &simulate(&g, &wide, &|_| {}).rows {
+                assert_eq!(row.wrong, 0, "seed {seed} {adversary:?} {row:?}");
+                assert_eq!(row.exceeds_bound, 0, "the truth is within the bound");
+                assert_eq!(row.exact + row.ambiguous + row.search_limit, row.trials);
                 if row.faults > 0 {
                     // Pass-only liars can hide faults only behind each other.
                     assert!(row.detected > 0 || adversary == Adversary::Pass);
+                }
+                if adversary == Adversary::Worst {
+                    // A partner exists exactly when the monitor cannot decide.
+                    assert_eq!(row.partner_found, row.ambiguous, "{row:?}");
                 }
             }
         }
@@ -143,18 +134,23 @@ fn paper_experiment_small_scale() {
 
 #[test]
 fn worst_adversary_defeats_identification_beyond_kappa() {
-    use persys_plan::simulate::{find_partner, mimic_syndrome};
+    use persys_plan::simulate::{exact_partner, mimic_syndrome};
     // In a directed ring (kappa 1) two consecutive faulty units can hide
     // the second one behind the first.
     let g = crate::common::ring(6);
     let f = vec![g.node(1).unwrap(), g.node(2).unwrap()];
-    let p = find_partner(&g, &f).expect("partner");
+    let p = exact_partner(&g, &f, None, 2, &IdentifySettings::default())
+        .unwrap()
+        .expect("partner");
     assert!(g.indistinguishable(&f, &p) && p.len() <= 2 && p != f);
     let s = mimic_syndrome(&g, &f, &p);
     assert!(persys_plan::identify::is_consistent(&g, &s, &f));
     assert!(persys_plan::identify::is_consistent(&g, &s, &p));
+    // With T = kappa = 1 the bound is violated and the monitor may be wrong
+    // or flag it; with T = 2 it must decline to decide.
     let id = identify(&g, &s, 2, &IdentifySettings::default()).unwrap();
-    assert_ne!(id.faulty, f);
+    assert_eq!(id.status, IdentStatus::Ambiguous);
+    assert!(id.faulty.iter().all(|v| f.contains(v) && p.contains(v)));
 }
 
 #[test]
@@ -168,24 +164,134 @@ fn generated_graphs_have_the_requested_kappa() {
     assert!(persys_plan::gen::random_with_kappa(6, 3, 0).is_err());
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+/// A random syndrome for `g`: half the time one produced by a random fault
+/// set with random lies (so consistent sets exist), half the time random
+/// bits; each outcome missing with probability `missing`.
+fn random_syndrome(g: &DiagGraph, seed: u64, missing: f64) -> Syndrome {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut s = if seed % 2 == 0 {
+        Syndrome::new(g, (0..g.edge_count()).map(|_| rng.random_bool(0.3)).collect()).unwrap()
+    } else {
+        let f: Vec<NodeId> = g.node_ids().filter(|_| rng.random_bool(0.3)).collect();
+        syndrome_of(g, &f, |_, _, _| rng.random_bool(0.5))
+    };
+    if missing > 0.0 {
+        let drop: Vec<bool> = (0..g.edge_count()).map(|_| rng.random_bool(missing)).collect();
+        s.drop_where(|e| drop[e]);
+    }
+    s
+}
 
+/// Whether `a` and `b` are told apart by a test that ran and whose tester
+/// is in neither (brute force, straight from the definition).
+fn separated(g: &DiagGraph, dropped: &[bool], a: &[NodeId], b: &[NodeId]) -> bool {
+    g.edges().iter().enumerate().any(|(e, &(u, w))| {
+        let has = |set: &[NodeId], x: u32| set.iter().any(|v| v.index() == x as usize);
+        !dropped[e] && !has(a, u) && !has(b, u) && (has(a, w) != has(b, w))
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// The sound statuses, `certainly_faulty` and `undetermined` equal the
+    /// enumeration of every consistent set of size at most T, with and
+    /// without missing outcomes.
     #[test]
-    fn worst_adversary_partners_are_indistinguishable(g in digraph(10), seed in any::<u64>()) {
-        use persys_plan::simulate::{find_partner, mimic_syndrome};
+    fn sound_identification_matches_brute_force(g in digraph(9), seed in any::<u64>(), t in 0usize..8, missing in prop_oneof![Just(0.0), 0.05f64..0.5]) {
+        use persys_plan::identify::brute::{minimum_sets_brute, verdict_brute};
+        let s = random_syndrome(&g, seed, missing);
+        let (certain, undetermined, count) = verdict_brute(&g, &s, t).unwrap();
+        let id = identify(&g, &s, t, &many()).unwrap();
+        let want = match count {
+            0 => IdentStatus::ExceedsBound,
+            1 => IdentStatus::Identified,
+            _ => IdentStatus::Ambiguous,
+        };
+        prop_assert_eq!(id.status, want);
+        prop_assert_eq!(&id.undetermined, &undetermined);
+        if count > 0 {
+            prop_assert_eq!(&id.certainly_faulty, &certain);
+            prop_assert_eq!(&id.faulty, &certain);
+        } else {
+            prop_assert!(id.faulty.is_empty() && id.certainly_faulty.is_empty());
+        }
+        let mut cands = id.candidates.clone();
+        cands.sort();
+        prop_assert_eq!(cands, minimum_sets_brute(&g, &s, t).unwrap());
+        prop_assert_eq!(id.missing, s.missing_count());
+    }
+
+    /// The exact worst-case partner exists iff brute force over every set
+    /// of size at most T finds one, and what it returns is one.
+    #[test]
+    fn exact_partner_matches_brute_force(g in digraph(9), seed in any::<u64>(), t in 0usize..7, missing in prop_oneof![Just(0.0), 0.05f64..0.4]) {
+        use persys_plan::simulate::exact_partner;
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let k = kappa(&g).unwrap().kappa();
-        let f: Vec<NodeId> = g.node_ids().filter(|_| rng.random_bool(0.4)).collect();
-        if let Some(p) = find_partner(&g, &f) {
-            prop_assert!(p != f && p.len() <= f.len());
-            prop_assert!(g.indistinguishable(&f, &p));
-            let s = mimic_syndrome(&g, &f, &p);
-            prop_assert!(persys_plan::identify::is_consistent(&g, &s, &f));
-            prop_assert!(persys_plan::identify::is_consistent(&g, &s, &p));
-            // Only possible beyond kappa.
-            prop_assert!(f.len() > k);
+        let f: Vec<NodeId> = g.node_ids().filter(|_| rng.random_bool(0.35)).collect();
+        let dropped: Vec<bool> = (0..g.edge_count()).map(|_| missing > 0.0 && rng.random_bool(missing)).collect();
+        let n = g.node_count();
+        let exists = (0u32..1 << n).any(|mask| {
+            let p: Vec<NodeId> = (0..n as u32).filter(|&i| mask & (1 << i) != 0).filter_map(|i| g.node(i as usize)).collect();
+            p.len() <= t && p != f && !separated(&g, &dropped, &f, &p)
+        });
+        let got = exact_partner(&g, &f, Some(&dropped), t, &many()).unwrap();
+        prop_assert_eq!(got.is_some(), exists);
+        if let Some(p) = got {
+            prop_assert!(p.len() <= t && p != f && !separated(&g, &dropped, &f, &p));
+        }
+    }
+
+    /// Soundness: with the true fault count at most T, no adversary, with
+    /// or without missing outcomes, ever gets a wrong identification; with
+    /// the worst case, `exact + ambiguous = trials` and every ambiguous
+    /// trial had a partner.
+    #[test]
+    fn never_wrong_within_the_bound(g in digraph(9), seed in any::<u64>(), t in 0usize..6, adversary in 0u8..4, missing in prop_oneof![Just(0.0), 0.05f64..0.3]) {
+        use persys_plan::simulate::{simulate, Adversary, SimSettings};
+        let adversary = [Adversary::Random, Adversary::Pass, Adversary::Fail, Adversary::Worst][adversary as usize];
+        let mut st = SimSettings::sampled((0, t.min(g.node_count())), 8, seed, adversary, t);
+        st.missing = missing;
+        for row in simulate(&g, &st, &|_| {}).rows {
+            prop_assert_eq!(row.wrong, 0, "{:?}", row);
+            prop_assert_eq!(row.exceeds_bound, 0, "{:?}", row);
+            prop_assert_eq!(row.exact + row.ambiguous + row.search_limit, row.trials);
+            if adversary == Adversary::Worst {
+                prop_assert_eq!(row.partner_found, row.ambiguous, "{:?}", row);
+            }
+        }
+    }
+
+    /// `--all-fault-sets` with the worst case: per size, the partner count
+    /// equals brute force over every pair of sets, and every set is seen.
+    #[test]
+    fn exhaustive_worst_case_counts_match_brute_force(g in digraph(7), seed in any::<u64>(), t in 1usize..4) {
+        use persys_plan::simulate::{simulate, Adversary, SimSettings};
+        let n = g.node_count();
+        let mut st = SimSettings::sampled((0, (t + 1).min(n)), 1, seed, Adversary::Worst, t);
+        st.exhaustive = true;
+        let none = vec![false; g.edge_count()];
+        let sets: Vec<Vec<NodeId>> = (0u32..1 << n)
+            .map(|mask| (0..n as u32).filter(|&i| mask & (1 << i) != 0).filter_map(|i| g.node(i as usize)).collect())
+            .collect();
+        for row in simulate(&g, &st, &|_| {}).rows {
+            let of_size: Vec<&Vec<NodeId>> = sets.iter().filter(|f| f.len() == row.faults).collect();
+            prop_assert_eq!(row.trials, of_size.len());
+            let with_partner = of_size
+                .iter()
+                .filter(|f| sets.iter().any(|p| p.len() <= t && p != **f && !separated(&g, &none, f, p)))
+                .count();
+            prop_assert_eq!(row.partner_found, with_partner, "{:?}", row);
+            if row.faults <= t {
+                prop_assert_eq!(row.wrong, 0);
+                prop_assert_eq!(row.ambiguous, with_partner);
+                prop_assert_eq!(row.exact, row.trials - with_partner);
+            } else {
+                // Beyond the bound: a set with no partner is flagged.
+                prop_assert_eq!(row.exceeds_bound, row.trials - with_partner);
+            }
         }
     }
 }

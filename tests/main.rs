@@ -14,5 +14,6 @@ mod no_panic;
 mod plan_props;
 mod report;
 mod schemas;
+mod sound_cli;
 mod structure;
 mod unroll_props;

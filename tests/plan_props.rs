@@ -371,3 +371,38 @@ fn target_zero_is_the_required_tests_alone() {
     assert!(out.design().unwrap().is_required(req));
     assert_eq!(out.cost(), Some(spec.test(req).cost()));
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// An exported design reads back as the same spec restricted to the
+    /// design's tests, and unrolls to the design's graph.
+    #[test]
+    fn exported_designs_read_back_as_the_design(yaml in random_spec(), target in 0usize..=2) {
+        use persys_plan::spec::export::to_yaml;
+        let spec = Spec::from_yaml_str(&yaml, "random.yaml").unwrap();
+        let u = unroll(&spec, &Limits::default(), "random.yaml").unwrap();
+        let t = spec.tests().len();
+        // Everything: the same spec, test for test.
+        let all = to_yaml(&spec, &vec![true; t], &vec![false; t], "all tests\nsecond line");
+        let back = Spec::from_yaml_str(&all, "export.yaml").unwrap();
+        prop_assert_eq!(serde_json::to_value(&back).unwrap(), serde_json::to_value(&spec).unwrap(), "{}", all);
+        let mut planner = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
+        let out = planner.plan(target).unwrap();
+        if let Some(d) = out.design() {
+            let keep = d.selection(t);
+            let text = to_yaml(&spec, &keep, &vec![false; t], "design");
+            let ds = Spec::from_yaml_str(&text, "design.yaml").unwrap();
+            prop_assert_eq!(ds.tests().len(), d.selected().len());
+            let du = unroll(&ds, &Limits::default(), "design.yaml").unwrap();
+            let mut want: Vec<(String, String)> = u.design_graph(&keep).edges().iter()
+                .map(|&(a, b)| (u.graph().names()[a as usize].clone(), u.graph().names()[b as usize].clone())).collect();
+            let mut got: Vec<(String, String)> = du.graph().edges().iter()
+                .map(|&(a, b)| (du.graph().names()[a as usize].clone(), du.graph().names()[b as usize].clone())).collect();
+            want.sort();
+            got.sort();
+            prop_assert_eq!(got, want);
+            prop_assert_eq!(persys_plan::kappa::kappa(du.graph()).unwrap().kappa(), d.kappa().kappa());
+        }
+    }
+}

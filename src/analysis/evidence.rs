@@ -11,7 +11,6 @@ use super::sweep::{window_sweep, SweepOptions, SweepPoint};
 use super::validate::{validate_design, Validation, ValidationPolicy};
 use crate::error::InputError;
 use crate::graph::DiagGraph;
-use crate::identify::IdentifySettings;
 use crate::kappa::certificate::LowerCertificate;
 use crate::kappa::{Kappa, Method, Witness};
 use crate::plan::reference::cheapest_exhaustive;
@@ -162,16 +161,8 @@ fn identification_times(
         if dg.node_count() <= faults {
             continue;
         }
-        let settings = SimSettings {
-            min_faults: faults,
-            max_faults: faults,
-            trials: 200,
-            seed,
-            adversary: Adversary::Random,
-            bound: faults,
-            identify: IdentifySettings::default(),
-        };
-        let r = simulate(&dg, &settings, None, &|_| {})?;
+        let settings = SimSettings::sampled((faults, faults), 200, seed, Adversary::Random, faults);
+        let r = simulate(&dg, &settings, &|_| {});
         if let Some(tm) = r.timing.first() {
             out.push(TimePoint {
                 steps: p.steps,

@@ -49,10 +49,10 @@ pub use evidence::{
     EXHAUSTIVE_CROSS_CHECK_MAX_FREE,
 };
 pub use load::{Loaded, Model, Source};
-pub use planning::planner;
+pub use planning::{export_design, planner};
 pub use runtime::{
     identify_syndrome, simulate_graph, Algorithm, IdentifyRun, SimRequest, SimulationRun,
-    MAX_TRIALS,
+    DEFAULT_MAX_FAULT_SETS, MAX_TRIALS,
 };
 pub use sweep::{window_sweep, SweepOptions, SweepPoint, MAX_SWEEP};
 pub use validate::{validate_design, Validation, ValidationPolicy};

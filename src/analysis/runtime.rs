@@ -72,7 +72,18 @@ pub fn identify_syndrome(
                 .with_hint("use --algorithm search to go beyond kappa")
                 .into());
             }
-            let detected = syndrome.bits().iter().any(|&b| b);
+            if syndrome.missing_count() > 0 {
+                return Err(InputError::whole(
+                    "--algorithm matching",
+                    format!(
+                        "{} outcomes are missing; the matching identifier needs every outcome",
+                        syndrome.missing_count()
+                    ),
+                )
+                .with_hint("use --algorithm search, which treats a missing outcome as an absent test")
+                .into());
+            }
+            let detected = syndrome.any_failed();
             let (status, faulty) = match identify_matching(g, syndrome, t) {
                 Some(f) => (IdentStatus::Identified, f),
                 None => (IdentStatus::ExceedsBound, Vec::new()),
@@ -80,14 +91,18 @@ pub fn identify_syndrome(
             Identification {
                 detected,
                 status,
-                candidates: if faulty.is_empty() && status == IdentStatus::ExceedsBound {
+                candidates: if status == IdentStatus::ExceedsBound {
                     Vec::new()
                 } else {
                     vec![faulty.clone()]
                 },
+                certainly_faulty: faulty.clone(),
                 faulty,
+                undetermined: Vec::new(),
                 candidates_truncated: false,
                 bound: t,
+                missing: 0,
+                search_nodes: 0,
             }
         }
     };
@@ -119,7 +134,17 @@ pub struct SimRequest {
     pub bound: Option<usize>,
     /// Identification caps.
     pub identify: IdentifySettings,
+    /// Probability that an outcome is missing (`0 <= p < 1`).
+    pub missing: f64,
+    /// Every fault set of each size instead of `trials` random ones, up to
+    /// `max_fault_sets` sets in all.
+    pub exhaustive: bool,
+    /// Most fault sets an exhaustive run enumerates.
+    pub max_fault_sets: u64,
 }
+
+/// Default of [`SimRequest::max_fault_sets`].
+pub const DEFAULT_MAX_FAULT_SETS: u64 = 1_000_000;
 
 /// A simulation with its context.
 #[derive(Clone, Debug, PartialEq)]
@@ -135,13 +160,13 @@ pub struct SimulationRun {
 }
 
 impl SimulationRun {
-    /// Wrong identifications with at most kappa faults: always 0 unless
-    /// persys-plan has a bug.
-    pub fn wrong_within_kappa(&self) -> usize {
+    /// Wrong identifications with at most `T` faults: always 0 unless
+    /// persys-plan has a bug (the identifier is sound under its bound).
+    pub fn wrong_within_bound(&self) -> usize {
         self.report
             .rows
             .iter()
-            .filter(|r| r.faults <= self.kappa.kappa())
+            .filter(|r| r.faults <= self.settings.bound)
             .map(|r| r.wrong)
             .sum()
     }
@@ -158,12 +183,51 @@ pub fn simulate_graph(
     let (lo, hi) = request
         .faults
         .unwrap_or((0, (kappa + 2).min(g.node_count())));
-    let counts = (hi.min(g.node_count()) + 1).saturating_sub(lo) as u128;
-    if counts * request.trials as u128 > MAX_TRIALS {
+    let n = g.node_count();
+    if !(0.0..1.0).contains(&request.missing) {
+        return Err(InputError::whole(
+            "--missing",
+            format!("{} is not a probability below 1", request.missing),
+        )
+        .with_hint("give the chance that an outcome is missing, e.g. --missing 0.05")
+        .into());
+    }
+    let counts = (hi.min(n) + 1).saturating_sub(lo) as u128;
+    let syndromes: u128 = if request.exhaustive {
+        let sets = (lo..=hi.min(n))
+            .map(|f| crate::simulate::binomial(n, f).unwrap_or(u128::MAX))
+            .fold(0u128, u128::saturating_add);
+        if sets > request.max_fault_sets as u128 {
+            let sizes = (lo..=hi.min(n))
+                .take(6)
+                .map(|f| match crate::simulate::binomial(n, f) {
+                    Some(c) => format!("C({n},{f}) = {c}"),
+                    None => format!("C({n},{f}) > 2^128"),
+                })
+                .collect::<Vec<_>>()
+                .join(", ");
+            return Err(InputError::limit(
+                "--all-fault-sets",
+                "fault sets",
+                sets,
+                request.max_fault_sets as u128,
+                "narrow --faults, raise --max-fault-sets, or sample with --trials",
+            )
+            .with_hint(format!(
+                "{sizes}{}; raise the limit with --max-fault-sets, narrow --faults, or sample with --trials instead",
+                if hi.min(n) - lo >= 6 { ", ..." } else { "" }
+            ))
+            .into());
+        }
+        sets
+    } else {
+        counts * request.trials as u128
+    };
+    if syndromes > MAX_TRIALS {
         return Err(InputError::limit(
             "--trials",
             "syndromes",
-            counts * request.trials as u128,
+            syndromes,
             MAX_TRIALS,
             "lower --trials or narrow --faults",
         )
@@ -177,16 +241,18 @@ pub fn simulate_graph(
         adversary: request.adversary,
         bound: request.bound.unwrap_or(hi.max(kappa)),
         identify: request.identify,
+        missing: request.missing,
+        exhaustive: request.exhaustive,
     };
-    let total = counts as u64 * request.trials as u64;
+    let total = syndromes as u64;
     let start = Instant::now();
-    let report = simulate(g, &settings, Some(k.witness()), &|d| {
+    let report = simulate(g, &settings, &|d| {
         progress(Progress {
             step: "simulating",
             done: d,
             total,
         })
-    })?;
+    });
     Ok(SimulationRun {
         kappa: k,
         settings,

@@ -3,7 +3,6 @@
 
 use super::error::{AnalysisError, Progress, ProgressFn};
 use crate::graph::DiagGraph;
-use crate::identify::IdentifySettings;
 use crate::kappa::Kappa;
 use crate::simulate::{simulate, Adversary, SimReport, SimSettings};
 
@@ -30,27 +29,35 @@ impl Default for ValidationPolicy {
     }
 }
 
-/// The validation of one design. The identifier's bound is the design's
-/// kappa throughout, as a deployed monitor would use it:
+/// The validation of one design, in three labelled views:
 ///
 /// * `within`: random fault sets of `0..=kappa` executions, faulty testers
-///   lying at random. Every syndrome must be identified exactly; anything
+///   lying at random, identifier bound `T = kappa` (as a deployed monitor
+///   would use it). Every syndrome must be identified exactly; anything
 ///   else is a bug ([`Validation::passed`]).
-/// * `beyond`: `kappa + 1 ..` faults, where the bound assumption is
-///   violated, with the worst-case adversary (faulty testers mimic another
-///   fault set whenever one is indistinguishable). These rows say how often
-///   the monitor then notices (exceeds bound, ambiguous) and how often it is
-///   confidently wrong; they are a measurement, not a pass/fail check.
+/// * `beyond`: `kappa + 1 ..` faults with `T = kappa` still: the bound
+///   assumption is violated. With the exact worst-case adversary these rows
+///   say how often the monitor then notices (exceeds bound, ambiguous) and
+///   how often it is confidently wrong.
+/// * `at_count`: the same fault counts with `T` raised to the fault count,
+///   so the assumption holds: never wrong; the rows say how often the
+///   monitor identifies the faults whatever the faulty modules report
+///   (exact), and how often it must say ambiguous.
+///
+/// `beyond` and `at_count` are measurements, not pass/fail checks.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Validation {
     /// The policy used.
     pub policy: ValidationPolicy,
-    /// kappa of the design (the identifier's bound).
+    /// kappa of the design (the identifier's bound in `within` and
+    /// `beyond`).
     pub design_kappa: usize,
-    /// Random adversary, `0..=kappa` faults.
+    /// Random adversary, `0..=kappa` faults, `T = kappa`.
     pub within: SimReport,
-    /// Worst-case adversary beyond kappa.
+    /// Worst-case adversary beyond kappa, `T = kappa`.
     pub beyond: SimReport,
+    /// Worst-case adversary beyond kappa, `T` = the fault count.
+    pub at_count: SimReport,
 }
 
 impl Validation {
@@ -64,8 +71,7 @@ impl Validation {
     }
 }
 
-/// Validates a design graph `g` with kappa `k` (its certificate seeds the
-/// worst-case adversary at `kappa + 1`).
+/// Validates a design graph `g` with kappa `k`.
 pub fn validate_design(
     g: &DiagGraph,
     k: &Kappa,
@@ -74,49 +80,73 @@ pub fn validate_design(
 ) -> Result<Validation, AnalysisError> {
     let kappa = k.kappa();
     let n = g.node_count();
-    let within_settings = SimSettings {
-        min_faults: 0,
-        max_faults: kappa.min(n),
-        trials: policy.trials,
-        seed: policy.seed,
-        adversary: Adversary::Random,
-        bound: kappa,
-        identify: IdentifySettings::default(),
-    };
+    let within_settings = SimSettings::sampled(
+        (0, kappa.min(n)),
+        policy.trials,
+        policy.seed,
+        Adversary::Random,
+        kappa,
+    );
     let total = (kappa.min(n) + 1) as u64 * policy.trials as u64;
-    let within = simulate(g, &within_settings, Some(k.witness()), &|d| {
+    let within = simulate(g, &within_settings, &|d| {
         progress(Progress {
             step: "validating",
             done: d,
             total,
         })
-    })?;
-    let beyond = if policy.beyond_kappa == 0 || kappa + 1 > n {
-        SimReport {
-            rows: Vec::new(),
-            timing: Vec::new(),
-        }
-    } else {
-        let hi = (kappa + policy.beyond_kappa).min(n);
-        let settings = SimSettings {
-            min_faults: kappa + 1,
-            max_faults: hi,
-            adversary: Adversary::Worst,
-            ..within_settings
+    });
+    let empty = || SimReport {
+        rows: Vec::new(),
+        timing: Vec::new(),
+    };
+    if policy.beyond_kappa == 0 || kappa + 1 > n {
+        return Ok(Validation {
+            policy,
+            design_kappa: kappa,
+            within,
+            beyond: empty(),
+            at_count: empty(),
+        });
+    }
+    let hi = (kappa + policy.beyond_kappa).min(n);
+    let settings = SimSettings {
+        min_faults: kappa + 1,
+        max_faults: hi,
+        adversary: Adversary::Worst,
+        ..within_settings
+    };
+    let total = (hi - kappa) as u64 * policy.trials as u64;
+    let beyond = simulate(g, &settings, &|d| {
+        progress(Progress {
+            step: "validating beyond kappa (T = kappa)",
+            done: d,
+            total,
+        })
+    });
+    let mut at_count = empty();
+    for f in kappa + 1..=hi {
+        let s = SimSettings {
+            min_faults: f,
+            max_faults: f,
+            bound: f,
+            ..settings.clone()
         };
-        let total = (hi - kappa) as u64 * policy.trials as u64;
-        simulate(g, &settings, Some(k.witness()), &|d| {
+        let done_before = (f - kappa - 1) as u64 * policy.trials as u64;
+        let r = simulate(g, &s, &|d| {
             progress(Progress {
-                step: "validating beyond kappa",
-                done: d,
+                step: "validating beyond kappa (T = faults)",
+                done: done_before + d,
                 total,
             })
-        })?
-    };
+        });
+        at_count.rows.extend(r.rows);
+        at_count.timing.extend(r.timing);
+    }
     Ok(Validation {
         policy,
         design_kappa: kappa,
         within,
         beyond,
+        at_count,
     })
 }

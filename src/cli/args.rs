@@ -69,6 +69,10 @@ pub(crate) struct PlanArgs {
     /// --target-kappa).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["pareto", "budget"])]
     pub certificate: Option<PathBuf>,
+    /// Write the design as a spec with only its tests to FILE (YAML; every
+    /// command accepts it like any spec).
+    #[arg(long, value_name = "FILE.yaml", conflicts_with = "pareto")]
+    pub export_design: Option<PathBuf>,
     /// Also write the evidence report into DIR (needs --target-kappa).
     #[arg(long, value_name = "DIR", conflicts_with_all = ["pareto", "budget"])]
     pub report: Option<PathBuf>,
@@ -286,9 +290,21 @@ pub(crate) struct SimulateArgs {
     /// Identification bound T (default: the largest fault count, at least kappa).
     #[arg(long, value_name = "T")]
     pub max_faults: Option<usize>,
-    /// Search nodes before one identification gives up.
+    /// Search nodes before one identification (or worst-case partner
+    /// search) gives up; such trials are counted as `limit`, never guessed.
     #[arg(long, value_name = "N", default_value_t = IdentifySettings::default().max_search_nodes)]
     pub max_search_nodes: u64,
+    /// Drop each test outcome with probability P (seeded), as tests that
+    /// did not run.
+    #[arg(long, value_name = "P", default_value_t = 0.0)]
+    pub missing: f64,
+    /// Enumerate every fault set of each size instead of sampling
+    /// (exact figures for small designs; --trials is then ignored).
+    #[arg(long)]
+    pub all_fault_sets: bool,
+    /// Most fault sets --all-fault-sets may enumerate.
+    #[arg(long, value_name = "N", default_value_t = persys_plan::analysis::DEFAULT_MAX_FAULT_SETS)]
+    pub max_fault_sets: u64,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,

@@ -5,6 +5,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
+    export_design,
     build_evidence, planner, validate_design, Evidence, EvidenceSettings, Loaded, Validation,
     ValidationPolicy,
 };
@@ -145,6 +146,24 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     };
     if let Some(path) = &a.certificate {
         design_certificate(&loaded, &outcome, path)?;
+    }
+    if let Some(path) = &a.export_design {
+        match outcome.design() {
+            Some(d) => {
+                let yaml = export_design(&loaded, d, &settings)?;
+                std::fs::write(path, yaml).map_err(|e| {
+                    CliError::from(InputError::whole(
+                        &path.display().to_string(),
+                        format!("cannot write the design: {e}"),
+                    ))
+                })?;
+            }
+            None => eprintln!(
+                "note: no design written to {}: target kappa {} is unreachable, so there is no design",
+                path.display(),
+                outcome.target()
+            ),
+        }
     }
     let validation = match (a.no_validate, outcome.design(), loaded.spec_and_graph()) {
         (false, Some(d), Some((spec, u))) => {

@@ -73,6 +73,9 @@ pub(crate) fn simulate(a: &SimulateArgs) -> Result<u8, CliError> {
             max_search_nodes: a.max_search_nodes,
             ..IdentifySettings::default()
         },
+        missing: a.missing,
+        exhaustive: a.all_fault_sets,
+        max_fault_sets: a.max_fault_sets,
     };
     let bar = Bar::new(a.quiet || a.json);
     let run = simulate_graph(g, &request, &|p| bar.report(p));
@@ -83,11 +86,11 @@ pub(crate) fn simulate(a: &SimulateArgs) -> Result<u8, CliError> {
     } else {
         out(&text::simulate_text(&run))?;
     }
-    let wrong = run.wrong_within_kappa();
+    let wrong = run.wrong_within_bound();
     if wrong > 0 {
         return Err(CliError::Internal(format!(
-            "BUG: {wrong} wrong identification(s) with at most kappa = {} faults (seed {}); please report this with the input",
-            run.kappa.kappa(),
+            "BUG: {wrong} wrong identification(s) with at most T = {} faults (seed {}); please report this with the input",
+            run.settings.bound,
             a.seed
         )));
     }

@@ -1,26 +1,37 @@
 //! Runtime identification: from a syndrome to the faulty executions
-//! (docs/theory.md §6).
+//! (docs/theory.md §6 and §8).
 //!
-//! A syndrome is one outcome per edge (`true` = the test failed). A fault
+//! A syndrome is one outcome per edge (`true` = the test failed), or
+//! missing (the test did not run: the edge is treated as absent). A fault
 //! set `F` is consistent with it when every test run by a node outside `F`
-//! tells the truth. Identification looks for the minimum consistent fault
-//! sets of size at most a bound `T` (by default the graph's kappa):
+//! tells the truth. Under the assumption "at most `T` executions are
+//! faulty" (by default `T` = the graph's kappa), identification states only
+//! what that assumption proves:
 //!
-//! * `identified` — exactly one minimum set; with at most kappa faults it
-//!   is the true one;
-//! * `ambiguous` — several minimum sets; they are listed (up to a cap) with
-//!   the nodes they agree on, and nothing is guessed;
-//! * `exceeds_bound` — no consistent set of size at most `T`: more than `T`
-//!   executions are faulty.
+//! * `identified`: exactly one consistent fault set of size at most `T`
+//!   exists; if the assumption holds it is the true one;
+//! * `ambiguous`: several exist. Nodes in all of them are *certainly
+//!   faulty*, nodes in some but not all are *undetermined*, the rest are
+//!   certainly fault-free; the minimum sets are listed as the most
+//!   parsimonious explanations, not as the truth;
+//! * `exceeds_bound`: none exists, so more than `T` executions are faulty;
+//! * `search_limit`: the work cap was reached before the question was
+//!   settled; nothing is concluded.
 //!
 //! Detection is reported separately: any failed test means something is
 //! faulty.
 //!
-//! Two exact engines: [`search::minimum_sets`] (branch and propagate,
-//! depth at most `T`, work local to the failed tests; the default) and
-//! [`matching::identify_matching`] (the polynomial implied-fault /
-//! vertex-cover identifier of Dahbura and Masson for at most kappa faults).
-//! Property tests compare both with brute force over all fault sets.
+//! The answer is exact: [`search::Searcher`] finds the minimum sets (branch
+//! and propagate, depth at most `T`, work local to the failed tests), then
+//! asks, node by node, whether some consistent set of size at most `T` has
+//! that node faulty (or fault-free) where no set found so far settles it.
+//! With `T <= kappa` and no missing outcome the answer is always
+//! `identified` or `exceeds_bound` (a theorem; property tests check it);
+//! beyond kappa, sets larger than the minimum matter, because a superset of
+//! a consistent set can be consistent too. [`matching::identify_matching`]
+//! is the polynomial implied-fault / vertex-cover identifier of Dahbura and
+//! Masson for at most kappa faults. Property tests compare both with brute
+//! force over all fault sets ([`brute`]).
 
 pub mod brute;
 pub mod matching;
@@ -36,12 +47,14 @@ pub use syndrome::{parse_syndrome, read_syndrome, Syndrome, SyndromeLengthError}
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum IdentStatus {
-    /// A unique minimum consistent fault set of size at most the bound.
+    /// Exactly one consistent fault set of size at most the bound.
     Identified,
-    /// Several minimum consistent fault sets.
+    /// Several consistent fault sets of size at most the bound.
     Ambiguous,
     /// No consistent fault set of size at most the bound.
     ExceedsBound,
+    /// The work cap was reached first: no conclusion.
+    SearchLimit,
 }
 
 impl IdentStatus {
@@ -51,6 +64,7 @@ impl IdentStatus {
             IdentStatus::Identified => "identified",
             IdentStatus::Ambiguous => "ambiguous",
             IdentStatus::ExceedsBound => "exceeds_bound",
+            IdentStatus::SearchLimit => "search_limit",
         }
     }
 }
@@ -62,15 +76,28 @@ pub struct Identification {
     pub detected: bool,
     /// The outcome.
     pub status: IdentStatus,
-    /// The faulty nodes: the unique minimum set when identified, the nodes
-    /// every minimum set contains when ambiguous, empty otherwise.
+    /// The nodes the user may treat as faulty under the bound: the unique
+    /// set when identified, the certainly faulty nodes when ambiguous,
+    /// empty otherwise.
     pub faulty: Vec<NodeId>,
-    /// The minimum consistent sets found (at most [`IdentifySettings::max_candidates`]).
+    /// Nodes in every consistent set of size at most the bound (equal to
+    /// `faulty` when identified or ambiguous).
+    pub certainly_faulty: Vec<NodeId>,
+    /// Nodes in some consistent set of size at most the bound but not in
+    /// all (empty unless ambiguous).
+    pub undetermined: Vec<NodeId>,
+    /// The minimum consistent sets found (at most
+    /// [`IdentifySettings::max_candidates`]): the most parsimonious
+    /// explanations, not necessarily the truth.
     pub candidates: Vec<Vec<NodeId>>,
     /// True if more minimum sets exist than were listed.
     pub candidates_truncated: bool,
     /// The bound `T` used.
     pub bound: usize,
+    /// Outcomes missing from the syndrome (tests that did not run).
+    pub missing: usize,
+    /// Search nodes visited (the work counted against the cap).
+    pub search_nodes: u64,
 }
 
 /// Caps for identification.
@@ -78,8 +105,9 @@ pub struct Identification {
 pub struct IdentifySettings {
     /// How many minimum sets to list when ambiguous.
     pub max_candidates: usize,
-    /// Search nodes before the search gives up (explicit so that a huge
-    /// `--max-faults` cannot make the tool run for hours).
+    /// Search nodes before the search gives up with status `search_limit`
+    /// (explicit so that a huge `--max-faults` cannot make the tool run
+    /// for hours).
     pub max_search_nodes: u64,
 }
 
@@ -95,9 +123,6 @@ impl Default for IdentifySettings {
 /// Why identification gave no answer.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum IdentifyError {
-    /// The search hit its cap.
-    #[error(transparent)]
-    SearchLimit(#[from] SearchLimit),
     /// The syndrome belongs to another graph.
     #[error(transparent)]
     Syndrome(#[from] SyndromeLengthError),
@@ -113,21 +138,27 @@ pub struct SearchLimit {
     pub bound: usize,
 }
 
-/// Identifies the faulty nodes of `g` from `syndrome` with bound `t`.
+/// Identifies the faulty nodes of `g` from `syndrome` under the bound "at
+/// most `t` faulty nodes".
 ///
 /// ```
 /// use persys_plan::graph::DiagGraph;
 /// use persys_plan::identify::{identify, IdentStatus, IdentifySettings, Syndrome};
-/// // A 5-node ring tested both ways is 2-diagnosable... but has kappa 1
-/// // as a one-way ring; use K_5 (kappa 2) and make p1 faulty.
+/// // K_5 has kappa 2; make p1 faulty.
 /// let names = (0..5).map(|i| format!("p{i}")).collect();
 /// let g = DiagGraph::from_edges(names, (0..5u32).flat_map(|u| (0..5u32).filter(move |&v| v != u).map(move |v| (u, v)))).unwrap();
 /// let faulty = [1u32];
 /// // Fault-free testers tell the truth; the faulty one says "pass".
 /// let bits = g.edges().iter().map(|&(u, v)| !faulty.contains(&u) && faulty.contains(&v)).collect();
-/// let id = identify(&g, &Syndrome::new(&g, bits).unwrap(), 2, &IdentifySettings::default()).unwrap();
+/// let s = Syndrome::new(&g, bits).unwrap();
+/// let id = identify(&g, &s, 2, &IdentifySettings::default()).unwrap();
 /// assert_eq!(id.status, IdentStatus::Identified);
 /// assert_eq!(id.faulty.iter().map(|v| v.index()).collect::<Vec<_>>(), vec![1]);
+/// // Under "at most 4 faults", {p0, p2, p3, p4} explains the same outcomes
+/// // (p1's testers would all be lying): p1 is undetermined.
+/// let id = identify(&g, &s, 4, &IdentifySettings::default()).unwrap();
+/// assert_eq!(id.status, IdentStatus::Ambiguous);
+/// assert!(id.undetermined.iter().any(|v| v.index() == 1));
 /// ```
 pub fn identify(
     g: &DiagGraph,
@@ -142,47 +173,100 @@ pub fn identify(
         }
         .into());
     }
-    let detected = syndrome.bits().iter().any(|&b| b);
-    let found = search::minimum_sets(g, syndrome, t, settings)?;
-    Ok(from_sets(detected, found, t, settings))
+    let mut searcher = search::Searcher::new(g, syndrome, t, settings);
+    let mut id = Identification {
+        detected: syndrome.any_failed(),
+        status: IdentStatus::SearchLimit,
+        faulty: Vec::new(),
+        certainly_faulty: Vec::new(),
+        undetermined: Vec::new(),
+        candidates: Vec::new(),
+        candidates_truncated: false,
+        bound: t,
+        missing: syndrome.missing_count(),
+        search_nodes: 0,
+    };
+    let outcome = settle(g, &mut searcher, settings, &mut id);
+    id.search_nodes = searcher.visited();
+    if outcome.is_err() {
+        id.status = IdentStatus::SearchLimit;
+        id.faulty.clear();
+        id.certainly_faulty.clear();
+        id.undetermined.clear();
+    }
+    Ok(id)
 }
 
-pub(crate) fn from_sets(
-    detected: bool,
-    found: search::MinimumSets,
-    t: usize,
+/// Fills `id` with the minimum sets and every node's status under the
+/// bound; an error means the cap was hit.
+fn settle(
+    g: &DiagGraph,
+    searcher: &mut search::Searcher<'_>,
     settings: &IdentifySettings,
-) -> Identification {
-    let search::MinimumSets { sets, truncated } = found;
-    let status = match sets.len() {
-        0 => IdentStatus::ExceedsBound,
-        1 if !truncated => IdentStatus::Identified,
-        _ => IdentStatus::Ambiguous,
+    id: &mut Identification,
+) -> Result<(), SearchLimit> {
+    let min = searcher.minimum(settings.max_candidates)?;
+    id.candidates = min.sets;
+    id.candidates_truncated = min.truncated;
+    let Some(first) = id.candidates.first().cloned() else {
+        id.status = IdentStatus::ExceedsBound;
+        return Ok(());
     };
-    let faulty = match status {
-        IdentStatus::Identified => sets[0].clone(),
-        IdentStatus::Ambiguous => sets[0]
-            .iter()
-            .copied()
-            .filter(|v| sets.iter().all(|s| s.binary_search(v).is_ok()))
-            .collect(),
-        IdentStatus::ExceedsBound => Vec::new(),
+    let n = g.node_count();
+    // in_some[v]: v is faulty in some consistent set of size <= T found so
+    // far. Every node outside `first` is fault-free in `first`, so only the
+    // members of `first` need a witness of being fault-free somewhere.
+    let mut in_some = vec![false; n];
+    let mut out_some: Vec<(NodeId, bool)> = first.iter().map(|&v| (v, false)).collect();
+    let mark = |set: &[NodeId], in_some: &mut [bool], out_some: &mut [(NodeId, bool)]| {
+        for v in set {
+            in_some[v.index()] = true;
+        }
+        for (v, out) in out_some.iter_mut() {
+            if set.binary_search(v).is_err() {
+                *out = true;
+            }
+        }
     };
-    let mut candidates = sets;
-    let truncated = truncated || candidates.len() > settings.max_candidates;
-    candidates.truncate(settings.max_candidates);
-    Identification {
-        detected,
-        status,
-        faulty,
-        candidates,
-        candidates_truncated: truncated,
-        bound: t,
+    for c in &id.candidates {
+        mark(c, &mut in_some, &mut out_some);
     }
+    for v in g.node_ids() {
+        if !in_some[v.index()] {
+            if let Some(w) = searcher.with_status(v, true)? {
+                mark(&w, &mut in_some, &mut out_some);
+            }
+        }
+    }
+    for i in 0..out_some.len() {
+        let (v, out) = out_some[i];
+        if !out {
+            if let Some(w) = searcher.with_status(v, false)? {
+                mark(&w, &mut in_some, &mut out_some);
+            }
+        }
+    }
+    id.certainly_faulty = out_some
+        .iter()
+        .filter(|(_, out)| !out)
+        .map(|&(v, _)| v)
+        .collect();
+    id.undetermined = g
+        .node_ids()
+        .filter(|v| in_some[v.index()] && id.certainly_faulty.binary_search(v).is_err())
+        .collect();
+    if id.undetermined.is_empty() {
+        id.status = IdentStatus::Identified;
+        id.faulty = first;
+    } else {
+        id.status = IdentStatus::Ambiguous;
+        id.faulty = id.certainly_faulty.clone();
+    }
+    Ok(())
 }
 
 /// Whether `faulty` (sorted or not) is consistent with the syndrome: every
-/// test by a node outside it reports the truth. `O(|E|)`.
+/// test by a node outside it that ran reports the truth. `O(|E|)`.
 pub fn is_consistent(g: &DiagGraph, syndrome: &Syndrome, faulty: &[NodeId]) -> bool {
     let mut f = vec![false; g.node_count()];
     for v in faulty {
@@ -191,7 +275,10 @@ pub fn is_consistent(g: &DiagGraph, syndrome: &Syndrome, faulty: &[NodeId]) -> b
     g.edges()
         .iter()
         .zip(syndrome.bits())
-        .all(|(&(u, w), &bit)| f[u as usize] || bit == f[w as usize])
+        .enumerate()
+        .all(|(e, (&(u, w), &bit))| {
+            f[u as usize] || syndrome.is_missing(e) || bit == f[w as usize]
+        })
 }
 
 /// The syndrome a fault set produces when faulty testers report according

@@ -1,5 +1,6 @@
 //! Branch and propagate: every minimum consistent fault set of size at most
-//! `T`, exactly.
+//! `T`, exactly, and consistent sets with one node's status fixed (the
+//! queries behind sound identification, docs/theory.md §8).
 //!
 //! A set `F` is consistent iff it covers every failed test (`u` or `v` in
 //! `F`) and is closed under passing testers (`v ∈ F` forces every `u` that
@@ -12,6 +13,9 @@
 //! differ on `u`), so no set is found twice. At a leaf every failed test is
 //! covered and the remaining nodes are fault-free, which is the smallest
 //! consistent completion; branch and bound keeps only the smallest sizes.
+//!
+//! A missing outcome is an absent edge: it neither covers nor forces
+//! anything.
 //!
 //! Fault-freeness is propagated lazily: a node assumed fault-free is only
 //! checked when something would make it faulty, so the work is local to
@@ -38,6 +42,7 @@ pub struct MinimumSets {
 struct State<'a> {
     g: &'a DiagGraph,
     bits: &'a [bool],
+    missing: &'a [bool],
     status: Vec<u8>,
     trail: Vec<u32>,
     count: usize,
@@ -46,6 +51,10 @@ struct State<'a> {
 }
 
 impl State<'_> {
+    fn passed(&self, e: usize) -> bool {
+        !self.bits[e] && !self.missing.get(e).copied().unwrap_or(false)
+    }
+
     fn add_faulty(&mut self, x: u32) -> bool {
         self.stack.clear();
         self.stack.push(x);
@@ -63,7 +72,7 @@ impl State<'_> {
             }
             let yid = NodeId(y);
             for (&u, &e) in self.g.testers(yid).iter().zip(self.g.in_edges(yid)) {
-                if !self.bits[e as usize] {
+                if self.passed(e as usize) {
                     match self.status[u as usize] {
                         GOOD => return false,
                         FAULTY => {}
@@ -133,6 +142,212 @@ struct Frame {
     next: u8,
 }
 
+/// What a search collects.
+enum Goal<'o> {
+    /// Every minimum set (branch and bound on the size), up to `keep`.
+    Minimum { keep: usize, out: &'o mut MinimumSets },
+    /// The first consistent set found.
+    First(&'o mut Option<Vec<NodeId>>),
+}
+
+/// A reusable search over one syndrome with bound `T`: the nodes faulty in
+/// every set of size at most `T` are fixed once, then any number of
+/// queries run from that state, all counting against one work cap.
+pub struct Searcher<'a> {
+    st: State<'a>,
+    failed: Vec<(u32, u32)>,
+    /// The forced nodes contradict each other or exceed `T`.
+    infeasible: bool,
+    base: usize,
+    t: usize,
+    visited: u64,
+    limit: u64,
+}
+
+impl<'a> Searcher<'a> {
+    /// Prepares the search on `syndrome` (one outcome per edge of `g`) with
+    /// bound `t`; `settings.max_search_nodes` caps the total work.
+    pub fn new(g: &'a DiagGraph, syndrome: &'a Syndrome, t: usize, settings: &IdentifySettings) -> Self {
+        let n = g.node_count();
+        let bits = syndrome.bits();
+        let t = t.min(n);
+        let failed: Vec<(u32, u32)> = g
+            .edges()
+            .iter()
+            .zip(bits)
+            .filter(|(_, &b)| b)
+            .map(|(&e, _)| e)
+            .collect();
+        let mut st = State {
+            g,
+            bits,
+            missing: syndrome.missing(),
+            status: vec![UNKNOWN; n],
+            trail: Vec::new(),
+            count: 0,
+            bound: t,
+            stack: Vec::new(),
+        };
+        // Nodes that fail, or are failed by, more than T others are faulty
+        // in every set of size at most T.
+        let mut fails_out = vec![0usize; n];
+        let mut failed_by = vec![0usize; n];
+        for &(u, v) in &failed {
+            fails_out[u as usize] += 1;
+            failed_by[v as usize] += 1;
+        }
+        let mut infeasible = false;
+        for x in 0..n {
+            if (fails_out[x] > t || failed_by[x] > t) && !st.add_faulty(x as u32) {
+                infeasible = true;
+                break;
+            }
+        }
+        let base = st.trail.len();
+        Searcher {
+            st,
+            failed,
+            infeasible,
+            base,
+            t,
+            visited: 0,
+            limit: settings.max_search_nodes,
+        }
+    }
+
+    /// The bound `T` (capped at the node count).
+    pub fn bound(&self) -> usize {
+        self.t
+    }
+
+    /// Search nodes visited so far by every query.
+    pub fn visited(&self) -> u64 {
+        self.visited
+    }
+
+    /// Every minimum consistent set of size at most `T`, up to `keep`.
+    pub fn minimum(&mut self, keep: usize) -> Result<MinimumSets, SearchLimit> {
+        let mut out = MinimumSets {
+            sets: Vec::new(),
+            truncated: false,
+        };
+        if self.infeasible {
+            return Ok(out);
+        }
+        let r = self.run(Goal::Minimum {
+            keep: keep.max(1),
+            out: &mut out,
+        });
+        self.st.undo(self.base);
+        self.st.bound = self.t;
+        r.map(|()| out)
+    }
+
+    /// Some consistent set of size at most `T` in which `v` is faulty
+    /// (`faulty = true`) or fault-free, if one exists.
+    pub fn with_status(&mut self, v: NodeId, faulty: bool) -> Result<Option<Vec<NodeId>>, SearchLimit> {
+        if self.infeasible {
+            return Ok(None);
+        }
+        let ok = if faulty {
+            self.st.add_faulty(v.0)
+        } else {
+            self.st.exclude(v.0)
+        };
+        let mut found = None;
+        let r = if ok {
+            self.run(Goal::First(&mut found))
+        } else {
+            self.tick(1)
+        };
+        self.st.undo(self.base);
+        r.map(|()| found)
+    }
+
+    fn tick(&mut self, work: u64) -> Result<(), SearchLimit> {
+        self.visited += work;
+        if self.visited > self.limit {
+            return Err(SearchLimit {
+                limit: self.limit,
+                bound: self.t,
+            });
+        }
+        Ok(())
+    }
+
+    /// Depth-first branch and propagate from the current state; the caller
+    /// restores the state afterwards.
+    fn run(&mut self, mut goal: Goal<'_>) -> Result<(), SearchLimit> {
+        let root = self.st.trail.len();
+        let mut frames: Vec<Frame> = Vec::new();
+        // `descend` is true when the current state is new and must be examined.
+        let mut descend = true;
+        loop {
+            if descend {
+                let from = frames.last().map_or(0, |f| f.edge + 1);
+                let st = &self.st;
+                let uncovered = self.failed[from.min(self.failed.len())..]
+                    .iter()
+                    .position(|&(u, v)| {
+                        st.status[u as usize] != FAULTY && st.status[v as usize] != FAULTY
+                    })
+                    .map(|i| from + i);
+                // A search node, plus one for every 64 tests scanned, counts
+                // against the cap, so huge syndromes cannot run unbounded.
+                let scanned =
+                    uncovered.map_or(self.failed.len().saturating_sub(from), |i| i - from + 1);
+                self.tick(1 + scanned as u64 / 64)?;
+                match uncovered.map(|i| (i, self.failed[i])) {
+                    None => match &mut goal {
+                        Goal::First(found) => {
+                            **found = Some(self.st.faulty_set());
+                            return Ok(());
+                        }
+                        Goal::Minimum { keep, out } => {
+                            let st = &mut self.st;
+                            if st.count < st.bound || out.sets.is_empty() {
+                                if st.count < st.bound {
+                                    out.sets.clear();
+                                    out.truncated = false;
+                                }
+                                st.bound = st.count;
+                            }
+                            if out.sets.len() < *keep {
+                                out.sets.push(st.faulty_set());
+                            } else {
+                                out.truncated = true;
+                            }
+                        }
+                    },
+                    Some((edge, (u, _))) => frames.push(Frame {
+                        trail_len: self.st.trail.len(),
+                        u,
+                        edge,
+                        next: 0,
+                    }),
+                }
+            }
+            // Try the next branch of the deepest open frame.
+            let Some(frame) = frames.last_mut() else {
+                break;
+            };
+            let (len, u, branch) = (frame.trail_len, frame.u, frame.next);
+            frame.next += 1;
+            self.st.undo(len);
+            match branch {
+                0 => descend = self.st.add_faulty(u),
+                1 => descend = self.st.exclude(u),
+                _ => {
+                    frames.pop();
+                    descend = false;
+                }
+            }
+        }
+        self.st.undo(root);
+        Ok(())
+    }
+}
+
 /// Every minimum consistent fault set of size at most `t` (up to
 /// `settings.max_candidates`, with `truncated` set if there are more).
 pub fn minimum_sets(
@@ -141,103 +356,5 @@ pub fn minimum_sets(
     t: usize,
     settings: &IdentifySettings,
 ) -> Result<MinimumSets, SearchLimit> {
-    let n = g.node_count();
-    let bits = syndrome.bits();
-    let t = t.min(n);
-    let failed: Vec<(u32, u32)> = g
-        .edges()
-        .iter()
-        .zip(bits)
-        .filter(|(_, &b)| b)
-        .map(|(&e, _)| e)
-        .collect();
-    let mut st = State {
-        g,
-        bits,
-        status: vec![UNKNOWN; n],
-        trail: Vec::new(),
-        count: 0,
-        bound: t,
-        stack: Vec::new(),
-    };
-    let mut out = MinimumSets {
-        sets: Vec::new(),
-        truncated: false,
-    };
-    // Forced faulty nodes.
-    let mut fails_out = vec![0usize; n];
-    let mut failed_by = vec![0usize; n];
-    for &(u, v) in &failed {
-        fails_out[u as usize] += 1;
-        failed_by[v as usize] += 1;
-    }
-    for x in 0..n {
-        if (fails_out[x] > t || failed_by[x] > t) && !st.add_faulty(x as u32) {
-            return Ok(out);
-        }
-    }
-    let keep = settings.max_candidates.max(1);
-    let mut frames: Vec<Frame> = Vec::new();
-    let mut visited: u64 = 0;
-    // `descend` is true when the current state is new and must be examined.
-    let mut descend = true;
-    loop {
-        if descend {
-            let from = frames.last().map_or(0, |f| f.edge + 1);
-            let uncovered = failed[from.min(failed.len())..]
-                .iter()
-                .position(|&(u, v)| {
-                    st.status[u as usize] != FAULTY && st.status[v as usize] != FAULTY
-                })
-                .map(|i| from + i);
-            // A search node, plus one for every 64 tests scanned, counts
-            // against the cap, so huge syndromes cannot run unbounded.
-            let scanned = uncovered.map_or(failed.len().saturating_sub(from), |i| i - from + 1);
-            visited += 1 + scanned as u64 / 64;
-            if visited > settings.max_search_nodes {
-                return Err(SearchLimit {
-                    limit: settings.max_search_nodes,
-                    bound: t,
-                });
-            }
-            match uncovered.map(|i| (i, failed[i])) {
-                None => {
-                    if st.count < st.bound || out.sets.is_empty() {
-                        if st.count < st.bound {
-                            out.sets.clear();
-                            out.truncated = false;
-                        }
-                        st.bound = st.count;
-                    }
-                    if out.sets.len() < keep {
-                        out.sets.push(st.faulty_set());
-                    } else {
-                        out.truncated = true;
-                    }
-                }
-                Some((edge, (u, _))) => frames.push(Frame {
-                    trail_len: st.trail.len(),
-                    u,
-                    edge,
-                    next: 0,
-                }),
-            }
-        }
-        // Try the next branch of the deepest open frame.
-        let Some(frame) = frames.last_mut() else {
-            break;
-        };
-        let (len, u, branch) = (frame.trail_len, frame.u, frame.next);
-        frame.next += 1;
-        st.undo(len);
-        match branch {
-            0 => descend = st.add_faulty(u),
-            1 => descend = st.exclude(u),
-            _ => {
-                frames.pop();
-                descend = false;
-            }
-        }
-    }
-    Ok(out)
+    Searcher::new(g, syndrome, t, settings).minimum(settings.max_candidates)
 }

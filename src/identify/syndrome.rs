@@ -1,6 +1,8 @@
 //! Syndromes and the syndrome file format: one `TESTER TESTED OUTCOME`
-//! line per edge (0 = pass, 1 = fail), `#` comments, blank lines ignored.
-//! Every edge of the graph must appear exactly once.
+//! line per edge (`0` = pass, `1` = fail, `-` = the test did not run),
+//! `#` comments, blank lines ignored. Every edge of the graph must appear
+//! exactly once: a missing outcome is written `-`, never left out, so that
+//! a truncated file cannot pass silently.
 
 use std::path::Path;
 
@@ -9,11 +11,16 @@ use crate::graph::{DiagGraph, NodeId};
 use crate::limits::read_input;
 use crate::naming::clip;
 
-/// One outcome per edge of a graph, in `graph.edges()` order
-/// (`true` = failed).
+/// One outcome per edge of a graph, in `graph.edges()` order: failed,
+/// passed, or missing (the test did not run; identification treats the
+/// edge as absent, docs/theory.md §8).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Syndrome {
+    /// `true` = failed; always `false` where the outcome is missing.
     bits: Vec<bool>,
+    /// `true` = missing; empty when no outcome is missing.
+    missing: Vec<bool>,
+    missing_count: usize,
 }
 
 /// Outcomes that do not fit the graph they are meant for.
@@ -36,21 +43,79 @@ impl Syndrome {
                 found: bits.len(),
             });
         }
-        Ok(Syndrome { bits })
+        Ok(Syndrome::from_bits(bits))
+    }
+    /// Outcomes aligned with `g`'s edges where `None` marks a test that did
+    /// not run.
+    pub fn from_outcomes(g: &DiagGraph, outcomes: &[Option<bool>]) -> Result<Self, SyndromeLengthError> {
+        if outcomes.len() != g.edge_count() {
+            return Err(SyndromeLengthError {
+                expected: g.edge_count(),
+                found: outcomes.len(),
+            });
+        }
+        let mut s = Syndrome::from_bits(outcomes.iter().map(|o| *o == Some(true)).collect());
+        s.drop_where(|e| outcomes[e].is_none());
+        Ok(s)
     }
     /// Outcomes already known to be one per edge.
     pub(crate) fn from_bits(bits: Vec<bool>) -> Self {
-        Syndrome { bits }
+        Syndrome {
+            bits,
+            missing: Vec::new(),
+            missing_count: 0,
+        }
+    }
+    /// Marks the outcome of every edge `e` with `drop(e)` as missing.
+    pub fn drop_where(&mut self, mut drop: impl FnMut(usize) -> bool) {
+        for e in 0..self.bits.len() {
+            if drop(e) {
+                if self.missing.is_empty() {
+                    self.missing = vec![false; self.bits.len()];
+                }
+                if !self.missing[e] {
+                    self.missing[e] = true;
+                    self.missing_count += 1;
+                }
+                self.bits[e] = false;
+            }
+        }
+    }
+    /// How many outcomes are missing.
+    pub fn missing_count(&self) -> usize {
+        self.missing_count
+    }
+    /// Whether edge `e`'s outcome is missing.
+    pub fn is_missing(&self, e: usize) -> bool {
+        self.missing.get(e).copied().unwrap_or(false)
+    }
+    /// Whether edge `e`'s test ran and passed.
+    pub fn passed(&self, e: usize) -> bool {
+        !self.bits[e] && !self.is_missing(e)
+    }
+    /// The outcome of edge `e`: `Some(true)` failed, `Some(false)` passed,
+    /// `None` missing.
+    pub fn outcome(&self, e: usize) -> Option<bool> {
+        (!self.is_missing(e)).then_some(self.bits[e])
+    }
+    /// Whether some test failed.
+    pub fn any_failed(&self) -> bool {
+        self.bits.iter().any(|&b| b)
     }
     /// Whether the syndrome has one outcome per edge of `g`.
     pub fn fits(&self, g: &DiagGraph) -> bool {
         self.bits.len() == g.edge_count()
     }
-    /// The outcomes.
+    /// The failed flags (`false` for a passed or a missing outcome).
     pub fn bits(&self) -> &[bool] {
         &self.bits
     }
-    /// The outcome of edge `e`.
+    /// The missing flags: empty when no outcome is missing, else one per
+    /// edge.
+    pub fn missing(&self) -> &[bool] {
+        &self.missing
+    }
+    /// Whether edge `e`'s test ran and failed.
     pub fn failed(&self, e: usize) -> bool {
         self.bits[e]
     }
@@ -68,6 +133,7 @@ pub fn parse_syndrome(bytes: &[u8], origin: &str, g: &DiagGraph) -> Result<Syndr
     let index = g.name_index();
     let m = g.edge_count();
     let mut bits = vec![false; m];
+    let mut absent = vec![false; m];
     let mut seen_at: Vec<u32> = vec![0; m];
     for (lineno, raw) in text.lines().enumerate() {
         let line = lineno + 1;
@@ -125,15 +191,16 @@ pub fn parse_syndrome(bytes: &[u8], origin: &str, g: &DiagGraph) -> Result<Syndr
         let u = node(tokens[0])?;
         let v = node(tokens[1])?;
         let outcome = match tokens[2].1 {
-            "0" => false,
-            "1" => true,
+            "0" => Some(false),
+            "1" => Some(true),
+            "-" => None,
             other => {
                 return Err(InputError::invalid_at(
                     origin,
                     line,
                     tokens[2].0,
                     format!(
-                        "outcome must be 0 (pass) or 1 (fail), not `{}`",
+                        "outcome must be 0 (pass), 1 (fail) or - (did not run), not `{}`",
                         clip(other)
                     ),
                 ))
@@ -162,7 +229,10 @@ pub fn parse_syndrome(bytes: &[u8], origin: &str, g: &DiagGraph) -> Result<Syndr
             ));
         }
         seen_at[e] = line as u32;
-        bits[e] = outcome;
+        match outcome {
+            Some(b) => bits[e] = b,
+            None => absent[e] = true,
+        }
     }
     let missing: Vec<usize> = (0..m).filter(|&e| seen_at[e] == 0).collect();
     if let Some(&e) = missing.first() {
@@ -177,7 +247,9 @@ pub fn parse_syndrome(bytes: &[u8], origin: &str, g: &DiagGraph) -> Result<Syndr
                 g.name(NodeId(v))
             ),
         )
-        .with_hint("a syndrome gives the outcome of every edge of the graph"));
+        .with_hint("a syndrome gives the outcome of every edge of the graph; write `-` for a test that did not run"));
     }
-    Ok(Syndrome::from_bits(bits))
+    let mut s = Syndrome::from_bits(bits);
+    s.drop_where(|e| absent[e]);
+    Ok(s)
 }

@@ -124,6 +124,7 @@ fn sim_table(rows: &[SimRowJson]) -> Table {
         "ambiguous".into(),
         "wrong".into(),
         "exceeds bound".into(),
+        "partner found".into(),
     ]];
     for r in rows.iter().map(|r| &r.row) {
         t.push(vec![
@@ -134,6 +135,7 @@ fn sim_table(rows: &[SimRowJson]) -> Table {
             pct(r.ambiguous, r.trials),
             pct(r.wrong, r.trials),
             pct(r.exceeds_bound, r.trials),
+            r.partner_found.to_string(),
         ]);
     }
     Table(t)
@@ -409,14 +411,25 @@ fn validation_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Se
     b.push(Block::T(sim_table(&v.within)));
     if !v.beyond.is_empty() {
         b.push(Block::P(format!(
-                "Beyond the bound (more than {} faulty executions, so the monitor's assumption is violated), with the \
-                 worst-case adversary: faulty testers mimic another fault set whenever the search finds an \
-                 indistinguishable one. `exceeds bound` and `ambiguous` mean the monitor noticed it could not answer; \
-                 `wrong` counts syndromes it identified confidently as the wrong set. These rows measure, they do not \
-                 pass or fail: no design can identify more than kappa faults in the worst case.",
-                v.design_kappa
+                "Beyond kappa, view 1: T stays at kappa = {k} while more than {k} executions are faulty, so the \
+                 monitor's assumption is violated. The adversary is the exact worst case: for each sampled fault set \
+                 it decides whether another set of at most {k} executions is told apart by no test (`partner found`), \
+                 and if so the faulty testers report what that set would produce. `exceeds bound` and `ambiguous` mean \
+                 the monitor noticed it could not answer; `wrong` counts syndromes it identified confidently as the \
+                 wrong set. These rows measure, they do not pass or fail.",
+                k = v.design_kappa
             )));
         b.push(Block::T(sim_table(&v.beyond)));
+    }
+    if !v.beyond_at_fault_count.is_empty() {
+        b.push(Block::P(
+            "Beyond kappa, view 2: T raised to the fault count, so the assumption holds and the identifier, being \
+             sound, is never wrong. `exact` is the share of fault sets identified whatever the faulty testers \
+             report (no indistinguishable partner of at most T executions exists); `ambiguous` is the share where \
+             the monitor must decline to decide, which equals `partner found`."
+                .into(),
+        ));
+        b.push(Block::T(sim_table(&v.beyond_at_fault_count)));
     }
     if has("identification_time") {
         b.push(Block::Plot("identification_time".into()));

@@ -203,7 +203,7 @@ pub const ASSUMPTIONS: &[&str] = &[
 
 /// What the tool does not claim, and known failure modes.
 pub const LIMITATIONS: &[&str] = &[
-    "kappa is a worst-case guarantee for at most kappa faulty executions in the window; beyond it the monitor may be ambiguous or, with adversarial faults, wrong (the validation's beyond-kappa rows measure this on synthetic syndromes, they do not bound it).",
+    "kappa is a worst-case guarantee for at most kappa faulty executions in the window; beyond it a monitor that keeps T = kappa may be ambiguous or, with adversarial faults, wrong, while one whose bound T covers the true fault count is never wrong, only ambiguous (the validation's beyond-kappa rows measure both views on synthetic syndromes; they do not bound them).",
     "The model is only as good as the spec: a missing dependency between modules, a test that is not complete, or a rate that differs at run time invalidates the numbers. Mitigation: review the spec's test list against the architecture; the report embeds the spec text and its SHA-256.",
     "Optimality is proven with respect to the MILP solver's answer: row generation stops only when the chosen design is checked K-diagnosable by the kappa engine, and the MILP optimum is a lower bound because every row is necessary; a solver bug could still make the claimed optimum too high (never an infeasible design). Mitigation: the exhaustive cross-check for small candidate sets, and the LP bound.",
     "kappa rests on the flow engine, but is certified on both sides: the certificate files can be checked without persys-plan (tools/check_certificate.py), so kappa does not depend on trusting the engine.",

@@ -17,6 +17,7 @@ use serde::Serialize;
 use super::format::{fmt_num, names, round6, round9};
 use crate::analysis::{IdentifyRun, SimulationRun, SweepPoint, Validation, Verdict};
 use crate::graph::{DiagGraph, NodeId};
+use crate::identify::IdentStatus;
 use crate::kappa::{KappaAnswer, Witness};
 use crate::plan::{BudgetOutcome, Design, PlanOutcome, PlanResult, PlanTiming, SolverChoice};
 use crate::simulate::{SimRow, SimTiming};
@@ -486,6 +487,8 @@ pub struct SimRowJson {
     pub ambiguous_rate: f64,
     /// `wrong / trials`.
     pub wrong_rate: f64,
+    /// `exceeds_bound / trials`.
+    pub exceeds_bound_rate: f64,
 }
 
 fn rate(x: usize, n: usize) -> f64 {
@@ -505,6 +508,7 @@ pub fn rows_json(rows: &[SimRow]) -> Vec<SimRowJson> {
             exact_rate: rate(r.exact, r.trials),
             ambiguous_rate: rate(r.ambiguous, r.trials),
             wrong_rate: rate(r.wrong, r.trials),
+            exceeds_bound_rate: rate(r.exceeds_bound, r.trials),
         })
         .collect()
 }
@@ -522,10 +526,15 @@ pub struct ValidationJson {
     pub bound: usize,
     /// Every syndrome with at most kappa faults identified exactly.
     pub passed: bool,
-    /// Random adversary, 0..=kappa faults.
+    /// Random adversary, 0..=kappa faults, T = kappa.
     pub within: Vec<SimRowJson>,
-    /// Worst-case adversary beyond kappa (bound assumption violated).
+    /// Exact worst-case adversary beyond kappa with T = kappa: the bound
+    /// assumption is violated; `wrong` counts confidently wrong answers.
     pub beyond: Vec<SimRowJson>,
+    /// Exact worst-case adversary beyond kappa with T = the fault count:
+    /// the assumption holds, `wrong` is always 0, `exact` is the share
+    /// identifiable whatever the faulty modules report.
+    pub beyond_at_fault_count: Vec<SimRowJson>,
 }
 
 /// Builds the validation document.
@@ -538,6 +547,7 @@ pub fn validation_json(v: &Validation) -> ValidationJson {
         passed: v.passed(),
         within: rows_json(&v.within.rows),
         beyond: rows_json(&v.beyond.rows),
+        beyond_at_fault_count: rows_json(&v.at_count.rows),
     }
 }
 
@@ -546,6 +556,8 @@ pub fn validation_json(v: &Validation) -> ValidationJson {
 pub struct SimTimingJson {
     /// Seconds for the whole run.
     pub total_s: f64,
+    /// Syndromes generated and identified per second, over the whole run.
+    pub syndromes_per_s: f64,
     /// Identification time per fault count.
     pub per_faults: Vec<SimTiming>,
 }
@@ -567,8 +579,12 @@ pub struct SimulateJson {
     pub seed: u64,
     /// Faulty-tester model.
     pub adversary: &'static str,
-    /// Trials per fault count.
+    /// Trials per fault count (sampled runs).
     pub trials: usize,
+    /// Every fault set of each size was enumerated (`--all-fault-sets`).
+    pub exhaustive: bool,
+    /// Probability that an outcome was dropped as missing.
+    pub missing: f64,
     /// One row per fault count.
     pub rows: Vec<SimRowJson>,
     /// Times.
@@ -586,9 +602,19 @@ pub fn simulate_json(g: &DiagGraph, run: &SimulationRun) -> SimulateJson {
         seed: run.settings.seed,
         adversary: run.settings.adversary.as_str(),
         trials: run.settings.trials,
+        exhaustive: run.settings.exhaustive,
+        missing: run.settings.missing,
         rows: rows_json(&run.report.rows),
         timing: SimTimingJson {
             total_s: run.total_s,
+            syndromes_per_s: {
+                let n: usize = run.report.rows.iter().map(|r| r.trials).sum();
+                if run.total_s > 0.0 {
+                    (n as f64 / run.total_s).round()
+                } else {
+                    0.0
+                }
+            },
             per_faults: run.report.timing.clone(),
         },
     }
@@ -608,12 +634,20 @@ pub struct IdentifyJson {
     pub schema: &'static str,
     /// Some test failed.
     pub detected: bool,
-    /// `identified`, `ambiguous` or `exceeds_bound`.
+    /// `identified`, `ambiguous`, `exceeds_bound` or `search_limit`.
     pub status: &'static str,
-    /// The faulty executions (identified), or those in every candidate
+    /// What the user may conclude, in words.
+    pub conclusion: String,
+    /// The executions the user may treat as faulty under the bound: the
+    /// unique explanation (identified) or the certainly faulty ones
     /// (ambiguous).
     pub faulty: Vec<String>,
-    /// The minimum consistent fault sets found.
+    /// In every consistent fault set of at most T executions.
+    pub certainly_faulty: Vec<String>,
+    /// In some consistent fault set of at most T executions, not in all.
+    pub undetermined: Vec<String>,
+    /// The minimum consistent fault sets found: the most parsimonious
+    /// explanations, not necessarily the truth.
     pub candidates: Vec<Vec<String>>,
     /// More candidates exist than are listed.
     pub candidates_truncated: bool,
@@ -623,8 +657,28 @@ pub struct IdentifyJson {
     pub kappa: usize,
     /// `search` or `matching`.
     pub algorithm: &'static str,
+    /// Outcomes marked `-` (the test did not run).
+    pub missing_outcomes: usize,
+    /// Search nodes visited (the work counted against the cap).
+    pub search_nodes: u64,
     /// Times.
     pub timing: IdentifyTiming,
+}
+
+/// What an identification lets the user conclude, in one sentence.
+pub fn conclusion(status: IdentStatus, t: usize) -> String {
+    match status {
+        IdentStatus::Identified => format!(
+            "if at most {t} executions are faulty, the faulty ones are exactly those listed"
+        ),
+        IdentStatus::Ambiguous => format!(
+            "if at most {t} executions are faulty, the certainly faulty ones are faulty, the undetermined ones may or may not be, and all others are fault-free"
+        ),
+        IdentStatus::ExceedsBound => format!("more than {t} executions are faulty"),
+        IdentStatus::SearchLimit => {
+            "nothing: the search cap was reached before the question was settled".to_string()
+        }
+    }
 }
 
 /// Builds the `identify` document.
@@ -634,12 +688,17 @@ pub fn identify_json(g: &DiagGraph, run: &IdentifyRun) -> IdentifyJson {
         schema: ids::IDENTIFY,
         detected: id.detected,
         status: id.status.as_str(),
+        conclusion: conclusion(id.status, run.bound),
         faulty: names(g, &id.faulty),
+        certainly_faulty: names(g, &id.certainly_faulty),
+        undetermined: names(g, &id.undetermined),
         candidates: id.candidates.iter().map(|c| names(g, c)).collect(),
         candidates_truncated: id.candidates_truncated,
         bound: run.bound,
         kappa: run.kappa,
         algorithm: run.algorithm.as_str(),
+        missing_outcomes: id.missing,
+        search_nodes: id.search_nodes,
         timing: IdentifyTiming {
             identify_s: run.identify_s,
         },

@@ -376,22 +376,54 @@ pub fn identify_text(doc: &IdentifyJson, status: IdentStatus) -> String {
         }
     );
     let (t, k) = (doc.bound, doc.kappa);
+    if doc.missing_outcomes > 0 {
+        let _ = writeln!(
+            s,
+            "missing outcomes: {} test{} did not run (treated as absent tests, neither pass nor fail)",
+            doc.missing_outcomes,
+            if doc.missing_outcomes == 1 { "" } else { "s" }
+        );
+    }
     match status {
         IdentStatus::Identified => {
-            let _ = writeln!(s, "status: identified (the unique minimum consistent fault set, bound T = {t}, kappa = {k})");
+            let _ = writeln!(s, "status: identified (exactly one fault set of at most T = {t} executions explains these outcomes; kappa = {k})");
             let _ = writeln!(s, "faulty: {}", list(&doc.faulty));
+            let _ = writeln!(
+                s,
+                "  if at most {t} executions are faulty, these are exactly the faulty ones and every other execution is fault-free"
+            );
+            if t > k {
+                let _ = writeln!(s, "  (T is above kappa: this syndrome happens to be unambiguous; other syndromes with {t} faults may not be)");
+            }
         }
         IdentStatus::Ambiguous => {
             let _ = writeln!(
                 s,
-                "status: AMBIGUOUS: {}{} minimum consistent fault sets of size {}; not guessing",
+                "status: AMBIGUOUS: several fault sets of at most T = {t} executions explain these outcomes; not guessing (kappa = {k})"
+            );
+            let _ = writeln!(
+                s,
+                "certainly faulty (in every explanation of at most {t}): {}",
+                list(&doc.certainly_faulty)
+            );
+            let _ = writeln!(
+                s,
+                "undetermined (faulty in some explanations, fault-free in others): {}",
+                list(&doc.undetermined)
+            );
+            let _ = writeln!(
+                s,
+                "  if at most {t} executions are faulty, the certainly faulty ones are faulty and every execution not listed above is fault-free"
+            );
+            let _ = writeln!(
+                s,
+                "most parsimonious explanations ({}{} of size {}; not necessarily the truth):",
                 doc.candidates.len(),
                 if doc.candidates_truncated { "+" } else { "" },
                 doc.candidates.first().map_or(0, Vec::len)
             );
-            let _ = writeln!(s, "faulty in every candidate: {}", list(&doc.faulty));
             for (i, c) in doc.candidates.iter().enumerate() {
-                let _ = writeln!(s, "  candidate {}: {}", i + 1, c.join(", "));
+                let _ = writeln!(s, "  candidate {}: {}", i + 1, list(c));
             }
         }
         IdentStatus::ExceedsBound => {
@@ -401,16 +433,25 @@ pub fn identify_text(doc: &IdentifyJson, status: IdentStatus) -> String {
                 "  more than {t} executions are faulty; raise --max-faults to search further"
             );
         }
+        IdentStatus::SearchLimit => {
+            let _ = writeln!(
+                s,
+                "status: SEARCH LIMIT: the search stopped after {} search nodes before settling the question; nothing is concluded",
+                doc.search_nodes
+            );
+            let _ = writeln!(s, "  raise --max-search-nodes or lower --max-faults");
+        }
     }
     s
 }
 
-/// A simulation table: counts, with shares that never round to 0% or 100%.
+/// A simulation table: shares that never round to 0% or 100%, and the
+/// worst-case partners and search-cap hits as counts.
 pub fn sim_table(report: &SimReport) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{:>6}  {:>7}  {:>9}  {:>8}  {:>9}  {:>7}  {:>8}  {:>10}  {:>8}",
+        "{:>6}  {:>8}  {:>9}  {:>8}  {:>9}  {:>7}  {:>8}  {:>7}  {:>7}  {:>10}  {:>8}",
         "faults",
         "trials",
         "detected",
@@ -418,6 +459,8 @@ pub fn sim_table(report: &SimReport) -> String {
         "ambiguous",
         "wrong",
         "exceeds",
+        "limit",
+        "partner",
         "median_us",
         "p99_us"
     );
@@ -425,7 +468,7 @@ pub fn sim_table(report: &SimReport) -> String {
         let pct = |x: usize| share(x, r.trials);
         let _ = writeln!(
             s,
-            "{:>6}  {:>7}  {:>9}  {:>8}  {:>9}  {:>7}  {:>8}  {:>10}  {:>8}",
+            "{:>6}  {:>8}  {:>9}  {:>8}  {:>9}  {:>7}  {:>8}  {:>7}  {:>7}  {:>10}  {:>8}",
             r.faults,
             r.trials,
             pct(r.detected),
@@ -433,6 +476,8 @@ pub fn sim_table(report: &SimReport) -> String {
             pct(r.ambiguous),
             pct(r.wrong),
             pct(r.exceeds_bound),
+            r.search_limit,
+            r.partner_found,
             t.median_us,
             t.p99_us
         );
@@ -443,14 +488,43 @@ pub fn sim_table(report: &SimReport) -> String {
 /// `simulate`'s output.
 pub fn simulate_text(run: &SimulationRun) -> String {
     let st = &run.settings;
-    format!(
-        "synthetic syndromes: adversary {}, seed {}, kappa {}, bound T = {}\n{}",
+    let k = run.kappa.kappa();
+    let mut s = format!(
+        "synthetic syndromes: adversary {}, seed {}, kappa {k}, bound T = {}, {}{}\n",
         st.adversary.as_str(),
         st.seed,
-        run.kappa.kappa(),
         st.bound,
-        sim_table(&run.report)
-    )
+        if st.exhaustive {
+            "every fault set of each size".to_string()
+        } else {
+            format!("{} random fault sets per size", st.trials)
+        },
+        if st.missing > 0.0 {
+            format!(", each outcome missing with probability {}", st.missing)
+        } else {
+            String::new()
+        }
+    );
+    s.push_str(&sim_table(&run.report));
+    let _ = writeln!(
+        s,
+        "rows with at most T = {} faults: the bound holds, so `wrong` is 0 by soundness; `exact` is the share identified, `ambiguous` the share the monitor declines to decide",
+        st.bound
+    );
+    if st.max_faults > st.bound {
+        let _ = writeln!(
+            s,
+            "rows with more than T = {} faults: the bound assumption is violated; `wrong` counts confidently wrong answers, `exceeds` and `ambiguous` the ones the monitor flags",
+            st.bound
+        );
+    }
+    if st.adversary == crate::simulate::Adversary::Worst {
+        let _ = writeln!(
+            s,
+            "worst case: `partner` counts fault sets for which some other set of at most T executions is told apart by no test; there the faulty testers mimic it"
+        );
+    }
+    s
 }
 
 /// The main job's validation line(s): counts, each view labelled.
@@ -463,18 +537,32 @@ pub fn validation_text(v: &Validation) -> String {
         v.policy.seed
     );
     for r in &v.beyond.rows {
+        let _ = writeln!(s, "  {} faults, exact worst-case adversary:", r.faults);
         let _ = writeln!(
             s,
-            "  beyond kappa, {} faults (bound assumption violated), worst-case adversary: {} of {} flagged (exceeds bound {}, ambiguous {}), {} confidently wrong, {} exact; {} with an indistinguishable partner found",
-            r.faults,
+            "    with T = kappa = {k} (bound assumption violated): {} of {} flagged (exceeds bound {}, ambiguous {}), {} confidently wrong, {} exact; {} with an indistinguishable partner of at most {k}",
             r.exceeds_bound + r.ambiguous,
             r.trials,
             r.exceeds_bound,
             r.ambiguous,
             r.wrong,
             r.exact,
-            r.adversarial
+            r.partner_found,
         );
+        if let Some(a) = v.at_count.rows.iter().find(|a| a.faults == r.faults) {
+            let _ = writeln!(
+                s,
+                "    with T = {f} (assumption holds): {} of {} identified whatever the faulty testers report, {} ambiguous (an indistinguishable partner of at most {f} exists), {} wrong",
+                a.exact,
+                a.trials,
+                a.ambiguous,
+                a.wrong,
+                f = a.faults
+            );
+        }
+        if r.search_limit > 0 {
+            let _ = writeln!(s, "    {} trial(s) hit the search cap and are counted as undecided", r.search_limit);
+        }
     }
     s
 }

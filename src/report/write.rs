@@ -146,7 +146,7 @@ fn rates_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                     dashed: false,
                 },
                 Series {
-                    label: "exact, worst-case adversary (beyond kappa)".into(),
+                    label: "exact, worst-case adversary, T = kappa".into(),
                     points: pct(&v.beyond, |r| r.exact),
                     dashed: false,
                 },
@@ -159,6 +159,11 @@ fn rates_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                     label: "confidently wrong, worst-case".into(),
                     points: pct(&v.beyond, |r| r.wrong),
                     dashed: true,
+                },
+                Series {
+                    label: "exact, worst-case adversary, T = faults".into(),
+                    points: pct(&v.beyond_at_fault_count, |r| r.exact),
+                    dashed: false,
                 },
                 Series {
                     label: "detected, random adversary".into(),

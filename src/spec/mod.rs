@@ -21,6 +21,7 @@
 //! assert_eq!(spec.tests()[0].cost(), 1.0);
 //! ```
 
+pub mod export;
 mod raw;
 
 use std::fmt;
