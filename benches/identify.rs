@@ -1,6 +1,8 @@
 //! Identification time: the paper's setting (random 5-diagnosable graphs,
 //! 5 faults) for 11..25 nodes, both engines, and a 10,000-node unrolled
-//! graph against one pass over every edge outcome.
+//! graph against one pass over every edge outcome. The sound identifier
+//! runs at T = kappa and at T = kappa + 1 and kappa + 2 in the same run
+//! (beyond kappa it must also rule out larger explanations).
 
 mod common;
 
@@ -41,13 +43,19 @@ fn paper_curve(c: &mut Criterion) {
         for (f, s) in &cases {
             assert_eq!(&identify(&g, s, 5, &settings).unwrap().faulty, f);
         }
-        let mut i = 0;
-        group.bench_with_input(BenchmarkId::new("search", n), &g, |b, g| {
-            b.iter(|| {
-                i = (i + 1) % cases.len();
-                identify(black_box(g), &cases[i].1, 5, &settings).unwrap()
-            })
-        });
+        for (label, t) in [
+            ("search_T=kappa", 5),
+            ("search_T=kappa+1", 6),
+            ("search_T=kappa+2", 7),
+        ] {
+            let mut i = 0;
+            group.bench_with_input(BenchmarkId::new(label, n), &g, |b, g| {
+                b.iter(|| {
+                    i = (i + 1) % cases.len();
+                    identify(black_box(g), &cases[i].1, t, &settings).unwrap()
+                })
+            });
+        }
         let mut j = 0;
         group.bench_with_input(BenchmarkId::new("matching", n), &g, |b, g| {
             b.iter(|| {
@@ -66,18 +74,25 @@ fn large(c: &mut Criterion) {
     let (_, u) = common::unrolled(&common::stack_yaml(20, 4, 500));
     let g = u.graph();
     assert_eq!(g.node_count(), 10_000);
-    let cases = syndromes(g, 5, 32, 9);
+    let k = persys_plan::kappa::kappa(g).unwrap().kappa();
+    let cases = syndromes(g, k, 32, 9);
     let settings = IdentifySettings::default();
     for (f, s) in &cases {
-        assert_eq!(&identify(g, s, 5, &settings).unwrap().faulty, f);
+        assert_eq!(&identify(g, s, k, &settings).unwrap().faulty, f);
     }
-    let mut i = 0;
-    group.bench_function("search_5_faults", |b| {
-        b.iter(|| {
-            i = (i + 1) % cases.len();
-            identify(black_box(g), &cases[i].1, 5, &settings).unwrap()
-        })
-    });
+    for (label, t) in [
+        ("search_T=kappa", k),
+        ("search_T=kappa+1", k + 1),
+        ("search_T=kappa+2", k + 2),
+    ] {
+        let mut i = 0;
+        group.bench_function(format!("{label}_{k}_faults"), |b| {
+            b.iter(|| {
+                i = (i + 1) % cases.len();
+                identify(black_box(g), &cases[i].1, t, &settings).unwrap()
+            })
+        });
+    }
     // The floor: one pass reading every edge outcome (collecting the failed
     // tests, which any identifier must look at).
     let mut j = 0;

@@ -299,7 +299,13 @@ fn run_trial(g: &DiagGraph, settings: &SimSettings, f: usize, trial: usize) -> T
         Adversary::Fail => syndrome_of(g, &faulty, |_, _, _| true),
         Adversary::Random => syndrome_of(g, &faulty, |_, _, _| rng.random_bool(0.5)),
         Adversary::Worst => {
-            match exact_partner(g, &faulty, dropped.as_deref(), settings.bound, &settings.identify) {
+            match exact_partner(
+                g,
+                &faulty,
+                dropped.as_deref(),
+                settings.bound,
+                &settings.identify,
+            ) {
                 Ok(Some(p)) => {
                     partner = true;
                     mimic_syndrome(g, &faulty, &p)

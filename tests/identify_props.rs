@@ -170,14 +170,20 @@ fn generated_graphs_have_the_requested_kappa() {
 fn random_syndrome(g: &DiagGraph, seed: u64, missing: f64) -> Syndrome {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut s = if seed % 2 == 0 {
-        Syndrome::new(g, (0..g.edge_count()).map(|_| rng.random_bool(0.3)).collect()).unwrap()
+    let mut s = if seed.is_multiple_of(2) {
+        Syndrome::new(
+            g,
+            (0..g.edge_count()).map(|_| rng.random_bool(0.3)).collect(),
+        )
+        .unwrap()
     } else {
         let f: Vec<NodeId> = g.node_ids().filter(|_| rng.random_bool(0.3)).collect();
         syndrome_of(g, &f, |_, _, _| rng.random_bool(0.5))
     };
     if missing > 0.0 {
-        let drop: Vec<bool> = (0..g.edge_count()).map(|_| rng.random_bool(missing)).collect();
+        let drop: Vec<bool> = (0..g.edge_count())
+            .map(|_| rng.random_bool(missing))
+            .collect();
         s.drop_where(|e| drop[e]);
     }
     s

@@ -25,7 +25,10 @@ fn tmp(name: &str) -> std::path::PathBuf {
 /// The certificate's common syndrome, as a syndrome file.
 fn certificate_syndrome(spec: &str) -> (Value, std::path::PathBuf) {
     let k = json(&["kappa", spec, "--json"]);
-    let out = bin().args(["kappa", spec, "--show-syndrome"]).output().unwrap();
+    let out = bin()
+        .args(["kappa", spec, "--show-syndrome"])
+        .output()
+        .unwrap();
     let shown = String::from_utf8(out.stdout).unwrap();
     let text: String = shown
         .lines()
@@ -61,7 +64,15 @@ fn certificate_syndromes_are_ambiguous_beyond_kappa() {
         assert_ne!(at["status"], "ambiguous", "{spec}: {at}");
         for t in [kappa + 1, kappa + 2] {
             let t = t.to_string();
-            let id = json(&["identify", spec, "--syndrome", syn, "--max-faults", &t, "--json"]);
+            let id = json(&[
+                "identify",
+                spec,
+                "--syndrome",
+                syn,
+                "--max-faults",
+                &t,
+                "--json",
+            ]);
             assert_eq!(id["status"], "ambiguous", "{spec} T={t}: {id}");
             let certain = names(&id["certainly_faulty"]);
             let undetermined = names(&id["undetermined"]);
@@ -71,7 +82,10 @@ fn certificate_syndromes_are_ambiguous_beyond_kappa() {
                 assert!(f1.contains(v) && f2.contains(v), "{spec}: {v} certain");
             }
             for v in f1.iter().filter(|v| !f2.contains(v)) {
-                assert!(undetermined.contains(v), "{spec}: {v} should be undetermined");
+                assert!(
+                    undetermined.contains(v),
+                    "{spec}: {v} should be undetermined"
+                );
             }
             assert_eq!(names(&id["faulty"]), certain);
         }
@@ -93,7 +107,13 @@ fn missing_outcomes_are_absent_tests_and_truncation_is_still_an_error() {
     }
     let path = tmp("missing.syn");
     std::fs::write(&path, marked.join("\n")).unwrap();
-    let id = json(&["identify", spec, "--syndrome", path.to_str().unwrap(), "--json"]);
+    let id = json(&[
+        "identify",
+        spec,
+        "--syndrome",
+        path.to_str().unwrap(),
+        "--json",
+    ]);
     assert_eq!(id["missing_outcomes"], 2);
     let txt = bin()
         .args(["identify", spec, "--syndrome", path.to_str().unwrap()])
@@ -174,7 +194,15 @@ fn an_exported_design_is_a_spec_for_every_command() {
     let (_, syn) = certificate_syndrome(d);
     let id = json(&["identify", d, "--syndrome", syn.to_str().unwrap(), "--json"]);
     assert_eq!(id["kappa"], k["kappa"]);
-    let sim = json(&["simulate", d, "--trials", "20", "--adversary", "worst", "--json"]);
+    let sim = json(&[
+        "simulate",
+        d,
+        "--trials",
+        "20",
+        "--adversary",
+        "worst",
+        "--json",
+    ]);
     for r in sim["rows"].as_array().unwrap() {
         assert_eq!(r["wrong"], 0, "{r}");
     }
@@ -219,7 +247,10 @@ fn exhaustive_simulation_counts_every_set_and_refuses_too_many() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("--max-fault-sets") && err.contains("C(72,5)"), "{err}");
+    assert!(
+        err.contains("--max-fault-sets") && err.contains("C(72,5)"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -244,7 +275,12 @@ fn dropped_outcomes_never_make_a_wrong_answer_within_the_bound() {
         assert!(r["missing_outcomes"].as_u64().unwrap() > 0);
     }
     let out = bin()
-        .args(["simulate", "specs/apollo-localization.yaml", "--missing", "1.5"])
+        .args([
+            "simulate",
+            "specs/apollo-localization.yaml",
+            "--missing",
+            "1.5",
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));

@@ -55,5 +55,7 @@ pub fn export_design(
         loaded.source().origin(),
         loaded.source().sha256(),
     );
-    Ok(crate::spec::export::to_yaml(spec, &keep, &required, &comment))
+    Ok(crate::spec::export::to_yaml(
+        spec, &keep, &required, &comment,
+    ))
 }

@@ -80,7 +80,9 @@ pub fn identify_syndrome(
                         syndrome.missing_count()
                     ),
                 )
-                .with_hint("use --algorithm search, which treats a missing outcome as an absent test")
+                .with_hint(
+                    "use --algorithm search, which treats a missing outcome as an absent test",
+                )
                 .into());
             }
             let detected = syndrome.any_failed();

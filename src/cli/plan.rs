@@ -5,9 +5,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    export_design,
-    build_evidence, planner, validate_design, Evidence, EvidenceSettings, Loaded, Validation,
-    ValidationPolicy,
+    build_evidence, export_design, planner, validate_design, Evidence, EvidenceSettings, Loaded,
+    Validation, ValidationPolicy,
 };
 use persys_plan::error::InputError;
 use persys_plan::kappa::certificate::{CertificateFile, CertificateSource};

@@ -58,7 +58,11 @@ pub fn consistent_sets_brute(g: &DiagGraph, s: &Syndrome, t: usize) -> Option<Ve
 /// The sound verdict by enumeration: `(certainly_faulty, undetermined)`
 /// over every consistent set of size at most `t`, and how many such sets
 /// exist; `None` for graphs with more than 16 nodes.
-pub fn verdict_brute(g: &DiagGraph, s: &Syndrome, t: usize) -> Option<(Vec<NodeId>, Vec<NodeId>, usize)> {
+pub fn verdict_brute(
+    g: &DiagGraph,
+    s: &Syndrome,
+    t: usize,
+) -> Option<(Vec<NodeId>, Vec<NodeId>, usize)> {
     let sets = consistent_sets_brute(g, s, t)?;
     let mut count = vec![0usize; g.node_count()];
     for f in &sets {

@@ -148,14 +148,14 @@ pub struct SearchLimit {
 /// let names = (0..5).map(|i| format!("p{i}")).collect();
 /// let g = DiagGraph::from_edges(names, (0..5u32).flat_map(|u| (0..5u32).filter(move |&v| v != u).map(move |v| (u, v)))).unwrap();
 /// let faulty = [1u32];
-/// // Fault-free testers tell the truth; the faulty one says "pass".
-/// let bits = g.edges().iter().map(|&(u, v)| !faulty.contains(&u) && faulty.contains(&v)).collect();
+/// // Fault-free testers tell the truth; the faulty one fails everyone.
+/// let bits = g.edges().iter().map(|&(u, v)| faulty.contains(&u) || faulty.contains(&v)).collect();
 /// let s = Syndrome::new(&g, bits).unwrap();
 /// let id = identify(&g, &s, 2, &IdentifySettings::default()).unwrap();
 /// assert_eq!(id.status, IdentStatus::Identified);
 /// assert_eq!(id.faulty.iter().map(|v| v.index()).collect::<Vec<_>>(), vec![1]);
 /// // Under "at most 4 faults", {p0, p2, p3, p4} explains the same outcomes
-/// // (p1's testers would all be lying): p1 is undetermined.
+/// // (p1 fault-free and right, its testers all lying): p1 is undetermined.
 /// let id = identify(&g, &s, 4, &IdentifySettings::default()).unwrap();
 /// assert_eq!(id.status, IdentStatus::Ambiguous);
 /// assert!(id.undetermined.iter().any(|v| v.index() == 1));
@@ -276,9 +276,7 @@ pub fn is_consistent(g: &DiagGraph, syndrome: &Syndrome, faulty: &[NodeId]) -> b
         .iter()
         .zip(syndrome.bits())
         .enumerate()
-        .all(|(e, (&(u, w), &bit))| {
-            f[u as usize] || syndrome.is_missing(e) || bit == f[w as usize]
-        })
+        .all(|(e, (&(u, w), &bit))| f[u as usize] || syndrome.is_missing(e) || bit == f[w as usize])
 }
 
 /// The syndrome a fault set produces when faulty testers report according

@@ -145,7 +145,10 @@ struct Frame {
 /// What a search collects.
 enum Goal<'o> {
     /// Every minimum set (branch and bound on the size), up to `keep`.
-    Minimum { keep: usize, out: &'o mut MinimumSets },
+    Minimum {
+        keep: usize,
+        out: &'o mut MinimumSets,
+    },
     /// The first consistent set found.
     First(&'o mut Option<Vec<NodeId>>),
 }
@@ -167,7 +170,12 @@ pub struct Searcher<'a> {
 impl<'a> Searcher<'a> {
     /// Prepares the search on `syndrome` (one outcome per edge of `g`) with
     /// bound `t`; `settings.max_search_nodes` caps the total work.
-    pub fn new(g: &'a DiagGraph, syndrome: &'a Syndrome, t: usize, settings: &IdentifySettings) -> Self {
+    pub fn new(
+        g: &'a DiagGraph,
+        syndrome: &'a Syndrome,
+        t: usize,
+        settings: &IdentifySettings,
+    ) -> Self {
         let n = g.node_count();
         let bits = syndrome.bits();
         let t = t.min(n);
@@ -245,7 +253,11 @@ impl<'a> Searcher<'a> {
 
     /// Some consistent set of size at most `T` in which `v` is faulty
     /// (`faulty = true`) or fault-free, if one exists.
-    pub fn with_status(&mut self, v: NodeId, faulty: bool) -> Result<Option<Vec<NodeId>>, SearchLimit> {
+    pub fn with_status(
+        &mut self,
+        v: NodeId,
+        faulty: bool,
+    ) -> Result<Option<Vec<NodeId>>, SearchLimit> {
         if self.infeasible {
             return Ok(None);
         }

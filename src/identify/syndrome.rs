@@ -47,7 +47,10 @@ impl Syndrome {
     }
     /// Outcomes aligned with `g`'s edges where `None` marks a test that did
     /// not run.
-    pub fn from_outcomes(g: &DiagGraph, outcomes: &[Option<bool>]) -> Result<Self, SyndromeLengthError> {
+    pub fn from_outcomes(
+        g: &DiagGraph,
+        outcomes: &[Option<bool>],
+    ) -> Result<Self, SyndromeLengthError> {
         if outcomes.len() != g.edge_count() {
             return Err(SyndromeLengthError {
                 expected: g.edge_count(),

@@ -561,7 +561,11 @@ pub fn validation_text(v: &Validation) -> String {
             );
         }
         if r.search_limit > 0 {
-            let _ = writeln!(s, "    {} trial(s) hit the search cap and are counted as undecided", r.search_limit);
+            let _ = writeln!(
+                s,
+                "    {} trial(s) hit the search cap and are counted as undecided",
+                r.search_limit
+            );
         }
     }
     s
