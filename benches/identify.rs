@@ -43,16 +43,21 @@ fn paper_curve(c: &mut Criterion) {
         for (f, s) in &cases {
             assert_eq!(&identify(&g, s, 5, &settings).unwrap().faulty, f);
         }
-        for (label, t) in [
-            ("search_T=kappa", 5),
-            ("search_T=kappa+1", 6),
-            ("search_T=kappa+2", 7),
+        let told = IdentifySettings {
+            kappa: Some(5),
+            ..settings
+        };
+        for (label, t, st) in [
+            ("search_T=kappa_known", 5, &told),
+            ("search_T=kappa", 5, &settings),
+            ("search_T=kappa+1", 6, &settings),
+            ("search_T=kappa+2", 7, &settings),
         ] {
             let mut i = 0;
             group.bench_with_input(BenchmarkId::new(label, n), &g, |b, g| {
                 b.iter(|| {
                     i = (i + 1) % cases.len();
-                    identify(black_box(g), &cases[i].1, t, &settings).unwrap()
+                    identify(black_box(g), &cases[i].1, t, st).unwrap()
                 })
             });
         }
@@ -80,16 +85,21 @@ fn large(c: &mut Criterion) {
     for (f, s) in &cases {
         assert_eq!(&identify(g, s, k, &settings).unwrap().faulty, f);
     }
-    for (label, t) in [
-        ("search_T=kappa", k),
-        ("search_T=kappa+1", k + 1),
-        ("search_T=kappa+2", k + 2),
+    let told = IdentifySettings {
+        kappa: Some(k),
+        ..settings
+    };
+    for (label, t, st) in [
+        ("search_T=kappa_known", k, &told),
+        ("search_T=kappa", k, &settings),
+        ("search_T=kappa+1", k + 1, &settings),
+        ("search_T=kappa+2", k + 2, &settings),
     ] {
         let mut i = 0;
         group.bench_function(format!("{label}_{k}_faults"), |b| {
             b.iter(|| {
                 i = (i + 1) % cases.len();
-                identify(black_box(g), &cases[i].1, t, &settings).unwrap()
+                identify(black_box(g), &cases[i].1, t, st).unwrap()
             })
         });
     }

@@ -176,6 +176,11 @@ pub fn exact_partner(
     t: usize,
     settings: &IdentifySettings,
 ) -> Result<Option<Vec<NodeId>>, SearchLimit> {
+    let none_dropped = dropped.is_none_or(|d| !d.contains(&true));
+    if none_dropped && f.len() <= t && settings.kappa.is_some_and(|k| t <= k) {
+        // Two sets of size <= T <= kappa never share a syndrome.
+        return Ok(None);
+    }
     let mut in_f = vec![false; g.node_count()];
     for v in f {
         in_f[v.index()] = true;

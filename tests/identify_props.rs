@@ -227,6 +227,12 @@ proptest! {
         cands.sort();
         prop_assert_eq!(cands, minimum_sets_brute(&g, &s, t).unwrap());
         prop_assert_eq!(id.missing, s.missing_count());
+        // Telling the identifier the graph's kappa only skips work.
+        let k = kappa(&g).unwrap().kappa();
+        let told = identify(&g, &s, t, &IdentifySettings { kappa: Some(k), ..many() }).unwrap();
+        prop_assert_eq!(told.status, id.status);
+        prop_assert_eq!(&told.faulty, &id.faulty);
+        prop_assert_eq!(&told.undetermined, &id.undetermined);
     }
 
     /// The exact worst-case partner exists iff brute force over every set
@@ -245,6 +251,9 @@ proptest! {
         });
         let got = exact_partner(&g, &f, Some(&dropped), t, &many()).unwrap();
         prop_assert_eq!(got.is_some(), exists);
+        let k = kappa(&g).unwrap().kappa();
+        let told = exact_partner(&g, &f, Some(&dropped), t, &IdentifySettings { kappa: Some(k), ..many() }).unwrap();
+        prop_assert_eq!(told.is_some(), exists);
         if let Some(p) = got {
             prop_assert!(p.len() <= t && p != f && !separated(&g, &dropped, &f, &p));
         }

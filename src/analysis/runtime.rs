@@ -62,7 +62,15 @@ pub fn identify_syndrome(
     let t = bound.unwrap_or(kappa);
     let t0 = Instant::now();
     let identification = match algorithm {
-        Algorithm::Search => identify(g, syndrome, t, settings)?,
+        Algorithm::Search => identify(
+            g,
+            syndrome,
+            t,
+            &IdentifySettings {
+                kappa: Some(kappa),
+                ..*settings
+            },
+        )?,
         Algorithm::Matching => {
             if t > kappa {
                 return Err(InputError::whole(
@@ -242,7 +250,10 @@ pub fn simulate_graph(
         seed: request.seed,
         adversary: request.adversary,
         bound: request.bound.unwrap_or(hi.max(kappa)),
-        identify: request.identify,
+        identify: IdentifySettings {
+            kappa: Some(kappa),
+            ..request.identify
+        },
         missing: request.missing,
         exhaustive: request.exhaustive,
     };

@@ -80,13 +80,14 @@ pub fn validate_design(
 ) -> Result<Validation, AnalysisError> {
     let kappa = k.kappa();
     let n = g.node_count();
-    let within_settings = SimSettings::sampled(
+    let mut within_settings = SimSettings::sampled(
         (0, kappa.min(n)),
         policy.trials,
         policy.seed,
         Adversary::Random,
         kappa,
     );
+    within_settings.identify.kappa = Some(kappa);
     let total = (kappa.min(n) + 1) as u64 * policy.trials as u64;
     let within = simulate(g, &within_settings, &|d| {
         progress(Progress {

@@ -109,6 +109,12 @@ pub struct IdentifySettings {
     /// (explicit so that a huge `--max-faults` cannot make the tool run
     /// for hours).
     pub max_search_nodes: u64,
+    /// The graph's kappa, when the caller has computed it (for the graph
+    /// being identified on, with every edge). With `T <= kappa` and no
+    /// missing outcome at most one consistent set of size `<= T` exists
+    /// (docs/theory.md §8), so the per-node queries are skipped. `None`
+    /// (the default) always runs them; a wrong value would overstate.
+    pub kappa: Option<usize>,
 }
 
 impl Default for IdentifySettings {
@@ -116,6 +122,7 @@ impl Default for IdentifySettings {
         IdentifySettings {
             max_candidates: 16,
             max_search_nodes: 20_000_000,
+            kappa: None,
         }
     }
 }
@@ -212,6 +219,18 @@ fn settle(
         id.status = IdentStatus::ExceedsBound;
         return Ok(());
     };
+    if id.missing == 0
+        && settings.kappa.is_some_and(|k| searcher.bound() <= k)
+        && id.candidates.len() == 1
+        && !id.candidates_truncated
+    {
+        // Two consistent sets of size <= T <= kappa share the syndrome, so
+        // they are equal: the minimum set is the only one.
+        id.status = IdentStatus::Identified;
+        id.certainly_faulty = first.clone();
+        id.faulty = first;
+        return Ok(());
+    }
     let n = g.node_count();
     // in_some[v]: v is faulty in some consistent set of size <= T found so
     // far. Every node outside `first` is fault-free in `first`, so only the

@@ -165,6 +165,12 @@ pub struct Searcher<'a> {
     t: usize,
     visited: u64,
     limit: u64,
+    /// Scratch marks for the matching bound (`mark[v] == stamp`: used).
+    mark: Vec<u32>,
+    stamp: u32,
+    /// `hopeless[v]`: `v` is faulty in no set of size `<= T` (computed on
+    /// the first "faulty somewhere" query).
+    hopeless: Option<Vec<bool>>,
 }
 
 impl<'a> Searcher<'a> {
@@ -220,6 +226,9 @@ impl<'a> Searcher<'a> {
             t,
             visited: 0,
             limit: settings.max_search_nodes,
+            mark: vec![0; n],
+            stamp: 0,
+            hopeless: None,
         }
     }
 
@@ -261,6 +270,30 @@ impl<'a> Searcher<'a> {
         if self.infeasible {
             return Ok(None);
         }
+        if faulty && self.st.status[v.index()] == UNKNOWN {
+            if self.hopeless.is_none() {
+                self.tick(self.st.g.edge_count() as u64 / 64)?;
+                self.hopeless = Some(self.hopeless_nodes());
+            }
+            if self.hopeless.as_ref().is_some_and(|h| h[v.index()]) {
+                self.tick(1)?;
+                return Ok(None);
+            }
+            // Making `v` faulty makes every tester that passed it faulty:
+            // counting them first settles most nodes far from the failed
+            // tests without a propagation.
+            let st = &self.st;
+            let forced =
+                st.g.testers(v)
+                    .iter()
+                    .zip(st.g.in_edges(v))
+                    .filter(|&(&u, &e)| st.passed(e as usize) && st.status[u as usize] != FAULTY)
+                    .count();
+            if st.count + 1 + forced > st.bound {
+                self.tick(1)?;
+                return Ok(None);
+            }
+        }
         let ok = if faulty {
             self.st.add_faulty(v.0)
         } else {
@@ -274,6 +307,106 @@ impl<'a> Searcher<'a> {
         };
         self.st.undo(self.base);
         r.map(|()| found)
+    }
+
+    /// The nodes that are faulty in no consistent set of size `<= T`, by
+    /// one linear pass: making `v` faulty makes every node that reaches `v`
+    /// along passed tests faulty (its ancestors in the graph of passed
+    /// tests among the nodes not yet faulty), so `v` is hopeless when its
+    /// strongly connected component there is larger than the room left, or
+    /// when a hopeless node reaches it.
+    fn hopeless_nodes(&self) -> Vec<bool> {
+        let st = &self.st;
+        let g = st.g;
+        let n = g.node_count();
+        let room = st.bound.saturating_sub(st.count);
+        let live = |x: usize| st.status[x] != FAULTY;
+        let succ = |_u: usize, e: usize| -> Option<usize> {
+            let w = g.edges()[e].1 as usize;
+            (st.passed(e) && live(w)).then_some(w)
+        };
+        // Iterative Tarjan over the passed-test graph of live nodes.
+        const NONE: u32 = u32::MAX;
+        let mut index = vec![NONE; n];
+        let mut low = vec![0u32; n];
+        let mut on_stack = vec![false; n];
+        let mut comp = vec![NONE; n];
+        let mut comp_size: Vec<usize> = Vec::new();
+        let mut stack: Vec<u32> = Vec::new();
+        let mut call: Vec<(u32, usize)> = Vec::new();
+        let mut next = 0u32;
+        for root in 0..n {
+            if !live(root) || index[root] != NONE {
+                continue;
+            }
+            call.push((root as u32, g.out_edges(NodeId(root as u32)).start));
+            index[root] = next;
+            low[root] = next;
+            next += 1;
+            stack.push(root as u32);
+            on_stack[root] = true;
+            while let Some(&mut (u, ref mut pos)) = call.last_mut() {
+                let u = u as usize;
+                let end = g.out_edges(NodeId(u as u32)).end;
+                let mut pushed = false;
+                while *pos < end {
+                    let e = *pos;
+                    *pos += 1;
+                    let Some(w) = succ(u, e) else { continue };
+                    if index[w] == NONE {
+                        index[w] = next;
+                        low[w] = next;
+                        next += 1;
+                        stack.push(w as u32);
+                        on_stack[w] = true;
+                        call.push((w as u32, g.out_edges(NodeId(w as u32)).start));
+                        pushed = true;
+                        break;
+                    } else if on_stack[w] {
+                        low[u] = low[u].min(index[w]);
+                    }
+                }
+                if pushed {
+                    continue;
+                }
+                call.pop();
+                if let Some(&(p, _)) = call.last() {
+                    low[p as usize] = low[p as usize].min(low[u]);
+                }
+                if low[u] == index[u] {
+                    let id = comp_size.len() as u32;
+                    let mut size = 0;
+                    while let Some(x) = stack.pop() {
+                        on_stack[x as usize] = false;
+                        comp[x as usize] = id;
+                        size += 1;
+                        if x as usize == u {
+                            break;
+                        }
+                    }
+                    comp_size.push(size);
+                }
+            }
+        }
+        let mut hopeless = vec![false; n];
+        let mut queue: Vec<usize> = Vec::new();
+        for v in 0..n {
+            if live(v) && comp_size[comp[v] as usize] > room {
+                hopeless[v] = true;
+                queue.push(v);
+            }
+        }
+        while let Some(u) = queue.pop() {
+            for e in g.out_edges(NodeId(u as u32)) {
+                if let Some(w) = succ(u, e) {
+                    if !hopeless[w] {
+                        hopeless[w] = true;
+                        queue.push(w);
+                    }
+                }
+            }
+        }
+        hopeless
     }
 
     fn tick(&mut self, work: u64) -> Result<(), SearchLimit> {
@@ -309,7 +442,39 @@ impl<'a> Searcher<'a> {
                 let scanned =
                     uncovered.map_or(self.failed.len().saturating_sub(from), |i| i - from + 1);
                 self.tick(1 + scanned as u64 / 64)?;
+                let mut pruned = false;
+                if let Some(i) = uncovered {
+                    // Disjoint uncovered failed tests each need a faulty
+                    // node of their own: a lower bound on what is still
+                    // to add (a greedy matching), which prunes branches
+                    // that cannot stay within the bound.
+                    self.stamp = self.stamp.wrapping_add(1);
+                    if self.stamp == 0 {
+                        self.mark.iter_mut().for_each(|m| *m = 0);
+                        self.stamp = 1;
+                    }
+                    let (st, mark, stamp) = (&self.st, &mut self.mark, self.stamp);
+                    let mut need = 0usize;
+                    for &(u, v) in &self.failed[i..] {
+                        let (u, v) = (u as usize, v as usize);
+                        if st.status[u] == FAULTY || st.status[v] == FAULTY {
+                            continue;
+                        }
+                        if mark[u] != stamp && mark[v] != stamp {
+                            mark[u] = stamp;
+                            mark[v] = stamp;
+                            need += 1;
+                            if st.count + need > st.bound {
+                                break;
+                            }
+                        }
+                    }
+                    let scanned = (self.failed.len() - i) as u64;
+                    self.tick(scanned / 64)?;
+                    pruned = self.st.count + need > self.st.bound;
+                }
                 match uncovered.map(|i| (i, self.failed[i])) {
+                    _ if pruned => {}
                     None => match &mut goal {
                         Goal::First(found) => {
                             **found = Some(self.st.faulty_set());
