@@ -91,5 +91,96 @@ fn generated(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bundled, generated);
+/// Prints a plan's time split: the planner's time outside the MILP and
+/// the LP beside the MILP's own time in the same run.
+fn split(label: &str, out: &persys_plan::plan::PlanOutcome) {
+    let t = out.timing();
+    let other = t.total_s - t.milp_s - t.lp_s - t.kappa_s;
+    eprintln!(
+        "{label}: total {:.3} s = MILP {:.3} + LP {:.3} + kappa checks {:.3} + other {:.3}; total / MILP = {:.2}x ({} rounds, {} cuts)",
+        t.total_s,
+        t.milp_s,
+        t.lp_s,
+        t.kappa_s,
+        other.max(0.0),
+        t.total_s / t.milp_s.max(1e-9),
+        out.rounds(),
+        out.cuts()
+    );
+}
+
+/// Full-stack scale: generated specs (persys-plan's own seeded generator,
+/// rates 5 to 100 Hz, half comparisons, three tenths input checks, one
+/// fifth temporal tests, costs 0.5 to 5) with 100 modules / 1500 tests and
+/// 300 modules / 5000 tests over 10 steps.
+fn full_stack(c: &mut Criterion) {
+    let mut group = c.benchmark_group("plan_full_stack");
+    group.sample_size(10);
+    for (modules, tests, targets) in [
+        (100usize, 1500usize, &[3usize, 5][..]),
+        (300, 5000, &[5][..]),
+    ] {
+        let yaml = persys_plan::gen::full_stack_yaml(modules, tests, 10, 1);
+        let (spec, u) = common::unrolled(&yaml);
+        eprintln!(
+            "full stack {modules} modules, {tests} tests: {} executions, {} candidate edges",
+            u.graph().node_count(),
+            u.graph().edge_count()
+        );
+        for &k in targets {
+            let out = Planner::new(&spec, &u, &PlanSettings::new())
+                .unwrap()
+                .plan(k)
+                .unwrap();
+            assert_eq!(out.status(), PlanStatus::Optimal);
+            split(&format!("{modules}m/{tests}t K={k}"), &out);
+            group.bench_function(format!("{modules}m_{tests}t_k{k}"), |b| {
+                b.iter(|| {
+                    Planner::new(&spec, &u, &PlanSettings::new())
+                        .unwrap()
+                        .plan(k)
+                        .unwrap()
+                })
+            });
+        }
+        if modules == 100 {
+            let rows = Planner::new(&spec, &u, &PlanSettings::new())
+                .unwrap()
+                .pareto(&|_, _| {})
+                .unwrap();
+            let milp: f64 = rows.iter().map(|r| r.timing().milp_s).sum();
+            let total: f64 = rows.iter().map(|r| r.timing().total_s).sum();
+            eprintln!(
+                "{modules}m/{tests}t Pareto: {} targets, planner time {total:.3} s of which MILP {milp:.3} s (two chains on two threads)",
+                rows.len()
+            );
+            group.bench_function(format!("{modules}m_{tests}t_pareto"), |b| {
+                b.iter(|| {
+                    Planner::new(&spec, &u, &PlanSettings::new())
+                        .unwrap()
+                        .pareto(&|_, _| {})
+                        .unwrap()
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+/// The generator at its node limit (3000 nodes, kappa 20) beside one
+/// kappa run on the graph it returns.
+fn generator(c: &mut Criterion) {
+    let mut group = c.benchmark_group("gen_random");
+    group.sample_size(10);
+    let g = persys_plan::gen::random_with_kappa(3000, 20, 1).unwrap();
+    group.bench_function("kappa_of_result_3000_nodes", |b| {
+        b.iter(|| persys_plan::kappa::kappa(&g).unwrap())
+    });
+    group.bench_function("random_with_kappa_3000_nodes_k20", |b| {
+        b.iter(|| persys_plan::gen::random_with_kappa(3000, 20, 1).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bundled, generated, full_stack, generator);
 criterion_main!(benches);

@@ -51,9 +51,26 @@ fn built(names: Vec<String>, edges: Vec<(u32, u32)>) -> DiagGraph {
 /// A random digraph with exactly kappa `k`: all ordered pairs in a seeded
 /// random order, and the shortest prefix whose graph reaches `k`. Adding an
 /// edge raises kappa by at most one (it changes each `|∂S|` by at most
-/// one) and never lowers it, so that prefix has kappa exactly `k`; binary
-/// search over the prefix length finds it with `O(log n)` kappa runs.
+/// one) and never lowers it, so that prefix has kappa exactly `k`.
 pub fn random_with_kappa(n: usize, k: usize, seed: u64) -> Result<DiagGraph, GenError> {
+    random_with_kappa_progress(n, k, seed, &|_| {})
+}
+
+/// [`random_with_kappa`], calling `progress(runs)` after each kappa run.
+///
+/// The shortest prefix is found without looking at long prefixes: kappa
+/// `k` needs every in-degree to be at least `k`, so the search starts at
+/// the shortest prefix where that holds, gallops forward (doubling the
+/// step) until kappa reaches `k`, and bisects the last step. Every graph
+/// it builds is a few times the size of the answer, so 3000 nodes with
+/// kappa 20 take seconds, not minutes. The result is the same as a
+/// bisection over all prefixes would give.
+pub fn random_with_kappa_progress(
+    n: usize,
+    k: usize,
+    seed: u64,
+    progress: &dyn Fn(usize),
+) -> Result<DiagGraph, GenError> {
     if n < 2 * k + 1 {
         return Err(GenError::TooFewNodes { n, k });
     }
@@ -69,12 +86,40 @@ pub fn random_with_kappa(n: usize, k: usize, seed: u64) -> Result<DiagGraph, Gen
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     pairs.shuffle(&mut rng);
     let names = names("p", n);
+    let runs = std::cell::Cell::new(0usize);
     let kappa_of = |len: usize| -> usize {
         let g = built(names.clone(), pairs[..len].to_vec());
+        runs.set(runs.get() + 1);
+        progress(runs.get());
         kappa(&g).map_or(0, |r| r.kappa())
     };
-    // The complete digraph has kappa floor((n-1)/2) >= k.
-    let (mut lo, mut hi) = (0usize, pairs.len());
+    // Shortest prefix where every node has in-degree >= k.
+    let mut indeg = vec![0usize; n];
+    let mut short = n;
+    let mut start = 0usize;
+    if k > 0 {
+        for (i, &(_, v)) in pairs.iter().enumerate() {
+            indeg[v as usize] += 1;
+            if indeg[v as usize] == k {
+                short -= 1;
+                if short == 0 {
+                    start = i + 1;
+                    break;
+                }
+            }
+        }
+    }
+    // Gallop: `lo` is known to be too short (or is `start`, the first
+    // candidate), `hi` reaches k. The complete digraph has kappa
+    // floor((n-1)/2) >= k, so the gallop ends.
+    let total = pairs.len();
+    let (mut lo, mut hi) = (start, start);
+    let mut step = (start / 4).max(n);
+    while hi < total && kappa_of(hi) < k {
+        lo = hi + 1;
+        hi = (hi + step).min(total);
+        step *= 2;
+    }
     while lo < hi {
         let mid = lo + (hi - lo) / 2;
         if kappa_of(mid) >= k {
@@ -245,4 +290,87 @@ pub fn ring_stack_yaml(modules: usize, distances: &[usize], steps: u64, seed: u6
         }
     }
     s
+}
+
+/// The rates a generated full-stack spec draws its modules' rates from.
+pub const STACK_RATES_HZ: [u32; 6] = [5, 10, 20, 30, 50, 100];
+
+/// A seeded full-stack planning spec: `modules` modules with rates drawn
+/// from [`STACK_RATES_HZ`], `tests` candidate tests (about half symmetric
+/// output comparisons, three tenths one-way input-admissibility checks, one
+/// fifth temporal tests with lag 1 or 2, half of those a module against its
+/// own earlier output), costs drawn from 0.5 to 5 in steps of 0.1, over
+/// `steps` steps of the slowest module. The mix is the one architecture
+/// reviews bring: many cheap comparisons, fewer checks of inputs, some
+/// history.
+pub fn full_stack_yaml(modules: usize, tests: usize, steps: u64, seed: u64) -> String {
+    use std::fmt::Write;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let modules = modules.max(2);
+    let mut s = format!(
+        "# generated: persys-plan gen spec --modules {modules} --tests {tests} --steps {steps} --seed {seed}\n\
+         name: full-stack-{modules}-{tests}-{seed}\nwindow: {{ steps: {steps} }}\nmodules:\n"
+    );
+    for i in 0..modules {
+        let rate = STACK_RATES_HZ[rng.random_range(0..STACK_RATES_HZ.len())];
+        let _ = writeln!(s, "  - {{ name: m{i}, rate_hz: {rate} }}");
+    }
+    s += "tests:\n";
+    for k in 0..tests {
+        let a = rng.random_range(0..modules);
+        let mut b = rng.random_range(0..modules - 1);
+        if b >= a {
+            b += 1;
+        }
+        let cost = f64::from(rng.random_range(5u32..=50)) / 10.0;
+        let roll = rng.random_range(0..10);
+        let body = if roll < 5 {
+            format!("between: [m{a}, m{b}], kind: output-consistency")
+        } else if roll < 8 {
+            format!("tester: m{a}, tested: m{b}, kind: input-admissibility")
+        } else {
+            let lag = rng.random_range(1..=2);
+            if rng.random_bool(0.5) {
+                format!("between: [m{a}, m{a}], lag: {lag}, kind: temporal")
+            } else {
+                format!("tester: m{a}, tested: m{b}, lag: {lag}, kind: temporal")
+            }
+        };
+        let _ = writeln!(s, "  - {{ name: t{k}, {body}, cost: {cost} }}");
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The galloping search returns the same graph as a bisection over
+    /// every prefix of the same shuffled pairs.
+    #[test]
+    fn galloping_equals_full_bisection() {
+        for (n, k) in [(5, 2), (9, 3), (13, 4), (21, 6), (30, 3)] {
+            for seed in 0..4 {
+                let got = random_with_kappa(n, k, seed).unwrap();
+                let mut pairs: Vec<(u32, u32)> = (0..n as u32)
+                    .flat_map(|u| (0..n as u32).filter(move |&v| v != u).map(move |v| (u, v)))
+                    .collect();
+                pairs.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
+                let kappa_of = |len: usize| {
+                    kappa(&built(names("p", n), pairs[..len].to_vec())).map_or(0, |r| r.kappa())
+                };
+                let (mut lo, mut hi) = (0, pairs.len());
+                while lo < hi {
+                    let mid = (lo + hi) / 2;
+                    if kappa_of(mid) >= k {
+                        hi = mid;
+                    } else {
+                        lo = mid + 1;
+                    }
+                }
+                let want = built(names("p", n), pairs[..lo].to_vec());
+                assert_eq!(got.edges(), want.edges(), "n={n} k={k} seed={seed}");
+            }
+        }
+    }
 }

@@ -13,7 +13,8 @@
 //! 4. [`kappa`] — exact diagnosability with a certificate, the Hakimi–Amin
 //!    reference, brute force, and cheap bounds.
 //! 5. [`plan`] — the cheapest test set reaching a target kappa: a
-//!    row-generation MILP (HiGHS), its LP bound (Clarabel), an exhaustive
+//!    row-generation MILP (HiGHS), its LP bound (HiGHS duals, checked by
+//!    weak duality; Clarabel as a cross-check), an exhaustive
 //!    reference.
 //! 6. [`identify`] and [`simulate`] — the runtime identifier (syndrome to
 //!    faulty executions) and synthetic-syndrome validation.

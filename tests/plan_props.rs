@@ -321,6 +321,14 @@ proptest! {
         if let Some(p) = answer.plan() {
             prop_assert_eq!(p.lp_bound(), rows[p.target()].lp_bound());
         }
+        // The bound (HiGHS duals, recomputed by weak duality) agrees with
+        // an independent interior-point solve of the same LP, from below.
+        if let (Some(lp), Some(cost)) = (single.lp_bound(), single.cost()) {
+            let reference = fresh().lp_relaxation_reference(target).unwrap();
+            let tol = 1e-5 * reference.abs().max(1.0);
+            prop_assert!(lp <= reference.min(cost) + tol, "bound {} above the LP {}", lp, reference);
+            prop_assert!(lp >= reference.min(cost) - tol, "bound {} far below the LP {}", lp, reference);
+        }
     }
 
     /// A budget answer never costs more than the budget, also when planning

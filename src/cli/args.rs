@@ -231,6 +231,26 @@ pub(crate) enum GenFamily {
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=3000))]
         nodes: u64,
     },
+    /// A seeded full-stack spec (YAML) for planning at scale: rates from
+    /// 5 to 100 Hz, half symmetric comparisons, three tenths input checks,
+    /// one fifth temporal tests, costs 0.5 to 5.
+    #[command(
+        after_help = "Example:\n  persys-plan gen spec --modules 100 --tests 1500 --steps 10 --seed 1"
+    )]
+    Spec {
+        /// Number of modules.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(2..=10_000))]
+        modules: u64,
+        /// Number of candidate tests.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(0..=200_000))]
+        tests: u64,
+        /// Window length in steps of the slowest module.
+        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=1000))]
+        steps: u64,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -195,6 +195,20 @@ impl Bar {
         self.0.set_position(p.done);
     }
 
+    /// A spinner for work of unknown length (`done` steps so far).
+    pub(crate) fn spin(&self, step: &str, done: u64) {
+        if self.0.length() != Some(0) {
+            self.0.set_length(0);
+            if let Ok(style) =
+                indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+            {
+                self.0.set_style(style);
+            }
+        }
+        self.0.set_message(format!("{step}: {done}"));
+        self.0.tick();
+    }
+
     /// The planner's progress: `done` of `total` targets.
     pub(crate) fn targets(&self, step: &str, done: usize, total: usize) {
         self.report(Progress {

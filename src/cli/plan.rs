@@ -141,7 +141,13 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             };
             (plan, Some((answer, b)))
         }
-        None => (planner.plan(a.target_kappa.unwrap_or(0))?, None),
+        None => {
+            let plan = planner.plan_observed(a.target_kappa.unwrap_or(0), &|r| {
+                bar.spin("planning, MILP round", r as u64)
+            });
+            bar.finish();
+            (plan?, None)
+        }
     };
     if let Some(path) = &a.certificate {
         design_certificate(&loaded, &outcome, path)?;

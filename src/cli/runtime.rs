@@ -100,8 +100,14 @@ pub(crate) fn simulate(a: &SimulateArgs) -> Result<u8, CliError> {
 pub(crate) fn gen(family: &GenFamily, as_json: bool) -> Result<u8, CliError> {
     let (g, comment) = match *family {
         GenFamily::Random { nodes, kappa, seed } => (
-            gen::random_with_kappa(nodes, kappa, seed)
-                .map_err(|e| CliError::from(InputError::whole("gen random", e.to_string())))?,
+            {
+                let bar = Bar::new(false);
+                let g = gen::random_with_kappa_progress(nodes, kappa, seed, &|runs| {
+                    bar.spin("generating, kappa runs", runs as u64)
+                });
+                bar.finish();
+                g.map_err(|e| CliError::from(InputError::whole("gen random", e.to_string())))?
+            },
             format!("random digraph, {nodes} nodes, kappa exactly {kappa}, seed {seed} (persys-plan gen)"),
         ),
         GenFamily::Hypercube { dim } => (
@@ -127,6 +133,25 @@ pub(crate) fn gen(family: &GenFamily, as_json: bool) -> Result<u8, CliError> {
                 gen::d1t(nodes as usize, t),
                 format!("Preparata D_1,{t} on {nodes} units (persys-plan gen)"),
             )
+        }
+        GenFamily::Spec {
+            modules,
+            tests,
+            steps,
+            seed,
+        } => {
+            if as_json {
+                return Err(InputError::whole("gen spec", "a spec is YAML; --json does not apply")
+                    .with_hint("drop --json")
+                    .into());
+            }
+            out(&gen::full_stack_yaml(
+                modules as usize,
+                tests as usize,
+                steps,
+                seed,
+            ))?;
+            return Ok(0);
         }
         GenFamily::Complete { nodes } => (
             gen::complete(nodes as usize),

@@ -349,6 +349,7 @@ impl BudgetOutcome {
 /// A planner over one unrolled spec; keeps its cuts between targets so a
 /// Pareto sweep reuses them. A cut derived for target `K` is valid for every
 /// target `>= K` and is only used for those.
+#[derive(Clone)]
 pub struct Planner<'a> {
     spec: &'a Spec,
     unrolled: &'a UnrolledGraph,
@@ -441,11 +442,13 @@ impl<'a> Planner<'a> {
     }
 
     fn selection_cost(&self, sel: &[bool]) -> f64 {
+        // An empty float sum is -0.0; adding 0.0 makes it print as 0.
         sel.iter()
             .enumerate()
             .filter(|(_, &on)| on)
             .map(|(k, _)| self.spec.tests()[k].cost())
-            .sum()
+            .sum::<f64>()
+            + 0.0
     }
 
     fn ids(sel: &[bool]) -> Vec<TestId> {
@@ -499,6 +502,16 @@ impl<'a> Planner<'a> {
 
     /// The cheapest design reaching `target`.
     pub fn plan(&mut self, target: usize) -> Result<PlanOutcome, PlanError> {
+        self.plan_observed(target, &|_| {})
+    }
+
+    /// [`Planner::plan`], calling `on_round(round)` as each MILP round
+    /// starts (for progress displays).
+    pub fn plan_observed(
+        &mut self,
+        target: usize,
+        on_round: &dyn Fn(usize),
+    ) -> Result<PlanOutcome, PlanError> {
         let start = Instant::now();
         let mut timing = PlanTiming::default();
         let n = self.unrolled.graph().node_count();
@@ -526,7 +539,7 @@ impl<'a> Planner<'a> {
             // are optimal: no solver is needed (and none can fail).
             (Ended::Proven(self.fixed.clone()), 0)
         } else {
-            self.row_generation(target, start, &mut timing)?
+            self.row_generation(target, start, &mut timing, on_round)?
         };
         let tk = Instant::now();
         let chosen = match &ended {
@@ -570,11 +583,13 @@ impl<'a> Planner<'a> {
         target: usize,
         start: Instant,
         timing: &mut PlanTiming,
+        on_round: &dyn Fn(usize),
     ) -> Result<(Ended, usize), PlanError> {
         let solver = self.settings.solver.as_str();
         let mut rounds = 0;
         loop {
             rounds += 1;
+            on_round(rounds);
             let remaining = self.settings.time_limit_s - start.elapsed().as_secs_f64();
             if remaining <= 0.0 {
                 return Ok((Ended::NoPoint, rounds));
@@ -701,19 +716,39 @@ impl<'a> Planner<'a> {
         (!cut.is_empty()).then_some(cut)
     }
 
-    /// The minimum cost for every target from 0 to the largest reachable,
-    /// reusing cuts between targets. `progress(done, total)` is called after
+    /// The minimum cost for every target from 0 to the largest reachable.
+    /// The targets run as two fixed chains (even and odd targets), each
+    /// with its own copy of the planner reusing its own cuts from target
+    /// to target, on two threads when there are two: the chains do not
+    /// depend on the thread count, so neither do the results. Their cuts
+    /// are kept for later plans. `progress(done, total)` is called after
     /// each target.
     pub fn pareto(
         &mut self,
-        progress: &dyn Fn(usize, usize),
+        progress: &(dyn Fn(usize, usize) + Sync),
     ) -> Result<Vec<PlanOutcome>, PlanError> {
         let kmax = self.max_kappa()?.kappa();
-        let mut rows = Vec::with_capacity(kmax + 1);
-        for k in 0..=kmax {
-            rows.push(self.plan(k)?);
-            progress(k + 1, kmax + 1);
+        let total = kmax + 1;
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        let chain = |p: &mut Planner<'a>, first: usize| -> Result<Vec<PlanOutcome>, PlanError> {
+            (first..=kmax)
+                .step_by(2)
+                .map(|k| {
+                    let out = p.plan(k)?;
+                    let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                    progress(d, total);
+                    Ok(out)
+                })
+                .collect()
+        };
+        let mut odd = self.clone();
+        let (even_rows, odd_rows) = rayon::join(|| chain(self, 0), || chain(&mut odd, 1));
+        let (even_rows, odd_rows) = (even_rows?, odd_rows?);
+        for (cut, from) in &odd.rows.cuts {
+            self.rows.add_cut(cut.clone(), *from);
         }
+        let mut rows: Vec<PlanOutcome> = even_rows.into_iter().chain(odd_rows).collect();
+        rows.sort_by_key(|o| o.target);
         Ok(rows)
     }
 
@@ -761,6 +796,14 @@ impl<'a> Planner<'a> {
             Some(plan) => BudgetOutcome::Largest(plan),
             None => BudgetOutcome::OverBudget { required_cost },
         })
+    }
+
+    /// The LP relaxation behind the LP bound for `target`, solved by
+    /// Clarabel instead of HiGHS and not rounded: an independent value to
+    /// cross-check the bound against (the bound is at most this, up to
+    /// Clarabel's accuracy).
+    pub fn lp_relaxation_reference(&self, target: usize) -> Result<f64, String> {
+        model::solve_lp_clarabel(&self.rows, target)
     }
 
     /// The settings in force.

@@ -268,11 +268,68 @@ fn solve_cbc(
     ))
 }
 
-/// The optimum of the LP relaxation of the in-degree rows for `target`
-/// (cuts left out, so the value does not depend on which cuts a mode
-/// generated), solved with Clarabel: a lower bound on the cost of every
-/// `target`-diagnosable design.
+/// A lower bound on the cost of every `target`-diagnosable design: the LP
+/// relaxation of the in-degree rows for `target` (cuts left out, so the
+/// value does not depend on which cuts a mode generated), solved with
+/// HiGHS, and then *recomputed by weak duality from the solver's dual
+/// values*: for any multipliers `λ >= 0` of the rows `A z >= b` and bounds
+/// `l <= z <= u`, `λ·b + Σ_j min(l_j r_j, u_j r_j)` with `r = c - Aᵀλ`
+/// is at most the LP optimum, hence at most every design's cost. The
+/// bound is therefore sound whatever the solver's accuracy; the solver
+/// only makes it tight.
 pub(crate) fn solve_lp(rows: &Rows, target: usize) -> Result<f64, String> {
+    use good_lp::solvers::{DualValues, SolutionWithDual};
+    let b = build(rows, target, false, false);
+    let mut m = good_lp::solvers::highs::highs(b.vars.minimise(b.objective)).set_threads(1);
+    let refs: Vec<good_lp::constraint::ConstraintReference> = b
+        .constraints
+        .into_iter()
+        .map(|c| m.add_constraint(c))
+        .collect();
+    let mut solution = m.solve().map_err(|e| e.to_string())?;
+    let duals = solution.compute_dual();
+    let dual: Vec<f64> = refs.into_iter().map(|r| duals.dual(r).max(0.0)).collect();
+    // The rows in `build` order: one per group, then (target > 0) one per
+    // in-degree row.
+    let groups = rows.groups.len();
+    let mut reduced: Vec<f64> = rows.costs.clone();
+    let mut reduced_y = vec![0.0f64; groups];
+    for (g, set) in rows.groups.iter().enumerate() {
+        let mu = dual.get(g).copied().unwrap_or(0.0);
+        for &k in set {
+            reduced[k as usize] -= mu;
+        }
+        reduced_y[g] += mu;
+    }
+    let mut bound = 0.0f64;
+    if target > 0 {
+        for (i, row) in rows.indeg.iter().enumerate() {
+            let lambda = dual.get(groups + i).copied().unwrap_or(0.0);
+            bound += lambda * target as f64;
+            for t in row {
+                match *t {
+                    Term::Test(k) => reduced[k as usize] -= lambda,
+                    Term::Group(g) => reduced_y[g as usize] -= lambda,
+                }
+            }
+        }
+    }
+    for (k, &r) in reduced.iter().enumerate() {
+        if !rows.allowed[k] {
+            continue;
+        }
+        let lo = if rows.fixed[k] { 1.0 } else { 0.0 };
+        bound += if r >= 0.0 { lo * r } else { r };
+    }
+    for &r in &reduced_y {
+        bound += r.min(0.0);
+    }
+    Ok(bound)
+}
+
+/// The same LP solved by Clarabel (an interior-point method, independent of
+/// HiGHS): the reference the property tests compare [`solve_lp`] with.
+pub(crate) fn solve_lp_clarabel(rows: &Rows, target: usize) -> Result<f64, String> {
     let b = build(rows, target, false, false);
     let objective = b.objective.clone();
     let mut m = good_lp::solvers::clarabel::clarabel(b.vars.minimise(b.objective));

@@ -54,7 +54,7 @@ impl Default for PlanSettings {
             time_limit_s: Self::DEFAULT_TIME_LIMIT_S,
             exclude: Vec::new(),
             require: Vec::new(),
-            max_cuts_per_round: 64,
+            max_cuts_per_round: 4096,
             verbose: false,
             fault: None,
         }

@@ -479,7 +479,7 @@ fn claims(ev: &Evidence, full: &CertificateJson) -> Vec<ClaimJson> {
                         super::format::fmt_num(lp),
                         super::format::fmt_num(round6((d.cost() - lp).max(0.0)))
                     ),
-                    established_by: "the LP relaxation of the in-degree rows (Clarabel), lowered by a relative 1e-7 and rounded down, so never above the true LP value".into(),
+                    established_by: "the LP relaxation of the in-degree rows, solved by HiGHS and recomputed from its dual values by weak duality (valid for any dual values), lowered by a relative 1e-7 and rounded down, so never above the true LP value".into(),
                     checks: vec![format!(
                         "LP bound <= design cost: {}",
                         if lp <= d.cost() + 1e-9 { "holds" } else { "FAILS" }
