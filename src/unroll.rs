@@ -12,6 +12,10 @@
 //!   tester's latest execution at or before that time; with lag `k >= 1`,
 //!   with the tester execution `k` steps before that one. Instances without
 //!   such a tester execution (early in the window) are dropped.
+//! * With `instances: tester` the roles swap: an instance at every
+//!   execution `i` of the tester (for `between: [A, B]`, of `A`), checking
+//!   the tested module's latest execution at or before it (minus the lag):
+//!   a consumer checking the input it used.
 //! * A static tester tests every execution of the tested module; a rated
 //!   tester of a static module tests it at each of its own executions.
 //! * Two tests that produce the same `(tester, tested)` pair give one edge
@@ -27,7 +31,7 @@ use serde::Serialize;
 use crate::error::InputError;
 use crate::graph::DiagGraph;
 use crate::limits::Limits;
-use crate::spec::{Direction, ModuleId, Spec, TestId, Window};
+use crate::spec::{Direction, Instances, ModuleId, Spec, TestId, Window};
 
 /// Time tolerance for "at or before" comparisons, in seconds.
 const TIME_EPS: f64 = 1e-9;
@@ -220,25 +224,17 @@ fn check_edge_bound(
 ) -> Result<u128, InputError> {
     let mut edge_bound = 0u128;
     for t in spec.tests() {
-        let (per, target) = match t.direction() {
-            Direction::OneWay { tester, tested } => {
-                let tested_static = spec.module(tested).rate_hz().is_none();
-                let n = if tested_static {
-                    counts[tester.0 as usize]
-                } else {
-                    counts[tested.0 as usize]
-                };
-                (1u128, n)
-            }
-            Direction::Symmetric { a, b } => {
-                let b_static = spec.module(b).rate_hz().is_none();
-                let n = if b_static {
-                    counts[a.0 as usize]
-                } else {
-                    counts[b.0 as usize]
-                };
-                (2u128, n)
-            }
+        let (per, p, q) = match t.direction() {
+            Direction::OneWay { tester, tested } => (1u128, tester, tested),
+            Direction::Symmetric { a, b } => (2u128, a, b),
+        };
+        // Instances sit on the tested side's executions, or on the
+        // tester's (`instances: tester`, or a static tested module).
+        let on_tester = spec.module(q).rate_hz().is_none() || t.instances() == Instances::Tester;
+        let target = if on_tester {
+            counts[p.0 as usize]
+        } else {
+            counts[q.0 as usize]
         };
         edge_bound += per * target as u128;
     }
@@ -340,6 +336,20 @@ fn instances(
             (None, Some(_)) => {
                 for j in 0..counts[q.0 as usize] {
                     push(first[p.0 as usize], first[q.0 as usize] + j as u32);
+                }
+            }
+            (Some(rp), Some(_)) if t.instances() == Instances::Tester => {
+                for i in 0..counts[p.0 as usize] {
+                    let ti = mp.phase_s() + i as f64 / rp;
+                    let Some(j) = latest(q, ti) else { continue };
+                    let Some(j) = j.checked_sub(t.lag()) else {
+                        continue;
+                    };
+                    let u = first[p.0 as usize] + i as u32;
+                    let v = first[q.0 as usize] + j as u32;
+                    if u != v {
+                        push(u, v);
+                    }
                 }
             }
             (Some(_), Some(rq)) => {
@@ -539,5 +549,48 @@ mod tests {
         let s = spec("name: e\nwindow: { steps: 4 }\nmodules:\n  - { name: a, rate_hz: 10 }\ntests:\n  - { name: t, between: [a, a], lag: 1 }\n");
         let e = unroll(&s, &small, "e.yaml").unwrap_err();
         assert!(e.to_string().contains("--max-edges"), "{e}");
+    }
+
+    #[test]
+    fn instances_at_the_tester_check_the_input_it_used() {
+        let yaml = |rule: &str| {
+            format!(
+                "name: t\nwindow: {{ steps: 3 }}\nmodules:\n  - {{ name: camera, rate_hz: 30 }}\n  - {{ name: detector, rate_hz: 30, phase_s: 0.015 }}\ntests:\n  - {{ name: d, tester: detector, tested: camera{rule} }}\n"
+            )
+        };
+        // Default: each camera frame is checked by the latest detector run
+        // at or before it, which ran before the frame existed.
+        let u = unroll(&spec(&yaml("")), &Limits::default(), "t").unwrap();
+        assert_eq!(
+            edges(&u),
+            vec![
+                pair("detector@0", "camera@1"),
+                pair("detector@1", "camera@2")
+            ]
+        );
+        // At the tester: each detector run checks the frame it consumed.
+        let u = unroll(&spec(&yaml(", instances: tester")), &Limits::default(), "t").unwrap();
+        assert_eq!(
+            edges(&u),
+            vec![
+                pair("detector@0", "camera@0"),
+                pair("detector@1", "camera@1"),
+                pair("detector@2", "camera@2")
+            ]
+        );
+        // A lag counts back from that frame.
+        let u = unroll(
+            &spec(&yaml(", instances: tester, lag: 1")),
+            &Limits::default(),
+            "t",
+        )
+        .unwrap();
+        assert_eq!(
+            edges(&u),
+            vec![
+                pair("detector@1", "camera@0"),
+                pair("detector@2", "camera@1")
+            ]
+        );
     }
 }

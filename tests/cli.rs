@@ -562,7 +562,11 @@ fn closed_stdout_ends_quietly() {
         let out = child.wait_with_output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
-        assert!(stderr.is_empty(), "{args:?}: {stderr}");
+        // Nothing but the spec's own warnings (av-stack has one).
+        assert!(
+            stderr.lines().all(|l| l.starts_with("warning: specs/")),
+            "{args:?}: {stderr}"
+        );
     }
 }
 

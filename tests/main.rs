@@ -13,6 +13,7 @@ mod malformed;
 mod no_panic;
 mod plan_props;
 mod report;
+mod review_cli;
 mod schemas;
 mod sound_cli;
 mod structure;

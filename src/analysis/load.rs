@@ -67,6 +67,7 @@ pub struct Loaded {
     source: Source,
     model: Model,
     limits: Limits,
+    warnings: Vec<super::warnings::SpecWarning>,
 }
 
 impl Loaded {
@@ -93,6 +94,7 @@ impl Loaded {
             spec = spec.with_window(w)?;
         }
         let unrolled = unroll(&spec, &limits, origin)?;
+        let warnings = super::warnings::spec_warnings(&spec, &unrolled, origin);
         Ok(Loaded {
             source: Source::new(bytes, origin),
             model: Model::Spec {
@@ -100,6 +102,7 @@ impl Loaded {
                 unrolled: Box::new(unrolled),
             },
             limits,
+            warnings,
         })
     }
 
@@ -120,6 +123,7 @@ impl Loaded {
             source: Source::new(bytes, origin),
             model: Model::Graph(graph),
             limits,
+            warnings: Vec::new(),
         })
     }
 
@@ -152,5 +156,9 @@ impl Loaded {
     /// The size limits it was loaded under.
     pub fn limits(&self) -> Limits {
         self.limits
+    }
+    /// Warnings about a valid but suspicious spec (empty for edge lists).
+    pub fn warnings(&self) -> &[super::warnings::SpecWarning] {
+        &self.warnings
     }
 }

@@ -41,6 +41,7 @@ mod runtime;
 mod sweep;
 mod validate;
 mod verify;
+mod warnings;
 
 pub use certify::{certificate_file, certified_kappa, check_certificate, lower_for, two_sided};
 pub use error::{no_progress, AnalysisError, Progress, ProgressFn};
@@ -57,3 +58,4 @@ pub use runtime::{
 pub use sweep::{window_sweep, SweepOptions, SweepPoint, MAX_SWEEP};
 pub use validate::{validate_design, Validation, ValidationPolicy};
 pub use verify::{verify_certificate, Verdict};
+pub use warnings::{spec_warnings, SpecWarning, LONG_WINDOW_S};

@@ -12,14 +12,15 @@ use persys_plan::spec::Spec;
 
 use super::args::{CheckArgs, Format, KappaArgs, MethodArg, UnrollArgs, VerifyArgs};
 use super::common::{
-    load, load_spec, out, parse_range, print_json, write_certificate, Bar, CliError, EXIT_NEGATIVE,
+    load, load_silent, load_spec, out, parse_range, print_json, write_certificate, Bar, CliError,
+    EXIT_NEGATIVE,
 };
 
 pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
-    let loaded = load(&a.input)?;
+    let loaded = load_silent(&a.input)?;
     match loaded.model() {
         Model::Spec { spec, unrolled } => {
-            let doc = json::check_json(spec, unrolled);
+            let doc = json::check_json(spec, unrolled, loaded.warnings());
             if a.json {
                 print_json(&doc)?;
             } else {

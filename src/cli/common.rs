@@ -118,11 +118,28 @@ pub(crate) fn load_spec(
     w: &WindowArgs,
     limits: persys_plan::limits::Limits,
 ) -> Result<Loaded, CliError> {
-    Ok(Loaded::spec_file(path, window(w), limits)?)
+    let loaded = Loaded::spec_file(path, window(w), limits)?;
+    warn(&loaded);
+    Ok(loaded)
 }
 
-/// Loads a spec or an edge list.
+/// Prints a loaded spec's warnings on stderr.
+pub(crate) fn warn(loaded: &Loaded) {
+    for w in loaded.warnings() {
+        eprintln!("warning: {w}");
+    }
+}
+
+/// Loads a spec or an edge list, printing the spec's warnings on stderr.
 pub(crate) fn load(input: &InputArgs) -> Result<Loaded, CliError> {
+    let loaded = load_silent(input)?;
+    warn(&loaded);
+    Ok(loaded)
+}
+
+/// Loads a spec or an edge list without printing warnings (for `check`,
+/// which lists them in its own output).
+pub(crate) fn load_silent(input: &InputArgs) -> Result<Loaded, CliError> {
     let limits = input.limits.limits();
     if let Some(path) = &input.graph {
         if window(&input.window).is_some() {
@@ -139,7 +156,7 @@ pub(crate) fn load(input: &InputArgs) -> Result<Loaded, CliError> {
             .with_hint("pass a spec file, e.g. specs/apollo-obstacles.yaml")
             .into());
     };
-    load_spec(path, &input.window, limits)
+    Ok(Loaded::spec_file(path, window(&input.window), limits)?)
 }
 
 /// Parses `A..B`, `A..=B` or `N` (meaning `min..N`), inclusive, with

@@ -15,7 +15,7 @@ use schemars::JsonSchema;
 use serde::Serialize;
 
 use super::format::{fmt_num, names, round6, round9};
-use crate::analysis::{IdentifyRun, SimulationRun, SweepPoint, Validation, Verdict};
+use crate::analysis::{IdentifyRun, SimulationRun, SpecWarning, SweepPoint, Validation, Verdict};
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::IdentStatus;
 use crate::kappa::{KappaAnswer, Witness};
@@ -67,6 +67,9 @@ pub struct ModuleJson {
     pub rate_hz: Option<f64>,
     /// Phase in seconds.
     pub phase_s: f64,
+    /// `intermittent` (each execution fails on its own) or `persistent`
+    /// (all of them together).
+    pub fault: &'static str,
     /// Executions in the window.
     pub executions: u64,
 }
@@ -90,6 +93,9 @@ pub struct TestJson {
     pub required: bool,
     /// PMC edges this test produces in the window.
     pub instances: usize,
+    /// Where instances sit: `tested` (each tested execution) or `tester`
+    /// (each tester execution).
+    pub instances_at: &'static str,
     /// The spec line that names the test.
     pub line: usize,
 }
@@ -133,6 +139,8 @@ pub struct CheckJson {
     /// The system.
     #[serde(flatten)]
     pub system: SystemJson,
+    /// Valid but suspicious things, each with the spec line.
+    pub warnings: Vec<SpecWarning>,
 }
 
 /// Builds the system description of an unrolled spec.
@@ -151,6 +159,7 @@ pub fn system_json(spec: &Spec, u: &UnrolledGraph) -> SystemJson {
                 name: m.name().to_string(),
                 rate_hz: m.rate_hz(),
                 phase_s: m.phase_s(),
+                fault: m.fault().as_str(),
                 executions: c,
             })
             .collect(),
@@ -175,6 +184,7 @@ pub fn system_json(spec: &Spec, u: &UnrolledGraph) -> SystemJson {
                     cost: t.cost(),
                     required: t.required(),
                     instances: edges.len(),
+                    instances_at: t.instances().as_str(),
                     line: t.line(),
                 }
             })
@@ -185,10 +195,11 @@ pub fn system_json(spec: &Spec, u: &UnrolledGraph) -> SystemJson {
 }
 
 /// Builds the `check` document.
-pub fn check_json(spec: &Spec, u: &UnrolledGraph) -> CheckJson {
+pub fn check_json(spec: &Spec, u: &UnrolledGraph, warnings: &[SpecWarning]) -> CheckJson {
     CheckJson {
         schema: ids::CHECK,
         system: system_json(spec, u),
+        warnings: warnings.to_vec(),
     }
 }
 

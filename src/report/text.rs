@@ -112,15 +112,15 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
         .max(6);
     let _ = writeln!(
         s,
-        "  {:<w$}  {:>9}  {:>8}  {:>10}",
+        "  {:<w$}  {:>9}  {:>8}  {:>10}  fault",
         "module", "rate_hz", "phase_s", "executions"
     );
     for m in &sys.modules {
         let rate = m.rate_hz.map_or("static".to_string(), |r| format!("{r}"));
         let _ = writeln!(
             s,
-            "  {:<w$}  {:>9}  {:>8}  {:>10}",
-            m.name, rate, m.phase_s, m.executions
+            "  {:<w$}  {:>9}  {:>8}  {:>10}  {}",
+            m.name, rate, m.phase_s, m.executions, m.fault
         );
     }
     let _ = writeln!(s, "\ncandidate tests ({}):", sys.tests.len());
@@ -137,7 +137,12 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
         "test", "kind", "modules", "lag", "cost", "instances"
     );
     for t in &sys.tests {
-        let req = if t.required { " (required)" } else { "" };
+        let req = match (t.required, t.instances_at) {
+            (true, "tester") => " (required; instances at the tester)",
+            (true, _) => " (required)",
+            (false, "tester") => " (instances at the tester)",
+            _ => "",
+        };
         let _ = writeln!(
             s,
             "  {:<w$}  {:<19}  {:<28}  {:>3}  {:>8}  {:>9}{req}",
@@ -154,6 +159,12 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
         "\nunrolled graph: {} nodes, {} edges",
         sys.nodes, sys.edges
     );
+    if !doc.warnings.is_empty() {
+        let _ = writeln!(s, "\nwarnings ({}):", doc.warnings.len());
+        for w in &doc.warnings {
+            let _ = writeln!(s, "  {w}");
+        }
+    }
     s
 }
 

@@ -43,6 +43,9 @@ pub fn to_yaml(spec: &Spec, keep: &[bool], required: &[bool], comment: &str) -> 
                 let _ = write!(s, ", phase_s: {}", m.phase_s());
             }
         }
+        if m.fault() != super::FaultKind::Intermittent {
+            let _ = write!(s, ", fault: {}", m.fault().as_str());
+        }
         let _ = writeln!(s, " }}");
     }
     let kept: Vec<usize> = (0..spec.tests().len())
@@ -67,6 +70,9 @@ pub fn to_yaml(spec: &Spec, keep: &[bool], required: &[bool], comment: &str) -> 
         }
         if t.lag() != 0 {
             let _ = write!(s, ", lag: {}", t.lag());
+        }
+        if t.instances() != super::Instances::Tested {
+            let _ = write!(s, ", instances: {}", t.instances().as_str());
         }
         if let Some(k) = t.kind() {
             let _ = write!(s, ", kind: {}", k.as_str());

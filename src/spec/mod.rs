@@ -73,12 +73,61 @@ impl fmt::Display for Window {
     }
 }
 
+/// How a module's executions fail (docs/theory.md §10).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultKind {
+    /// Each execution fails on its own (the default).
+    #[default]
+    Intermittent,
+    /// All of the module's executions in the window fail together.
+    Persistent,
+}
+
+impl FaultKind {
+    /// The spec / JSON spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FaultKind::Intermittent => "intermittent",
+            FaultKind::Persistent => "persistent",
+        }
+    }
+}
+
+/// Where a test's instances sit (docs/theory.md §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Instances {
+    /// One per execution of the tested module (for `between: [A, B]`, of
+    /// `B`), checked by the tester's latest execution at or before it.
+    #[default]
+    Tested,
+    /// One per execution of the tester (for `between: [A, B]`, of `A`),
+    /// checking the tested module's latest execution at or before it: a
+    /// consumer checking the input it used.
+    Tester,
+}
+
+impl Instances {
+    /// The spec / JSON spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Instances::Tested => "tested",
+            Instances::Tester => "tester",
+        }
+    }
+}
+
 /// A perception module: runs periodically at `rate_hz`, or once (static).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Module {
     name: String,
     rate_hz: Option<f64>,
     phase_s: f64,
+    fault: FaultKind,
+    /// Line of the module's `name` in the spec file (0 if not from text).
+    #[serde(skip)]
+    line: usize,
 }
 
 impl Module {
@@ -93,6 +142,15 @@ impl Module {
     /// Time of the first execution, in seconds (0 for static modules).
     pub fn phase_s(&self) -> f64 {
         self.phase_s
+    }
+    /// How the module's executions fail.
+    pub fn fault(&self) -> FaultKind {
+        self.fault
+    }
+    /// The line of the spec file that names this module (1-based; 0 for a
+    /// spec not read from text).
+    pub fn line(&self) -> usize {
+        self.line
     }
 }
 
@@ -170,6 +228,7 @@ pub struct TestSpec {
     cost: f64,
     required: bool,
     kind: Option<TestKind>,
+    instances: Instances,
     /// Line of the test's `name` in the spec file (1-based), for tracing
     /// a report row back to the spec.
     #[serde(skip)]
@@ -201,6 +260,10 @@ impl TestSpec {
     /// Whether every plan must keep this test.
     pub fn required(&self) -> bool {
         self.required
+    }
+    /// Where the test's instances sit.
+    pub fn instances(&self) -> Instances {
+        self.instances
     }
     /// The report label, if given.
     pub fn kind(&self) -> Option<TestKind> {

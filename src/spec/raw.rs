@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
-use super::{Direction, Module, ModuleId, Spec, TestKind, TestSpec, Window};
+use super::{Direction, FaultKind, Instances, Module, ModuleId, Spec, TestKind, TestSpec, Window};
 use crate::error::{did_you_mean, InputError};
 use crate::naming::clip;
 
@@ -49,6 +49,8 @@ struct RawWindow {
 struct RawModule {
     name: Spanned<String>,
     #[serde(default)]
+    fault: Option<Spanned<String>>,
+    #[serde(default)]
     rate_hz: Option<Spanned<f64>>,
     #[serde(default)]
     phase_s: Option<Spanned<f64>>,
@@ -72,6 +74,8 @@ struct RawTest {
     required: Option<bool>,
     #[serde(default)]
     kind: Option<Spanned<String>>,
+    #[serde(default)]
+    instances: Option<Spanned<String>>,
 }
 
 fn at<T>(origin: &str, s: &Spanned<T>, msg: impl Into<String>) -> InputError {
@@ -248,11 +252,31 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
                 v
             }
         };
+        let fault = match &m.fault {
+            None => FaultKind::Intermittent,
+            Some(f) => match f.value.as_str() {
+                "intermittent" => FaultKind::Intermittent,
+                "persistent" => FaultKind::Persistent,
+                other => {
+                    return Err(at(
+                        origin,
+                        f,
+                        format!(
+                            "module `{mname}`: `fault` must be `persistent` or `intermittent`, not `{}`",
+                            clip(other)
+                        ),
+                    )
+                    .with_hint("persistent: all its executions in the window fail together; intermittent (default): each on its own"))
+                }
+            },
+        };
         module_index.insert(mname.clone(), ModuleId(modules.len() as u32));
         modules.push(Module {
             name: mname,
             rate_hz: rate,
             phase_s: phase,
+            fault,
+            line: m.name.referenced.line() as usize,
         });
     }
     let rated = modules.iter().any(|m| m.rate_hz.is_some());
@@ -443,6 +467,24 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
             None => None,
             Some(k) => Some(parse_kind(origin, k, &tname)?),
         };
+        let instances = match &t.instances {
+            None => Instances::Tested,
+            Some(i) => match i.value.as_str() {
+                "tested" => Instances::Tested,
+                "tester" => Instances::Tester,
+                other => {
+                    return Err(at(
+                        origin,
+                        i,
+                        format!(
+                            "test `{tname}`: `instances` must be `tested` or `tester`, not `{}`",
+                            clip(other)
+                        ),
+                    )
+                    .with_hint("tested (default): one instance per tested execution, paired with the tester's latest at or before it; tester: one per tester execution, checking the tested module's latest at or before it"))
+                }
+            },
+        };
         tests.push(TestSpec {
             name: tname,
             direction,
@@ -450,6 +492,7 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
             cost,
             required: t.required.unwrap_or(false),
             kind,
+            instances,
             line: t.name.referenced.line() as usize,
         });
     }

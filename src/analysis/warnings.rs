@@ -1,0 +1,139 @@
+//! Specs that are valid but suspicious: warnings with the spec line they
+//! point at, computed once when a spec is loaded and shown by every command.
+
+use serde::Serialize;
+
+use crate::spec::{Direction, Instances, Spec};
+use crate::unroll::UnrolledGraph;
+
+/// A window longer than this many seconds is worth a second look: typical
+/// perception windows are a fraction of a second to a few seconds.
+pub const LONG_WINDOW_S: f64 = 60.0;
+
+/// One warning about a valid spec.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+pub struct SpecWarning {
+    /// The spec file.
+    pub file: String,
+    /// The line it concerns (1-based; 0 when it concerns the whole spec).
+    pub line: usize,
+    /// What looks wrong.
+    pub message: String,
+    /// What to do about it.
+    pub hint: String,
+}
+
+impl std::fmt::Display for SpecWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.line > 0 {
+            write!(
+                f,
+                "{}:{}: {} ({})",
+                self.file, self.line, self.message, self.hint
+            )
+        } else {
+            write!(f, "{}: {} ({})", self.file, self.message, self.hint)
+        }
+    }
+}
+
+/// The warnings for `spec` unrolled as `u`, in spec order.
+pub fn spec_warnings(spec: &Spec, u: &UnrolledGraph, file: &str) -> Vec<SpecWarning> {
+    let mut out = Vec::new();
+    let warn = |line: usize, message: String, hint: &str| SpecWarning {
+        file: file.to_string(),
+        line,
+        message,
+        hint: hint.to_string(),
+    };
+    // A window of many seconds usually means a period typed as a rate.
+    if let Some(w) = u.window_s() {
+        if w > LONG_WINDOW_S {
+            let slowest = spec
+                .modules()
+                .iter()
+                .filter(|m| m.rate_hz().is_some())
+                .min_by(|a, b| {
+                    a.rate_hz()
+                        .unwrap_or(0.0)
+                        .total_cmp(&b.rate_hz().unwrap_or(0.0))
+                });
+            if let Some(m) = slowest {
+                out.push(warn(
+                    m.line(),
+                    format!(
+                        "the window is {w} s long ({} executions): module `{}` runs at {} Hz",
+                        u.graph().node_count(),
+                        m.name(),
+                        m.rate_hz().unwrap_or(0.0)
+                    ),
+                    "`rate_hz` is a rate in Hz; was a period typed as a rate? (a 200 ms period is `rate_hz: 5`)",
+                ));
+            }
+        }
+    }
+    // Modules that nothing tests.
+    let mut tested = vec![false; spec.modules().len()];
+    for &(_, v) in u.graph().edges() {
+        tested[u.nodes()[v as usize].module.index()] = true;
+    }
+    for (m, seen) in spec.modules().iter().zip(&tested) {
+        if !seen {
+            out.push(warn(
+                m.line(),
+                format!("module `{}` is tested by no candidate test", m.name()),
+                "its faults can never be detected; add a test with it as `tested` or in `between`",
+            ));
+        }
+    }
+    // Tests without instances, and one-way same-time tests whose tester
+    // always runs before the execution it checks.
+    let test_edges = u.test_edges();
+    let nodes = u.nodes();
+    for (k, t) in spec.tests().iter().enumerate() {
+        if test_edges[k].is_empty() {
+            out.push(warn(
+                t.line(),
+                format!(
+                    "test `{}` has no instance in the window{}",
+                    t.name(),
+                    if t.lag() > 0 {
+                        format!(" (lag {} is more steps than the window allows)", t.lag())
+                    } else {
+                        String::new()
+                    }
+                ),
+                "lengthen the window (--steps), lower the lag, or remove the test",
+            ));
+            continue;
+        }
+        if !matches!(t.direction(), Direction::OneWay { .. }) || t.instances() != Instances::Tested
+        {
+            continue;
+        }
+        let early = test_edges[k]
+            .iter()
+            .filter(|&&e| {
+                let (a, b) = u.graph().edges()[e as usize];
+                match (nodes[a as usize].time_s, nodes[b as usize].time_s) {
+                    (Some(ta), Some(tb)) => ta + 1e-9 < tb,
+                    _ => false,
+                }
+            })
+            .count();
+        // Some early instances are what a slower tester checking a faster
+        // module means; all of them early is a phase that pairs every check
+        // with an output produced after the tester ran.
+        if early == test_edges[k].len() && t.lag() == 0 {
+            out.push(warn(
+                t.line(),
+                format!(
+                    "test `{}`: in all {early} instances the tester runs before the execution it checks",
+                    t.name(),
+                ),
+                "if the tester checks the input it used, write `instances: tester`",
+            ));
+        }
+    }
+    out
+}
