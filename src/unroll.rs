@@ -31,7 +31,7 @@ use serde::Serialize;
 use crate::error::InputError;
 use crate::graph::DiagGraph;
 use crate::limits::Limits;
-use crate::spec::{Direction, Instances, ModuleId, Spec, TestId, Window};
+use crate::spec::{Direction, FaultKind, Instances, ModuleId, Spec, TestId, Window};
 
 /// Time tolerance for "at or before" comparisons, in seconds.
 const TIME_EPS: f64 = 1e-9;
@@ -165,7 +165,54 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
     let edge_bound = check_edge_bound(spec, &counts, limits, origin)?;
     let (names, nodes, first) = executions(spec, &counts);
     let triples = instances(spec, &counts, &first, edge_bound);
+    let (names, nodes, triples) = blocks(spec, names, nodes, triples);
     Ok(assemble(spec, w, names, nodes, triples))
+}
+
+/// Fault granularity (docs/theory.md §10): the executions of a persistent
+/// module fail together, so they become one node named after the module,
+/// and a test instance becomes an arc between the blocks of its ends
+/// (instances inside one block vanish: they cannot tell hypotheses apart).
+/// kappa of this quotient is the diagnosability at that granularity.
+#[allow(clippy::type_complexity)]
+fn blocks(
+    spec: &Spec,
+    names: Vec<String>,
+    nodes: Vec<NodeInfo>,
+    triples: Vec<(u32, u32, TestId)>,
+) -> (Vec<String>, Vec<NodeInfo>, Vec<(u32, u32, TestId)>) {
+    let persistent = |m: ModuleId| spec.module(m).fault() == FaultKind::Persistent;
+    if !nodes.iter().any(|n| persistent(n.module)) {
+        return (names, nodes, triples);
+    }
+    let mut block = vec![0u32; nodes.len()];
+    let mut new_names = Vec::new();
+    let mut new_nodes = Vec::new();
+    let mut module_block: Vec<Option<u32>> = vec![None; spec.modules().len()];
+    for (i, n) in nodes.iter().enumerate() {
+        if persistent(n.module) {
+            let slot = &mut module_block[n.module.index()];
+            block[i] = *slot.get_or_insert_with(|| {
+                new_names.push(spec.module(n.module).name().to_string());
+                new_nodes.push(NodeInfo {
+                    module: n.module,
+                    index: 0,
+                    time_s: n.time_s,
+                });
+                (new_nodes.len() - 1) as u32
+            });
+        } else {
+            block[i] = new_nodes.len() as u32;
+            new_names.push(names[i].clone());
+            new_nodes.push(n.clone());
+        }
+    }
+    let triples = triples
+        .into_iter()
+        .map(|(u, v, t)| (block[u as usize], block[v as usize], t))
+        .filter(|(u, v, _)| u != v)
+        .collect();
+    (new_names, new_nodes, triples)
 }
 
 /// Executions per module, checked against the node limit in floating point

@@ -132,3 +132,48 @@ proptest! {
         prop_assert_eq!(least.div_ceil(2) - 1, kappa(&g).unwrap().kappa());
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Local diagnosability against enumeration of every set containing
+    /// the node; the least one is kappa; each witness attains its value.
+    #[test]
+    fn local_kappa_matches_enumeration(g in digraph(10)) {
+        use persys_plan::kappa::local::{local_kappa_brute, local_kappas};
+        let local = local_kappas(&g);
+        for (v, l) in g.node_ids().zip(&local) {
+            prop_assert_eq!(Some(l.kappa), local_kappa_brute(&g, v), "node {}", v.index());
+            prop_assert!(l.witness.contains(&v));
+            let inside = |x: u32| l.witness.iter().any(|w| w.index() == x as usize);
+            let mut boundary = std::collections::BTreeSet::new();
+            for &(a, b) in g.edges() {
+                if inside(b) && !inside(a) {
+                    boundary.insert(a);
+                }
+            }
+            prop_assert_eq!(l.witness.len().div_ceil(2) + boundary.len() - 1, l.kappa);
+        }
+        if g.node_count() > 0 {
+            let k = persys_plan::kappa::kappa(&g).unwrap().kappa();
+            prop_assert_eq!(local.iter().map(|l| l.kappa).min(), Some(k));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// One lost edge lowers kappa by at most one (the shortcut behind
+    /// `kappa --critical`'s instance-level figure).
+    #[test]
+    fn one_lost_edge_lowers_kappa_by_at_most_one(g in digraph(9)) {
+        prop_assume!(g.edge_count() > 0);
+        let k = persys_plan::kappa::kappa(&g).unwrap().kappa();
+        for e in 0..g.edge_count() {
+            let h = g.edge_subgraph(|i| i != e);
+            let kh = persys_plan::kappa::kappa(&h).unwrap().kappa();
+            prop_assert!(kh <= k && kh + 1 >= k, "edge {}: {} -> {}", e, k, kh);
+        }
+    }
+}

@@ -7,6 +7,7 @@ mod cli;
 mod cli_help;
 mod determinism;
 mod families;
+mod granularity_props;
 mod identify_props;
 mod kappa_props;
 mod malformed;

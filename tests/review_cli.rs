@@ -124,3 +124,63 @@ fn instances_at_the_tester_fix_a_phase_that_broke_kappa() {
         .iter()
         .all(|w| !w["message"].as_str().unwrap().contains("runs before")));
 }
+
+#[test]
+fn local_and_critical_figures_match_recomputation() {
+    use persys_plan::analysis::Loaded;
+    let spec = "specs/apollo-obstacles.yaml";
+    let out = bin()
+        .args(["kappa", spec, "--local", "--critical", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let loaded = Loaded::spec_file(std::path::Path::new(spec), None, Default::default()).unwrap();
+    let (s, u) = loaded.spec_and_graph().unwrap();
+    let g = u.graph();
+    let kappa = |g: &persys_plan::graph::DiagGraph| persys_plan::kappa::kappa(g).unwrap().kappa();
+    let k = kappa(g);
+    // Module figures: the least over the module's executions.
+    let nodes = doc["local"]["nodes"].as_array().unwrap();
+    assert_eq!(nodes.len(), g.node_count());
+    let least = nodes.iter().map(|n| n["kappa"].as_u64().unwrap()).min();
+    assert_eq!(least, Some(k as u64));
+    for m in doc["local"]["modules"].as_array().unwrap() {
+        let name = m["name"].as_str().unwrap();
+        let want = nodes
+            .iter()
+            .filter(|n| n["name"].as_str().unwrap().split('@').next() == Some(name))
+            .map(|n| n["kappa"].as_u64().unwrap())
+            .min();
+        assert_eq!(m["kappa"].as_u64(), want, "{name}");
+    }
+    // Lost tests and outcomes, recomputed from scratch.
+    let t = s.tests().len();
+    let mut worst = usize::MAX;
+    let mut critical = Vec::new();
+    for i in 0..t {
+        let mut sel = vec![true; t];
+        sel[i] = false;
+        let kw = kappa(&u.design_graph(&sel));
+        worst = worst.min(kw);
+        if kw < k {
+            critical.push(s.tests()[i].name().to_string());
+        }
+    }
+    assert_eq!(doc["kappa_one_test_lost"].as_u64(), Some(worst as u64));
+    let listed: Vec<String> = doc["critical_tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(listed, critical);
+    let one_edge = (0..g.edge_count())
+        .map(|e| kappa(&g.edge_subgraph(|i| i != e)))
+        .min()
+        .unwrap();
+    assert_eq!(
+        doc["kappa_one_outcome_missing"].as_u64(),
+        Some(one_edge as u64)
+    );
+}

@@ -9,7 +9,7 @@ use crate::error::InputError;
 use crate::graph::edgelist::parse_edge_list;
 use crate::graph::DiagGraph;
 use crate::limits::{read_input, Limits};
-use crate::spec::{Spec, Window};
+use crate::spec::{FaultKind, Spec, Window};
 use crate::unroll::{unroll, UnrolledGraph};
 
 /// Where an input came from: its name in messages, its bytes and their
@@ -106,6 +106,30 @@ impl Loaded {
         })
     }
 
+    /// The same spec with every module's fault kind set to `fault` (the
+    /// `--fault-model` override), unrolled again at that granularity. An
+    /// edge list has no modules, so it is an input error.
+    pub fn with_fault(self, fault: FaultKind) -> Result<Loaded, InputError> {
+        let Model::Spec { spec, .. } = &self.model else {
+            return Err(InputError::whole(
+                self.source.origin(),
+                "--fault-model applies to specs, not to edge lists",
+            )
+            .with_hint("an edge list has no modules to group executions by"));
+        };
+        let spec = spec.with_fault(fault);
+        let unrolled = unroll(&spec, &self.limits, self.source.origin())?;
+        let warnings = super::warnings::spec_warnings(&spec, &unrolled, self.source.origin());
+        Ok(Loaded {
+            model: Model::Spec {
+                spec: Box::new(spec),
+                unrolled: Box::new(unrolled),
+            },
+            warnings,
+            ..self
+        })
+    }
+
     /// Reads an edge-list file.
     pub fn edge_list_file(path: &Path, limits: Limits) -> Result<Loaded, InputError> {
         let (bytes, shown) = read_input(path)?;
@@ -160,5 +184,10 @@ impl Loaded {
     /// Warnings about a valid but suspicious spec (empty for edge lists).
     pub fn warnings(&self) -> &[super::warnings::SpecWarning] {
         &self.warnings
+    }
+    /// The fault granularity of the graph: the spec's (`execution`,
+    /// `module` or `mixed`), `execution` for an edge list.
+    pub fn fault_model(&self) -> &'static str {
+        self.spec().map_or("execution", Spec::fault_model)
     }
 }

@@ -37,6 +37,7 @@ mod error;
 mod evidence;
 mod load;
 mod planning;
+mod review;
 mod runtime;
 mod sweep;
 mod validate;
@@ -51,6 +52,9 @@ pub use evidence::{
 };
 pub use load::{Loaded, Model, Source};
 pub use planning::{export_design, planner};
+pub use review::{
+    criticality, local_diagnosability, Criticality, LocalReport, ModuleLocal, CRITICAL_MAX_EDGES,
+};
 pub use runtime::{
     identify_syndrome, simulate_graph, Algorithm, IdentifyRun, SimRequest, SimulationRun,
     DEFAULT_MAX_FAULT_SETS, MAX_TRIALS,

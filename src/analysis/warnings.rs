@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::spec::{Direction, Instances, Spec};
+use crate::spec::{Direction, FaultKind, Instances, Spec};
 use crate::unroll::UnrolledGraph;
 
 /// A window longer than this many seconds is worth a second look: typical
@@ -91,6 +91,16 @@ pub fn spec_warnings(spec: &Spec, u: &UnrolledGraph, file: &str) -> Vec<SpecWarn
     let test_edges = u.test_edges();
     let nodes = u.nodes();
     for (k, t) in spec.tests().iter().enumerate() {
+        let (p, q) = match t.direction() {
+            Direction::OneWay { tester, tested } => (tester, tested),
+            Direction::Symmetric { a, b } => (a, b),
+        };
+        let persistent = |m| spec.module(m).fault() == FaultKind::Persistent;
+        if persistent(p) || persistent(q) {
+            // At module granularity a self-test vanishes by design (it
+            // catches intermittent faults only) and times are per module.
+            continue;
+        }
         if test_edges[k].is_empty() {
             out.push(warn(
                 t.line(),

@@ -372,6 +372,20 @@ pub(crate) struct WindowArgs {
     /// Override the window: W seconds.
     #[arg(long = "window-s", value_name = "W")]
     pub window_s: Option<f64>,
+    /// Override every module's fault kind: `execution` (each execution
+    /// fails on its own) or `module` (all of a module's executions fail
+    /// together; kappa then counts faulty modules).
+    #[arg(long, value_enum, value_name = "MODEL")]
+    pub fault_model: Option<FaultModelArg>,
+}
+
+/// `--fault-model`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum FaultModelArg {
+    /// Every module intermittent.
+    Execution,
+    /// Every module persistent.
+    Module,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -468,6 +482,14 @@ pub(crate) struct KappaArgs {
     /// lower) to FILE, for `persys-plan verify` or an independent checker.
     #[arg(long, value_name = "FILE")]
     pub certificate: Option<PathBuf>,
+    /// Local diagnosability: kappa of every execution and every module,
+    /// with the set that limits each (the weak spots).
+    #[arg(long)]
+    pub local: bool,
+    /// The tests and outcomes whose loss lowers kappa, kappa with any one
+    /// test lost and with any one outcome missing.
+    #[arg(long)]
+    pub critical: bool,
     /// Print one JSON document instead of text.
     #[arg(long)]
     pub json: bool,

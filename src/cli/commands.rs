@@ -3,7 +3,8 @@
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    verify_certificate, window_sweep, Loaded, Model, SweepOptions, Verdict,
+    criticality, local_diagnosability, verify_certificate, window_sweep, Loaded, Model,
+    SweepOptions, Verdict,
 };
 use persys_plan::error::InputError;
 use persys_plan::kappa::{kappa_with, KappaError, Method};
@@ -144,15 +145,37 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
     if let Some(path) = &a.certificate {
         write_certificate(&loaded, path, None)?;
     }
+    let local = a.local.then(|| local_diagnosability(&loaded));
+    let critical = if a.critical {
+        Some(criticality(&loaded)?)
+    } else {
+        None
+    };
     if a.json {
-        print_json(&json::kappa_json(
+        let mut doc = json::kappa_json(
             g,
             &r,
             a.show_syndrome,
+            loaded.fault_model(),
             json::KappaTiming { load_s, kappa_s },
-        ))?;
+        );
+        doc.local = local.as_ref().map(|l| json::local_json(g, l));
+        if let Some(c) = &critical {
+            json::add_criticality(&mut doc, c);
+        }
+        print_json(&doc)?;
     } else {
-        out(&text::kappa_text(g, &r, a.show_syndrome))?;
+        let mut s = text::kappa_text(g, &r, a.show_syndrome);
+        if loaded.fault_model() != "execution" {
+            s += &text::fault_model_note(loaded.fault_model());
+        }
+        if let Some(l) = &local {
+            s += &text::local_text(g, l);
+        }
+        if let Some(c) = &critical {
+            s += &text::critical_text(c);
+        }
+        out(&s)?;
     }
     Ok(0)
 }

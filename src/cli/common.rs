@@ -118,9 +118,20 @@ pub(crate) fn load_spec(
     w: &WindowArgs,
     limits: persys_plan::limits::Limits,
 ) -> Result<Loaded, CliError> {
-    let loaded = Loaded::spec_file(path, window(w), limits)?;
+    let loaded = with_fault_model(Loaded::spec_file(path, window(w), limits)?, w)?;
     warn(&loaded);
     Ok(loaded)
+}
+
+/// Applies `--fault-model`, if given.
+fn with_fault_model(loaded: Loaded, w: &WindowArgs) -> Result<Loaded, CliError> {
+    use super::args::FaultModelArg;
+    use persys_plan::spec::FaultKind;
+    Ok(match w.fault_model {
+        None => loaded,
+        Some(FaultModelArg::Execution) => loaded.with_fault(FaultKind::Intermittent)?,
+        Some(FaultModelArg::Module) => loaded.with_fault(FaultKind::Persistent)?,
+    })
 }
 
 /// Prints a loaded spec's warnings on stderr.
@@ -149,14 +160,17 @@ pub(crate) fn load_silent(input: &InputArgs) -> Result<Loaded, CliError> {
             )
             .into());
         }
-        return Ok(Loaded::edge_list_file(path, limits)?);
+        return with_fault_model(Loaded::edge_list_file(path, limits)?, &input.window);
     }
     let Some(path) = &input.spec else {
         return Err(InputError::whole("command line", "no spec given")
             .with_hint("pass a spec file, e.g. specs/apollo-obstacles.yaml")
             .into());
     };
-    Ok(Loaded::spec_file(path, window(&input.window), limits)?)
+    with_fault_model(
+        Loaded::spec_file(path, window(&input.window), limits)?,
+        &input.window,
+    )
 }
 
 /// Parses `A..B`, `A..=B` or `N` (meaning `min..N`), inclusive, with

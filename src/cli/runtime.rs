@@ -24,7 +24,7 @@ pub(crate) fn identify(a: &IdentifyArgs) -> Result<u8, CliError> {
         AlgorithmArg::Matching => Algorithm::Matching,
     };
     let run = identify_syndrome(g, &syndrome, a.max_faults, algorithm, &settings)?;
-    let doc = json::identify_json(g, &run);
+    let doc = json::identify_json(g, &run, loaded.fault_model());
     if a.json {
         print_json(&doc)?;
     } else {
@@ -82,7 +82,7 @@ pub(crate) fn simulate(a: &SimulateArgs) -> Result<u8, CliError> {
     bar.finish();
     let run = run?;
     if a.json {
-        print_json(&json::simulate_json(g, &run))?;
+        print_json(&json::simulate_json(g, &run, loaded.fault_model()))?;
     } else {
         out(&text::simulate_text(&run))?;
     }

@@ -25,6 +25,7 @@ pub mod brute;
 pub mod certificate;
 pub mod flow;
 pub mod hakimi;
+pub mod local;
 pub mod witness;
 
 use serde::Serialize;

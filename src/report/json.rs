@@ -15,7 +15,10 @@ use schemars::JsonSchema;
 use serde::Serialize;
 
 use super::format::{fmt_num, names, round6, round9};
-use crate::analysis::{IdentifyRun, SimulationRun, SpecWarning, SweepPoint, Validation, Verdict};
+use crate::analysis::{
+    Criticality, IdentifyRun, LocalReport, SimulationRun, SpecWarning, SweepPoint, Validation,
+    Verdict,
+};
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::IdentStatus;
 use crate::kappa::{KappaAnswer, Witness};
@@ -117,6 +120,9 @@ impl TestJson {
 pub struct SystemJson {
     /// Spec name.
     pub name: String,
+    /// Fault granularity: `execution` (each execution fails on its own),
+    /// `module` (all of a module's executions together) or `mixed`.
+    pub fault_model: &'static str,
     /// Window as written (`{"steps": N}` or `{"seconds": W}`).
     pub window: Window,
     /// Window length in seconds (`null` if every module is static).
@@ -149,6 +155,7 @@ pub fn system_json(spec: &Spec, u: &UnrolledGraph) -> SystemJson {
     let per_test = u.test_edges();
     SystemJson {
         name: spec.name().to_string(),
+        fault_model: spec.fault_model(),
         window: spec.window(),
         window_s: u.window_s().map(round9),
         modules: spec
@@ -362,6 +369,9 @@ pub struct KappaTiming {
 pub struct KappaJson {
     /// `persys-plan/kappa/1`.
     pub schema: &'static str,
+    /// Fault granularity: `execution` (each execution fails on its own),
+    /// `module` (all of a module's executions together) or `mixed`.
+    pub fault_model: &'static str,
     /// Exact kappa (`null` with `--method bounds` when the bounds differ).
     pub kappa: Option<usize>,
     /// Nodes of the graph.
@@ -381,8 +391,93 @@ pub struct KappaJson {
     /// The common syndrome of the witness pair (with `--show-syndrome`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub syndrome: Option<Vec<SyndromeBit>>,
+    /// Local diagnosability (with `--local`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub local: Option<LocalJson>,
+    /// Tests whose loss lowers kappa (with `--critical`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub critical_tests: Option<Vec<CriticalTestJson>>,
+    /// kappa when any one test is lost (with `--critical`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kappa_one_test_lost: Option<usize>,
+    /// kappa when any one outcome is missing (with `--critical`; absent
+    /// above the edge limit for this check).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kappa_one_outcome_missing: Option<usize>,
+    /// Outcomes whose loss lowers kappa (with `--critical`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub critical_outcomes: Option<usize>,
     /// Wall-clock times.
     pub timing: KappaTiming,
+}
+
+/// One node's or module's local diagnosability.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct LocalEntryJson {
+    /// Node or module name.
+    pub name: String,
+    /// `kappa_v` or `kappa_M`.
+    pub kappa: usize,
+    /// The set that limits it.
+    pub witness: Vec<String>,
+}
+
+/// Local diagnosability: per node, and per module (weakest first).
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct LocalJson {
+    /// Per node.
+    pub nodes: Vec<LocalEntryJson>,
+    /// Per module (the least over its executions).
+    pub modules: Vec<LocalEntryJson>,
+}
+
+/// Builds the local-diagnosability part.
+pub fn local_json(g: &DiagGraph, r: &LocalReport) -> LocalJson {
+    LocalJson {
+        nodes: g
+            .node_ids()
+            .zip(&r.nodes)
+            .map(|(v, l)| LocalEntryJson {
+                name: g.name(v).to_string(),
+                kappa: l.kappa,
+                witness: names(g, &l.witness),
+            })
+            .collect(),
+        modules: r
+            .modules
+            .iter()
+            .map(|m| LocalEntryJson {
+                name: m.module.clone(),
+                kappa: m.kappa,
+                witness: names(g, &m.witness),
+            })
+            .collect(),
+    }
+}
+
+/// A test whose loss lowers kappa.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct CriticalTestJson {
+    /// Test name.
+    pub name: String,
+    /// kappa without it.
+    pub kappa_without: usize,
+}
+
+/// Fills the `--critical` fields of a `kappa` document.
+pub fn add_criticality(doc: &mut KappaJson, c: &Criticality) {
+    doc.critical_tests = Some(
+        c.critical_tests
+            .iter()
+            .map(|(name, k)| CriticalTestJson {
+                name: name.clone(),
+                kappa_without: *k,
+            })
+            .collect(),
+    );
+    doc.kappa_one_test_lost = c.kappa_one_test_lost;
+    doc.kappa_one_outcome_missing = c.kappa_one_outcome_missing;
+    doc.critical_outcomes = c.critical_outcomes;
 }
 
 /// Builds the `kappa` document.
@@ -390,11 +485,13 @@ pub fn kappa_json(
     g: &DiagGraph,
     r: &KappaAnswer,
     show_syndrome: bool,
+    fault_model: &'static str,
     timing: KappaTiming,
 ) -> KappaJson {
     let b = r.bounds();
     KappaJson {
         schema: ids::KAPPA,
+        fault_model,
         kappa: r.exact(),
         nodes: g.node_count(),
         edges: g.edge_count(),
@@ -407,6 +504,11 @@ pub fn kappa_json(
             (true, Some(w)) => Some(syndrome_bits(g, &w.common_syndrome(g))),
             _ => None,
         },
+        local: None,
+        critical_tests: None,
+        kappa_one_test_lost: None,
+        kappa_one_outcome_missing: None,
+        critical_outcomes: None,
         timing,
     }
 }
@@ -578,6 +680,9 @@ pub struct SimTimingJson {
 pub struct SimulateJson {
     /// `persys-plan/simulate/1`.
     pub schema: &'static str,
+    /// Fault granularity: `execution` (each execution fails on its own),
+    /// `module` (all of a module's executions together) or `mixed`.
+    pub fault_model: &'static str,
     /// Nodes.
     pub nodes: usize,
     /// Edges.
@@ -603,9 +708,14 @@ pub struct SimulateJson {
 }
 
 /// Builds the `simulate` document.
-pub fn simulate_json(g: &DiagGraph, run: &SimulationRun) -> SimulateJson {
+pub fn simulate_json(
+    g: &DiagGraph,
+    run: &SimulationRun,
+    fault_model: &'static str,
+) -> SimulateJson {
     SimulateJson {
         schema: ids::SIMULATE,
+        fault_model,
         nodes: g.node_count(),
         edges: g.edge_count(),
         kappa: run.kappa.kappa(),
@@ -643,6 +753,9 @@ pub struct IdentifyTiming {
 pub struct IdentifyJson {
     /// `persys-plan/identify/1`.
     pub schema: &'static str,
+    /// Fault granularity: `execution` (each execution fails on its own),
+    /// `module` (all of a module's executions together) or `mixed`.
+    pub fault_model: &'static str,
     /// Some test failed.
     pub detected: bool,
     /// `identified`, `ambiguous`, `exceeds_bound` or `search_limit`.
@@ -693,10 +806,11 @@ pub fn conclusion(status: IdentStatus, t: usize) -> String {
 }
 
 /// Builds the `identify` document.
-pub fn identify_json(g: &DiagGraph, run: &IdentifyRun) -> IdentifyJson {
+pub fn identify_json(g: &DiagGraph, run: &IdentifyRun, fault_model: &'static str) -> IdentifyJson {
     let id = &run.identification;
     IdentifyJson {
         schema: ids::IDENTIFY,
+        fault_model,
         detected: id.detected,
         status: id.status.as_str(),
         conclusion: conclusion(id.status, run.bound),
@@ -792,6 +906,9 @@ pub struct BudgetJson {
 pub struct PlanJson {
     /// `persys-plan/plan/1`.
     pub schema: &'static str,
+    /// Fault granularity: `execution` (each execution fails on its own),
+    /// `module` (all of a module's executions together) or `mixed`.
+    pub fault_model: &'static str,
     /// `optimal`, `unreachable`, `time_limit` or `solver_error`.
     pub status: &'static str,
     /// The target kappa.
@@ -865,6 +982,7 @@ pub fn plan_json(
     };
     PlanJson {
         schema: ids::PLAN,
+        fault_model: spec.fault_model(),
         status: o.status().as_str(),
         target_kappa: o.target(),
         cost: o.cost().map(round6),
@@ -974,6 +1092,9 @@ pub struct ParetoTiming {
 pub struct ParetoJson {
     /// `persys-plan/pareto/1`.
     pub schema: &'static str,
+    /// Fault granularity: `execution` (each execution fails on its own),
+    /// `module` (all of a module's executions together) or `mixed`.
+    pub fault_model: &'static str,
     /// Spec name.
     pub name: String,
     /// Largest kappa reachable with every allowed candidate.
@@ -998,6 +1119,7 @@ pub fn pareto_json(
     let errors: Vec<String> = rows.iter().filter_map(join_errors).collect();
     ParetoJson {
         schema: ids::PARETO,
+        fault_model: spec.fault_model(),
         name: spec.name().to_string(),
         max_kappa: rows.len().saturating_sub(1),
         pareto: rows

@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use super::format::{fmt_num, set_text, share};
 use super::json::{syndrome_bits, CheckJson, IdentifyJson, ParetoJson, SweepJson, VerifyJson};
-use crate::analysis::{SimulationRun, Validation};
+use crate::analysis::{Criticality, LocalReport, SimulationRun, Validation};
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::IdentStatus;
 use crate::kappa::{KappaAnswer, Witness};
@@ -168,6 +168,94 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
     s
 }
 
+/// Local diagnosability: modules weakest first, then the executions that
+/// limit them.
+pub fn local_text(g: &DiagGraph, r: &LocalReport) -> String {
+    let mut s = String::new();
+    if !r.modules.is_empty() {
+        let _ = writeln!(
+            s,
+            "local diagnosability per module (kappa_M: with at most kappa_M faults, every execution of the module is always diagnosed right):"
+        );
+        let w = r
+            .modules
+            .iter()
+            .map(|m| m.module.len())
+            .max()
+            .unwrap_or(6)
+            .max(6);
+        for m in &r.modules {
+            let _ = writeln!(
+                s,
+                "  {:<w$}  kappa_M = {:>3}   limited at {} by S = {{{}}}",
+                m.module,
+                m.kappa,
+                g.name(m.node),
+                super::format::names(g, &m.witness).join(", ")
+            );
+        }
+    } else {
+        let _ = writeln!(s, "local diagnosability per node (kappa_v):");
+        for (v, l) in g.node_ids().zip(&r.nodes) {
+            let _ = writeln!(s, "  {:<12}  kappa_v = {:>3}", g.name(v), l.kappa);
+        }
+    }
+    s
+}
+
+/// What losing a test or an outcome costs.
+pub fn critical_text(c: &Criticality) -> String {
+    let mut s = String::new();
+    match c.kappa_one_test_lost {
+        Some(k) => {
+            let _ = writeln!(s, "kappa with any one test lost: {k} (kappa {})", c.kappa);
+        }
+        None => {
+            let _ = writeln!(s, "kappa with any one test lost: no tests (an edge list)");
+        }
+    }
+    if c.critical_tests.is_empty() {
+        let _ = writeln!(
+            s,
+            "critical tests: none (losing any single test keeps kappa {})",
+            c.kappa
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "critical tests ({}): losing one of them lowers kappa:",
+            c.critical_tests.len()
+        );
+        for (name, k) in &c.critical_tests {
+            let _ = writeln!(s, "  {name}  (kappa without it: {k})");
+        }
+    }
+    match (c.kappa_one_outcome_missing, c.critical_outcomes) {
+        (Some(k), Some(n)) => {
+            let _ = writeln!(
+                s,
+                "kappa with any one outcome missing: {k} ({n} outcome{} whose loss lowers kappa)",
+                if n == 1 { "" } else { "s" }
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                s,
+                "kappa with any one outcome missing: not computed (more than {} edges)",
+                crate::analysis::CRITICAL_MAX_EDGES
+            );
+        }
+    }
+    s
+}
+
+/// What kappa counts at a granularity other than executions.
+pub fn fault_model_note(model: &str) -> String {
+    format!(
+        "fault model: {model}: a persistent module's executions fail together and count as one fault (its node is the module's name); kappa counts such faults\n"
+    )
+}
+
 /// The `unroll` edge list of a spec, each edge with its tests.
 pub fn unroll_text(spec: &Spec, u: &UnrolledGraph) -> String {
     let g = u.graph();
@@ -238,6 +326,9 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
         g.edge_count(),
         o.target()
     );
+    if spec.fault_model() != "execution" {
+        s += &fault_model_note(spec.fault_model());
+    }
     match o.result() {
         PlanResult::Unreachable {
             max_reachable,

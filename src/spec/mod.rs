@@ -375,6 +375,30 @@ impl Spec {
         s.window = window;
         Ok(s)
     }
+    /// The same spec with every module's fault kind set to `fault` (the
+    /// `--fault-model` override: `execution` = all intermittent, `module` =
+    /// all persistent).
+    pub fn with_fault(&self, fault: FaultKind) -> Spec {
+        let mut s = self.clone();
+        for m in &mut s.modules {
+            m.fault = fault;
+        }
+        s
+    }
+    /// The granularity of fault hypotheses: `execution` (every module
+    /// intermittent), `module` (every module persistent) or `mixed`.
+    pub fn fault_model(&self) -> &'static str {
+        let persistent = self
+            .modules
+            .iter()
+            .filter(|m| m.fault == FaultKind::Persistent)
+            .count();
+        match persistent {
+            0 => "execution",
+            p if p == self.modules.len() => "module",
+            _ => "mixed",
+        }
+    }
     /// Whether any module has a rate (so the window matters).
     pub fn has_rated_modules(&self) -> bool {
         self.modules.iter().any(|m| m.rate_hz.is_some())
