@@ -414,3 +414,49 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(80))]
+
+    /// Robust plans (K-diagnosable after losing any one selected test) cost
+    /// exactly the exhaustive minimum over robust subsets, and are robust.
+    #[test]
+    fn robust_plans_equal_the_exhaustive_robust_minimum(yaml in random_spec(), target in 1usize..=2) {
+        let spec = Spec::from_yaml_str(&yaml, "random.yaml").unwrap();
+        let u = unroll(&spec, &Limits::default(), "random.yaml").unwrap();
+        let t = spec.tests().len();
+        prop_assume!(t <= 12);
+        let required: Vec<bool> = spec.tests().iter().map(|x| x.required()).collect();
+        let diag = |sel: &[bool]| persys_plan::kappa::is_diagnosable(&u.design_graph(sel), target);
+        let robust = |sel: &[bool]| {
+            diag(sel) && (0..t).filter(|&k| sel[k]).all(|k| {
+                let mut w = sel.to_vec();
+                w[k] = false;
+                diag(&w)
+            })
+        };
+        let mut best: Option<f64> = None;
+        for mask in 0u32..(1 << t) {
+            let sel: Vec<bool> = (0..t).map(|k| required[k] || mask & (1 << k) != 0).collect();
+            let cost: f64 = (0..t).filter(|&k| sel[k]).map(|k| spec.tests()[k].cost()).sum();
+            if best.is_some_and(|b| cost >= b - 1e-12) {
+                continue;
+            }
+            if robust(&sel) {
+                best = Some(cost);
+            }
+        }
+        let mut planner = Planner::new(&spec, &u, &PlanSettings::new()).unwrap().robust();
+        let out = planner.plan(target).unwrap();
+        prop_assert!(out.robust());
+        match best {
+            None => prop_assert_eq!(out.status(), PlanStatus::Unreachable, "{}", yaml),
+            Some(cost) => {
+                prop_assert_eq!(out.status(), PlanStatus::Optimal, "{}", yaml);
+                prop_assert!((out.cost().unwrap() - cost).abs() < 1e-6, "{} vs {}: {}", out.cost().unwrap(), cost, yaml);
+                let sel = out.design().unwrap().selection(t);
+                prop_assert!(robust(&sel));
+            }
+        }
+    }
+}

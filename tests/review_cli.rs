@@ -184,3 +184,50 @@ fn local_and_critical_figures_match_recomputation() {
         Some(one_edge as u64)
     );
 }
+
+#[test]
+fn robust_plans_survive_the_loss_of_any_test() {
+    let dir = std::env::temp_dir().join(format!("pp-robust-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let design = dir.join("robust.yaml");
+    let out = bin()
+        .args([
+            "specs/apollo-localization.yaml",
+            "--target-kappa",
+            "1",
+            "--robust",
+            "--no-validate",
+            "--json",
+            "--export-design",
+            design.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let plan: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(plan["robust"], true);
+    assert_eq!(plan["status"], "optimal");
+    let plain: Value = serde_json::from_slice(
+        &bin()
+            .args(["specs/apollo-localization.yaml", "--target-kappa", "1", "--no-validate", "--json"])
+            .output()
+            .unwrap()
+            .stdout,
+    )
+    .unwrap();
+    assert_eq!(plain["robust"], false);
+    assert!(plan["cost"].as_f64() >= plain["cost"].as_f64());
+    // Recomputed on the exported design: any one test lost keeps kappa 1.
+    let k: Value = serde_json::from_slice(
+        &bin()
+            .args(["kappa", design.to_str().unwrap(), "--critical", "--json"])
+            .output()
+            .unwrap()
+            .stdout,
+    )
+    .unwrap();
+    assert!(k["kappa_one_test_lost"].as_u64().unwrap() >= 1, "{k}");
+    for c in k["critical_tests"].as_array().unwrap() {
+        assert!(c["kappa_without"].as_u64().unwrap() >= 1, "{c}");
+    }
+}

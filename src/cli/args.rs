@@ -62,6 +62,10 @@ pub(crate) struct PlanArgs {
     /// The largest kappa reachable within cost C, with its cheapest design.
     #[arg(long, value_name = "C")]
     pub budget: Option<f64>,
+    /// Plan for robustness: the cheapest design that stays K-diagnosable
+    /// after losing any one of its tests (with --target-kappa or --pareto).
+    #[arg(long, conflicts_with = "budget")]
+    pub robust: bool,
     /// Skip the validation of the design on synthetic syndromes.
     #[arg(long)]
     pub no_validate: bool,

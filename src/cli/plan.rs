@@ -121,9 +121,12 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         .ok_or_else(|| CliError::Internal("spec expected".into()))?;
     let settings = plan_settings(o, spec)?;
     if a.pareto {
-        return pareto(&loaded, &settings, o);
+        return pareto(&loaded, &settings, o, a.robust);
     }
     let mut planner = planner(&loaded, &settings)?;
+    if a.robust {
+        planner = planner.robust();
+    }
     let bar = Bar::new(o.quiet || o.json);
     let (outcome, budget) = match a.budget {
         Some(b) => {
@@ -262,9 +265,17 @@ fn report_certificates(loaded: &Loaded, ev: &Evidence) -> Vec<(&'static str, Cer
     out
 }
 
-fn pareto(loaded: &Loaded, settings: &PlanSettings, o: &PlanOptions) -> Result<u8, CliError> {
+fn pareto(
+    loaded: &Loaded,
+    settings: &PlanSettings,
+    o: &PlanOptions,
+    robust: bool,
+) -> Result<u8, CliError> {
     let start = Instant::now();
     let mut planner = planner(loaded, settings)?;
+    if robust {
+        planner = planner.robust();
+    }
     let bar = Bar::new(o.quiet || o.json);
     let rows = planner.pareto(&|d, t| bar.targets("Pareto sweep", d, t));
     bar.finish();

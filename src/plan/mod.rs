@@ -229,9 +229,14 @@ pub struct PlanOutcome {
     rounds: usize,
     cuts: usize,
     timing: PlanTiming,
+    robust: bool,
 }
 
 impl PlanOutcome {
+    /// Whether the plan asked for robustness to the loss of any one test.
+    pub fn robust(&self) -> bool {
+        self.robust
+    }
     /// The target kappa.
     pub fn target(&self) -> usize {
         self.target
@@ -359,6 +364,9 @@ pub struct Planner<'a> {
     rows: Rows,
     full: DiagGraph,
     full_kappa: Option<Kappa>,
+    /// Plan for designs that stay K-diagnosable after losing any one
+    /// selected test (docs/theory.md §12).
+    robust: bool,
 }
 
 /// Rounds an LP optimum down so that solver accuracy and decimal rounding
@@ -405,6 +413,7 @@ impl<'a> Planner<'a> {
             rows,
             full,
             full_kappa: None,
+            robust: false,
         })
     }
 
@@ -429,6 +438,38 @@ impl<'a> Planner<'a> {
             rows.add_indeg(sets);
         }
         rows
+    }
+
+    /// A planner for *robust* designs: K-diagnosable, and still
+    /// K-diagnosable after losing any one selected test (docs/theory.md
+    /// §12). Its cuts are its own (they are not valid for plain plans).
+    pub fn robust(&self) -> Planner<'a> {
+        let mut p = self.clone();
+        p.robust = true;
+        p.rows.cuts.clear();
+        p.rows = Self::indegree_rows(
+            self.unrolled,
+            model::Rows::new(
+                self.spec.tests().iter().map(|x| x.cost()).collect(),
+                self.allowed.clone(),
+                self.fixed.clone(),
+            ),
+        );
+        p
+    }
+
+    /// Whether selection `sel` reaches `target` (and, for a robust planner,
+    /// keeps it after losing any one selected test).
+    fn reaches(&self, sel: &[bool], target: usize) -> bool {
+        if !kappa::is_diagnosable(&self.unrolled.design_graph(sel), target) {
+            return false;
+        }
+        !self.robust
+            || (0..sel.len()).filter(|&k| sel[k]).all(|k| {
+                let mut without = sel.to_vec();
+                without[k] = false;
+                kappa::is_diagnosable(&self.unrolled.design_graph(&without), target)
+            })
     }
 
     /// kappa of the design with every allowed test, with its certificate.
@@ -477,7 +518,7 @@ impl<'a> Planner<'a> {
         });
         for k in order {
             sel[k] = false;
-            if !kappa::is_diagnosable(&self.unrolled.design_graph(&sel), target) {
+            if !self.reaches(&sel, target) {
                 sel[k] = true;
             }
         }
@@ -516,9 +557,27 @@ impl<'a> Planner<'a> {
         let mut timing = PlanTiming::default();
         let n = self.unrolled.graph().node_count();
         let tk = Instant::now();
-        let reachable = n > 2 * target && kappa::is_diagnosable(&self.full, target);
+        let reachable = n > 2 * target && self.reaches(&self.allowed, target);
         if !reachable {
-            let max_reachable = self.max_kappa()?;
+            let max_reachable = if self.robust && kappa::is_diagnosable(&self.full, target) {
+                // Robustly unreachable: the evidence is the weakest design
+                // left after losing one allowed test.
+                let mut worst: Option<Kappa> = None;
+                for k in (0..self.allowed.len()).filter(|&k| self.allowed[k]) {
+                    let mut without = self.allowed.clone();
+                    without[k] = false;
+                    let kk = graph_kappa(&self.unrolled.design_graph(&without))?;
+                    if worst.as_ref().is_none_or(|w| kk.kappa() < w.kappa()) {
+                        worst = Some(kk);
+                    }
+                }
+                match worst {
+                    Some(w) => w,
+                    None => self.max_kappa()?,
+                }
+            } else {
+                self.max_kappa()?
+            };
             timing.kappa_s = tk.elapsed().as_secs_f64();
             timing.total_s = start.elapsed().as_secs_f64();
             return Ok(PlanOutcome {
@@ -530,6 +589,7 @@ impl<'a> Planner<'a> {
                 rounds: 0,
                 cuts: 0,
                 timing,
+                robust: self.robust,
             });
         }
         timing.kappa_s += tk.elapsed().as_secs_f64();
@@ -573,6 +633,7 @@ impl<'a> Planner<'a> {
             rounds,
             cuts: self.rows.cuts_for(target) - cuts_before,
             timing,
+            robust: self.robust,
         })
     }
 
@@ -622,6 +683,20 @@ impl<'a> Planner<'a> {
             let tk = Instant::now();
             let design = self.unrolled.design_graph(&sel);
             let sets = violated_sets(&design, target, self.settings.max_cuts_per_round);
+            let robust_added = if sets.is_empty() && self.robust {
+                self.robust_cuts(&sel, target)
+            } else {
+                0
+            };
+            if robust_added > 0 {
+                timing.kappa_s += tk.elapsed().as_secs_f64();
+                continue;
+            }
+            // Verified by recomputation: the design and every design one
+            // test smaller reach the target.
+            if sets.is_empty() && self.robust && !self.reaches(&sel, target) {
+                return Err(SolverError::NoNewCut.into());
+            }
             timing.kappa_s += tk.elapsed().as_secs_f64();
             if sets.is_empty() {
                 let ended = if proven {
@@ -643,6 +718,29 @@ impl<'a> Planner<'a> {
                 return Err(SolverError::NoNewCut.into());
             }
         }
+    }
+
+    /// The cuts of docs/theory.md §12 for a K-diagnosable selection: for
+    /// each selected test `t` whose loss leaves a violated set `S`, every
+    /// robust design selects some allowed test other than `t` with an edge
+    /// into `S` from outside `S ∪ ∂S` (the boundary without `t`). Returns
+    /// how many new cuts were added.
+    fn robust_cuts(&mut self, sel: &[bool], target: usize) -> usize {
+        let mut added = 0;
+        for t in (0..sel.len()).filter(|&k| sel[k]) {
+            let mut without = sel.to_vec();
+            without[t] = false;
+            let design = self.unrolled.design_graph(&without);
+            for s in violated_sets(&design, target, self.settings.max_cuts_per_round) {
+                if let Some(mut cut) = self.cut_for(&design, &s) {
+                    cut.retain(|&k| k as usize != t);
+                    if !cut.is_empty() && self.rows.add_cut(cut, target) {
+                        added += 1;
+                    }
+                }
+            }
+        }
+        added
     }
 
     /// A time-limited MILP point that reaches the target, or the greedy
@@ -679,7 +777,7 @@ impl<'a> Planner<'a> {
         for k in 0..sel.len() {
             if sel[k] && !self.fixed[k] && self.spec.tests()[k].cost() == 0.0 {
                 sel[k] = false;
-                if !kappa::is_diagnosable(&self.unrolled.design_graph(&sel), target) {
+                if !self.reaches(&sel, target) {
                     sel[k] = true;
                 }
             }

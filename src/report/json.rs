@@ -909,6 +909,9 @@ pub struct PlanJson {
     /// Fault granularity: `execution` (each execution fails on its own),
     /// `module` (all of a module's executions together) or `mixed`.
     pub fault_model: &'static str,
+    /// The design must stay K-diagnosable after losing any one of its
+    /// tests (`--robust`).
+    pub robust: bool,
     /// `optimal`, `unreachable`, `time_limit` or `solver_error`.
     pub status: &'static str,
     /// The target kappa.
@@ -983,6 +986,7 @@ pub fn plan_json(
     PlanJson {
         schema: ids::PLAN,
         fault_model: spec.fault_model(),
+        robust: o.robust(),
         status: o.status().as_str(),
         target_kappa: o.target(),
         cost: o.cost().map(round6),
@@ -1095,6 +1099,9 @@ pub struct ParetoJson {
     /// Fault granularity: `execution` (each execution fails on its own),
     /// `module` (all of a module's executions together) or `mixed`.
     pub fault_model: &'static str,
+    /// Every design must stay K-diagnosable after losing any one of its
+    /// tests (`--robust`).
+    pub robust: bool,
     /// Spec name.
     pub name: String,
     /// Largest kappa reachable with every allowed candidate.
@@ -1120,6 +1127,7 @@ pub fn pareto_json(
     ParetoJson {
         schema: ids::PARETO,
         fault_model: spec.fault_model(),
+        robust: rows.first().is_some_and(PlanOutcome::robust),
         name: spec.name().to_string(),
         max_kappa: rows.len().saturating_sub(1),
         pareto: rows

@@ -329,6 +329,13 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
     if spec.fault_model() != "execution" {
         s += &fault_model_note(spec.fault_model());
     }
+    if o.robust() {
+        let _ = writeln!(
+            s,
+            "robust: the design must stay kappa >= {} after losing any one of its tests (checked for every test of the design; the LP bound is that of the plain problem, still a valid lower bound)",
+            o.target()
+        );
+    }
     match o.result() {
         PlanResult::Unreachable {
             max_reachable,
