@@ -203,13 +203,23 @@ fn robust_plans_survive_the_loss_of_any_test() {
         ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let plan: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(plan["robust"], true);
     assert_eq!(plan["status"], "optimal");
     let plain: Value = serde_json::from_slice(
         &bin()
-            .args(["specs/apollo-localization.yaml", "--target-kappa", "1", "--no-validate", "--json"])
+            .args([
+                "specs/apollo-localization.yaml",
+                "--target-kappa",
+                "1",
+                "--no-validate",
+                "--json",
+            ])
             .output()
             .unwrap()
             .stdout,
@@ -230,4 +240,76 @@ fn robust_plans_survive_the_loss_of_any_test() {
     for c in k["critical_tests"].as_array().unwrap() {
         assert!(c["kappa_without"].as_u64().unwrap() >= 1, "{c}");
     }
+}
+
+#[test]
+fn the_report_names_weak_spots_that_match_kappa_local_on_the_design() {
+    let dir = std::env::temp_dir().join(format!("pp-weak-{}", std::process::id()));
+    let design = dir.join("design.yaml");
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = "specs/apollo-localization.yaml";
+    let out = bin()
+        .args([
+            "report",
+            spec,
+            "--target-kappa",
+            "1",
+            "--out",
+            dir.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    let weak = report["design"]["weak_spots"].as_array().unwrap();
+    assert!(!weak.is_empty());
+    let selected: Vec<&str> = report["design"]["selected_tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["name"].as_str().unwrap())
+        .collect();
+    bin()
+        .args([
+            spec,
+            "--target-kappa",
+            "1",
+            "--no-validate",
+            "--export-design",
+            design.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let local: Value = serde_json::from_slice(
+        &bin()
+            .args(["kappa", design.to_str().unwrap(), "--local", "--json"])
+            .output()
+            .unwrap()
+            .stdout,
+    )
+    .unwrap();
+    for w in weak {
+        let m = local["local"]["modules"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["name"] == w["module"])
+            .unwrap();
+        assert_eq!(m["kappa"], w["kappa"], "{w}");
+        for t in w["lifting_tests"].as_array().unwrap() {
+            assert!(
+                !selected.contains(&t.as_str().unwrap()),
+                "{t} is already selected"
+            );
+        }
+    }
+    assert!(std::fs::read_to_string(dir.join("report.md"))
+        .unwrap()
+        .contains("Weak spots"));
 }

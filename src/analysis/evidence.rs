@@ -10,7 +10,7 @@ use super::planning::planner;
 use super::sweep::{window_sweep, SweepOptions, SweepPoint};
 use super::validate::{validate_design, Validation, ValidationPolicy};
 use crate::error::InputError;
-use crate::graph::DiagGraph;
+use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::certificate::LowerCertificate;
 use crate::kappa::{Kappa, Method, Witness};
 use crate::plan::reference::cheapest_exhaustive;
@@ -50,6 +50,73 @@ pub struct DesignEvidence {
     /// the free candidate tests, when there are at most
     /// [`EXHAUSTIVE_CROSS_CHECK_MAX_FREE`] of them.
     pub exhaustive_cost: Option<f64>,
+    /// Local diagnosability of every module in the design, weakest first.
+    pub weak_spots: Vec<WeakSpot>,
+}
+
+/// A module's local diagnosability in a design (docs/theory.md §11), with
+/// the candidate tests that would raise it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WeakSpot {
+    /// Module name.
+    pub module: String,
+    /// `kappa_M` in the design.
+    pub kappa: usize,
+    /// The execution that limits it.
+    pub node: NodeId,
+    /// The set `S` that limits that execution.
+    pub witness: Vec<NodeId>,
+    /// Candidate tests outside the design with an edge into `S` from a node
+    /// outside `S` and its testers: each would add a tester to `S`.
+    pub lifting: Vec<TestId>,
+}
+
+/// The weak spots of design graph `dg` (selection `sel` of `u`).
+fn weak_spots(spec: &Spec, u: &UnrolledGraph, dg: &DiagGraph, sel: &[bool]) -> Vec<WeakSpot> {
+    let local = crate::kappa::local::local_kappas(dg);
+    let mut best: Vec<Option<usize>> = vec![None; spec.modules().len()];
+    for (i, info) in u.nodes().iter().enumerate() {
+        let m = info.module.index();
+        if best[m].is_none_or(|b| local[i].kappa < local[b].kappa) {
+            best[m] = Some(i);
+        }
+    }
+    let g = u.graph();
+    let mut out: Vec<WeakSpot> = best
+        .iter()
+        .enumerate()
+        .filter_map(|(m, b)| b.map(|i| (m, i)))
+        .map(|(m, i)| {
+            let witness = local[i].witness.clone();
+            let mut inside = vec![false; g.node_count()];
+            for v in &witness {
+                inside[v.index()] = true;
+            }
+            for v in crate::kappa::witness::boundary(dg, &witness) {
+                inside[v.index()] = true;
+            }
+            let mut lifting: Vec<TestId> = Vec::new();
+            for &w in &witness {
+                for (&x, &e) in g.testers(w).iter().zip(g.in_edges(w)) {
+                    if inside[x as usize] {
+                        continue;
+                    }
+                    lifting.extend(u.edge_tests(e as usize).iter().filter(|t| !sel[t.index()]));
+                }
+            }
+            lifting.sort_unstable();
+            lifting.dedup();
+            WeakSpot {
+                module: spec.modules()[m].name().to_string(),
+                kappa: local[i].kappa,
+                node: NodeId(i as u32),
+                witness,
+                lifting,
+            }
+        })
+        .collect();
+    out.sort_by_key(|w| w.kappa);
+    out
 }
 
 /// Most free candidate tests for which the report cross-checks the
@@ -251,6 +318,7 @@ pub fn build_evidence(
             timed("validation_s", t);
             let lower = lower_for(&graph, d.kappa())?;
             let exhaustive_cost = exhaustive(spec, u, &settings.plan, settings.target);
+            let weak_spots = weak_spots(spec, u, &graph, &selection);
             Some(DesignEvidence {
                 selection,
                 graph,
@@ -259,6 +327,7 @@ pub fn build_evidence(
                 identification_time,
                 lower,
                 exhaustive_cost,
+                weak_spots,
             })
         }
         _ => None,

@@ -149,6 +149,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         certificates_section(j),
         design_section(j),
     ];
+    out.extend(weak_spots_section(j));
     out.extend(pareto_section(j, &has));
     out.extend(validation_section(j, &has));
     out.push(claims_section(j));
@@ -358,6 +359,55 @@ fn design_section(j: &EvidenceJson) -> Section {
         title: "The chosen design".into(),
         blocks: b,
     }
+}
+
+/// Local diagnosability per module: where the design is weak, and what
+/// would lift it.
+fn weak_spots_section(j: &EvidenceJson) -> Option<Section> {
+    let w = &j.design.weak_spots;
+    let first = w.first()?;
+    let k = j.design.kappa.unwrap_or(0);
+    let limiting: Vec<&str> = w
+        .iter()
+        .filter(|x| x.kappa == first.kappa)
+        .map(|x| x.module.as_str())
+        .collect();
+    let mut b = vec![Block::P(format!(
+        "kappa_M is the local diagnosability of a module: with at most kappa_M faulty executions, every execution of \
+         the module is diagnosed right, whatever the rest of the design allows. The design's kappa ({k}) is the least \
+         of them; {} limit{} it at {}. For each module the table names the execution and the set of executions that \
+         limit it, and the candidate tests outside the design that would add a tester to that set: raising kappa_M \
+         needs at least one of them (otherwise that set keeps limiting it), though one may not be enough when other \
+         sets limit the module as tightly; the planner decides which are worth their cost.",
+        limiting.join(", "),
+        if limiting.len() == 1 { "s" } else { "" },
+        first.kappa
+    ))];
+    let mut t = vec![vec![
+        "module".to_string(),
+        "kappa_M".into(),
+        "limited at".into(),
+        "limiting set".into(),
+        "candidate tests that would lift it".into(),
+    ]];
+    for x in w {
+        t.push(vec![
+            x.module.clone(),
+            x.kappa.to_string(),
+            x.limited_at.clone(),
+            x.witness.join(", "),
+            if x.lifting_tests.is_empty() {
+                "none among the candidates".into()
+            } else {
+                x.lifting_tests.join(", ")
+            },
+        ]);
+    }
+    b.push(Block::T(Table(t)));
+    Some(Section {
+        title: "Weak spots: local diagnosability per module".into(),
+        blocks: b,
+    })
 }
 
 /// Cost against kappa.

@@ -74,6 +74,26 @@ pub struct DesignJson {
     pub cuts: usize,
     /// The design's certificate (why its kappa is not higher).
     pub certificate: Option<CertificateJson>,
+    /// Local diagnosability of each module in the design, weakest first,
+    /// with the candidate tests that would raise it.
+    pub weak_spots: Vec<WeakSpotJson>,
+}
+
+/// A module's local diagnosability in the design.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct WeakSpotJson {
+    /// Module name.
+    pub module: String,
+    /// `kappa_M`: with at most this many faulty executions, every execution
+    /// of the module is diagnosed right.
+    pub kappa: usize,
+    /// The execution that limits it.
+    pub limited_at: String,
+    /// The set of executions that limits it.
+    pub witness: Vec<String>,
+    /// Candidate tests outside the design that would add a tester to that
+    /// set.
+    pub lifting_tests: Vec<String>,
 }
 
 /// A Pareto row.
@@ -308,6 +328,18 @@ pub fn evidence_json(
             )),
             _ => None,
         },
+        weak_spots: ev.design.as_ref().map_or_else(Vec::new, |de| {
+            de.weak_spots
+                .iter()
+                .map(|w| WeakSpotJson {
+                    module: w.module.clone(),
+                    kappa: w.kappa,
+                    limited_at: de.graph.name(w.node).to_string(),
+                    witness: super::format::names(&de.graph, &w.witness),
+                    lifting_tests: test_names(spec, &w.lifting),
+                })
+                .collect()
+        }),
     };
     let pareto = ev
         .pareto
