@@ -52,6 +52,8 @@ pub struct DesignEvidence {
     pub exhaustive_cost: Option<f64>,
     /// Local diagnosability of every module in the design, weakest first.
     pub weak_spots: Vec<WeakSpot>,
+    /// kappa of the design without each of its tests, in selection order.
+    pub lost_tests: Vec<(TestId, usize)>,
 }
 
 /// A module's local diagnosability in a design (docs/theory.md §11), with
@@ -119,6 +121,10 @@ fn weak_spots(spec: &Spec, u: &UnrolledGraph, dg: &DiagGraph, sel: &[bool]) -> V
     out
 }
 
+/// Most allowed candidate tests for which the report computes the robust
+/// Pareto curve (each round checks the design without each of its tests).
+pub const ROBUST_PARETO_MAX_TESTS: usize = 100;
+
 /// Most free candidate tests for which the report cross-checks the
 /// planner's optimum by trying every subset (2^12 kappa computations).
 pub const EXHAUSTIVE_CROSS_CHECK_MAX_FREE: usize = 12;
@@ -150,6 +156,10 @@ pub struct Evidence {
     pub design: Option<DesignEvidence>,
     /// The cheapest design for every reachable kappa.
     pub pareto: Vec<PlanOutcome>,
+    /// The cheapest robust design (K-diagnosable after losing any one of
+    /// its tests) for every kappa, when the spec has at most
+    /// [`ROBUST_PARETO_MAX_TESTS`] allowed candidate tests.
+    pub robust_pareto: Option<Vec<PlanOutcome>>,
     /// kappa against window length (full candidates and the design).
     pub sweep: Vec<SweepPoint>,
     /// Seconds per step (reproducibility section only).
@@ -278,6 +288,15 @@ pub fn build_evidence(
     let t = Instant::now();
     let pareto = planner.pareto(&|_, _| {})?;
     timed("pareto_s", t);
+    let robust_pareto = if spec.tests().len() <= ROBUST_PARETO_MAX_TESTS {
+        step("robust Pareto curve");
+        let t = Instant::now();
+        let rows = planner.robust().pareto(&|_, _| {})?;
+        timed("robust_pareto_s", t);
+        Some(rows)
+    } else {
+        None
+    };
 
     step("window sweep");
     let t = Instant::now();
@@ -319,6 +338,16 @@ pub fn build_evidence(
             let lower = lower_for(&graph, d.kappa())?;
             let exhaustive_cost = exhaustive(spec, u, &settings.plan, settings.target);
             let weak_spots = weak_spots(spec, u, &graph, &selection);
+            let lost_tests = d
+                .selected()
+                .iter()
+                .map(|&t| {
+                    let mut without = selection.clone();
+                    without[t.index()] = false;
+                    let k = crate::kappa::kappa(&u.design_graph(&without)).map_or(0, |r| r.kappa());
+                    (t, k)
+                })
+                .collect();
             Some(DesignEvidence {
                 selection,
                 graph,
@@ -328,6 +357,7 @@ pub fn build_evidence(
                 lower,
                 exhaustive_cost,
                 weak_spots,
+                lost_tests,
             })
         }
         _ => None,
@@ -339,6 +369,7 @@ pub fn build_evidence(
         plan,
         design,
         pareto,
+        robust_pareto,
         sweep,
         timings,
     })

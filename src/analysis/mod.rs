@@ -47,8 +47,8 @@ mod warnings;
 pub use certify::{certificate_file, certified_kappa, check_certificate, lower_for, two_sided};
 pub use error::{no_progress, AnalysisError, Progress, ProgressFn};
 pub use evidence::{
-    build_evidence, DesignEvidence, Evidence, EvidenceSettings, TimePoint,
-    EXHAUSTIVE_CROSS_CHECK_MAX_FREE,
+    build_evidence, DesignEvidence, Evidence, EvidenceSettings, TimePoint, WeakSpot,
+    EXHAUSTIVE_CROSS_CHECK_MAX_FREE, ROBUST_PARETO_MAX_TESTS,
 };
 pub use load::{Loaded, Model, Source};
 pub use planning::{export_design, planner};

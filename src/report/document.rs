@@ -150,6 +150,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         design_section(j),
     ];
     out.extend(weak_spots_section(j));
+    out.extend(lost_tests_section(j));
     out.extend(pareto_section(j, &has));
     out.extend(validation_section(j, &has));
     out.push(claims_section(j));
@@ -425,18 +426,88 @@ fn pareto_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Sectio
         "LP bound".into(),
         "tests".into(),
     ]];
+    if j.robust_pareto.is_some() {
+        t[0].push("robust: minimum cost".into());
+        t[0].push("robust: tests".into());
+    }
     for p in &j.pareto {
-        t.push(vec![
+        let mut row = vec![
             p.kappa.to_string(),
             fmt_num(p.cost),
             fmt_num(p.lp_bound),
             p.tests.to_string(),
-        ]);
+        ];
+        if let Some(r) = &j.robust_pareto {
+            match r.iter().find(|q| q.kappa == p.kappa) {
+                Some(q) => {
+                    row.push(fmt_num(q.cost));
+                    row.push(q.tests.to_string());
+                }
+                None => {
+                    row.push("unreachable".into());
+                    row.push("-".into());
+                }
+            }
+        }
+        t.push(row);
     }
     b.push(Block::T(Table(t)));
+    match &j.robust_pareto {
+        Some(_) => b.push(Block::P(
+            "Robust designs stay K-diagnosable after losing any one of their tests (a sensor link down, a check \
+             disabled); each is proven optimal by row generation with the lost-test cuts and checked by recomputing \
+             kappa without each of its tests. \"unreachable\": no subset of the candidates is that robust."
+                .into(),
+        )),
+        None => b.push(Block::P(format!(
+            "The robust curve (designs that survive the loss of any one test) is left out: the spec has more than {} \
+             candidate tests; plan one target with `--target-kappa K --robust` instead.",
+            crate::analysis::ROBUST_PARETO_MAX_TESTS
+        ))),
+    }
     Some(Section {
         title: "Cost against kappa".into(),
         blocks: b,
+    })
+}
+
+/// What the loss of one test of the design costs.
+fn lost_tests_section(j: &EvidenceJson) -> Option<Section> {
+    let lost = &j.design.lost_tests;
+    let k = j.design.kappa?;
+    if lost.is_empty() {
+        return None;
+    }
+    let critical: Vec<&str> = lost
+        .iter()
+        .filter(|l| l.kappa_without < k)
+        .map(|l| l.name.as_str())
+        .collect();
+    let worst = lost.iter().map(|l| l.kappa_without).min().unwrap_or(k);
+    let words = if critical.is_empty() {
+        format!("Losing any single test of the design keeps kappa at {k}.")
+    } else if critical.len() == lost.len() {
+        format!(
+            "Losing any one of the design's tests lowers its kappa (to {worst} at worst): every test is needed. \
+             A design that must survive such a loss is what `--robust` plans."
+        )
+    } else {
+        format!(
+            "Losing any one of {} lowers the design's kappa (to {worst} at worst); every other test can be lost \
+             without changing it. A design that must survive such a loss is what `--robust` plans.",
+            critical.join(", ")
+        )
+    };
+    let mut t = vec![vec![
+        "test of the design".to_string(),
+        "kappa without it".into(),
+    ]];
+    for l in lost {
+        t.push(vec![l.name.clone(), l.kappa_without.to_string()]);
+    }
+    Some(Section {
+        title: "Losing a test".into(),
+        blocks: vec![Block::P(words), Block::T(Table(t))],
     })
 }
 

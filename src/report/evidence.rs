@@ -77,6 +77,17 @@ pub struct DesignJson {
     /// Local diagnosability of each module in the design, weakest first,
     /// with the candidate tests that would raise it.
     pub weak_spots: Vec<WeakSpotJson>,
+    /// kappa of the design without each of its tests.
+    pub lost_tests: Vec<LostTestJson>,
+}
+
+/// A design test and the design's kappa without it.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct LostTestJson {
+    /// Test name.
+    pub name: String,
+    /// kappa of the design without it.
+    pub kappa_without: usize,
 }
 
 /// A module's local diagnosability in the design.
@@ -181,6 +192,9 @@ pub struct EvidenceJson {
     pub design: DesignJson,
     /// Minimum cost against kappa.
     pub pareto: Vec<ParetoPoint>,
+    /// The same for robust designs (K-diagnosable after losing any one of
+    /// their tests); `null` above the report's test limit for it.
+    pub robust_pareto: Option<Vec<ParetoPoint>>,
     /// kappa against window length.
     pub window_sweep: Vec<WindowPoint>,
     /// Synthetic-syndrome validation (the main job's policy).
@@ -328,6 +342,15 @@ pub fn evidence_json(
             )),
             _ => None,
         },
+        lost_tests: ev.design.as_ref().map_or_else(Vec::new, |de| {
+            de.lost_tests
+                .iter()
+                .map(|&(t, k)| LostTestJson {
+                    name: spec.test(t).name().to_string(),
+                    kappa_without: k,
+                })
+                .collect()
+        }),
         weak_spots: ev.design.as_ref().map_or_else(Vec::new, |de| {
             de.weak_spots
                 .iter()
@@ -341,19 +364,21 @@ pub fn evidence_json(
                 .collect()
         }),
     };
-    let pareto = ev
-        .pareto
-        .iter()
-        .filter(|p| p.status() == PlanStatus::Optimal)
-        .filter_map(|p| {
-            Some(ParetoPoint {
-                kappa: p.target(),
-                cost: round6(p.cost()?),
-                lp_bound: p.lp_bound()?,
-                tests: p.selected().len(),
+    let points = |rows: &[crate::plan::PlanOutcome]| -> Vec<ParetoPoint> {
+        rows.iter()
+            .filter(|p| p.status() == PlanStatus::Optimal)
+            .filter_map(|p| {
+                Some(ParetoPoint {
+                    kappa: p.target(),
+                    cost: round6(p.cost()?),
+                    lp_bound: p.lp_bound()?,
+                    tests: p.selected().len(),
+                })
             })
-        })
-        .collect();
+            .collect()
+    };
+    let pareto = points(&ev.pareto);
+    let robust_pareto = ev.robust_pareto.as_deref().map(points);
     let window_sweep = ev
         .sweep
         .iter()
@@ -374,6 +399,7 @@ pub fn evidence_json(
         full,
         design,
         pareto,
+        robust_pareto,
         window_sweep,
         validation: ev.design.as_ref().map(|d| validation_json(&d.validation)),
         claims,

@@ -109,7 +109,14 @@ fn pareto_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                         .collect(),
                     dashed: true,
                 },
-            ],
+            ]
+            .into_iter()
+            .chain(j.robust_pareto.as_ref().map(|r| Series {
+                label: "robust to losing any one test (MILP)".into(),
+                points: r.iter().map(|p| (p.kappa as f64, p.cost)).collect(),
+                dashed: false,
+            }))
+            .collect(),
             integer_x: true,
             integer_y: false,
             y_range: None,
