@@ -312,4 +312,20 @@ fn the_report_names_weak_spots_that_match_kappa_local_on_the_design() {
     assert!(std::fs::read_to_string(dir.join("report.md"))
         .unwrap()
         .contains("Weak spots"));
+    // The robust curve never costs less than the plain one; losing a test
+    // never raises kappa.
+    let plain = report["pareto"].as_array().unwrap();
+    for r in report["robust_pareto"]
+        .as_array()
+        .expect("robust curve for a small spec")
+    {
+        let p = plain.iter().find(|p| p["kappa"] == r["kappa"]).unwrap();
+        assert!(r["cost"].as_f64() >= p["cost"].as_f64(), "{r} vs {p}");
+    }
+    let k = report["design"]["kappa"].as_u64().unwrap();
+    let lost = report["design"]["lost_tests"].as_array().unwrap();
+    assert_eq!(lost.len(), selected.len());
+    assert!(lost
+        .iter()
+        .all(|l| l["kappa_without"].as_u64().unwrap() <= k));
 }
