@@ -149,7 +149,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         certificates_section(j),
         design_section(j),
     ];
-    out.extend(weak_spots_section(j));
+    out.extend(weak_spots_section(j, &has));
     out.extend(lost_tests_section(j));
     out.extend(pareto_section(j, &has));
     out.extend(validation_section(j, &has));
@@ -364,7 +364,7 @@ fn design_section(j: &EvidenceJson) -> Section {
 
 /// Local diagnosability per module: where the design is weak, and what
 /// would lift it.
-fn weak_spots_section(j: &EvidenceJson) -> Option<Section> {
+fn weak_spots_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Section> {
     let w = &j.design.weak_spots;
     let first = w.first()?;
     let k = j.design.kappa.unwrap_or(0);
@@ -384,6 +384,9 @@ fn weak_spots_section(j: &EvidenceJson) -> Option<Section> {
         if limiting.len() == 1 { "s" } else { "" },
         first.kappa
     ))];
+    if has("weak_spots") {
+        b.push(Block::Plot("weak_spots".into()));
+    }
     let mut t = vec![vec![
         "module".to_string(),
         "kappa_M".into(),

@@ -29,12 +29,48 @@ pub fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
     [
         window_chart(j),
         pareto_chart(j),
+        weak_spots_chart(j),
         rates_chart(j),
         time_chart(j),
     ]
     .into_iter()
     .flatten()
     .collect()
+}
+
+/// How many modules of the design have each local diagnosability kappa_M
+/// (the weak ones are named in the report's table).
+fn weak_spots_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
+    let w = &j.design.weak_spots;
+    let lo = w.iter().map(|x| x.kappa).min()?;
+    let hi = w.iter().map(|x| x.kappa).max()?;
+    let points = (lo..=hi)
+        .map(|k| (k as f64, w.iter().filter(|x| x.kappa == k).count() as f64))
+        .collect();
+    Some((
+        "weak_spots".into(),
+        Chart {
+            title: format!(
+                "{}: local diagnosability of the design's modules",
+                j.system.name
+            ),
+            x_label:
+                "kappa_M (faulty executions within which the module is always diagnosed right)"
+                    .into(),
+            y_label: "modules".into(),
+            series: vec![Series {
+                label: format!(
+                    "modules with this kappa_M (the least, {lo}, is the design's kappa)"
+                ),
+                points,
+                dashed: false,
+            }],
+            integer_x: true,
+            integer_y: true,
+            y_range: None,
+            legend: Legend::UpperLeft,
+        },
+    ))
 }
 
 /// The chart of kappa against window length, if there is data for it.
