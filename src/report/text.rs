@@ -661,7 +661,7 @@ pub fn validation_text(v: &Validation) -> String {
         if let Some(a) = v.at_count.rows.iter().find(|a| a.faults == r.faults) {
             let _ = writeln!(
                 s,
-                "    with T = {f} (assumption holds): {} of {} identified whatever the faulty testers report, {} ambiguous (an indistinguishable partner of at most {f} exists), {} wrong",
+                "    with T = {f} (assumption holds): {} of {} identified whatever the faulty testers report, {} ambiguous (those with an indistinguishable partner of at most {f}), {} wrong",
                 a.exact,
                 a.trials,
                 a.ambiguous,
