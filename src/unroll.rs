@@ -385,27 +385,21 @@ fn instances(
                     push(first[p.0 as usize], first[q.0 as usize] + j as u32);
                 }
             }
-            (Some(rp), Some(_)) if t.instances() == Instances::Tester => {
-                for i in 0..counts[p.0 as usize] {
-                    let ti = mp.phase_s() + i as f64 / rp;
-                    let Some(j) = latest(q, ti) else { continue };
-                    let Some(j) = j.checked_sub(t.lag()) else {
+            (Some(rp), Some(rq)) => {
+                // Instances sit on the anchor's executions and pair with
+                // the other module's latest execution at or before them,
+                // minus the lag: the tested module by default, the tester
+                // with `instances: tester`.
+                let at_tester = t.instances() == Instances::Tester;
+                let (anchor, other, r) = if at_tester { (p, q, rp) } else { (q, p, rq) };
+                let phase = spec.module(anchor).phase_s();
+                for a in 0..counts[anchor.0 as usize] {
+                    let ta = phase + a as f64 / r;
+                    let Some(o) = latest(other, ta) else { continue };
+                    let Some(o) = o.checked_sub(t.lag()) else {
                         continue;
                     };
-                    let u = first[p.0 as usize] + i as u32;
-                    let v = first[q.0 as usize] + j as u32;
-                    if u != v {
-                        push(u, v);
-                    }
-                }
-            }
-            (Some(_), Some(rq)) => {
-                for j in 0..counts[q.0 as usize] {
-                    let tj = mq.phase_s() + j as f64 / rq;
-                    let Some(i) = latest(p, tj) else { continue };
-                    let Some(i) = i.checked_sub(t.lag()) else {
-                        continue;
-                    };
+                    let (i, j) = if at_tester { (a, o) } else { (o, a) };
                     let u = first[p.0 as usize] + i as u32;
                     let v = first[q.0 as usize] + j as u32;
                     // Same module with lag 0 is rejected by validation; a
