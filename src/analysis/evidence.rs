@@ -76,20 +76,11 @@ pub struct WeakSpot {
 /// The weak spots of design graph `dg` (selection `sel` of `u`).
 fn weak_spots(spec: &Spec, u: &UnrolledGraph, dg: &DiagGraph, sel: &[bool]) -> Vec<WeakSpot> {
     let local = crate::kappa::local::local_kappas(dg);
-    let mut best: Vec<Option<usize>> = vec![None; spec.modules().len()];
-    for (i, info) in u.nodes().iter().enumerate() {
-        let m = info.module.index();
-        if best[m].is_none_or(|b| local[i].kappa < local[b].kappa) {
-            best[m] = Some(i);
-        }
-    }
     let g = u.graph();
-    let mut out: Vec<WeakSpot> = best
-        .iter()
-        .enumerate()
-        .filter_map(|(m, b)| b.map(|i| (m, i)))
-        .map(|(m, i)| {
-            let witness = local[i].witness.clone();
+    super::review::module_minima(spec, u, &local)
+        .into_iter()
+        .map(|m| {
+            let witness = m.witness;
             let mut inside = vec![false; g.node_count()];
             for v in &witness {
                 inside[v.index()] = true;
@@ -109,16 +100,14 @@ fn weak_spots(spec: &Spec, u: &UnrolledGraph, dg: &DiagGraph, sel: &[bool]) -> V
             lifting.sort_unstable();
             lifting.dedup();
             WeakSpot {
-                module: spec.modules()[m].name().to_string(),
-                kappa: local[i].kappa,
-                node: NodeId(i as u32),
+                module: m.module,
+                kappa: m.kappa,
+                node: m.node,
                 witness,
                 lifting,
             }
         })
-        .collect();
-    out.sort_by_key(|w| w.kappa);
-    out
+        .collect()
 }
 
 /// Most allowed candidate tests for which the report computes the robust
@@ -338,15 +327,12 @@ pub fn build_evidence(
             let lower = lower_for(&graph, d.kappa())?;
             let exhaustive_cost = exhaustive(spec, u, &settings.plan, settings.target);
             let weak_spots = weak_spots(spec, u, &graph, &selection);
+            let chosen: Vec<usize> = d.selected().iter().map(|t| t.index()).collect();
             let lost_tests = d
                 .selected()
                 .iter()
-                .map(|&t| {
-                    let mut without = selection.clone();
-                    without[t.index()] = false;
-                    let k = crate::kappa::kappa(&u.design_graph(&without)).map_or(0, |r| r.kappa());
-                    (t, k)
-                })
+                .copied()
+                .zip(super::review::kappa_without_each(u, &selection, &chosen))
                 .collect();
             Some(DesignEvidence {
                 selection,

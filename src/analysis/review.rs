@@ -11,6 +11,8 @@ use super::load::Loaded;
 use crate::graph::NodeId;
 use crate::kappa::is_diagnosable;
 use crate::kappa::local::{local_kappas, LocalKappa};
+use crate::spec::Spec;
+use crate::unroll::UnrolledGraph;
 
 /// Most edges for which `kappa_one_outcome_missing` is computed (one
 /// diagnosability check per edge); above it the figure is left out and
@@ -45,28 +47,52 @@ pub struct LocalReport {
 pub fn local_diagnosability(loaded: &Loaded) -> LocalReport {
     let g = loaded.graph();
     let nodes = local_kappas(g);
-    let mut modules = Vec::new();
-    if let Some((spec, u)) = loaded.spec_and_graph() {
-        let mut best: Vec<Option<usize>> = vec![None; spec.modules().len()];
-        for (i, info) in u.nodes().iter().enumerate() {
-            let m = info.module.index();
-            if best[m].is_none_or(|b| nodes[i].kappa < nodes[b].kappa) {
-                best[m] = Some(i);
-            }
-        }
-        for (m, b) in best.iter().enumerate() {
-            if let Some(i) = *b {
-                modules.push(ModuleLocal {
-                    module: spec.modules()[m].name().to_string(),
-                    kappa: nodes[i].kappa,
-                    node: NodeId(i as u32),
-                    witness: nodes[i].witness.clone(),
-                });
-            }
-        }
-        modules.sort_by_key(|m| m.kappa);
-    }
+    let modules = loaded
+        .spec_and_graph()
+        .map_or_else(Vec::new, |(spec, u)| module_minima(spec, u, &nodes));
     LocalReport { nodes, modules }
+}
+
+/// `kappa_M` of every module from the nodes' local figures (indexed like
+/// `u`'s nodes), weakest first, ties in spec order.
+pub(crate) fn module_minima(
+    spec: &Spec,
+    u: &UnrolledGraph,
+    local: &[LocalKappa],
+) -> Vec<ModuleLocal> {
+    let mut best: Vec<Option<usize>> = vec![None; spec.modules().len()];
+    for (i, info) in u.nodes().iter().enumerate() {
+        let m = info.module.index();
+        if best[m].is_none_or(|b| local[i].kappa < local[b].kappa) {
+            best[m] = Some(i);
+        }
+    }
+    let mut modules: Vec<ModuleLocal> = best
+        .iter()
+        .enumerate()
+        .filter_map(|(m, b)| b.map(|i| (m, i)))
+        .map(|(m, i)| ModuleLocal {
+            module: spec.modules()[m].name().to_string(),
+            kappa: local[i].kappa,
+            node: NodeId(i as u32),
+            witness: local[i].witness.clone(),
+        })
+        .collect();
+    modules.sort_by_key(|m| m.kappa);
+    modules
+}
+
+/// kappa of the design `sel` of `u` without each test of `tests` in turn
+/// (in parallel; in the order of `tests`).
+pub(crate) fn kappa_without_each(u: &UnrolledGraph, sel: &[bool], tests: &[usize]) -> Vec<usize> {
+    tests
+        .par_iter()
+        .map(|&k| {
+            let mut without = sel.to_vec();
+            without[k] = false;
+            crate::kappa::kappa(&u.design_graph(&without)).map_or(0, |r| r.kappa())
+        })
+        .collect()
 }
 
 /// What losing one test, or one outcome, costs.
@@ -95,18 +121,8 @@ pub fn criticality(loaded: &Loaded) -> Result<Criticality, AnalysisError> {
     let mut one_test = None;
     if let Some((spec, u)) = loaded.spec_and_graph() {
         let t = spec.tests().len();
-        let without: Vec<usize> = (0..t)
-            .into_par_iter()
-            .map(|k| {
-                let mut sel = vec![true; t];
-                sel[k] = false;
-                let d = u.design_graph(&sel);
-                // Losing a test never raises kappa, and lowers it by at
-                // most the test's edges into one set; checking `kappa - 1`
-                // and below is enough, but the exact value is cheap.
-                crate::kappa::kappa(&d).map_or(0, |r| r.kappa())
-            })
-            .collect();
+        let all: Vec<usize> = (0..t).collect();
+        let without = kappa_without_each(u, &vec![true; t], &all);
         for (k, &w) in without.iter().enumerate() {
             if w < kappa {
                 critical_tests.push((spec.tests()[k].name().to_string(), w));

@@ -442,19 +442,14 @@ impl<'a> Planner<'a> {
 
     /// A planner for *robust* designs: K-diagnosable, and still
     /// K-diagnosable after losing any one selected test (docs/theory.md
-    /// §12). Its cuts are its own (they are not valid for plain plans).
+    /// §12). Its lost-test cuts are its own (they are not valid for plain
+    /// plans).
     pub fn robust(&self) -> Planner<'a> {
+        // The plain cuts hold for robust designs too (they are
+        // K-diagnosable); the robust cuts stay in this copy's rows, so they
+        // never reach plain plans.
         let mut p = self.clone();
         p.robust = true;
-        p.rows.cuts.clear();
-        p.rows = Self::indegree_rows(
-            self.unrolled,
-            model::Rows::new(
-                self.spec.tests().iter().map(|x| x.cost()).collect(),
-                self.allowed.clone(),
-                self.fixed.clone(),
-            ),
-        );
         p
     }
 
