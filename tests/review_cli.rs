@@ -4,6 +4,7 @@
 use serde_json::Value;
 
 use crate::cli::bin;
+use crate::sound_cli::json;
 
 fn spec_file(name: &str, yaml: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("pp-review-{}", std::process::id()));
@@ -67,14 +68,7 @@ fn suspicious_specs_get_located_warnings_everywhere() {
         "specs/apollo-obstacles.yaml",
         "specs/apollo-localization.yaml",
     ] {
-        let d: Value = serde_json::from_slice(
-            &bin()
-                .args(["check", spec, "--json"])
-                .output()
-                .unwrap()
-                .stdout,
-        )
-        .unwrap();
+        let d: Value = json(&["check", spec, "--json"]);
         assert_eq!(d["warnings"].as_array().unwrap().len(), 0, "{spec}");
     }
 }
@@ -95,28 +89,14 @@ fn instances_at_the_tester_fix_a_phase_that_broke_kappa() {
     let tested = spec_file("tested.yaml", &yaml(""));
     let tester = spec_file("tester.yaml", &yaml(", instances: tester"));
     let k = |p: &std::path::Path| -> Value {
-        serde_json::from_slice(
-            &bin()
-                .args(["unroll", p.to_str().unwrap(), "--format", "json"])
-                .output()
-                .unwrap()
-                .stdout,
-        )
-        .unwrap()
+        json(&["unroll", p.to_str().unwrap(), "--format", "json"])
     };
     let a = k(&tested);
     let b = k(&tester);
     // Default: camera@0 is never checked; at the tester every frame is.
     assert_eq!(a["edges"].as_array().unwrap().len(), 2);
     assert_eq!(b["edges"].as_array().unwrap().len(), 3);
-    let check: Value = serde_json::from_slice(
-        &bin()
-            .args(["check", tester.to_str().unwrap(), "--json"])
-            .output()
-            .unwrap()
-            .stdout,
-    )
-    .unwrap();
+    let check: Value = json(&["check", tester.to_str().unwrap(), "--json"]);
     assert_eq!(check["tests"][0]["instances_at"], "tester");
     assert!(check["warnings"]
         .as_array()
@@ -211,31 +191,17 @@ fn robust_plans_survive_the_loss_of_any_test() {
     let plan: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(plan["robust"], true);
     assert_eq!(plan["status"], "optimal");
-    let plain: Value = serde_json::from_slice(
-        &bin()
-            .args([
-                "specs/apollo-localization.yaml",
-                "--target-kappa",
-                "1",
-                "--no-validate",
-                "--json",
-            ])
-            .output()
-            .unwrap()
-            .stdout,
-    )
-    .unwrap();
+    let plain: Value = json(&[
+        "specs/apollo-localization.yaml",
+        "--target-kappa",
+        "1",
+        "--no-validate",
+        "--json",
+    ]);
     assert_eq!(plain["robust"], false);
     assert!(plan["cost"].as_f64() >= plain["cost"].as_f64());
     // Recomputed on the exported design: any one test lost keeps kappa 1.
-    let k: Value = serde_json::from_slice(
-        &bin()
-            .args(["kappa", design.to_str().unwrap(), "--critical", "--json"])
-            .output()
-            .unwrap()
-            .stdout,
-    )
-    .unwrap();
+    let k: Value = json(&["kappa", design.to_str().unwrap(), "--critical", "--json"]);
     assert!(k["kappa_one_test_lost"].as_u64().unwrap() >= 1, "{k}");
     for c in k["critical_tests"].as_array().unwrap() {
         assert!(c["kappa_without"].as_u64().unwrap() >= 1, "{c}");
@@ -286,14 +252,7 @@ fn the_report_names_weak_spots_that_match_kappa_local_on_the_design() {
         ])
         .output()
         .unwrap();
-    let local: Value = serde_json::from_slice(
-        &bin()
-            .args(["kappa", design.to_str().unwrap(), "--local", "--json"])
-            .output()
-            .unwrap()
-            .stdout,
-    )
-    .unwrap();
+    let local: Value = json(&["kappa", design.to_str().unwrap(), "--local", "--json"]);
     for w in weak {
         let m = local["local"]["modules"]
             .as_array()

@@ -6,7 +6,8 @@ use serde_json::Value;
 
 use crate::cli::bin;
 
-fn json(args: &[&str]) -> Value {
+/// Runs the binary and parses its JSON output (exit 0 or 1).
+pub fn json(args: &[&str]) -> Value {
     let out = bin().args(args).output().unwrap();
     assert!(
         out.status.code().is_some_and(|c| c <= 1),
