@@ -1,6 +1,7 @@
 //! kappa with a certificate that is checked before it is returned.
 
 use super::error::AnalysisError;
+use super::load::Loaded;
 use crate::error::InputError;
 use crate::graph::DiagGraph;
 use crate::kappa::certificate::{
@@ -8,6 +9,7 @@ use crate::kappa::certificate::{
     LowerCertificate,
 };
 use crate::kappa::{self, Kappa, KappaError};
+use crate::plan::{Design, PlanOutcome};
 
 /// The flow engine refuses only the empty graph (bad input); anything
 /// else would be a bug.
@@ -80,4 +82,46 @@ pub fn certificate_file(
     let mut file = CertificateFile::new(g, k.witness(), &lower);
     file.source = source;
     Ok(file)
+}
+
+/// The provenance block of a certificate of `loaded` (of its design when
+/// `design_tests` names the design's tests).
+pub fn certificate_source(loaded: &Loaded, design_tests: Option<Vec<String>>) -> CertificateSource {
+    CertificateSource {
+        origin: loaded.source().origin().to_string(),
+        sha256: loaded.source().sha256().to_string(),
+        design_tests,
+        tool: format!("persys-plan {}", env!("CARGO_PKG_VERSION")),
+    }
+}
+
+/// The two-sided certificate file of a loaded input's graph, computed in
+/// one sweep and checked, with its provenance.
+pub fn input_certificate(loaded: &Loaded) -> Result<CertificateFile, AnalysisError> {
+    let (k, lower) = two_sided(loaded.graph())?;
+    let mut file = CertificateFile::new(loaded.graph(), k.witness(), &lower);
+    file.source = Some(certificate_source(loaded, None));
+    Ok(file)
+}
+
+/// The certificate file of a plan's design (its kappa, both halves), or
+/// `None` when the target was unreachable and there is no design.
+pub fn design_certificate(
+    loaded: &Loaded,
+    outcome: &PlanOutcome,
+) -> Result<Option<CertificateFile>, AnalysisError> {
+    let (Some(d), Some((spec, u))) = (outcome.design(), loaded.spec_and_graph()) else {
+        return Ok(None);
+    };
+    let g = u.design_graph(&d.selection(spec.tests().len()));
+    let tests = design_test_names(spec, d);
+    certificate_file(&g, d.kappa(), Some(certificate_source(loaded, Some(tests)))).map(Some)
+}
+
+/// The names of a design's tests, in the design's order.
+pub(crate) fn design_test_names(spec: &crate::spec::Spec, d: &Design) -> Vec<String> {
+    d.selected()
+        .iter()
+        .map(|&t| spec.test(t).name().to_string())
+        .collect()
 }

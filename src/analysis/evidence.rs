@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use super::certify::{check_certificate, lower_for, two_sided};
+use super::certify::{certificate_source, check_certificate, lower_for, two_sided};
 use super::error::{AnalysisError, Progress, ProgressFn};
 use super::load::Loaded;
 use super::planning::planner;
@@ -11,7 +11,7 @@ use super::sweep::{window_sweep, SweepOptions, SweepPoint};
 use super::validate::{validate_design, Validation, ValidationPolicy};
 use crate::error::InputError;
 use crate::graph::{DiagGraph, NodeId};
-use crate::kappa::certificate::LowerCertificate;
+use crate::kappa::certificate::{CertificateFile, LowerCertificate};
 use crate::kappa::{Kappa, Method, Witness};
 use crate::plan::reference::cheapest_exhaustive;
 use crate::plan::{PlanOutcome, PlanSettings};
@@ -153,6 +153,37 @@ pub struct Evidence {
     pub sweep: Vec<SweepPoint>,
     /// Seconds per step (reproducibility section only).
     pub timings: Vec<(String, f64)>,
+}
+
+impl Evidence {
+    /// The certificate files that go beside the report: the full candidate
+    /// set's and, when the plan has one, the design's, both from the
+    /// checked certificates this evidence holds.
+    pub fn certificates(&self, loaded: &Loaded) -> EvidenceCertificates {
+        let mut full = CertificateFile::new(loaded.graph(), self.full.witness(), &self.full_lower);
+        full.source = Some(certificate_source(loaded, None));
+        let design = match (self.plan.design(), &self.design, loaded.spec()) {
+            (Some(d), Some(de), Some(spec)) => {
+                let mut file = CertificateFile::new(&de.graph, d.kappa().witness(), &de.lower);
+                file.source = Some(certificate_source(
+                    loaded,
+                    Some(super::certify::design_test_names(spec, d)),
+                ));
+                Some(file)
+            }
+            _ => None,
+        };
+        EvidenceCertificates { full, design }
+    }
+}
+
+/// The certificate files of an [`Evidence`].
+#[derive(Clone, Debug)]
+pub struct EvidenceCertificates {
+    /// The full candidate set's two-sided certificate.
+    pub full: CertificateFile,
+    /// The design's, when the target was reachable.
+    pub design: Option<CertificateFile>,
 }
 
 /// Candidate tests (allowed, not excluded by `skip`) with an edge from

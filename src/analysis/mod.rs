@@ -44,11 +44,14 @@ mod validate;
 mod verify;
 mod warnings;
 
-pub use certify::{certificate_file, certified_kappa, check_certificate, lower_for, two_sided};
+pub use certify::{
+    certificate_file, certificate_source, certified_kappa, check_certificate, design_certificate,
+    input_certificate, lower_for, two_sided,
+};
 pub use error::{no_progress, AnalysisError, Progress, ProgressFn};
 pub use evidence::{
-    build_evidence, DesignEvidence, Evidence, EvidenceSettings, TimePoint, WeakSpot,
-    EXHAUSTIVE_CROSS_CHECK_MAX_FREE, ROBUST_PARETO_MAX_TESTS,
+    build_evidence, DesignEvidence, Evidence, EvidenceCertificates, EvidenceSettings, TimePoint,
+    WeakSpot, EXHAUSTIVE_CROSS_CHECK_MAX_FREE, ROBUST_PARETO_MAX_TESTS,
 };
 pub use load::{Loaded, Model, Source};
 pub use planning::{export_design, planner};
@@ -56,10 +59,10 @@ pub use review::{
     criticality, local_diagnosability, Criticality, LocalReport, ModuleLocal, CRITICAL_MAX_EDGES,
 };
 pub use runtime::{
-    identify_syndrome, simulate_graph, Algorithm, IdentifyRun, SimRequest, SimulationRun,
-    DEFAULT_MAX_FAULT_SETS, MAX_TRIALS,
+    identify_syndrome, identify_with_kappa, simulate_graph, Algorithm, IdentifyRun, SimRequest,
+    SimulationRun, DEFAULT_MAX_FAULT_SETS, MAX_TRIALS,
 };
 pub use sweep::{window_sweep, SweepOptions, SweepPoint, MAX_SWEEP};
-pub use validate::{validate_design, Validation, ValidationPolicy};
+pub use validate::{validate_design, validate_outcome, Validation, ValidationPolicy};
 pub use verify::{verify_certificate, Verdict};
 pub use warnings::{spec_warnings, SpecWarning, LONG_WINDOW_S};

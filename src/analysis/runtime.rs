@@ -59,6 +59,20 @@ pub fn identify_syndrome(
     settings: &IdentifySettings,
 ) -> Result<IdentifyRun, AnalysisError> {
     let kappa = certified_kappa(g)?.kappa();
+    identify_with_kappa(g, kappa, syndrome, bound, algorithm, settings)
+}
+
+/// [`identify_syndrome`] for a caller that already holds `g`'s certified
+/// kappa (a monitor identifying syndrome after syndrome on one graph).
+/// `kappa` must be the kappa of `g` itself: a wrong value would overstate.
+pub fn identify_with_kappa(
+    g: &DiagGraph,
+    kappa: usize,
+    syndrome: &Syndrome,
+    bound: Option<usize>,
+    algorithm: Algorithm,
+    settings: &IdentifySettings,
+) -> Result<IdentifyRun, AnalysisError> {
     let t = bound.unwrap_or(kappa);
     let t0 = Instant::now();
     let identification = match algorithm {
@@ -194,6 +208,18 @@ pub fn simulate_graph(
         .faults
         .unwrap_or((0, (kappa + 2).min(g.node_count())));
     let n = g.node_count();
+    if lo > hi || hi > n {
+        return Err(InputError::whole(
+            "--faults",
+            if lo > hi {
+                format!("the range {lo}..{hi} is empty")
+            } else {
+                format!("{hi} faults is more than the graph's {n} nodes")
+            },
+        )
+        .with_hint(format!("give a range A..B with A <= B <= {n}"))
+        .into());
+    }
     if !(0.0..1.0).contains(&request.missing) {
         return Err(InputError::whole(
             "--missing",

@@ -151,3 +151,19 @@ pub fn validate_design(
         at_count,
     })
 }
+
+/// Validates a plan's design on synthetic syndromes under `policy`:
+/// `None` when there is no design (the target was unreachable) or the
+/// input is not a spec.
+pub fn validate_outcome(
+    loaded: &super::load::Loaded,
+    outcome: &crate::plan::PlanOutcome,
+    policy: ValidationPolicy,
+    progress: ProgressFn<'_>,
+) -> Result<Option<Validation>, AnalysisError> {
+    let (Some(d), Some((spec, u))) = (outcome.design(), loaded.spec_and_graph()) else {
+        return Ok(None);
+    };
+    let design = u.design_graph(&d.selection(spec.tests().len()));
+    validate_design(&design, d.kappa(), policy, progress).map(Some)
+}

@@ -143,7 +143,7 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
         }
     }
     if let Some(path) = &a.certificate {
-        write_certificate(&loaded, path, None)?;
+        write_certificate(&loaded, path)?;
     }
     let local = a.local.then(|| local_diagnosability(&loaded));
     let critical = if a.critical {

@@ -6,9 +6,8 @@ use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use persys_plan::analysis::{certificate_file, two_sided, AnalysisError, Loaded, Progress};
+use persys_plan::analysis::{input_certificate, AnalysisError, Loaded, Progress};
 use persys_plan::error::InputError;
-use persys_plan::kappa::certificate::{CertificateFile, CertificateSource};
 use persys_plan::plan::PlanError;
 use persys_plan::spec::Window;
 
@@ -255,31 +254,7 @@ impl Bar {
 }
 
 /// Computes, checks and writes the two-sided certificate of a loaded
-/// input's graph (or of `design`, a design graph of it, with its tests).
-pub(crate) fn write_certificate(
-    loaded: &Loaded,
-    path: &std::path::Path,
-    design: Option<(
-        &persys_plan::graph::DiagGraph,
-        &persys_plan::kappa::Kappa,
-        Vec<String>,
-    )>,
-) -> Result<(), CliError> {
-    let source = CertificateSource {
-        origin: loaded.source().origin().to_string(),
-        sha256: loaded.source().sha256().to_string(),
-        design_tests: design.as_ref().map(|d| d.2.clone()),
-        tool: format!("persys-plan {}", env!("CARGO_PKG_VERSION")),
-    };
-    let file = match design {
-        Some((g, k, _)) => certificate_file(g, k, Some(source))?,
-        None => {
-            // One sweep gives kappa and both halves, each checked.
-            let (k, lower) = two_sided(loaded.graph())?;
-            let mut file = CertificateFile::new(loaded.graph(), k.witness(), &lower);
-            file.source = Some(source);
-            file
-        }
-    };
-    write_json_file(path, &file)
+/// input's graph.
+pub(crate) fn write_certificate(loaded: &Loaded, path: &std::path::Path) -> Result<(), CliError> {
+    write_json_file(path, &input_certificate(loaded)?)
 }

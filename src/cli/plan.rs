@@ -5,25 +5,21 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    build_evidence, export_design, planner, validate_design, Evidence, EvidenceSettings, Loaded,
-    Validation, ValidationPolicy,
+    build_evidence, design_certificate, export_design, planner, validate_outcome, EvidenceSettings,
+    Loaded, Validation, ValidationPolicy,
 };
 use persys_plan::error::InputError;
-use persys_plan::kappa::certificate::{CertificateFile, CertificateSource};
 use persys_plan::plan::{
     settings::InjectedFault, PlanOutcome, PlanSettings, PlanStatus, SolverChoice,
 };
-use persys_plan::report::evidence::{
-    evidence_json, Provenance, DESIGN_CERTIFICATE_FILE, FULL_CERTIFICATE_FILE,
-};
-use persys_plan::report::write::{write_report, ReportError};
-use persys_plan::report::{dot, json, text};
+use persys_plan::report::evidence::Provenance;
+use persys_plan::report::write::{write_evidence_report, ReportError};
+use persys_plan::report::{json, text};
 use persys_plan::spec::{Spec, TestId};
 
 use super::args::{FaultArg, PlanArgs, PlanOptions, ReportArgs, SolverArg};
 use super::common::{
-    load_spec, out, print_json, write_certificate, write_json_file, Bar, CliError, EXIT_INTERNAL,
-    EXIT_NEGATIVE,
+    load_spec, out, print_json, write_json_file, Bar, CliError, EXIT_INTERNAL, EXIT_NEGATIVE,
 };
 
 /// Planner settings from the flags, test names resolved against the spec.
@@ -153,7 +149,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         }
     };
     if let Some(path) = &a.certificate {
-        design_certificate(&loaded, &outcome, path)?;
+        write_design_certificate(&loaded, &outcome, path)?;
     }
     if let Some(path) = &a.export_design {
         match outcome.design() {
@@ -173,15 +169,13 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             ),
         }
     }
-    let validation = match (a.no_validate, outcome.design(), loaded.spec_and_graph()) {
-        (false, Some(d), Some((spec, u))) => {
-            let design = u.design_graph(&d.selection(spec.tests().len()));
-            let bar = Bar::new(o.quiet || o.json);
-            let v = validate_design(&design, d.kappa(), policy(o), &|p| bar.report(p));
-            bar.finish();
-            Some(v?)
-        }
-        _ => None,
+    let validation = if a.no_validate {
+        None
+    } else {
+        let bar = Bar::new(o.quiet || o.json);
+        let v = validate_outcome(&loaded, &outcome, policy(o), &|p| bar.report(p));
+        bar.finish();
+        v?
     };
     let Some((spec, u)) = loaded.spec_and_graph() else {
         return Err(CliError::Internal("spec expected".into()));
@@ -220,49 +214,18 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
 /// Writes the certificate of a plan's design (its kappa, both halves).
 /// An unreachable target has no design: nothing is written and the
 /// output says why.
-fn design_certificate(loaded: &Loaded, o: &PlanOutcome, path: &Path) -> Result<bool, CliError> {
-    let (Some(d), Some((spec, u))) = (o.design(), loaded.spec_and_graph()) else {
-        eprintln!(
-            "note: no certificate written to {}: target kappa {} is unreachable, so there is no design",
-            path.display(),
-            o.target()
-        );
-        return Ok(false);
-    };
-    let g = u.design_graph(&d.selection(spec.tests().len()));
-    let tests = d
-        .selected()
-        .iter()
-        .map(|&t| spec.test(t).name().to_string())
-        .collect();
-    write_certificate(loaded, path, Some((&g, d.kappa(), tests)))?;
-    Ok(true)
-}
-
-/// The certificate files beside the report: the full candidate set's and
-/// the design's, from the checked certificates the evidence holds.
-fn report_certificates(loaded: &Loaded, ev: &Evidence) -> Vec<(&'static str, CertificateFile)> {
-    let source = |design_tests| CertificateSource {
-        origin: loaded.source().origin().to_string(),
-        sha256: loaded.source().sha256().to_string(),
-        design_tests,
-        tool: format!("persys-plan {}", env!("CARGO_PKG_VERSION")),
-    };
-    let mut out = Vec::new();
-    let mut full = CertificateFile::new(loaded.graph(), ev.full.witness(), &ev.full_lower);
-    full.source = Some(source(None));
-    out.push((FULL_CERTIFICATE_FILE, full));
-    if let (Some(d), Some(de), Some(spec)) = (ev.plan.design(), &ev.design, loaded.spec()) {
-        let tests = d
-            .selected()
-            .iter()
-            .map(|&t| spec.test(t).name().to_string())
-            .collect();
-        let mut file = CertificateFile::new(&de.graph, d.kappa().witness(), &de.lower);
-        file.source = Some(source(Some(tests)));
-        out.push((DESIGN_CERTIFICATE_FILE, file));
+fn write_design_certificate(loaded: &Loaded, o: &PlanOutcome, path: &Path) -> Result<(), CliError> {
+    match design_certificate(loaded, o)? {
+        Some(file) => write_json_file(path, &file),
+        None => {
+            eprintln!(
+                "note: no certificate written to {}: target kappa {} is unreachable, so there is no design",
+                path.display(),
+                o.target()
+            );
+            Ok(())
+        }
     }
-    out
 }
 
 fn pareto(
@@ -325,28 +288,12 @@ fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8,
         settings: &settings.plan,
         seed: o.seed,
     };
-    let doc = evidence_json(&loaded, &ev, &prov)
-        .ok_or_else(|| CliError::Internal("the evidence report needs a spec".into()))?;
-    let graph_dot = match &ev.design {
-        Some(d) => dot::design_dot(
-            spec,
-            u,
-            &d.selection,
-            ev.plan.design().map(|x| x.kappa().witness()),
-        ),
-        None => dot::unrolled_dot(spec, u),
-    };
-    let mut files = write_report(&doc, &graph_dot, dir).map_err(|e| match e {
+    let files = write_evidence_report(&loaded, &ev, &prov, dir).map_err(|e| match e {
         ReportError::Io { .. } => {
             CliError::Input(InputError::io(&dir.display().to_string(), e.to_string()))
         }
         other => CliError::Internal(other.to_string()),
     })?;
-    for (name, file) in report_certificates(&loaded, &ev) {
-        let path = dir.join(name);
-        write_json_file(&path, &file)?;
-        files.push(path);
-    }
     let solver = settings.plan.solver();
     if o.json {
         print_json(&json::plan_json(

@@ -3,9 +3,13 @@
 
 use std::path::{Path, PathBuf};
 
-use super::evidence::EvidenceJson;
+use super::dot;
+use super::evidence::{
+    evidence_json, EvidenceJson, Provenance, DESIGN_CERTIFICATE_FILE, FULL_CERTIFICATE_FILE,
+};
 use super::json::SimRowJson;
 use super::plots::{self, Chart, Legend, Series};
+use crate::analysis::{Evidence, Loaded};
 use crate::simulate::SimRow;
 
 /// Why a report could not be written.
@@ -22,6 +26,9 @@ pub enum ReportError {
         /// The OS message.
         message: String,
     },
+    /// The evidence report is written for a spec, not an edge list.
+    #[error("the evidence report needs a spec, not an edge list")]
+    NeedsSpec,
 }
 
 /// The report's charts, by file stem.
@@ -256,6 +263,46 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> ReportError {
         path: path.display().to_string(),
         message: e.to_string(),
     }
+}
+
+/// Writes the whole evidence report of `ev` into `dir` (created if
+/// needed): `report.html`, `report.md`, `report.json`, the plots, the
+/// design's (or the candidates') DOT graph, and the certificate files of
+/// the candidates and of the design. Returns the files written, in order.
+/// Every front end (the command line, the Python package) writes the
+/// report through this one function.
+pub fn write_evidence_report(
+    loaded: &Loaded,
+    ev: &Evidence,
+    prov: &Provenance<'_>,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, ReportError> {
+    let (Some((spec, u)), Some(doc)) = (loaded.spec_and_graph(), evidence_json(loaded, ev, prov))
+    else {
+        return Err(ReportError::NeedsSpec);
+    };
+    let graph_dot = match &ev.design {
+        Some(d) => dot::design_dot(
+            spec,
+            u,
+            &d.selection,
+            ev.plan.design().map(|x| x.kappa().witness()),
+        ),
+        None => dot::unrolled_dot(spec, u),
+    };
+    let mut files = write_report(&doc, &graph_dot, dir)?;
+    let certs = ev.certificates(loaded);
+    let named = std::iter::once((FULL_CERTIFICATE_FILE, &certs.full))
+        .chain(certs.design.as_ref().map(|c| (DESIGN_CERTIFICATE_FILE, c)));
+    for (name, file) in named {
+        let p = dir.join(name);
+        // Compact: certificates of large windows stay small.
+        let mut text = serde_json::to_string(file).map_err(|e| io_err(&p, e))?;
+        text.push('\n');
+        std::fs::write(&p, text).map_err(|e| io_err(&p, e))?;
+        files.push(p);
+    }
+    Ok(files)
 }
 
 /// Writes `report.html`, `report.md`, `report.json`, the plots (SVG and

@@ -1,0 +1,546 @@
+"""Specs, graphs and the functions over them.
+
+Every function calls one step of the Rust library's analysis layer through
+``persys_plan._native`` and wraps the JSON document the command line would
+print; nothing here re-implements a step.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+from . import _native
+from .errors import InputError
+from .results import (
+    BudgetResult,
+    Identification,
+    KappaResult,
+    Pareto,
+    Plan,
+    Report,
+    Verification,
+)
+
+__all__ = [
+    "Spec",
+    "Graph",
+    "Identifier",
+    "kappa",
+    "plan",
+    "pareto",
+    "budget",
+    "simulate",
+    "report",
+    "verify",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+_FAULT_MODELS = ("execution", "module")
+
+
+def _read(text_or_path: Union[PathLike, bytes], what: str) -> Tuple[bytes, str]:
+    """Bytes and origin of a path or of literal text.
+
+    A ``pathlib.Path`` (any ``os.PathLike``) is always a path. A ``str`` is
+    a path when it is one line naming an existing file or ending in the
+    format's extension; otherwise it is the text itself (origin
+    ``<string>``).
+    """
+    if isinstance(text_or_path, bytes):
+        return text_or_path, "<string>"
+    if isinstance(text_or_path, os.PathLike):
+        path = os.fspath(text_or_path)
+    elif isinstance(text_or_path, str):
+        s = text_or_path
+        one_line = "\n" not in s and len(s) < 4096
+        exts = (".yaml", ".yml") if what == "spec" else (".txt", ".edges", ".el")
+        if one_line and (os.path.isfile(s) or s.strip().endswith(exts)):
+            path = s
+        else:
+            return s.encode("utf-8"), "<string>"
+    else:
+        raise TypeError(f"expected YAML text, a path or bytes, not {type(text_or_path).__name__}")
+    try:
+        with open(path, "rb") as f:
+            return f.read(), str(path)
+    except OSError as e:
+        raise InputError(
+            f"{path}: cannot read the {what}: {e.strerror}",
+            origin=str(path),
+            detail=f"cannot read the {what}: {e.strerror}",
+            hint="check the path, or pass the YAML text itself",
+            kind="io",
+        ) from None
+
+
+def _check_fault_model(fault_model: Optional[str]) -> None:
+    if fault_model is not None and fault_model not in _FAULT_MODELS:
+        raise InputError(
+            f"fault_model: unknown fault model `{fault_model}`",
+            origin="fault_model",
+            detail=f"unknown fault model `{fault_model}`",
+            hint='use "execution" (each execution fails on its own) or "module" '
+            "(all of a module's executions together)",
+            kind="invalid",
+        )
+
+
+class Spec:
+    """A validated perception-system spec (modules, rates, candidate tests).
+
+    Build one with :meth:`from_yaml`; it is unrolled over its own window
+    once (:attr:`graph`), and :meth:`unroll` gives other windows or fault
+    granularities.
+    """
+
+    def __init__(self, data: bytes, origin: str, *, max_nodes: Optional[int] = None,
+                 max_edges: Optional[int] = None) -> None:
+        self._data = data
+        self._origin = origin
+        self._limits = {"max_nodes": max_nodes, "max_edges": max_edges}
+        self._graph = Graph(_native.load_spec(data, origin, **self._limits), self, None, None)
+
+    @classmethod
+    def from_yaml(cls, text_or_path: Union[PathLike, bytes], *, max_nodes: Optional[int] = None,
+                  max_edges: Optional[int] = None) -> "Spec":
+        """Reads a spec from YAML text, bytes or a file path.
+
+        Raises :class:`~persys_plan.InputError` with ``origin``, ``line``,
+        ``column`` and ``hint`` when the spec is malformed or invalid, and
+        :class:`~persys_plan.LimitError` when its window unrolls beyond
+        ``max_nodes`` / ``max_edges`` (defaults as the command line's).
+        """
+        data, origin = _read(text_or_path, "spec")
+        return cls(data, origin, max_nodes=max_nodes, max_edges=max_edges)
+
+    @property
+    def name(self) -> str:
+        return self._graph._input.name()
+
+    @property
+    def origin(self) -> str:
+        """The file the spec was read from (``<string>`` for text)."""
+        return self._origin
+
+    @property
+    def sha256(self) -> str:
+        """SHA-256 of the spec's bytes (as in certificates and reports)."""
+        return self._graph._input.sha256()
+
+    @property
+    def text(self) -> str:
+        """The spec's YAML text."""
+        return self._data.decode("utf-8", errors="replace")
+
+    @property
+    def tests(self) -> List[str]:
+        """Candidate test names, in spec order."""
+        return self._graph._input.test_names()
+
+    @property
+    def fault_model(self) -> str:
+        """``execution``, ``module`` or ``mixed`` (from each module's ``fault``)."""
+        return self._graph.fault_model
+
+    @property
+    def warnings(self) -> List[str]:
+        """Valid but suspicious things about the spec, with file:line."""
+        return self._graph._input.warnings()
+
+    @property
+    def graph(self) -> "Graph":
+        """The temporal diagnostic graph over the spec's own window."""
+        return self._graph
+
+    def unroll(self, steps: Optional[int] = None, window_s: Optional[float] = None,
+               fault_model: Optional[str] = None) -> "Graph":
+        """The temporal diagnostic graph over ``steps`` periods of the
+        slowest module or ``window_s`` seconds (default: the spec's own
+        window); ``fault_model="module"`` makes every module persistent,
+        ``"execution"`` every module intermittent."""
+        if steps is None and window_s is None and fault_model is None:
+            return self._graph
+        _check_fault_model(fault_model)
+        native = _native.load_spec(self._data, self._origin, steps, window_s, fault_model,
+                                   **self._limits)
+        return Graph(native, self, (steps, window_s), fault_model)
+
+    def check(self) -> Dict[str, Any]:
+        """The ``check --json`` summary: modules, tests, instances, warnings."""
+        return json.loads(self._graph._input.check_json())
+
+    def __repr__(self) -> str:
+        g = self._graph
+        return (f"Spec(name={self.name!r}, origin={self.origin!r}, tests={len(self.tests)}, "
+                f"nodes={g.node_count}, edges={g.edge_count})")
+
+
+class Graph:
+    """A diagnostic graph: one node per module execution, one edge per test
+    instance (``tester -> tested``), in the order syndromes are aligned with."""
+
+    def __init__(self, native: "_native.Input", spec: Optional[Spec],
+                 window: Optional[Tuple[Optional[int], Optional[float]]],
+                 fault_model: Optional[str]) -> None:
+        self._input = native
+        self._spec = spec
+        self._window = window
+        self._fault_model_override = fault_model
+        names = native.node_names()
+        self._nodes: Tuple[str, ...] = tuple(names)
+        self._edges: Tuple[Tuple[str, str], ...] = tuple(
+            (names[a], names[b]) for a, b in native.edges()
+        )
+
+    @classmethod
+    def from_edge_list(cls, text_or_path: Union[PathLike, bytes], *,
+                       max_nodes: Optional[int] = None,
+                       max_edges: Optional[int] = None) -> "Graph":
+        """Reads a plain edge list: one ``TESTER TESTED`` pair per line,
+        ``#`` comments, a single name declaring an isolated node."""
+        data, origin = _read(text_or_path, "edge list")
+        return cls(_native.load_edge_list(data, origin, max_nodes, max_edges), None, None, None)
+
+    @property
+    def spec(self) -> Optional[Spec]:
+        """The spec this graph was unrolled from (None for an edge list)."""
+        return self._spec
+
+    @property
+    def nodes(self) -> Tuple[str, ...]:
+        """Node names (``module@k`` for a spec's executions)."""
+        return self._nodes
+
+    @property
+    def edges(self) -> Tuple[Tuple[str, str], ...]:
+        """``(tester, tested)`` pairs, aligned with outcome arrays."""
+        return self._edges
+
+    @property
+    def edge_tests(self) -> Tuple[Tuple[str, ...], ...]:
+        """For each edge, the candidate tests it instantiates."""
+        return tuple(tuple(t) for t in self._input.edge_tests())
+
+    @property
+    def node_count(self) -> int:
+        return len(self._nodes)
+
+    @property
+    def edge_count(self) -> int:
+        return len(self._edges)
+
+    @property
+    def fault_model(self) -> str:
+        return self._input.fault_model()
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The ``unroll --json`` document (specs only)."""
+        return json.loads(self._input.unroll_json())
+
+    def to_dot(self) -> str:
+        """Graphviz DOT (modules as clusters, edges labelled with tests)."""
+        return self._input.dot()
+
+    def to_networkx(self) -> Any:
+        """A ``networkx.DiGraph`` with a ``tests`` attribute on each edge
+        (needs networkx: ``pip install networkx``)."""
+        try:
+            import networkx as nx
+        except ImportError:
+            raise ImportError("to_networkx needs networkx: pip install networkx") from None
+        g = nx.DiGraph()
+        g.add_nodes_from(self._nodes)
+        for (a, b), tests in zip(self._edges, self.edge_tests):
+            g.add_edge(a, b, tests=list(tests))
+        return g
+
+    def _with_fault_model(self, fault_model: Optional[str]) -> "Graph":
+        """The same window at another granularity."""
+        if fault_model is None:
+            return self
+        _check_fault_model(fault_model)
+        if self._spec is None:
+            if fault_model == "execution":
+                return self
+            raise InputError(
+                "fault_model: the module fault model applies to specs, not to edge lists",
+                origin="fault_model",
+                detail="the module fault model applies to specs, not to edge lists",
+                hint="an edge list has no modules to group executions by",
+                kind="invalid",
+            )
+        steps, window_s = self._window or (None, None)
+        return self._spec.unroll(steps, window_s, fault_model)
+
+    def __len__(self) -> int:
+        return len(self._nodes)
+
+    def __repr__(self) -> str:
+        origin = self._input.origin()
+        return (f"Graph(origin={origin!r}, nodes={self.node_count}, edges={self.edge_count}, "
+                f"fault_model={self.fault_model!r})")
+
+
+GraphOrSpec = Union[Graph, Spec]
+
+
+def _graph(x: GraphOrSpec, fault_model: Optional[str] = None) -> Graph:
+    if isinstance(x, Spec):
+        g = x.graph
+    elif isinstance(x, Graph):
+        g = x
+    else:
+        raise TypeError(f"expected a Spec or a Graph, not {type(x).__name__}")
+    return g._with_fault_model(fault_model)
+
+
+def _spec_graph(x: GraphOrSpec, fault_model: Optional[str]) -> Graph:
+    g = _graph(x, fault_model)
+    if g.spec is None:
+        raise InputError(
+            f"{g._input.origin()}: planning needs a spec, not an edge list",
+            origin=g._input.origin(),
+            detail="planning needs a spec, not an edge list",
+            hint="an edge list has no candidate tests to choose from",
+            kind="invalid",
+        )
+    return g
+
+
+def kappa(graph_or_spec: GraphOrSpec, *, fault_model: Optional[str] = None,
+          local: bool = False, critical: bool = False, certificate: bool = False,
+          show_syndrome: bool = False, method: str = "flow") -> KappaResult:
+    """Exact diagnosability kappa with its witness pair (why not higher).
+
+    ``local=True`` adds every execution's and module's own kappa (the weak
+    spots); ``critical=True`` the tests whose loss lowers kappa and kappa
+    with any one test lost or outcome missing; ``certificate=True`` the
+    two-sided certificate file (both halves, checked) as a dict.
+    ``fault_model`` is ``"execution"`` or ``"module"`` (default: the spec's).
+    """
+    g = _graph(graph_or_spec, fault_model)
+    doc = json.loads(_native.kappa_json(g._input, show_syndrome, local, critical, method))
+    cert = json.loads(_native.certificate_json(g._input)) if certificate else None
+    return KappaResult.from_json(doc, cert)
+
+
+def _plan_options(exclude: Sequence[str], require: Sequence[str], solver: str,
+                  time_limit: Optional[float], robust: bool, validate: bool, trials: int,
+                  seed: int) -> Dict[str, Any]:
+    if isinstance(exclude, str) or isinstance(require, str):
+        raise TypeError("exclude and require take lists of test names, not one string")
+    return {
+        "exclude": list(exclude),
+        "require": list(require),
+        "solver": solver,
+        "time_limit": time_limit,
+        "robust": robust,
+        "validate": validate,
+        "trials": trials,
+        "seed": seed,
+    }
+
+
+def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
+         require: Sequence[str] = (), robust: bool = False, fault_model: Optional[str] = None,
+         solver: str = "highs", time_limit: Optional[float] = None, validate: bool = True,
+         trials: int = 1000, seed: int = 1, certificate: bool = False,
+         export_design: bool = False) -> Plan:
+    """The cheapest set of candidate tests whose monitor identifies any
+    ``target_kappa`` simultaneous faults, proven optimal (the main job).
+
+    ``robust=True`` asks for a design that stays ``target_kappa``-diagnosable
+    after losing any one of its tests. The design is validated on
+    ``trials`` synthetic syndromes per fault count (``seed``) unless
+    ``validate=False``. ``certificate=True`` adds the design's certificate,
+    ``export_design=True`` the design as a spec (YAML text).
+    """
+    g = _spec_graph(spec, fault_model)
+    opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
+    doc, cert, yaml = _native.plan_json(g._input, int(target_kappa), opts, certificate,
+                                        export_design)
+    return Plan.from_json(json.loads(doc), json.loads(cert) if cert else None, yaml)
+
+
+def pareto(spec: GraphOrSpec, *, exclude: Sequence[str] = (), require: Sequence[str] = (),
+           robust: bool = False, fault_model: Optional[str] = None, solver: str = "highs",
+           time_limit: Optional[float] = None) -> Pareto:
+    """The minimum cost for every kappa from 0 to the largest reachable."""
+    g = _spec_graph(spec, fault_model)
+    opts = _plan_options(exclude, require, solver, time_limit, robust, False, 0, 1)
+    return Pareto.from_json(json.loads(_native.pareto_json(g._input, opts)))
+
+
+def budget(spec: GraphOrSpec, cost: float, *, exclude: Sequence[str] = (),
+           require: Sequence[str] = (), robust: bool = False,
+           fault_model: Optional[str] = None, solver: str = "highs",
+           time_limit: Optional[float] = None, validate: bool = True, trials: int = 1000,
+           seed: int = 1) -> BudgetResult:
+    """The largest kappa reachable with tests costing at most ``cost`` in
+    all, with its cheapest design."""
+    g = _spec_graph(spec, fault_model)
+    opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
+    return BudgetResult.from_json(json.loads(_native.budget_json(g._input, float(cost), opts)))
+
+
+Outcomes = Union[Mapping[Tuple[str, str], Optional[int]], Sequence[Optional[int]], bytes, Any]
+
+
+class Identifier:
+    """The runtime identifier of one graph: syndrome in, faulty executions out.
+
+    kappa and the edge index are computed once; each :meth:`identify` call
+    only reads the outcomes and runs the identifier (sound under the bound:
+    ``identified`` only when exactly one explanation of at most ``bound``
+    faults exists). ``bound`` defaults to kappa.
+    """
+
+    def __init__(self, graph: GraphOrSpec, bound: Optional[int] = None, *,
+                 algorithm: str = "search", max_search_nodes: Optional[int] = None) -> None:
+        self._graph = _graph(graph)
+        self._native = _native.Identifier(self._graph._input, bound, algorithm, max_search_nodes)
+
+    @property
+    def graph(self) -> Graph:
+        return self._graph
+
+    @property
+    def kappa(self) -> int:
+        return self._native.kappa
+
+    @property
+    def bound(self) -> int:
+        return self._native.bound
+
+    def identify(self, outcomes: Outcomes) -> Identification:
+        """Identifies from test outcomes: ``0`` passed, ``1`` failed,
+        ``None`` (or ``-1``) did not run. Give a dict
+        ``{(tester, tested): outcome}`` covering every edge, or a sequence
+        or NumPy array aligned with ``graph.edges``."""
+        return Identification.from_json(json.loads(self._raw(outcomes)))
+
+    def _raw(self, outcomes: Outcomes) -> str:
+        if isinstance(outcomes, Mapping):
+            return self._native.identify_pairs(dict(outcomes))
+        if isinstance(outcomes, (bytes, bytearray, memoryview)):
+            return self._native.identify_aligned(bytes(outcomes))
+        np = sys.modules.get("numpy")
+        if np is not None and isinstance(outcomes, np.ndarray):
+            a = outcomes.ravel()
+            if a.dtype == np.bool_:
+                return self._native.identify_aligned(a.astype(np.uint8).tobytes())
+            if a.dtype.kind in "iu" and (a.size == 0 or (a.min() >= -1 and a.max() <= 1)):
+                return self._native.identify_aligned(a.astype(np.int8).tobytes())
+            outcomes = [None if x is None else x for x in a.tolist()]
+        return self._native.identify_aligned(outcomes)
+
+    def __repr__(self) -> str:
+        return f"Identifier(graph={self._graph!r}, kappa={self.kappa}, bound={self.bound})"
+
+
+def simulate(graph_or_spec: GraphOrSpec, *, faults: Union[int, Tuple[int, int], None] = None,
+             trials: int = 1000, seed: int = 1, adversary: str = "random",
+             bound: Optional[int] = None, missing: float = 0.0, all_fault_sets: bool = False,
+             max_fault_sets: Optional[int] = None, max_search_nodes: Optional[int] = None,
+             fault_model: Optional[str] = None, as_frame: Optional[bool] = None) -> Any:
+    """Identification on synthetic syndromes, one row per fault count.
+
+    Returns a pandas DataFrame when pandas is installed (``as_frame=None``)
+    or asked for (``as_frame=True``), else a list of dicts; the run's
+    context (kappa, bound, seed, adversary, timing, the whole ``simulate
+    --json`` document) is in ``df.attrs`` or the list's ``.attrs``.
+    ``faults`` is a count or an inclusive ``(lo, hi)`` range (default
+    ``0..kappa+2``); ``adversary`` is how faulty testers report:
+    ``random``, ``pass``, ``fail`` or ``worst`` (an exact worst case).
+    """
+    g = _graph(graph_or_spec, fault_model)
+    if isinstance(faults, int):
+        faults = (faults, faults)
+    opts: Dict[str, Any] = {
+        "faults": None if faults is None else (int(faults[0]), int(faults[1])),
+        "trials": trials,
+        "seed": seed,
+        "adversary": adversary,
+        "bound": bound,
+        "missing": float(missing),
+        "all_fault_sets": all_fault_sets,
+    }
+    if max_fault_sets is not None:
+        opts["max_fault_sets"] = max_fault_sets
+    if max_search_nodes is not None:
+        opts["max_search_nodes"] = max_search_nodes
+    doc = json.loads(_native.simulate_json(g._input, opts))
+    attrs = {k: v for k, v in doc.items() if k != "rows"}
+    attrs["document"] = doc
+    if as_frame is None:
+        as_frame = "pandas" in sys.modules or _has_pandas()
+    if as_frame:
+        import pandas as pd
+
+        df = pd.DataFrame(doc["rows"])
+        df.attrs.update(attrs)
+        return df
+    return SimulationRows(doc["rows"], attrs)
+
+
+def _has_pandas() -> bool:
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+class SimulationRows(list):  # type: ignore[type-arg]
+    """The rows of a simulation as plain dicts, with the run's context in
+    ``.attrs`` (as a DataFrame would have it)."""
+
+    def __init__(self, rows: List[Dict[str, Any]], attrs: Dict[str, Any]) -> None:
+        super().__init__(rows)
+        self.attrs = attrs
+
+
+def report(spec: GraphOrSpec, target_kappa: int, out_dir: PathLike, *,
+           exclude: Sequence[str] = (), require: Sequence[str] = (),
+           fault_model: Optional[str] = None, solver: str = "highs",
+           time_limit: Optional[float] = None, trials: int = 1000, seed: int = 1) -> Report:
+    """Writes the evidence report (HTML, Markdown, JSON, plots, DOT and both
+    certificate files) for ``target_kappa`` into ``out_dir``."""
+    g = _spec_graph(spec, fault_model)
+    opts = _plan_options(exclude, require, solver, time_limit, False, True, trials, seed)
+    command_line = [
+        "python:persys_plan.report",
+        os.fspath(g._input.origin()),
+        f"--target-kappa={int(target_kappa)}",
+    ]
+    doc, files = _native.write_report(g._input, int(target_kappa), os.fspath(out_dir), opts,
+                                      command_line)
+    return Report(Path(out_dir), tuple(Path(f) for f in files), Plan.from_json(json.loads(doc)))
+
+
+def verify(certificate: Union[PathLike, bytes, Mapping[str, Any]],
+           against: Optional[GraphOrSpec] = None) -> Verification:
+    """Checks a certificate file (a path, its bytes, or the dict
+    :func:`kappa` and :func:`plan` return), optionally that it certifies
+    ``against``'s graph."""
+    if isinstance(certificate, Mapping):
+        data, origin = json.dumps(certificate).encode("utf-8"), "<certificate>"
+    elif isinstance(certificate, bytes):
+        data, origin = certificate, "<certificate>"
+    else:
+        path = os.fspath(certificate)
+        try:
+            with open(path, "rb") as f:
+                data, origin = f.read(), path
+        except OSError as e:
+            raise InputError(f"{path}: cannot read the certificate: {e.strerror}", origin=path,
+                             detail=f"cannot read the certificate: {e.strerror}",
+                             kind="io") from None
+    target = None if against is None else _graph(against)._input
+    doc = json.loads(_native.verify_json(data, origin, target))
+    return Verification(doc["valid"], doc.get("kappa"), doc.get("nodes"), doc.get("edges"),
+                        doc.get("violation"), doc)

@@ -1,0 +1,535 @@
+"""Result types: frozen dataclasses over the command line's JSON documents.
+
+Each result keeps the document it was built from (``result.document``, the
+same dict ``persys-plan ... --json`` prints, timing included) and reads its
+fields from it, so a Python result and the CLI's output for the same inputs
+agree field by field. The field docs say what each number means; the
+statuses are enums whose values are the JSON spellings.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Tuple
+
+__all__ = [
+    "PlanStatus",
+    "IdentStatus",
+    "BudgetAnswer",
+    "Witness",
+    "LocalFigure",
+    "LocalDiagnosability",
+    "CriticalTest",
+    "KappaResult",
+    "SelectedTest",
+    "ValidationRow",
+    "Validation",
+    "Plan",
+    "ParetoPoint",
+    "Pareto",
+    "BudgetResult",
+    "Identification",
+    "Verification",
+    "Report",
+]
+
+
+class PlanStatus(str, enum.Enum):
+    """How a planning run ended."""
+
+    #: The design is the cheapest reaching the target, proven optimal.
+    OPTIMAL = "optimal"
+    #: No set of allowed tests reaches the target; ``max_reachable`` says
+    #: how far they go.
+    UNREACHABLE = "unreachable"
+    #: The time limit stopped the MILP: the design (if any) reaches the
+    #: target but is not proven cheapest.
+    TIME_LIMIT = "time_limit"
+    #: A solver failed; see ``solver_error``.
+    SOLVER_ERROR = "solver_error"
+
+
+class IdentStatus(str, enum.Enum):
+    """What an identification under the bound T concluded."""
+
+    #: Exactly one consistent fault set of at most T executions exists.
+    IDENTIFIED = "identified"
+    #: Several do; ``certainly_faulty`` and ``undetermined`` say what is known.
+    AMBIGUOUS = "ambiguous"
+    #: No consistent set of at most T executions: more than T are faulty.
+    EXCEEDS_BOUND = "exceeds_bound"
+    #: The search cap was reached: nothing is concluded.
+    SEARCH_LIMIT = "search_limit"
+
+
+class BudgetAnswer(str, enum.Enum):
+    """How exact a budget answer is."""
+
+    #: The design's kappa is the largest reachable within the budget.
+    LARGEST = "largest"
+    #: At least the design's kappa; from ``unknown_from`` on, unknown (time limit).
+    AT_LEAST = "at_least"
+    #: The required tests alone cost more than the budget.
+    OVER_BUDGET = "over_budget"
+
+
+@dataclass(frozen=True)
+class Witness:
+    """Two fault sets of at most kappa + 1 executions that no fault-free
+    tester tells apart: why kappa is not higher."""
+
+    f1: Tuple[str, ...]
+    f2: Tuple[str, ...]
+
+    @classmethod
+    def from_json(cls, d: Optional[Dict[str, Any]]) -> Optional["Witness"]:
+        if d is None:
+            return None
+        return cls(tuple(d["f1"]), tuple(d["f2"]))
+
+
+@dataclass(frozen=True)
+class LocalFigure:
+    """kappa of one execution or module, with the set that limits it."""
+
+    name: str
+    kappa: int
+    witness: Tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class LocalDiagnosability:
+    """Local diagnosability: every execution's and module's own kappa."""
+
+    nodes: Tuple[LocalFigure, ...]
+    modules: Tuple[LocalFigure, ...]
+
+    @classmethod
+    def from_json(cls, d: Optional[Dict[str, Any]]) -> Optional["LocalDiagnosability"]:
+        if d is None:
+            return None
+
+        def figs(rows: List[Dict[str, Any]]) -> Tuple[LocalFigure, ...]:
+            return tuple(
+                LocalFigure(r["name"], r["kappa"], tuple(r.get("witness", []))) for r in rows
+            )
+
+        return cls(figs(d["nodes"]), figs(d["modules"]))
+
+    def weakest_modules(self) -> List[LocalFigure]:
+        """The modules with the smallest local kappa (the weak spots)."""
+        if not self.modules:
+            return []
+        low = min(m.kappa for m in self.modules)
+        return [m for m in self.modules if m.kappa == low]
+
+
+@dataclass(frozen=True)
+class CriticalTest:
+    """A candidate test whose loss lowers kappa."""
+
+    name: str
+    kappa_without: int
+
+
+@dataclass(frozen=True, repr=False)
+class KappaResult:
+    """Exact diagnosability of a graph, with its certificate."""
+
+    #: kappa: every set of at most this many faulty executions is
+    #: identified uniquely from any syndrome (PMC model).
+    kappa: Optional[int]
+    nodes: int
+    edges: int
+    method: str
+    fault_model: str
+    upper_bound: Optional[int]
+    lower_bound: Optional[int]
+    witness: Optional[Witness]
+    limiting_nodes: Tuple[str, ...]
+    local: Optional[LocalDiagnosability]
+    critical_tests: Optional[Tuple[CriticalTest, ...]]
+    kappa_one_test_lost: Optional[int]
+    kappa_one_outcome_missing: Optional[int]
+    #: The two-sided certificate file (``kappa(..., certificate=True)``),
+    #: checkable by ``persys-plan verify`` and ``tools/check_certificate.py``.
+    certificate: Optional[Dict[str, Any]] = field(default=None, repr=False)
+    document: Dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    @classmethod
+    def from_json(
+        cls, d: Dict[str, Any], certificate: Optional[Dict[str, Any]] = None
+    ) -> "KappaResult":
+        crit = d.get("critical_tests")
+        return cls(
+            kappa=d.get("kappa"),
+            nodes=d["nodes"],
+            edges=d["edges"],
+            method=d["method"],
+            fault_model=d["fault_model"],
+            upper_bound=d.get("upper_bound"),
+            lower_bound=d.get("lower_bound"),
+            witness=Witness.from_json(d.get("witness")),
+            limiting_nodes=tuple(d.get("limiting_nodes") or ()),
+            local=LocalDiagnosability.from_json(d.get("local")),
+            critical_tests=None
+            if crit is None
+            else tuple(CriticalTest(c["name"], c["kappa_without"]) for c in crit),
+            kappa_one_test_lost=d.get("kappa_one_test_lost"),
+            kappa_one_outcome_missing=d.get("kappa_one_outcome_missing"),
+            certificate=certificate,
+            document=d,
+        )
+
+    @property
+    def syndrome(self) -> Optional[List[Dict[str, Any]]]:
+        """The witness pair's common syndrome (``show_syndrome=True``)."""
+        return self.document.get("syndrome")
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The ``kappa --json`` document."""
+        return self.document
+
+    def __repr__(self) -> str:
+        parts = [f"kappa={self.kappa}", f"nodes={self.nodes}", f"edges={self.edges}",
+                 f"fault_model={self.fault_model!r}", f"witness={self.witness!r}"]
+        if self.local is not None:
+            weak = ", ".join(f"{m.name}={m.kappa}" for m in self.local.weakest_modules())
+            parts.append(f"local=<{len(self.local.nodes)} nodes, weakest {weak}>")
+        if self.critical_tests is not None:
+            parts.append(f"critical_tests={[c.name for c in self.critical_tests]}")
+            parts.append(f"kappa_one_test_lost={self.kappa_one_test_lost}")
+        if self.certificate is not None:
+            parts.append("certificate=<two-sided>")
+        return f"KappaResult({', '.join(parts)})"
+
+
+@dataclass(frozen=True)
+class SelectedTest:
+    """A test of a design."""
+
+    name: str
+    cost: float
+    kind: Optional[str]
+    required: bool
+
+
+def _selected(rows: List[Dict[str, Any]]) -> Tuple[SelectedTest, ...]:
+    return tuple(
+        SelectedTest(r["name"], r["cost"], r.get("kind"), r.get("required", False)) for r in rows
+    )
+
+
+@dataclass(frozen=True)
+class ValidationRow:
+    """Synthetic syndromes with one fault count."""
+
+    faults: int
+    trials: int
+    detected: int
+    exact: int
+    ambiguous: int
+    wrong: int
+    exceeds_bound: int
+    search_limit: int
+    partner_found: int
+
+    @classmethod
+    def from_json(cls, r: Dict[str, Any]) -> "ValidationRow":
+        return cls(*(r[k] for k in cls.__dataclass_fields__))
+
+
+@dataclass(frozen=True)
+class Validation:
+    """A design's validation on synthetic syndromes: within kappa every
+    syndrome must be identified exactly; beyond it, what happens (flagged
+    or confidently wrong when the monitor assumes at most kappa faults;
+    identifiable or not when it knows the fault count)."""
+
+    seed: int
+    trials: int
+    design_kappa: int
+    passed: bool
+    within: Tuple[ValidationRow, ...]
+    beyond: Tuple[ValidationRow, ...]
+    beyond_at_fault_count: Tuple[ValidationRow, ...]
+
+    @classmethod
+    def from_json(cls, d: Optional[Dict[str, Any]]) -> Optional["Validation"]:
+        if d is None:
+            return None
+        rows = lambda k: tuple(ValidationRow.from_json(r) for r in d.get(k, []))  # noqa: E731
+        return cls(
+            d["seed"],
+            d["trials"],
+            d["design_kappa"],
+            d["passed"],
+            rows("within"),
+            rows("beyond"),
+            rows("beyond_at_fault_count"),
+        )
+
+
+@dataclass(frozen=True, repr=False)
+class Plan:
+    """The cheapest test set reaching a target kappa."""
+
+    status: PlanStatus
+    target_kappa: int
+    #: Total cost of the design (None when unreachable).
+    cost: Optional[float]
+    #: The LP relaxation's bound: no design reaching the target costs less.
+    lp_bound: Optional[float]
+    #: The design's exact kappa (at least the target).
+    kappa: Optional[int]
+    selected_tests: Tuple[SelectedTest, ...]
+    robust: bool
+    fault_model: str
+    #: The largest kappa the allowed tests reach (when unreachable).
+    max_reachable: Optional[int]
+    witness: Optional[Witness]
+    solver: str
+    solver_error: Optional[str]
+    validation: Optional[Validation]
+    #: The design's two-sided certificate file (``certificate=True``).
+    certificate: Optional[Dict[str, Any]] = field(default=None, repr=False)
+    #: The design as a spec (``export_design=True``); every function accepts it.
+    design_yaml: Optional[str] = field(default=None, repr=False)
+    document: Dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    @classmethod
+    def from_json(
+        cls,
+        d: Dict[str, Any],
+        certificate: Optional[Dict[str, Any]] = None,
+        design_yaml: Optional[str] = None,
+    ) -> "Plan":
+        return cls(
+            status=PlanStatus(d["status"]),
+            target_kappa=d["target_kappa"],
+            cost=d.get("cost"),
+            lp_bound=d.get("lp_bound"),
+            kappa=d.get("kappa"),
+            selected_tests=_selected(d.get("selected_tests") or []),
+            robust=d.get("robust", False),
+            fault_model=d.get("fault_model", "execution"),
+            max_reachable=d.get("max_reachable"),
+            witness=Witness.from_json(d.get("witness")),
+            solver=d.get("solver", "highs"),
+            solver_error=d.get("solver_error"),
+            validation=Validation.from_json(d.get("validation")),
+            certificate=certificate,
+            design_yaml=design_yaml,
+            document=d,
+        )
+
+    @property
+    def optimal(self) -> bool:
+        """The design is proven cheapest."""
+        return self.status is PlanStatus.OPTIMAL
+
+    @property
+    def test_names(self) -> List[str]:
+        """Names of the selected tests."""
+        return [t.name for t in self.selected_tests]
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The ``--target-kappa K --json`` document."""
+        return self.document
+
+    def __repr__(self) -> str:
+        v = "not run" if self.validation is None else (
+            "passed" if self.validation.passed else "FAILED")
+        extra = f", max_reachable={self.max_reachable}" if self.max_reachable is not None else ""
+        return (f"Plan(status={self.status.value}, target_kappa={self.target_kappa}, "
+                f"cost={self.cost}, lp_bound={self.lp_bound}, kappa={self.kappa}, "
+                f"tests={len(self.selected_tests)}, robust={self.robust}{extra}, "
+                f"validation={v})")
+
+
+@dataclass(frozen=True, repr=False)
+class ParetoPoint:
+    """The cheapest design for one target kappa."""
+
+    target_kappa: int
+    status: PlanStatus
+    cost: Optional[float]
+    lp_bound: Optional[float]
+    kappa: Optional[int]
+    selected_tests: Tuple[SelectedTest, ...]
+
+    def __repr__(self) -> str:
+        return (f"ParetoPoint(target_kappa={self.target_kappa}, status={self.status.value}, "
+                f"cost={self.cost}, kappa={self.kappa}, tests={len(self.selected_tests)})")
+
+
+@dataclass(frozen=True, repr=False)
+class Pareto:
+    """Minimum cost for every kappa from 0 to the largest reachable."""
+
+    name: str
+    max_kappa: int
+    robust: bool
+    fault_model: str
+    points: Tuple[ParetoPoint, ...]
+    document: Dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    @classmethod
+    def from_json(cls, d: Dict[str, Any]) -> "Pareto":
+        pts = []
+        for r in d["pareto"]:
+            pts.append(
+                ParetoPoint(
+                    r["target_kappa"],
+                    PlanStatus(r["status"]),
+                    r.get("cost"),
+                    r.get("lp_bound"),
+                    r.get("kappa"),
+                    _selected(r.get("selected_tests") or []),
+                )
+            )
+        return cls(d["name"], d["max_kappa"], d.get("robust", False), d["fault_model"], tuple(pts), d)
+
+    def __iter__(self):  # type: ignore[no-untyped-def]
+        return iter(self.points)
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    def __getitem__(self, i: int) -> ParetoPoint:
+        return self.points[i]
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The ``--pareto --json`` document."""
+        return self.document
+
+    def __repr__(self) -> str:
+        pts = ", ".join(f"{p.target_kappa}: {p.cost}" for p in self.points)
+        return f"Pareto(name={self.name!r}, robust={self.robust}, cost_by_kappa={{{pts}}})"
+
+
+@dataclass(frozen=True)
+class BudgetResult:
+    """The largest kappa reachable within a cost, with its cheapest design."""
+
+    budget: float
+    answer: BudgetAnswer
+    #: The design (None when the required tests alone are over budget).
+    plan: Optional[Plan]
+    #: From this kappa on the answer is unknown (time limit), if set.
+    unknown_from: Optional[int]
+    #: Cost of the required tests (when over budget).
+    required_cost: Optional[float]
+    document: Dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    @classmethod
+    def from_json(cls, d: Dict[str, Any]) -> "BudgetResult":
+        if d.get("status") == "over_budget":
+            return cls(d["budget"], BudgetAnswer.OVER_BUDGET, None, None, d["required_cost"], d)
+        b = d["budget"]
+        return cls(
+            b["budget"], BudgetAnswer(b["answer"]), Plan.from_json(d), b.get("unknown_from"), None, d
+        )
+
+    @property
+    def kappa(self) -> Optional[int]:
+        """The design's kappa."""
+        return None if self.plan is None else self.plan.kappa
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The ``--budget C --json`` document."""
+        return self.document
+
+
+@dataclass(frozen=True)
+class Identification:
+    """Which executions are faulty, under the bound T (at most T faulty)."""
+
+    status: IdentStatus
+    #: Some test failed.
+    detected: bool
+    #: What the user may conclude, in words.
+    conclusion: str
+    #: The executions to treat as faulty: the unique explanation
+    #: (identified) or the certainly faulty ones (ambiguous).
+    faulty: Tuple[str, ...]
+    certainly_faulty: Tuple[str, ...]
+    undetermined: Tuple[str, ...]
+    #: The minimum consistent fault sets: the most parsimonious
+    #: explanations, not necessarily the truth.
+    candidates: Tuple[Tuple[str, ...], ...]
+    candidates_truncated: bool
+    bound: int
+    kappa: int
+    algorithm: str
+    missing_outcomes: int
+    search_nodes: int
+    document: Dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    @classmethod
+    def from_json(cls, d: Dict[str, Any]) -> "Identification":
+        return cls(
+            status=IdentStatus(d["status"]),
+            detected=d["detected"],
+            conclusion=d["conclusion"],
+            faulty=tuple(d["faulty"]),
+            certainly_faulty=tuple(d["certainly_faulty"]),
+            undetermined=tuple(d["undetermined"]),
+            candidates=tuple(tuple(c) for c in d["candidates"]),
+            candidates_truncated=d["candidates_truncated"],
+            bound=d["bound"],
+            kappa=d["kappa"],
+            algorithm=d["algorithm"],
+            missing_outcomes=d["missing_outcomes"],
+            search_nodes=d["search_nodes"],
+            document=d,
+        )
+
+    @property
+    def identified(self) -> bool:
+        """The faulty executions are known exactly (under the bound)."""
+        return self.status is IdentStatus.IDENTIFIED
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The ``identify --json`` document."""
+        return self.document
+
+
+@dataclass(frozen=True)
+class Verification:
+    """A certificate file checked by the library's checker."""
+
+    valid: bool
+    kappa: Optional[int]
+    nodes: Optional[int]
+    edges: Optional[int]
+    #: The first violation, in words (when invalid).
+    violation: Optional[str]
+    document: Dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    def __bool__(self) -> bool:
+        return self.valid
+
+
+@dataclass(frozen=True)
+class Report:
+    """An evidence report written to a directory."""
+
+    out_dir: Path
+    files: Tuple[Path, ...]
+    #: The plan the report is about.
+    plan: Plan
+
+    @property
+    def html(self) -> Path:
+        return self.out_dir / "report.html"
+
+    @property
+    def markdown(self) -> Path:
+        return self.out_dir / "report.md"
+
+    @property
+    def json(self) -> Path:
+        return self.out_dir / "report.json"

@@ -1,0 +1,947 @@
+//! The native half of the `persys_plan` Python package.
+//!
+//! Every function here is a thin call into the library's analysis layer
+//! (`persys_plan::analysis`) followed by the same JSON builder the command
+//! line uses (`persys_plan::report::json`), so a Python result and the
+//! CLI's `--json` document for the same inputs are the same document. The
+//! Python half (`persys_plan/*.py`) turns those documents into dataclasses
+//! and enums; it implements no step of the pipeline itself.
+//!
+//! The GIL is released around every engine call, so a monitor thread that
+//! identifies syndromes does not block the rest of the interpreter.
+
+#![forbid(unsafe_code)]
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use persys_plan::analysis::{
+    build_evidence, certified_kappa, criticality, design_certificate, export_design,
+    identify_with_kappa, input_certificate, local_diagnosability, planner, simulate_graph,
+    validate_outcome, verify_certificate, Algorithm, AnalysisError, EvidenceSettings, Loaded,
+    SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
+};
+use persys_plan::error::{InputError, InputErrorKind};
+use persys_plan::graph::DiagGraph;
+use persys_plan::identify::{IdentifySettings, Syndrome};
+use persys_plan::kappa::{kappa_with, Method};
+use persys_plan::limits::Limits;
+use persys_plan::plan::{PlanError, PlanSettings, SolverChoice};
+use persys_plan::report::evidence::Provenance;
+use persys_plan::report::write::{write_evidence_report, ReportError};
+use persys_plan::report::{dot, json};
+use persys_plan::simulate::Adversary;
+use persys_plan::spec::{FaultKind, Window};
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+/// The Python exception for an error of the library, built from the
+/// classes in `persys_plan.errors` so that they carry the input's origin,
+/// line, column and hint as attributes.
+fn py_error(py: Python<'_>, class: &str, message: String, input: Option<&InputError>) -> PyErr {
+    let build = || -> PyResult<PyErr> {
+        let module = py.import("persys_plan.errors")?;
+        let kwargs = PyDict::new(py);
+        if let Some(e) = input {
+            kwargs.set_item("origin", &e.origin)?;
+            kwargs.set_item("line", e.line)?;
+            kwargs.set_item("column", e.column)?;
+            kwargs.set_item("hint", e.hint.as_deref())?;
+            kwargs.set_item("detail", &e.message)?;
+            kwargs.set_item(
+                "kind",
+                match e.kind {
+                    InputErrorKind::Io => "io",
+                    InputErrorKind::Syntax => "syntax",
+                    InputErrorKind::Invalid => "invalid",
+                    InputErrorKind::Limit { .. } => "limit",
+                },
+            )?;
+        }
+        let value = module.getattr(class)?.call((message,), Some(&kwargs))?;
+        Ok(PyErr::from_value(value))
+    };
+    build().unwrap_or_else(|e| e)
+}
+
+fn input_error(py: Python<'_>, e: &InputError) -> PyErr {
+    let class = match e.kind {
+        InputErrorKind::Limit { .. } => "LimitError",
+        _ => "InputError",
+    };
+    py_error(py, class, e.to_string(), Some(e))
+}
+
+fn analysis_error(py: Python<'_>, e: AnalysisError) -> PyErr {
+    match e {
+        AnalysisError::Input(i) | AnalysisError::Plan(PlanError::Input(i)) => input_error(py, &i),
+        AnalysisError::Plan(PlanError::Solver(s)) => {
+            py_error(py, "SolverError", s.to_string(), None)
+        }
+        AnalysisError::Identify(i) => {
+            let e = InputError::whole("identification", i.to_string()).with_hint(
+                "the bound makes the search exponential; lower `bound` or raise `max_search_nodes`",
+            );
+            input_error(py, &e)
+        }
+        AnalysisError::Internal(m) => py_error(py, "InternalError", m, None),
+    }
+}
+
+fn to_json<T: serde::Serialize>(py: Python<'_>, value: &T) -> PyResult<String> {
+    serde_json::to_string(value).map_err(|e| {
+        py_error(
+            py,
+            "InternalError",
+            format!("cannot serialise JSON: {e}"),
+            None,
+        )
+    })
+}
+
+fn bad_argument(py: Python<'_>, name: &str, message: String, hint: &str) -> PyErr {
+    input_error(
+        py,
+        &InputError::whole(name, message).with_hint(hint.to_string()),
+    )
+}
+
+/// A loaded input (spec or edge list) with its unrolled graph, built once.
+#[pyclass(frozen, module = "persys_plan._native")]
+struct Input {
+    loaded: Loaded,
+}
+
+fn limits(max_nodes: Option<usize>, max_edges: Option<usize>) -> Limits {
+    let d = Limits::default();
+    Limits {
+        max_nodes: max_nodes.unwrap_or(d.max_nodes),
+        max_edges: max_edges.unwrap_or(d.max_edges),
+    }
+}
+
+fn fault_kind(py: Python<'_>, model: Option<&str>) -> PyResult<Option<FaultKind>> {
+    match model {
+        None => Ok(None),
+        Some("execution") => Ok(Some(FaultKind::Intermittent)),
+        Some("module") => Ok(Some(FaultKind::Persistent)),
+        Some(other) => Err(bad_argument(
+            py,
+            "fault_model",
+            format!("unknown fault model `{other}`"),
+            "use \"execution\" (each execution fails on its own) or \"module\" (all of a module's executions together)",
+        )),
+    }
+}
+
+/// Reads, validates and unrolls a spec.
+#[pyfunction]
+#[pyo3(signature = (data, origin, steps=None, window_s=None, fault_model=None, max_nodes=None, max_edges=None))]
+#[allow(clippy::too_many_arguments)]
+fn load_spec(
+    py: Python<'_>,
+    data: Vec<u8>,
+    origin: &str,
+    steps: Option<u64>,
+    window_s: Option<f64>,
+    fault_model: Option<&str>,
+    max_nodes: Option<usize>,
+    max_edges: Option<usize>,
+) -> PyResult<Input> {
+    let window = match (steps, window_s) {
+        (Some(_), Some(_)) => {
+            return Err(bad_argument(
+                py,
+                "window",
+                "give `steps` or `window_s`, not both".into(),
+                "steps counts periods of the slowest module; window_s is in seconds",
+            ))
+        }
+        (Some(n), None) => Some(Window::Steps(n)),
+        (None, Some(s)) => Some(Window::Seconds(s)),
+        (None, None) => None,
+    };
+    let fault = fault_kind(py, fault_model)?;
+    let lim = limits(max_nodes, max_edges);
+    let loaded = py
+        .detach(|| {
+            let l = Loaded::spec_bytes(data, origin, window, lim)?;
+            match fault {
+                Some(f) => l.with_fault(f),
+                None => Ok(l),
+            }
+        })
+        .map_err(|e| input_error(py, &e))?;
+    Ok(Input { loaded })
+}
+
+/// Parses an edge list (`TESTER TESTED` per line).
+#[pyfunction]
+#[pyo3(signature = (data, origin, max_nodes=None, max_edges=None))]
+fn load_edge_list(
+    py: Python<'_>,
+    data: Vec<u8>,
+    origin: &str,
+    max_nodes: Option<usize>,
+    max_edges: Option<usize>,
+) -> PyResult<Input> {
+    let lim = limits(max_nodes, max_edges);
+    let loaded = py
+        .detach(|| Loaded::edge_list_bytes(data, origin, lim))
+        .map_err(|e| input_error(py, &e))?;
+    Ok(Input { loaded })
+}
+
+#[pymethods]
+impl Input {
+    /// `True` for a spec, `False` for an edge list.
+    fn is_spec(&self) -> bool {
+        self.loaded.spec().is_some()
+    }
+    /// Where the input came from.
+    fn origin(&self) -> &str {
+        self.loaded.source().origin()
+    }
+    /// SHA-256 of the input's bytes.
+    fn sha256(&self) -> &str {
+        self.loaded.source().sha256()
+    }
+    /// `execution`, `module` or `mixed`.
+    fn fault_model(&self) -> &'static str {
+        self.loaded.fault_model()
+    }
+    /// Node names, in the engines' order.
+    fn node_names(&self) -> Vec<String> {
+        self.loaded.graph().names().to_vec()
+    }
+    /// Edges as `(tester, tested)` node indices, in the engines' order
+    /// (the order syndromes are aligned with).
+    fn edges(&self) -> Vec<(u32, u32)> {
+        self.loaded.graph().edges().to_vec()
+    }
+    /// For each edge, the names of the candidate tests it instantiates
+    /// (empty lists for an edge list).
+    fn edge_tests(&self) -> Vec<Vec<String>> {
+        match self.loaded.spec_and_graph() {
+            Some((spec, u)) => (0..u.graph().edge_count())
+                .map(|e| {
+                    u.edge_tests(e)
+                        .iter()
+                        .map(|&t| spec.test(t).name().to_string())
+                        .collect()
+                })
+                .collect(),
+            None => vec![Vec::new(); self.loaded.graph().edge_count()],
+        }
+    }
+    /// The spec's candidate tests, by name, in spec order.
+    fn test_names(&self) -> Vec<String> {
+        self.loaded.spec().map_or_else(Vec::new, |s| {
+            s.tests().iter().map(|t| t.name().to_string()).collect()
+        })
+    }
+    /// The spec's name (the origin for an edge list).
+    fn name(&self) -> String {
+        self.loaded
+            .spec()
+            .map_or_else(|| self.origin().to_string(), |s| s.name().to_string())
+    }
+    /// The `check --json` document.
+    fn check_json(&self, py: Python<'_>) -> PyResult<String> {
+        match self.loaded.spec_and_graph() {
+            Some((spec, u)) => to_json(py, &json::check_json(spec, u, self.loaded.warnings())),
+            None => to_json(py, &json::graph_check_json(self.loaded.graph())),
+        }
+    }
+    /// The `unroll --json` document (specs only).
+    fn unroll_json(&self, py: Python<'_>) -> PyResult<String> {
+        match self.loaded.spec_and_graph() {
+            Some((spec, u)) => to_json(py, &json::unroll_json(spec, u)),
+            None => Err(bad_argument(
+                py,
+                self.origin(),
+                "an edge list is already a graph; there is nothing to unroll".into(),
+                "use Graph.nodes and Graph.edges",
+            )),
+        }
+    }
+    /// The graph in Graphviz DOT (modules as clusters for a spec).
+    fn dot(&self) -> String {
+        match self.loaded.spec_and_graph() {
+            Some((spec, u)) => dot::unrolled_dot(spec, u),
+            None => dot::graph_dot(self.loaded.graph()),
+        }
+    }
+    /// The spec's warnings (valid but suspicious), as rendered text.
+    fn warnings(&self) -> Vec<String> {
+        self.loaded
+            .warnings()
+            .iter()
+            .map(|w| w.to_string())
+            .collect()
+    }
+}
+
+/// The `kappa --json` document.
+#[pyfunction]
+#[pyo3(signature = (input, show_syndrome=false, local=false, critical=false, method="flow"))]
+fn kappa_json(
+    py: Python<'_>,
+    input: &Input,
+    show_syndrome: bool,
+    local: bool,
+    critical: bool,
+    method: &str,
+) -> PyResult<String> {
+    let method = match method {
+        "flow" => Method::Flow,
+        "hakimi" => Method::Hakimi,
+        "bounds" => Method::Bounds,
+        other => {
+            return Err(bad_argument(
+                py,
+                "method",
+                format!("unknown method `{other}`"),
+                "use \"flow\" (exact), \"hakimi\" (the exponential reference) or \"bounds\"",
+            ))
+        }
+    };
+    let loaded = &input.loaded;
+    let g = loaded.graph();
+    let doc = py.detach(|| -> Result<_, AnalysisError> {
+        let t = std::time::Instant::now();
+        let r = kappa_with(g, method).map_err(|e| {
+            InputError::whole("input", e.to_string())
+                .with_hint("method=\"flow\" is exact and polynomial")
+        })?;
+        let kappa_s = t.elapsed().as_secs_f64();
+        if let Some(w) = r.witness() {
+            if !w.verify(g) {
+                return Err(AnalysisError::Internal(
+                    "the witness pair does not verify; please report this with the input".into(),
+                ));
+            }
+        }
+        let mut doc = json::kappa_json(
+            g,
+            &r,
+            show_syndrome,
+            loaded.fault_model(),
+            json::KappaTiming {
+                load_s: 0.0,
+                kappa_s,
+            },
+        );
+        if local {
+            doc.local = Some(json::local_json(g, &local_diagnosability(loaded)));
+        }
+        if critical {
+            json::add_criticality(&mut doc, &criticality(loaded)?);
+        }
+        Ok(doc)
+    });
+    to_json(py, &doc.map_err(|e| analysis_error(py, e))?)
+}
+
+/// The two-sided certificate file of the input's graph, as JSON.
+#[pyfunction]
+fn certificate_json(py: Python<'_>, input: &Input) -> PyResult<String> {
+    let file = py
+        .detach(|| input_certificate(&input.loaded))
+        .map_err(|e| analysis_error(py, e))?;
+    to_json(py, &file)
+}
+
+/// The `verify --json` document for certificate bytes, optionally against
+/// an input.
+#[pyfunction]
+#[pyo3(signature = (data, origin, against=None))]
+fn verify_json(
+    py: Python<'_>,
+    data: Vec<u8>,
+    origin: &str,
+    against: Option<&Input>,
+) -> PyResult<String> {
+    let loaded = against.map(|a| &a.loaded);
+    let verdict = py
+        .detach(|| verify_certificate(&data, origin, loaded))
+        .map_err(|e| input_error(py, &e))?;
+    to_json(
+        py,
+        &json::verify_json(origin, loaded.map(|l| l.source().origin()), &verdict),
+    )
+}
+
+/// Planner options, as the Python keyword arguments give them.
+#[derive(Clone, Debug)]
+struct PlanOptions {
+    exclude: Vec<String>,
+    require: Vec<String>,
+    solver: String,
+    time_limit: Option<f64>,
+    robust: bool,
+    validate: bool,
+    trials: usize,
+    seed: u64,
+}
+
+impl PlanOptions {
+    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let get = |k: &str| d.get_item(k);
+        Ok(PlanOptions {
+            exclude: get("exclude")?.map_or(Ok(Vec::new()), |v| v.extract())?,
+            require: get("require")?.map_or(Ok(Vec::new()), |v| v.extract())?,
+            solver: get("solver")?.map_or(Ok("highs".to_string()), |v| v.extract())?,
+            time_limit: get("time_limit")?.map_or(Ok(None), |v| v.extract())?,
+            robust: get("robust")?.map_or(Ok(false), |v| v.extract())?,
+            validate: get("validate")?.map_or(Ok(true), |v| v.extract())?,
+            trials: get("trials")?.map_or(Ok(1000), |v| v.extract())?,
+            seed: get("seed")?.map_or(Ok(1), |v| v.extract())?,
+        })
+    }
+}
+
+fn plan_settings(py: Python<'_>, loaded: &Loaded, o: &PlanOptions) -> PyResult<PlanSettings> {
+    let Some(spec) = loaded.spec() else {
+        return Err(bad_argument(
+            py,
+            loaded.source().origin(),
+            "planning needs a spec, not an edge list".into(),
+            "an edge list has no candidate tests to choose from",
+        ));
+    };
+    let resolve = |names: &[String], flag: &str| -> PyResult<Vec<_>> {
+        names
+            .iter()
+            .map(|n| spec.resolve_test(n, flag).map_err(|e| input_error(py, &e)))
+            .collect()
+    };
+    let solver = match o.solver.as_str() {
+        "highs" => SolverChoice::Highs,
+        "cbc" => SolverChoice::Cbc,
+        other => {
+            return Err(bad_argument(
+                py,
+                "solver",
+                format!("unknown solver `{other}`"),
+                "use \"highs\" (bundled) or \"cbc\" (needs the cbc feature)",
+            ))
+        }
+    };
+    let time_limit = o.time_limit.unwrap_or(PlanSettings::DEFAULT_TIME_LIMIT_S);
+    if !(time_limit.is_finite() && time_limit > 0.0) {
+        return Err(bad_argument(
+            py,
+            "time_limit",
+            format!("{time_limit} is not a positive number of seconds"),
+            "give the MILP's time limit in seconds, e.g. time_limit=60",
+        ));
+    }
+    Ok(PlanSettings::new()
+        .with_solver(solver)
+        .with_time_limit(time_limit)
+        .with_exclude(resolve(&o.exclude, "exclude")?)
+        .with_require(resolve(&o.require, "require")?))
+}
+
+fn policy(o: &PlanOptions) -> ValidationPolicy {
+    ValidationPolicy {
+        trials: o.trials,
+        seed: o.seed,
+        ..ValidationPolicy::default()
+    }
+}
+
+/// The main job: the `--target-kappa K --json` document, and, on request,
+/// the design's certificate file and the design exported as a spec.
+/// Returns `(plan_json, certificate_json | None, design_yaml | None)`.
+#[pyfunction]
+#[pyo3(signature = (input, target, options, certificate=false, export=false))]
+fn plan_json(
+    py: Python<'_>,
+    input: &Input,
+    target: usize,
+    options: &Bound<'_, PyDict>,
+    certificate: bool,
+    export: bool,
+) -> PyResult<(String, Option<String>, Option<String>)> {
+    let options = PlanOptions::from_dict(options)?;
+    let loaded = &input.loaded;
+    let settings = plan_settings(py, loaded, &options)?;
+    let run = py.detach(|| -> Result<_, AnalysisError> {
+        let mut p = planner(loaded, &settings)?;
+        if options.robust {
+            p = p.robust();
+        }
+        let outcome = p.plan(target)?;
+        let validation = if options.validate {
+            validate_outcome(loaded, &outcome, policy(&options), &|_| {})?
+        } else {
+            None
+        };
+        let cert = if certificate {
+            design_certificate(loaded, &outcome)?
+        } else {
+            None
+        };
+        let yaml = match (export, outcome.design()) {
+            (true, Some(d)) => Some(export_design(loaded, d, &settings)?),
+            _ => None,
+        };
+        Ok((outcome, validation, cert, yaml))
+    });
+    let (outcome, validation, cert, yaml) = run.map_err(|e| analysis_error(py, e))?;
+    let (spec, u) = loaded
+        .spec_and_graph()
+        .ok_or_else(|| py_error(py, "InternalError", "spec expected".into(), None))?;
+    let doc = json::plan_json(spec, u, &outcome, settings.solver(), validation.as_ref());
+    let cert = cert.map(|c| to_json(py, &c)).transpose()?;
+    Ok((to_json(py, &doc)?, cert, yaml))
+}
+
+/// The `--pareto --json` document.
+#[pyfunction]
+fn pareto_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> PyResult<String> {
+    let options = PlanOptions::from_dict(options)?;
+    let loaded = &input.loaded;
+    let settings = plan_settings(py, loaded, &options)?;
+    let start = std::time::Instant::now();
+    let rows = py
+        .detach(|| -> Result<_, AnalysisError> {
+            let mut p = planner(loaded, &settings)?;
+            if options.robust {
+                p = p.robust();
+            }
+            Ok(p.pareto(&|_, _| {})?)
+        })
+        .map_err(|e| analysis_error(py, e))?;
+    let spec = loaded
+        .spec()
+        .ok_or_else(|| py_error(py, "InternalError", "spec expected".into(), None))?;
+    to_json(
+        py,
+        &json::pareto_json(
+            spec,
+            &rows,
+            settings.solver(),
+            start.elapsed().as_secs_f64(),
+        ),
+    )
+}
+
+/// The `--budget C --json` document (a plan document with a `budget`
+/// block, or the over-budget document).
+#[pyfunction]
+fn budget_json(
+    py: Python<'_>,
+    input: &Input,
+    cost: f64,
+    options: &Bound<'_, PyDict>,
+) -> PyResult<String> {
+    if !(cost.is_finite() && cost >= 0.0) {
+        return Err(bad_argument(
+            py,
+            "cost",
+            format!("the budget must be a non-negative number, not {cost}"),
+            "give the largest total test cost you accept",
+        ));
+    }
+    let options = PlanOptions::from_dict(options)?;
+    let loaded = &input.loaded;
+    let settings = plan_settings(py, loaded, &options)?;
+    let run = py.detach(|| -> Result<_, AnalysisError> {
+        let mut p = planner(loaded, &settings)?;
+        if options.robust {
+            p = p.robust();
+        }
+        let answer = p.best_within_budget(cost, &|_, _| {})?;
+        let validation = match (options.validate, answer.plan()) {
+            (true, Some(plan)) => validate_outcome(loaded, plan, policy(&options), &|_| {})?,
+            _ => None,
+        };
+        Ok((answer, p.required_cost(), validation))
+    });
+    let (answer, required, validation) = run.map_err(|e| analysis_error(py, e))?;
+    let (spec, u) = loaded
+        .spec_and_graph()
+        .ok_or_else(|| py_error(py, "InternalError", "spec expected".into(), None))?;
+    if answer.plan().is_none() {
+        return to_json(py, &json::over_budget_json(cost, required));
+    }
+    match json::budget_plan_json(
+        spec,
+        u,
+        &answer,
+        cost,
+        settings.solver(),
+        validation.as_ref(),
+    ) {
+        Some(doc) => to_json(py, &doc),
+        None => to_json(py, &json::over_budget_json(cost, required)),
+    }
+}
+
+/// Simulation options, as the Python keyword arguments give them.
+#[derive(Clone, Debug)]
+struct SimOptions {
+    faults: Option<(usize, usize)>,
+    trials: usize,
+    seed: u64,
+    adversary: String,
+    bound: Option<usize>,
+    missing: f64,
+    all_fault_sets: bool,
+    max_fault_sets: u64,
+    max_search_nodes: u64,
+}
+
+impl SimOptions {
+    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let get = |k: &str| d.get_item(k);
+        Ok(SimOptions {
+            faults: get("faults")?.map_or(Ok(None), |v| v.extract())?,
+            trials: get("trials")?.map_or(Ok(1000), |v| v.extract())?,
+            seed: get("seed")?.map_or(Ok(1), |v| v.extract())?,
+            adversary: get("adversary")?.map_or(Ok("random".to_string()), |v| v.extract())?,
+            bound: get("bound")?.map_or(Ok(None), |v| v.extract())?,
+            missing: get("missing")?.map_or(Ok(0.0), |v| v.extract())?,
+            all_fault_sets: get("all_fault_sets")?.map_or(Ok(false), |v| v.extract())?,
+            max_fault_sets: get("max_fault_sets")?
+                .map_or(Ok(DEFAULT_MAX_FAULT_SETS), |v| v.extract())?,
+            max_search_nodes: get("max_search_nodes")?
+                .map_or(Ok(IdentifySettings::default().max_search_nodes), |v| {
+                    v.extract()
+                })?,
+        })
+    }
+}
+
+/// The `simulate --json` document.
+#[pyfunction]
+fn simulate_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> PyResult<String> {
+    let options = SimOptions::from_dict(options)?;
+    let adversary = match options.adversary.as_str() {
+        "random" => Adversary::Random,
+        "pass" => Adversary::Pass,
+        "fail" => Adversary::Fail,
+        "worst" => Adversary::Worst,
+        other => {
+            return Err(bad_argument(
+                py,
+                "adversary",
+                format!("unknown adversary `{other}`"),
+                "use \"random\", \"pass\", \"fail\" or \"worst\"",
+            ))
+        }
+    };
+    let request = SimRequest {
+        faults: options.faults,
+        trials: options.trials,
+        seed: options.seed,
+        adversary,
+        bound: options.bound,
+        identify: IdentifySettings {
+            max_search_nodes: options.max_search_nodes,
+            ..IdentifySettings::default()
+        },
+        missing: options.missing,
+        exhaustive: options.all_fault_sets,
+        max_fault_sets: options.max_fault_sets,
+    };
+    let loaded = &input.loaded;
+    let run = py
+        .detach(|| simulate_graph(loaded.graph(), &request, &|_| {}))
+        .map_err(|e| analysis_error(py, e))?;
+    if run.wrong_within_bound() > 0 {
+        return Err(py_error(
+            py,
+            "InternalError",
+            format!(
+                "BUG: {} wrong identification(s) with at most T = {} faults (seed {}); please report this with the input",
+                run.wrong_within_bound(),
+                run.settings.bound,
+                options.seed
+            ),
+            None,
+        ));
+    }
+    to_json(
+        py,
+        &json::simulate_json(loaded.graph(), &run, loaded.fault_model()),
+    )
+}
+
+/// Writes the evidence report into `out_dir`; returns the `plan` document
+/// of the report's plan and the files written.
+#[pyfunction]
+fn write_report(
+    py: Python<'_>,
+    input: &Input,
+    target: usize,
+    out_dir: &str,
+    options: &Bound<'_, PyDict>,
+    command_line: Vec<String>,
+) -> PyResult<(String, Vec<String>)> {
+    let options = PlanOptions::from_dict(options)?;
+    let loaded = &input.loaded;
+    let settings = EvidenceSettings {
+        target,
+        plan: plan_settings(py, loaded, &options)?,
+        validation: policy(&options),
+    };
+    let dir = Path::new(out_dir);
+    let (ev, files) = py
+        .detach(|| -> Result<_, AnalysisError> {
+            let ev = build_evidence(loaded, &settings, &|_| {})?;
+            let prov = Provenance {
+                command_line,
+                settings: &settings.plan,
+                seed: options.seed,
+            };
+            let files = write_evidence_report(loaded, &ev, &prov, dir).map_err(|e| match e {
+                ReportError::Io { .. } => {
+                    AnalysisError::Input(InputError::io(&dir.display().to_string(), e.to_string()))
+                }
+                other => AnalysisError::Internal(other.to_string()),
+            })?;
+            Ok((ev, files))
+        })
+        .map_err(|e| analysis_error(py, e))?;
+    let (spec, u) = loaded
+        .spec_and_graph()
+        .ok_or_else(|| py_error(py, "InternalError", "spec expected".into(), None))?;
+    let doc = json::plan_json(
+        spec,
+        u,
+        &ev.plan,
+        settings.plan.solver(),
+        ev.design.as_ref().map(|d| &d.validation),
+    );
+    Ok((
+        to_json(py, &doc)?,
+        files.iter().map(|f| f.display().to_string()).collect(),
+    ))
+}
+
+/// A runtime identifier bound to one graph: kappa, the name index and the
+/// edge index are computed once, so each call only reads the outcomes and
+/// runs the identifier.
+#[pyclass(frozen, module = "persys_plan._native")]
+struct Identifier {
+    graph: DiagGraph,
+    kappa: usize,
+    bound: Option<usize>,
+    algorithm: Algorithm,
+    settings: IdentifySettings,
+    fault_model: &'static str,
+    /// `(tester, tested)` names to edge index.
+    edge_of: HashMap<(String, String), usize>,
+}
+
+#[pymethods]
+impl Identifier {
+    #[new]
+    #[pyo3(signature = (input, bound=None, algorithm="search", max_search_nodes=None))]
+    fn new(
+        py: Python<'_>,
+        input: &Input,
+        bound: Option<usize>,
+        algorithm: &str,
+        max_search_nodes: Option<u64>,
+    ) -> PyResult<Self> {
+        let algorithm = match algorithm {
+            "search" => Algorithm::Search,
+            "matching" => Algorithm::Matching,
+            other => return Err(bad_argument(
+                py,
+                "algorithm",
+                format!("unknown algorithm `{other}`"),
+                "use \"search\" (exact for any bound) or \"matching\" (polynomial, bound <= kappa)",
+            )),
+        };
+        let graph = input.loaded.graph().clone();
+        let kappa = py
+            .detach(|| certified_kappa(&graph))
+            .map_err(|e| analysis_error(py, e))?
+            .kappa();
+        let names = graph.names();
+        let edge_of = graph
+            .edges()
+            .iter()
+            .enumerate()
+            .map(|(e, &(a, b))| ((names[a as usize].clone(), names[b as usize].clone()), e))
+            .collect();
+        Ok(Identifier {
+            kappa,
+            bound,
+            algorithm,
+            settings: IdentifySettings {
+                max_search_nodes: max_search_nodes
+                    .unwrap_or(IdentifySettings::default().max_search_nodes),
+                ..IdentifySettings::default()
+            },
+            fault_model: input.loaded.fault_model(),
+            graph,
+            edge_of,
+        })
+    }
+
+    /// kappa of the graph.
+    #[getter]
+    fn kappa(&self) -> usize {
+        self.kappa
+    }
+
+    /// The bound T (kappa unless given).
+    #[getter]
+    fn bound(&self) -> usize {
+        self.bound.unwrap_or(self.kappa)
+    }
+
+    /// Number of edges (the length of an outcome array).
+    #[getter]
+    fn edge_count(&self) -> usize {
+        self.graph.edge_count()
+    }
+
+    /// Identifies from outcomes aligned with the graph's edges: a sequence
+    /// of `0`, `1`, `None` or `-1` (missing), or `bytes` of `0`, `1` and
+    /// `255` (missing; a NumPy `int8` array's bytes). Returns the
+    /// `identify --json` document.
+    fn identify_aligned(&self, py: Python<'_>, outcomes: &Bound<'_, PyAny>) -> PyResult<String> {
+        let values: Vec<Option<bool>> = if let Ok(b) = outcomes.extract::<&[u8]>() {
+            b.iter()
+                .enumerate()
+                .map(|(i, &x)| outcome_byte(py, i, x))
+                .collect::<PyResult<_>>()?
+        } else {
+            let raw: Vec<Option<i64>> = outcomes.extract().map_err(|_| {
+                PyTypeError::new_err(
+                    "outcomes must be a sequence of 0, 1, None or -1, bytes, or a dict {(tester, tested): 0 | 1 | None}",
+                )
+            })?;
+            raw.into_iter()
+                .enumerate()
+                .map(|(i, x)| outcome_int(py, i, x))
+                .collect::<PyResult<_>>()?
+        };
+        self.run(py, &values)
+    }
+
+    /// Identifies from a dict `{(tester, tested): 0 | 1 | None}`; an edge
+    /// of the graph the dict leaves out is an error (say `None` for a test
+    /// that did not run), and so is a pair that is not an edge.
+    fn identify_pairs(&self, py: Python<'_>, outcomes: &Bound<'_, PyDict>) -> PyResult<String> {
+        let mut values: Vec<Option<Option<bool>>> = vec![None; self.graph.edge_count()];
+        for (k, v) in outcomes.iter() {
+            let key: Bound<'_, PyTuple> = k.cast_into::<PyTuple>().map_err(|_| {
+                PyTypeError::new_err("outcome keys must be (tester, tested) pairs of names")
+            })?;
+            let (a, b): (String, String) = key.extract()?;
+            let Some(&e) = self.edge_of.get(&(a.clone(), b.clone())) else {
+                return Err(bad_argument(
+                    py,
+                    "outcomes",
+                    format!("`{a} -> {b}` is not an edge of the graph"),
+                    "keys are (tester, tested) names as in Graph.edges",
+                ));
+            };
+            let x: Option<i64> = v.extract().map_err(|_| {
+                PyTypeError::new_err(format!("the outcome of {a} -> {b} must be 0, 1 or None"))
+            })?;
+            values[e] = Some(outcome_int(py, e, x)?);
+        }
+        let mut missing_keys = values.iter().enumerate().filter(|(_, v)| v.is_none());
+        if let Some((e, _)) = missing_keys.next() {
+            let (a, b) = self.graph.edges()[e];
+            let names = self.graph.names();
+            return Err(bad_argument(
+                py,
+                "outcomes",
+                format!(
+                    "no outcome for the edge {} -> {} ({} edge(s) left out)",
+                    names[a as usize],
+                    names[b as usize],
+                    1 + missing_keys.count()
+                ),
+                "give every edge an outcome; None marks a test that did not run",
+            ));
+        }
+        let values: Vec<Option<bool>> = values.into_iter().map(Option::flatten).collect();
+        self.run(py, &values)
+    }
+}
+
+impl Identifier {
+    fn run(&self, py: Python<'_>, outcomes: &[Option<bool>]) -> PyResult<String> {
+        let syndrome = Syndrome::from_outcomes(&self.graph, outcomes).map_err(|e| {
+            bad_argument(
+                py,
+                "outcomes",
+                e.to_string(),
+                "give one outcome per edge, in Graph.edges order",
+            )
+        })?;
+        let run = py
+            .detach(|| {
+                identify_with_kappa(
+                    &self.graph,
+                    self.kappa,
+                    &syndrome,
+                    self.bound,
+                    self.algorithm,
+                    &self.settings,
+                )
+            })
+            .map_err(|e| analysis_error(py, e))?;
+        to_json(
+            py,
+            &json::identify_json(&self.graph, &run, self.fault_model),
+        )
+    }
+}
+
+fn outcome_int(py: Python<'_>, e: usize, x: Option<i64>) -> PyResult<Option<bool>> {
+    match x {
+        None | Some(-1) => Ok(None),
+        Some(0) => Ok(Some(false)),
+        Some(1) => Ok(Some(true)),
+        Some(other) => Err(bad_argument(
+            py,
+            "outcomes",
+            format!(
+                "outcome {other} of edge {e} is not 0 (passed), 1 (failed), None or -1 (missing)"
+            ),
+            "a test outcome is 0 when the test passed and 1 when it failed",
+        )),
+    }
+}
+
+fn outcome_byte(py: Python<'_>, e: usize, x: u8) -> PyResult<Option<bool>> {
+    outcome_int(py, e, Some(if x == 255 { -1 } else { i64::from(x) }))
+}
+
+/// The library's version.
+#[pyfunction]
+fn version() -> &'static str {
+    env!("CARGO_PKG_VERSION")
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Input>()?;
+    m.add_class::<Identifier>()?;
+    m.add_function(wrap_pyfunction!(load_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(load_edge_list, m)?)?;
+    m.add_function(wrap_pyfunction!(kappa_json, m)?)?;
+    m.add_function(wrap_pyfunction!(certificate_json, m)?)?;
+    m.add_function(wrap_pyfunction!(verify_json, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_json, m)?)?;
+    m.add_function(wrap_pyfunction!(pareto_json, m)?)?;
+    m.add_function(wrap_pyfunction!(budget_json, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_json, m)?)?;
+    m.add_function(wrap_pyfunction!(write_report, m)?)?;
+    m.add_function(wrap_pyfunction!(version, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,260 @@
+"""The Python API on the bundled specs: results, idioms, bad input."""
+
+import json
+import random
+import subprocess
+import sys
+
+import pytest
+
+import persys_plan as pp
+from conftest import REPO, SPECS
+
+AV = REPO / "specs" / "av-stack.yaml"
+APOLLO = REPO / "specs" / "apollo-obstacles.yaml"
+
+
+def test_spec_from_text_and_path_agree():
+    text = AV.read_text()
+    a, b, c = pp.Spec.from_yaml(AV), pp.Spec.from_yaml(str(AV)), pp.Spec.from_yaml(text)
+    assert a.graph.edges == b.graph.edges == c.graph.edges
+    assert a.sha256 == c.sha256 and len(a.sha256) == 64
+    assert a.origin == str(AV) and c.origin == "<string>"
+    assert a.name == "av-stack" and len(a.tests) == 48
+    assert "Spec(name='av-stack'" in repr(a)
+
+
+def test_unroll_window_and_graph():
+    spec = pp.Spec.from_yaml(APOLLO)
+    g1, g3 = spec.graph, spec.unroll(steps=3)
+    assert g3.node_count > g1.node_count
+    assert len(g1.edges) == g1.edge_count == len(g1.edge_tests)
+    assert all(t in g1.nodes and d in g1.nodes for t, d in g1.edges)
+    assert all(len(ts) >= 1 for ts in g1.edge_tests)
+    assert spec.unroll(window_s=0.2).node_count >= 1
+    assert "digraph" in g1.to_dot()
+    with pytest.raises(pp.InputError):
+        spec.unroll(steps=2, window_s=0.1)
+
+
+def test_to_networkx():
+    nx = pytest.importorskip("networkx")
+    g = pp.Spec.from_yaml(AV).graph
+    n = g.to_networkx()
+    assert isinstance(n, nx.DiGraph)
+    assert n.number_of_nodes() == g.node_count and n.number_of_edges() == g.edge_count
+    t, d = g.edges[0]
+    assert n.edges[t, d]["tests"] == list(g.edge_tests[0])
+
+
+def test_kappa_certificate_and_local():
+    spec = pp.Spec.from_yaml(AV)
+    r = pp.kappa(spec, local=True, critical=True, certificate=True)
+    assert r.kappa == 3 == r.upper_bound
+    assert len(r.witness.f1) <= r.kappa + 1 and set(r.witness.f1) != set(r.witness.f2)
+    assert r.certificate["format"] == "persys-plan-certificate/1"
+    assert r.certificate["kappa"] == r.kappa
+    assert pp.verify(r.certificate, spec).valid
+    assert min(m.kappa for m in r.local.modules) == r.kappa
+    assert r.local.weakest_modules()[0].kappa == r.kappa
+    assert all(c.kappa_without < r.kappa for c in r.critical_tests)
+    assert "kappa=3" in repr(r)
+
+
+def test_certificate_checks_with_independent_checker(tmp_path):
+    cert = pp.kappa(pp.Spec.from_yaml(APOLLO), certificate=True).certificate
+    f = tmp_path / "c.json"
+    f.write_text(json.dumps(cert))
+    ok = subprocess.run([sys.executable, str(REPO / "tools" / "check_certificate.py"), str(f)],
+                        capture_output=True, text=True)
+    assert ok.returncode == 0 and "VALID" in ok.stdout
+    # A tampered claim (kappa one higher) is rejected by both checkers.
+    cert["kappa"] += 1
+    assert not pp.verify(cert).valid
+
+
+def test_plan_statuses_and_design_export():
+    spec = pp.Spec.from_yaml(AV)
+    p = pp.plan(spec, target_kappa=2, certificate=True, export_design=True)
+    assert p.status is pp.PlanStatus.OPTIMAL and p.optimal
+    assert p.kappa >= 2 and p.lp_bound <= p.cost + 1e-9
+    assert p.validation.passed and p.validation.design_kappa == p.kappa
+    assert sum(t.cost for t in p.selected_tests) == pytest.approx(p.cost)
+    assert pp.verify(p.certificate).kappa == p.kappa
+    design = pp.Spec.from_yaml(p.design_yaml)
+    assert sorted(design.tests) == sorted(p.test_names)
+    assert pp.kappa(design).kappa == p.kappa
+    full = pp.kappa(spec).kappa
+    u = pp.plan(spec, target_kappa=full + 1, validate=False)
+    assert u.status is pp.PlanStatus.UNREACHABLE and u.max_reachable == full
+    assert u.cost is None and not u.selected_tests
+
+
+def test_plan_exclude_require():
+    spec = pp.Spec.from_yaml(AV)
+    name = spec.tests[0]
+    assert name not in pp.plan(spec, 1, exclude=[name], validate=False).test_names
+    assert name in pp.plan(spec, 1, require=[name], validate=False).test_names
+    with pytest.raises(pp.InputError) as e:
+        pp.plan(spec, 1, exclude=["no-such-test"])
+    assert "no-such-test" in str(e.value)
+    with pytest.raises(TypeError):
+        pp.plan(spec, 1, exclude=name)
+
+
+def test_pareto_is_monotone():
+    par = pp.pareto(pp.Spec.from_yaml(AV))
+    costs = [p.cost for p in par]
+    assert [p.target_kappa for p in par] == list(range(len(par)))
+    assert costs == sorted(costs) and par.max_kappa == len(par) - 1
+    assert all(p.status is pp.PlanStatus.OPTIMAL for p in par)
+
+
+def test_budget():
+    spec = pp.Spec.from_yaml(AV)
+    par = pp.pareto(spec)
+    b = pp.budget(spec, par[2].cost, validate=False)
+    assert b.answer is pp.BudgetAnswer.LARGEST and b.kappa == 2
+    assert b.plan.cost == pytest.approx(par[2].cost)
+
+
+def _syndrome(g, faulty, rng):
+    """PMC outcomes of fault set `faulty`: a fault-free tester reports the
+    truth, a faulty one anything (here: random)."""
+    out = {}
+    for t, d in g.edges:
+        out[(t, d)] = rng.randint(0, 1) if t in faulty else int(d in faulty)
+    return out
+
+
+@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.stem)
+def test_identifier_exact_within_kappa(path):
+    """Any fault set of at most kappa executions is identified exactly,
+    whatever its faulty testers report (checked against the PMC rule
+    written out above, on many random fault sets)."""
+    spec = pp.Spec.from_yaml(path)
+    ident = pp.Identifier(spec)
+    g, k = spec.graph, ident.kappa
+    rng = random.Random(11)
+    for _ in range(60):
+        faulty = set(rng.sample(g.nodes, rng.randint(0, k)))
+        r = ident.identify(_syndrome(g, faulty, rng))
+        assert r.status is pp.IdentStatus.IDENTIFIED, r
+        assert set(r.faulty) == faulty
+        assert r.detected == (len(faulty) > 0 and r.detected)
+
+
+def test_identifier_input_forms_agree():
+    np = pytest.importorskip("numpy")
+    spec = pp.Spec.from_yaml(APOLLO)
+    ident = pp.Identifier(spec, bound=2)
+    rng = random.Random(3)
+    d = _syndrome(spec.graph, set(spec.graph.nodes[:2]), rng)
+    aligned = [d[e] for e in spec.graph.edges]
+    a = ident.identify(d)
+    for form in (aligned, tuple(aligned), bytes(aligned), np.array(aligned),
+                 np.array(aligned, dtype=np.int8), np.array(aligned, dtype=bool)):
+        assert ident.identify(form) == a
+    # Missing outcomes: None in a dict or list, -1 in an array.
+    aligned[0] = None
+    d[spec.graph.edges[0]] = None
+    m = ident.identify(d)
+    assert m.missing_outcomes == 1
+    assert ident.identify(aligned) == m
+    assert ident.identify(np.array([-1 if x is None else x for x in aligned])) == m
+
+
+def test_identifier_beyond_kappa_never_overstates():
+    """The witness pair's syndrome at T = kappa + 1: two explanations, so
+    the answer is ambiguous and names what is certain."""
+    spec = pp.Spec.from_yaml(AV)
+    k = pp.kappa(spec, show_syndrome=True)
+    outcomes = {(b["tester"], b["tested"]): b["outcome"] for b in k.syndrome}
+    r = pp.Identifier(spec, bound=k.kappa + 1).identify(outcomes)
+    assert r.status is pp.IdentStatus.AMBIGUOUS and not r.identified
+    f1, f2 = set(k.witness.f1), set(k.witness.f2)
+    assert set(r.certainly_faulty) <= f1 & f2
+    assert (f1 ^ f2) <= set(r.undetermined)
+
+
+def test_identifier_bad_outcomes():
+    spec = pp.Spec.from_yaml(APOLLO)
+    ident = pp.Identifier(spec)
+    n = spec.graph.edge_count
+    with pytest.raises(pp.InputError, match="one outcome per edge"):
+        ident.identify([0] * (n - 1))
+    with pytest.raises(pp.InputError, match="not 0"):
+        ident.identify([2] + [0] * (n - 1))
+    with pytest.raises(pp.InputError, match="no outcome for the edge"):
+        ident.identify({spec.graph.edges[0]: 0})
+    with pytest.raises(pp.InputError, match="not an edge"):
+        ident.identify({("x", "y"): 0})
+    with pytest.raises(TypeError):
+        ident.identify(["a"] * n)
+
+
+def test_simulate_forms():
+    spec = pp.Spec.from_yaml(APOLLO)
+    rows = pp.simulate(spec, trials=30, as_frame=False)
+    assert isinstance(rows, list) and rows.attrs["kappa"] == pp.kappa(spec).kappa
+    assert sum(r["wrong"] for r in rows if r["faults"] <= rows.attrs["bound"]) == 0
+    pd = pytest.importorskip("pandas")
+    df = pp.simulate(spec, trials=30)
+    assert isinstance(df, pd.DataFrame) and list(df["faults"]) == [r["faults"] for r in rows]
+    assert df.attrs["seed"] == 1
+    with pytest.raises(pp.InputError):
+        pp.simulate(spec, faults=(0, 10_000))
+    with pytest.raises(pp.InputError):
+        pp.simulate(spec, adversary="nasty")
+
+
+def test_report(tmp_path):
+    r = pp.report(pp.Spec.from_yaml(APOLLO), 1, tmp_path / "out", trials=100)
+    assert r.html.is_file() and r.markdown.is_file() and r.json.is_file()
+    assert all(f.is_file() for f in r.files)
+    certs = [f for f in r.files if f.name.startswith("certificate")]
+    assert len(certs) == 2 and all(pp.verify(c).valid for c in certs)
+    doc = json.loads(r.json.read_text())
+    assert doc["design"]["kappa"] == r.plan.kappa
+
+
+def test_edge_list_graph():
+    g = pp.Graph.from_edge_list("a b\nb c\nc a\n")
+    assert g.nodes == ("a", "b", "c") and g.spec is None
+    assert pp.kappa(g).kappa == 1
+    with pytest.raises(pp.InputError, match="spec"):
+        pp.plan(g, 1)
+    with pytest.raises(pp.InputError):
+        pp.kappa(g, fault_model="module")
+
+
+def test_bad_specs_carry_location():
+    with pytest.raises(pp.InputError) as e:
+        pp.Spec.from_yaml("name: x\nwindow: {steps: 1}\nmodules:\n  - {name: a, rate_hz: -1}\n")
+    err = e.value
+    assert isinstance(err, ValueError)
+    assert (err.origin, err.file, err.line, err.column) == ("<string>", "<string>", 4, 24)
+    assert err.hint and err.kind == "invalid" and "rate_hz" in err.detail
+    with pytest.raises(pp.InputError) as e:
+        pp.Spec.from_yaml("name: [unclosed\n")
+    assert e.value.line is not None and e.value.kind == "syntax"
+    with pytest.raises(pp.InputError) as e:
+        pp.Spec.from_yaml("does/not/exist.yaml")
+    assert e.value.kind == "io" and e.value.origin == "does/not/exist.yaml"
+    with pytest.raises(pp.LimitError) as e:
+        pp.Spec.from_yaml(AV, max_nodes=10)
+    assert e.value.kind == "limit" and e.value.hint
+    with pytest.raises(pp.InputError, match="fault model"):
+        pp.kappa(pp.Spec.from_yaml(AV), fault_model="bogus")
+    with pytest.raises(TypeError):
+        pp.Spec.from_yaml(42)
+
+
+def test_persistent_modules():
+    spec = pp.Spec.from_yaml(REPO / "specs" / "apollo-localization.yaml")
+    m = pp.kappa(spec, fault_model="module")
+    assert m.fault_model == "module"
+    # Block names: a persistent module is named without an execution index.
+    assert all("@" not in v for v in m.witness.f1 + m.witness.f2)
+    p = pp.plan(spec, m.kappa, fault_model="module", validate=False)
+    assert p.fault_model == "module" and p.kappa >= m.kappa
