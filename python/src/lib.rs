@@ -12,7 +12,6 @@
 
 #![forbid(unsafe_code)]
 
-use std::collections::HashMap;
 use std::path::Path;
 
 use persys_plan::analysis::{
@@ -34,7 +33,7 @@ use persys_plan::simulate::Adversary;
 use persys_plan::spec::{FaultKind, Window};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::PyDict;
 
 /// The Python exception for an error of the library, built from the
 /// classes in `persys_plan.errors` so that they carry the input's origin,
@@ -735,8 +734,9 @@ struct Identifier {
     algorithm: Algorithm,
     settings: IdentifySettings,
     fault_model: &'static str,
-    /// `(tester, tested)` names to edge index.
-    edge_of: HashMap<(String, String), usize>,
+    /// `(tester, tested)` name tuples to edge index, a Python dict so that
+    /// a lookup uses the key strings' cached hashes and allocates nothing.
+    edge_of: Py<PyDict>,
 }
 
 #[pymethods]
@@ -766,12 +766,11 @@ impl Identifier {
             .map_err(|e| analysis_error(py, e))?
             .kappa();
         let names = graph.names();
-        let edge_of = graph
-            .edges()
-            .iter()
-            .enumerate()
-            .map(|(e, &(a, b))| ((names[a as usize].clone(), names[b as usize].clone()), e))
-            .collect();
+        let edge_of = PyDict::new(py);
+        for (e, &(a, b)) in graph.edges().iter().enumerate() {
+            edge_of.set_item((&names[a as usize], &names[b as usize]), e)?;
+        }
+        let edge_of = edge_of.unbind();
         Ok(Identifier {
             kappa,
             bound,
@@ -834,21 +833,28 @@ impl Identifier {
     /// that did not run), and so is a pair that is not an edge.
     fn identify_pairs(&self, py: Python<'_>, outcomes: &Bound<'_, PyDict>) -> PyResult<String> {
         let mut values: Vec<Option<Option<bool>>> = vec![None; self.graph.edge_count()];
+        let index = self.edge_of.bind(py);
         for (k, v) in outcomes.iter() {
-            let key: Bound<'_, PyTuple> = k.cast_into::<PyTuple>().map_err(|_| {
-                PyTypeError::new_err("outcome keys must be (tester, tested) pairs of names")
-            })?;
-            let (a, b): (String, String) = key.extract()?;
-            let Some(&e) = self.edge_of.get(&(a.clone(), b.clone())) else {
+            let found = index.get_item(&k).ok().flatten();
+            let Some(e) = found.map(|e| e.extract::<usize>()).transpose()? else {
+                let shown = match k.extract::<(String, String)>() {
+                    Ok((a, b)) => format!("`{a} -> {b}` is not an edge of the graph"),
+                    Err(_) => format!("the key {k} is not a (tester, tested) pair of names"),
+                };
                 return Err(bad_argument(
                     py,
                     "outcomes",
-                    format!("`{a} -> {b}` is not an edge of the graph"),
+                    shown,
                     "keys are (tester, tested) names as in Graph.edges",
                 ));
             };
             let x: Option<i64> = v.extract().map_err(|_| {
-                PyTypeError::new_err(format!("the outcome of {a} -> {b} must be 0, 1 or None"))
+                let (a, b) = self.graph.edges()[e];
+                let names = self.graph.names();
+                PyTypeError::new_err(format!(
+                    "the outcome of {} -> {} must be 0, 1 or None",
+                    names[a as usize], names[b as usize]
+                ))
             })?;
             values[e] = Some(outcome_int(py, e, x)?);
         }
