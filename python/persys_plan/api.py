@@ -101,8 +101,9 @@ class Spec:
                  max_edges: Optional[int] = None) -> None:
         self._data = data
         self._origin = origin
-        self._limits = {"max_nodes": max_nodes, "max_edges": max_edges}
-        self._graph = Graph(_native.load_spec(data, origin, **self._limits), self, None, None)
+        self._max_nodes, self._max_edges = max_nodes, max_edges
+        native = _native.load_spec(data, origin, max_nodes=max_nodes, max_edges=max_edges)
+        self._graph = Graph(native, self, None, None)
 
     @classmethod
     def from_yaml(cls, text_or_path: Union[PathLike, bytes], *, max_nodes: Optional[int] = None,
@@ -166,7 +167,7 @@ class Spec:
             return self._graph
         _check_fault_model(fault_model)
         native = _native.load_spec(self._data, self._origin, steps, window_s, fault_model,
-                                   **self._limits)
+                                   self._max_nodes, self._max_edges)
         return Graph(native, self, (steps, window_s), fault_model)
 
     def check(self) -> Dict[str, Any]:
