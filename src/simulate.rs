@@ -193,8 +193,16 @@ pub fn exact_partner(
     sorted.sort_unstable();
     // The minimum sets first: beyond the bound any of them will do.
     let min = searcher.minimum(2)?;
+    let none_within = min.sets.is_empty() && !min.truncated;
+    let only_f = min.sets.len() == 1 && !min.truncated;
     if let Some(p) = min.sets.into_iter().find(|p| *p != sorted) {
         return Ok(Some(p));
+    }
+    // Every consistent set of size <= t is at least as large as the
+    // minimum ones. None within t: no partner. F the only minimum set and
+    // |F| = t: any other set within t would be a minimum set too, so none.
+    if none_within || (only_f && sorted.len() >= t) {
+        return Ok(None);
     }
     // F' differs from F on some node: fault-free in F' for one of F ...
     for &v in &sorted {

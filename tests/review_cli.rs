@@ -288,3 +288,98 @@ fn the_report_names_weak_spots_that_match_kappa_local_on_the_design() {
         .iter()
         .all(|l| l["kappa_without"].as_u64().unwrap() <= k));
 }
+
+/// The module view draws each module once and each candidate test once,
+/// with the direction the spec gives it, whatever the window; a design's
+/// tests are bold, the others dashed.
+#[test]
+fn module_view_has_one_node_per_module_and_one_arc_per_test() {
+    let yaml = "name: view\n\
+                window: { steps: 3 }\n\
+                modules:\n\
+                \x20 - { name: camera, rate_hz: 30 }\n\
+                \x20 - { name: detector, rate_hz: 10, fault: persistent }\n\
+                \x20 - { name: lidar, rate_hz: 10 }\n\
+                tests:\n\
+                \x20 - { name: d-checks-c, tester: detector, tested: camera }\n\
+                \x20 - { name: c-vs-l, between: [camera, lidar], cost: 2.5 }\n\
+                \x20 - { name: l-temporal, between: [lidar, lidar], lag: 1 }\n";
+    let path = spec_file("view.yaml", yaml);
+    let p = path.to_str().unwrap();
+    let out = bin()
+        .args(["unroll", p, "--format", "dot", "--modules"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let dot = String::from_utf8(out.stdout).unwrap();
+    let nodes: Vec<&str> = dot
+        .lines()
+        .filter(|l| l.contains("[label=\"") && !l.contains("->"))
+        .collect();
+    let arcs: Vec<&str> = dot.lines().filter(|l| l.contains(" -> ")).collect();
+    assert_eq!(nodes.len(), 3, "{dot}");
+    assert_eq!(arcs.len(), 3, "{dot}");
+    assert!(nodes
+        .iter()
+        .any(|l| l.contains("detector\\n10 Hz, persistent")));
+    assert!(arcs
+        .iter()
+        .any(|l| l.starts_with("  \"detector\" -> \"camera\"") && !l.contains("dir=both")));
+    assert!(arcs
+        .iter()
+        .any(|l| l.starts_with("  \"camera\" -> \"lidar\"")
+            && l.contains("dir=both")
+            && l.contains("(2.5)")));
+    assert!(arcs
+        .iter()
+        .any(|l| l.starts_with("  \"lidar\" -> \"lidar\"") && l.contains("lag 1")));
+    // Not a drawing format, or not a spec: refused with a hint.
+    let bad = bin().args(["unroll", p, "--modules"]).output().unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--format dot"));
+}
+
+#[test]
+fn report_includes_the_module_view_of_the_design() {
+    let dir = std::env::temp_dir().join(format!("pp-review-report-{}", std::process::id()));
+    let out = bin()
+        .args([
+            "report",
+            "specs/apollo-obstacles.yaml",
+            "--target-kappa",
+            "1",
+            "--validate-trials",
+            "50",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let dot = std::fs::read_to_string(dir.join("modules.dot")).unwrap();
+    let plan = json(&[
+        "specs/apollo-obstacles.yaml",
+        "--target-kappa",
+        "1",
+        "--json",
+        "--no-validate",
+    ]);
+    let selected: Vec<&str> = plan["selected_tests"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["name"].as_str().unwrap())
+        .collect();
+    for line in dot.lines().filter(|l| l.contains(" -> ")) {
+        let chosen = selected
+            .iter()
+            .any(|t| line.contains(&format!("label=\"{t} (")));
+        assert_eq!(line.contains("penwidth=2"), chosen, "{line}");
+        assert_eq!(line.contains("dashed"), !chosen, "{line}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -457,6 +457,10 @@ pub(crate) struct UnrollArgs {
     /// Same as `--format json`.
     #[arg(long, conflicts_with = "format")]
     pub json: bool,
+    /// With `--format dot`: the module view (modules as nodes, candidate
+    /// tests as labelled arcs) instead of one node per execution.
+    #[arg(long)]
+    pub modules: bool,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -46,6 +46,23 @@ pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
 pub(crate) fn unroll(a: &UnrollArgs) -> Result<u8, CliError> {
     let loaded = load(&a.input)?;
     let format = if a.json { Format::Json } else { a.format };
+    if a.modules {
+        return match (loaded.model(), format) {
+            (Model::Spec { spec, .. }, Format::Dot) => {
+                out(&dot::module_dot(spec, None))?;
+                Ok(0)
+            }
+            (Model::Spec { .. }, _) => Err(InputError::whole(
+                "--modules",
+                "the module view is a drawing: it applies to --format dot",
+            )
+            .with_hint("write `unroll SPEC --format dot --modules`")
+            .into()),
+            (Model::Graph(_), _) => {
+                Err(InputError::whole("--modules", "an edge list has no modules to draw").into())
+            }
+        };
+    }
     match (loaded.model(), format) {
         (Model::Spec { spec, unrolled }, Format::Json) => {
             print_json(&json::unroll_json(spec, unrolled))?

@@ -231,6 +231,32 @@ fn settle(
         id.faulty = first;
         return Ok(());
     }
+    if first.len() >= searcher.bound() && !id.candidates_truncated {
+        // The minimum sets have size T, so every consistent set of size
+        // <= T is one of them, and the list is complete: a node is
+        // certainly faulty when it is in all of them, undetermined when in
+        // some but not all.
+        let mut count = vec![0usize; g.node_count()];
+        for c in &id.candidates {
+            for v in c {
+                count[v.index()] += 1;
+            }
+        }
+        let all = id.candidates.len();
+        id.certainly_faulty = g.node_ids().filter(|v| count[v.index()] == all).collect();
+        id.undetermined = g
+            .node_ids()
+            .filter(|v| (1..all).contains(&count[v.index()]))
+            .collect();
+        if all == 1 {
+            id.status = IdentStatus::Identified;
+            id.faulty = first;
+        } else {
+            id.status = IdentStatus::Ambiguous;
+            id.faulty = id.certainly_faulty.clone();
+        }
+        return Ok(());
+    }
     let n = g.node_count();
     // in_some[v]: v is faulty in some consistent set of size <= T found so
     // far. Every node outside `first` is fault-free in `first`, so only the

@@ -283,6 +283,12 @@ fn graph_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
          when every candidate test runs. A symmetric comparison contributes an edge each way.",
         j.system.nodes, j.system.edges
     ))];
+    b.push(Block::P(
+        "Two drawings are beside this report, in Graphviz DOT (render with `dot -Tsvg FILE -o FILE.svg`): \
+         `modules.dot`, the module view (one node per module, one arc per candidate test, labelled with its name and cost; \
+         the design's tests bold, the others dashed), and `graph.dot`, every execution and test instance of the window."
+            .into(),
+    ));
     if has("kappa_vs_window") {
         let mut t = vec![vec![
             "window (steps)".to_string(),

@@ -134,3 +134,66 @@ pub fn design_dot(spec: &Spec, u: &UnrolledGraph, sel: &[bool], w: Option<&Witne
     s.push_str("}\n");
     s
 }
+
+/// DOT of the module view: one node per module (name, rate, fault kind),
+/// one arc per candidate test labelled with its name and cost and coloured
+/// by kind. A one-way test points from tester to tested, a symmetric
+/// comparison has arrows at both ends, a test of a module against its own
+/// earlier output is a loop. With `sel` (a design's selection), the
+/// selected tests are drawn bold and the others dashed grey. Readable
+/// where the execution-level graph is not: it has one node per module
+/// whatever the window.
+pub fn module_dot(spec: &Spec, sel: Option<&[bool]>) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "digraph {} {{", q(&format!("{} (modules)", spec.name())));
+    let _ = writeln!(
+        s,
+        "  rankdir=LR;\n  node [shape=box, style=rounded, fontname=\"Helvetica\"];\n  edge [fontname=\"Helvetica\", fontsize=9];"
+    );
+    for m in spec.modules() {
+        let rate = m
+            .rate_hz()
+            .map_or_else(|| "static".to_string(), |r| format!("{r} Hz"));
+        let fault = match m.fault() {
+            crate::spec::FaultKind::Persistent => ", persistent",
+            crate::spec::FaultKind::Intermittent => "",
+        };
+        // `\n` is DOT's line break inside a label, so the name is
+        // escaped by hand rather than through `q`.
+        let name = m.name().replace('\\', "\\\\").replace('"', "\\\"");
+        let _ = writeln!(s, "  {} [label=\"{name}\\n{rate}{fault}\"];", q(m.name()));
+    }
+    for (i, t) in spec.tests().iter().enumerate() {
+        let (from, to, both) = match t.direction() {
+            crate::spec::Direction::OneWay { tester, tested } => (tester, tested, false),
+            crate::spec::Direction::Symmetric { a, b } => (a, b, true),
+        };
+        let color = t
+            .kind()
+            .and_then(|k| KIND_COLORS.iter().find(|(n, _)| *n == k.as_str()))
+            .map_or("#555555", |(_, c)| c);
+        let lag = if t.lag() > 0 {
+            format!(", lag {}", t.lag())
+        } else {
+            String::new()
+        };
+        let label = format!("{} ({}{lag})", t.name(), t.cost());
+        let style = match sel {
+            Some(sel) if sel.get(i).copied().unwrap_or(false) => {
+                format!("color={}, penwidth=2", q(color))
+            }
+            Some(_) => "color=\"#bbbbbb\", fontcolor=\"#999999\", style=dashed".to_string(),
+            None => format!("color={}", q(color)),
+        };
+        let _ = writeln!(
+            s,
+            "  {} -> {} [label={}, {style}{}];",
+            q(spec.module(from).name()),
+            q(spec.module(to).name()),
+            q(&label),
+            if both { ", dir=both" } else { "" }
+        );
+    }
+    s.push_str("}\n");
+    s
+}

@@ -291,6 +291,10 @@ pub fn write_evidence_report(
         None => dot::unrolled_dot(spec, u),
     };
     let mut files = write_report(&doc, &graph_dot, dir)?;
+    let modules = dot::module_dot(spec, ev.design.as_ref().map(|d| d.selection.as_slice()));
+    let p = dir.join("modules.dot");
+    std::fs::write(&p, modules).map_err(|e| io_err(&p, e))?;
+    files.push(p);
     let certs = ev.certificates(loaded);
     let named = std::iter::once((FULL_CERTIFICATE_FILE, &certs.full))
         .chain(certs.design.as_ref().map(|c| (DESIGN_CERTIFICATE_FILE, c)));
