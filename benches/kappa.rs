@@ -101,5 +101,47 @@ fn certificate(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, flow_vs_hakimi, flow_large, certificate);
+/// The review questions beside plain kappa, in the same run: `--local`
+/// (every execution's and module's own kappa, one flow per node) and
+/// `--critical` (kappa without each test; kappa with any one outcome
+/// missing, computed up to `CRITICAL_MAX_EDGES` edges), on av-stack and on
+/// the 100,000-node window.
+fn review(c: &mut Criterion) {
+    use persys_plan::analysis::{criticality, local_diagnosability, Loaded};
+    use persys_plan::limits::Limits;
+    let mut group = c.benchmark_group("review");
+    group.sample_size(10);
+    let cases = [
+        (
+            "av_stack",
+            std::fs::read("specs/av-stack.yaml").expect("run from the repository root"),
+        ),
+        (
+            "stack_100k_nodes",
+            common::stack_yaml(20, 4, 5000).into_bytes(),
+        ),
+    ];
+    for (name, bytes) in cases {
+        let loaded = Loaded::spec_bytes(bytes, name, None, Limits::default()).unwrap();
+        let g = loaded.graph();
+        eprintln!(
+            "review/{name}: {} nodes, {} edges, kappa {}",
+            g.node_count(),
+            g.edge_count(),
+            kappa(g).unwrap().kappa()
+        );
+        group.bench_function(BenchmarkId::new("kappa", name), |b| {
+            b.iter(|| kappa(black_box(g)).unwrap())
+        });
+        group.bench_function(BenchmarkId::new("local", name), |b| {
+            b.iter(|| local_diagnosability(black_box(&loaded)))
+        });
+        group.bench_function(BenchmarkId::new("critical", name), |b| {
+            b.iter(|| criticality(black_box(&loaded)).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, flow_vs_hakimi, flow_large, certificate, review);
 criterion_main!(benches);

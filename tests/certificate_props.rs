@@ -266,11 +266,101 @@ fn escaped_names_verify_too() {
     let k = kappa(&g).unwrap();
     let lower = lower_certificate(&g, k.kappa()).unwrap();
     let text = serde_json::to_vec(&CertificateFile::new(&g, k.witness(), &lower)).unwrap();
-    let (back, kk) = CertificateFile::verify_json(&text).unwrap().unwrap();
+    let checked = CertificateFile::verify_json(&text).unwrap().unwrap();
+    let (back, kk) = (checked.graph, checked.kappa);
     assert_eq!((back.node_count(), kk), (4, k.kappa()));
     // And a tampered one is still caught on that path.
     let mut v: serde_json::Value = serde_json::from_slice(&text).unwrap();
     v["lower"][1]["units"].as_array_mut().unwrap().pop();
     let bad = serde_json::to_vec(&v).unwrap();
     assert!(CertificateFile::verify_json(&bad).unwrap().is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Local certificates: kappa_v matches the brute-force definition,
+    /// both halves verify (on their own and through the file), and the
+    /// least kappa_v is kappa; every single tampering is rejected.
+    #[test]
+    fn local_certificates_verify_and_tampering_is_rejected(g in digraph(9), which in any::<u64>()) {
+        use persys_plan::kappa::local::{check_local, local_certificates, local_kappa_brute, set_bound};
+        let k = kappa(&g).unwrap();
+        let certs = local_certificates(&g);
+        prop_assert!(check_local(&g, &certs).is_ok());
+        for (i, c) in certs.iter().enumerate() {
+            let v = g.node(i).unwrap();
+            prop_assert_eq!(Some(c.kappa), local_kappa_brute(&g, v));
+            prop_assert_eq!(set_bound(&g, &c.witness), Some(c.kappa));
+        }
+        prop_assert_eq!(certs.iter().map(|c| c.kappa).min(), Some(k.kappa()));
+        let lower = lower_certificate(&g, k.kappa()).unwrap();
+        let file = CertificateFile::new(&g, k.witness(), &lower).with_local(&g, &certs);
+        let text = serde_json::to_vec(&file).unwrap();
+        let checked = CertificateFile::verify_json(&text).unwrap().unwrap();
+        prop_assert_eq!(checked.local_nodes, Some(g.node_count()));
+
+        let i = (which as usize) % g.node_count();
+        let v = g.node(i).unwrap();
+        let tampered = |f: &dyn Fn(&mut persys_plan::kappa::local::LocalCertificate)| {
+            let mut t = certs.clone();
+            f(&mut t[i]);
+            check_local(&g, &t).is_err()
+        };
+        // A claim one higher with the same assignment: too few units.
+        prop_assert!(tampered(&|c| c.kappa += 1));
+        // A claim one higher with two more units: overload or wrong witness.
+        let two_more = |c: &mut persys_plan::kappa::local::LocalCertificate| {
+            c.kappa += 1;
+            let mut units = c.assignment.units().to_vec();
+            units.extend([v, v]);
+            c.assignment = NodeAssignment::new(v, units, c.assignment.moves().to_vec());
+        };
+        prop_assert!(tampered(&two_more), "a claim one higher with two more units");
+        // A witness without the node.
+        prop_assert!(tampered(&|c| c.witness.retain(|&x| x != v)));
+        // A witness set whose bound differs from the claim.
+        if let Some(x) = g.node_ids().find(|x| !certs[i].witness.contains(x)) {
+            let mut w = certs[i].witness.clone();
+            w.push(x);
+            if set_bound(&g, &w) != Some(certs[i].kappa) {
+                prop_assert!(tampered(&|c| c.witness.push(x)));
+            }
+        }
+        // In the file: the least kappa_v must be kappa.
+        let mut doc: serde_json::Value = serde_json::to_value(&file).unwrap();
+        doc["kappa"] = serde_json::json!(k.kappa() + 1);
+        let forged = serde_json::to_vec(&doc).unwrap();
+        prop_assert!(CertificateFile::verify_json(&forged).unwrap().is_err());
+    }
+}
+
+/// `kappa --local --certificate` writes local certificates that `verify`
+/// and the independent checker both accept and report.
+#[test]
+fn local_certificate_files_pass_both_checkers() {
+    let dir = tempfile::tempdir().unwrap();
+    let cert = dir.path().join("local.json");
+    bin()
+        .args(["kappa", "specs/av-stack.yaml", "--local", "--certificate"])
+        .arg(&cert)
+        .assert()
+        .success();
+    let out = bin().arg("verify").arg(&cert).output().unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("local kappa of each of the 72 nodes"));
+    if let Some(py) = python() {
+        let checker = concat!(env!("CARGO_MANIFEST_DIR"), "/tools/check_certificate.py");
+        let out = std::process::Command::new(py)
+            .arg(checker)
+            .arg(&cert)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert!(String::from_utf8_lossy(&out.stdout).contains("local kappa of all 72 nodes"));
+    }
 }

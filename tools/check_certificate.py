@@ -19,6 +19,12 @@ model, using nothing but the definitions below (docs/theory.md sections 1,
   set S containing v gives 2 |N[S]| >= |S| + 2K + 1, which is exactly the
   condition for kappa >= K.
 
+* Local diagnosability (optional `local` section, section 11): for every
+  node v, its claimed kappa_v with both halves. Not higher: a set S
+  containing v with ceil(|S|/2) + |testers of S outside S| - 1 = kappa_v.
+  Not lower: an assignment as above with kappa_v in place of K. The least
+  kappa_v must be K.
+
 Usage: check_certificate.py CERT.json
 Prints VALID or INVALID with the first violation; exit 0 when valid, 1 when
 invalid, 2 when the file cannot be read as JSON.
@@ -149,6 +155,37 @@ def check_lower(k, cert, nodes, edges, testers):
         raise Invalid(f"lower: node {sorted(missing)[0]} has no assignment")
 
 
+def check_local(k, cert, nodes, edges, testers):
+    """Checks the optional `local` section; returns how many nodes it covers."""
+    local = cert.get("local")
+    if local is None:
+        return None
+    if not isinstance(local, list):
+        raise Invalid("`local` must be a list")
+    known = set(nodes)
+    seen = set()
+    for entry in local:
+        kv = entry.get("kappa") if isinstance(entry, dict) else None
+        if not isinstance(kv, int) or isinstance(kv, bool) or kv < 0:
+            raise Invalid("local: each entry needs a non-negative integer `kappa`")
+        v = check_node(kv, entry, known, edges, testers)
+        if v in seen:
+            raise Invalid(f"local: node {v} has two entries")
+        seen.add(v)
+        s = _names(entry.get("witness"), f"local[{v}].witness")
+        if len(set(s)) != len(s) or not set(s) <= known or v not in s:
+            raise Invalid(f"local[{v}]: the witness set must list distinct nodes including {v}")
+        boundary = {u for x in s for u in testers[x]} - set(s)
+        bound = (len(s) + 1) // 2 + len(boundary) - 1
+        if bound != kv:
+            raise Invalid(f"local[{v}]: the witness set proves kappa_v <= {bound}, not {kv}")
+    if seen != known:
+        raise Invalid(f"local: node {sorted(known - seen)[0]} has no entry")
+    if local and min(e["kappa"] for e in local) != k:
+        raise Invalid(f"local: the least kappa_v is not kappa = {k}")
+    return len(seen)
+
+
 def check(cert):
     """Raises Invalid with the first violation; returns (K, nodes, edges)."""
     if not isinstance(cert, dict):
@@ -161,7 +198,8 @@ def check(cert):
     nodes, edges, testers = read_graph(cert)
     check_upper(k, cert, nodes, edges)
     check_lower(k, cert, nodes, edges, testers)
-    return k, len(nodes), len(edges)
+    local = check_local(k, cert, nodes, edges, testers)
+    return k, len(nodes), len(edges), local
 
 
 def main(argv):
@@ -175,11 +213,12 @@ def main(argv):
         print(f"error: cannot read {argv[1]}: {e}", file=sys.stderr)
         return 2
     try:
-        k, n, m = check(cert)
+        k, n, m, local = check(cert)
     except Invalid as e:
         print(f"INVALID: {e}")
         return 1
-    print(f"VALID: kappa = {k} exactly ({n} nodes, {m} edges)")
+    extra = f"; local kappa of all {local} nodes" if local is not None else ""
+    print(f"VALID: kappa = {k} exactly ({n} nodes, {m} edges){extra}")
     return 0
 
 

@@ -28,9 +28,9 @@ def testers(cert):
 
 class Valid(unittest.TestCase):
     def test_committed_certificates_are_valid(self):
-        for name in ("k5.cert.json", "d7.cert.json"):
+        for name in ("k5.cert.json", "d7.cert.json", "d7.local.cert.json"):
             cert = load(name)
-            k, n, _ = cc.check(cert)
+            k, n, _, _ = cc.check(cert)
             self.assertEqual(k, cert["kappa"], name)
             self.assertEqual(n, len(cert["graph"]["nodes"]))
 
@@ -124,3 +124,48 @@ class Tampered(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class TamperedLocal(unittest.TestCase):
+    """The optional local section: each change that breaks a claim fails."""
+
+    def setUp(self):
+        self.cert = load("d7.local.cert.json")
+        self.assertEqual(cc.check(self.cert)[3], len(self.cert["graph"]["nodes"]))
+
+    def rejected(self, cert, fragment):
+        with self.assertRaises(cc.Invalid) as ctx:
+            cc.check(cert)
+        self.assertIn(fragment, str(ctx.exception))
+
+    def test_a_local_claim_one_higher(self):
+        c = copy.deepcopy(self.cert)
+        c["local"][0]["kappa"] += 1
+        self.rejected(c, "units")
+
+    def test_a_witness_without_its_node(self):
+        c = copy.deepcopy(self.cert)
+        e = c["local"][0]
+        e["witness"] = [x for x in e["witness"] if x != e["node"]] or ["missing"]
+        self.rejected(c, "witness")
+
+    def test_a_witness_that_proves_another_bound(self):
+        c = copy.deepcopy(self.cert)
+        e = c["local"][0]
+        e["witness"] = list(c["graph"]["nodes"])  # S = every node: no boundary
+        n = len(e["witness"])
+        if (n + 1) // 2 - 1 != e["kappa"]:
+            self.rejected(c, "witness set proves")
+
+    def test_a_node_without_local_entry(self):
+        c = copy.deepcopy(self.cert)
+        c["local"].pop()
+        self.rejected(c, "has no entry")
+
+    def test_least_local_kappa_must_be_kappa(self):
+        c = copy.deepcopy(self.cert)
+        c["local"] = [e for e in c["local"]]
+        for e in c["local"]:
+            if e["kappa"] == c["kappa"]:
+                e["kappa"] += 1
+        self.rejected(c, "")

@@ -242,9 +242,11 @@ class Graph:
         """The ``unroll --json`` document (specs only)."""
         return json.loads(self._input.unroll_json())
 
-    def to_dot(self) -> str:
-        """Graphviz DOT (modules as clusters, edges labelled with tests)."""
-        return self._input.dot()
+    def to_dot(self, modules: bool = False) -> str:
+        """Graphviz DOT: every execution (modules as clusters, edges
+        labelled with tests), or with ``modules=True`` the module view (one
+        node per module, one arc per candidate test, readable at any window)."""
+        return self._input.dot(modules)
 
     def to_networkx(self) -> Any:
         """A ``networkx.DiGraph`` with a ``tests`` attribute on each edge
@@ -320,12 +322,13 @@ def kappa(graph_or_spec: GraphOrSpec, *, fault_model: Optional[str] = None,
     ``local=True`` adds every execution's and module's own kappa (the weak
     spots); ``critical=True`` the tests whose loss lowers kappa and kappa
     with any one test lost or outcome missing; ``certificate=True`` the
-    two-sided certificate file (both halves, checked) as a dict.
+    two-sided certificate file (both halves, checked) as a dict; with
+    ``local=True`` as well, it also certifies every execution's own kappa.
     ``fault_model`` is ``"execution"`` or ``"module"`` (default: the spec's).
     """
     g = _graph(graph_or_spec, fault_model)
     doc = json.loads(_native.kappa_json(g._input, show_syndrome, local, critical, method))
-    cert = json.loads(_native.certificate_json(g._input)) if certificate else None
+    cert = json.loads(_native.certificate_json(g._input, local)) if certificate else None
     return KappaResult.from_json(doc, cert)
 
 

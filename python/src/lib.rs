@@ -265,11 +265,20 @@ impl Input {
             )),
         }
     }
-    /// The graph in Graphviz DOT (modules as clusters for a spec).
-    fn dot(&self) -> String {
-        match self.loaded.spec_and_graph() {
-            Some((spec, u)) => dot::unrolled_dot(spec, u),
-            None => dot::graph_dot(self.loaded.graph()),
+    /// The graph in Graphviz DOT (modules as clusters for a spec); with
+    /// `modules`, the module view (one node per module, one arc per test).
+    #[pyo3(signature = (modules=false))]
+    fn dot(&self, py: Python<'_>, modules: bool) -> PyResult<String> {
+        match (self.loaded.spec_and_graph(), modules) {
+            (Some((spec, _)), true) => Ok(dot::module_dot(spec, None)),
+            (Some((spec, u)), false) => Ok(dot::unrolled_dot(spec, u)),
+            (None, true) => Err(bad_argument(
+                py,
+                "modules",
+                "an edge list has no modules to draw".into(),
+                "the module view needs a spec",
+            )),
+            (None, false) => Ok(dot::graph_dot(self.loaded.graph())),
         }
     }
     /// The spec's warnings (valid but suspicious), as rendered text.
@@ -343,11 +352,13 @@ fn kappa_json(
     to_json(py, &doc.map_err(|e| analysis_error(py, e))?)
 }
 
-/// The two-sided certificate file of the input's graph, as JSON.
+/// The two-sided certificate file of the input's graph, as JSON (with
+/// every node's local certificate when `local`).
 #[pyfunction]
-fn certificate_json(py: Python<'_>, input: &Input) -> PyResult<String> {
+#[pyo3(signature = (input, local=false))]
+fn certificate_json(py: Python<'_>, input: &Input, local: bool) -> PyResult<String> {
     let file = py
-        .detach(|| input_certificate(&input.loaded))
+        .detach(|| input_certificate(&input.loaded, local))
         .map_err(|e| analysis_error(py, e))?;
     to_json(py, &file)
 }

@@ -33,6 +33,8 @@ def test_unroll_window_and_graph():
     assert all(len(ts) >= 1 for ts in g1.edge_tests)
     assert spec.unroll(window_s=0.2).node_count >= 1
     assert "digraph" in g1.to_dot()
+    view = g1.to_dot(modules=True)
+    assert view.count(" -> ") == len(spec.tests)
     with pytest.raises(pp.InputError):
         spec.unroll(steps=2, window_s=0.1)
 
@@ -55,6 +57,10 @@ def test_kappa_certificate_and_local():
     assert r.certificate["format"] == "persys-plan-certificate/1"
     assert r.certificate["kappa"] == r.kappa
     assert pp.verify(r.certificate, spec).valid
+    # With local figures, the certificate proves every execution's kappa_v.
+    assert len(r.certificate["local"]) == r.nodes
+    assert pp.verify(r.certificate).document["local_nodes"] == r.nodes
+    assert [e["kappa"] for e in r.certificate["local"]] == [x.kappa for x in r.local.nodes]
     assert min(m.kappa for m in r.local.modules) == r.kappa
     assert r.local.weakest_modules()[0].kappa == r.kappa
     assert all(c.kappa_without < r.kappa for c in r.critical_tests)

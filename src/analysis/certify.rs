@@ -96,10 +96,20 @@ pub fn certificate_source(loaded: &Loaded, design_tests: Option<Vec<String>>) ->
 }
 
 /// The two-sided certificate file of a loaded input's graph, computed in
-/// one sweep and checked, with its provenance.
-pub fn input_certificate(loaded: &Loaded) -> Result<CertificateFile, AnalysisError> {
-    let (k, lower) = two_sided(loaded.graph())?;
-    let mut file = CertificateFile::new(loaded.graph(), k.witness(), &lower);
+/// one sweep and checked, with its provenance; with `local`, every node's
+/// local diagnosability with both halves too (docs/theory.md §11), checked
+/// as well.
+pub fn input_certificate(loaded: &Loaded, local: bool) -> Result<CertificateFile, AnalysisError> {
+    let g = loaded.graph();
+    let (k, lower) = two_sided(g)?;
+    let mut file = CertificateFile::new(g, k.witness(), &lower);
+    if local {
+        let certs = crate::kappa::local::local_certificates(g);
+        crate::kappa::local::check_local(g, &certs).map_err(|e| {
+            AnalysisError::Internal(format!("the local certificate does not verify: {e}"))
+        })?;
+        file = file.with_local(g, &certs);
+    }
     file.source = Some(certificate_source(loaded, None));
     Ok(file)
 }

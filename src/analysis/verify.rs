@@ -20,6 +20,8 @@ pub enum Verdict {
         nodes: usize,
         /// Edges of the certified graph.
         edges: usize,
+        /// Nodes whose local diagnosability the file also certifies.
+        local_nodes: Option<usize>,
     },
     /// The first violation found, in words.
     Invalid(String),
@@ -42,8 +44,8 @@ pub fn verify_certificate(
         )
         .with_hint("write one with `persys-plan kappa SPEC --certificate FILE`")
     })?;
-    let (g, kappa) = match checked {
-        Ok(x) => x,
+    let (g, kappa, local_nodes) = match checked {
+        Ok(x) => (x.graph, x.kappa, x.local_nodes),
         Err(v) => return Ok(Verdict::Invalid(v.to_string())),
     };
     if let Some(input) = against {
@@ -55,6 +57,7 @@ pub fn verify_certificate(
         kappa,
         nodes: g.node_count(),
         edges: g.edge_count(),
+        local_nodes,
     })
 }
 

@@ -160,7 +160,7 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
         }
     }
     if let Some(path) = &a.certificate {
-        write_certificate(&loaded, path)?;
+        write_certificate(&loaded, path, a.local)?;
     }
     let local = a.local.then(|| local_diagnosability(&loaded));
     let critical = if a.critical {

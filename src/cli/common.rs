@@ -254,7 +254,11 @@ impl Bar {
 }
 
 /// Computes, checks and writes the two-sided certificate of a loaded
-/// input's graph.
-pub(crate) fn write_certificate(loaded: &Loaded, path: &std::path::Path) -> Result<(), CliError> {
-    write_json_file(path, &input_certificate(loaded)?)
+/// input's graph (with the local certificates when `local`).
+pub(crate) fn write_certificate(
+    loaded: &Loaded,
+    path: &std::path::Path,
+    local: bool,
+) -> Result<(), CliError> {
+    write_json_file(path, &input_certificate(loaded, local)?)
 }

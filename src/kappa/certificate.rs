@@ -169,6 +169,23 @@ pub enum CertificateViolation {
         /// Units it receives.
         load: usize,
     },
+    /// A local certificate's witness set does not prove its claim.
+    #[error("the local certificate of `{node}` has a bad witness set: {why}")]
+    LocalWitness {
+        /// The node.
+        node: String,
+        /// What is wrong.
+        why: String,
+    },
+    /// The local figures disagree with the global kappa (kappa is the least
+    /// local kappa).
+    #[error("the least local kappa is {least}, but the certificate claims kappa = {kappa}")]
+    LocalMinimum {
+        /// The least `kappa_v` listed.
+        least: usize,
+        /// The claimed kappa.
+        kappa: usize,
+    },
     /// The file is not a well-formed certificate (unknown names, a node
     /// listed twice, a wrong format).
     #[error("malformed certificate: {0}")]
@@ -227,7 +244,7 @@ pub fn check_lower(g: &DiagGraph, cert: &LowerCertificate) -> Result<(), Certifi
 
 /// One node's assignment; works on the few nodes it touches (sorted small
 /// lists, no per-graph arrays), so nodes can be checked in parallel.
-fn check_node(
+pub(crate) fn check_node(
     g: &DiagGraph,
     k: usize,
     i: usize,
@@ -391,9 +408,33 @@ pub struct CertificateFile {
     pub upper: CertificatePair,
     /// `kappa >= K`: one assignment per node.
     pub lower: Vec<CertificateNode>,
+    /// Local diagnosability (`kappa --local --certificate`): for every
+    /// node, in node order, its `kappa_v` with both halves.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub local: Option<Vec<CertificateLocal>>,
     /// Where the graph came from (not needed to check the certificate).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub source: Option<CertificateSource>,
+}
+
+/// One node's local certificate in a file: `kappa_v = kappa`, proved not
+/// higher by `witness` (a set containing the node with
+/// `ceil(|S|/2) + |∂S| - 1 = kappa`) and not lower by the assignment of
+/// `2 kappa + 2` units, in the same compact form as `lower`.
+#[derive(
+    Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+pub struct CertificateLocal {
+    /// The node `v`.
+    pub node: String,
+    /// `kappa_v`.
+    pub kappa: usize,
+    /// The set `S` containing `v` that limits it.
+    pub witness: Vec<String>,
+    /// Targets of `v`'s `2 kappa + 2` units.
+    pub units: Vec<String>,
+    /// `[u, w]`: `u` sends its unit to its tester `w`.
+    pub moves: Vec<[String; 2]>,
 }
 
 /// The graph of a certificate file.
@@ -477,8 +518,33 @@ impl CertificateFile {
                     moves: a.moves.iter().map(|&(u, w)| [nm(u), nm(w)]).collect(),
                 })
                 .collect(),
+            local: None,
             source: None,
         }
+    }
+
+    /// The same file with the local certificates of `g` (one per node, in
+    /// node order) added.
+    pub fn with_local(mut self, g: &DiagGraph, local: &[super::local::LocalCertificate]) -> Self {
+        let nm = |v: NodeId| g.name(v).to_string();
+        self.local = Some(
+            local
+                .iter()
+                .map(|c| CertificateLocal {
+                    node: nm(c.assignment.node),
+                    kappa: c.kappa,
+                    witness: c.witness.iter().map(|&v| nm(v)).collect(),
+                    units: c.assignment.units.iter().map(|&v| nm(v)).collect(),
+                    moves: c
+                        .assignment
+                        .moves
+                        .iter()
+                        .map(|&(u, w)| [nm(u), nm(w)])
+                        .collect(),
+                })
+                .collect(),
+        );
+        self
     }
 
     /// Checks the file on its own: a well-formed graph, then both halves.
@@ -493,18 +559,36 @@ impl CertificateFile {
     /// all; the inner one, a certificate that does not hold.
     pub fn verify_json(
         bytes: &[u8],
-    ) -> Result<Result<(DiagGraph, usize), CertificateViolation>, serde_json::Error> {
+    ) -> Result<Result<Verified, CertificateViolation>, serde_json::Error> {
         // One UTF-8 check for the whole file instead of one per name; names
         // with JSON escapes cannot be borrowed, so those files are read
         // owned.
+        let verified = |view: &View<'_>| {
+            view.verify().map(|graph| Verified {
+                graph,
+                kappa: view.kappa,
+                local_nodes: view.local.as_ref().map(Vec::len),
+            })
+        };
         if let Ok(text) = std::str::from_utf8(bytes) {
             if let Ok(view) = serde_json::from_str::<View<'_>>(text) {
-                return Ok(view.verify().map(|g| (g, view.kappa)));
+                return Ok(verified(&view));
             }
         }
         let owned: CertificateFile = serde_json::from_slice(bytes)?;
-        Ok(owned.verify().map(|g| (g, owned.kappa)))
+        Ok(verified(&View::of(&owned)))
     }
+}
+
+/// What a certificate file that holds proves.
+#[derive(Clone, Debug)]
+pub struct Verified {
+    /// The certificate's graph.
+    pub graph: DiagGraph,
+    /// Its kappa, exactly.
+    pub kappa: usize,
+    /// Nodes whose local diagnosability the file also certifies.
+    pub local_nodes: Option<usize>,
 }
 
 /// A certificate with borrowed names: what [`CertificateFile::verify`]
@@ -519,6 +603,20 @@ struct View<'a> {
     upper: ViewPair<'a>,
     #[serde(borrow)]
     lower: Vec<ViewNode<'a>>,
+    #[serde(borrow, default)]
+    local: Option<Vec<ViewLocal<'a>>>,
+}
+
+#[derive(serde::Deserialize)]
+struct ViewLocal<'a> {
+    node: &'a str,
+    kappa: usize,
+    #[serde(borrow)]
+    witness: Vec<&'a str>,
+    #[serde(borrow)]
+    units: Vec<&'a str>,
+    #[serde(borrow)]
+    moves: Vec<[&'a str; 2]>,
 }
 
 #[derive(serde::Deserialize)]
@@ -571,6 +669,17 @@ impl<'a> View<'a> {
                     moves: pairs(&a.moves),
                 })
                 .collect(),
+            local: f.local.as_ref().map(|l| {
+                l.iter()
+                    .map(|c| ViewLocal {
+                        node: &c.node,
+                        kappa: c.kappa,
+                        witness: strs(&c.witness),
+                        units: strs(&c.units),
+                        moves: pairs(&c.moves),
+                    })
+                    .collect()
+            }),
         }
     }
 
@@ -637,6 +746,32 @@ impl<'a> View<'a> {
                 nodes,
             },
         )?;
+        if let Some(local) = &self.local {
+            let mut certs = Vec::with_capacity(local.len());
+            for c in local {
+                let mut moves = Vec::with_capacity(c.moves.len());
+                for [u, w] in &c.moves {
+                    moves.push((id(u, "a move")?, id(w, "a move")?));
+                }
+                certs.push(super::local::LocalCertificate {
+                    kappa: c.kappa,
+                    witness: ids(&c.witness, "a local witness")?,
+                    assignment: NodeAssignment {
+                        node: id(c.node, "the local certificate")?,
+                        units: ids(&c.units, "a unit")?,
+                        moves,
+                    },
+                });
+            }
+            super::local::check_local(&g, &certs)?;
+            let least = certs.iter().map(|c| c.kappa).min();
+            if let Some(least) = least.filter(|&l| l != self.kappa) {
+                return Err(CertificateViolation::LocalMinimum {
+                    least,
+                    kappa: self.kappa,
+                });
+            }
+        }
         Ok(g)
     }
 }

@@ -492,6 +492,16 @@ pub(crate) fn assignments(g: &DiagGraph, k: usize) -> Option<Vec<RawAssignment>>
     found.into_iter().collect()
 }
 
+/// Each node `v`'s assignment for its own bound `ks[v]` (local
+/// diagnosability certificates), in node order; `None` where `v` has none.
+pub(crate) fn assignments_each(g: &DiagGraph, ks: &[usize]) -> Vec<Option<RawAssignment>> {
+    let n = g.node_count();
+    let owner = in_list_owners(g);
+    filter_nodes(g, nodes(n), |sc, v| {
+        Some(node_assignment(g, sc, &owner, v, ks[v as usize]))
+    })
+}
+
 /// The local quantity behind kappa at one node: `2 m_v`, twice the least
 /// `|S|/2 + |∂S|` over the sets `S` that contain `v`, with the smallest
 /// minimising set. kappa is `ceil(min_v m_v) - 1` (docs/theory.md §3).

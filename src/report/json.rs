@@ -1169,19 +1169,31 @@ pub struct VerifyJson {
     pub nodes: Option<usize>,
     /// Edges of the certified graph (when valid).
     pub edges: Option<usize>,
+    /// Nodes whose local diagnosability (`kappa_v`) the file also
+    /// certifies (when valid and the file has a `local` section).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub local_nodes: Option<usize>,
     /// The first violation, in words (when invalid).
     pub violation: Option<String>,
 }
 
 /// Builds the `verify` document.
 pub fn verify_json(certificate: &str, against: Option<&str>, v: &Verdict) -> VerifyJson {
-    let (valid, kappa, nodes, edges, violation) = match v {
+    let (valid, kappa, nodes, edges, local, violation) = match v {
         Verdict::Valid {
             kappa,
             nodes,
             edges,
-        } => (true, Some(*kappa), Some(*nodes), Some(*edges), None),
-        Verdict::Invalid(why) => (false, None, None, None, Some(why.clone())),
+            local_nodes,
+        } => (
+            true,
+            Some(*kappa),
+            Some(*nodes),
+            Some(*edges),
+            *local_nodes,
+            None,
+        ),
+        Verdict::Invalid(why) => (false, None, None, None, None, Some(why.clone())),
     };
     VerifyJson {
         schema: ids::VERIFY,
@@ -1191,6 +1203,7 @@ pub fn verify_json(certificate: &str, against: Option<&str>, v: &Verdict) -> Ver
         kappa,
         nodes,
         edges,
+        local_nodes: local,
         violation,
     }
 }

@@ -732,11 +732,15 @@ pub fn verify_text(doc: &VerifyJson) -> String {
     });
     match (&doc.violation, doc.kappa) {
         (None, Some(k)) => format!(
-            "VALID: {} certifies kappa = {k} exactly ({} nodes, {} edges): the pair shows kappa < {}, and every node's assignment shows kappa >= {k}{against}\n",
+            "VALID: {} certifies kappa = {k} exactly ({} nodes, {} edges): the pair shows kappa < {}, and every node's assignment shows kappa >= {k}{}{against}\n",
             doc.certificate,
             doc.nodes.unwrap_or(0),
             doc.edges.unwrap_or(0),
-            k + 1
+            k + 1,
+            match doc.local_nodes {
+                Some(n) => format!("; and the local kappa of each of the {n} nodes, both halves"),
+                None => String::new(),
+            }
         ),
         (Some(why), _) => format!("INVALID: {}: {why}\n", doc.certificate),
         (None, None) => format!("INVALID: {}\n", doc.certificate),
