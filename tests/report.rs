@@ -120,3 +120,42 @@ fn solver_versions_match_the_lock_file() {
         );
     }
 }
+
+/// The report's kappa claims carry the independent checker's verdict on
+/// the very certificate files beside it (when python3 is on the machine),
+/// and that verdict agrees with the claim.
+#[test]
+fn report_claims_carry_the_independent_checkers_verdict() {
+    let has_python = std::process::Command::new("python3")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    let dir = tempfile::tempdir().unwrap();
+    let doc = report("specs/av-stack.yaml", "2", dir.path());
+    let claims = doc["claims"].as_array().unwrap();
+    for (i, file) in [(0, "certificate-full.json"), (1, "certificate.json")] {
+        let checks: Vec<&str> = claims[i]["checks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_str().unwrap())
+            .collect();
+        let line = checks
+            .iter()
+            .find(|c| c.contains("tools/check_certificate.py") && c.contains(file))
+            .unwrap_or_else(|| panic!("no independent check of {file}: {checks:?}"));
+        let k = if i == 0 {
+            doc["full"]["kappa"].as_u64()
+        } else {
+            doc["design"]["kappa"].as_u64()
+        };
+        if has_python {
+            assert!(
+                line.contains(&format!("VALID: kappa = {} exactly", k.unwrap())),
+                "{line}"
+            );
+        } else {
+            assert!(line.contains("not run here"), "{line}");
+        }
+    }
+}

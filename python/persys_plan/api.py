@@ -521,8 +521,10 @@ def report(spec: GraphOrSpec, target_kappa: int, out_dir: PathLike, *,
         os.fspath(g._input.origin()),
         f"--target-kappa={int(target_kappa)}",
     ]
+    # The report runs the independent certificate checker with this
+    # interpreter, so its verdicts are in the report as on the command line.
     doc, files = _native.write_report(g._input, int(target_kappa), os.fspath(out_dir), opts,
-                                      command_line)
+                                      command_line, sys.executable or "python3")
     return Report(Path(out_dir), tuple(Path(f) for f in files), Plan.from_json(json.loads(doc)))
 
 

@@ -27,7 +27,7 @@ use persys_plan::kappa::{kappa_with, Method};
 use persys_plan::limits::Limits;
 use persys_plan::plan::{PlanError, PlanSettings, SolverChoice};
 use persys_plan::report::evidence::Provenance;
-use persys_plan::report::write::{write_evidence_report, ReportError};
+use persys_plan::report::write::{python_checker, write_evidence_report, ReportError};
 use persys_plan::report::{dot, json};
 use persys_plan::simulate::Adversary;
 use persys_plan::spec::{FaultKind, Window};
@@ -692,6 +692,7 @@ fn write_report(
     out_dir: &str,
     options: &Bound<'_, PyDict>,
     command_line: Vec<String>,
+    python: String,
 ) -> PyResult<(String, Vec<String>)> {
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
@@ -709,12 +710,16 @@ fn write_report(
                 settings: &settings.plan,
                 seed: options.seed,
             };
-            let files = write_evidence_report(loaded, &ev, &prov, dir).map_err(|e| match e {
-                ReportError::Io { .. } => {
-                    AnalysisError::Input(InputError::io(&dir.display().to_string(), e.to_string()))
-                }
-                other => AnalysisError::Internal(other.to_string()),
-            })?;
+            let checker = python_checker(&python);
+            let files = write_evidence_report(loaded, &ev, &prov, dir, Some(&checker)).map_err(
+                |e| match e {
+                    ReportError::Io { .. } => AnalysisError::Input(InputError::io(
+                        &dir.display().to_string(),
+                        e.to_string(),
+                    )),
+                    other => AnalysisError::Internal(other.to_string()),
+                },
+            )?;
             Ok((ev, files))
         })
         .map_err(|e| analysis_error(py, e))?;

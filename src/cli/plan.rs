@@ -13,7 +13,7 @@ use persys_plan::plan::{
     settings::InjectedFault, PlanOutcome, PlanSettings, PlanStatus, SolverChoice,
 };
 use persys_plan::report::evidence::Provenance;
-use persys_plan::report::write::{write_evidence_report, ReportError};
+use persys_plan::report::write::{python_checker, write_evidence_report, ReportError};
 use persys_plan::report::{json, text};
 use persys_plan::spec::{Spec, TestId};
 
@@ -288,12 +288,14 @@ fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8,
         settings: &settings.plan,
         seed: o.seed,
     };
-    let files = write_evidence_report(&loaded, &ev, &prov, dir).map_err(|e| match e {
-        ReportError::Io { .. } => {
-            CliError::Input(InputError::io(&dir.display().to_string(), e.to_string()))
-        }
-        other => CliError::Internal(other.to_string()),
-    })?;
+    let checker = python_checker("python3");
+    let files =
+        write_evidence_report(&loaded, &ev, &prov, dir, Some(&checker)).map_err(|e| match e {
+            ReportError::Io { .. } => {
+                CliError::Input(InputError::io(&dir.display().to_string(), e.to_string()))
+            }
+            other => CliError::Internal(other.to_string()),
+        })?;
     let solver = settings.plan.solver();
     if o.json {
         print_json(&json::plan_json(

@@ -307,11 +307,18 @@ pub struct Provenance<'a> {
     pub seed: u64,
 }
 
-/// Builds `report.json`'s document from finished evidence.
+/// The verdict of the independent checker on one certificate file beside
+/// the report: the file's name and the checker's first output line.
+pub type IndependentVerdict = (&'static str, String);
+
+/// Builds `report.json`'s document from finished evidence; `independent`
+/// holds the independent checker's verdicts on the certificate files, when
+/// it was run.
 pub fn evidence_json(
     loaded: &Loaded,
     ev: &Evidence,
     prov: &Provenance<'_>,
+    independent: &[IndependentVerdict],
 ) -> Option<EvidenceJson> {
     let (spec, u) = loaded.spec_and_graph()?;
     let g = u.graph();
@@ -391,7 +398,7 @@ pub fn evidence_json(
             })
         })
         .collect();
-    let claims = claims(ev, &full);
+    let claims = claims(ev, &full, independent);
     Some(EvidenceJson {
         schema: ids::REPORT,
         description: spec.description().map(|d| d.trim().to_string()),
@@ -445,7 +452,24 @@ pub const FULL_CERTIFICATE_FILE: &str = "certificate-full.json";
 /// The design's certificate file beside the report.
 pub const DESIGN_CERTIFICATE_FILE: &str = "certificate.json";
 
-fn claims(ev: &Evidence, full: &CertificateJson) -> Vec<ClaimJson> {
+/// The independent check of `file`: its verdict when the checker ran, or
+/// how to run it.
+fn independent_check(independent: &[IndependentVerdict], file: &str) -> String {
+    match independent.iter().find(|(f, _)| *f == file) {
+        Some((_, verdict)) => {
+            format!("independent checker (tools/check_certificate.py, run with python3 on {file}): {verdict}")
+        }
+        None => {
+            format!("independent check (not run here): python3 tools/check_certificate.py {file}")
+        }
+    }
+}
+
+fn claims(
+    ev: &Evidence,
+    full: &CertificateJson,
+    independent: &[IndependentVerdict],
+) -> Vec<ClaimJson> {
     let two_sided = |k: usize, moves: usize| {
         format!(
             "a two-sided certificate: two fault sets of at most {} executions that no fault-free tester tells apart (kappa is not higher), and for every execution a flow assignment ({moves} moved units in all) showing kappa is not lower",
@@ -457,9 +481,7 @@ fn claims(ev: &Evidence, full: &CertificateJson) -> Vec<ClaimJson> {
         established_by: two_sided(full.kappa, ev.full_lower.move_count()),
         checks: vec![
             "both halves checked by persys-plan's certificate checker: valid".into(),
-            format!(
-                "independent check: python3 tools/check_certificate.py {FULL_CERTIFICATE_FILE}"
-            ),
+            independent_check(independent, FULL_CERTIFICATE_FILE),
         ],
         evidence_file: Some(FULL_CERTIFICATE_FILE.into()),
     }];
@@ -476,7 +498,7 @@ fn claims(ev: &Evidence, full: &CertificateJson) -> Vec<ClaimJson> {
                 established_by: two_sided(d.kappa().kappa(), de.lower.move_count()),
                 checks: vec![
                     "both halves checked by persys-plan's certificate checker: valid".into(),
-                    format!("independent check: python3 tools/check_certificate.py {DESIGN_CERTIFICATE_FILE}"),
+                    independent_check(independent, DESIGN_CERTIFICATE_FILE),
                     match &de.validation.passed() {
                         true => "every synthetic syndrome with at most kappa faults identified exactly".into(),
                         false => "FAILED: a synthetic syndrome within kappa was misidentified".into(),

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::dot;
+pub use super::evidence::IndependentVerdict;
 use super::evidence::{
     evidence_json, EvidenceJson, Provenance, DESIGN_CERTIFICATE_FILE, FULL_CERTIFICATE_FILE,
 };
@@ -276,11 +277,33 @@ pub fn write_evidence_report(
     ev: &Evidence,
     prov: &Provenance<'_>,
     dir: &Path,
+    independent: Option<&IndependentChecker<'_>>,
 ) -> Result<Vec<PathBuf>, ReportError> {
-    let (Some((spec, u)), Some(doc)) = (loaded.spec_and_graph(), evidence_json(loaded, ev, prov))
-    else {
+    let Some((spec, u)) = loaded.spec_and_graph() else {
         return Err(ReportError::NeedsSpec);
     };
+    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    // The certificates first, so that the independent checker's verdicts
+    // on the very files a reviewer gets go into the report.
+    let certs = ev.certificates(loaded);
+    let named = std::iter::once((FULL_CERTIFICATE_FILE, &certs.full))
+        .chain(certs.design.as_ref().map(|c| (DESIGN_CERTIFICATE_FILE, c)));
+    let mut cert_files = Vec::new();
+    let mut verdicts = Vec::new();
+    for (name, file) in named {
+        let p = dir.join(name);
+        // Compact: certificates of large windows stay small.
+        let mut text = serde_json::to_string(file).map_err(|e| io_err(&p, e))?;
+        text.push('\n');
+        std::fs::write(&p, text).map_err(|e| io_err(&p, e))?;
+        if let Some(check) = independent {
+            if let Some(verdict) = check(&p) {
+                verdicts.push((name, verdict));
+            }
+        }
+        cert_files.push(p);
+    }
+    let doc = evidence_json(loaded, ev, prov, &verdicts).ok_or(ReportError::NeedsSpec)?;
     let graph_dot = match &ev.design {
         Some(d) => dot::design_dot(
             spec,
@@ -295,19 +318,46 @@ pub fn write_evidence_report(
     let p = dir.join("modules.dot");
     std::fs::write(&p, modules).map_err(|e| io_err(&p, e))?;
     files.push(p);
-    let certs = ev.certificates(loaded);
-    let named = std::iter::once((FULL_CERTIFICATE_FILE, &certs.full))
-        .chain(certs.design.as_ref().map(|c| (DESIGN_CERTIFICATE_FILE, c)));
-    for (name, file) in named {
-        let p = dir.join(name);
-        // Compact: certificates of large windows stay small.
-        let mut text = serde_json::to_string(file).map_err(|e| io_err(&p, e))?;
-        text.push('\n');
-        std::fs::write(&p, text).map_err(|e| io_err(&p, e))?;
-        files.push(p);
-    }
+    files.extend(cert_files);
     Ok(files)
 }
+
+/// Runs an independent certificate checker on a certificate file written
+/// beside the report: its one-line verdict, or `None` when it could not
+/// run (the report then says how to run it).
+pub type IndependentChecker<'a> = dyn Fn(&Path) -> Option<String> + 'a;
+
+/// The independent checker shipped with persys-plan
+/// (`tools/check_certificate.py`, a standard-library Python script that
+/// shares no code with the library), run with `python` (for example
+/// `python3`): its first output line (`VALID: ...` or `INVALID: ...`), or
+/// `None` when the interpreter cannot be started.
+pub fn python_checker(python: &str) -> impl Fn(&Path) -> Option<String> + '_ {
+    move |path: &Path| {
+        use std::io::Write;
+        let mut child = std::process::Command::new(python)
+            .arg("-")
+            .arg(path)
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .ok()?;
+        child
+            .stdin
+            .take()?
+            .write_all(INDEPENDENT_CHECKER.as_bytes())
+            .ok()?;
+        let out = child.wait_with_output().ok()?;
+        let text = String::from_utf8_lossy(&out.stdout);
+        let line = text.lines().next()?.trim().to_string();
+        (line.starts_with("VALID") || line.starts_with("INVALID")).then_some(line)
+    }
+}
+
+/// The text of `tools/check_certificate.py`, embedded so that the report
+/// can run it wherever the tool is installed.
+pub const INDEPENDENT_CHECKER: &str = include_str!("../../tools/check_certificate.py");
 
 /// Writes `report.html`, `report.md`, `report.json`, the plots (SVG and
 /// PNG) and `graph.dot` into `dir` (created if needed). Returns the files.
