@@ -222,6 +222,9 @@ def test_report(tmp_path):
     assert len(certs) == 2 and all(pp.verify(c).valid for c in certs)
     doc = json.loads(r.json.read_text())
     assert doc["design"]["kappa"] == r.plan.kappa
+    # The independent checker ran on the files beside the report.
+    checks = [c for claim in doc["claims"][:2] for c in claim["checks"]]
+    assert sum("check_certificate.py" in c and "VALID: kappa" in c for c in checks) == 2
 
 
 def test_edge_list_graph():
