@@ -186,8 +186,12 @@ pub fn exact_partner(
         in_f[v.index()] = true;
     }
     let mut partial = syndrome_of(g, f, |_, _, _| false);
-    let edges = g.edges();
-    partial.drop_where(|e| in_f[edges[e].0 as usize] || dropped.is_some_and(|d| d[e]));
+    // The liars' outcomes are free: every edge out of F, found through
+    // F's own edge ranges rather than a pass over all edges.
+    partial.drop_edges(f.iter().flat_map(|&u| g.out_edges(u)));
+    if let Some(d) = dropped {
+        partial.drop_where(|e| d[e]);
+    }
     let mut searcher = Searcher::new(g, &partial, t, settings);
     let mut sorted = f.to_vec();
     sorted.sort_unstable();

@@ -284,7 +284,8 @@ proptest! {
     /// least kappa_v is kappa; every single tampering is rejected.
     #[test]
     fn local_certificates_verify_and_tampering_is_rejected(g in digraph(9), which in any::<u64>()) {
-        use persys_plan::kappa::local::{check_local, local_certificates, local_kappa_brute, set_bound};
+        use persys_plan::kappa::certificate::{check_local, local_certificates, set_bound};
+        use persys_plan::kappa::local::local_kappa_brute;
         let k = kappa(&g).unwrap();
         let certs = local_certificates(&g);
         prop_assert!(check_local(&g, &certs).is_ok());
@@ -302,7 +303,7 @@ proptest! {
 
         let i = (which as usize) % g.node_count();
         let v = g.node(i).unwrap();
-        let tampered = |f: &dyn Fn(&mut persys_plan::kappa::local::LocalCertificate)| {
+        let tampered = |f: &dyn Fn(&mut persys_plan::kappa::certificate::LocalCertificate)| {
             let mut t = certs.clone();
             f(&mut t[i]);
             check_local(&g, &t).is_err()
@@ -310,7 +311,7 @@ proptest! {
         // A claim one higher with the same assignment: too few units.
         prop_assert!(tampered(&|c| c.kappa += 1));
         // A claim one higher with two more units: overload or wrong witness.
-        let two_more = |c: &mut persys_plan::kappa::local::LocalCertificate| {
+        let two_more = |c: &mut persys_plan::kappa::certificate::LocalCertificate| {
             c.kappa += 1;
             let mut units = c.assignment.units().to_vec();
             units.extend([v, v]);

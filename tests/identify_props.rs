@@ -310,3 +310,34 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// `syndrome_of` touches only the fault set's edges; it must give the
+    /// PMC syndrome of a plain scan over every edge, and call the faulty
+    /// testers' report in the scan's order (the simulator's random
+    /// syndromes depend on that order).
+    #[test]
+    fn syndromes_match_a_scan_over_every_edge(g in digraph(12), mask in any::<u32>()) {
+        let faulty: Vec<NodeId> = g.node_ids().filter(|v| mask & (1 << (v.index() % 32)) != 0).collect();
+        let inside = |v: u32| faulty.iter().any(|x| x.index() == v as usize);
+        let mut calls = Vec::new();
+        let s = syndrome_of(&g, &faulty, |u, w, truth| {
+            calls.push((u, w));
+            (u + w) % 3 == 0 || truth
+        });
+        let mut want_calls = Vec::new();
+        for (e, &(u, w)) in g.edges().iter().enumerate() {
+            let truth = inside(w);
+            let want = if inside(u) {
+                want_calls.push((u, w));
+                (u + w) % 3 == 0 || truth
+            } else {
+                truth
+            };
+            prop_assert_eq!(s.bits()[e], want, "edge {}", e);
+        }
+        prop_assert_eq!(calls, want_calls);
+    }
+}

@@ -104,8 +104,8 @@ pub fn input_certificate(loaded: &Loaded, local: bool) -> Result<CertificateFile
     let (k, lower) = two_sided(g)?;
     let mut file = CertificateFile::new(g, k.witness(), &lower);
     if local {
-        let certs = crate::kappa::local::local_certificates(g);
-        crate::kappa::local::check_local(g, &certs).map_err(|e| {
+        let certs = crate::kappa::certificate::local_certificates(g);
+        crate::kappa::certificate::check_local(g, &certs).map_err(|e| {
             AnalysisError::Internal(format!("the local certificate does not verify: {e}"))
         })?;
         file = file.with_local(g, &certs);

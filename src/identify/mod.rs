@@ -335,17 +335,28 @@ pub fn syndrome_of(
     for v in faulty {
         f[v.index()] = true;
     }
-    Syndrome::from_bits(
-        g.edges()
-            .iter()
-            .map(|&(u, w)| {
-                let truth = f[w as usize];
-                if f[u as usize] {
-                    faulty_says(u, w, truth)
-                } else {
-                    truth
-                }
-            })
-            .collect(),
-    )
+    // Only edges that touch the fault set can fail, so the work is the
+    // fault set's degree, not the edge count (the simulator builds one
+    // syndrome per trial). A fault-free tester fails exactly the edges
+    // into the fault set.
+    let mut bits = vec![false; g.edge_count()];
+    for v in faulty {
+        for &e in g.in_edges(*v) {
+            bits[e as usize] = true;
+        }
+    }
+    // Faulty testers in edge order (edges are sorted by tester, each
+    // tester's edges contiguous), so `faulty_says` is called in the same
+    // order as a scan over all edges would call it.
+    let mut testers: Vec<NodeId> = faulty.to_vec();
+    testers.sort_unstable();
+    testers.dedup();
+    let edges = g.edges();
+    for u in testers {
+        for e in g.out_edges(u) {
+            let w = edges[e].1;
+            bits[e] = faulty_says(u.0, w, f[w as usize]);
+        }
+    }
+    Syndrome::from_bits(bits)
 }

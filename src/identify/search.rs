@@ -185,13 +185,20 @@ impl<'a> Searcher<'a> {
         let n = g.node_count();
         let bits = syndrome.bits();
         let t = t.min(n);
-        let failed: Vec<(u32, u32)> = g
-            .edges()
-            .iter()
-            .zip(bits)
-            .filter(|(_, &b)| b)
-            .map(|(&e, _)| e)
-            .collect();
+        // Syndromes are sparse (only edges at faulty executions fail), and
+        // this scan runs once per identification over every edge: blocks
+        // without a failure are skipped with a branch-free OR.
+        let edges = g.edges();
+        let mut failed: Vec<(u32, u32)> = Vec::new();
+        for (i, block) in bits.chunks(64).enumerate() {
+            if block.iter().fold(false, |a, &b| a | b) {
+                for (j, &b) in block.iter().enumerate() {
+                    if b {
+                        failed.push(edges[i * 64 + j]);
+                    }
+                }
+            }
+        }
         let mut st = State {
             g,
             bits,

@@ -84,6 +84,24 @@ impl Syndrome {
             }
         }
     }
+    /// Marks the outcomes of the edges `edges` (indices) as missing: the
+    /// same as [`Self::drop_where`] for a known list, without a pass over
+    /// every edge.
+    pub fn drop_edges(&mut self, edges: impl IntoIterator<Item = usize>) {
+        for e in edges {
+            if e >= self.bits.len() {
+                continue;
+            }
+            if self.missing.is_empty() {
+                self.missing = vec![false; self.bits.len()];
+            }
+            if !self.missing[e] {
+                self.missing[e] = true;
+                self.missing_count += 1;
+            }
+            self.bits[e] = false;
+        }
+    }
     /// How many outcomes are missing.
     pub fn missing_count(&self) -> usize {
         self.missing_count
@@ -103,7 +121,10 @@ impl Syndrome {
     }
     /// Whether some test failed.
     pub fn any_failed(&self) -> bool {
-        self.bits.iter().any(|&b| b)
+        // Branch-free per block: an all-pass syndrome is read at full speed.
+        self.bits
+            .chunks(64)
+            .any(|block| block.iter().fold(false, |a, &b| a | b))
     }
     /// Whether the syndrome has one outcome per edge of `g`.
     pub fn fits(&self, g: &DiagGraph) -> bool {

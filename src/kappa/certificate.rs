@@ -244,7 +244,7 @@ pub fn check_lower(g: &DiagGraph, cert: &LowerCertificate) -> Result<(), Certifi
 
 /// One node's assignment; works on the few nodes it touches (sorted small
 /// lists, no per-graph arrays), so nodes can be checked in parallel.
-pub(crate) fn check_node(
+fn check_node(
     g: &DiagGraph,
     k: usize,
     i: usize,
@@ -525,7 +525,7 @@ impl CertificateFile {
 
     /// The same file with the local certificates of `g` (one per node, in
     /// node order) added.
-    pub fn with_local(mut self, g: &DiagGraph, local: &[super::local::LocalCertificate]) -> Self {
+    pub fn with_local(mut self, g: &DiagGraph, local: &[LocalCertificate]) -> Self {
         let nm = |v: NodeId| g.name(v).to_string();
         self.local = Some(
             local
@@ -705,10 +705,19 @@ impl<'a> View<'a> {
                 ))
             })
         };
-        let mut edges = Vec::with_capacity(self.graph.edges.len());
-        for [u, w] in &self.graph.edges {
-            edges.push((id(u, "an edge")?.0, id(w, "an edge")?.0));
-        }
+        // Two name lookups per edge, over a million edges on a large
+        // window: in parallel, the first bad name in file order reported.
+        let edges: Vec<(u32, u32)> = {
+            use rayon::prelude::*;
+            let resolved: Vec<Result<(u32, u32), CertificateViolation>> = self
+                .graph
+                .edges
+                .par_iter()
+                .with_min_len(8192)
+                .map(|[u, w]| Ok((id(u, "an edge")?.0, id(w, "an edge")?.0)))
+                .collect();
+            resolved.into_iter().collect::<Result<_, _>>()?
+        };
         let names = self.graph.nodes.iter().map(|s| s.to_string()).collect();
         let g = DiagGraph::from_edges(names, edges).map_err(|e| bad(e.to_string()))?;
         let ids = |names: &[&str], what: &str| -> Result<Vec<NodeId>, CertificateViolation> {
@@ -753,7 +762,7 @@ impl<'a> View<'a> {
                 for [u, w] in &c.moves {
                     moves.push((id(u, "a move")?, id(w, "a move")?));
                 }
-                certs.push(super::local::LocalCertificate {
+                certs.push(LocalCertificate {
                     kappa: c.kappa,
                     witness: ids(&c.witness, "a local witness")?,
                     assignment: NodeAssignment {
@@ -763,7 +772,7 @@ impl<'a> View<'a> {
                     },
                 });
             }
-            super::local::check_local(&g, &certs)?;
+            check_local(&g, &certs)?;
             let least = certs.iter().map(|c| c.kappa).min();
             if let Some(least) = least.filter(|&l| l != self.kappa) {
                 return Err(CertificateViolation::LocalMinimum {
@@ -774,4 +783,108 @@ impl<'a> View<'a> {
         }
         Ok(g)
     }
+}
+
+/// A node's local diagnosability with both halves of its certificate
+/// (docs/theory.md §11): `witness`, a set `S` containing the node with
+/// `ceil(|S|/2) + |∂S| - 1 = kappa` (so `kappa_v` is not higher), and
+/// `assignment`, the flow assignment of `2 kappa + 2` units (so it is not
+/// lower).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LocalCertificate {
+    /// `kappa_v`.
+    pub kappa: usize,
+    /// The set that limits it.
+    pub witness: Vec<NodeId>,
+    /// The assignment that proves `kappa_v >= kappa`.
+    pub assignment: NodeAssignment,
+}
+
+/// Every node's local certificate, in node order: one flow per node for
+/// `kappa_v`, one more for its assignment.
+pub fn local_certificates(g: &DiagGraph) -> Vec<LocalCertificate> {
+    let locals = super::local::local_kappas(g);
+    let ks: Vec<usize> = locals.iter().map(|l| l.kappa).collect();
+    let found = super::flow::assignments_each(g, &ks);
+    locals
+        .into_iter()
+        .zip(found)
+        .enumerate()
+        .map(|(v, (l, a))| {
+            // kappa_v is attained by the witness, so an assignment for it
+            // exists (max-flow/min-cut); `None` would be a flow bug, and
+            // the checker then rejects the empty assignment.
+            let (units, moves) = a.unwrap_or_default();
+            LocalCertificate {
+                kappa: l.kappa,
+                witness: l.witness,
+                assignment: NodeAssignment::new(NodeId(v as u32), units, moves),
+            }
+        })
+        .collect()
+}
+
+/// `ceil(|S|/2) + |∂S| - 1` for a set `S` (sorted or not, no repeats),
+/// where `∂S` are the testers of `S` outside it: the local bound `S`
+/// proves for each of its nodes. `None` for an empty set.
+pub fn set_bound(g: &DiagGraph, set: &[NodeId]) -> Option<usize> {
+    if set.is_empty() {
+        return None;
+    }
+    let n = g.node_count();
+    let mut inside = vec![false; n];
+    for v in set {
+        inside[v.index()] = true;
+    }
+    let mut boundary = vec![false; n];
+    let mut count = 0;
+    for v in set {
+        for &u in g.testers(*v) {
+            if !inside[u as usize] && !boundary[u as usize] {
+                boundary[u as usize] = true;
+                count += 1;
+            }
+        }
+    }
+    Some(set.len().div_ceil(2) + count - 1)
+}
+
+/// Checks local certificates against `g`: one per node in node order, each
+/// assignment valid for its own bound, each witness a set containing its
+/// node whose bound is the claimed `kappa_v`.
+pub fn check_local(g: &DiagGraph, certs: &[LocalCertificate]) -> Result<(), CertificateViolation> {
+    let n = g.node_count();
+    if certs.len() != n {
+        return Err(CertificateViolation::NodeMismatch {
+            expected: format!("{n} local certificates"),
+            found: format!("{} local certificates", certs.len()),
+        });
+    }
+    for (i, c) in certs.iter().enumerate() {
+        check_node(g, c.kappa, i, &c.assignment)?;
+        let v = NodeId(i as u32);
+        let mut sorted = c.witness.clone();
+        sorted.sort_unstable();
+        sorted.dedup();
+        let bad_witness = |why: String| CertificateViolation::LocalWitness {
+            node: g.name(v).to_string(),
+            why,
+        };
+        if sorted.len() != c.witness.len() || sorted.iter().any(|x| x.index() >= n) {
+            return Err(bad_witness(
+                "it lists a node twice or an unknown node".into(),
+            ));
+        }
+        if sorted.binary_search(&v).is_err() {
+            return Err(bad_witness("it does not contain the node".into()));
+        }
+        let bound = set_bound(g, &sorted).unwrap_or(0);
+        if bound != c.kappa {
+            return Err(bad_witness(format!(
+                "its bound ceil(|S|/2) + |boundary| - 1 is {bound}, not the claimed kappa_v = {}",
+                c.kappa
+            )));
+        }
+    }
+    Ok(())
 }
