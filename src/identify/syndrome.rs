@@ -73,33 +73,28 @@ impl Syndrome {
     pub fn drop_where(&mut self, mut drop: impl FnMut(usize) -> bool) {
         for e in 0..self.bits.len() {
             if drop(e) {
-                if self.missing.is_empty() {
-                    self.missing = vec![false; self.bits.len()];
-                }
-                if !self.missing[e] {
-                    self.missing[e] = true;
-                    self.missing_count += 1;
-                }
-                self.bits[e] = false;
+                self.mark_missing(e);
             }
         }
+    }
+    fn mark_missing(&mut self, e: usize) {
+        if self.missing.is_empty() {
+            self.missing = vec![false; self.bits.len()];
+        }
+        if !self.missing[e] {
+            self.missing[e] = true;
+            self.missing_count += 1;
+        }
+        self.bits[e] = false;
     }
     /// Marks the outcomes of the edges `edges` (indices) as missing: the
     /// same as [`Self::drop_where`] for a known list, without a pass over
     /// every edge.
     pub fn drop_edges(&mut self, edges: impl IntoIterator<Item = usize>) {
         for e in edges {
-            if e >= self.bits.len() {
-                continue;
+            if e < self.bits.len() {
+                self.mark_missing(e);
             }
-            if self.missing.is_empty() {
-                self.missing = vec![false; self.bits.len()];
-            }
-            if !self.missing[e] {
-                self.missing[e] = true;
-                self.missing_count += 1;
-            }
-            self.bits[e] = false;
         }
     }
     /// How many outcomes are missing.
