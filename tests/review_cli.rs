@@ -383,3 +383,40 @@ fn report_includes_the_module_view_of_the_design() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--critical` on the main job reports the design's criticality: the same
+/// figures as `kappa --critical` on the exported design.
+#[test]
+fn main_job_critical_matches_kappa_critical_on_the_exported_design() {
+    let dir = tempfile::tempdir().unwrap();
+    let design = dir.path().join("design.yaml");
+    let plan = json(&[
+        "specs/av-stack.yaml",
+        "--target-kappa",
+        "2",
+        "--critical",
+        "--no-validate",
+        "--json",
+        "--export-design",
+        design.to_str().unwrap(),
+    ]);
+    let k = json(&["kappa", design.to_str().unwrap(), "--critical", "--json"]);
+    let c = &plan["design_critical"];
+    assert_eq!(c["critical_tests"], k["critical_tests"]);
+    assert_eq!(c["kappa_one_test_lost"], k["kappa_one_test_lost"]);
+    assert_eq!(
+        c["kappa_one_outcome_missing"],
+        k["kappa_one_outcome_missing"]
+    );
+    assert_eq!(c["critical_outcomes"], k["critical_outcomes"]);
+    assert_eq!(plan["kappa"], k["kappa"]);
+    // Without --critical the block is absent.
+    let plain = json(&[
+        "specs/av-stack.yaml",
+        "--target-kappa",
+        "2",
+        "--no-validate",
+        "--json",
+    ]);
+    assert!(plain.get("design_critical").is_none());
+}

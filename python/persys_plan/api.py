@@ -353,7 +353,7 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
          require: Sequence[str] = (), robust: bool = False, fault_model: Optional[str] = None,
          solver: str = "highs", time_limit: Optional[float] = None, validate: bool = True,
          trials: int = 1000, seed: int = 1, certificate: bool = False,
-         export_design: bool = False) -> Plan:
+         export_design: bool = False, critical: bool = False) -> Plan:
     """The cheapest set of candidate tests whose monitor identifies any
     ``target_kappa`` simultaneous faults, proven optimal (the main job).
 
@@ -361,12 +361,14 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
     after losing any one of its tests. The design is validated on
     ``trials`` synthetic syndromes per fault count (``seed``) unless
     ``validate=False``. ``certificate=True`` adds the design's certificate,
-    ``export_design=True`` the design as a spec (YAML text).
+    ``export_design=True`` the design as a spec (YAML text), ``critical=True``
+    what losing one of the design's tests or outcomes does to its kappa
+    (``plan.design_critical``).
     """
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
     doc, cert, yaml = _native.plan_json(g._input, int(target_kappa), opts, certificate,
-                                        export_design)
+                                        export_design, critical)
     return Plan.from_json(json.loads(doc), json.loads(cert) if cert else None, yaml)
 
 

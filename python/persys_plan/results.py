@@ -335,6 +335,13 @@ class Plan:
         """Names of the selected tests."""
         return [t.name for t in self.selected_tests]
 
+    @property
+    def design_critical(self) -> Optional[Dict[str, Any]]:
+        """With ``plan(..., critical=True)``: the design's tests whose loss
+        lowers its kappa (``critical_tests``), and its kappa with any one
+        test lost or outcome missing."""
+        return self.document.get("design_critical")
+
     def to_dict(self) -> Dict[str, Any]:
         """The ``--target-kappa K --json`` document."""
         return self.document

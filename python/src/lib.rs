@@ -15,10 +15,10 @@
 use std::path::Path;
 
 use persys_plan::analysis::{
-    build_evidence, certified_kappa, criticality, design_certificate, export_design,
-    identify_with_kappa, input_certificate, local_diagnosability, planner, simulate_graph,
-    validate_outcome, verify_certificate, Algorithm, AnalysisError, EvidenceSettings, Loaded,
-    SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
+    build_evidence, certified_kappa, criticality, design_certificate, design_criticality,
+    export_design, identify_with_kappa, input_certificate, local_diagnosability, planner,
+    simulate_graph, validate_outcome, verify_certificate, Algorithm, AnalysisError,
+    EvidenceSettings, Loaded, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
@@ -467,7 +467,7 @@ fn policy(o: &PlanOptions) -> ValidationPolicy {
 /// the design's certificate file and the design exported as a spec.
 /// Returns `(plan_json, certificate_json | None, design_yaml | None)`.
 #[pyfunction]
-#[pyo3(signature = (input, target, options, certificate=false, export=false))]
+#[pyo3(signature = (input, target, options, certificate=false, export=false, critical=false))]
 fn plan_json(
     py: Python<'_>,
     input: &Input,
@@ -475,6 +475,7 @@ fn plan_json(
     options: &Bound<'_, PyDict>,
     certificate: bool,
     export: bool,
+    critical: bool,
 ) -> PyResult<(String, Option<String>, Option<String>)> {
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
@@ -499,13 +500,18 @@ fn plan_json(
             (true, Some(d)) => Some(export_design(loaded, d, &settings)?),
             _ => None,
         };
-        Ok((outcome, validation, cert, yaml))
+        let crit = match (critical, outcome.design()) {
+            (true, Some(d)) => Some(design_criticality(loaded, d, &settings)?),
+            _ => None,
+        };
+        Ok((outcome, validation, cert, yaml, crit))
     });
-    let (outcome, validation, cert, yaml) = run.map_err(|e| analysis_error(py, e))?;
+    let (outcome, validation, cert, yaml, crit) = run.map_err(|e| analysis_error(py, e))?;
     let (spec, u) = loaded
         .spec_and_graph()
         .ok_or_else(|| py_error(py, "InternalError", "spec expected".into(), None))?;
-    let doc = json::plan_json(spec, u, &outcome, settings.solver(), validation.as_ref());
+    let mut doc = json::plan_json(spec, u, &outcome, settings.solver(), validation.as_ref());
+    doc.design_critical = crit.as_ref().map(json::design_critical_json);
     let cert = cert.map(|c| to_json(py, &c)).transpose()?;
     Ok((to_json(py, &doc)?, cert, yaml))
 }

@@ -46,6 +46,14 @@ def test_plan(cli, spec_path):
         assert p.status.value == want["status"]
 
 
+def test_plan_critical(cli):
+    spec_path = "specs/av-stack.yaml"
+    p = pp.plan(pp.Spec.from_yaml(spec_path), 2, critical=True, validate=False)
+    want = cli(spec_path, "--target-kappa", 2, "--critical", "--json", "--no-validate")
+    assert strip_timing(p.document) == strip_timing(want)
+    assert p.design_critical["kappa_one_test_lost"] < p.kappa
+
+
 def test_plan_robust(cli):
     spec_path = "specs/apollo-obstacles.yaml"
     p = pp.plan(pp.Spec.from_yaml(spec_path), 1, robust=True, validate=False)

@@ -56,7 +56,8 @@ pub use evidence::{
 pub use load::{Loaded, Model, Source};
 pub use planning::{export_design, planner};
 pub use review::{
-    criticality, local_diagnosability, Criticality, LocalReport, ModuleLocal, CRITICAL_MAX_EDGES,
+    criticality, design_criticality, local_diagnosability, Criticality, LocalReport, ModuleLocal,
+    CRITICAL_MAX_EDGES,
 };
 pub use runtime::{
     identify_syndrome, identify_with_kappa, simulate_graph, Algorithm, IdentifyRun, SimRequest,

@@ -149,3 +149,18 @@ pub fn criticality(loaded: &Loaded) -> Result<Criticality, AnalysisError> {
         critical_outcomes,
     })
 }
+
+/// [`criticality`] of a plan's design: the design exported as a spec (the
+/// loaded spec's window and fault kinds, only the design's tests) and
+/// loaded again, so "a test" means one of the design's tests and kappa is
+/// the design's.
+pub fn design_criticality(
+    loaded: &Loaded,
+    design: &crate::plan::Design,
+    settings: &crate::plan::PlanSettings,
+) -> Result<Criticality, AnalysisError> {
+    let yaml = super::planning::export_design(loaded, design, settings)?;
+    let origin = format!("{} (design)", loaded.source().origin());
+    let design_loaded = Loaded::spec_bytes(yaml.into_bytes(), &origin, None, loaded.limits())?;
+    criticality(&design_loaded)
+}

@@ -66,6 +66,10 @@ pub(crate) struct PlanArgs {
     /// after losing any one of its tests (with --target-kappa or --pareto).
     #[arg(long, conflicts_with = "budget")]
     pub robust: bool,
+    /// With --target-kappa: also report what losing one of the design's
+    /// tests, or one outcome, does to the design's kappa.
+    #[arg(long, conflicts_with_all = ["pareto", "budget"])]
+    pub critical: bool,
     /// Skip the validation of the design on synthetic syndromes.
     #[arg(long)]
     pub no_validate: bool,

@@ -5,8 +5,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    build_evidence, design_certificate, export_design, planner, validate_outcome, EvidenceSettings,
-    Loaded, Validation, ValidationPolicy,
+    build_evidence, design_certificate, design_criticality, export_design, planner,
+    validate_outcome, EvidenceSettings, Loaded, Validation, ValidationPolicy,
 };
 use persys_plan::error::InputError;
 use persys_plan::plan::{
@@ -177,6 +177,10 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         bar.finish();
         v?
     };
+    let critical = match (a.critical, outcome.design()) {
+        (true, Some(d)) => Some(design_criticality(&loaded, d, &settings)?),
+        _ => None,
+    };
     let Some((spec, u)) = loaded.spec_and_graph() else {
         return Err(CliError::Internal("spec expected".into()));
     };
@@ -185,13 +189,12 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             Some((b, c)) => {
                 json::budget_plan_json(spec, u, b, *c, settings.solver(), validation.as_ref())
             }
-            None => Some(json::plan_json(
-                spec,
-                u,
-                &outcome,
-                settings.solver(),
-                validation.as_ref(),
-            )),
+            None => {
+                let mut doc =
+                    json::plan_json(spec, u, &outcome, settings.solver(), validation.as_ref());
+                doc.design_critical = critical.as_ref().map(json::design_critical_json);
+                Some(doc)
+            }
         };
         if let Some(doc) = doc {
             print_json(&doc)?;
@@ -204,6 +207,10 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         s += &text::plan_text(spec, u, &outcome, settings.solver());
         if let Some(v) = &validation {
             s += &text::validation_text(v);
+        }
+        if let Some(c) = &critical {
+            s += "\nthe design, losing a test or an outcome:\n";
+            s += &text::critical_text(c);
         }
         out(&s)?;
     }

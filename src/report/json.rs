@@ -480,6 +480,37 @@ pub fn add_criticality(doc: &mut KappaJson, c: &Criticality) {
     doc.critical_outcomes = c.critical_outcomes;
 }
 
+/// The design's criticality in the plan document (`--critical`).
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct DesignCriticalJson {
+    /// The design's tests whose loss lowers its kappa.
+    pub critical_tests: Vec<CriticalTestJson>,
+    /// The design's kappa with any one of its tests lost.
+    pub kappa_one_test_lost: Option<usize>,
+    /// The design's kappa with any one outcome missing (`None` above the
+    /// edge limit of that computation).
+    pub kappa_one_outcome_missing: Option<usize>,
+    /// Outcomes whose loss lowers the design's kappa (when computed).
+    pub critical_outcomes: Option<usize>,
+}
+
+/// The plan document's `design_critical` block.
+pub fn design_critical_json(c: &Criticality) -> DesignCriticalJson {
+    DesignCriticalJson {
+        critical_tests: c
+            .critical_tests
+            .iter()
+            .map(|(name, k)| CriticalTestJson {
+                name: name.clone(),
+                kappa_without: *k,
+            })
+            .collect(),
+        kappa_one_test_lost: c.kappa_one_test_lost,
+        kappa_one_outcome_missing: c.kappa_one_outcome_missing,
+        critical_outcomes: c.critical_outcomes,
+    }
+}
+
 /// Builds the `kappa` document.
 pub fn kappa_json(
     g: &DiagGraph,
@@ -949,6 +980,10 @@ pub struct PlanJson {
     /// Validation of the design on synthetic syndromes (unless skipped).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub validation: Option<ValidationJson>,
+    /// With `--critical`: what losing one of the design's tests, or one
+    /// outcome, does to the design's kappa.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub design_critical: Option<DesignCriticalJson>,
     /// Times in seconds.
     pub timing: PlanTiming,
 }
@@ -1003,6 +1038,7 @@ pub fn plan_json(
         solver_error: join_errors(o),
         budget: None,
         validation: validation.map(validation_json),
+        design_critical: None,
         timing: o.timing(),
     }
 }
