@@ -457,7 +457,7 @@ pub const DESIGN_CERTIFICATE_FILE: &str = "certificate.json";
 fn independent_check(independent: &[IndependentVerdict], file: &str) -> String {
     match independent.iter().find(|(f, _)| *f == file) {
         Some((_, verdict)) => {
-            format!("independent checker (tools/check_certificate.py, run with python3 on {file}): {verdict}")
+            format!("independent checker (tools/check_certificate.py, run with a Python 3 interpreter on {file}): {verdict}")
         }
         None => {
             format!("independent check (not run here): python3 tools/check_certificate.py {file}")
