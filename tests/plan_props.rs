@@ -112,6 +112,21 @@ proptest! {
                 prop_assert!((out.cost().unwrap() - cost).abs() < 1e-6, "planner {:?} vs exhaustive {} for\n{}", out.cost(), cost, yaml);
                 prop_assert!(out.kappa().unwrap() >= target);
                 prop_assert!(out.lp_bound().unwrap() <= cost + 1e-5);
+                // HiGHS's own report of the last MILP: a bound no design
+                // beats (against the exhaustive minimum), an incumbent at
+                // the design's cost (free tests aside, which cost nothing),
+                // and a closed gap. Target 0 runs no MILP.
+                match out.milp() {
+                    None => prop_assert_eq!(target, 0),
+                    Some(m) => {
+                        prop_assert!(target > 0);
+                        prop_assert!(m.proven());
+                        prop_assert_eq!(m.status(), "optimal");
+                        prop_assert!(m.best_bound() <= cost + 1e-6, "best bound {} above the exhaustive minimum {}", m.best_bound(), cost);
+                        prop_assert!((m.objective() - cost).abs() < 1e-6, "incumbent {} vs minimum {}", m.objective(), cost);
+                        prop_assert!(m.best_bound() >= cost - 1e-6 * cost.max(1.0), "gap left open: bound {} cost {}", m.best_bound(), cost);
+                    }
+                }
                 for (k, &r) in required.iter().enumerate() {
                     if r {
                         prop_assert!(out.selected().iter().any(|s| s.index() == k));
@@ -231,6 +246,7 @@ fn solver_faults_keep_a_verified_partial_result() {
     .plan(2)
     .unwrap();
     assert_eq!(milp.status(), PlanStatus::SolverError);
+    assert!(milp.milp().is_none(), "no MILP report from a failed solver");
     assert!(milp
         .solver_errors()
         .iter()
@@ -259,6 +275,10 @@ fn solver_faults_keep_a_verified_partial_result() {
         .plan(2)
         .unwrap();
     assert_eq!(timed.status(), PlanStatus::TimeLimit);
+    if let Some(m) = timed.milp() {
+        assert!(!m.proven() && m.status() != "optimal");
+        assert!(m.best_bound() <= ok.cost().unwrap() + 1e-6);
+    }
     assert!(timed.kappa().unwrap() >= 2);
     assert!(timed.cost().unwrap() >= ok.cost().unwrap());
 }

@@ -159,3 +159,53 @@ fn report_claims_carry_the_independent_checkers_verdict() {
         }
     }
 }
+
+/// The optimality claim quotes HiGHS's own report of the last MILP, and
+/// those figures agree with the design: status optimal, incumbent at the
+/// design's cost, best bound at most that cost and at least the LP bound's
+/// neighbourhood, closed gap.
+#[test]
+fn optimality_claim_quotes_the_milps_own_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let doc = report("specs/av-stack.yaml", "2", dir.path());
+    let d = &doc["design"];
+    let cost = d["cost"].as_f64().unwrap();
+    let m = &d["milp"];
+    assert_eq!(m["status"], "optimal");
+    assert!(
+        (m["objective"].as_f64().unwrap() - cost).abs() < 1e-6,
+        "{m}"
+    );
+    let bound = m["best_bound"].as_f64().unwrap();
+    assert!(
+        bound <= cost + 1e-9 && bound >= d["lp_bound"].as_f64().unwrap() - 1e-6,
+        "{m}"
+    );
+    assert!(m["gap"].as_f64().unwrap() <= 1e-9, "{m}");
+    let claim = doc["claims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| {
+            c["claim"]
+                .as_str()
+                .unwrap()
+                .starts_with("No design reaching kappa 2")
+        })
+        .expect("an optimality claim");
+    let quoted = format!("best bound {}", persys_plan_fmt(bound));
+    assert!(
+        claim["checks"].as_array().unwrap().iter().any(|c| c
+            .as_str()
+            .unwrap()
+            .contains("status optimal")
+            && c.as_str().unwrap().contains(&quoted)),
+        "{claim}"
+    );
+}
+
+/// Costs print without trailing zeros (26, 12.5).
+fn persys_plan_fmt(v: f64) -> String {
+    let s = format!("{v:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}

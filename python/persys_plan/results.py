@@ -272,6 +272,30 @@ class Validation:
         )
 
 
+@dataclass(frozen=True)
+class MilpReport:
+    """What HiGHS reported about a plan's last MILP, in its own words (not
+    recomputed): ``best_bound`` is a lower bound on every design reaching
+    the target, within HiGHS's tolerances."""
+
+    #: ``optimal``, or the limit that stopped HiGHS (``time_limit``, ...).
+    status: str
+    #: Cost of HiGHS's incumbent (None without one).
+    objective: Optional[float]
+    #: HiGHS's best (dual) bound, rounded down to 6 decimals.
+    best_bound: Optional[float]
+    #: Relative gap ``|objective - best_bound| / |objective|`` (None when undefined).
+    gap: Optional[float]
+    #: Branch-and-bound nodes.
+    nodes: int
+
+    @classmethod
+    def from_json(cls, d: Optional[Dict[str, Any]]) -> Optional["MilpReport"]:
+        if d is None:
+            return None
+        return cls(d["status"], d.get("objective"), d.get("best_bound"), d.get("gap"), d["nodes"])
+
+
 @dataclass(frozen=True, repr=False)
 class Plan:
     """The cheapest test set reaching a target kappa."""
@@ -293,6 +317,8 @@ class Plan:
     solver: str
     solver_error: Optional[str]
     validation: Optional[Validation]
+    #: HiGHS's report on the last MILP (None when no MILP ran, e.g. target 0).
+    milp: Optional[MilpReport]
     #: The design's two-sided certificate file (``certificate=True``).
     certificate: Optional[Dict[str, Any]] = field(default=None, repr=False)
     #: The design as a spec (``export_design=True``); every function accepts it.
@@ -320,6 +346,7 @@ class Plan:
             solver=d.get("solver", "highs"),
             solver_error=d.get("solver_error"),
             validation=Validation.from_json(d.get("validation")),
+            milp=MilpReport.from_json(d.get("milp")),
             certificate=certificate,
             design_yaml=design_yaml,
             document=d,

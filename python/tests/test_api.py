@@ -85,6 +85,9 @@ def test_plan_statuses_and_design_export():
     assert p.status is pp.PlanStatus.OPTIMAL and p.optimal
     assert p.kappa >= 2 and p.lp_bound <= p.cost + 1e-9
     assert p.validation.passed and p.validation.design_kappa == p.kappa
+    assert p.milp.status == "optimal" and p.milp.gap == pytest.approx(0.0, abs=1e-9)
+    assert p.milp.best_bound <= p.cost + 1e-9 and p.milp.objective == pytest.approx(p.cost)
+    assert pp.plan(spec, target_kappa=0, validate=False).milp is None
     assert sum(t.cost for t in p.selected_tests) == pytest.approx(p.cost)
     assert pp.verify(p.certificate).kappa == p.kappa
     design = pp.Spec.from_yaml(p.design_yaml)

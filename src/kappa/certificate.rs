@@ -716,7 +716,7 @@ impl<'a> View<'a> {
                 .with_min_len(8192)
                 .map(|[u, w]| Ok((id(u, "an edge")?.0, id(w, "an edge")?.0)))
                 .collect();
-            resolved.into_iter().collect::<Result<_, _>>()?
+            first_ok(resolved)?
         };
         let names = self.graph.nodes.iter().map(|s| s.to_string()).collect();
         let g = DiagGraph::from_edges(names, edges).map_err(|e| bad(e.to_string()))?;
@@ -747,7 +747,7 @@ impl<'a> View<'a> {
                 .map(resolve)
                 .collect()
         };
-        let nodes = resolved.into_iter().collect::<Result<Vec<_>, _>>()?;
+        let nodes = first_ok(resolved)?;
         check_lower(
             &g,
             &LowerCertificate {
@@ -783,6 +783,19 @@ impl<'a> View<'a> {
         }
         Ok(g)
     }
+}
+
+/// The values, or the first error in order. Collecting `Result`s straight
+/// into a `Vec` cannot know the length and regrows the buffer (on a large
+/// window, a fifth of `verify`'s time); this allocates once.
+fn first_ok<T>(
+    items: Vec<Result<T, CertificateViolation>>,
+) -> Result<Vec<T>, CertificateViolation> {
+    let mut out = Vec::with_capacity(items.len());
+    for item in items {
+        out.push(item?);
+    }
+    Ok(out)
 }
 
 /// A node's local diagnosability with both halves of its certificate

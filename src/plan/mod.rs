@@ -34,6 +34,16 @@
 //! after a relative margin of 1e-7 for the interior-point solver's accuracy,
 //! so rounding never lifts it above the true LP value.
 //!
+//! **The MILP's own report** ([`MilpStats`]): for the last MILP solved
+//! (the round whose design was accepted, or the one the time limit
+//! stopped), HiGHS's status, objective, best bound and relative gap, and
+//! its branch-and-bound node count, read from the solver as it reports
+//! them. Its rows are the in-degree rows and the cuts found so far, all
+//! valid for every `K`-diagnosable design, so its best bound is a lower
+//! bound on every such design's cost too (within HiGHS's tolerances; it is
+//! not recomputed, unlike the LP bound). HiGHS is run with relative gap 0
+//! and absolute gap 1e-9, so `optimal` means the gap is at most 1e-9.
+//!
 //! **Outcomes are values**: `optimal`, `unreachable` (with the best kappa the
 //! candidates allow and its certificate), `time_limit` (with the best design
 //! found and its recomputed kappa). Errors are for bad settings and solver
@@ -78,6 +88,7 @@ use crate::kappa::{self, violated_sets, witness, Kappa};
 use crate::spec::{Spec, TestId};
 use crate::unroll::UnrolledGraph;
 pub use error::{PlanError, SolverError, SolverStage};
+pub use model::MilpStats;
 use model::{MilpOutcome, Rows};
 pub use settings::{PlanSettings, SolverChoice};
 
@@ -226,6 +237,7 @@ pub enum PlanResult {
 pub struct PlanOutcome {
     target: usize,
     result: PlanResult,
+    milp: Option<MilpStats>,
     rounds: usize,
     cuts: usize,
     timing: PlanTiming,
@@ -304,6 +316,12 @@ impl PlanOutcome {
     /// The selected tests (empty when unreachable).
     pub fn selected(&self) -> &[TestId] {
         self.design().map_or(&[], Design::selected)
+    }
+    /// What HiGHS reported about the last MILP of the run; `None` when no
+    /// MILP ran (target 0, unreachable, an injected failure) or the solver
+    /// does not report it (CBC), or the solver failed.
+    pub fn milp(&self) -> Option<&MilpStats> {
+        self.milp.as_ref()
     }
     /// Solve rounds of the row-generation loop.
     pub fn rounds(&self) -> usize {
@@ -581,6 +599,7 @@ impl<'a> Planner<'a> {
                     max_reachable,
                     too_few_nodes: n <= 2 * target,
                 },
+                milp: None,
                 rounds: 0,
                 cuts: 0,
                 timing,
@@ -589,10 +608,10 @@ impl<'a> Planner<'a> {
         }
         timing.kappa_s += tk.elapsed().as_secs_f64();
         let cuts_before = self.rows.cuts_for(target);
-        let (ended, rounds) = if target == 0 {
+        let (ended, rounds, milp) = if target == 0 {
             // Every design is 0-diagnosable, so the required tests alone
             // are optimal: no solver is needed (and none can fail).
-            (Ended::Proven(self.fixed.clone()), 0)
+            (Ended::Proven(self.fixed.clone()), 0, None)
         } else {
             self.row_generation(target, start, &mut timing, on_round)?
         };
@@ -625,6 +644,7 @@ impl<'a> Planner<'a> {
         Ok(PlanOutcome {
             target,
             result,
+            milp,
             rounds,
             cuts: self.rows.cuts_for(target) - cuts_before,
             timing,
@@ -640,15 +660,16 @@ impl<'a> Planner<'a> {
         start: Instant,
         timing: &mut PlanTiming,
         on_round: &dyn Fn(usize),
-    ) -> Result<(Ended, usize), PlanError> {
+    ) -> Result<(Ended, usize, Option<MilpStats>), PlanError> {
         let solver = self.settings.solver.as_str();
         let mut rounds = 0;
+        let mut last: Option<MilpStats> = None;
         loop {
             rounds += 1;
             on_round(rounds);
             let remaining = self.settings.time_limit_s - start.elapsed().as_secs_f64();
             if remaining <= 0.0 {
-                return Ok((Ended::NoPoint, rounds));
+                return Ok((Ended::NoPoint, rounds, last));
             }
             let tm = Instant::now();
             let out = match self.settings.fault {
@@ -665,15 +686,23 @@ impl<'a> Planner<'a> {
             };
             timing.milp_s += tm.elapsed().as_secs_f64();
             let (sel, proven) = match out {
-                MilpOutcome::Optimal(sel) => (sel, true),
-                MilpOutcome::TimeLimit(Some(sel)) => (sel, false),
-                MilpOutcome::TimeLimit(None) => return Ok((Ended::NoPoint, rounds)),
+                MilpOutcome::Optimal(sel, stats) => {
+                    last = stats;
+                    (sel, true)
+                }
+                MilpOutcome::TimeLimit(Some(sel), stats) => {
+                    last = stats;
+                    (sel, false)
+                }
+                MilpOutcome::TimeLimit(None, stats) => {
+                    return Ok((Ended::NoPoint, rounds, stats.or(last)))
+                }
                 MilpOutcome::Infeasible => {
                     return Err(SolverError::InfeasibleModel { solver }.into())
                 }
                 // Keep going with a fallback design (it reaches the target)
                 // so the user still gets an answer, marked as a failure.
-                MilpOutcome::Failed(e) => return Ok((Ended::Failed(e), rounds)),
+                MilpOutcome::Failed(e) => return Ok((Ended::Failed(e), rounds, None)),
             };
             let tk = Instant::now();
             let design = self.unrolled.design_graph(&sel);
@@ -699,7 +728,7 @@ impl<'a> Planner<'a> {
                 } else {
                     Ended::Unproven(sel)
                 };
-                return Ok((ended, rounds));
+                return Ok((ended, rounds, last));
             }
             let mut added = 0;
             for s in &sets {

@@ -7,8 +7,7 @@
 use std::collections::HashMap;
 
 use good_lp::{
-    variable, Expression, ProblemVariables, ResolutionError, Solution, SolutionStatus, SolverModel,
-    Variable,
+    variable, Expression, ProblemVariables, ResolutionError, SolutionStatus, SolverModel, Variable,
 };
 
 use super::settings::SolverChoice;
@@ -99,12 +98,57 @@ impl Rows {
     }
 }
 
+/// What the MILP solver reported about the last MILP it solved (see the
+/// [planner's documentation](super)); HiGHS only (CBC through good_lp does not report
+/// them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MilpStats {
+    pub(crate) status: &'static str,
+    pub(crate) proven: bool,
+    pub(crate) objective: f64,
+    pub(crate) best_bound: f64,
+    pub(crate) gap: f64,
+    pub(crate) nodes: u64,
+}
+
+impl MilpStats {
+    /// HiGHS's model status: `optimal`, or the limit that stopped it
+    /// (`time_limit`, `iteration_limit`, `solution_limit`, `memory_limit`,
+    /// `interrupt`).
+    pub fn status(&self) -> &'static str {
+        self.status
+    }
+    /// Whether HiGHS ended with status optimal (else a limit stopped it).
+    pub fn proven(&self) -> bool {
+        self.proven
+    }
+    /// The objective of HiGHS's incumbent (the cost of the MILP's point,
+    /// before the planner drops free tests or prefers a cheaper fallback).
+    pub fn objective(&self) -> f64 {
+        self.objective
+    }
+    /// HiGHS's best (dual) bound: no design reaching the target costs less,
+    /// within the solver's tolerances.
+    pub fn best_bound(&self) -> f64 {
+        self.best_bound
+    }
+    /// HiGHS's relative gap, `|objective - best_bound| / |objective|`
+    /// (infinite with no incumbent).
+    pub fn gap(&self) -> f64 {
+        self.gap
+    }
+    /// Branch-and-bound nodes HiGHS explored in that solve.
+    pub fn nodes(&self) -> u64 {
+        self.nodes
+    }
+}
+
 /// What the MILP solver returned.
 pub(crate) enum MilpOutcome {
     /// Proven optimal for the current rows.
-    Optimal(Vec<bool>),
+    Optimal(Vec<bool>, Option<MilpStats>),
     /// Stopped by the time limit, with the best feasible point if any.
-    TimeLimit(Option<Vec<bool>>),
+    TimeLimit(Option<Vec<bool>>, Option<MilpStats>),
     /// The rows admit no design (cannot happen once the full design is
     /// known to reach the target; reported as a solver fault).
     Infeasible,
@@ -115,6 +159,9 @@ pub(crate) enum MilpOutcome {
 struct Built {
     vars: ProblemVariables,
     x: Vec<Option<Variable>>,
+    /// The solver column of each test's variable: variables become columns
+    /// in the order they are added, and the tests' come first.
+    xcol: Vec<Option<usize>>,
     constraints: Vec<good_lp::Constraint>,
     objective: Expression,
 }
@@ -128,6 +175,16 @@ fn build(rows: &Rows, target: usize, integer: bool, with_cuts: bool) -> Built {
                 let lo = if rows.fixed[k] { 1.0 } else { 0.0 };
                 let def = variable().min(lo).max(1.0);
                 vars.add(if integer { def.integer() } else { def })
+            })
+        })
+        .collect();
+    let mut next_col = 0;
+    let xcol = x
+        .iter()
+        .map(|v| {
+            v.map(|_| {
+                next_col += 1;
+                next_col - 1
             })
         })
         .collect();
@@ -179,12 +236,14 @@ fn build(rows: &Rows, target: usize, integer: bool, with_cuts: bool) -> Built {
     Built {
         vars,
         x,
+        xcol,
         constraints,
         objective,
     }
 }
 
-fn selection<S: Solution>(x: &[Option<Variable>], s: &S) -> Vec<bool> {
+#[cfg(feature = "cbc")]
+fn selection<S: good_lp::Solution>(x: &[Option<Variable>], s: &S) -> Vec<bool> {
     x.iter()
         .map(|v| v.is_some_and(|v| s.value(v) > 0.5))
         .collect()
@@ -199,39 +258,106 @@ pub(crate) fn solve_milp(
     verbose: bool,
 ) -> MilpOutcome {
     let b = build(rows, target, true, true);
-    let problem = b.vars.minimise(b.objective);
-    let result = match solver {
-        SolverChoice::Highs => {
-            let mut m = good_lp::solvers::highs::highs(problem)
-                .set_threads(1)
-                .set_time_limit(time_limit_s.max(0.001))
-                .set_option("mip_rel_gap", 0.0)
-                .set_option("mip_abs_gap", 1e-9);
-            if verbose {
-                // HiGHS logs to stdout; keep stdout for results.
-                m = m
-                    .set_option("output_flag", true)
-                    .set_option("log_to_console", false)
-                    .set_option("log_file", "/dev/stderr");
-            }
-            for c in b.constraints {
-                m.add_constraint(c);
-            }
-            m.solve().map(|s| (s.status(), selection(&b.x, &s)))
-        }
-        SolverChoice::Cbc => solve_cbc(problem, b.constraints, &b.x, time_limit_s, verbose),
-    };
-    match result {
-        Ok((SolutionStatus::Optimal | SolutionStatus::GapLimit, sel)) => MilpOutcome::Optimal(sel),
-        Ok((SolutionStatus::TimeLimit, sel)) => MilpOutcome::TimeLimit(Some(sel)),
-        Err(ResolutionError::Infeasible) => MilpOutcome::Infeasible,
-        Err(ResolutionError::Other("NoSolutionFound")) => MilpOutcome::TimeLimit(None),
-        Err(e) => MilpOutcome::Failed(super::error::SolverError::Failed {
+    let failed = |message: String| {
+        MilpOutcome::Failed(super::error::SolverError::Failed {
             solver: solver.as_str(),
             stage: super::error::SolverStage::Milp,
-            message: e.to_string(),
-        }),
+            message,
+        })
+    };
+    match solver {
+        SolverChoice::Highs => match solve_highs(b, time_limit_s, verbose) {
+            Ok(out) => out,
+            Err(message) => failed(message),
+        },
+        SolverChoice::Cbc => {
+            let problem = b.vars.minimise(b.objective);
+            match solve_cbc(problem, b.constraints, &b.x, time_limit_s, verbose) {
+                Ok((SolutionStatus::Optimal | SolutionStatus::GapLimit, sel)) => {
+                    MilpOutcome::Optimal(sel, None)
+                }
+                Ok((SolutionStatus::TimeLimit, sel)) => MilpOutcome::TimeLimit(Some(sel), None),
+                Err(ResolutionError::Infeasible) => MilpOutcome::Infeasible,
+                Err(ResolutionError::Other("NoSolutionFound")) => {
+                    MilpOutcome::TimeLimit(None, None)
+                }
+                Err(e) => failed(e.to_string()),
+            }
+        }
     }
+}
+
+/// HiGHS on the model good_lp builds, solved here rather than through
+/// good_lp's `solve` so that the MILP's best bound, gap and node count are
+/// read back before the model is dropped.
+fn solve_highs(b: Built, time_limit_s: f64, verbose: bool) -> Result<MilpOutcome, String> {
+    use highs::{HighsModelStatus, HighsSolutionStatus};
+    let mut p = good_lp::solvers::highs::highs(b.vars.minimise(b.objective));
+    for c in b.constraints {
+        p.add_constraint(c);
+    }
+    let mut m = p.try_into_inner().map_err(|e| e.to_string())?;
+    fn opt<V: highs::HighsOptionValue>(
+        m: &mut highs::Model,
+        name: &str,
+        v: V,
+    ) -> Result<(), String> {
+        m.try_set_option(name, v)
+            .map_err(|e| format!("HiGHS rejected option `{name}`: {e:?}"))
+    }
+    opt(&mut m, "output_flag", verbose)?;
+    if verbose {
+        // HiGHS logs to stdout; keep stdout for results.
+        opt(&mut m, "log_to_console", false)?;
+        opt(&mut m, "log_file", "/dev/stderr")?;
+    }
+    opt(&mut m, "threads", 1i32)?;
+    opt(&mut m, "time_limit", time_limit_s.max(0.001))?;
+    opt(&mut m, "mip_rel_gap", 0.0)?;
+    opt(&mut m, "mip_abs_gap", 1e-9)?;
+    let solved = m
+        .try_solve()
+        .map_err(|e| format!("HiGHS error while solving model: {e:?}"))?;
+    let stats = |status: &'static str| MilpStats {
+        status,
+        proven: status == "optimal",
+        objective: solved.objective_value(),
+        best_bound: solved
+            .double_info_value(c"mip_dual_bound")
+            .unwrap_or(f64::NAN),
+        gap: solved.mip_gap(),
+        nodes: solved
+            .int_info_value(c"mip_node_count")
+            .map_or(0, |n| n.max(0) as u64),
+    };
+    let status = match solved.status() {
+        HighsModelStatus::Optimal => "optimal",
+        HighsModelStatus::ReachedTimeLimit => "time_limit",
+        HighsModelStatus::ReachedSolutionLimit => "solution_limit",
+        HighsModelStatus::ReachedInterrupt => "interrupt",
+        HighsModelStatus::ReachedIterationLimit => "iteration_limit",
+        HighsModelStatus::ReachedMemoryLimit => "memory_limit",
+        HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {
+            return Ok(MilpOutcome::Infeasible)
+        }
+        other => return Err(format!("HiGHS ended with status {other:?}")),
+    };
+    let has_point = solved.primal_solution_status() == HighsSolutionStatus::Feasible;
+    let sel = has_point.then(|| {
+        let cols = solved.get_solution();
+        let cols = cols.columns();
+        b.xcol
+            .iter()
+            .map(|c| c.is_some_and(|c| cols.get(c).is_some_and(|&v| v > 0.5)))
+            .collect::<Vec<bool>>()
+    });
+    let proven = status == "optimal";
+    let st = Some(stats(status));
+    Ok(match (proven, sel) {
+        (true, Some(sel)) => MilpOutcome::Optimal(sel, st),
+        (true, None) => return Err("HiGHS reports optimal but returned no solution".into()),
+        (false, sel) => MilpOutcome::TimeLimit(sel, st),
+    })
 }
 
 #[cfg(feature = "cbc")]

@@ -64,6 +64,9 @@ pub struct DesignJson {
     pub cost: Option<f64>,
     /// LP lower bound.
     pub lp_bound: Option<f64>,
+    /// What HiGHS reported about the last MILP: status, objective, best
+    /// bound, gap, nodes (`null` when no MILP ran).
+    pub milp: Option<super::json::MilpJson>,
     /// kappa of the design.
     pub kappa: Option<usize>,
     /// The selected tests (with their `required` flags).
@@ -239,7 +242,7 @@ pub const ASSUMPTIONS: &[&str] = &[
 pub const LIMITATIONS: &[&str] = &[
     "kappa is a worst-case guarantee for at most kappa faulty executions in the window; beyond it a monitor that keeps T = kappa may be ambiguous or, with adversarial faults, wrong, while one whose bound T covers the true fault count is never wrong, only ambiguous (the validation's beyond-kappa rows measure both views on synthetic syndromes; they do not bound them).",
     "The model is only as good as the spec: a missing dependency between modules, a test that is not complete, or a rate that differs at run time invalidates the numbers. Mitigation: review the spec's test list against the architecture; the report embeds the spec text and its SHA-256.",
-    "Optimality is proven with respect to the MILP solver's answer: row generation stops only when the chosen design is checked K-diagnosable by the kappa engine, and the MILP optimum is a lower bound because every row is necessary; a solver bug could still make the claimed optimum too high (never an infeasible design). Mitigation: the exhaustive cross-check for small candidate sets, and the LP bound.",
+    "Optimality is proven with respect to the MILP solver's answer: row generation stops only when the chosen design is checked K-diagnosable by the kappa engine, and the MILP optimum is a lower bound because every row is necessary; a solver bug could still make the claimed optimum too high (never an infeasible design). Mitigation: the exhaustive cross-check for small candidate sets, and the LP bound (recomputed from the dual values by weak duality, so it holds whatever the solver's accuracy); HiGHS's own status, best bound and gap are quoted as it reports them, not recomputed.",
     "kappa rests on the flow engine, but is certified on both sides: the certificate files can be checked without persys-plan (tools/check_certificate.py), so kappa does not depend on trusting the engine.",
     "Timings in the reproducibility block depend on the machine; every other number is reproducible from the spec, the command line and the seed.",
 ];
@@ -335,6 +338,7 @@ pub fn evidence_json(
         target_kappa: o.target(),
         cost: o.cost().map(round6),
         lp_bound: o.lp_bound(),
+        milp: o.milp().map(super::json::milp_json),
         kappa: o.kappa(),
         selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
         rounds: o.rounds(),
@@ -513,6 +517,7 @@ fn claims(
                 o.cuts(),
                 if o.cuts() == 1 { "" } else { "s" }
             )];
+            checks.push(milp_check(o));
             checks.push(match de.exhaustive_cost {
                 Some(c) if (c - d.cost()).abs() <= 1e-6 => format!(
                     "exhaustive cross-check over every subset of the free candidate tests: minimum {} (agrees)",
@@ -576,4 +581,22 @@ fn claims(
         }),
     }
     out
+}
+
+/// The MILP's own report as a check line: what HiGHS said about the last
+/// solve, in its words (not recomputed).
+fn milp_check(o: &crate::plan::PlanOutcome) -> String {
+    let Some(m) = o.milp().map(super::json::milp_json) else {
+        return "no MILP report: no MILP ran to the end (target 0, a solver failure) or the solver does not report one".into();
+    };
+    let num = |v: Option<f64>| v.map_or("none".into(), super::format::fmt_num);
+    format!(
+        "HiGHS on the last round: status {}, objective {}, best bound {}, relative gap {}, {} branch-and-bound node{} (as HiGHS reports them, with relative gap tolerance 0 and absolute 1e-9)",
+        m.status,
+        num(m.objective),
+        num(m.best_bound),
+        num(m.gap),
+        m.nodes,
+        if m.nodes == 1 { "" } else { "s" }
+    )
 }

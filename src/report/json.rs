@@ -932,6 +932,50 @@ pub struct BudgetJson {
     pub unknown_from: Option<usize>,
 }
 
+/// What HiGHS reported about the last MILP of a plan (see
+/// [`MilpStats`](crate::plan::MilpStats)).
+#[derive(Serialize, Debug, JsonSchema, Clone, PartialEq)]
+pub struct MilpJson {
+    /// HiGHS's model status: `optimal`, or the limit that stopped it
+    /// (`time_limit`, ...).
+    pub status: &'static str,
+    /// The objective of HiGHS's incumbent, rounded to 6 decimals (`null`
+    /// without one).
+    pub objective: Option<f64>,
+    /// HiGHS's best (dual) bound, rounded down to 6 decimals: no design
+    /// reaching the target costs less, within the solver's tolerances
+    /// (not recomputed; `lp_bound` is).
+    pub best_bound: Option<f64>,
+    /// HiGHS's relative gap `|objective - best_bound| / |objective|`
+    /// (`null` when undefined, e.g. no incumbent).
+    pub gap: Option<f64>,
+    /// Branch-and-bound nodes of that solve.
+    pub nodes: u64,
+}
+
+/// The JSON form of the MILP's report.
+pub fn milp_json(m: &crate::plan::MilpStats) -> MilpJson {
+    let finite = |v: f64| v.is_finite().then_some(v);
+    let has_point = m.gap().is_finite();
+    MilpJson {
+        status: m.status(),
+        objective: finite(m.objective()).filter(|_| has_point).map(round6),
+        best_bound: finite(m.best_bound()).map(floor6),
+        gap: finite(m.gap()).map(round9),
+        nodes: m.nodes(),
+    }
+}
+
+/// Rounds down to 6 decimals, so printing a lower bound never lifts it.
+fn floor6(v: f64) -> f64 {
+    let f = (v * 1e6).floor() / 1e6;
+    if f == 0.0 {
+        0.0
+    } else {
+        f
+    }
+}
+
 /// The main job's document.
 #[derive(Serialize, Debug, JsonSchema)]
 pub struct PlanJson {
@@ -974,6 +1018,9 @@ pub struct PlanJson {
     pub solver: SolverChoice,
     /// Solver failures, joined (the exit code is then 3).
     pub solver_error: Option<String>,
+    /// What HiGHS reported about the last MILP of the run (`null` when no
+    /// MILP ran: target 0, unreachable, solver failure; or with CBC).
+    pub milp: Option<MilpJson>,
     /// The budget question, with `--budget`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub budget: Option<BudgetJson>,
@@ -1036,6 +1083,7 @@ pub fn plan_json(
         candidate_edges: g.edge_count(),
         solver,
         solver_error: join_errors(o),
+        milp: o.milp().map(milp_json),
         budget: None,
         validation: validation.map(validation_json),
         design_critical: None,
@@ -1116,6 +1164,9 @@ pub struct ParetoRow {
     pub rounds: usize,
     /// Cuts added for this target.
     pub cuts: usize,
+    /// What HiGHS reported about this target's last MILP (cuts carry over
+    /// between targets, so it may differ from `--target-kappa`'s).
+    pub milp: Option<MilpJson>,
 }
 
 /// Times of a Pareto sweep.
@@ -1177,6 +1228,7 @@ pub fn pareto_json(
                 selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
                 rounds: o.rounds(),
                 cuts: o.cuts(),
+                milp: o.milp().map(milp_json),
             })
             .collect(),
         solver,
