@@ -1,0 +1,237 @@
+//! The certificate file: names, never indices, so that a checker needs no
+//! other input.
+
+use super::check::CertificateViolation;
+use super::check::{LocalCertificate, LowerCertificate, CERTIFICATE_FORMAT};
+use super::view::{Verified, View, ViewGraph, ViewLocal, ViewNode, ViewPair};
+use crate::graph::{DiagGraph, NodeId};
+use crate::kappa::witness::Witness;
+
+/// The certificate file: a self-contained JSON document (names, never
+/// indices) that an independent checker can verify with no other input.
+#[derive(
+    Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+pub struct CertificateFile {
+    /// Always `persys-plan-certificate/1`.
+    pub format: String,
+    /// `persys-plan/certificate/1` (the schema id, as every document has).
+    #[serde(default)]
+    pub schema: String,
+    /// The graph certified.
+    pub graph: CertificateGraph,
+    /// The certified diagnosability.
+    pub kappa: usize,
+    /// `kappa <= K`: two fault sets no fault-free tester tells apart.
+    pub upper: CertificatePair,
+    /// `kappa >= K`: one assignment per node.
+    pub lower: Vec<CertificateNode>,
+    /// Local diagnosability (`kappa --local --certificate`): for every
+    /// node, in node order, its `kappa_v` with both halves.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub local: Option<Vec<CertificateLocal>>,
+    /// Where the graph came from (not needed to check the certificate).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<CertificateSource>,
+}
+
+/// One node's local certificate in a file: `kappa_v = kappa`, proved not
+/// higher by `witness` (a set containing the node with
+/// `ceil(|S|/2) + |∂S| - 1 = kappa`) and not lower by the assignment of
+/// `2 kappa + 2` units, in the same compact form as `lower`.
+#[derive(
+    Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+pub struct CertificateLocal {
+    /// The node `v`.
+    pub node: String,
+    /// `kappa_v`.
+    pub kappa: usize,
+    /// The set `S` containing `v` that limits it.
+    pub witness: Vec<String>,
+    /// Targets of `v`'s `2 kappa + 2` units.
+    pub units: Vec<String>,
+    /// `[u, w]`: `u` sends its unit to its tester `w`.
+    pub moves: Vec<[String; 2]>,
+}
+
+/// The graph of a certificate file.
+#[derive(
+    Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+pub struct CertificateGraph {
+    /// Node names.
+    pub nodes: Vec<String>,
+    /// `[tester, tested]` pairs.
+    pub edges: Vec<[String; 2]>,
+}
+
+/// The upper half: the pair `F1`, `F2`.
+#[derive(
+    Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+pub struct CertificatePair {
+    /// `F1`.
+    pub f1: Vec<String>,
+    /// `F2`.
+    pub f2: Vec<String>,
+}
+
+/// One node's assignment.
+#[derive(
+    Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+pub struct CertificateNode {
+    /// The node `v`.
+    pub node: String,
+    /// Targets of `v`'s `2K + 2` units.
+    pub units: Vec<String>,
+    /// `[u, w]`: `u` sends its unit to its tester `w`.
+    pub moves: Vec<[String; 2]>,
+}
+
+/// Provenance of a certificate (informative).
+#[derive(
+    Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+pub struct CertificateSource {
+    /// The input's name as given.
+    pub origin: String,
+    /// SHA-256 of the input file.
+    pub sha256: String,
+    /// For a plan: the design's selected tests.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design_tests: Option<Vec<String>>,
+    /// The tool that wrote the file.
+    pub tool: String,
+}
+
+impl CertificateFile {
+    /// The file for `g` from a witness pair and a lower certificate.
+    pub fn new(g: &DiagGraph, upper: &Witness, lower: &LowerCertificate) -> Self {
+        let nm = |v: NodeId| g.name(v).to_string();
+        let set = |s: &[NodeId]| s.iter().map(|&v| nm(v)).collect();
+        CertificateFile {
+            format: CERTIFICATE_FORMAT.to_string(),
+            schema: "persys-plan/certificate/1".to_string(),
+            graph: CertificateGraph {
+                nodes: g.names().to_vec(),
+                edges: g
+                    .edges()
+                    .iter()
+                    .map(|&(u, w)| [nm(NodeId(u)), nm(NodeId(w))])
+                    .collect(),
+            },
+            kappa: lower.k,
+            upper: CertificatePair {
+                f1: set(upper.f1()),
+                f2: set(upper.f2()),
+            },
+            lower: lower
+                .nodes
+                .iter()
+                .map(|a| CertificateNode {
+                    node: nm(a.node),
+                    units: set(&a.units),
+                    moves: a.moves.iter().map(|&(u, w)| [nm(u), nm(w)]).collect(),
+                })
+                .collect(),
+            local: None,
+            source: None,
+        }
+    }
+
+    /// The same file with the local certificates of `g` (one per node, in
+    /// node order) added.
+    pub fn with_local(mut self, g: &DiagGraph, local: &[LocalCertificate]) -> Self {
+        let nm = |v: NodeId| g.name(v).to_string();
+        self.local = Some(
+            local
+                .iter()
+                .map(|c| CertificateLocal {
+                    node: nm(c.assignment.node),
+                    kappa: c.kappa,
+                    witness: c.witness.iter().map(|&v| nm(v)).collect(),
+                    units: c.assignment.units.iter().map(|&v| nm(v)).collect(),
+                    moves: c
+                        .assignment
+                        .moves
+                        .iter()
+                        .map(|&(u, w)| [nm(u), nm(w)])
+                        .collect(),
+                })
+                .collect(),
+        );
+        self
+    }
+
+    /// Checks the file on its own: a well-formed graph, then both halves.
+    /// Returns the certificate's graph.
+    pub fn verify(&self) -> Result<DiagGraph, CertificateViolation> {
+        view_of(self).verify()
+    }
+
+    /// Reads and checks a certificate from JSON bytes. Names are borrowed
+    /// from the input where possible (a large window's file holds millions
+    /// of them). The outer error is a file that is not a certificate at
+    /// all; the inner one, a certificate that does not hold.
+    pub fn verify_json(
+        bytes: &[u8],
+    ) -> Result<Result<Verified, CertificateViolation>, serde_json::Error> {
+        // One UTF-8 check for the whole file instead of one per name; names
+        // with JSON escapes cannot be borrowed, so those files are read
+        // owned.
+        let verified = |view: &View<'_>| {
+            view.verify().map(|graph| Verified {
+                graph,
+                kappa: view.kappa,
+                local_nodes: view.local.as_ref().map(Vec::len),
+            })
+        };
+        if let Ok(text) = std::str::from_utf8(bytes) {
+            if let Ok(view) = serde_json::from_str::<View<'_>>(text) {
+                return Ok(verified(&view));
+            }
+        }
+        let owned: CertificateFile = serde_json::from_slice(bytes)?;
+        Ok(verified(&view_of(&owned)))
+    }
+}
+
+/// The owned file as a view, for the one checker of both.
+fn view_of<'a>(f: &'a CertificateFile) -> View<'a> {
+    let strs = |v: &'a [String]| v.iter().map(String::as_str).collect();
+    let pairs = |v: &'a [[String; 2]]| v.iter().map(|[a, b]| [a.as_str(), b.as_str()]).collect();
+    View {
+        format: &f.format,
+        graph: ViewGraph {
+            nodes: strs(&f.graph.nodes),
+            edges: pairs(&f.graph.edges),
+        },
+        kappa: f.kappa,
+        upper: ViewPair {
+            f1: strs(&f.upper.f1),
+            f2: strs(&f.upper.f2),
+        },
+        lower: f
+            .lower
+            .iter()
+            .map(|a| ViewNode {
+                node: &a.node,
+                units: strs(&a.units),
+                moves: pairs(&a.moves),
+            })
+            .collect(),
+        local: f.local.as_ref().map(|l| {
+            l.iter()
+                .map(|c| ViewLocal {
+                    node: &c.node,
+                    kappa: c.kappa,
+                    witness: strs(&c.witness),
+                    units: strs(&c.units),
+                    moves: pairs(&c.moves),
+                })
+                .collect()
+        }),
+    }
+}
