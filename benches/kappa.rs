@@ -72,7 +72,8 @@ fn certificate(c: &mut Criterion) {
         let k = kappa(g).unwrap();
         let lower = lower_certificate(g, k.kappa()).unwrap();
         let file = CertificateFile::new(g, k.witness(), &lower);
-        let bytes = serde_json::to_vec(&file).unwrap().len();
+        let json = serde_json::to_vec(&file).unwrap();
+        let bytes = json.len();
         eprintln!(
             "{name}: {} nodes, {} edges, kappa {}, certificate {} bytes ({:.0} bytes per node, {} moves)",
             g.node_count(),
@@ -96,6 +97,15 @@ fn certificate(c: &mut Criterion) {
         });
         group.bench_function(BenchmarkId::new("verify_file", name), |b| {
             b.iter(|| black_box(&file).verify().unwrap())
+        });
+        // What `persys-plan verify` does after reading the file: parse and
+        // check, overlapped on two threads.
+        group.bench_function(BenchmarkId::new("verify_json", name), |b| {
+            b.iter(|| {
+                CertificateFile::verify_json(black_box(&json))
+                    .unwrap()
+                    .unwrap()
+            })
         });
     }
     group.finish();

@@ -365,3 +365,192 @@ fn local_certificate_files_pass_both_checkers() {
         assert!(String::from_utf8_lossy(&out.stdout).contains("local kappa of all 72 nodes"));
     }
 }
+
+/// The three ways a certificate file can come out: not a certificate at
+/// all, a certificate that does not hold, one that holds.
+#[derive(Debug, PartialEq)]
+enum Outcome {
+    NotACertificate,
+    Invalid,
+    Valid(usize, usize),
+}
+
+/// What `verify_json` (which checks while it parses, on two threads) says.
+fn streamed(bytes: &[u8]) -> Outcome {
+    match CertificateFile::verify_json(bytes) {
+        Err(_) => Outcome::NotACertificate,
+        Ok(Err(_)) => Outcome::Invalid,
+        Ok(Ok(v)) => Outcome::Valid(v.kappa, v.graph.edge_count()),
+    }
+}
+
+/// The slow reference: the whole file read into owned values first, then
+/// [`CertificateFile::verify`].
+fn read_then_checked(bytes: &[u8]) -> Outcome {
+    match serde_json::from_slice::<CertificateFile>(bytes) {
+        Err(_) => Outcome::NotACertificate,
+        Ok(f) => match f.verify() {
+            Err(_) => Outcome::Invalid,
+            Ok(g) => Outcome::Valid(f.kappa, g.edge_count()),
+        },
+    }
+}
+
+/// One random change to a certificate document: the kinds of damage a
+/// file can take (a list element dropped, repeated or renamed, entries
+/// swapped, a field removed, kappa or the format changed) and harmless
+/// changes (keys reordered, an unknown field added, `local: null`).
+fn mutate(doc: &mut serde_json::Value, pick: u64, names: &[String]) {
+    use serde_json::{json, Value};
+    let r = |k: u64, m: usize| ((pick >> k) as usize) % m.max(1);
+    let lists: [&[&str]; 8] = [
+        &["graph", "nodes"],
+        &["graph", "edges"],
+        &["upper", "f1"],
+        &["upper", "f2"],
+        &["lower"],
+        &["local"],
+        &["lower", "#", "units"],
+        &["lower", "#", "moves"],
+    ];
+    fn list_at<'v>(doc: &'v mut Value, path: &[&str], i: usize) -> Option<&'v mut Vec<Value>> {
+        let mut cur = doc;
+        for step in path {
+            cur = if *step == "#" {
+                let a = cur.as_array_mut()?;
+                let n = a.len().max(1);
+                a.get_mut(i % n)?
+            } else {
+                cur.get_mut(*step)?
+            };
+        }
+        cur.as_array_mut()
+    }
+    match pick % 12 {
+        0..=3 => {
+            let path = lists[r(8, lists.len())];
+            if let Some(a) = list_at(doc, path, r(16, 1000)) {
+                if a.is_empty() {
+                    return;
+                }
+                let i = r(24, a.len());
+                match pick % 4 {
+                    0 => {
+                        a.remove(i);
+                    }
+                    1 => {
+                        let x = a[i].clone();
+                        a.insert(i, x);
+                    }
+                    2 => {
+                        let j = r(32, a.len());
+                        a.swap(i, j);
+                    }
+                    _ => {
+                        // Rename: another node's name, or one that is none.
+                        let name = if r(40, 3) == 0 {
+                            "no-such-node".to_string()
+                        } else {
+                            names[r(44, names.len())].clone()
+                        };
+                        match &mut a[i] {
+                            Value::String(s) => *s = name,
+                            Value::Array(p) if !p.is_empty() => {
+                                let j = r(48, p.len());
+                                p[j] = json!(name);
+                            }
+                            Value::Object(o) => {
+                                o.insert("node".into(), json!(name));
+                            }
+                            _ => {}
+                        }
+                    }
+                }
+            }
+        }
+        4 => {
+            let k = doc["kappa"].as_u64().unwrap_or(0);
+            doc["kappa"] = json!(if r(8, 2) == 0 {
+                k + 1
+            } else {
+                k.saturating_sub(1)
+            });
+        }
+        5 => doc["format"] = json!("persys-plan-certificate/2"),
+        6 => {
+            let key = ["format", "graph", "kappa", "upper", "lower"][r(8, 5)];
+            doc.as_object_mut().unwrap().remove(key);
+        }
+        7 => {
+            doc["graph"]
+                .as_object_mut()
+                .unwrap()
+                .remove(["nodes", "edges"][r(8, 2)]);
+        }
+        8 => doc["note"] = json!({"lower": [1, 2], "graph": "x"}),
+        9 => doc["local"] = Value::Null,
+        // A unit of one node moved onto a node outside its neighbourhood.
+        10 => {
+            if let Some(units) = doc["lower"][r(8, names.len())]["units"].as_array_mut() {
+                if let Some(u) = units.first_mut() {
+                    *u = json!(names[r(16, names.len())]);
+                }
+            }
+        }
+        // Unchanged content, keys in a non-canonical (sorted) order.
+        _ => {}
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// Checking while parsing gives exactly the verdict of reading the
+    /// whole file first and checking it afterwards, on valid certificates,
+    /// damaged ones and reordered ones.
+    #[test]
+    fn checking_while_parsing_agrees_with_reading_first(g in digraph(9), pick in any::<u64>(), local in any::<bool>()) {
+        use persys_plan::kappa::certificate::local_certificates;
+        let k = kappa(&g).unwrap();
+        let lower = lower_certificate(&g, k.kappa()).unwrap();
+        let mut file = CertificateFile::new(&g, k.witness(), &lower);
+        if local {
+            file = file.with_local(&g, &local_certificates(&g));
+        }
+        let canonical = serde_json::to_vec(&file).unwrap();
+        prop_assert_eq!(streamed(&canonical), Outcome::Valid(k.kappa(), g.edge_count()));
+        let mut doc = serde_json::to_value(&file).unwrap();
+        mutate(&mut doc, pick, g.names());
+        // serde_json's map keeps keys sorted: `lower` before `upper`, the
+        // graph's fields after `format`.
+        let bytes = serde_json::to_vec(&doc).unwrap();
+        prop_assert_eq!(streamed(&bytes), read_then_checked(&bytes), "mutation {} of\n{}", pick % 12, String::from_utf8_lossy(&bytes));
+    }
+}
+
+/// A large window's certificate, read in many batches, verifies; with one
+/// unit dropped deep in the file it does not.
+#[test]
+fn a_large_certificate_streams_in_batches() {
+    let yaml = std::fs::read_to_string("specs/av-stack.yaml")
+        .unwrap()
+        .replace("window: { steps: 2 }", "window: { steps: 300 }");
+    let spec = persys_plan::spec::Spec::from_yaml_str(&yaml, "av-stack.yaml").unwrap();
+    let limits = persys_plan::limits::Limits::default();
+    let g = persys_plan::unroll::unroll(&spec, &limits, "av-stack.yaml")
+        .unwrap()
+        .graph()
+        .clone();
+    let k = kappa(&g).unwrap();
+    let lower = lower_certificate(&g, k.kappa()).unwrap();
+    let file = CertificateFile::new(&g, k.witness(), &lower);
+    let bytes = serde_json::to_vec(&file).unwrap();
+    assert!(g.edge_count() > 40_000 && g.node_count() > 5_000);
+    assert_eq!(streamed(&bytes), Outcome::Valid(k.kappa(), g.edge_count()));
+    let mut doc = serde_json::to_value(&file).unwrap();
+    let last = g.node_count() - 3;
+    doc["lower"][last]["units"].as_array_mut().unwrap().pop();
+    let bad = serde_json::to_vec(&doc).unwrap();
+    assert_eq!(streamed(&bad), Outcome::Invalid);
+    assert_eq!(read_then_checked(&bad), Outcome::Invalid);
+}

@@ -141,8 +141,26 @@ impl DiagGraph {
                 }
             }
         }
-        let mut list: Vec<(u32, u32)> = edges.into_iter().collect();
-        for &(u, v) in &list {
+        Self::from_distinct_names(names, edges.into_iter().collect())
+    }
+
+    /// [`DiagGraph::from_edges`] for names already known to be distinct
+    /// (the certificate reader has indexed them): the edges are checked,
+    /// and sorted only when they are not sorted already, as they are in
+    /// every file the tool writes.
+    pub(crate) fn from_distinct_names(
+        names: Vec<String>,
+        mut list: Vec<(u32, u32)>,
+    ) -> Result<Self, GraphError> {
+        let n = names.len();
+        if n >= u32::MAX as usize {
+            return Err(GraphError::TooLarge {
+                n,
+                max: u32::MAX as usize - 1,
+            });
+        }
+        let mut sorted_unique = true;
+        for (i, &(u, v)) in list.iter().enumerate() {
             if u as usize >= n || v as usize >= n {
                 return Err(GraphError::NodeOutOfRange {
                     tester: u,
@@ -155,9 +173,12 @@ impl DiagGraph {
                     name: names[u as usize].clone(),
                 });
             }
+            sorted_unique &= i == 0 || list[i - 1] < (u, v);
         }
-        list.sort_unstable();
-        list.dedup();
+        if !sorted_unique {
+            list.sort_unstable();
+            list.dedup();
+        }
         Ok(Self::from_sorted_unique(Arc::new(names), list))
     }
 

@@ -258,7 +258,11 @@ pub(super) fn check_node(
             found: a.units.len(),
         });
     }
-    for &t in &a.units {
+    for (j, &t) in a.units.iter().enumerate() {
+        // Units come in pairs: a repeat was checked a step ago.
+        if j > 0 && a.units[j - 1] == t {
+            continue;
+        }
         if t.index() >= n || (t != v && !g.has_edge(t, v)) {
             return Err(CertificateViolation::UnitNotInNeighbourhood {
                 node: name(v),

@@ -173,8 +173,10 @@ impl CertificateFile {
 
     /// Reads and checks a certificate from JSON bytes. Names are borrowed
     /// from the input where possible (a large window's file holds millions
-    /// of them). The outer error is a file that is not a certificate at
-    /// all; the inner one, a certificate that does not hold.
+    /// of them), and the file is checked while it is parsed, on a second
+    /// thread (the same checks as [`CertificateFile::verify`]). The outer
+    /// error is a file that is not a certificate at all; the inner one, a
+    /// certificate that does not hold.
     pub fn verify_json(
         bytes: &[u8],
     ) -> Result<Result<Verified, CertificateViolation>, serde_json::Error> {
@@ -189,8 +191,8 @@ impl CertificateFile {
             })
         };
         if let Ok(text) = std::str::from_utf8(bytes) {
-            if let Ok(view) = serde_json::from_str::<View<'_>>(text) {
-                return Ok(verified(&view));
+            if let Ok(checked) = super::stream::verify_str(text) {
+                return Ok(checked);
             }
         }
         let owned: CertificateFile = serde_json::from_slice(bytes)?;

@@ -18,6 +18,7 @@
 
 mod check;
 mod file;
+mod stream;
 mod view;
 
 pub use check::{

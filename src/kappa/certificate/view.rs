@@ -70,29 +70,157 @@ pub(super) struct ViewNode<'a> {
     pub(super) moves: Vec<[&'a str; 2]>,
 }
 
+/// Node names to ids.
+pub(super) type NameIndex<'a> = rustc_hash::FxHashMap<&'a str, u32>;
+
+pub(super) fn malformed(what: String) -> CertificateViolation {
+    CertificateViolation::Malformed(what)
+}
+
+/// The `format` field's check.
+pub(super) fn check_format(format: &str) -> Result<(), CertificateViolation> {
+    if format == CERTIFICATE_FORMAT {
+        Ok(())
+    } else {
+        Err(malformed(format!(
+            "`format` is `{format}`, not `{CERTIFICATE_FORMAT}`"
+        )))
+    }
+}
+
+/// The index of the graph's node list; a name listed twice is a violation.
+pub(super) fn name_index<'a>(nodes: &[&'a str]) -> Result<NameIndex<'a>, CertificateViolation> {
+    let mut index = NameIndex::default();
+    index.reserve(nodes.len());
+    for (i, &name) in nodes.iter().enumerate() {
+        if index.insert(name, i as u32).is_some() {
+            return Err(malformed(format!("node `{name}` is listed twice")));
+        }
+    }
+    Ok(index)
+}
+
+/// One name's node; `what` says where the name was found.
+pub(super) fn id(
+    index: &NameIndex<'_>,
+    name: &str,
+    what: &str,
+) -> Result<NodeId, CertificateViolation> {
+    index.get(name).map(|&i| NodeId(i)).ok_or_else(|| {
+        malformed(format!(
+            "{what} names `{name}`, which is not a node of the graph"
+        ))
+    })
+}
+
+/// The last name looked up at one position of a list, and its node.
+pub(super) type Last<'n> = Option<(&'n str, NodeId)>;
+
+/// [`id`] remembering the last name: in the files the tool writes,
+/// consecutive edges share their tester and units come in pairs, so about
+/// half the lookups repeat the one before (a short compare instead of a
+/// hash probe, on a large window the main cost of checking).
+pub(super) fn id_after<'n>(
+    index: &NameIndex<'_>,
+    last: &mut Last<'n>,
+    name: &'n str,
+    what: &str,
+) -> Result<NodeId, CertificateViolation> {
+    if let Some((prev, v)) = *last {
+        if prev == name {
+            return Ok(v);
+        }
+    }
+    let v = id(index, name, what)?;
+    *last = Some((name, v));
+    Ok(v)
+}
+
+pub(super) fn ids(
+    index: &NameIndex<'_>,
+    names: &[&str],
+    what: &str,
+) -> Result<Vec<NodeId>, CertificateViolation> {
+    names.iter().map(|s| id(index, s, what)).collect()
+}
+
+/// One node's assignment with its names resolved.
+pub(super) fn resolve_node(
+    index: &NameIndex<'_>,
+    a: &ViewNode<'_>,
+) -> Result<NodeAssignment, CertificateViolation> {
+    let mut moves = Vec::with_capacity(a.moves.len());
+    for [u, w] in &a.moves {
+        moves.push((id(index, u, "a move")?, id(index, w, "a move")?));
+    }
+    let node = id(index, a.node, "the lower certificate")?;
+    let mut units = Vec::with_capacity(a.units.len());
+    let mut last = None;
+    for u in &a.units {
+        units.push(id_after(index, &mut last, u, "a unit")?);
+    }
+    Ok(NodeAssignment { node, units, moves })
+}
+
+/// The graph from its resolved edges.
+pub(super) fn graph_of(
+    nodes: &[&str],
+    edges: Vec<(u32, u32)>,
+) -> Result<DiagGraph, CertificateViolation> {
+    let names = nodes.iter().map(|s| s.to_string()).collect();
+    // The names were indexed, so they are distinct.
+    DiagGraph::from_distinct_names(names, edges).map_err(|e| malformed(e.to_string()))
+}
+
+/// The upper pair, resolved and checked.
+pub(super) fn check_pair(
+    g: &DiagGraph,
+    index: &NameIndex<'_>,
+    kappa: usize,
+    pair: &ViewPair<'_>,
+) -> Result<(), CertificateViolation> {
+    let f1 = ids(index, &pair.f1, "the upper pair")?;
+    let f2 = ids(index, &pair.f2, "the upper pair")?;
+    check_upper(g, kappa, &f1, &f2)
+}
+
+/// The local section, resolved and checked; its least `kappa_v` must be
+/// kappa.
+pub(super) fn check_local_section(
+    g: &DiagGraph,
+    index: &NameIndex<'_>,
+    kappa: usize,
+    local: &[ViewLocal<'_>],
+) -> Result<(), CertificateViolation> {
+    let mut certs = Vec::with_capacity(local.len());
+    for c in local {
+        let mut moves = Vec::with_capacity(c.moves.len());
+        for [u, w] in &c.moves {
+            moves.push((id(index, u, "a move")?, id(index, w, "a move")?));
+        }
+        certs.push(LocalCertificate {
+            kappa: c.kappa,
+            witness: ids(index, &c.witness, "a local witness")?,
+            assignment: NodeAssignment {
+                node: id(index, c.node, "the local certificate")?,
+                units: ids(index, &c.units, "a unit")?,
+                moves,
+            },
+        });
+    }
+    check_local(g, &certs)?;
+    let least = certs.iter().map(|c| c.kappa).min();
+    if let Some(least) = least.filter(|&l| l != kappa) {
+        return Err(CertificateViolation::LocalMinimum { least, kappa });
+    }
+    Ok(())
+}
+
 impl<'a> View<'a> {
+    /// Checks the whole view, in the file's canonical order.
     pub(super) fn verify(&self) -> Result<DiagGraph, CertificateViolation> {
-        let bad = |what: String| CertificateViolation::Malformed(what);
-        if self.format != CERTIFICATE_FORMAT {
-            return Err(bad(format!(
-                "`format` is `{}`, not `{CERTIFICATE_FORMAT}`",
-                self.format
-            )));
-        }
-        let mut index: rustc_hash::FxHashMap<&str, u32> = rustc_hash::FxHashMap::default();
-        index.reserve(self.graph.nodes.len());
-        for (i, &name) in self.graph.nodes.iter().enumerate() {
-            if index.insert(name, i as u32).is_some() {
-                return Err(bad(format!("node `{name}` is listed twice")));
-            }
-        }
-        let id = |name: &str, what: &str| {
-            index.get(name).map(|&i| NodeId(i)).ok_or_else(|| {
-                bad(format!(
-                    "{what} names `{name}`, which is not a node of the graph"
-                ))
-            })
-        };
+        check_format(self.format)?;
+        let index = name_index(&self.graph.nodes)?;
         // Two name lookups per edge, over a million edges on a large
         // window: in parallel, the first bad name in file order reported.
         let edges: Vec<(u32, u32)> = {
@@ -102,37 +230,20 @@ impl<'a> View<'a> {
                 .edges
                 .par_iter()
                 .with_min_len(8192)
-                .map(|[u, w]| Ok((id(u, "an edge")?.0, id(w, "an edge")?.0)))
+                .map(|[u, w]| Ok((id(&index, u, "an edge")?.0, id(&index, w, "an edge")?.0)))
                 .collect();
             first_ok(resolved)?
         };
-        let names = self.graph.nodes.iter().map(|s| s.to_string()).collect();
-        let g = DiagGraph::from_edges(names, edges).map_err(|e| bad(e.to_string()))?;
-        let ids = |names: &[&str], what: &str| -> Result<Vec<NodeId>, CertificateViolation> {
-            names.iter().map(|s| id(s, what)).collect()
-        };
-        let f1 = ids(&self.upper.f1, "the upper pair")?;
-        let f2 = ids(&self.upper.f2, "the upper pair")?;
-        check_upper(&g, self.kappa, &f1, &f2)?;
+        let g = graph_of(&self.graph.nodes, edges)?;
+        check_pair(&g, &index, self.kappa, &self.upper)?;
         // Names resolved in parallel; the first error in file order is the
         // one reported.
-        let resolve = |a: &ViewNode<'_>| -> Result<NodeAssignment, CertificateViolation> {
-            let mut moves = Vec::with_capacity(a.moves.len());
-            for [u, w] in &a.moves {
-                moves.push((id(u, "a move")?, id(w, "a move")?));
-            }
-            Ok(NodeAssignment {
-                node: id(a.node, "the lower certificate")?,
-                units: ids(&a.units, "a unit")?,
-                moves,
-            })
-        };
         let resolved: Vec<Result<NodeAssignment, CertificateViolation>> = {
             use rayon::prelude::*;
             self.lower
                 .par_iter()
                 .with_min_len(1024)
-                .map(resolve)
+                .map(|a| resolve_node(&index, a))
                 .collect()
         };
         let nodes = first_ok(resolved)?;
@@ -144,30 +255,7 @@ impl<'a> View<'a> {
             },
         )?;
         if let Some(local) = &self.local {
-            let mut certs = Vec::with_capacity(local.len());
-            for c in local {
-                let mut moves = Vec::with_capacity(c.moves.len());
-                for [u, w] in &c.moves {
-                    moves.push((id(u, "a move")?, id(w, "a move")?));
-                }
-                certs.push(LocalCertificate {
-                    kappa: c.kappa,
-                    witness: ids(&c.witness, "a local witness")?,
-                    assignment: NodeAssignment {
-                        node: id(c.node, "the local certificate")?,
-                        units: ids(&c.units, "a unit")?,
-                        moves,
-                    },
-                });
-            }
-            check_local(&g, &certs)?;
-            let least = certs.iter().map(|c| c.kappa).min();
-            if let Some(least) = least.filter(|&l| l != self.kappa) {
-                return Err(CertificateViolation::LocalMinimum {
-                    least,
-                    kappa: self.kappa,
-                });
-            }
+            check_local_section(&g, &index, self.kappa, local)?;
         }
         Ok(g)
     }
