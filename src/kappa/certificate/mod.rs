@@ -1,7 +1,7 @@
 //! Two-sided certificates of kappa (docs/theory.md §7).
 //!
 //! *Upper half* (`kappa <= K`): two different fault sets of at most `K + 1`
-//! nodes that no fault-free tester tells apart (the [`Witness`] pair).
+//! nodes that no fault-free tester tells apart (the [`Witness`](crate::kappa::witness::Witness) pair).
 //!
 //! *Lower half* (`kappa >= K`): for every node `v` an *assignment*: every
 //! node `u != v` sends one unit to a node of its closed in-neighbourhood
