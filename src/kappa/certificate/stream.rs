@@ -46,15 +46,21 @@ enum Part<'a> {
 }
 
 /// Reads and checks a certificate from its text. The outer error is text
-/// that is not a certificate this reader can borrow from (the caller then
-/// reads it owned, which gives the definitive parse error); the inner one
-/// a certificate that does not hold.
+/// that is not a certificate this reader can borrow from, or no second
+/// thread to be had (the caller then reads it owned, on this thread, which
+/// gives the definitive parse error); the inner one a certificate that does
+/// not hold.
 pub(super) fn verify_str(
     text: &str,
 ) -> Result<Result<Verified, CertificateViolation>, serde_json::Error> {
     std::thread::scope(|scope| {
         let (tx, rx) = sync_channel::<Part<'_>>(IN_FLIGHT);
-        let worker = scope.spawn(move || Checker::default().run(rx));
+        let worker = std::thread::Builder::new()
+            .name("certificate-check".into())
+            .spawn_scoped(scope, move || Checker::default().run(rx))
+            .map_err(|e| {
+                <serde_json::Error as de::Error>::custom(format!("no checking thread: {e}"))
+            })?;
         let parsed = {
             let mut de = serde_json::Deserializer::from_str(text);
             let r = de.deserialize_map(Top { tx: &tx }).and_then(|()| de.end());
