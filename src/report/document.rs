@@ -344,17 +344,11 @@ fn design_section(j: &EvidenceJson) -> Section {
         if d.cuts == 1 { "" } else { "s" }
     ))];
     if let Some(m) = &d.milp {
-        let num = |v: Option<f64>| v.map_or("none".into(), fmt_num);
         b.push(Block::P(format!(
-            "HiGHS on the last round: status {}, objective {}, best bound {}, relative gap {}, {} branch-and-bound node{} \
+            "HiGHS on the last round: {} \
              (as HiGHS reports them; run with relative gap tolerance 0 and absolute 1e-9). The best bound is a lower bound on \
              every design reaching the target, within HiGHS's tolerances: the last round's rows are valid for all of them.",
-            m.status,
-            num(m.objective),
-            num(m.best_bound),
-            num(m.gap),
-            m.nodes,
-            if m.nodes == 1 { "" } else { "s" }
+            m.words()
         )));
     }
     let mut t = vec![vec![

@@ -589,14 +589,8 @@ fn milp_check(o: &crate::plan::PlanOutcome) -> String {
     let Some(m) = o.milp().map(super::json::milp_json) else {
         return "no MILP report: no MILP ran to the end (target 0, a solver failure) or the solver does not report one".into();
     };
-    let num = |v: Option<f64>| v.map_or("none".into(), super::format::fmt_num);
     format!(
-        "HiGHS on the last round: status {}, objective {}, best bound {}, relative gap {}, {} branch-and-bound node{} (as HiGHS reports them, with relative gap tolerance 0 and absolute 1e-9)",
-        m.status,
-        num(m.objective),
-        num(m.best_bound),
-        num(m.gap),
-        m.nodes,
-        if m.nodes == 1 { "" } else { "s" }
+        "HiGHS on the last round: {} (as HiGHS reports them, with relative gap tolerance 0 and absolute 1e-9)",
+        m.words()
     )
 }

@@ -953,6 +953,22 @@ pub struct MilpJson {
     pub nodes: u64,
 }
 
+impl MilpJson {
+    /// The figures in words, as every front end prints them.
+    pub fn words(&self) -> String {
+        let num = |v: Option<f64>| v.map_or("none".into(), fmt_num);
+        format!(
+            "status {}, objective {}, best bound {}, relative gap {}, {} branch-and-bound node{}",
+            self.status,
+            num(self.objective),
+            num(self.best_bound),
+            num(self.gap),
+            self.nodes,
+            if self.nodes == 1 { "" } else { "s" }
+        )
+    }
+}
+
 /// The JSON form of the MILP's report.
 pub fn milp_json(m: &crate::plan::MilpStats) -> MilpJson {
     let finite = |v: f64| v.is_finite().then_some(v);

@@ -440,17 +440,7 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
         t.kappa_s
     );
     if let Some(m) = o.milp().map(super::json::milp_json) {
-        let num = |v: Option<f64>| v.map_or("none".into(), fmt_num);
-        let _ = writeln!(
-            s,
-            "  last MILP (as HiGHS reports it): {}, objective {}, best bound {}, gap {}, {} node{}",
-            m.status,
-            num(m.objective),
-            num(m.best_bound),
-            num(m.gap),
-            m.nodes,
-            if m.nodes == 1 { "" } else { "s" }
-        );
+        let _ = writeln!(s, "  last MILP (as HiGHS reports it): {}", m.words());
     }
     s
 }
