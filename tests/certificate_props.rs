@@ -371,7 +371,8 @@ fn local_certificate_files_pass_both_checkers() {
 #[derive(Debug, PartialEq)]
 enum Outcome {
     NotACertificate,
-    Invalid,
+    /// The violation, in words.
+    Invalid(String),
     Valid(usize, usize),
 }
 
@@ -379,7 +380,7 @@ enum Outcome {
 fn streamed(bytes: &[u8]) -> Outcome {
     match CertificateFile::verify_json(bytes) {
         Err(_) => Outcome::NotACertificate,
-        Ok(Err(_)) => Outcome::Invalid,
+        Ok(Err(e)) => Outcome::Invalid(e.to_string()),
         Ok(Ok(v)) => Outcome::Valid(v.kappa, v.graph.edge_count()),
     }
 }
@@ -390,7 +391,7 @@ fn read_then_checked(bytes: &[u8]) -> Outcome {
     match serde_json::from_slice::<CertificateFile>(bytes) {
         Err(_) => Outcome::NotACertificate,
         Ok(f) => match f.verify() {
-            Err(_) => Outcome::Invalid,
+            Err(e) => Outcome::Invalid(e.to_string()),
             Ok(g) => Outcome::Valid(f.kappa, g.edge_count()),
         },
     }
@@ -482,16 +483,20 @@ fn mutate(doc: &mut serde_json::Value, pick: u64, names: &[String]) {
             doc.as_object_mut().unwrap().remove(key);
         }
         7 => {
-            doc["graph"]
-                .as_object_mut()
-                .unwrap()
-                .remove(["nodes", "edges"][r(8, 2)]);
+            if let Some(graph) = doc.get_mut("graph").and_then(Value::as_object_mut) {
+                graph.remove(["nodes", "edges"][r(8, 2)]);
+            }
         }
         8 => doc["note"] = json!({"lower": [1, 2], "graph": "x"}),
         9 => doc["local"] = Value::Null,
         // A unit of one node moved onto a node outside its neighbourhood.
         10 => {
-            if let Some(units) = doc["lower"][r(8, names.len())]["units"].as_array_mut() {
+            let units = doc
+                .get_mut("lower")
+                .and_then(|l| l.get_mut(r(8, names.len())))
+                .and_then(|a| a.get_mut("units"))
+                .and_then(Value::as_array_mut);
+            if let Some(units) = units {
                 if let Some(u) = units.first_mut() {
                     *u = json!(names[r(16, names.len())]);
                 }
@@ -506,10 +511,13 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
     /// Checking while parsing gives exactly the verdict of reading the
-    /// whole file first and checking it afterwards, on valid certificates,
-    /// damaged ones and reordered ones.
+    /// whole file first and checking it afterwards, down to the violation
+    /// reported, on valid certificates, damaged ones (one or two kinds of
+    /// damage, so the first in order must win whichever thread meets it)
+    /// and reordered ones. Small graphs are cut into one job per node, so
+    /// both threads check assignments here.
     #[test]
-    fn checking_while_parsing_agrees_with_reading_first(g in digraph(9), pick in any::<u64>(), local in any::<bool>()) {
+    fn checking_while_parsing_agrees_with_reading_first(g in digraph(9), pick in any::<u64>(), second in proptest::option::of(any::<u64>()), local in any::<bool>()) {
         use persys_plan::kappa::certificate::local_certificates;
         let k = kappa(&g).unwrap();
         let lower = lower_certificate(&g, k.kappa()).unwrap();
@@ -521,15 +529,24 @@ proptest! {
         prop_assert_eq!(streamed(&canonical), Outcome::Valid(k.kappa(), g.edge_count()));
         let mut doc = serde_json::to_value(&file).unwrap();
         mutate(&mut doc, pick, g.names());
+        if let Some(second) = second {
+            mutate(&mut doc, second, g.names());
+        }
         // serde_json's map keeps keys sorted: `lower` before `upper`, the
         // graph's fields after `format`.
         let bytes = serde_json::to_vec(&doc).unwrap();
         prop_assert_eq!(streamed(&bytes), read_then_checked(&bytes), "mutation {} of\n{}", pick % 12, String::from_utf8_lossy(&bytes));
+        // The same damage with the keys in the order the tool writes them.
+        if let Ok(damaged) = serde_json::from_value::<CertificateFile>(doc) {
+            let bytes = serde_json::to_vec(&damaged).unwrap();
+            prop_assert_eq!(streamed(&bytes), read_then_checked(&bytes), "canonical order:\n{}", String::from_utf8_lossy(&bytes));
+        }
     }
 }
 
-/// A large window's certificate, read in many batches, verifies; with one
-/// unit dropped deep in the file it does not.
+/// A large window's certificate, read in many jobs, verifies in the order
+/// the tool writes it and with its keys sorted; with units dropped from two
+/// nodes deep in the file it does not, and the first of them is reported.
 #[test]
 fn a_large_certificate_streams_in_batches() {
     let yaml = std::fs::read_to_string("specs/av-stack.yaml")
@@ -548,9 +565,21 @@ fn a_large_certificate_streams_in_batches() {
     assert!(g.edge_count() > 40_000 && g.node_count() > 5_000);
     assert_eq!(streamed(&bytes), Outcome::Valid(k.kappa(), g.edge_count()));
     let mut doc = serde_json::to_value(&file).unwrap();
+    // Keys sorted: `lower` comes before `upper`, so every job waits in the
+    // pool until the pair has been read.
+    let sorted = serde_json::to_vec(&doc).unwrap();
+    assert_eq!(streamed(&sorted), Outcome::Valid(k.kappa(), g.edge_count()));
     let last = g.node_count() - 3;
     doc["lower"][last]["units"].as_array_mut().unwrap().pop();
+    // And a second violation later in the file: the first must be reported.
+    doc["lower"][last + 1]["units"]
+        .as_array_mut()
+        .unwrap()
+        .pop();
     let bad = serde_json::to_vec(&doc).unwrap();
-    assert_eq!(streamed(&bad), Outcome::Invalid);
-    assert_eq!(read_then_checked(&bad), Outcome::Invalid);
+    assert!(matches!(streamed(&bad), Outcome::Invalid(_)));
+    assert_eq!(streamed(&bad), read_then_checked(&bad));
+    let bad_canonical =
+        serde_json::to_vec(&serde_json::from_value::<CertificateFile>(doc).unwrap()).unwrap();
+    assert_eq!(streamed(&bad_canonical), read_then_checked(&bad));
 }

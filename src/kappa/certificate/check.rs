@@ -204,12 +204,7 @@ pub enum CertificateViolation {
 /// no node moving twice, no load above 2. Linear in the certificate.
 pub fn check_lower(g: &DiagGraph, cert: &LowerCertificate) -> Result<(), CertificateViolation> {
     let n = g.node_count();
-    if cert.nodes.len() != n {
-        return Err(CertificateViolation::NodeMismatch {
-            expected: format!("{n} nodes"),
-            found: format!("{} nodes", cert.nodes.len()),
-        });
-    }
+    check_node_count(n, cert.nodes.len())?;
     let check = |i: usize| check_node(g, cert.k, i, &cert.nodes[i]);
     // Nodes are independent; the first violation in node order is the one
     // reported, whatever the thread count.
@@ -226,6 +221,19 @@ pub fn check_lower(g: &DiagGraph, cert: &LowerCertificate) -> Result<(), Certifi
     }
 }
 
+/// One assignment per node of a graph of `n`: checked before any
+/// assignment, as it explains any assignment out of place.
+pub(super) fn check_node_count(n: usize, found: usize) -> Result<(), CertificateViolation> {
+    if found == n {
+        Ok(())
+    } else {
+        Err(CertificateViolation::NodeMismatch {
+            expected: format!("{n} nodes"),
+            found: format!("{found} nodes"),
+        })
+    }
+}
+
 /// One node's assignment; works on the few nodes it touches (sorted small
 /// lists, no per-graph arrays), so nodes can be checked in parallel.
 pub(super) fn check_node(
@@ -233,6 +241,25 @@ pub(super) fn check_node(
     k: usize,
     i: usize,
     a: &NodeAssignment,
+) -> Result<(), CertificateViolation> {
+    check_node_in(g, k, i, a, &mut NodeScratch::default())
+}
+
+/// The lists [`check_node`] sorts, kept between nodes: on a large window
+/// the allocations would otherwise cost as much as the check.
+#[derive(Default)]
+pub(super) struct NodeScratch {
+    moved: Vec<NodeId>,
+    received: Vec<NodeId>,
+}
+
+/// [`check_node`] with its lists in `scratch`.
+pub(super) fn check_node_in(
+    g: &DiagGraph,
+    k: usize,
+    i: usize,
+    a: &NodeAssignment,
+    scratch: &mut NodeScratch,
 ) -> Result<(), CertificateViolation> {
     let n = g.node_count();
     let name = |v: NodeId| {
@@ -270,7 +297,8 @@ pub(super) fn check_node(
             });
         }
     }
-    let mut moved: Vec<NodeId> = Vec::with_capacity(a.moves.len());
+    let moved = &mut scratch.moved;
+    moved.clear();
     for &(u, w) in &a.moves {
         if u.index() >= n || w.index() >= n || !g.has_edge(w, u) {
             return Err(CertificateViolation::MoveNotToTester {
@@ -297,7 +325,9 @@ pub(super) fn check_node(
     // Loads on every node that receives something: its units and moves in,
     // plus its own unit unless it is v or moved it away. Nodes receiving
     // nothing keep at most their own unit.
-    let mut received: Vec<NodeId> = a.units.clone();
+    let received = &mut scratch.received;
+    received.clear();
+    received.extend_from_slice(&a.units);
     received.extend(a.moves.iter().map(|&(_, w)| w));
     received.sort_unstable();
     let mut j = 0;

@@ -1,8 +1,8 @@
 //! Certificates with borrowed names, and their checking from JSON.
 
 use super::check::{
-    check_local, check_lower, check_upper, CertificateViolation, LocalCertificate,
-    LowerCertificate, NodeAssignment, CERTIFICATE_FORMAT,
+    check_local, check_node, check_node_count, check_upper, CertificateViolation, LocalCertificate,
+    NodeAssignment, CERTIFICATE_FORMAT,
 };
 use crate::graph::{DiagGraph, NodeId};
 
@@ -149,17 +149,38 @@ pub(super) fn resolve_node(
     index: &NameIndex<'_>,
     a: &ViewNode<'_>,
 ) -> Result<NodeAssignment, CertificateViolation> {
-    let mut moves = Vec::with_capacity(a.moves.len());
-    for [u, w] in &a.moves {
-        moves.push((id(index, u, "a move")?, id(index, w, "a move")?));
+    let mut out = NodeAssignment {
+        node: NodeId(0),
+        units: Vec::with_capacity(a.units.len()),
+        moves: Vec::with_capacity(a.moves.len()),
+    };
+    resolve_into(index, a.node, &a.units, &a.moves, &mut out)?;
+    Ok(out)
+}
+
+/// [`resolve_node`] from the assignment's parts, into `out`'s lists (kept
+/// between nodes by the streamed reader). Moves are resolved first, then
+/// the node, then its units: the order of the messages on a file with
+/// several unknown names.
+pub(super) fn resolve_into(
+    index: &NameIndex<'_>,
+    node: &str,
+    units: &[&str],
+    moves: &[[&str; 2]],
+    out: &mut NodeAssignment,
+) -> Result<(), CertificateViolation> {
+    out.moves.clear();
+    for [u, w] in moves {
+        out.moves
+            .push((id(index, u, "a move")?, id(index, w, "a move")?));
     }
-    let node = id(index, a.node, "the lower certificate")?;
-    let mut units = Vec::with_capacity(a.units.len());
+    out.node = id(index, node, "the lower certificate")?;
+    out.units.clear();
     let mut last = None;
-    for u in &a.units {
-        units.push(id_after(index, &mut last, u, "a unit")?);
+    for u in units {
+        out.units.push(id_after(index, &mut last, u, "a unit")?);
     }
-    Ok(NodeAssignment { node, units, moves })
+    Ok(())
 }
 
 /// The graph from its resolved edges.
@@ -236,24 +257,23 @@ impl<'a> View<'a> {
         };
         let g = graph_of(&self.graph.nodes, edges)?;
         check_pair(&g, &index, self.kappa, &self.upper)?;
-        // Names resolved in parallel; the first error in file order is the
-        // one reported.
-        let resolved: Vec<Result<NodeAssignment, CertificateViolation>> = {
-            use rayon::prelude::*;
-            self.lower
-                .par_iter()
-                .with_min_len(1024)
-                .map(|a| resolve_node(&index, a))
-                .collect()
+        let n = g.node_count();
+        check_node_count(n, self.lower.len())?;
+        // Each node's names resolved, then its assignment checked; nodes in
+        // parallel, the first failing node in order the one reported.
+        let check = |i: usize| {
+            let a = resolve_node(&index, &self.lower[i])?;
+            check_node(&g, self.kappa, i, &a)
         };
-        let nodes = first_ok(resolved)?;
-        check_lower(
-            &g,
-            &LowerCertificate {
-                k: self.kappa,
-                nodes,
-            },
-        )?;
+        {
+            use rayon::prelude::*;
+            (0..n)
+                .into_par_iter()
+                .with_min_len(512)
+                .map(check)
+                .find_first(Result::is_err)
+                .unwrap_or(Ok(()))?;
+        }
         if let Some(local) = &self.local {
             check_local_section(&g, &index, self.kappa, local)?;
         }
