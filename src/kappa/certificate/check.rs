@@ -205,9 +205,16 @@ pub enum CertificateViolation {
 pub fn check_lower(g: &DiagGraph, cert: &LowerCertificate) -> Result<(), CertificateViolation> {
     let n = g.node_count();
     check_node_count(n, cert.nodes.len())?;
-    let check = |i: usize| check_node(g, cert.k, i, &cert.nodes[i]);
-    // Nodes are independent; the first violation in node order is the one
-    // reported, whatever the thread count.
+    first_failing_node(n, |i| check_node(g, cert.k, i, &cert.nodes[i]))
+}
+
+/// Runs `check` on nodes `0..n`. Nodes are independent, so large graphs
+/// are checked in parallel; the first violation in node order is the one
+/// reported, whatever the thread count.
+pub(super) fn first_failing_node(
+    n: usize,
+    check: impl Fn(usize) -> Result<(), CertificateViolation> + Sync + Send,
+) -> Result<(), CertificateViolation> {
     if n < 4096 {
         (0..n).try_for_each(check)
     } else {

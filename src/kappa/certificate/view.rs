@@ -1,8 +1,8 @@
 //! Certificates with borrowed names, and their checking from JSON.
 
 use super::check::{
-    check_local, check_node, check_node_count, check_upper, CertificateViolation, LocalCertificate,
-    NodeAssignment, CERTIFICATE_FORMAT,
+    check_local, check_node, check_node_count, check_upper, first_failing_node,
+    CertificateViolation, LocalCertificate, NodeAssignment, CERTIFICATE_FORMAT,
 };
 use crate::graph::{DiagGraph, NodeId};
 
@@ -259,21 +259,11 @@ impl<'a> View<'a> {
         check_pair(&g, &index, self.kappa, &self.upper)?;
         let n = g.node_count();
         check_node_count(n, self.lower.len())?;
-        // Each node's names resolved, then its assignment checked; nodes in
-        // parallel, the first failing node in order the one reported.
-        let check = |i: usize| {
+        // Each node's names resolved, then its assignment checked.
+        first_failing_node(n, |i| {
             let a = resolve_node(&index, &self.lower[i])?;
             check_node(&g, self.kappa, i, &a)
-        };
-        {
-            use rayon::prelude::*;
-            (0..n)
-                .into_par_iter()
-                .with_min_len(512)
-                .map(check)
-                .find_first(Result::is_err)
-                .unwrap_or(Ok(()))?;
-        }
+        })?;
         if let Some(local) = &self.local {
             check_local_section(&g, &index, self.kappa, local)?;
         }
