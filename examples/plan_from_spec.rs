@@ -43,10 +43,14 @@ fn main() {
                 println!("  {:<32} cost {}{req}", test.name(), test.cost());
             }
         }
-        PlanResult::Unreachable { max_reachable, .. } => println!(
+        PlanResult::Unreachable { max_kappa, .. } => println!(
             "{}: kappa {target} is unreachable; the candidates reach {}",
             spec.name(),
-            max_reachable.kappa()
+            max_kappa.kappa()
+        ),
+        PlanResult::Undecided { .. } => println!(
+            "{}: time limit before deciding whether kappa {target} is reachable robustly",
+            spec.name()
         ),
         PlanResult::TimeLimit { design, .. } => println!(
             "{}: best design found costs {} (time limit: optimality not proven)",

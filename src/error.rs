@@ -110,6 +110,16 @@ impl InputError {
         .with_hint("check the path and the file's permissions")
     }
 
+    /// A file or folder could not be written.
+    pub fn write(origin: &str, message: impl Into<String>) -> Self {
+        Self::new(
+            origin,
+            InputErrorKind::Io,
+            format!("cannot write: {}", message.into()),
+        )
+        .with_hint("check the path, that its folder exists, and the permissions")
+    }
+
     /// The file is larger than the readers accept.
     pub fn file_too_big(origin: &str, limit: u64) -> Self {
         Self::new(

@@ -19,7 +19,7 @@ pub const GEN_MAX_NODES: usize = 3000;
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum GenError {
     /// kappa `k` needs at least `2k + 1` nodes.
-    #[error("kappa {k} needs at least {} nodes, not {n}", 2 * k + 1)]
+    #[error("kappa {k} needs at least {} nodes, not {n}", 2 * (*k as u128) + 1)]
     TooFewNodes {
         /// Requested nodes.
         n: usize,
@@ -71,7 +71,7 @@ pub fn random_with_kappa_progress(
     seed: u64,
     progress: &dyn Fn(usize),
 ) -> Result<DiagGraph, GenError> {
-    if n < 2 * k + 1 {
+    if !crate::kappa::enough_nodes(n, k) {
         return Err(GenError::TooFewNodes { n, k });
     }
     if n > GEN_MAX_NODES {

@@ -243,7 +243,8 @@ fn unreachable_target_exits_1_with_a_witness() {
     assert_eq!(out.status.code(), Some(1));
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["status"], "unreachable");
-    assert_eq!(v["max_reachable"], 2);
+    assert_eq!(v["max_kappa"], 2);
+    assert_eq!(v["max_robust_kappa"], Value::Null);
     assert!(!v["witness"]["f1"].as_array().unwrap().is_empty());
     // K beyond floor((n-1)/2) of the window.
     bin()

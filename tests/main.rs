@@ -8,6 +8,7 @@ mod cli_help;
 mod determinism;
 mod families;
 mod granularity_props;
+mod hostile;
 mod identify_props;
 mod kappa_props;
 mod malformed;

@@ -101,11 +101,11 @@ proptest! {
         match reference {
             None => {
                 prop_assert_eq!(out.status(), PlanStatus::Unreachable, "{}", yaml);
-                let PlanResult::Unreachable { max_reachable, .. } = out.result() else {
+                let PlanResult::Unreachable { max_kappa, .. } = out.result() else {
                     return Err(TestCaseError::fail("unreachable without its evidence"));
                 };
-                prop_assert!(max_reachable.kappa() < target);
-                prop_assert!(max_reachable.witness().verify(&u.design_graph(&vec![true; t])));
+                prop_assert!(max_kappa.kappa() < target);
+                prop_assert!(max_kappa.witness().verify(&u.design_graph(&vec![true; t])));
             }
             Some((cost, _)) => {
                 prop_assert_eq!(out.status(), PlanStatus::Optimal, "{}", yaml);
@@ -196,10 +196,10 @@ fn target_beyond_half_is_unreachable_with_a_witness() {
         .plan(3)
         .unwrap();
     assert_eq!(out.status(), PlanStatus::Unreachable);
-    let PlanResult::Unreachable { max_reachable, .. } = out.result() else {
+    let PlanResult::Unreachable { max_kappa, .. } = out.result() else {
         panic!("unreachable without its evidence")
     };
-    assert_eq!(max_reachable.kappa(), 2);
+    assert_eq!(max_kappa.kappa(), 2);
 }
 
 #[test]
@@ -470,7 +470,39 @@ proptest! {
         let out = planner.plan(target).unwrap();
         prop_assert!(out.robust());
         match best {
-            None => prop_assert_eq!(out.status(), PlanStatus::Unreachable, "{}", yaml),
+            None => {
+                prop_assert_eq!(out.status(), PlanStatus::Unreachable, "{}", yaml);
+                // The evidence, recomputed: the plain maximum, and when the
+                // allowed tests together reach the target, the test whose
+                // loss breaks it, with a pair no other allowed test
+                // separates, and the largest robust kappa.
+                let PlanResult::Unreachable { max_kappa, lost, max_robust_kappa, .. } = out.result() else {
+                    return Err(TestCaseError::fail("unreachable without its evidence"));
+                };
+                let all = vec![true; t];
+                let kappa_of = |sel: &[bool]| persys_plan::kappa::kappa(&u.design_graph(sel)).unwrap().kappa();
+                prop_assert_eq!(max_kappa.kappa(), kappa_of(&all));
+                if diag(&all) {
+                    let l = lost.as_ref().expect("a robustly unreachable target names the lost test");
+                    let mut without = all.clone();
+                    without[l.test.index()] = false;
+                    prop_assert!(!diag(&without));
+                    prop_assert_eq!(l.kappa.kappa(), kappa_of(&without));
+                    prop_assert!(l.kappa.witness().verify(&u.design_graph(&without)));
+                    let least = (0..t)
+                        .map(|k| {
+                            let mut w = all.clone();
+                            w[k] = false;
+                            kappa_of(&w)
+                        })
+                        .min()
+                        .unwrap();
+                    prop_assert_eq!(*max_robust_kappa, Some(least));
+                    prop_assert_eq!(l.kappa.kappa(), least);
+                } else {
+                    prop_assert!(lost.is_none());
+                }
+            }
             Some(cost) => {
                 prop_assert_eq!(out.status(), PlanStatus::Optimal, "{}", yaml);
                 prop_assert!((out.cost().unwrap() - cost).abs() < 1e-6, "{} vs {}: {}", out.cost().unwrap(), cost, yaml);

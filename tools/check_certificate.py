@@ -19,6 +19,10 @@ model, using nothing but the definitions below (docs/theory.md sections 1,
   set S containing v gives 2 |N[S]| >= |S| + 2K + 1, which is exactly the
   condition for kappa >= K.
 
+* Form: `lower` (and `local`) list one entry per node, in the order of
+  `graph.nodes`; each set of the pair lists a node once; no object repeats
+  a key.
+
 * Local diagnosability (optional `local` section, section 11): for every
   node v, its claimed kappa_v with both halves. Not higher: a set S
   containing v with ceil(|S|/2) + |testers of S outside S| - 1 = kappa_v.
@@ -144,15 +148,12 @@ def check_lower(k, cert, nodes, edges, testers):
     if not isinstance(lower, list):
         raise Invalid("missing `lower`")
     known = set(nodes)
-    seen = set()
-    for entry in lower:
+    if len(lower) != len(nodes):
+        raise Invalid(f"lower has {len(lower)} entries for {len(nodes)} nodes")
+    for i, entry in enumerate(lower):
         v = check_node(k, entry, known, edges, testers)
-        if v in seen:
-            raise Invalid(f"lower: node {v} has two assignments")
-        seen.add(v)
-    missing = known - seen
-    if missing:
-        raise Invalid(f"lower: node {sorted(missing)[0]} has no assignment")
+        if v != nodes[i]:
+            raise Invalid(f"lower: entry {i} is for {v}, not {nodes[i]} (one entry per node, in node order)")
 
 
 def check_local(k, cert, nodes, edges, testers):
@@ -163,14 +164,16 @@ def check_local(k, cert, nodes, edges, testers):
     if not isinstance(local, list):
         raise Invalid("`local` must be a list")
     known = set(nodes)
+    if len(local) != len(nodes):
+        raise Invalid(f"local has {len(local)} entries for {len(nodes)} nodes")
     seen = set()
-    for entry in local:
+    for i, entry in enumerate(local):
         kv = entry.get("kappa") if isinstance(entry, dict) else None
         if not isinstance(kv, int) or isinstance(kv, bool) or kv < 0:
             raise Invalid("local: each entry needs a non-negative integer `kappa`")
         v = check_node(kv, entry, known, edges, testers)
-        if v in seen:
-            raise Invalid(f"local: node {v} has two entries")
+        if v != nodes[i]:
+            raise Invalid(f"local: entry {i} is for {v}, not {nodes[i]} (one entry per node, in node order)")
         seen.add(v)
         s = _names(entry.get("witness"), f"local[{v}].witness")
         if len(set(s)) != len(s) or not set(s) <= known or v not in s:
@@ -202,24 +205,61 @@ def check(cert):
     return k, len(nodes), len(edges), local
 
 
+class NotJSON(Exception):
+    """The bytes are not one JSON document without repeated keys."""
+
+
+def _no_repeated_keys(pairs):
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise NotJSON(f"key {key!r} appears twice in one object")
+        out[key] = value
+    return out
+
+
+def _no_constant(name):
+    raise NotJSON(f"{name} is not JSON")
+
+
+def load(data):
+    """The certificate in `data` (bytes): strict JSON (UTF-8, no NaN or
+    Infinity, no key twice in one object)."""
+    try:
+        text = data.decode("utf-8")
+        return json.loads(text, object_pairs_hook=_no_repeated_keys,
+                          parse_constant=_no_constant)
+    except (UnicodeDecodeError, ValueError) as e:
+        raise NotJSON(str(e)) from None
+
+
+def verdict(data):
+    """(exit code, one-line verdict) for the bytes of a certificate file."""
+    try:
+        cert = load(data)
+    except NotJSON as e:
+        return 2, f"error: not a JSON certificate: {e}"
+    try:
+        k, n, m, local = check(cert)
+    except Invalid as e:
+        return 1, f"INVALID: {e}"
+    extra = f"; local kappa of all {local} nodes" if local is not None else ""
+    return 0, f"VALID: kappa = {k} exactly ({n} nodes, {m} edges){extra}"
+
+
 def main(argv):
     if len(argv) != 2:
         print("usage: check_certificate.py CERT.json", file=sys.stderr)
         return 2
     try:
-        with open(argv[1], encoding="utf-8") as f:
-            cert = json.load(f)
-    except (OSError, ValueError) as e:
+        with open(argv[1], "rb") as f:
+            data = f.read()
+    except OSError as e:
         print(f"error: cannot read {argv[1]}: {e}", file=sys.stderr)
         return 2
-    try:
-        k, n, m, local = check(cert)
-    except Invalid as e:
-        print(f"INVALID: {e}")
-        return 1
-    extra = f"; local kappa of all {local} nodes" if local is not None else ""
-    print(f"VALID: kappa = {k} exactly ({n} nodes, {m} edges){extra}")
-    return 0
+    code, line = verdict(data)
+    print(line, file=sys.stderr if code == 2 else sys.stdout)
+    return code
 
 
 if __name__ == "__main__":

@@ -84,7 +84,36 @@ class Tampered(unittest.TestCase):
     def test_a_node_without_assignment(self):
         c = copy.deepcopy(self.cert)
         c["lower"].pop()
-        self.rejected(c, "has no assignment")
+        self.rejected(c, "6 entries for 7 nodes")
+
+    def test_assignments_out_of_node_order(self):
+        c = copy.deepcopy(self.cert)
+        c["lower"][0], c["lower"][1] = c["lower"][1], c["lower"][0]
+        self.rejected(c, "in node order")
+
+    def test_a_set_of_the_pair_listing_a_node_twice(self):
+        c = copy.deepcopy(self.cert)
+        c["upper"]["f1"] = c["upper"]["f1"] + c["upper"]["f1"][:1]
+        self.rejected(c, "twice")
+
+    def test_an_enormous_kappa_with_empty_assignments(self):
+        # The forgery that wrapped `2 * k + 2` in a checker with machine
+        # integers: kappa 2^63 - 1, no units, the pair "all" / "all but one".
+        c = copy.deepcopy(self.cert)
+        nodes = c["graph"]["nodes"]
+        c["kappa"] = 2**63 - 1
+        c["upper"] = {"f1": list(nodes), "f2": list(nodes[:-1])}
+        for e in c["lower"]:
+            e["units"], e["moves"] = [], []
+        self.rejected(c, "units, expected")
+
+    def test_repeated_keys_and_constants_are_not_json(self):
+        text = json.dumps(self.cert)
+        code, line = cc.verdict(('{"kappa": 0, ' + text[1:]).encode("utf-8"))
+        self.assertEqual(code, 2, line)
+        code, line = cc.verdict(text.replace('"kappa": %d' % self.k, '"kappa": NaN').encode())
+        self.assertEqual(code, 2, line)
+        self.assertEqual(cc.verdict(text.encode("utf-8"))[0], 0)
 
     def test_a_pair_that_a_fault_free_tester_separates(self):
         c = copy.deepcopy(self.cert)
@@ -160,7 +189,7 @@ class TamperedLocal(unittest.TestCase):
     def test_a_node_without_local_entry(self):
         c = copy.deepcopy(self.cert)
         c["local"].pop()
-        self.rejected(c, "has no entry")
+        self.rejected(c, "6 entries for 7 nodes")
 
     def test_least_local_kappa_must_be_kappa(self):
         c = copy.deepcopy(self.cert)

@@ -7,14 +7,16 @@ print; nothing here re-implements a step.
 
 from __future__ import annotations
 
+import functools
 import json
+import numbers
 import os
 import sys
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _native
-from .errors import InputError
+from .errors import InputError, InternalError
 from .results import (
     BudgetResult,
     Identification,
@@ -40,6 +42,73 @@ __all__ = [
 
 PathLike = Union[str, "os.PathLike[str]"]
 _FAULT_MODELS = ("execution", "module")
+_U64_MAX = 2**64 - 1
+
+
+def _count(value: Any, name: str) -> int:
+    """A non-negative integer argument, checked before it reaches Rust:
+    ``TypeError`` for anything that is not an integer (a float, a string,
+    a bool), :class:`InputError` naming the argument for a negative one or
+    one beyond 64 bits."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, not {type(value).__name__} {value!r}")
+    v = int(value)
+    if v < 0 or v > _U64_MAX:
+        what = "negative" if v < 0 else "beyond 2**64 - 1"
+        raise InputError(
+            f"{name}: {v} is {what}",
+            origin=name,
+            detail=f"{v} is {what}; {name} takes a non-negative integer",
+            hint=f"give {name} as a count: 0, 1, 2, ...",
+            kind="invalid",
+        )
+    return v
+
+
+def _opt_count(value: Any, name: str) -> Optional[int]:
+    return None if value is None else _count(value, name)
+
+
+def _number(value: Any, name: str) -> float:
+    """A real-number argument: ``TypeError`` for a string, a bool or
+    anything else that is not a real number (the range is checked by the
+    library, which names the argument)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a number, not {type(value).__name__} {value!r}")
+    return float(value)
+
+
+def _opt_number(value: Any, name: str) -> Optional[float]:
+    return None if value is None else _number(value, name)
+
+
+def _flag(value: Any, name: str) -> bool:
+    if not isinstance(value, bool):
+        raise TypeError(f"{name} must be True or False, not {type(value).__name__} {value!r}")
+    return value
+
+
+def _guarded(f: Any) -> Any:
+    """Calls ``f``, turning a panic of the native library (pyo3's
+    ``PanicException``, a ``BaseException`` that ``except Exception``
+    misses) into :class:`InternalError`."""
+
+    @functools.wraps(f)
+    def call(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return f(*args, **kwargs)
+        except (KeyboardInterrupt, SystemExit, GeneratorExit):
+            raise
+        except Exception:
+            raise
+        except BaseException as e:
+            if type(e).__name__ == "PanicException":
+                raise InternalError(
+                    f"BUG: persys-plan panicked: {e}; please report it with the input"
+                ) from e
+            raise
+
+    return call
 
 
 def _read(text_or_path: Union[PathLike, bytes], what: str) -> Tuple[bytes, str]:
@@ -64,6 +133,14 @@ def _read(text_or_path: Union[PathLike, bytes], what: str) -> Tuple[bytes, str]:
             return s.encode("utf-8"), "<string>"
     else:
         raise TypeError(f"expected YAML text, a path or bytes, not {type(text_or_path).__name__}")
+    if os.path.isdir(path):
+        raise InputError(
+            f"{path}: cannot read the {what}: it is a directory",
+            origin=str(path),
+            detail=f"cannot read the {what}: it is a directory",
+            hint=f"give the {what} file inside it, or the YAML text itself",
+            kind="io",
+        )
     try:
         with open(path, "rb") as f:
             return f.read(), str(path)
@@ -101,6 +178,8 @@ class Spec:
                  max_edges: Optional[int] = None) -> None:
         self._data = data
         self._origin = origin
+        max_nodes = _opt_count(max_nodes, "max_nodes")
+        max_edges = _opt_count(max_edges, "max_edges")
         self._max_nodes, self._max_edges = max_nodes, max_edges
         native = _native.load_spec(data, origin, max_nodes=max_nodes, max_edges=max_edges)
         self._graph = Graph(native, self, None, None)
@@ -166,6 +245,8 @@ class Spec:
         if steps is None and window_s is None and fault_model is None:
             return self._graph
         _check_fault_model(fault_model)
+        steps = _opt_count(steps, "steps")
+        window_s = _opt_number(window_s, "window_s")
         native = _native.load_spec(self._data, self._origin, steps, window_s, fault_model,
                                    self._max_nodes, self._max_edges)
         return Graph(native, self, (steps, window_s), fault_model)
@@ -327,6 +408,8 @@ def kappa(graph_or_spec: GraphOrSpec, *, fault_model: Optional[str] = None,
     ``fault_model`` is ``"execution"`` or ``"module"`` (default: the spec's).
     """
     g = _graph(graph_or_spec, fault_model)
+    show_syndrome, local = _flag(show_syndrome, "show_syndrome"), _flag(local, "local")
+    critical, certificate = _flag(critical, "critical"), _flag(certificate, "certificate")
     doc = json.loads(_native.kappa_json(g._input, show_syndrome, local, critical, method))
     cert = json.loads(_native.certificate_json(g._input, local)) if certificate else None
     return KappaResult.from_json(doc, cert)
@@ -341,11 +424,11 @@ def _plan_options(exclude: Sequence[str], require: Sequence[str], solver: str,
         "exclude": list(exclude),
         "require": list(require),
         "solver": solver,
-        "time_limit": time_limit,
-        "robust": robust,
-        "validate": validate,
-        "trials": trials,
-        "seed": seed,
+        "time_limit": _opt_number(time_limit, "time_limit"),
+        "robust": _flag(robust, "robust"),
+        "validate": _flag(validate, "validate"),
+        "trials": _count(trials, "trials"),
+        "seed": _count(seed, "seed"),
     }
 
 
@@ -367,8 +450,10 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
     """
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
-    doc, cert, yaml = _native.plan_json(g._input, int(target_kappa), opts, certificate,
-                                        export_design, critical)
+    target = _count(target_kappa, "target_kappa")
+    doc, cert, yaml = _native.plan_json(g._input, target, opts, _flag(certificate, "certificate"),
+                                        _flag(export_design, "export_design"),
+                                        _flag(critical, "critical"))
     return Plan.from_json(json.loads(doc), json.loads(cert) if cert else None, yaml)
 
 
@@ -390,7 +475,8 @@ def budget(spec: GraphOrSpec, cost: float, *, exclude: Sequence[str] = (),
     all, with its cheapest design."""
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
-    return BudgetResult.from_json(json.loads(_native.budget_json(g._input, float(cost), opts)))
+    cost = _number(cost, "cost")
+    return BudgetResult.from_json(json.loads(_native.budget_json(g._input, cost, opts)))
 
 
 Outcomes = Union[Mapping[Tuple[str, str], Optional[int]], Sequence[Optional[int]], bytes, Any]
@@ -408,7 +494,9 @@ class Identifier:
     def __init__(self, graph: GraphOrSpec, bound: Optional[int] = None, *,
                  algorithm: str = "search", max_search_nodes: Optional[int] = None) -> None:
         self._graph = _graph(graph)
-        self._native = _native.Identifier(self._graph._input, bound, algorithm, max_search_nodes)
+        self._native = _native.Identifier(self._graph._input, _opt_count(bound, "bound"),
+                                          algorithm,
+                                          _opt_count(max_search_nodes, "max_search_nodes"))
 
     @property
     def graph(self) -> Graph:
@@ -464,21 +552,24 @@ def simulate(graph_or_spec: GraphOrSpec, *, faults: Union[int, Tuple[int, int], 
     ``random``, ``pass``, ``fail`` or ``worst`` (an exact worst case).
     """
     g = _graph(graph_or_spec, fault_model)
-    if isinstance(faults, int):
-        faults = (faults, faults)
+    if faults is not None and not isinstance(faults, tuple):
+        faults = (_count(faults, "faults"),) * 2
+    if faults is not None and len(faults) != 2:
+        raise TypeError("faults is a count or a (lo, hi) pair of counts")
     opts: Dict[str, Any] = {
-        "faults": None if faults is None else (int(faults[0]), int(faults[1])),
-        "trials": trials,
-        "seed": seed,
+        "faults": None if faults is None else (_count(faults[0], "faults"),
+                                               _count(faults[1], "faults")),
+        "trials": _count(trials, "trials"),
+        "seed": _count(seed, "seed"),
         "adversary": adversary,
-        "bound": bound,
-        "missing": float(missing),
-        "all_fault_sets": all_fault_sets,
+        "bound": _opt_count(bound, "bound"),
+        "missing": _number(missing, "missing"),
+        "all_fault_sets": _flag(all_fault_sets, "all_fault_sets"),
     }
     if max_fault_sets is not None:
-        opts["max_fault_sets"] = max_fault_sets
+        opts["max_fault_sets"] = _count(max_fault_sets, "max_fault_sets")
     if max_search_nodes is not None:
-        opts["max_search_nodes"] = max_search_nodes
+        opts["max_search_nodes"] = _count(max_search_nodes, "max_search_nodes")
     doc = json.loads(_native.simulate_json(g._input, opts))
     attrs = {k: v for k, v in doc.items() if k != "rows"}
     attrs["document"] = doc
@@ -513,19 +604,25 @@ class SimulationRows(list):  # type: ignore[type-arg]
 def report(spec: GraphOrSpec, target_kappa: int, out_dir: PathLike, *,
            exclude: Sequence[str] = (), require: Sequence[str] = (),
            fault_model: Optional[str] = None, solver: str = "highs",
-           time_limit: Optional[float] = None, trials: int = 1000, seed: int = 1) -> Report:
+           time_limit: Optional[float] = None, trials: int = 1000, seed: int = 1,
+           force: bool = False) -> Report:
     """Writes the evidence report (HTML, Markdown, JSON, plots, DOT and both
-    certificate files) for ``target_kappa`` into ``out_dir``."""
+    certificate files) for ``target_kappa`` into ``out_dir``: a new or empty
+    folder, or one an earlier report was written into (its files are
+    replaced); any other non-empty folder raises ``InputError`` unless
+    ``force``."""
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, False, True, trials, seed)
+    opts["force"] = _flag(force, "force")
+    target = _count(target_kappa, "target_kappa")
     command_line = [
         "python:persys_plan.report",
         os.fspath(g._input.origin()),
-        f"--target-kappa={int(target_kappa)}",
+        f"--target-kappa={target}",
     ]
     # The report runs the independent certificate checker with this
     # interpreter, so its verdicts are in the report as on the command line.
-    doc, files = _native.write_report(g._input, int(target_kappa), os.fspath(out_dir), opts,
+    doc, files = _native.write_report(g._input, target, os.fspath(out_dir), opts,
                                       command_line, sys.executable or "python3")
     return Report(Path(out_dir), tuple(Path(f) for f in files), Plan.from_json(json.loads(doc)))
 
@@ -541,6 +638,10 @@ def verify(certificate: Union[PathLike, bytes, Mapping[str, Any]],
         data, origin = certificate, "<certificate>"
     else:
         path = os.fspath(certificate)
+        if os.path.isdir(path):
+            raise InputError(f"{path}: cannot read the certificate: it is a directory",
+                             origin=path, detail="cannot read the certificate: it is a directory",
+                             hint="give the certificate file inside it", kind="io")
         try:
             with open(path, "rb") as f:
                 data, origin = f.read(), path
@@ -552,3 +653,28 @@ def verify(certificate: Union[PathLike, bytes, Mapping[str, Any]],
     doc = json.loads(_native.verify_json(data, origin, target))
     return Verification(doc["valid"], doc.get("kappa"), doc.get("nodes"), doc.get("edges"),
                         doc.get("violation"), doc)
+
+
+def _guard_all() -> None:
+    """Every public function and method goes through :func:`_guarded`, so
+    no native panic reaches the caller as a ``BaseException``."""
+    module = sys.modules[__name__]
+    for name in __all__:
+        obj = getattr(module, name)
+        if isinstance(obj, type):
+            for attr, value in list(vars(obj).items()):
+                if attr.startswith("__") and attr not in ("__init__", "__repr__", "__len__"):
+                    continue
+                if isinstance(value, (staticmethod, classmethod)):
+                    setattr(obj, attr, type(value)(_guarded(value.__func__)))
+                elif isinstance(value, property):
+                    setattr(obj, attr, property(
+                        _guarded(value.fget) if value.fget else None, value.fset, value.fdel,
+                        value.__doc__))
+                elif callable(value):
+                    setattr(obj, attr, _guarded(value))
+        elif callable(obj):
+            setattr(module, name, _guarded(obj))
+
+
+_guard_all()

@@ -41,7 +41,7 @@ class PlanStatus(str, enum.Enum):
 
     #: The design is the cheapest reaching the target, proven optimal.
     OPTIMAL = "optimal"
-    #: No set of allowed tests reaches the target; ``max_reachable`` says
+    #: No set of allowed tests reaches the target; ``max_kappa`` says
     #: how far they go.
     UNREACHABLE = "unreachable"
     #: The time limit stopped the MILP: the design (if any) reaches the
@@ -311,8 +311,16 @@ class Plan:
     selected_tests: Tuple[SelectedTest, ...]
     robust: bool
     fault_model: str
-    #: The largest kappa the allowed tests reach (when unreachable).
-    max_reachable: Optional[int]
+    #: The largest kappa the allowed tests reach together (when unreachable,
+    #: or at the time limit without a design).
+    max_kappa: Optional[int]
+    #: Robust and unreachable although the allowed tests together reach the
+    #: target: the largest kappa they keep after losing any one of them.
+    max_robust_kappa: Optional[int]
+    #: Robust and unreachable although the allowed tests together reach the
+    #: target: ``{"name", "kappa"}`` of the test whose loss breaks it
+    #: (``witness`` is then the pair no other allowed test separates).
+    lost_test: Optional[Dict[str, Any]]
     witness: Optional[Witness]
     solver: str
     solver_error: Optional[str]
@@ -341,7 +349,9 @@ class Plan:
             selected_tests=_selected(d.get("selected_tests") or []),
             robust=d.get("robust", False),
             fault_model=d.get("fault_model", "execution"),
-            max_reachable=d.get("max_reachable"),
+            max_kappa=d.get("max_kappa"),
+            max_robust_kappa=d.get("max_robust_kappa"),
+            lost_test=d.get("lost_test"),
             witness=Witness.from_json(d.get("witness")),
             solver=d.get("solver", "highs"),
             solver_error=d.get("solver_error"),
@@ -376,7 +386,7 @@ class Plan:
     def __repr__(self) -> str:
         v = "not run" if self.validation is None else (
             "passed" if self.validation.passed else "FAILED")
-        extra = f", max_reachable={self.max_reachable}" if self.max_reachable is not None else ""
+        extra = f", max_kappa={self.max_kappa}" if self.max_kappa is not None else ""
         return (f"Plan(status={self.status.value}, target_kappa={self.target_kappa}, "
                 f"cost={self.cost}, lp_bound={self.lp_bound}, kappa={self.kappa}, "
                 f"tests={len(self.selected_tests)}, robust={self.robust}{extra}, "

@@ -27,7 +27,9 @@ use persys_plan::kappa::{kappa_with, Method};
 use persys_plan::limits::Limits;
 use persys_plan::plan::{PlanError, PlanSettings, SolverChoice};
 use persys_plan::report::evidence::Provenance;
-use persys_plan::report::write::{python_checker, write_evidence_report, ReportError};
+use persys_plan::report::write::{
+    check_report_dir, python_checker, write_evidence_report, ReportError,
+};
 use persys_plan::report::{dot, json};
 use persys_plan::simulate::Adversary;
 use persys_plan::spec::{FaultKind, Window};
@@ -394,6 +396,9 @@ struct PlanOptions {
     validate: bool,
     trials: usize,
     seed: u64,
+    /// With a report: write into a non-empty folder without an earlier
+    /// report.
+    force: bool,
 }
 
 impl PlanOptions {
@@ -408,6 +413,7 @@ impl PlanOptions {
             validate: get("validate")?.map_or(Ok(true), |v| v.extract())?,
             trials: get("trials")?.map_or(Ok(1000), |v| v.extract())?,
             seed: get("seed")?.map_or(Ok(1), |v| v.extract())?,
+            force: get("force")?.map_or(Ok(false), |v| v.extract())?,
         })
     }
 }
@@ -688,6 +694,22 @@ fn simulate_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> 
     )
 }
 
+/// A report error as an analysis error: a folder the report may not use, or
+/// cannot write, is the user's input.
+fn report_error(dir: &Path, e: ReportError) -> AnalysisError {
+    match e {
+        ReportError::Io { .. } => {
+            AnalysisError::Input(InputError::write(&dir.display().to_string(), e.to_string()))
+        }
+        ReportError::FolderInUse { .. } => AnalysisError::Input(
+            InputError::whole(&dir.display().to_string(), e.to_string()).with_hint(
+                "give a new or empty folder, or one a report was written into; force=True writes beside the files there",
+            ),
+        ),
+        other => AnalysisError::Internal(other.to_string()),
+    }
+}
+
 /// Writes the evidence report into `out_dir`; returns the `plan` document
 /// of the report's plan and the files written.
 #[pyfunction]
@@ -701,13 +723,15 @@ fn write_report(
     python: String,
 ) -> PyResult<(String, Vec<String>)> {
     let options = PlanOptions::from_dict(options)?;
+    let force = options.force;
     let loaded = &input.loaded;
+    let dir = Path::new(out_dir);
+    check_report_dir(dir, force).map_err(|e| analysis_error(py, report_error(dir, e)))?;
     let settings = EvidenceSettings {
         target,
         plan: plan_settings(py, loaded, &options)?,
         validation: policy(&options),
     };
-    let dir = Path::new(out_dir);
     let (ev, files) = py
         .detach(|| -> Result<_, AnalysisError> {
             let ev = build_evidence(loaded, &settings, &|_| {})?;
@@ -717,15 +741,8 @@ fn write_report(
                 seed: options.seed,
             };
             let checker = python_checker(&python);
-            let files = write_evidence_report(loaded, &ev, &prov, dir, Some(&checker)).map_err(
-                |e| match e {
-                    ReportError::Io { .. } => AnalysisError::Input(InputError::io(
-                        &dir.display().to_string(),
-                        e.to_string(),
-                    )),
-                    other => AnalysisError::Internal(other.to_string()),
-                },
-            )?;
+            let files = write_evidence_report(loaded, &ev, &prov, dir, Some(&checker), force)
+                .map_err(|e| report_error(dir, e))?;
             Ok((ev, files))
         })
         .map_err(|e| analysis_error(py, e))?;

@@ -95,7 +95,7 @@ def test_plan_statuses_and_design_export():
     assert pp.kappa(design).kappa == p.kappa
     full = pp.kappa(spec).kappa
     u = pp.plan(spec, target_kappa=full + 1, validate=False)
-    assert u.status is pp.PlanStatus.UNREACHABLE and u.max_reachable == full
+    assert u.status is pp.PlanStatus.UNREACHABLE and u.max_kappa == full
     assert u.cost is None and not u.selected_tests
 
 

@@ -142,6 +142,45 @@ pub fn identify_with_kappa(
 /// Most syndromes one simulation run generates.
 pub const MAX_TRIALS: u128 = 100_000_000;
 
+/// Most memory one fault count's results may take while a simulation
+/// gathers them (about [`TRIAL_BYTES`] per syndrome).
+pub const MAX_SIMULATION_BYTES: u128 = 2 << 30;
+
+/// Memory a syndrome's result takes until its fault count's row is
+/// summed (the result and its time), an upper estimate.
+pub const TRIAL_BYTES: u128 = 48;
+
+/// Checks a run of `syndromes` in all, at most `per_row` of them for one
+/// fault count, against [`MAX_TRIALS`] and [`MAX_SIMULATION_BYTES`] before
+/// anything is allocated; `flag` is the setting that asks for them.
+pub(crate) fn check_syndrome_budget(
+    syndromes: u128,
+    per_row: u128,
+    flag: &'static str,
+    hint: &'static str,
+) -> Result<(), InputError> {
+    if syndromes > MAX_TRIALS {
+        return Err(InputError::limit(
+            flag,
+            "syndromes",
+            syndromes,
+            MAX_TRIALS,
+            hint,
+        ));
+    }
+    let bytes = per_row.saturating_mul(TRIAL_BYTES);
+    if bytes > MAX_SIMULATION_BYTES {
+        return Err(InputError::limit(
+            flag,
+            "bytes of results for one fault count",
+            bytes,
+            MAX_SIMULATION_BYTES,
+            hint,
+        ));
+    }
+    Ok(())
+}
+
 /// What to simulate; `None` fields take the defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimRequest {
@@ -259,16 +298,17 @@ pub fn simulate_graph(
     } else {
         counts * request.trials as u128
     };
-    if syndromes > MAX_TRIALS {
-        return Err(InputError::limit(
-            "--trials",
-            "syndromes",
-            syndromes,
-            MAX_TRIALS,
-            "lower --trials or narrow --faults",
-        )
-        .into());
-    }
+    let per_row = if request.exhaustive {
+        syndromes
+    } else {
+        request.trials as u128
+    };
+    check_syndrome_budget(
+        syndromes,
+        per_row,
+        "--trials",
+        "lower --trials or narrow --faults",
+    )?;
     let settings = SimSettings {
         min_faults: lo,
         max_faults: hi,

@@ -80,6 +80,19 @@ pub fn validate_design(
 ) -> Result<Validation, AnalysisError> {
     let kappa = k.kappa();
     let n = g.node_count();
+    // Fault counts 0..=kappa once, and each count beyond kappa twice (T =
+    // kappa and T = the count), in u128 so that no trial count wraps.
+    let within_rows = kappa.min(n) as u128 + 1;
+    let beyond_rows = (kappa as u128 + policy.beyond_kappa as u128)
+        .min(n as u128)
+        .saturating_sub(kappa as u128);
+    let trials = policy.trials as u128;
+    super::runtime::check_syndrome_budget(
+        (within_rows + 2 * beyond_rows) * trials,
+        trials,
+        "--validate-trials",
+        "lower --validate-trials",
+    )?;
     let mut within_settings = SimSettings::sampled(
         (0, kappa.min(n)),
         policy.trials,
@@ -100,7 +113,7 @@ pub fn validate_design(
         rows: Vec::new(),
         timing: Vec::new(),
     };
-    if policy.beyond_kappa == 0 || kappa + 1 > n {
+    if policy.beyond_kappa == 0 || kappa >= n {
         return Ok(Validation {
             policy,
             design_kappa: kappa,
@@ -109,7 +122,7 @@ pub fn validate_design(
             at_count: empty(),
         });
     }
-    let hi = (kappa + policy.beyond_kappa).min(n);
+    let hi = kappa.saturating_add(policy.beyond_kappa).min(n);
     let settings = SimSettings {
         min_faults: kappa + 1,
         max_faults: hi,

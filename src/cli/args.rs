@@ -122,6 +122,10 @@ pub(crate) struct PlanOptions {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// With a report: write into a non-empty folder that holds no earlier
+    /// report of persys-plan (its files stay beside the report's).
+    #[arg(long)]
+    pub force: bool,
     /// Simulate a solver failure (for testing the failure paths).
     #[arg(long, value_enum, hide = true)]
     pub inject_fault: Option<FaultArg>,

@@ -10,10 +10,12 @@ use persys_plan::analysis::{
 };
 use persys_plan::error::InputError;
 use persys_plan::plan::{
-    settings::InjectedFault, PlanOutcome, PlanSettings, PlanStatus, SolverChoice,
+    settings::InjectedFault, PlanOutcome, PlanProgress, PlanSettings, PlanStatus, SolverChoice,
 };
 use persys_plan::report::evidence::Provenance;
-use persys_plan::report::write::{python_checker, write_evidence_report, ReportError};
+use persys_plan::report::write::{
+    check_report_dir, python_checker, write_evidence_report, ReportError,
+};
 use persys_plan::report::{json, text};
 use persys_plan::spec::{Spec, TestId};
 
@@ -141,8 +143,12 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             (plan, Some((answer, b)))
         }
         None => {
-            let plan = planner.plan_observed(a.target_kappa.unwrap_or(0), &|r| {
-                bar.spin("planning, MILP round", r as u64)
+            let plan = planner.plan_observed(a.target_kappa.unwrap_or(0), &|p| match p {
+                PlanProgress::Round(r) => bar.spin("planning, MILP round", r as u64),
+                PlanProgress::LostTests { round, remaining } => bar.spin(
+                    &format!("planning, round {round}: lost-test checks left"),
+                    remaining as u64,
+                ),
             });
             bar.finish();
             (plan?, None)
@@ -276,7 +282,24 @@ pub(crate) fn report_command(a: &ReportArgs) -> Result<u8, CliError> {
     report(&a.spec, a.target_kappa, &a.out, &a.options)
 }
 
+/// A report error as the command line reports it: a folder it may not
+/// write into, or cannot write, is the user's to fix (exit 2).
+fn report_error(dir: &Path, e: ReportError) -> CliError {
+    match e {
+        ReportError::Io { .. } => {
+            CliError::Input(InputError::write(&dir.display().to_string(), e.to_string()))
+        }
+        ReportError::FolderInUse { .. } => CliError::Input(
+            InputError::whole(&dir.display().to_string(), e.to_string()).with_hint(
+                "give a new or empty folder, or one a report was written into; --force writes beside the files there",
+            ),
+        ),
+        other => CliError::Internal(other.to_string()),
+    }
+}
+
 fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8, CliError> {
+    check_report_dir(dir, o.force).map_err(|e| report_error(dir, e))?;
     let loaded = load_spec(path, &o.window, o.limits.limits())?;
     let Some((spec, u)) = loaded.spec_and_graph() else {
         return Err(CliError::Internal("spec expected".into()));
@@ -296,13 +319,8 @@ fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8,
         seed: o.seed,
     };
     let checker = python_checker("python3");
-    let files =
-        write_evidence_report(&loaded, &ev, &prov, dir, Some(&checker)).map_err(|e| match e {
-            ReportError::Io { .. } => {
-                CliError::Input(InputError::io(&dir.display().to_string(), e.to_string()))
-            }
-            other => CliError::Internal(other.to_string()),
-        })?;
+    let files = write_evidence_report(&loaded, &ev, &prov, dir, Some(&checker), o.force)
+        .map_err(|e| report_error(dir, e))?;
     let solver = settings.plan.solver();
     if o.json {
         print_json(&json::plan_json(

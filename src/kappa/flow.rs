@@ -375,7 +375,9 @@ pub(crate) fn node_assignment(
     k: usize,
 ) -> Option<RawAssignment> {
     let n = g.node_count();
-    let need = 2 * k + 1;
+    // Saturating: no node can take that many units, so a `k` too large
+    // for the arithmetic simply has no assignment.
+    let need = k.saturating_mul(2).saturating_add(1);
     let mut pushed = 0;
     while pushed < need && augment(g, sc, v) {
         pushed += 1;
@@ -521,7 +523,8 @@ pub fn local_minimum(g: &DiagGraph, v: NodeId) -> Option<(usize, Vec<NodeId>)> {
 pub fn violated_sets(g: &DiagGraph, target: usize, max: usize) -> Vec<Vec<NodeId>> {
     let n = g.node_count();
     // p <= 2·target  <=>  ceil(m_v) - 1 < target.
-    let limit = 2 * target + 1;
+    // Saturating: a push never reaches it, so every node is then violated.
+    let limit = target.saturating_mul(2).saturating_add(1);
     let visit = |sc: &mut Scratch, v: u32| push_from(g, sc, v, limit).complete.then_some(v);
     let violated: Vec<u32> = filter_nodes(g, nodes(n), visit);
     let mut sets: Vec<Vec<NodeId>> =

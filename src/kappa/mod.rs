@@ -213,8 +213,14 @@ pub fn kappa_with(g: &DiagGraph, method: Method) -> Result<KappaAnswer, KappaErr
     }
 }
 
+/// Whether `n` nodes are enough for `t`-diagnosability (`n >= 2t + 1`),
+/// written so that no `t` overflows.
+pub fn enough_nodes(n: usize, t: usize) -> bool {
+    n > 0 && t <= (n - 1) / 2
+}
+
 /// Whether `g` is `t`-diagnosable, by the flow engine with the search
 /// limited to `t` (cheaper than computing kappa when `t` is small).
 pub fn is_diagnosable(g: &DiagGraph, t: usize) -> bool {
-    g.node_count() > 2 * t && violated_sets(g, t, 1).is_empty()
+    enough_nodes(g.node_count(), t) && violated_sets(g, t, 1).is_empty()
 }

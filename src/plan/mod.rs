@@ -225,11 +225,86 @@ pub enum PlanResult {
     Unreachable {
         /// kappa of the design with every allowed test, with the witness
         /// pair that no allowed test separates.
-        max_reachable: Kappa,
+        max_kappa: Kappa,
+        /// For a robust plan whose target every allowed test together
+        /// reaches: the allowed test whose loss leaves the target
+        /// unreachable, with kappa of the allowed tests without it (its
+        /// witness pair is separated by no remaining allowed test, checked).
+        lost: Option<LostTest>,
+        /// For a robust plan: the largest kappa that every allowed test
+        /// keeps after losing any one of them (the largest reachable robust
+        /// target); `None` when not computed (a plain plan, a target the
+        /// allowed tests miss even without a loss, or the time limit).
+        max_robust_kappa: Option<usize>,
         /// Whether the window simply has too few executions
         /// (`n < 2K + 1`).
         too_few_nodes: bool,
     },
+    /// The time limit struck before a robust planner could decide whether
+    /// any design reaches the target (checking the allowed tests against
+    /// the loss of each one): no design, nothing concluded.
+    Undecided {
+        /// kappa of the design with every allowed test.
+        max_kappa: Kappa,
+        /// Lost-test checks done, of `total`.
+        checked: usize,
+        /// Allowed tests to check.
+        total: usize,
+    },
+}
+
+/// An allowed test whose loss leaves a robust target unreachable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LostTest {
+    /// The test.
+    pub test: TestId,
+    /// kappa of the allowed tests without it, with its witness pair.
+    pub kappa: Kappa,
+}
+
+/// What a planning run reports while it works, for progress displays.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlanProgress {
+    /// A MILP round starts.
+    Round(usize),
+    /// A robust planner checks a design against the loss of each of its
+    /// tests: `remaining` checks left in this pass (`round` 0 before the
+    /// first MILP).
+    LostTests {
+        /// The MILP round (0: before the first).
+        round: usize,
+        /// Checks left in this pass.
+        remaining: usize,
+    },
+}
+
+/// The deadline and progress display of one planning run.
+struct Run<'c> {
+    /// `None`: a limit beyond what the clock can represent, so no limit.
+    deadline: Option<Instant>,
+    progress: &'c dyn Fn(PlanProgress),
+    round: std::cell::Cell<usize>,
+}
+
+impl Run<'_> {
+    fn out_of_time(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+}
+
+/// The time limit struck in the middle of a check; `checked` of its
+/// lost-test checks were done.
+struct OutOfTime {
+    checked: usize,
+}
+
+/// Whether a selection reaches a target.
+enum Reach {
+    Yes,
+    /// Not even without a loss.
+    No,
+    /// Only until the loss of this selected test (robust planners).
+    NotAfterLosing(usize),
 }
 
 /// The result of planning for one target, with the run's statistics.
@@ -264,6 +339,7 @@ impl PlanOutcome {
             PlanResult::TimeLimit { .. } => PlanStatus::TimeLimit,
             PlanResult::SolverFailed { .. } => PlanStatus::SolverError,
             PlanResult::Unreachable { .. } => PlanStatus::Unreachable,
+            PlanResult::Undecided { .. } => PlanStatus::TimeLimit,
         }
     }
     /// The design, for every outcome but `unreachable`.
@@ -272,7 +348,7 @@ impl PlanOutcome {
             PlanResult::Optimal { design, .. }
             | PlanResult::TimeLimit { design, .. }
             | PlanResult::SolverFailed { design, .. } => Some(design),
-            PlanResult::Unreachable { .. } => None,
+            PlanResult::Unreachable { .. } | PlanResult::Undecided { .. } => None,
         }
     }
     /// The LP bound, when there is a design and the LP solved.
@@ -281,7 +357,7 @@ impl PlanOutcome {
             PlanResult::Optimal { lp_bound, .. }
             | PlanResult::TimeLimit { lp_bound, .. }
             | PlanResult::SolverFailed { lp_bound, .. } => lp_bound.value(),
-            PlanResult::Unreachable { .. } => None,
+            PlanResult::Unreachable { .. } | PlanResult::Undecided { .. } => None,
         }
     }
     /// Every solver failure of the run (MILP and LP).
@@ -301,7 +377,7 @@ impl PlanOutcome {
                     out.push(e);
                 }
             }
-            PlanResult::Unreachable { .. } => {}
+            PlanResult::Unreachable { .. } | PlanResult::Undecided { .. } => {}
         }
         out
     }
@@ -472,17 +548,39 @@ impl<'a> Planner<'a> {
     }
 
     /// Whether selection `sel` reaches `target` (and, for a robust planner,
-    /// keeps it after losing any one selected test).
-    fn reaches(&self, sel: &[bool], target: usize) -> bool {
+    /// keeps it after losing any one selected test). Only a robust planner
+    /// can run out of time here: it checks one loss at a time, against the
+    /// run's deadline.
+    fn reach(&self, sel: &[bool], target: usize, run: &Run<'_>) -> Result<Reach, OutOfTime> {
         if !kappa::is_diagnosable(&self.unrolled.design_graph(sel), target) {
-            return false;
+            return Ok(Reach::No);
         }
-        !self.robust
-            || (0..sel.len()).filter(|&k| sel[k]).all(|k| {
-                let mut without = sel.to_vec();
-                without[k] = false;
-                kappa::is_diagnosable(&self.unrolled.design_graph(&without), target)
-            })
+        if !self.robust {
+            return Ok(Reach::Yes);
+        }
+        let tests: Vec<usize> = (0..sel.len()).filter(|&k| sel[k]).collect();
+        let mut without = sel.to_vec();
+        for (i, &k) in tests.iter().enumerate() {
+            if run.out_of_time() {
+                return Err(OutOfTime { checked: i });
+            }
+            (run.progress)(PlanProgress::LostTests {
+                round: run.round.get(),
+                remaining: tests.len() - i,
+            });
+            without[k] = false;
+            let keeps = kappa::is_diagnosable(&self.unrolled.design_graph(&without), target);
+            without[k] = true;
+            if !keeps {
+                return Ok(Reach::NotAfterLosing(k));
+            }
+        }
+        Ok(Reach::Yes)
+    }
+
+    /// [`Planner::reach`] as a yes or no.
+    fn reaches(&self, sel: &[bool], target: usize, run: &Run<'_>) -> Result<bool, OutOfTime> {
+        Ok(matches!(self.reach(sel, target, run)?, Reach::Yes))
     }
 
     /// kappa of the design with every allowed test, with its certificate.
@@ -519,8 +617,10 @@ impl<'a> Planner<'a> {
     }
 
     /// Greedy: from every allowed test, drop tests from the most expensive
-    /// down while the design stays `target`-diagnosable.
-    fn greedy(&self, target: usize) -> Vec<bool> {
+    /// down while the design stays `target`-diagnosable. Every step keeps a
+    /// design that reaches the target, so when the deadline strikes the
+    /// design so far is returned.
+    fn greedy(&self, target: usize, run: &Run<'_>) -> Vec<bool> {
         let mut sel = self.allowed.clone();
         let mut order: Vec<usize> = (0..sel.len())
             .filter(|&k| sel[k] && !self.fixed[k])
@@ -531,8 +631,11 @@ impl<'a> Planner<'a> {
         });
         for k in order {
             sel[k] = false;
-            if !self.reaches(&sel, target) {
+            if !matches!(self.reaches(&sel, target, run), Ok(true)) {
                 sel[k] = true;
+            }
+            if run.out_of_time() {
+                break;
             }
         }
         sel
@@ -559,45 +662,66 @@ impl<'a> Planner<'a> {
         self.plan_observed(target, &|_| {})
     }
 
-    /// [`Planner::plan`], calling `on_round(round)` as each MILP round
-    /// starts (for progress displays).
+    /// [`Planner::plan`], reporting its progress (MILP rounds, and a robust
+    /// planner's lost-test checks) to `on_progress`.
     pub fn plan_observed(
         &mut self,
         target: usize,
-        on_round: &dyn Fn(usize),
+        on_progress: &dyn Fn(PlanProgress),
     ) -> Result<PlanOutcome, PlanError> {
         let start = Instant::now();
+        let run = Run {
+            // The limit was validated finite and positive.
+            deadline: std::time::Duration::try_from_secs_f64(self.settings.time_limit_s)
+                .ok()
+                .and_then(|d| start.checked_add(d)),
+            progress: on_progress,
+            round: std::cell::Cell::new(0),
+        };
         let mut timing = PlanTiming::default();
         let n = self.unrolled.graph().node_count();
         let tk = Instant::now();
-        let reachable = n > 2 * target && self.reaches(&self.allowed, target);
-        if !reachable {
-            let max_reachable = if self.robust && kappa::is_diagnosable(&self.full, target) {
-                // Robustly unreachable: the evidence is the weakest design
-                // left after losing one allowed test.
-                let mut worst: Option<Kappa> = None;
-                for k in (0..self.allowed.len()).filter(|&k| self.allowed[k]) {
-                    let mut without = self.allowed.clone();
-                    without[k] = false;
-                    let kk = graph_kappa(&self.unrolled.design_graph(&without))?;
-                    if worst.as_ref().is_none_or(|w| kk.kappa() < w.kappa()) {
-                        worst = Some(kk);
-                    }
+        let too_few_nodes = !kappa::enough_nodes(n, target);
+        let reach = if too_few_nodes {
+            Reach::No
+        } else {
+            match self.reach(&self.allowed.clone(), target, &run) {
+                Ok(r) => r,
+                Err(OutOfTime { checked }) => {
+                    let max_kappa = self.max_kappa()?;
+                    timing.kappa_s = tk.elapsed().as_secs_f64();
+                    timing.total_s = start.elapsed().as_secs_f64();
+                    return Ok(PlanOutcome {
+                        target,
+                        result: PlanResult::Undecided {
+                            max_kappa,
+                            checked,
+                            total: self.allowed.iter().filter(|&&a| a).count(),
+                        },
+                        milp: None,
+                        rounds: 0,
+                        cuts: 0,
+                        timing,
+                        robust: self.robust,
+                    });
                 }
-                match worst {
-                    Some(w) => w,
-                    None => self.max_kappa()?,
-                }
-            } else {
-                self.max_kappa()?
+            }
+        };
+        if !matches!(reach, Reach::Yes) {
+            let max_kappa = self.max_kappa()?;
+            let (lost, max_robust_kappa) = match reach {
+                Reach::NotAfterLosing(t) => self.explain_lost_test(t, &run)?,
+                _ => (None, None),
             };
             timing.kappa_s = tk.elapsed().as_secs_f64();
             timing.total_s = start.elapsed().as_secs_f64();
             return Ok(PlanOutcome {
                 target,
                 result: PlanResult::Unreachable {
-                    max_reachable,
-                    too_few_nodes: n <= 2 * target,
+                    max_kappa,
+                    lost,
+                    max_robust_kappa,
+                    too_few_nodes,
                 },
                 milp: None,
                 rounds: 0,
@@ -613,18 +737,18 @@ impl<'a> Planner<'a> {
             // are optimal: no solver is needed (and none can fail).
             (Ended::Proven(self.fixed.clone()), 0, None)
         } else {
-            self.row_generation(target, start, &mut timing, on_round)?
+            self.row_generation(target, start, &mut timing, &run)?
         };
         let tk = Instant::now();
         let chosen = match &ended {
             Ended::Proven(sel) | Ended::Unproven(sel) => {
                 let sel = match &ended {
-                    Ended::Unproven(_) => self.better_of(sel.clone(), target),
+                    Ended::Unproven(_) => self.better_of(sel.clone(), target, &run),
                     _ => sel.clone(),
                 };
-                self.prune_free_tests(sel, target)
+                self.prune_free_tests(sel, target, &run)
             }
-            Ended::NoPoint | Ended::Failed(_) => self.greedy(target),
+            Ended::NoPoint | Ended::Failed(_) => self.greedy(target, &run),
         };
         let design = self.design(&chosen)?;
         timing.kappa_s += tk.elapsed().as_secs_f64();
@@ -659,14 +783,15 @@ impl<'a> Planner<'a> {
         target: usize,
         start: Instant,
         timing: &mut PlanTiming,
-        on_round: &dyn Fn(usize),
+        run: &Run<'_>,
     ) -> Result<(Ended, usize, Option<MilpStats>), PlanError> {
         let solver = self.settings.solver.as_str();
         let mut rounds = 0;
         let mut last: Option<MilpStats> = None;
         loop {
             rounds += 1;
-            on_round(rounds);
+            run.round.set(rounds);
+            (run.progress)(PlanProgress::Round(rounds));
             let remaining = self.settings.time_limit_s - start.elapsed().as_secs_f64();
             if remaining <= 0.0 {
                 return Ok((Ended::NoPoint, rounds, last));
@@ -708,7 +833,13 @@ impl<'a> Planner<'a> {
             let design = self.unrolled.design_graph(&sel);
             let sets = violated_sets(&design, target, self.settings.max_cuts_per_round);
             let robust_added = if sets.is_empty() && self.robust {
-                self.robust_cuts(&sel, target)
+                match self.robust_cuts(&sel, target, run) {
+                    Ok(added) => added,
+                    Err(_) => {
+                        timing.kappa_s += tk.elapsed().as_secs_f64();
+                        return Ok((Ended::NoPoint, rounds, last));
+                    }
+                }
             } else {
                 0
             };
@@ -718,8 +849,15 @@ impl<'a> Planner<'a> {
             }
             // Verified by recomputation: the design and every design one
             // test smaller reach the target.
-            if sets.is_empty() && self.robust && !self.reaches(&sel, target) {
-                return Err(SolverError::NoNewCut.into());
+            if sets.is_empty() && self.robust {
+                match self.reaches(&sel, target, run) {
+                    Ok(true) => {}
+                    Ok(false) => return Err(SolverError::NoNewCut.into()),
+                    Err(_) => {
+                        timing.kappa_s += tk.elapsed().as_secs_f64();
+                        return Ok((Ended::NoPoint, rounds, last));
+                    }
+                }
             }
             timing.kappa_s += tk.elapsed().as_secs_f64();
             if sets.is_empty() {
@@ -749,9 +887,22 @@ impl<'a> Planner<'a> {
     /// robust design selects some allowed test other than `t` with an edge
     /// into `S` from outside `S ∪ ∂S` (the boundary without `t`). Returns
     /// how many new cuts were added.
-    fn robust_cuts(&mut self, sel: &[bool], target: usize) -> usize {
+    fn robust_cuts(
+        &mut self,
+        sel: &[bool],
+        target: usize,
+        run: &Run<'_>,
+    ) -> Result<usize, OutOfTime> {
         let mut added = 0;
-        for t in (0..sel.len()).filter(|&k| sel[k]) {
+        let tests: Vec<usize> = (0..sel.len()).filter(|&k| sel[k]).collect();
+        for (i, &t) in tests.iter().enumerate() {
+            if run.out_of_time() {
+                return Err(OutOfTime { checked: i });
+            }
+            (run.progress)(PlanProgress::LostTests {
+                round: run.round.get(),
+                remaining: tests.len() - i,
+            });
             let mut without = sel.to_vec();
             without[t] = false;
             let design = self.unrolled.design_graph(&without);
@@ -764,13 +915,67 @@ impl<'a> Planner<'a> {
                 }
             }
         }
-        added
+        Ok(added)
+    }
+
+    /// The evidence that a robust target is unreachable although every
+    /// allowed test together reaches it: losing allowed test `first`
+    /// breaks it. Returns the most damaging loss (least kappa left, the
+    /// first such test in id order) with its kappa, and the largest robust
+    /// kappa (the least kappa left after any one loss), unless the deadline
+    /// strikes first (then the loss found first, and `None`). The witness
+    /// pair is checked against the graph without the test before it is
+    /// returned.
+    fn explain_lost_test(
+        &self,
+        first: usize,
+        run: &Run<'_>,
+    ) -> Result<(Option<LostTest>, Option<usize>), PlanError> {
+        let without = |k: usize| {
+            let mut sel = self.allowed.clone();
+            sel[k] = false;
+            self.unrolled.design_graph(&sel)
+        };
+        let mut worst = (first, graph_kappa(&without(first))?);
+        let mut complete = true;
+        for k in (0..self.allowed.len()).filter(|&k| self.allowed[k] && k != first) {
+            if run.out_of_time() {
+                complete = false;
+                break;
+            }
+            let g = without(k);
+            // Only a loss that leaves less than the worst so far matters.
+            if kappa::is_diagnosable(&g, worst.1.kappa()) {
+                continue;
+            }
+            let kk = graph_kappa(&g)?;
+            if kk.kappa() < worst.1.kappa() || (kk.kappa() == worst.1.kappa() && k < worst.0) {
+                worst = (k, kk);
+            }
+        }
+        let (test, kk) = worst;
+        let w = kk.witness();
+        crate::kappa::certificate::check_upper(&without(test), kk.kappa(), w.f1(), w.f2())
+            .map_err(|e| {
+                PlanError::Input(InputError::whole(
+                    "planner",
+                    format!("BUG: the pair shown for losing a test does not hold: {e}"),
+                ))
+            })?;
+        let robust = complete.then_some(kk.kappa());
+        Ok((
+            Some(LostTest {
+                test: TestId(test as u32),
+                kappa: kk,
+            }),
+            robust,
+        ))
     }
 
     /// A time-limited MILP point that reaches the target, or the greedy
     /// design when that is cheaper.
-    fn better_of(&self, sel: Vec<bool>, target: usize) -> Vec<bool> {
-        let greedy = self.greedy(target);
+    fn better_of(&self, sel: Vec<bool>, target: usize, run: &Run<'_>) -> Vec<bool> {
+        let greedy = self.greedy(target, run);
         if self.selection_cost(&greedy) < self.selection_cost(&sel) {
             greedy
         } else {
@@ -797,11 +1002,11 @@ impl<'a> Planner<'a> {
     /// Drops selected zero-cost tests that the target does not need (the
     /// solver may switch them on for free), in id order. The cost, and so
     /// optimality, is unchanged; the design gets smaller.
-    fn prune_free_tests(&self, mut sel: Vec<bool>, target: usize) -> Vec<bool> {
+    fn prune_free_tests(&self, mut sel: Vec<bool>, target: usize, run: &Run<'_>) -> Vec<bool> {
         for k in 0..sel.len() {
             if sel[k] && !self.fixed[k] && self.spec.tests()[k].cost() == 0.0 {
                 sel[k] = false;
-                if !self.reaches(&sel, target) {
+                if !matches!(self.reaches(&sel, target, run), Ok(true)) {
                     sel[k] = true;
                 }
             }

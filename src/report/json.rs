@@ -1024,8 +1024,21 @@ pub struct PlanJson {
     /// With a design: why its kappa is not higher; unreachable: why the
     /// target cannot be reached.
     pub witness: WitnessJson,
-    /// For `unreachable`: the largest kappa the allowed candidates reach.
-    pub max_reachable: Option<usize>,
+    /// For `unreachable`, and `time_limit` without a design: the largest
+    /// kappa the allowed candidates reach, all of them together.
+    pub max_kappa: Option<usize>,
+    /// For a robust `unreachable` whose target every allowed test together
+    /// reaches: the largest kappa they keep after losing any one of them,
+    /// the largest robust target (`null` when not computed: a plain plan,
+    /// a target missed even without a loss, or the time limit).
+    pub max_robust_kappa: Option<usize>,
+    /// For a robust `unreachable` whose target every allowed test together
+    /// reaches: the allowed test whose loss leaves the target unreachable;
+    /// `witness` is then the pair that no remaining allowed test separates.
+    pub lost_test: Option<LostTestJson>,
+    /// For a robust `time_limit` without a design: how many of the allowed
+    /// tests were checked for their loss before the limit struck.
+    pub undecided: Option<UndecidedJson>,
     /// Nodes of the unrolled graph.
     pub nodes: usize,
     /// Edges of the unrolled graph with every candidate.
@@ -1051,6 +1064,25 @@ pub struct PlanJson {
     pub timing: PlanTiming,
 }
 
+/// The allowed test whose loss leaves a robust target unreachable.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct LostTestJson {
+    /// The test.
+    pub name: String,
+    /// kappa of the allowed tests without it.
+    pub kappa: usize,
+}
+
+/// How far a robust planner got before the time limit, when it could not
+/// decide whether any design reaches the target.
+#[derive(Serialize, Debug, JsonSchema)]
+pub struct UndecidedJson {
+    /// Allowed tests whose loss was checked.
+    pub checked: usize,
+    /// Allowed tests to check.
+    pub total: usize,
+}
+
 fn join_errors(o: &PlanOutcome) -> Option<String> {
     let errs = o.solver_errors();
     (!errs.is_empty()).then(|| {
@@ -1070,16 +1102,43 @@ pub fn plan_json(
     validation: Option<&Validation>,
 ) -> PlanJson {
     let g = u.graph();
-    let (witness, max_reachable) = match o.result() {
-        PlanResult::Unreachable { max_reachable, .. } => (
-            witness_json(g, max_reachable.witness()),
-            Some(max_reachable.kappa()),
-        ),
+    let (mut max_kappa, mut max_robust_kappa, mut lost_test, mut undecided) =
+        (None, None, None, None);
+    let witness = match o.result() {
+        PlanResult::Unreachable {
+            max_kappa: k,
+            lost,
+            max_robust_kappa: r,
+            ..
+        } => {
+            max_kappa = Some(k.kappa());
+            max_robust_kappa = *r;
+            match lost {
+                Some(l) => {
+                    lost_test = Some(LostTestJson {
+                        name: spec.test(l.test).name().to_string(),
+                        kappa: l.kappa.kappa(),
+                    });
+                    witness_json(g, l.kappa.witness())
+                }
+                None => witness_json(g, k.witness()),
+            }
+        }
+        PlanResult::Undecided {
+            max_kappa: k,
+            checked,
+            total,
+        } => {
+            max_kappa = Some(k.kappa());
+            undecided = Some(UndecidedJson {
+                checked: *checked,
+                total: *total,
+            });
+            witness_json(g, k.witness())
+        }
         PlanResult::Optimal { design, .. }
         | PlanResult::TimeLimit { design, .. }
-        | PlanResult::SolverFailed { design, .. } => {
-            (witness_json(g, design.kappa().witness()), None)
-        }
+        | PlanResult::SolverFailed { design, .. } => witness_json(g, design.kappa().witness()),
     };
     PlanJson {
         schema: ids::PLAN,
@@ -1094,7 +1153,10 @@ pub fn plan_json(
         rounds: o.rounds(),
         cuts: o.cuts(),
         witness,
-        max_reachable,
+        max_kappa,
+        max_robust_kappa,
+        lost_test,
+        undecided,
         nodes: g.node_count(),
         candidate_edges: g.edge_count(),
         solver,

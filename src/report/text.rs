@@ -338,18 +338,20 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
     }
     match o.result() {
         PlanResult::Unreachable {
-            max_reachable,
+            max_kappa,
+            lost,
+            max_robust_kappa,
             too_few_nodes,
         } => {
-            let k = max_reachable.kappa();
-            let w = max_reachable.witness();
+            let k = max_kappa.kappa();
             let _ = writeln!(s, "status: UNREACHABLE");
             if *too_few_nodes {
+                // In u128 so that no target overflows the figure.
                 let _ = writeln!(
                     s,
                     "  kappa {} needs at least {} executions; the window has {} (lengthen it with --steps)",
                     o.target(),
-                    2 * o.target() + 1,
+                    2 * o.target() as u128 + 1,
                     g.node_count()
                 );
             }
@@ -357,18 +359,72 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
                 s,
                 "  with every allowed candidate test the design reaches kappa {k}"
             );
+            match lost {
+                Some(l) => {
+                    let j = l.kappa.kappa();
+                    let w = l.kappa.witness();
+                    let name = spec.test(l.test).name();
+                    let _ = writeln!(
+                        s,
+                        "  but losing test `{name}` leaves kappa {j}: no design keeps kappa {} after losing any one of its tests",
+                        o.target()
+                    );
+                    match max_robust_kappa {
+                        Some(r) => {
+                            let _ = writeln!(s, "  the largest robust target is kappa {r}");
+                        }
+                        None => {
+                            let _ = writeln!(
+                                s,
+                                "  the largest robust target is at most kappa {j} (the other losses were not all checked within the time limit)"
+                            );
+                        }
+                    }
+                    let _ = writeln!(
+                        s,
+                        "  without `{name}`, these fault sets share a syndrome under every other allowed candidate test, so kappa {} is impossible then:",
+                        j + 1
+                    );
+                    witness_lines(&mut s, g, w, "    ", 24);
+                    let _ = writeln!(
+                        s,
+                        "  add candidate tests into {} other than `{name}`, or require fewer faults",
+                        set_text(g, w.set(), 12)
+                    );
+                }
+                None => {
+                    let w = max_kappa.witness();
+                    let _ = writeln!(
+                        s,
+                        "  these fault sets share a syndrome under every allowed candidate test, so kappa {} is impossible:",
+                        k + 1
+                    );
+                    witness_lines(&mut s, g, w, "    ", 24);
+                    let _ = writeln!(
+                        s,
+                        "  executions {} are tested from outside only by {}; add candidate tests into them",
+                        set_text(g, w.set(), 12),
+                        set_text(g, w.boundary(), 12)
+                    );
+                }
+            }
+        }
+        PlanResult::Undecided {
+            max_kappa,
+            checked,
+            total,
+        } => {
             let _ = writeln!(
                 s,
-                "  these fault sets share a syndrome under every allowed candidate test, so kappa {} is impossible:",
-                k + 1
+                "status: TIME LIMIT: not decided whether any design keeps kappa {} after losing one test",
+                o.target()
             );
-            witness_lines(&mut s, g, w, "    ", 24);
             let _ = writeln!(
                 s,
-                "  executions {} are tested from outside only by {}; add candidate tests into them",
-                set_text(g, w.set(), 12),
-                set_text(g, w.boundary(), 12)
+                "  the allowed candidate tests together reach kappa {}; the loss of {checked} of the {total} was checked before the limit, and none of those broke it",
+                max_kappa.kappa()
             );
+            let _ = writeln!(s, "  no design is reported; raise --time-limit to decide");
         }
         PlanResult::Optimal { design, .. }
         | PlanResult::TimeLimit { design, .. }

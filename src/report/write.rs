@@ -30,6 +30,98 @@ pub enum ReportError {
     /// The evidence report is written for a spec, not an edge list.
     #[error("the evidence report needs a spec, not an edge list")]
     NeedsSpec,
+    /// The output folder holds files that no earlier report wrote, so a
+    /// report written there would sit beside them.
+    #[error("{path} is not empty and holds no earlier report of persys-plan (no {REPORT_MARKER}); a report there would mix with its files")]
+    FolderInUse {
+        /// The folder.
+        path: String,
+    },
+}
+
+/// The file that marks a folder as an evidence report's, listing the files
+/// the report wrote there (one name a line), so that the next report into
+/// the folder removes exactly those first.
+pub const REPORT_MARKER: &str = ".persys-plan-report";
+
+/// Makes `dir` ready for one report: creates it when it is missing; when it
+/// holds an earlier report (its [`REPORT_MARKER`]), removes the files that
+/// report listed; refuses any other non-empty folder unless `force`, so
+/// that one folder never mixes two runs' files.
+pub fn prepare_report_dir(dir: &Path, force: bool) -> Result<(), ReportError> {
+    if !check_report_dir(dir, force)? {
+        return std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e));
+    }
+    remove_earlier_report(dir)
+}
+
+/// Whether a report may be written into `dir` (the rule of
+/// [`prepare_report_dir`]), checked without changing anything, so that a
+/// front end can refuse before the work starts. `Ok(false)`: the folder
+/// does not exist yet.
+pub fn check_report_dir(dir: &Path, force: bool) -> Result<bool, ReportError> {
+    match std::fs::metadata(dir) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
+        Err(e) => return Err(io_err(dir, e)),
+        Ok(m) if !m.is_dir() => {
+            return Err(ReportError::Io {
+                path: dir.display().to_string(),
+                message: "it is a file, not a folder".into(),
+            })
+        }
+        Ok(_) => {}
+    }
+    if dir.join(REPORT_MARKER).is_file() || force {
+        return Ok(true);
+    }
+    let mut entries = std::fs::read_dir(dir).map_err(|e| io_err(dir, e))?;
+    if entries.next().is_none() {
+        Ok(true)
+    } else {
+        Err(ReportError::FolderInUse {
+            path: dir.display().to_string(),
+        })
+    }
+}
+
+/// Removes the files an earlier report listed in its marker, and the
+/// marker; nothing when there is none.
+fn remove_earlier_report(dir: &Path) -> Result<(), ReportError> {
+    let marker = dir.join(REPORT_MARKER);
+    match std::fs::read_to_string(&marker) {
+        Ok(list) => {
+            for name in list.lines().map(str::trim).filter(|l| !l.is_empty()) {
+                // Only plain names in the folder itself: a marker edited
+                // to point elsewhere removes nothing outside it.
+                let plain = Path::new(name).file_name().is_some_and(|f| f == name);
+                if !plain {
+                    continue;
+                }
+                match std::fs::remove_file(dir.join(name)) {
+                    Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                        return Err(io_err(&dir.join(name), e))
+                    }
+                    _ => {}
+                }
+            }
+            std::fs::remove_file(&marker).map_err(|e| io_err(&marker, e))
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(io_err(&marker, e)),
+    }
+}
+
+/// Writes the [`REPORT_MARKER`] listing `files` (all inside `dir`).
+fn write_marker(dir: &Path, files: &[PathBuf]) -> Result<(), ReportError> {
+    let mut list = String::new();
+    for f in files {
+        if let Some(name) = f.file_name() {
+            list += &name.to_string_lossy();
+            list.push('\n');
+        }
+    }
+    let p = dir.join(REPORT_MARKER);
+    std::fs::write(&p, list).map_err(|e| io_err(&p, e))
 }
 
 /// The report's charts, by file stem.
@@ -271,18 +363,22 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> ReportError {
 /// design's (or the candidates') DOT graph, and the certificate files of
 /// the candidates and of the design. Returns the files written, in order.
 /// Every front end (the command line, the Python package) writes the
-/// report through this one function.
+/// report through this one function. The folder follows
+/// [`prepare_report_dir`] (`force`: write into a non-empty folder that
+/// holds no earlier report), and the report's files are listed in its
+/// [`REPORT_MARKER`].
 pub fn write_evidence_report(
     loaded: &Loaded,
     ev: &Evidence,
     prov: &Provenance<'_>,
     dir: &Path,
     independent: Option<&IndependentChecker<'_>>,
+    force: bool,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let Some((spec, u)) = loaded.spec_and_graph() else {
         return Err(ReportError::NeedsSpec);
     };
-    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    prepare_report_dir(dir, force)?;
     // The certificates first, so that the independent checker's verdicts
     // on the very files a reviewer gets go into the report.
     let certs = ev.certificates(loaded);
@@ -319,6 +415,7 @@ pub fn write_evidence_report(
     std::fs::write(&p, modules).map_err(|e| io_err(&p, e))?;
     files.push(p);
     files.extend(cert_files);
+    write_marker(dir, &files)?;
     Ok(files)
 }
 

@@ -1,7 +1,5 @@
 //! The library's checkers of both halves, and the certificates they check.
 
-use std::collections::HashSet;
-
 use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::flow::assignments;
 use crate::kappa::witness::Witness;
@@ -174,9 +172,29 @@ pub enum CertificateViolation {
     /// listed twice, a wrong format).
     #[error("malformed certificate: {0}")]
     Malformed(String),
+    /// The claimed kappa cannot hold for the certificate's graph, whatever
+    /// the rest of the file says: a K-diagnosable graph has at least
+    /// `2K + 1` nodes and every node at least `K` testers (each node's
+    /// `2K + 2` units fit in its closed in-neighbourhood at two per node).
+    #[error("kappa = {kappa} cannot hold for this graph: {why}")]
+    KappaImpossible {
+        /// The claimed kappa.
+        kappa: usize,
+        /// Which necessary condition fails, with the numbers.
+        why: String,
+    },
     /// The two sets of the upper half are equal.
     #[error("the upper pair's two fault sets are equal")]
     PairEqual,
+    /// A set of the upper half lists a node more than once (a set is
+    /// written with each node once).
+    #[error("the upper pair's set {which} lists `{node}` more than once")]
+    PairRepeated {
+        /// `f1` or `f2`.
+        which: &'static str,
+        /// The repeated node.
+        node: String,
+    },
     /// A set of the upper half is larger than `K + 1`.
     #[error(
         "the upper pair's set {which} has {size} nodes; at most kappa + 1 = {max} are allowed"
@@ -204,8 +222,40 @@ pub enum CertificateViolation {
 /// no node moving twice, no load above 2. Linear in the certificate.
 pub fn check_lower(g: &DiagGraph, cert: &LowerCertificate) -> Result<(), CertificateViolation> {
     let n = g.node_count();
+    check_kappa_possible(g, cert.k)?;
     check_node_count(n, cert.nodes.len())?;
     first_failing_node(n, |i| check_node(g, cert.k, i, &cert.nodes[i]))
+}
+
+/// `2k + 2`, the units a node sends in a certificate for `kappa >= k`;
+/// `None` when that does not fit in a `usize` (no file can list them).
+pub(super) fn units_needed(k: usize) -> Option<usize> {
+    k.checked_mul(2)?.checked_add(2)
+}
+
+/// The conditions every `k`-diagnosable graph meets, checked before the
+/// rest of a certificate so that no arithmetic on `k` can wrap: at least
+/// `2k + 1` nodes, and at least `k` testers of every node (a node's
+/// `2k + 2` units land in its closed in-neighbourhood, at most two per
+/// node). Both follow from the lower half, so they reject only files the
+/// full check rejects too; they also keep its messages about the numbers.
+pub fn check_kappa_possible(g: &DiagGraph, k: usize) -> Result<(), CertificateViolation> {
+    let n = g.node_count();
+    let impossible = |why: String| CertificateViolation::KappaImpossible { kappa: k, why };
+    // 2k + 1 <= n, written so that it cannot overflow.
+    if n == 0 || k > (n - 1) / 2 {
+        return Err(impossible(format!(
+            "a graph that identifies any {k} faults needs at least 2 kappa + 1 nodes, and this one has {n}"
+        )));
+    }
+    if let Some(v) = g.node_ids().find(|&v| g.testers(v).len() < k) {
+        return Err(impossible(format!(
+            "node `{}` has {} testers; a graph that identifies any {k} faults gives every node at least kappa testers",
+            g.name(v),
+            g.testers(v).len()
+        )));
+    }
+    Ok(())
 }
 
 /// Runs `check` on nodes `0..n`. Nodes are independent, so large graphs
@@ -283,7 +333,15 @@ pub(super) fn check_node_in(
             found: format!("node `{}`", name(v)),
         });
     }
-    let need = 2 * k + 2;
+    let Some(need) = units_needed(k) else {
+        return Err(CertificateViolation::KappaImpossible {
+            kappa: k,
+            why: format!(
+                "node `{}` would need 2 kappa + 2 units, more than any list holds",
+                name(v)
+            ),
+        });
+    };
     if a.units.len() != need {
         return Err(CertificateViolation::UnitCount {
             node: name(v),
@@ -366,26 +424,39 @@ pub fn check_upper(
     f2: &[NodeId],
 ) -> Result<(), CertificateViolation> {
     let n = g.node_count();
+    check_kappa_possible(g, k)?;
     let (mut in1, mut in2) = (vec![false; n], vec![false; n]);
-    for (mark, set) in [(&mut in1, f1), (&mut in2, f2)] {
+    for ((mark, set), which) in [(&mut in1, f1), (&mut in2, f2)]
+        .into_iter()
+        .zip(["f1", "f2"])
+    {
         for v in set {
-            if let Some(m) = mark.get_mut(v.index()) {
-                *m = true;
+            match mark.get_mut(v.index()) {
+                Some(m) if *m => {
+                    return Err(CertificateViolation::PairRepeated {
+                        which,
+                        node: g.name(*v).to_string(),
+                    })
+                }
+                Some(m) => *m = true,
+                None => {
+                    return Err(CertificateViolation::Malformed(format!(
+                        "the upper pair names node id {}, and the graph has {n} nodes",
+                        v.index()
+                    )))
+                }
             }
         }
     }
-    let distinct = |s: &[NodeId]| s.iter().collect::<HashSet<_>>().len();
     if in1 == in2 {
         return Err(CertificateViolation::PairEqual);
     }
+    // k < n here (checked above), so k + 1 does not overflow.
+    let max = k + 1;
     for (which, s) in [("f1", f1), ("f2", f2)] {
-        let size = distinct(s);
-        if size > k + 1 {
-            return Err(CertificateViolation::PairTooLarge {
-                which,
-                size,
-                max: k + 1,
-            });
+        let size = s.len();
+        if size > max {
+            return Err(CertificateViolation::PairTooLarge { which, size, max });
         }
     }
     for &(u, w) in g.edges() {

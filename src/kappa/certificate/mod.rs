@@ -22,9 +22,9 @@ mod stream;
 mod view;
 
 pub use check::{
-    check_both, check_local, check_lower, check_upper, kappa_with_certificate, local_certificates,
-    lower_certificate, set_bound, CertificateViolation, LocalCertificate, LowerCertificate,
-    NodeAssignment, CERTIFICATE_FORMAT,
+    check_both, check_kappa_possible, check_local, check_lower, check_upper,
+    kappa_with_certificate, local_certificates, lower_certificate, set_bound, CertificateViolation,
+    LocalCertificate, LowerCertificate, NodeAssignment, CERTIFICATE_FORMAT,
 };
 pub use file::{
     CertificateFile, CertificateGraph, CertificateLocal, CertificateNode, CertificatePair,
