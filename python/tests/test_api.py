@@ -270,3 +270,83 @@ def test_persistent_modules():
     assert all("@" not in v for v in m.witness.f1 + m.witness.f2)
     p = pp.plan(spec, m.kappa, fault_model="module", validate=False)
     assert p.fault_model == "module" and p.kappa >= m.kappa
+
+
+def test_arguments_are_strict():
+    spec = pp.Spec.from_yaml(APOLLO)
+    for bad in (2.5, "2", True, None):
+        with pytest.raises(TypeError):
+            pp.plan(spec, bad, validate=False)
+    with pytest.raises(pp.InputError) as e:
+        pp.plan(spec, -1, validate=False)
+    assert e.value.origin == "target_kappa" and "negative" in str(e.value)
+    with pytest.raises(pp.InputError) as e:
+        pp.plan(spec, 2**64, validate=False)
+    assert e.value.origin == "target_kappa"
+    with pytest.raises(pp.InputError) as e:
+        pp.plan(spec, 1, trials=-5)
+    assert e.value.origin == "trials"
+    with pytest.raises(TypeError):
+        pp.plan(spec, 1, trials=10.0)
+    with pytest.raises(TypeError):
+        pp.budget(spec, "30")
+    with pytest.raises(TypeError):
+        pp.simulate(spec, trials="10")
+    with pytest.raises(pp.InputError) as e:
+        pp.simulate(spec, faults=(0, -1))
+    assert e.value.origin == "faults"
+    with pytest.raises(pp.InputError) as e:
+        pp.Identifier(spec, bound=-1)
+    assert e.value.origin == "bound"
+    with pytest.raises(TypeError):
+        pp.kappa(spec, local="yes")
+    # Huge values within 64 bits are answered or refused as input, never a
+    # panic or an overflow.
+    assert pp.plan(spec, 2**63, validate=False).status is pp.PlanStatus.UNREACHABLE
+    with pytest.raises(pp.LimitError):
+        pp.plan(spec, 1, trials=2**63)
+
+
+def test_a_directory_is_not_a_spec(tmp_path):
+    with pytest.raises(pp.InputError) as e:
+        pp.Spec.from_yaml(tmp_path)
+    assert "directory" in str(e.value) and e.value.kind == "io"
+    with pytest.raises(pp.InputError, match="directory"):
+        pp.verify(tmp_path)
+
+
+def test_a_native_panic_is_an_internal_error():
+    # pyo3 raises its PanicException, a BaseException, for a panic in
+    # Rust; every public function turns it into InternalError.
+    from persys_plan import api
+
+    class PanicException(BaseException):
+        pass
+
+    def boom():
+        raise PanicException("index out of bounds")
+
+    with pytest.raises(pp.InternalError, match="panicked"):
+        api._guarded(boom)()
+    assert isinstance(pp.InternalError("x"), Exception)
+    # Every public entry point is guarded.
+    for name in api.__all__:
+        obj = getattr(api, name)
+        if not isinstance(obj, type):
+            assert obj.__wrapped__, name
+
+
+def test_one_run_per_report_folder(tmp_path):
+    spec = pp.Spec.from_yaml(APOLLO)
+    out = tmp_path / "r"
+    pp.report(spec, 1, out, trials=20)
+    assert (out / "certificate.json").is_file()
+    pp.report(spec, 3, out, trials=20)  # unreachable: no design certificate
+    assert not (out / "certificate.json").exists()
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "notes.txt").write_text("mine")
+    with pytest.raises(pp.InputError, match="not empty"):
+        pp.report(spec, 1, other, trials=20)
+    pp.report(spec, 1, other, trials=20, force=True)
+    assert (other / "notes.txt").read_text() == "mine"
