@@ -20,3 +20,4 @@ mod schemas;
 mod sound_cli;
 mod structure;
 mod unroll_props;
+mod window_props;

@@ -222,13 +222,20 @@ def _no_constant(name):
     raise NotJSON(f"{name} is not JSON")
 
 
+def _integer(literal):
+    # `-0` is read as the float -0.0 by strict JSON readers, not as a count.
+    if literal.startswith("-") and int(literal) == 0:
+        raise NotJSON("-0 is not a non-negative integer")
+    return int(literal)
+
+
 def load(data):
     """The certificate in `data` (bytes): strict JSON (UTF-8, no NaN or
-    Infinity, no key twice in one object)."""
+    Infinity, no key twice in one object, no integer written `-0`)."""
     try:
         text = data.decode("utf-8")
         return json.loads(text, object_pairs_hook=_no_repeated_keys,
-                          parse_constant=_no_constant)
+                          parse_constant=_no_constant, parse_int=_integer)
     except (UnicodeDecodeError, ValueError) as e:
         raise NotJSON(str(e)) from None
 

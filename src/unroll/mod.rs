@@ -33,15 +33,19 @@ use crate::graph::DiagGraph;
 use crate::limits::Limits;
 use crate::spec::{Direction, FaultKind, Instances, ModuleId, Spec, TestId, Window};
 
+pub mod windows;
+
 /// Time tolerance for "at or before" comparisons, in seconds.
-const TIME_EPS: f64 = 1e-9;
+pub(crate) const TIME_EPS: f64 = 1e-9;
 
 /// What one node of the unrolled graph stands for.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct NodeInfo {
     /// The module this execution belongs to.
     pub module: ModuleId,
-    /// 0-based execution index within the window.
+    /// Execution index `k`: the execution at `phase + k / rate`, counted
+    /// from time 0, so an execution has the same index (and name) in every
+    /// window that holds it.
     pub index: u64,
     /// Time of the execution in seconds; `None` for a static module.
     pub time_s: Option<f64>,
@@ -161,12 +165,67 @@ fn execution_count(rate: f64, phase: f64, w: f64) -> f64 {
 /// ```
 pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGraph, InputError> {
     let w = window_seconds(spec);
-    let counts = execution_counts(spec, w, limits, origin)?;
+    let raw = executions_over(spec, w, limits, origin)?;
+    let (names, nodes, triples) = blocks(spec, raw.names, raw.nodes, raw.triples);
+    Ok(assemble(spec, w, names, nodes, triples))
+}
+
+/// Every execution of a spec over `[0, span)` and every test instance
+/// between them, before persistent modules are merged: what windows are
+/// cut from.
+pub(crate) struct Executions {
+    pub(crate) names: Vec<String>,
+    pub(crate) nodes: Vec<NodeInfo>,
+    pub(crate) triples: Vec<(u32, u32, TestId)>,
+}
+
+/// The executions and instances of `spec` over `[0, span)` (`None`: every
+/// module is static), within `limits`.
+pub(crate) fn executions_over(
+    spec: &Spec,
+    span: Option<f64>,
+    limits: &Limits,
+    origin: &str,
+) -> Result<Executions, InputError> {
+    let counts = execution_counts(spec, span, limits, origin)?;
     let edge_bound = check_edge_bound(spec, &counts, limits, origin)?;
     let (names, nodes, first) = executions(spec, &counts);
     let triples = instances(spec, &counts, &first, edge_bound);
+    Ok(Executions {
+        names,
+        nodes,
+        triples,
+    })
+}
+
+/// The window of `all` that keeps the executions with `keep[i]`: their
+/// induced instances, then persistent modules merged, as an unrolled graph
+/// of window length `w`. Instances whose other end is not kept are
+/// dropped, never re-paired.
+pub(crate) fn cut_window(
+    spec: &Spec,
+    w: Option<f64>,
+    all: &Executions,
+    keep: &[bool],
+) -> UnrolledGraph {
+    let mut local = vec![u32::MAX; all.nodes.len()];
+    let mut names = Vec::new();
+    let mut nodes = Vec::new();
+    for (i, k) in keep.iter().enumerate() {
+        if *k {
+            local[i] = nodes.len() as u32;
+            names.push(all.names[i].clone());
+            nodes.push(all.nodes[i].clone());
+        }
+    }
+    let triples = all
+        .triples
+        .iter()
+        .filter(|(u, v, _)| keep[*u as usize] && keep[*v as usize])
+        .map(|&(u, v, t)| (local[u as usize], local[v as usize], t))
+        .collect();
     let (names, nodes, triples) = blocks(spec, names, nodes, triples);
-    Ok(assemble(spec, w, names, nodes, triples))
+    assemble(spec, w, names, nodes, triples)
 }
 
 /// Fault granularity (docs/theory.md §10): the executions of a persistent

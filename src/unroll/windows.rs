@@ -1,0 +1,291 @@
+//! The windows a running monitor evaluates (docs/theory.md §13).
+//!
+//! Every module runs forever at `phase + k / rate`; a monitor that runs for
+//! hours evaluates sliding windows `[s, s + W)`, not only the start-up
+//! window `[0, W)`. The schedule repeats every hyperperiod `H` (the least
+//! common multiple of the periods, computed exactly from the rates read as
+//! the decimals they were written as), and a window's graph changes only
+//! when `s` passes an execution time `e` (it leaves) or `e - W` (it
+//! enters). An execution `e` is in `[s, s + W)` for `s` in `(e - W, e]`, so
+//! the graph is constant on each interval `(c_i, c_{i+1}]` between
+//! consecutive change points, and taking `s` = every change point modulo
+//! `H` visits every distinct window once.
+//!
+//! The windows are cut from one unrolling of `[0, H + W)`: a window's
+//! executions are those with `s <= time < s + W`, its instances those of
+//! the long unrolling with both ends inside (pairing is by the global
+//! schedule, so an instance whose partner ran before `s` is dropped, never
+//! re-paired), and persistent modules are merged per window.
+
+use crate::error::InputError;
+use crate::limits::Limits;
+use crate::spec::Spec;
+
+use super::{cut_window, executions_over, window_seconds, UnrolledGraph, TIME_EPS};
+
+/// Which windows an answer covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Alignment {
+    /// The start-up window `[0, W)` alone, where every module starts at its
+    /// phase: no running monitor sees it again.
+    Start,
+    /// Every distinct window over one hyperperiod: what a monitor that
+    /// evaluates at arbitrary instants (or with jitter) sees.
+    #[default]
+    Every,
+}
+
+impl Alignment {
+    /// The CLI and JSON spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Alignment::Start => "start",
+            Alignment::Every => "every",
+        }
+    }
+}
+
+/// Settings of the window enumeration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindowSettings {
+    /// Which windows.
+    pub alignment: Alignment,
+    /// Most windows enumerated (refused beyond, with the count).
+    pub max_windows: usize,
+}
+
+impl WindowSettings {
+    /// Default of [`WindowSettings::max_windows`].
+    pub const DEFAULT_MAX_WINDOWS: usize = 2_000;
+}
+
+impl Default for WindowSettings {
+    fn default() -> Self {
+        WindowSettings {
+            alignment: Alignment::Every,
+            max_windows: Self::DEFAULT_MAX_WINDOWS,
+        }
+    }
+}
+
+/// One window: its offset `s` modulo the hyperperiod and its graph.
+#[derive(Clone, Debug)]
+pub struct Window {
+    /// The window is `[offset_s, offset_s + W)`.
+    pub offset_s: f64,
+    /// Its unrolled graph (names `module@k` with `k` the global execution
+    /// index).
+    pub unrolled: UnrolledGraph,
+}
+
+/// The windows an answer covers, in increasing offset.
+#[derive(Clone, Debug)]
+pub struct WindowSet {
+    /// Which windows.
+    pub alignment: Alignment,
+    /// The hyperperiod in seconds (`None` when every module is static:
+    /// one window).
+    pub hyperperiod_s: Option<f64>,
+    /// The windows; the first is the start-up window `[0, W)`.
+    pub windows: Vec<Window>,
+}
+
+impl WindowSet {
+    /// The window with offset 0 (the start-up window).
+    pub fn start(&self) -> &Window {
+        &self.windows[0]
+    }
+}
+
+/// A non-negative decimal `x` as the exact fraction `num / den` it was
+/// written as (the shortest decimal that reads back as `x`); `None` when it
+/// needs more than 12 decimals or 30 digits.
+pub fn decimal_fraction(x: f64) -> Option<(u128, u128)> {
+    if !(x.is_finite() && x >= 0.0) {
+        return None;
+    }
+    let text = format!("{x}");
+    let (int, frac) = text.split_once('.').unwrap_or((&text, ""));
+    if frac.len() > 12 || int.len() + frac.len() > 30 {
+        return None;
+    }
+    let num: u128 = format!("{int}{frac}").parse().ok()?;
+    let den = 10u128.checked_pow(frac.len() as u32)?;
+    let g = gcd(num, den).max(1);
+    Some((num / g, den / g))
+}
+
+fn gcd(mut a: u128, mut b: u128) -> u128 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
+}
+
+fn lcm(a: u128, b: u128) -> Option<u128> {
+    if a == 0 || b == 0 {
+        return Some(0);
+    }
+    (a / gcd(a, b)).checked_mul(b)
+}
+
+/// The hyperperiod as an exact fraction of seconds, and the number of
+/// executions of each rated module in one hyperperiod; `None` when a rate
+/// is not a short decimal or the numbers do not fit in 128 bits.
+fn hyperperiod(rates: &[f64]) -> Option<((u128, u128), Vec<u128>)> {
+    // A rate p/q Hz has period q/p s; the lcm of reduced fractions is
+    // lcm(numerators) / gcd(denominators).
+    let fracs: Vec<(u128, u128)> = rates
+        .iter()
+        .map(|&r| decimal_fraction(r))
+        .collect::<Option<_>>()?;
+    let mut l = 1u128;
+    let mut g = 0u128;
+    for &(p, q) in &fracs {
+        if p == 0 {
+            return None;
+        }
+        l = lcm(l, q)?;
+        g = gcd(g, p);
+    }
+    // H = l / g; executions of a module in H: H * p / q = l p / (g q).
+    let counts = fracs
+        .iter()
+        .map(|&(p, q)| Some(l.checked_mul(p)? / (g.checked_mul(q)?)))
+        .collect::<Option<_>>()?;
+    Some(((l, g), counts))
+}
+
+/// The windows of `spec` (with its window length) under `settings`.
+///
+/// Fails with an input error naming the hyperperiod, the window count and
+/// the limit when there are more than `settings.max_windows` windows, or
+/// when the rates have no hyperperiod within 128-bit arithmetic.
+pub fn windows(
+    spec: &Spec,
+    limits: &Limits,
+    origin: &str,
+    settings: &WindowSettings,
+) -> Result<WindowSet, InputError> {
+    let w = window_seconds(spec);
+    let rated: Vec<&crate::spec::Module> = spec
+        .modules()
+        .iter()
+        .filter(|m| m.rate_hz().is_some())
+        .collect();
+    let (Some(w), false) = (w, rated.is_empty()) else {
+        let unrolled = super::unroll(spec, limits, origin)?;
+        return Ok(WindowSet {
+            alignment: settings.alignment,
+            hyperperiod_s: None,
+            windows: vec![Window {
+                offset_s: 0.0,
+                unrolled,
+            }],
+        });
+    };
+    let rates: Vec<f64> = rated.iter().filter_map(|m| m.rate_hz()).collect();
+    let Some(((hn, hd), counts)) = hyperperiod(&rates) else {
+        return Err(InputError::whole(
+            origin,
+            "the module rates have no hyperperiod that persys-plan can compute exactly (a rate with more than 12 decimals, or periods whose least common multiple does not fit in 128 bits)",
+        )
+        .with_hint("write rates as short decimals (29.97, not 29.970029970029973), or use --alignment start for the start-up window alone"));
+    };
+    let h = hn as f64 / hd as f64;
+    if settings.alignment == Alignment::Start {
+        let unrolled = super::unroll(spec, limits, origin)?;
+        return Ok(WindowSet {
+            alignment: Alignment::Start,
+            hyperperiod_s: Some(h),
+            windows: vec![Window {
+                offset_s: 0.0,
+                unrolled,
+            }],
+        });
+    }
+    // At most two change points per execution of one hyperperiod.
+    let bound = counts
+        .iter()
+        .fold(0u128, |a, &c| a.saturating_add(c))
+        .saturating_mul(2);
+    if bound > settings.max_windows as u128 {
+        let distinct = bound / 2;
+        return Err(InputError::limit(
+            origin,
+            "windows",
+            bound,
+            settings.max_windows as u128,
+            "--max-windows",
+        )
+        .with_hint(format!(
+            "the hyperperiod is {h} s ({distinct} executions in it, up to {bound} distinct windows); rates with a short common period (30 and 10 Hz, not 29.97 and 30 Hz) keep it small; raise the limit with --max-windows {bound}, or use --alignment start for the start-up window alone"
+        )));
+    }
+    // Change points modulo H: every execution time and every execution
+    // time minus W.
+    let eps = TIME_EPS;
+    let mut points: Vec<f64> = Vec::with_capacity(bound as usize);
+    for (m, &c) in rated.iter().zip(&counts) {
+        let (r, phase) = (m.rate_hz().unwrap_or(1.0), m.phase_s());
+        for k in 0..c as u64 {
+            let t = phase + k as f64 / r;
+            for x in [t, t - w] {
+                let y = x.rem_euclid(h);
+                points.push(if y < eps || h - y < eps { 0.0 } else { y });
+            }
+        }
+    }
+    points.sort_by(f64::total_cmp);
+    points.dedup_by(|a, b| (*a - *b).abs() < eps);
+    if points.first().is_none_or(|&p| p > eps) {
+        points.insert(0, 0.0);
+    }
+    // One unrolling of [0, H + W): every window [s, s + W) with s < H lies
+    // inside it.
+    let span = spec
+        .with_window(crate::spec::Window::Seconds(h + w))
+        .map_err(|e| InputError::whole(origin, e.to_string()))?;
+    let all = executions_over(&span, Some(h + w), limits, origin)?;
+    let list = points
+        .iter()
+        .map(|&s| {
+            let keep: Vec<bool> = all
+                .nodes
+                .iter()
+                .map(|n| match n.time_s {
+                    None => true,
+                    Some(t) => t >= s - eps && t < s + w - eps,
+                })
+                .collect();
+            Window {
+                offset_s: s,
+                unrolled: cut_window(spec, Some(w), &all, &keep),
+            }
+        })
+        .collect();
+    Ok(WindowSet {
+        alignment: Alignment::Every,
+        hyperperiod_s: Some(h),
+        windows: list,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimals_are_read_exactly() {
+        assert_eq!(decimal_fraction(29.97), Some((2997, 100)));
+        assert_eq!(decimal_fraction(30.0), Some((30, 1)));
+        assert_eq!(decimal_fraction(0.01), Some((1, 100)));
+        assert_eq!(decimal_fraction(1e-13), None);
+        let ((l, g), counts) = hyperperiod(&[30.0, 10.0, 100.0]).unwrap();
+        assert_eq!((l, g), (1, 10)); // 0.1 s
+        assert_eq!(counts, vec![3, 1, 10]);
+        let ((l, g), _) = hyperperiod(&[29.97, 30.0]).unwrap();
+        assert_eq!(l as f64 / g as f64, 100.0 / 3.0);
+    }
+}

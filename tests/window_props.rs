@@ -1,0 +1,206 @@
+//! The windows a running monitor evaluates, against an independent
+//! construction: the window `[s, s + W)` of a spec is the start-up window
+//! of the same spec with every phase shifted by `-s` modulo its period.
+
+use std::collections::BTreeSet;
+
+use persys_plan::kappa::kappa;
+use persys_plan::limits::Limits;
+use persys_plan::spec::Spec;
+use persys_plan::unroll::windows::{windows, Alignment, WindowSettings};
+use persys_plan::unroll::{unroll, UnrolledGraph};
+use proptest::prelude::*;
+
+const HZ: [f64; 5] = [5.0, 10.0, 20.0, 25.0, 50.0];
+
+#[derive(Clone, Debug)]
+struct Raw {
+    modules: Vec<(usize, u8, bool)>,
+    steps: u8,
+    tests: Vec<(usize, usize, bool, u8, bool)>,
+}
+
+fn yaml(raw: &Raw, phases: &[f64]) -> String {
+    let mut s = format!("name: w\nwindow: {{ steps: {} }}\nmodules:\n", raw.steps);
+    for (i, &(r, _, persistent)) in raw.modules.iter().enumerate() {
+        let fault = if persistent {
+            ", fault: persistent"
+        } else {
+            ""
+        };
+        s += &format!(
+            "  - {{ name: m{i}, rate_hz: {}, phase_s: {}{fault} }}\n",
+            HZ[r], phases[i]
+        );
+    }
+    s += "tests:\n";
+    let n = raw.modules.len();
+    for (k, &(a, b, sym, lag, at_tester)) in raw.tests.iter().enumerate() {
+        let (a, b) = (a % n, b % n);
+        let lag = if a == b { lag.max(1) } else { lag };
+        let dir = if sym {
+            format!("between: [m{a}, m{b}]")
+        } else {
+            format!("tester: m{a}, tested: m{b}")
+        };
+        let inst = if at_tester { ", instances: tester" } else { "" };
+        s += &format!("  - {{ name: t{k}, {dir}, lag: {lag}{inst} }}\n");
+    }
+    s
+}
+
+fn raw() -> impl Strategy<Value = Raw> {
+    (
+        proptest::collection::vec((0usize..5, 0u8..8, proptest::bool::weighted(0.2)), 1..5),
+        1u8..4,
+        proptest::collection::vec(
+            (
+                0usize..5,
+                0usize..5,
+                any::<bool>(),
+                0u8..3,
+                proptest::bool::weighted(0.2),
+            ),
+            0..9,
+        ),
+    )
+        .prop_map(|(modules, steps, tests)| Raw {
+            modules,
+            steps,
+            tests,
+        })
+}
+
+/// Phases: eighths of a period (so executions of different modules often
+/// coincide, the case that makes windows differ).
+fn phases(raw: &Raw) -> Vec<f64> {
+    raw.modules
+        .iter()
+        .map(|&(r, ph, _)| f64::from(ph) / 8.0 / HZ[r])
+        .collect()
+}
+
+/// Edges of a graph by the executions' (module, time) rather than names.
+fn edges_by_time(u: &UnrolledGraph, shift: f64) -> BTreeSet<((u32, i64), (u32, i64))> {
+    let key = |i: u32| {
+        let n = &u.nodes()[i as usize];
+        let t = n.time_s.map_or(-1, |t| ((t + shift) * 1e6).round() as i64);
+        (n.module.index() as u32, t)
+    };
+    u.graph()
+        .edges()
+        .iter()
+        .map(|&(a, b)| (key(a), key(b)))
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(150))]
+
+    /// Every window equals the start-up window of the phase-shifted spec
+    /// (same executions by time, same edges), kappa over every window is
+    /// the least of theirs, and the window at offset 0 is the start-up
+    /// unrolling itself.
+    #[test]
+    fn every_window_is_a_shifted_start_up_window(raw in raw()) {
+        let ph = phases(&raw);
+        let text = yaml(&raw, &ph);
+        let spec = Spec::from_yaml_str(&text, "w.yaml").unwrap();
+        let limits = Limits::default();
+        let set = windows(&spec, &limits, "w.yaml", &WindowSettings::default()).unwrap();
+        let start = unroll(&spec, &limits, "w.yaml").unwrap();
+        let first = &set.windows[0];
+        prop_assert_eq!(first.offset_s, 0.0);
+        prop_assert_eq!(first.unrolled.graph().names(), start.graph().names());
+        prop_assert_eq!(first.unrolled.graph().edges(), start.graph().edges());
+        let only = windows(&spec, &limits, "w.yaml", &WindowSettings { alignment: Alignment::Start, ..WindowSettings::default() }).unwrap();
+        prop_assert_eq!(only.windows.len(), 1);
+        let h = set.hyperperiod_s.unwrap();
+        for w in &set.windows {
+            let s = w.offset_s;
+            prop_assert!((0.0..h).contains(&s));
+            let shifted: Vec<f64> = raw
+                .modules
+                .iter()
+                .zip(&ph)
+                .map(|(&(r, _, _), &p)| {
+                    let period = 1.0 / HZ[r];
+                    let x = (p - s).rem_euclid(period);
+                    if period - x < 1e-9 { 0.0 } else { x }
+                })
+                .collect();
+            let other = Spec::from_yaml_str(&yaml(&raw, &shifted), "s.yaml").unwrap();
+            let reference = unroll(&other, &limits, "s.yaml").unwrap();
+            prop_assert_eq!(w.unrolled.graph().node_count(), reference.graph().node_count(), "offset {}\n{}", s, text);
+            prop_assert_eq!(edges_by_time(&w.unrolled, -s), edges_by_time(&reference, 0.0), "offset {}\n{}", s, text);
+            let k = kappa(w.unrolled.graph()).unwrap().kappa();
+            prop_assert_eq!(k, kappa(reference.graph()).unwrap().kappa());
+        }
+        // Between two consecutive change points the graph does not change:
+        // the window at their midpoint (built independently) is the later
+        // point's window, shifted (and past the last point, the window at
+        // 0 one hyperperiod on).
+        let n = set.windows.len();
+        for i in 0..n {
+            let (a, b, next) = if i + 1 < n {
+                (set.windows[i].offset_s, set.windows[i + 1].offset_s, &set.windows[i + 1])
+            } else {
+                (set.windows[i].offset_s, h, &set.windows[0])
+            };
+            let mid = (a + b) / 2.0;
+            let shifted: Vec<f64> = raw
+                .modules
+                .iter()
+                .zip(&ph)
+                .map(|(&(r, _, _), &p)| (p - mid).rem_euclid(1.0 / HZ[r]))
+                .collect();
+            let other = Spec::from_yaml_str(&yaml(&raw, &shifted), "m.yaml").unwrap();
+            let reference = unroll(&other, &limits, "m.yaml").unwrap();
+            let later = if i + 1 < n { -mid } else { h - mid };
+            prop_assert_eq!(edges_by_time(&next.unrolled, later), edges_by_time(&reference, 0.0), "between {} and {}\n{}", a, b, text);
+            prop_assert_eq!(next.unrolled.graph().node_count(), reference.graph().node_count());
+        }
+    }
+}
+
+/// The bundled av-stack: kappa 3 in the start-up window, 2 in steady state
+/// (the figure the issue reports), over a few dozen windows of the 0.1 s
+/// hyperperiod.
+#[test]
+fn av_stack_has_a_lower_steady_state_kappa() {
+    let spec = Spec::from_path(std::path::Path::new("specs/av-stack.yaml")).unwrap();
+    let set = windows(&spec, &Limits::default(), "av", &WindowSettings::default()).unwrap();
+    assert!((set.hyperperiod_s.unwrap() - 0.1).abs() < 1e-12);
+    let ks: Vec<usize> = set
+        .windows
+        .iter()
+        .map(|w| kappa(w.unrolled.graph()).unwrap().kappa())
+        .collect();
+    assert_eq!(ks[0], 3);
+    assert_eq!(ks.iter().min(), Some(&2));
+    assert!(
+        set.windows.len() >= 10 && set.windows.len() <= 200,
+        "{}",
+        set.windows.len()
+    );
+}
+
+/// 29.97 Hz beside 30 Hz: a hyperperiod of 100/3 s and thousands of
+/// windows, refused with the numbers and the flag.
+#[test]
+fn an_awkward_hyperperiod_is_refused_with_the_numbers() {
+    let text = "name: ntsc\nwindow: { steps: 2 }\nmodules:\n  - { name: a, rate_hz: 29.97 }\n  - { name: b, rate_hz: 30 }\ntests:\n  - { name: ab, between: [a, b] }\n";
+    let spec = Spec::from_yaml_str(text, "ntsc.yaml").unwrap();
+    let e = windows(
+        &spec,
+        &Limits::default(),
+        "ntsc.yaml",
+        &WindowSettings::default(),
+    )
+    .unwrap_err();
+    let msg = format!("{e} {}", e.hint.clone().unwrap_or_default());
+    assert!(
+        msg.contains("windows") && msg.contains("--max-windows") && msg.contains("33.3"),
+        "{msg}"
+    );
+}
