@@ -204,3 +204,104 @@ fn an_awkward_hyperperiod_is_refused_with_the_numbers() {
         "{msg}"
     );
 }
+
+/// Specs the planner can often satisfy: a ring of comparisons between
+/// consecutive modules and of consumers checking their inputs, then random
+/// extras.
+fn rich() -> impl Strategy<Value = Raw> {
+    (
+        proptest::collection::vec((0usize..5, 0u8..8, proptest::bool::weighted(0.1)), 2..4),
+        1u8..3,
+        proptest::collection::vec(
+            (
+                0usize..5,
+                0usize..5,
+                any::<bool>(),
+                0u8..2,
+                proptest::bool::weighted(0.2),
+            ),
+            0..3,
+        ),
+    )
+        .prop_map(|(modules, steps, extra)| {
+            let n = modules.len();
+            let mut tests: Vec<(usize, usize, bool, u8, bool)> =
+                (0..n).map(|i| (i, (i + 1) % n, true, 0, false)).collect();
+            // A later execution checking the input it used covers the
+            // executions that start a window.
+            tests.extend((0..n).map(|i| ((i + 1) % n, i, false, 0, true)));
+            tests.extend(extra);
+            Raw {
+                modules,
+                steps,
+                tests,
+            }
+        })
+}
+
+/// A spec with costs for the planner tests: the generator's modules and
+/// tests, every test costing 1 + its index modulo 3.
+fn costed(raw: &Raw) -> String {
+    let text = yaml(raw, &phases(raw));
+    let mut out = String::new();
+    for line in text.lines() {
+        if let Some(rest) = line.strip_prefix("  - { name: t") {
+            let k: usize = rest.split(',').next().unwrap().parse().unwrap();
+            out += &line.replace(" }", &format!(", cost: {} }}", 1 + k % 3));
+        } else {
+            out += line;
+        }
+        out.push('\n');
+    }
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(250))]
+
+    /// The planner over every window finds exactly the cheapest selection
+    /// that is K-diagnosable in each window (exhaustive over the subsets),
+    /// and its design holds in every window.
+    #[test]
+    fn plans_over_every_window_equal_the_exhaustive_minimum(raw in rich(), target in 1usize..=2) {
+        use persys_plan::kappa::is_diagnosable;
+        use persys_plan::plan::{PlanSettings, PlanStatus, Planner};
+        let text = costed(&raw);
+        let spec = Spec::from_yaml_str(&text, "c.yaml").unwrap();
+        let t = spec.tests().len();
+        prop_assume!(t <= 9);
+        let set = windows(&spec, &Limits::default(), "c.yaml", &WindowSettings::default()).unwrap();
+        let graphs: Vec<&UnrolledGraph> = set.windows.iter().map(|w| &w.unrolled).collect();
+        let holds = |sel: &[bool]| graphs.iter().all(|u| is_diagnosable(&u.design_graph(sel), target));
+        let mut best: Option<f64> = None;
+        for mask in 0u32..(1 << t) {
+            let sel: Vec<bool> = (0..t).map(|k| mask & (1 << k) != 0).collect();
+            let cost: f64 = (0..t).filter(|&k| sel[k]).map(|k| spec.tests()[k].cost()).sum();
+            if best.is_some_and(|b| cost >= b - 1e-12) {
+                continue;
+            }
+            if holds(&sel) {
+                best = Some(cost);
+            }
+        }
+        let mut planner = Planner::over_windows(&spec, graphs.clone(), &PlanSettings::new()).unwrap();
+        let out = planner.plan(target).unwrap();
+        if std::env::var("WINDOW_STATS").is_ok() {
+            eprintln!("STAT {:?} windows={}", out.status(), graphs.len());
+        }
+        match best {
+            None => prop_assert_eq!(out.status(), PlanStatus::Unreachable, "{}", text),
+            Some(cost) => {
+                prop_assert_eq!(out.status(), PlanStatus::Optimal, "{}", text);
+                prop_assert!((out.cost().unwrap() - cost).abs() < 1e-9, "{:?} vs {}\n{}", out.cost(), cost, text);
+                let d = out.design().unwrap();
+                prop_assert!(holds(&d.selection(t)));
+                // Its kappa is the least over the windows, and the witness
+                // belongs to the window it names.
+                let least = graphs.iter().map(|u| kappa(&u.design_graph(&d.selection(t))).unwrap().kappa()).min().unwrap();
+                prop_assert_eq!(d.kappa().kappa(), least);
+                prop_assert!(d.kappa().witness().verify(&graphs[d.window()].design_graph(&d.selection(t))));
+            }
+        }
+    }
+}

@@ -43,6 +43,7 @@ mod sweep;
 mod validate;
 mod verify;
 mod warnings;
+mod windows;
 
 pub use certify::{
     certificate_file, certificate_source, certified_kappa, check_certificate, design_certificate,
@@ -54,7 +55,7 @@ pub use evidence::{
     WeakSpot, EXHAUSTIVE_CROSS_CHECK_MAX_FREE, ROBUST_PARETO_MAX_TESTS,
 };
 pub use load::{Loaded, Model, Source};
-pub use planning::{export_design, planner};
+pub use planning::{export_design, planner, window_planner};
 pub use review::{
     criticality, design_criticality, local_diagnosability, Criticality, LocalReport, ModuleLocal,
     CRITICAL_MAX_EDGES,
@@ -67,3 +68,6 @@ pub use sweep::{window_sweep, SweepOptions, SweepPoint, MAX_SWEEP};
 pub use validate::{validate_design, validate_outcome, Validation, ValidationPolicy};
 pub use verify::{verify_certificate, Verdict};
 pub use warnings::{spec_warnings, SpecWarning, LONG_WINDOW_S};
+pub use windows::{
+    every_window_beside, loaded_windows, steady_state, SteadyState, WindowKappa, BESIDE_MAX_WORK,
+};

@@ -21,6 +21,24 @@ pub fn planner<'a>(
     Ok(Planner::new(spec, unrolled, settings)?)
 }
 
+/// A planner whose designs must hold in every window of `set` (the windows
+/// of the loaded spec, docs/theory.md §13).
+pub fn window_planner<'a>(
+    loaded: &'a Loaded,
+    set: &'a crate::unroll::windows::WindowSet,
+    settings: &PlanSettings,
+) -> Result<Planner<'a>, AnalysisError> {
+    let spec = loaded.spec().ok_or_else(|| {
+        InputError::whole(
+            loaded.source().origin(),
+            "planning needs a spec, not an edge list",
+        )
+        .with_hint("an edge list has no candidate tests to choose from")
+    })?;
+    let windows = set.windows.iter().map(|w| &w.unrolled).collect();
+    Ok(Planner::over_windows(spec, windows, settings)?)
+}
+
 /// A plan's design as a spec: the loaded spec with only the design's
 /// tests (`required` flags kept, tests forced by the plan's settings marked
 /// required too), headed by a comment naming the source spec, its SHA-256

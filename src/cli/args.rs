@@ -12,6 +12,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use persys_plan::identify::IdentifySettings;
 use persys_plan::limits::Limits;
 use persys_plan::plan::PlanSettings;
+use persys_plan::unroll::windows::{Alignment, WindowSettings};
 
 /// The main command's examples.
 pub(crate) const MAIN_EXAMPLES: &str = "\
@@ -84,6 +85,8 @@ pub(crate) struct PlanArgs {
     /// Also write the evidence report into DIR (needs --target-kappa).
     #[arg(long, value_name = "DIR", conflicts_with_all = ["pareto", "budget"])]
     pub report: Option<PathBuf>,
+    #[command(flatten)]
+    pub windows: AlignmentArgs,
     #[command(flatten)]
     pub options: PlanOptions,
 }
@@ -481,10 +484,47 @@ pub(crate) enum MethodArg {
     Bounds,
 }
 
+/// Which windows an answer covers (docs/theory.md §13).
+#[derive(Args, Debug, Clone)]
+pub(crate) struct AlignmentArgs {
+    /// `start`: the start-up window [0, W) alone, where every module
+    /// starts at its phase (no running monitor sees it again); `every`:
+    /// every distinct window [s, s + W) over one hyperperiod, what a
+    /// monitor evaluating at any instant sees.
+    #[arg(long, value_enum, default_value_t = AlignmentArg::Start)]
+    pub alignment: AlignmentArg,
+    /// Most windows enumerated with `--alignment every`.
+    #[arg(long, value_name = "N", default_value_t = WindowSettings::DEFAULT_MAX_WINDOWS)]
+    pub max_windows: usize,
+}
+
+impl AlignmentArgs {
+    pub fn settings(&self) -> WindowSettings {
+        WindowSettings {
+            alignment: match self.alignment {
+                AlignmentArg::Start => Alignment::Start,
+                AlignmentArg::Every => Alignment::Every,
+            },
+            max_windows: self.max_windows,
+        }
+    }
+}
+
+/// `--alignment`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum AlignmentArg {
+    /// The start-up window alone.
+    Start,
+    /// Every distinct window over one hyperperiod.
+    Every,
+}
+
 #[derive(Args, Debug)]
 pub(crate) struct KappaArgs {
     #[command(flatten)]
     pub input: InputArgs,
+    #[command(flatten)]
+    pub windows: AlignmentArgs,
     /// Engine.
     #[arg(long, value_enum, default_value_t = MethodArg::Flow)]
     pub method: MethodArg,

@@ -3,13 +3,14 @@
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    criticality, local_diagnosability, verify_certificate, window_sweep, Loaded, Model,
-    SweepOptions, Verdict,
+    criticality, every_window_beside, loaded_windows, local_diagnosability, steady_state,
+    verify_certificate, window_sweep, Loaded, Model, SweepOptions, Verdict,
 };
 use persys_plan::error::InputError;
 use persys_plan::kappa::{kappa_with, KappaError, Method};
 use persys_plan::report::{dot, json, text};
 use persys_plan::spec::Spec;
+use persys_plan::unroll::windows::Alignment;
 
 use super::args::{CheckArgs, Format, KappaArgs, MethodArg, UnrollArgs, VerifyArgs};
 use super::common::{
@@ -146,9 +147,37 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
     }
     let t0 = Instant::now();
     let loaded = load(&a.input)?;
+    let settings = a.windows.settings();
+    let every = settings.alignment == Alignment::Every && loaded.spec().is_some();
+    if every && (a.local || a.critical || a.certificate.is_some()) {
+        return Err(InputError::whole(
+            "--alignment every",
+            "--local, --critical and --certificate answer for the start-up window only",
+        )
+        .with_hint(
+            "use them with --alignment start; `--alignment every` gives kappa in every window",
+        )
+        .into());
+    }
+    let set = if every {
+        loaded_windows(&loaded, &settings)?
+    } else {
+        None
+    };
     let load_s = t0.elapsed().as_secs_f64();
-    let g = loaded.graph();
     let t1 = Instant::now();
+    let (steady, g) = match &set {
+        Some(set) => {
+            let st = steady_state(set, None)?;
+            let g = set.windows[st.worst].unrolled.graph().clone();
+            (Some(st), g)
+        }
+        None => (
+            every_window_beside(&loaded, settings.max_windows, None),
+            loaded.graph().clone(),
+        ),
+    };
+    let g = &g;
     let r = kappa_with(g, method(a.method)).map_err(kappa_error)?;
     let kappa_s = t1.elapsed().as_secs_f64();
     if let Some(w) = r.witness() {
@@ -177,12 +206,22 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
             json::KappaTiming { load_s, kappa_s },
         );
         doc.local = local.as_ref().map(|l| json::local_json(g, l));
+        doc.windows = steady
+            .as_ref()
+            .map(|st| json::windows_json(st, settings.alignment));
         if let Some(c) = &critical {
             json::add_criticality(&mut doc, c);
         }
         print_json(&doc)?;
     } else {
-        let mut s = text::kappa_text(g, &r, a.show_syndrome);
+        let windows = match &steady {
+            Some(st) => text::windows_text(st, "the candidates'", settings.alignment),
+            None if loaded.spec().is_some_and(|sp| sp.has_rated_modules()) => {
+                "windows: this is the start-up window [0, W) alone; kappa over every window a running monitor evaluates was not computed here (too many windows or too large): use --alignment every\n".to_string()
+            }
+            None => String::new(),
+        };
+        let mut s = text::kappa_text(g, &r, a.show_syndrome, &windows);
         if loaded.fault_model() != "execution" {
             s += &text::fault_model_note(loaded.fault_model());
         }

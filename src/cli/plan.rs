@@ -5,8 +5,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    build_evidence, design_certificate, design_criticality, export_design, planner,
-    validate_outcome, EvidenceSettings, Loaded, Validation, ValidationPolicy,
+    build_evidence, design_certificate, design_criticality, every_window_beside, export_design,
+    loaded_windows, planner, steady_state, validate_design, validate_outcome, window_planner,
+    EvidenceSettings, Loaded, Validation, ValidationPolicy,
 };
 use persys_plan::error::InputError;
 use persys_plan::plan::{
@@ -18,6 +19,7 @@ use persys_plan::report::write::{
 };
 use persys_plan::report::{json, text};
 use persys_plan::spec::{Spec, TestId};
+use persys_plan::unroll::windows::{Alignment, WindowSet};
 
 use super::args::{FaultArg, PlanArgs, PlanOptions, ReportArgs, SolverArg};
 use super::common::{
@@ -118,10 +120,28 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         .spec()
         .ok_or_else(|| CliError::Internal("spec expected".into()))?;
     let settings = plan_settings(o, spec)?;
-    if a.pareto {
-        return pareto(&loaded, &settings, o, a.robust);
+    let window_settings = a.windows.settings();
+    let every = window_settings.alignment == Alignment::Every;
+    if every && (a.certificate.is_some() || a.critical) {
+        return Err(InputError::whole(
+            "--alignment every",
+            "--certificate and --critical answer for the start-up window only",
+        )
+        .with_hint("use them with --alignment start; the plan itself holds in every window")
+        .into());
     }
-    let mut planner = planner(&loaded, &settings)?;
+    let set = if every {
+        loaded_windows(&loaded, &window_settings)?
+    } else {
+        None
+    };
+    if a.pareto {
+        return pareto(&loaded, set.as_ref(), &settings, o, a.robust);
+    }
+    let mut planner = match &set {
+        Some(set) => window_planner(&loaded, set, &settings)?,
+        None => planner(&loaded, &settings)?,
+    };
     if a.robust {
         planner = planner.robust();
     }
@@ -179,17 +199,46 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         None
     } else {
         let bar = Bar::new(o.quiet || o.json);
-        let v = validate_outcome(&loaded, &outcome, policy(o), &|p| bar.report(p));
+        let v = match (&set, outcome.design()) {
+            // Over every window: on the design's worst window, with T =
+            // the design's kappa (the least over the windows).
+            (Some(set), Some(d)) => {
+                let u = &set.windows[d.window()].unrolled;
+                let g = u.design_graph(&d.selection(spec.tests().len()));
+                validate_design(&g, d.kappa(), policy(o), &|p| bar.report(p)).map(Some)
+            }
+            (Some(_), None) => Ok(None),
+            (None, _) => validate_outcome(&loaded, &outcome, policy(o), &|p| bar.report(p)),
+        };
         bar.finish();
         v?
+    };
+    // The design's kappa in every window: the answer itself with
+    // `--alignment every`, beside the start-up answer otherwise.
+    let steady = match (outcome.design(), &set) {
+        (Some(d), Some(set)) => Some(steady_state(set, Some(&d.selection(spec.tests().len())))?),
+        (Some(d), None) => every_window_beside(
+            &loaded,
+            window_settings.max_windows,
+            Some(&d.selection(spec.tests().len())),
+        ),
+        (None, _) => None,
     };
     let critical = match (a.critical, outcome.design()) {
         (true, Some(d)) => Some(design_criticality(&loaded, d, &settings)?),
         _ => None,
     };
-    let Some((spec, u)) = loaded.spec_and_graph() else {
+    let Some((spec, start)) = loaded.spec_and_graph() else {
         return Err(CliError::Internal("spec expected".into()));
     };
+    // The witness pair is named in its own window's graph.
+    let u = match &set {
+        Some(set) => &set.windows[outcome.witness_window()].unrolled,
+        None => start,
+    };
+    let windows_doc = steady
+        .as_ref()
+        .map(|st| json::windows_json(st, window_settings.alignment));
     if o.json {
         let doc = match &budget {
             Some((b, c)) => {
@@ -202,7 +251,8 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
                 Some(doc)
             }
         };
-        if let Some(doc) = doc {
+        if let Some(mut doc) = doc {
+            doc.windows = windows_doc;
             print_json(&doc)?;
         }
     } else {
@@ -211,7 +261,21 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             s += &text::budget_text(b, *c);
         }
         s += &text::plan_text(spec, u, &outcome, settings.solver());
-        if let Some(v) = &validation {
+        match &steady {
+            Some(st) => s += &text::windows_text(st, "the design's", window_settings.alignment),
+            None if outcome.design().is_some() && !every && spec.has_rated_modules() => {
+                s += "windows: this is the start-up window [0, W) alone; the design's kappa over every window a running monitor evaluates was not computed here (too many windows or too large): use --alignment every\n";
+            }
+            None => {}
+        }
+        if let (Some(v), Some(set), Some(d)) = (&validation, &set, outcome.design()) {
+            s += &format!(
+                "validation on the design's worst window (offset {} s of {}):\n",
+                set.windows[d.window()].offset_s,
+                set.windows.len()
+            );
+            s += &text::validation_text(v);
+        } else if let Some(v) = &validation {
             s += &text::validation_text(v);
         }
         if let Some(c) = &critical {
@@ -243,12 +307,16 @@ fn write_design_certificate(loaded: &Loaded, o: &PlanOutcome, path: &Path) -> Re
 
 fn pareto(
     loaded: &Loaded,
+    set: Option<&WindowSet>,
     settings: &PlanSettings,
     o: &PlanOptions,
     robust: bool,
 ) -> Result<u8, CliError> {
     let start = Instant::now();
-    let mut planner = planner(loaded, settings)?;
+    let mut planner = match set {
+        Some(set) => window_planner(loaded, set, settings)?,
+        None => planner(loaded, settings)?,
+    };
     if robust {
         planner = planner.robust();
     }

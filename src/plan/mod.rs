@@ -160,6 +160,7 @@ pub struct Design {
     required: Vec<TestId>,
     cost: f64,
     kappa: Kappa,
+    window: usize,
 }
 
 impl Design {
@@ -176,9 +177,15 @@ impl Design {
     pub fn cost(&self) -> f64 {
         self.cost
     }
-    /// The design's kappa with its certificate (recomputed, never assumed).
+    /// The design's kappa with its certificate (recomputed, never assumed):
+    /// over several windows, the least, with the worst window's pair.
     pub fn kappa(&self) -> &Kappa {
         &self.kappa
+    }
+    /// The window (an index into the planner's windows) whose graph the
+    /// design's witness pair belongs to: the first with the least kappa.
+    pub fn window(&self) -> usize {
+        self.window
     }
     /// The selection as one flag per candidate test.
     pub fn selection(&self, test_count: usize) -> Vec<bool> {
@@ -312,6 +319,8 @@ enum Reach {
 pub struct PlanOutcome {
     target: usize,
     result: PlanResult,
+    /// The window whose graph names the result's witness pair.
+    witness_window: usize,
     milp: Option<MilpStats>,
     rounds: usize,
     cuts: usize,
@@ -327,6 +336,12 @@ impl PlanOutcome {
     /// The target kappa.
     pub fn target(&self) -> usize {
         self.target
+    }
+    /// The window (an index into the planner's windows) whose graph the
+    /// result's witness pair is named in: the design's worst window, or for
+    /// an unreachable target the window of the pair shown.
+    pub fn witness_window(&self) -> usize {
+        self.witness_window
     }
     /// The outcome with its evidence.
     pub fn result(&self) -> &PlanResult {
@@ -451,13 +466,16 @@ impl BudgetOutcome {
 #[derive(Clone)]
 pub struct Planner<'a> {
     spec: &'a Spec,
-    unrolled: &'a UnrolledGraph,
+    /// The windows every design must hold in (docs/theory.md §13); one for
+    /// the start-up window alone.
+    windows: Vec<&'a UnrolledGraph>,
     settings: PlanSettings,
     allowed: Vec<bool>,
     fixed: Vec<bool>,
     rows: Rows,
-    full: DiagGraph,
-    full_kappa: Option<Kappa>,
+    /// Each window's graph with every allowed test.
+    full: Vec<DiagGraph>,
+    full_kappa: Option<(usize, Kappa)>,
     /// Plan for designs that stay K-diagnosable after losing any one
     /// selected test (docs/theory.md §12).
     robust: bool,
@@ -477,8 +495,24 @@ impl<'a> Planner<'a> {
         unrolled: &'a UnrolledGraph,
         settings: &PlanSettings,
     ) -> Result<Self, PlanError> {
+        Self::over_windows(spec, vec![unrolled], settings)
+    }
+
+    /// A planner whose designs must hold in every one of `windows` (the
+    /// windows a running monitor evaluates, docs/theory.md §13): one set of
+    /// test variables, the in-degree rows and cuts of every window (rows
+    /// with the same tests merged), each design checked in every window.
+    pub fn over_windows(
+        spec: &'a Spec,
+        windows: Vec<&'a UnrolledGraph>,
+        settings: &PlanSettings,
+    ) -> Result<Self, PlanError> {
         settings.validate(spec)?;
-        if unrolled.graph().node_count() == 0 || unrolled.test_count() != spec.tests().len() {
+        let bad = windows.is_empty()
+            || windows
+                .iter()
+                .any(|u| u.graph().node_count() == 0 || u.test_count() != spec.tests().len());
+        if bad {
             return Err(InputError::whole(
                 "planner",
                 "the unrolled graph has no executions, or was not unrolled from this spec",
@@ -496,11 +530,14 @@ impl<'a> Planner<'a> {
             fixed[r.index()] = true;
         }
         let costs = spec.tests().iter().map(|x| x.cost()).collect();
-        let rows = Self::indegree_rows(unrolled, Rows::new(costs, allowed.clone(), fixed.clone()));
-        let full = unrolled.design_graph(&allowed);
+        let mut rows = Rows::new(costs, allowed.clone(), fixed.clone());
+        for u in &windows {
+            rows = Self::indegree_rows(u, rows);
+        }
+        let full = windows.iter().map(|u| u.design_graph(&allowed)).collect();
         Ok(Planner {
             spec,
-            unrolled,
+            windows,
             settings: settings.clone(),
             allowed,
             fixed,
@@ -552,7 +589,7 @@ impl<'a> Planner<'a> {
     /// can run out of time here: it checks one loss at a time, against the
     /// run's deadline.
     fn reach(&self, sel: &[bool], target: usize, run: &Run<'_>) -> Result<Reach, OutOfTime> {
-        if !kappa::is_diagnosable(&self.unrolled.design_graph(sel), target) {
+        if !self.diagnosable(sel, target) {
             return Ok(Reach::No);
         }
         if !self.robust {
@@ -569,13 +606,45 @@ impl<'a> Planner<'a> {
                 remaining: tests.len() - i,
             });
             without[k] = false;
-            let keeps = kappa::is_diagnosable(&self.unrolled.design_graph(&without), target);
+            let keeps = self.diagnosable(&without, target);
             without[k] = true;
             if !keeps {
                 return Ok(Reach::NotAfterLosing(k));
             }
         }
         Ok(Reach::Yes)
+    }
+
+    /// Whether selection `sel` is `target`-diagnosable in every window.
+    fn diagnosable(&self, sel: &[bool], target: usize) -> bool {
+        self.windows
+            .iter()
+            .all(|u| kappa::is_diagnosable(&u.design_graph(sel), target))
+    }
+
+    /// The least kappa over the windows of selection `sel`, with the first
+    /// window attaining it.
+    fn least_kappa(&self, sel: &[bool]) -> Result<(usize, Kappa), PlanError> {
+        self.least_of(self.windows.iter().map(|u| u.design_graph(sel)))
+    }
+
+    fn least_of(
+        &self,
+        graphs: impl Iterator<Item = DiagGraph>,
+    ) -> Result<(usize, Kappa), PlanError> {
+        let mut best: Option<(usize, Kappa)> = None;
+        for (i, g) in graphs.enumerate() {
+            let k = graph_kappa(&g)?;
+            if best.as_ref().is_none_or(|(_, b)| k.kappa() < b.kappa()) {
+                best = Some((i, k));
+            }
+        }
+        best.ok_or_else(|| PlanError::Input(InputError::whole("planner", "no window to plan for")))
+    }
+
+    /// The windows the planner's designs must hold in.
+    pub fn windows(&self) -> &[&'a UnrolledGraph] {
+        &self.windows
     }
 
     /// [`Planner::reach`] as a yes or no.
@@ -585,10 +654,15 @@ impl<'a> Planner<'a> {
 
     /// kappa of the design with every allowed test, with its certificate.
     pub fn max_kappa(&mut self) -> Result<Kappa, PlanError> {
+        Ok(self.max_kappa_in()?.1)
+    }
+
+    /// [`Planner::max_kappa`] with the window it is attained in.
+    fn max_kappa_in(&mut self) -> Result<(usize, Kappa), PlanError> {
         if let Some(x) = &self.full_kappa {
             return Ok(x.clone());
         }
-        let x = graph_kappa(&self.full)?;
+        let x = self.least_of(self.full.iter().cloned())?;
         self.full_kappa = Some(x.clone());
         Ok(x)
     }
@@ -642,7 +716,7 @@ impl<'a> Planner<'a> {
     }
 
     fn design(&self, sel: &[bool]) -> Result<Design, PlanError> {
-        let kappa = graph_kappa(&self.unrolled.design_graph(sel))?;
+        let (window, kappa) = self.least_kappa(sel)?;
         let selected = Self::ids(sel);
         let required = selected
             .iter()
@@ -654,6 +728,7 @@ impl<'a> Planner<'a> {
             selected,
             required,
             kappa,
+            window,
         })
     }
 
@@ -679,20 +754,23 @@ impl<'a> Planner<'a> {
             round: std::cell::Cell::new(0),
         };
         let mut timing = PlanTiming::default();
-        let n = self.unrolled.graph().node_count();
         let tk = Instant::now();
-        let too_few_nodes = !kappa::enough_nodes(n, target);
+        let too_few_nodes = self
+            .windows
+            .iter()
+            .any(|u| !kappa::enough_nodes(u.graph().node_count(), target));
         let reach = if too_few_nodes {
             Reach::No
         } else {
             match self.reach(&self.allowed.clone(), target, &run) {
                 Ok(r) => r,
                 Err(OutOfTime { checked }) => {
-                    let max_kappa = self.max_kappa()?;
+                    let (window, max_kappa) = self.max_kappa_in()?;
                     timing.kappa_s = tk.elapsed().as_secs_f64();
                     timing.total_s = start.elapsed().as_secs_f64();
                     return Ok(PlanOutcome {
                         target,
+                        witness_window: window,
                         result: PlanResult::Undecided {
                             max_kappa,
                             checked,
@@ -708,15 +786,16 @@ impl<'a> Planner<'a> {
             }
         };
         if !matches!(reach, Reach::Yes) {
-            let max_kappa = self.max_kappa()?;
-            let (lost, max_robust_kappa) = match reach {
+            let (full_window, max_kappa) = self.max_kappa_in()?;
+            let (lost, max_robust_kappa, lost_window) = match reach {
                 Reach::NotAfterLosing(t) => self.explain_lost_test(t, &run)?,
-                _ => (None, None),
+                _ => (None, None, full_window),
             };
             timing.kappa_s = tk.elapsed().as_secs_f64();
             timing.total_s = start.elapsed().as_secs_f64();
             return Ok(PlanOutcome {
                 target,
+                witness_window: lost_window,
                 result: PlanResult::Unreachable {
                     max_kappa,
                     lost,
@@ -755,6 +834,7 @@ impl<'a> Planner<'a> {
         let tl = Instant::now();
         let lp_bound = self.lp_bound(target, design.cost());
         timing.lp_s = tl.elapsed().as_secs_f64();
+        let witness_window = design.window;
         let result = match ended {
             Ended::Proven(_) => PlanResult::Optimal { design, lp_bound },
             Ended::Unproven(_) | Ended::NoPoint => PlanResult::TimeLimit { design, lp_bound },
@@ -767,6 +847,7 @@ impl<'a> Planner<'a> {
         timing.total_s = start.elapsed().as_secs_f64();
         Ok(PlanOutcome {
             target,
+            witness_window,
             result,
             milp,
             rounds,
@@ -830,9 +911,17 @@ impl<'a> Planner<'a> {
                 MilpOutcome::Failed(e) => return Ok((Ended::Failed(e), rounds, None)),
             };
             let tk = Instant::now();
-            let design = self.unrolled.design_graph(&sel);
-            let sets = violated_sets(&design, target, self.settings.max_cuts_per_round);
-            let robust_added = if sets.is_empty() && self.robust {
+            // Violated sets of every window, each with its window.
+            let mut violated: Vec<(usize, DiagGraph, Vec<Vec<NodeId>>)> = Vec::new();
+            for (w, u) in self.windows.iter().enumerate() {
+                let design = u.design_graph(&sel);
+                let found = violated_sets(&design, target, self.settings.max_cuts_per_round);
+                if !found.is_empty() {
+                    violated.push((w, design, found));
+                }
+            }
+            let sets_empty = violated.is_empty();
+            let robust_added = if sets_empty && self.robust {
                 match self.robust_cuts(&sel, target, run) {
                     Ok(added) => added,
                     Err(_) => {
@@ -849,7 +938,7 @@ impl<'a> Planner<'a> {
             }
             // Verified by recomputation: the design and every design one
             // test smaller reach the target.
-            if sets.is_empty() && self.robust {
+            if sets_empty && self.robust {
                 match self.reaches(&sel, target, run) {
                     Ok(true) => {}
                     Ok(false) => return Err(SolverError::NoNewCut.into()),
@@ -860,7 +949,7 @@ impl<'a> Planner<'a> {
                 }
             }
             timing.kappa_s += tk.elapsed().as_secs_f64();
-            if sets.is_empty() {
+            if sets_empty {
                 let ended = if proven {
                     Ended::Proven(sel)
                 } else {
@@ -869,10 +958,12 @@ impl<'a> Planner<'a> {
                 return Ok((ended, rounds, last));
             }
             let mut added = 0;
-            for s in &sets {
-                if let Some(cut) = self.cut_for(&design, s) {
-                    if self.rows.add_cut(cut, target) {
-                        added += 1;
+            for (w, design, sets) in &violated {
+                for s in sets {
+                    if let Some(cut) = self.cut_for(*w, design, s) {
+                        if self.rows.add_cut(cut, target) {
+                            added += 1;
+                        }
                     }
                 }
             }
@@ -905,12 +996,14 @@ impl<'a> Planner<'a> {
             });
             let mut without = sel.to_vec();
             without[t] = false;
-            let design = self.unrolled.design_graph(&without);
-            for s in violated_sets(&design, target, self.settings.max_cuts_per_round) {
-                if let Some(mut cut) = self.cut_for(&design, &s) {
-                    cut.retain(|&k| k as usize != t);
-                    if !cut.is_empty() && self.rows.add_cut(cut, target) {
-                        added += 1;
+            for (w, u) in self.windows.iter().enumerate() {
+                let design = u.design_graph(&without);
+                for s in violated_sets(&design, target, self.settings.max_cuts_per_round) {
+                    if let Some(mut cut) = self.cut_for(w, &design, &s) {
+                        cut.retain(|&k| k as usize != t);
+                        if !cut.is_empty() && self.rows.add_cut(cut, target) {
+                            added += 1;
+                        }
                     }
                 }
             }
@@ -930,38 +1023,41 @@ impl<'a> Planner<'a> {
         &self,
         first: usize,
         run: &Run<'_>,
-    ) -> Result<(Option<LostTest>, Option<usize>), PlanError> {
+    ) -> Result<(Option<LostTest>, Option<usize>, usize), PlanError> {
         let without = |k: usize| {
             let mut sel = self.allowed.clone();
             sel[k] = false;
-            self.unrolled.design_graph(&sel)
+            sel
         };
-        let mut worst = (first, graph_kappa(&without(first))?);
+        let (w0, k0) = self.least_kappa(&without(first))?;
+        let mut worst = (first, w0, k0);
         let mut complete = true;
         for k in (0..self.allowed.len()).filter(|&k| self.allowed[k] && k != first) {
             if run.out_of_time() {
                 complete = false;
                 break;
             }
-            let g = without(k);
+            let sel = without(k);
             // Only a loss that leaves less than the worst so far matters.
-            if kappa::is_diagnosable(&g, worst.1.kappa()) {
+            if self.diagnosable(&sel, worst.2.kappa()) {
                 continue;
             }
-            let kk = graph_kappa(&g)?;
-            if kk.kappa() < worst.1.kappa() || (kk.kappa() == worst.1.kappa() && k < worst.0) {
-                worst = (k, kk);
+            let (wk, kk) = self.least_kappa(&sel)?;
+            if kk.kappa() < worst.2.kappa() || (kk.kappa() == worst.2.kappa() && k < worst.0) {
+                worst = (k, wk, kk);
             }
         }
-        let (test, kk) = worst;
+        let (test, window, kk) = worst;
         let w = kk.witness();
-        crate::kappa::certificate::check_upper(&without(test), kk.kappa(), w.f1(), w.f2())
-            .map_err(|e| {
+        let graph = self.windows[window].design_graph(&without(test));
+        crate::kappa::certificate::check_upper(&graph, kk.kappa(), w.f1(), w.f2()).map_err(
+            |e| {
                 PlanError::Input(InputError::whole(
                     "planner",
                     format!("BUG: the pair shown for losing a test does not hold: {e}"),
                 ))
-            })?;
+            },
+        )?;
         let robust = complete.then_some(kk.kappa());
         Ok((
             Some(LostTest {
@@ -969,6 +1065,7 @@ impl<'a> Planner<'a> {
                 kappa: kk,
             }),
             robust,
+            window,
         ))
     }
 
@@ -1016,8 +1113,9 @@ impl<'a> Planner<'a> {
 
     /// The cut of a violated set `S` of `design`: the allowed tests with an
     /// edge from outside `S ∪ ∂S` into `S`.
-    fn cut_for(&self, design: &DiagGraph, s: &[NodeId]) -> Option<Vec<u32>> {
-        let g = self.unrolled.graph();
+    fn cut_for(&self, window: usize, design: &DiagGraph, s: &[NodeId]) -> Option<Vec<u32>> {
+        let unrolled = self.windows[window];
+        let g = unrolled.graph();
         let mut inside = vec![false; g.node_count()];
         for v in s {
             inside[v.index()] = true;
@@ -1032,7 +1130,7 @@ impl<'a> Planner<'a> {
                     continue;
                 }
                 cut.extend(
-                    self.unrolled
+                    unrolled
                         .edge_tests(e as usize)
                         .iter()
                         .filter(|k| self.allowed[k.index()])

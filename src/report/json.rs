@@ -16,8 +16,8 @@ use serde::Serialize;
 
 use super::format::{fmt_num, names, round6, round9};
 use crate::analysis::{
-    Criticality, IdentifyRun, LocalReport, SimulationRun, SpecWarning, SweepPoint, Validation,
-    Verdict,
+    Criticality, IdentifyRun, LocalReport, SimulationRun, SpecWarning, SteadyState, SweepPoint,
+    Validation, Verdict,
 };
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::IdentStatus;
@@ -25,6 +25,7 @@ use crate::kappa::{KappaAnswer, Witness};
 use crate::plan::{BudgetOutcome, Design, PlanOutcome, PlanResult, PlanTiming, SolverChoice};
 use crate::simulate::{SimRow, SimTiming};
 use crate::spec::{Direction, Spec, Window};
+use crate::unroll::windows::Alignment;
 use crate::unroll::UnrolledGraph;
 
 /// Schema identifiers, one per document.
@@ -407,8 +408,83 @@ pub struct KappaJson {
     /// Outcomes whose loss lowers kappa (with `--critical`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub critical_outcomes: Option<usize>,
+    /// The windows the figure covers (specs only): with `--alignment
+    /// every` the top-level `kappa`, `nodes`, `edges` and `witness` are the
+    /// worst window's; with `--alignment start` they are the start-up
+    /// window's, and `windows` gives every window's kappa beside it when it
+    /// was computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub windows: Option<WindowsJson>,
     /// Wall-clock times.
     pub timing: KappaTiming,
+}
+
+/// The windows an answer covers, with kappa in each.
+#[derive(Serialize, Debug, Clone, JsonSchema)]
+pub struct WindowsJson {
+    /// The answer's windows: `start` (the start-up window alone answers;
+    /// `per_window` lists every window beside it) or `every` (every
+    /// distinct window over one hyperperiod answers; the top-level figure
+    /// is the least).
+    pub alignment: Alignment,
+    /// The hyperperiod in seconds (`null` when every module is static).
+    pub hyperperiod_s: Option<f64>,
+    /// Distinct windows over one hyperperiod (those listed).
+    pub count: usize,
+    /// The window with the least kappa (the first, by offset).
+    pub worst: WorstWindowJson,
+    /// kappa of the start-up window `[0, W)`.
+    pub start_kappa: usize,
+    /// Every window's offset, size and kappa.
+    pub per_window: Vec<WindowRowJson>,
+}
+
+/// The worst window.
+#[derive(Serialize, Debug, Clone, JsonSchema)]
+pub struct WorstWindowJson {
+    /// The window is `[offset_s, offset_s + W)`.
+    pub offset_s: f64,
+    /// Its kappa: the least over the windows.
+    pub kappa: usize,
+}
+
+/// One window.
+#[derive(Serialize, Debug, Clone, JsonSchema)]
+pub struct WindowRowJson {
+    /// The window is `[offset_s, offset_s + W)` (modulo the hyperperiod).
+    pub offset_s: f64,
+    /// Nodes.
+    pub nodes: usize,
+    /// Edges.
+    pub edges: usize,
+    /// kappa.
+    pub kappa: usize,
+}
+
+/// The `windows` block of an answer whose own windows are `answer`
+/// (`start`: `s` lists every window beside the start-up answer).
+pub fn windows_json(s: &SteadyState, answer: Alignment) -> WindowsJson {
+    let w = s.worst_window();
+    WindowsJson {
+        alignment: answer,
+        hyperperiod_s: s.hyperperiod_s.map(round9),
+        count: s.per_window.len(),
+        worst: WorstWindowJson {
+            offset_s: round9(w.offset_s),
+            kappa: w.kappa.kappa(),
+        },
+        start_kappa: s.start_kappa(),
+        per_window: s
+            .per_window
+            .iter()
+            .map(|r| WindowRowJson {
+                offset_s: round9(r.offset_s),
+                nodes: r.nodes,
+                edges: r.edges,
+                kappa: r.kappa.kappa(),
+            })
+            .collect(),
+    }
 }
 
 /// One node's or module's local diagnosability.
@@ -540,6 +616,7 @@ pub fn kappa_json(
         kappa_one_test_lost: None,
         kappa_one_outcome_missing: None,
         critical_outcomes: None,
+        windows: None,
         timing,
     }
 }
@@ -1060,6 +1137,13 @@ pub struct PlanJson {
     /// outcome, does to the design's kappa.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub design_critical: Option<DesignCriticalJson>,
+    /// The design's kappa in every window (specs with rates): with
+    /// `--alignment every` the answer itself (the top-level `kappa` is the
+    /// least, `witness`, `nodes` and `candidate_edges` are the worst
+    /// window's); with `--alignment start` beside the start-up answer, when
+    /// it was computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub windows: Option<WindowsJson>,
     /// Times in seconds.
     pub timing: PlanTiming,
 }
@@ -1165,6 +1249,7 @@ pub fn plan_json(
         budget: None,
         validation: validation.map(validation_json),
         design_critical: None,
+        windows: None,
         timing: o.timing(),
     }
 }

@@ -5,17 +5,20 @@ use std::fmt::Write;
 
 use super::format::{fmt_num, set_text, share};
 use super::json::{syndrome_bits, CheckJson, IdentifyJson, ParetoJson, SweepJson, VerifyJson};
-use crate::analysis::{Criticality, LocalReport, SimulationRun, Validation};
+use crate::analysis::{Criticality, LocalReport, SimulationRun, SteadyState, Validation};
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::IdentStatus;
 use crate::kappa::{KappaAnswer, Witness};
 use crate::plan::{BudgetOutcome, PlanOutcome, PlanResult, SolverChoice};
 use crate::simulate::SimReport;
 use crate::spec::Spec;
+use crate::unroll::windows::Alignment;
 use crate::unroll::UnrolledGraph;
 
 /// Human-readable kappa report.
-pub fn kappa_text(g: &DiagGraph, r: &KappaAnswer, show_syndrome: bool) -> String {
+/// `kappa`'s answer; `windows` (what the windows say, from
+/// [`windows_text`]) follows the graph's size.
+pub fn kappa_text(g: &DiagGraph, r: &KappaAnswer, show_syndrome: bool, windows: &str) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let b = r.bounds();
@@ -48,6 +51,7 @@ pub fn kappa_text(g: &DiagGraph, r: &KappaAnswer, show_syndrome: bool) -> String
         g.node_count(),
         g.edge_count()
     );
+    s += windows;
     if let (Some(w), Some(k)) = (r.witness(), r.exact()) {
         let _ = writeln!(
             s,
@@ -311,6 +315,47 @@ pub fn sweep_text(doc: &SweepJson) -> String {
 fn witness_lines(s: &mut String, g: &DiagGraph, w: &Witness, indent: &str, max: usize) {
     let _ = writeln!(s, "{indent}F1 = {}", set_text(g, w.f1(), max));
     let _ = writeln!(s, "{indent}F2 = {}", set_text(g, w.f2(), max));
+}
+
+/// What the windows say, in words: over how many windows the figure holds,
+/// its worst window and the start-up window beside it, or, for an answer
+/// about the start-up window alone, what every window gives.
+pub fn windows_text(s: &SteadyState, what: &str, answer: Alignment) -> String {
+    let k = s.kappa();
+    let n = s.per_window.len();
+    let worst = s.worst_window();
+    let period = s.hyperperiod_s.map_or_else(
+        || "a schedule of static modules".to_string(),
+        |h| format!("the {h} s hyperperiod"),
+    );
+    match answer {
+        Alignment::Every => {
+            let mut line = format!(
+                "windows: {what} kappa {k} in every one of {n} window{} of {period} (worst at offset {} s)",
+                if n == 1 { "" } else { "s" },
+                fmt_num(worst.offset_s)
+            );
+            if s.start_kappa() != k {
+                line += &format!("; the start-up window alone: {}", s.start_kappa());
+            }
+            line + "\n"
+        }
+        Alignment::Start => {
+            let mut line = format!(
+                "windows: this is the start-up window [0, W) alone, where every module starts at its phase; a running monitor evaluates {n} distinct window{} of {period}, where {what} kappa is {k} (worst at offset {} s)",
+                if n == 1 { "" } else { "s" },
+                fmt_num(worst.offset_s)
+            );
+            if k < s.start_kappa() {
+                line += &format!(
+                    "\nwarning: {what} kappa {} holds in the start-up window but not in every window (the window at offset {} s has {k}); use --alignment every for the figure a running monitor can rely on",
+                    s.start_kappa(),
+                    fmt_num(worst.offset_s)
+                );
+            }
+            line + "\n"
+        }
+    }
 }
 
 /// The main job's answer for one target.

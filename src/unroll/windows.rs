@@ -157,6 +157,23 @@ fn hyperperiod(rates: &[f64]) -> Option<((u128, u128), Vec<u128>)> {
     Some(((l, g), counts))
 }
 
+/// The hyperperiod of `spec`'s rated modules in seconds and the most
+/// windows it can have (two change points per execution of one
+/// hyperperiod); `None` when every module is static or the rates have no
+/// hyperperiod within 128-bit arithmetic. Cheap: nothing is unrolled.
+pub fn window_bound(spec: &Spec) -> Option<(f64, u128)> {
+    let rates: Vec<f64> = spec.modules().iter().filter_map(|m| m.rate_hz()).collect();
+    if rates.is_empty() {
+        return None;
+    }
+    let ((hn, hd), counts) = hyperperiod(&rates)?;
+    let bound = counts
+        .iter()
+        .fold(0u128, |a, &c| a.saturating_add(c))
+        .saturating_mul(2);
+    Some((hn as f64 / hd as f64, bound))
+}
+
 /// The windows of `spec` (with its window length) under `settings`.
 ///
 /// Fails with an input error naming the hyperperiod, the window count and

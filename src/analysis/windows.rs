@@ -1,0 +1,135 @@
+//! kappa over the windows a running monitor evaluates (docs/theory.md
+//! §13): every window's kappa, the least of them, and where it occurs.
+
+use rayon::prelude::*;
+
+use super::error::AnalysisError;
+use super::load::Loaded;
+use crate::kappa::Kappa;
+use crate::unroll::windows::{windows, Alignment, WindowSet, WindowSettings};
+
+/// One window's kappa.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WindowKappa {
+    /// The window is `[offset_s, offset_s + W)`, modulo the hyperperiod.
+    pub offset_s: f64,
+    /// Nodes of the window's graph.
+    pub nodes: usize,
+    /// Edges of the window's graph.
+    pub edges: usize,
+    /// Its kappa, with its witness pair (named by global execution).
+    pub kappa: Kappa,
+}
+
+/// kappa of a graph (the candidates, or a design) in every window of a
+/// [`WindowSet`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SteadyState {
+    /// Which windows.
+    pub alignment: Alignment,
+    /// The hyperperiod in seconds (`None` when every module is static).
+    pub hyperperiod_s: Option<f64>,
+    /// Every window's kappa, in increasing offset (the first is the
+    /// start-up window).
+    pub per_window: Vec<WindowKappa>,
+    /// The index of the first window with the least kappa.
+    pub worst: usize,
+}
+
+impl SteadyState {
+    /// The least kappa over the windows: what a monitor that evaluates
+    /// any of them can rely on.
+    pub fn kappa(&self) -> usize {
+        self.per_window[self.worst].kappa.kappa()
+    }
+    /// The worst window.
+    pub fn worst_window(&self) -> &WindowKappa {
+        &self.per_window[self.worst]
+    }
+    /// kappa of the start-up window `[0, W)`.
+    pub fn start_kappa(&self) -> usize {
+        self.per_window[0].kappa.kappa()
+    }
+}
+
+/// kappa in every window of `set`, of the graph each window's candidates
+/// give (`selection`: the tests switched on; `None` = every candidate).
+/// Windows are independent, so they run in parallel; the result does not
+/// depend on the thread count. Every witness is checked before it is
+/// returned.
+pub fn steady_state(
+    set: &WindowSet,
+    selection: Option<&[bool]>,
+) -> Result<SteadyState, AnalysisError> {
+    let per_window: Vec<WindowKappa> = set
+        .windows
+        .par_iter()
+        .map(|w| {
+            let g = match selection {
+                Some(sel) => w.unrolled.design_graph(sel),
+                None => w.unrolled.graph().clone(),
+            };
+            let k = super::certify::certified_kappa(&g)?;
+            Ok(WindowKappa {
+                offset_s: w.offset_s,
+                nodes: g.node_count(),
+                edges: g.edge_count(),
+                kappa: k,
+            })
+        })
+        .collect::<Result<_, AnalysisError>>()?;
+    let worst = (0..per_window.len())
+        .min_by_key(|&i| (per_window[i].kappa.kappa(), i))
+        .unwrap_or(0);
+    Ok(SteadyState {
+        alignment: set.alignment,
+        hyperperiod_s: set.hyperperiod_s,
+        per_window,
+        worst,
+    })
+}
+
+/// The windows of a loaded spec under `settings` (`None` for an edge
+/// list, which has no schedule).
+pub fn loaded_windows(
+    loaded: &Loaded,
+    settings: &WindowSettings,
+) -> Result<Option<WindowSet>, AnalysisError> {
+    let Some(spec) = loaded.spec() else {
+        return Ok(None);
+    };
+    Ok(Some(windows(
+        spec,
+        &loaded.limits(),
+        loaded.source().origin(),
+        settings,
+    )?))
+}
+
+/// Work above which an answer about the start-up window does not also
+/// compute every window's kappa beside it: windows times the start-up
+/// window's nodes.
+pub const BESIDE_MAX_WORK: u128 = 2_000_000;
+
+/// For an answer about the start-up window alone: every window's kappa
+/// beside it (of the candidates, or of `selection`), so that the answer can
+/// say what a running monitor gets. `None` for an edge list, or when it
+/// would cost more than [`BESIDE_MAX_WORK`] or fails (too many windows):
+/// the answer then says it was not computed.
+pub fn every_window_beside(
+    loaded: &Loaded,
+    max_windows: usize,
+    selection: Option<&[bool]>,
+) -> Option<SteadyState> {
+    let (spec, start) = loaded.spec_and_graph()?;
+    let (_, bound) = crate::unroll::windows::window_bound(spec)?;
+    if bound.saturating_mul(start.graph().node_count() as u128) > BESIDE_MAX_WORK {
+        return None;
+    }
+    let settings = WindowSettings {
+        alignment: Alignment::Every,
+        max_windows,
+    };
+    let set = loaded_windows(loaded, &settings).ok()??;
+    steady_state(&set, selection).ok()
+}
