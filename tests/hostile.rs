@@ -137,8 +137,10 @@ fn rust_verdict(bytes: &[u8]) -> Result<Option<(usize, DiagGraph)>, String> {
     })
     .map_err(|_| "verify_json panicked".to_string())?;
     let owned = std::panic::catch_unwind(|| {
-        serde_json::from_slice::<CertificateFile>(bytes)
+        // A JSON text is UTF-8 throughout, ignored fields included.
+        std::str::from_utf8(bytes)
             .ok()
+            .and_then(|t| serde_json::from_str::<CertificateFile>(t).ok())
             .and_then(|f| f.verify().ok().map(|g| (f.kappa, g)))
     })
     .map_err(|_| "the owned reader panicked".to_string())?;
@@ -181,7 +183,7 @@ fn hostile_number(rng: &mut ChaCha8Rng, k: u64, n: u64) -> Value {
         1 => json!(i64::MAX),
         2 => json!(1u64 << 63),
         3 => json!(u32::MAX),
-        4 => json!(k + 1),
+        4 => json!(k.saturating_add(1)),
         5 => json!(k.saturating_sub(1)),
         6 => json!(n),
         7 => json!(n / 2),
@@ -464,7 +466,7 @@ fn mutate_certificate(doc: &mut Value, rng: &mut ChaCha8Rng) {
                 u.push(x);
             }
         }
-        19 => set(doc, "kappa", json!(k + 1)),
+        19 => set(doc, "kappa", json!(k.saturating_add(1))),
         20 => set(doc, "note", json!({"kappa": 1, "lower": []})),
         _ => {}
     }

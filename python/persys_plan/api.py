@@ -397,7 +397,8 @@ def _spec_graph(x: GraphOrSpec, fault_model: Optional[str]) -> Graph:
 
 def kappa(graph_or_spec: GraphOrSpec, *, fault_model: Optional[str] = None,
           local: bool = False, critical: bool = False, certificate: bool = False,
-          show_syndrome: bool = False, method: str = "flow") -> KappaResult:
+          show_syndrome: bool = False, method: str = "flow", alignment: str = "start",
+          max_windows: Optional[int] = None) -> KappaResult:
     """Exact diagnosability kappa with its witness pair (why not higher).
 
     ``local=True`` adds every execution's and module's own kappa (the weak
@@ -406,11 +407,20 @@ def kappa(graph_or_spec: GraphOrSpec, *, fault_model: Optional[str] = None,
     two-sided certificate file (both halves, checked) as a dict; with
     ``local=True`` as well, it also certifies every execution's own kappa.
     ``fault_model`` is ``"execution"`` or ``"module"`` (default: the spec's).
+    ``alignment="every"`` answers for every window a running monitor
+    evaluates (kappa is the least over them, the witness the worst
+    window's); ``"start"`` (default) for the start-up window, with every
+    window's kappa beside it in ``windows`` when it is cheap to compute.
     """
     g = _graph(graph_or_spec, fault_model)
     show_syndrome, local = _flag(show_syndrome, "show_syndrome"), _flag(local, "local")
     critical, certificate = _flag(critical, "critical"), _flag(certificate, "certificate")
-    doc = json.loads(_native.kappa_json(g._input, show_syndrome, local, critical, method))
+    if certificate and alignment != "start":
+        raise InputError("alignment: the certificate is the start-up window's", origin="alignment",
+                         detail="certificate=True answers for the start-up window only",
+                         hint='use alignment="start" with certificate=True', kind="invalid")
+    doc = json.loads(_native.kappa_json(g._input, show_syndrome, local, critical, method,
+                                        alignment, _opt_count(max_windows, "max_windows")))
     cert = json.loads(_native.certificate_json(g._input, local)) if certificate else None
     return KappaResult.from_json(doc, cert)
 
@@ -436,7 +446,8 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
          require: Sequence[str] = (), robust: bool = False, fault_model: Optional[str] = None,
          solver: str = "highs", time_limit: Optional[float] = None, validate: bool = True,
          trials: int = 1000, seed: int = 1, certificate: bool = False,
-         export_design: bool = False, critical: bool = False) -> Plan:
+         export_design: bool = False, critical: bool = False, alignment: str = "start",
+         max_windows: Optional[int] = None) -> Plan:
     """The cheapest set of candidate tests whose monitor identifies any
     ``target_kappa`` simultaneous faults, proven optimal (the main job).
 
@@ -446,10 +457,15 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
     ``validate=False``. ``certificate=True`` adds the design's certificate,
     ``export_design=True`` the design as a spec (YAML text), ``critical=True``
     what losing one of the design's tests or outcomes does to its kappa
-    (``plan.design_critical``).
+    (``plan.design_critical``). ``alignment="every"`` plans a design that
+    holds in every window a running monitor evaluates (validated on its
+    worst window); ``"start"`` (default) plans for the start-up window and
+    gives the design's kappa in every window beside it (``plan.windows``).
     """
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
+    opts["alignment"] = alignment
+    opts["max_windows"] = _opt_count(max_windows, "max_windows")
     target = _count(target_kappa, "target_kappa")
     doc, cert, yaml = _native.plan_json(g._input, target, opts, _flag(certificate, "certificate"),
                                         _flag(export_design, "export_design"),
@@ -459,10 +475,14 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
 
 def pareto(spec: GraphOrSpec, *, exclude: Sequence[str] = (), require: Sequence[str] = (),
            robust: bool = False, fault_model: Optional[str] = None, solver: str = "highs",
-           time_limit: Optional[float] = None) -> Pareto:
-    """The minimum cost for every kappa from 0 to the largest reachable."""
+           time_limit: Optional[float] = None, alignment: str = "start",
+           max_windows: Optional[int] = None) -> Pareto:
+    """The minimum cost for every kappa from 0 to the largest reachable
+    (``alignment`` as in :func:`plan`)."""
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, robust, False, 0, 1)
+    opts["alignment"] = alignment
+    opts["max_windows"] = _opt_count(max_windows, "max_windows")
     return Pareto.from_json(json.loads(_native.pareto_json(g._input, opts)))
 
 
@@ -470,11 +490,14 @@ def budget(spec: GraphOrSpec, cost: float, *, exclude: Sequence[str] = (),
            require: Sequence[str] = (), robust: bool = False,
            fault_model: Optional[str] = None, solver: str = "highs",
            time_limit: Optional[float] = None, validate: bool = True, trials: int = 1000,
-           seed: int = 1) -> BudgetResult:
+           seed: int = 1, alignment: str = "start",
+           max_windows: Optional[int] = None) -> BudgetResult:
     """The largest kappa reachable with tests costing at most ``cost`` in
-    all, with its cheapest design."""
+    all, with its cheapest design (``alignment`` as in :func:`plan`)."""
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
+    opts["alignment"] = alignment
+    opts["max_windows"] = _opt_count(max_windows, "max_windows")
     cost = _number(cost, "cost")
     return BudgetResult.from_json(json.loads(_native.budget_json(g._input, cost, opts)))
 

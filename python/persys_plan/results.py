@@ -188,6 +188,13 @@ class KappaResult:
         """The witness pair's common syndrome (``show_syndrome=True``)."""
         return self.document.get("syndrome")
 
+    @property
+    def windows(self) -> Optional[Dict[str, Any]]:
+        """kappa in every window a running monitor evaluates (``alignment``,
+        ``hyperperiod_s``, ``count``, ``worst``, ``start_kappa``,
+        ``per_window``); ``None`` for an edge list, or when not computed."""
+        return self.document.get("windows")
+
     def to_dict(self) -> Dict[str, Any]:
         """The ``kappa --json`` document."""
         return self.document
@@ -371,6 +378,13 @@ class Plan:
     def test_names(self) -> List[str]:
         """Names of the selected tests."""
         return [t.name for t in self.selected_tests]
+
+    @property
+    def windows(self) -> Optional[Dict[str, Any]]:
+        """The design's kappa in every window a running monitor evaluates
+        (``alignment``, ``hyperperiod_s``, ``count``, ``worst``,
+        ``start_kappa``, ``per_window``); see docs/json.md."""
+        return self.document.get("windows")
 
     @property
     def design_critical(self) -> Optional[Dict[str, Any]]:

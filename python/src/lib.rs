@@ -15,10 +15,11 @@
 use std::path::Path;
 
 use persys_plan::analysis::{
-    build_evidence, certified_kappa, criticality, design_certificate, design_criticality,
-    export_design, identify_with_kappa, input_certificate, local_diagnosability, planner,
-    simulate_graph, validate_outcome, verify_certificate, Algorithm, AnalysisError,
-    EvidenceSettings, Loaded, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
+    answer_windows, build_evidence, certified_kappa, criticality, design_certificate,
+    design_criticality, design_windows, export_design, identify_with_kappa, input_certificate,
+    kappa_windows, local_diagnosability, planner, simulate_graph, validate_in_windows,
+    verify_certificate, window_planner, witness_graph, Algorithm, AnalysisError, EvidenceSettings,
+    Loaded, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
@@ -33,6 +34,7 @@ use persys_plan::report::write::{
 use persys_plan::report::{dot, json};
 use persys_plan::simulate::Adversary;
 use persys_plan::spec::{FaultKind, Window};
+use persys_plan::unroll::windows::{Alignment, WindowSettings};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -294,8 +296,33 @@ impl Input {
 }
 
 /// The `kappa --json` document.
+/// The windows an answer covers, from the Python spelling.
+fn window_settings(
+    py: Python<'_>,
+    alignment: &str,
+    max_windows: Option<usize>,
+) -> PyResult<WindowSettings> {
+    let alignment = match alignment {
+        "start" => Alignment::Start,
+        "every" => Alignment::Every,
+        other => {
+            return Err(bad_argument(
+                py,
+                "alignment",
+                format!("unknown alignment `{other}`"),
+                "use \"start\" (the start-up window alone) or \"every\" (every window a running monitor evaluates)",
+            ))
+        }
+    };
+    Ok(WindowSettings {
+        alignment,
+        max_windows: max_windows.unwrap_or(WindowSettings::DEFAULT_MAX_WINDOWS),
+    })
+}
+
 #[pyfunction]
-#[pyo3(signature = (input, show_syndrome=false, local=false, critical=false, method="flow"))]
+#[pyo3(signature = (input, show_syndrome=false, local=false, critical=false, method="flow", alignment="start", max_windows=None))]
+#[allow(clippy::too_many_arguments)]
 fn kappa_json(
     py: Python<'_>,
     input: &Input,
@@ -303,7 +330,19 @@ fn kappa_json(
     local: bool,
     critical: bool,
     method: &str,
+    alignment: &str,
+    max_windows: Option<usize>,
 ) -> PyResult<String> {
+    let windows = window_settings(py, alignment, max_windows)?;
+    if windows.alignment == Alignment::Every && input.loaded.spec().is_some() && (local || critical)
+    {
+        return Err(bad_argument(
+            py,
+            "alignment",
+            "local and critical answer for the start-up window only".into(),
+            "use them with alignment=\"start\"",
+        ));
+    }
     let method = match method {
         "flow" => Method::Flow,
         "hakimi" => Method::Hakimi,
@@ -318,9 +357,11 @@ fn kappa_json(
         }
     };
     let loaded = &input.loaded;
-    let g = loaded.graph();
     let doc = py.detach(|| -> Result<_, AnalysisError> {
         let t = std::time::Instant::now();
+        let set = answer_windows(loaded, &windows)?;
+        let (g, steady) = kappa_windows(loaded, set.as_ref(), windows.max_windows)?;
+        let g = &g;
         let r = kappa_with(g, method).map_err(|e| {
             InputError::whole("input", e.to_string())
                 .with_hint("method=\"flow\" is exact and polynomial")
@@ -349,6 +390,9 @@ fn kappa_json(
         if critical {
             json::add_criticality(&mut doc, &criticality(loaded)?);
         }
+        doc.windows = steady
+            .as_ref()
+            .map(|st| json::windows_json(st, windows.alignment));
         Ok(doc)
     });
     to_json(py, &doc.map_err(|e| analysis_error(py, e))?)
@@ -399,6 +443,10 @@ struct PlanOptions {
     /// With a report: write into a non-empty folder without an earlier
     /// report.
     force: bool,
+    /// Which windows the plan must hold in: `start` or `every`.
+    alignment: String,
+    /// Most windows with `every`.
+    max_windows: Option<usize>,
 }
 
 impl PlanOptions {
@@ -414,6 +462,8 @@ impl PlanOptions {
             trials: get("trials")?.map_or(Ok(1000), |v| v.extract())?,
             seed: get("seed")?.map_or(Ok(1), |v| v.extract())?,
             force: get("force")?.map_or(Ok(false), |v| v.extract())?,
+            alignment: get("alignment")?.map_or(Ok("start".to_string()), |v| v.extract())?,
+            max_windows: get("max_windows")?.map_or(Ok(None), |v| v.extract())?,
         })
     }
 }
@@ -486,17 +536,33 @@ fn plan_json(
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
     let settings = plan_settings(py, loaded, &options)?;
+    let windows = window_settings(py, &options.alignment, options.max_windows)?;
+    if windows.alignment == Alignment::Every && (certificate || critical) {
+        return Err(bad_argument(
+            py,
+            "alignment",
+            "certificate and critical answer for the start-up window only".into(),
+            "use them with alignment=\"start\"; the plan itself holds in every window",
+        ));
+    }
+    let set = py
+        .detach(|| answer_windows(loaded, &windows))
+        .map_err(|e| analysis_error(py, e))?;
     let run = py.detach(|| -> Result<_, AnalysisError> {
-        let mut p = planner(loaded, &settings)?;
+        let mut p = match &set {
+            Some(set) => window_planner(loaded, set, &settings)?,
+            None => planner(loaded, &settings)?,
+        };
         if options.robust {
             p = p.robust();
         }
         let outcome = p.plan(target)?;
         let validation = if options.validate {
-            validate_outcome(loaded, &outcome, policy(&options), &|_| {})?
+            validate_in_windows(loaded, set.as_ref(), &outcome, policy(&options), &|_| {})?
         } else {
             None
         };
+        let steady = design_windows(loaded, set.as_ref(), &outcome, windows.max_windows)?;
         let cert = if certificate {
             design_certificate(loaded, &outcome)?
         } else {
@@ -510,14 +576,18 @@ fn plan_json(
             (true, Some(d)) => Some(design_criticality(loaded, d, &settings)?),
             _ => None,
         };
-        Ok((outcome, validation, cert, yaml, crit))
+        Ok((outcome, validation, cert, yaml, crit, steady))
     });
-    let (outcome, validation, cert, yaml, crit) = run.map_err(|e| analysis_error(py, e))?;
-    let (spec, u) = loaded
-        .spec_and_graph()
-        .ok_or_else(|| py_error(py, "InternalError", "spec expected".into(), None))?;
+    let (outcome, validation, cert, yaml, crit, steady) = run.map_err(|e| analysis_error(py, e))?;
+    let (Some(spec), Some(u)) = (loaded.spec(), witness_graph(loaded, set.as_ref(), &outcome))
+    else {
+        return Err(py_error(py, "InternalError", "spec expected".into(), None));
+    };
     let mut doc = json::plan_json(spec, u, &outcome, settings.solver(), validation.as_ref());
     doc.design_critical = crit.as_ref().map(json::design_critical_json);
+    doc.windows = steady
+        .as_ref()
+        .map(|st| json::windows_json(st, windows.alignment));
     let cert = cert.map(|c| to_json(py, &c)).transpose()?;
     Ok((to_json(py, &doc)?, cert, yaml))
 }
@@ -528,10 +598,15 @@ fn pareto_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> Py
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
     let settings = plan_settings(py, loaded, &options)?;
+    let windows = window_settings(py, &options.alignment, options.max_windows)?;
     let start = std::time::Instant::now();
     let rows = py
         .detach(|| -> Result<_, AnalysisError> {
-            let mut p = planner(loaded, &settings)?;
+            let set = answer_windows(loaded, &windows)?;
+            let mut p = match &set {
+                Some(set) => window_planner(loaded, set, &settings)?,
+                None => planner(loaded, &settings)?,
+            };
             if options.robust {
                 p = p.robust();
             }
@@ -572,25 +647,39 @@ fn budget_json(
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
     let settings = plan_settings(py, loaded, &options)?;
+    let windows = window_settings(py, &options.alignment, options.max_windows)?;
+    let set = py
+        .detach(|| answer_windows(loaded, &windows))
+        .map_err(|e| analysis_error(py, e))?;
     let run = py.detach(|| -> Result<_, AnalysisError> {
-        let mut p = planner(loaded, &settings)?;
+        let mut p = match &set {
+            Some(set) => window_planner(loaded, set, &settings)?,
+            None => planner(loaded, &settings)?,
+        };
         if options.robust {
             p = p.robust();
         }
         let answer = p.best_within_budget(cost, &|_, _| {})?;
-        let validation = match (options.validate, answer.plan()) {
-            (true, Some(plan)) => validate_outcome(loaded, plan, policy(&options), &|_| {})?,
-            _ => None,
+        let (validation, steady) = match answer.plan() {
+            Some(plan) => (
+                if options.validate {
+                    validate_in_windows(loaded, set.as_ref(), plan, policy(&options), &|_| {})?
+                } else {
+                    None
+                },
+                design_windows(loaded, set.as_ref(), plan, windows.max_windows)?,
+            ),
+            None => (None, None),
         };
-        Ok((answer, p.required_cost(), validation))
+        Ok((answer, p.required_cost(), validation, steady))
     });
-    let (answer, required, validation) = run.map_err(|e| analysis_error(py, e))?;
-    let (spec, u) = loaded
-        .spec_and_graph()
-        .ok_or_else(|| py_error(py, "InternalError", "spec expected".into(), None))?;
-    if answer.plan().is_none() {
+    let (answer, required, validation, steady) = run.map_err(|e| analysis_error(py, e))?;
+    let Some(plan) = answer.plan() else {
         return to_json(py, &json::over_budget_json(cost, required));
-    }
+    };
+    let (Some(spec), Some(u)) = (loaded.spec(), witness_graph(loaded, set.as_ref(), plan)) else {
+        return Err(py_error(py, "InternalError", "spec expected".into(), None));
+    };
     match json::budget_plan_json(
         spec,
         u,
@@ -599,7 +688,12 @@ fn budget_json(
         settings.solver(),
         validation.as_ref(),
     ) {
-        Some(doc) => to_json(py, &doc),
+        Some(mut doc) => {
+            doc.windows = steady
+                .as_ref()
+                .map(|st| json::windows_json(st, windows.alignment));
+            to_json(py, &doc)
+        }
         None => to_json(py, &json::over_budget_json(cost, required)),
     }
 }

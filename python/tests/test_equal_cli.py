@@ -109,3 +109,18 @@ def test_verify_certificate(cli, tmp_path):
     f = tmp_path / "cert.json"
     f.write_text(json.dumps(cert))
     assert strip_timing(pp.verify(f).document) == cli("verify", f, "--json")
+
+
+def test_every_window(cli, spec_path):
+    spec = pp.Spec.from_yaml(spec_path)
+    r = pp.kappa(spec, alignment="every")
+    want = cli("kappa", spec_path, "--json", "--alignment", "every")
+    assert strip_timing(r.document) == strip_timing(want)
+    assert r.windows["alignment"] == "every"
+    assert r.kappa == min(w["kappa"] for w in r.windows["per_window"])
+    p = pp.plan(spec, 1, alignment="every", trials=50)
+    want = cli(spec_path, "--target-kappa", 1, "--json", "--alignment", "every",
+               "--validate-trials", 50)
+    assert strip_timing(p.document) == strip_timing(want)
+    if p.kappa is not None:
+        assert all(w["kappa"] >= 1 for w in p.windows["per_window"])

@@ -36,13 +36,15 @@ pub fn verify_certificate(
     against: Option<&Loaded>,
 ) -> Result<Verdict, InputError> {
     let checked = CertificateFile::verify_json(bytes).map_err(|e| {
-        InputError::at(
-            origin,
-            e.line(),
-            e.column(),
-            format!("not a certificate file: {e}"),
-        )
-        .with_hint("write one with `persys-plan kappa SPEC --certificate FILE`")
+        let message = format!("not a certificate file: {e}");
+        // Errors found before parsing (the file is not UTF-8) carry their
+        // position in the message.
+        let at = if e.line() == 0 {
+            InputError::whole(origin, message)
+        } else {
+            InputError::at(origin, e.line(), e.column(), message)
+        };
+        at.with_hint("write one with `persys-plan kappa SPEC --certificate FILE`")
     })?;
     let (g, kappa, local_nodes) = match checked {
         Ok(x) => (x.graph, x.kappa, x.local_nodes),

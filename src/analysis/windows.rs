@@ -133,3 +133,92 @@ pub fn every_window_beside(
     let set = loaded_windows(loaded, &settings).ok()??;
     steady_state(&set, selection).ok()
 }
+
+/// The windows an answer covers: every window with `Alignment::Every` (for
+/// a spec with a schedule), `None` for the start-up window alone.
+pub fn answer_windows(
+    loaded: &Loaded,
+    settings: &WindowSettings,
+) -> Result<Option<WindowSet>, AnalysisError> {
+    match settings.alignment {
+        Alignment::Every => loaded_windows(loaded, settings),
+        Alignment::Start => Ok(None),
+    }
+}
+
+/// The graph `kappa` answers for, and every window's kappa: over every
+/// window (`set`), the worst window's graph and the windows themselves;
+/// for the start-up window, its graph and every window's kappa beside it
+/// when that is cheap ([`every_window_beside`]).
+pub fn kappa_windows(
+    loaded: &Loaded,
+    set: Option<&WindowSet>,
+    max_windows: usize,
+) -> Result<(crate::graph::DiagGraph, Option<SteadyState>), AnalysisError> {
+    Ok(match set {
+        Some(set) => {
+            let st = steady_state(set, None)?;
+            let g = set.windows[st.worst].unrolled.graph().clone();
+            (g, Some(st))
+        }
+        None => (
+            loaded.graph().clone(),
+            every_window_beside(loaded, max_windows, None),
+        ),
+    })
+}
+
+/// Validates a plan's design: over every window (`set`) on the design's
+/// worst window, with `T` = the design's kappa (the least over the
+/// windows); for the start-up window, on it.
+pub fn validate_in_windows(
+    loaded: &Loaded,
+    set: Option<&WindowSet>,
+    outcome: &crate::plan::PlanOutcome,
+    policy: super::validate::ValidationPolicy,
+    progress: super::error::ProgressFn<'_>,
+) -> Result<Option<super::validate::Validation>, AnalysisError> {
+    match (set, outcome.design(), loaded.spec()) {
+        (Some(set), Some(d), Some(spec)) => {
+            let u = &set.windows[d.window()].unrolled;
+            let g = u.design_graph(&d.selection(spec.tests().len()));
+            super::validate::validate_design(&g, d.kappa(), policy, progress).map(Some)
+        }
+        (Some(_), _, _) => Ok(None),
+        (None, _, _) => super::validate::validate_outcome(loaded, outcome, policy, progress),
+    }
+}
+
+/// A plan's design in every window: the answer itself over every window
+/// (`set`), beside the start-up answer otherwise (when cheap).
+pub fn design_windows(
+    loaded: &Loaded,
+    set: Option<&WindowSet>,
+    outcome: &crate::plan::PlanOutcome,
+    max_windows: usize,
+) -> Result<Option<SteadyState>, AnalysisError> {
+    let (Some(d), Some(spec)) = (outcome.design(), loaded.spec()) else {
+        return Ok(None);
+    };
+    let sel = d.selection(spec.tests().len());
+    match set {
+        Some(set) => steady_state(set, Some(&sel)).map(Some),
+        None => Ok(every_window_beside(loaded, max_windows, Some(&sel))),
+    }
+}
+
+/// The unrolled graph a plan's witness pair is named in: its window's over
+/// every window, the start-up window's otherwise.
+pub fn witness_graph<'a>(
+    loaded: &'a Loaded,
+    set: Option<&'a WindowSet>,
+    outcome: &crate::plan::PlanOutcome,
+) -> Option<&'a crate::unroll::UnrolledGraph> {
+    match set {
+        Some(set) => set
+            .windows
+            .get(outcome.witness_window())
+            .map(|w| &w.unrolled),
+        None => loaded.spec_and_graph().map(|(_, u)| u),
+    }
+}

@@ -472,6 +472,17 @@ pub(crate) struct UnrollArgs {
     /// tests as labelled arcs) instead of one node per execution.
     #[arg(long)]
     pub modules: bool,
+    /// The window [S, S + W) a running monitor evaluates at offset S
+    /// (seconds, in [0, hyperperiod)), instead of the start-up window.
+    #[arg(long, value_name = "S", conflicts_with = "windows")]
+    pub offset: Option<f64>,
+    /// List every distinct window over one hyperperiod: offset, nodes,
+    /// edges and kappa.
+    #[arg(long)]
+    pub windows: bool,
+    /// Most windows enumerated by `--windows`.
+    #[arg(long, value_name = "N", default_value_t = WindowSettings::DEFAULT_MAX_WINDOWS)]
+    pub max_windows: usize,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -3,14 +3,14 @@
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    criticality, every_window_beside, loaded_windows, local_diagnosability, steady_state,
+    answer_windows, criticality, kappa_windows, loaded_windows, local_diagnosability, steady_state,
     verify_certificate, window_sweep, Loaded, Model, SweepOptions, Verdict,
 };
 use persys_plan::error::InputError;
 use persys_plan::kappa::{kappa_with, KappaError, Method};
 use persys_plan::report::{dot, json, text};
 use persys_plan::spec::Spec;
-use persys_plan::unroll::windows::Alignment;
+use persys_plan::unroll::windows::{window_at, Alignment, WindowSettings};
 
 use super::args::{CheckArgs, Format, KappaArgs, MethodArg, UnrollArgs, VerifyArgs};
 use super::common::{
@@ -47,6 +47,53 @@ pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
 pub(crate) fn unroll(a: &UnrollArgs) -> Result<u8, CliError> {
     let loaded = load(&a.input)?;
     let format = if a.json { Format::Json } else { a.format };
+    if a.windows {
+        let settings = WindowSettings {
+            alignment: Alignment::Every,
+            max_windows: a.max_windows,
+        };
+        let Some(set) = loaded_windows(&loaded, &settings)? else {
+            return Err(InputError::whole(
+                "--windows",
+                "an edge list has no schedule, so no windows",
+            )
+            .into());
+        };
+        let st = steady_state(&set, None)?;
+        let doc = json::windows_json(&st, Alignment::Every);
+        if format == Format::Json {
+            print_json(&doc)?;
+        } else {
+            out(&text::windows_table(&doc, &st))?;
+        }
+        return Ok(0);
+    }
+    if let Some(offset) = a.offset {
+        let Some(spec) = loaded.spec() else {
+            return Err(InputError::whole(
+                "--offset",
+                "an edge list has no schedule, so no windows",
+            )
+            .into());
+        };
+        let w = window_at(
+            spec,
+            &loaded.limits(),
+            loaded.source().origin(),
+            offset,
+            "--offset",
+        )?;
+        let u = &w.unrolled;
+        match format {
+            Format::Json => print_json(&json::unroll_json(spec, u))?,
+            Format::Dot => out(&dot::unrolled_dot(spec, u))?,
+            Format::Text => out(&format!(
+                "window [{offset}, {offset} + W) of the running schedule (executions named by their global index)\n{}",
+                text::unroll_text(spec, u)
+            ))?,
+        }
+        return Ok(0);
+    }
     if a.modules {
         return match (loaded.model(), format) {
             (Model::Spec { spec, .. }, Format::Dot) => {
@@ -159,24 +206,10 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
         )
         .into());
     }
-    let set = if every {
-        loaded_windows(&loaded, &settings)?
-    } else {
-        None
-    };
+    let set = answer_windows(&loaded, &settings)?;
     let load_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let (steady, g) = match &set {
-        Some(set) => {
-            let st = steady_state(set, None)?;
-            let g = set.windows[st.worst].unrolled.graph().clone();
-            (Some(st), g)
-        }
-        None => (
-            every_window_beside(&loaded, settings.max_windows, None),
-            loaded.graph().clone(),
-        ),
-    };
+    let (g, steady) = kappa_windows(&loaded, set.as_ref(), settings.max_windows)?;
     let g = &g;
     let r = kappa_with(g, method(a.method)).map_err(kappa_error)?;
     let kappa_s = t1.elapsed().as_secs_f64();

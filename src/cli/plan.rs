@@ -5,9 +5,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    build_evidence, design_certificate, design_criticality, every_window_beside, export_design,
-    loaded_windows, planner, steady_state, validate_design, validate_outcome, window_planner,
-    EvidenceSettings, Loaded, Validation, ValidationPolicy,
+    answer_windows, build_evidence, design_certificate, design_criticality, design_windows,
+    export_design, planner, validate_in_windows, window_planner, witness_graph, EvidenceSettings,
+    Loaded, Validation, ValidationPolicy,
 };
 use persys_plan::error::InputError;
 use persys_plan::plan::{
@@ -130,11 +130,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         .with_hint("use them with --alignment start; the plan itself holds in every window")
         .into());
     }
-    let set = if every {
-        loaded_windows(&loaded, &window_settings)?
-    } else {
-        None
-    };
+    let set = answer_windows(&loaded, &window_settings)?;
     if a.pareto {
         return pareto(&loaded, set.as_ref(), &settings, o, a.robust);
     }
@@ -199,42 +195,24 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         None
     } else {
         let bar = Bar::new(o.quiet || o.json);
-        let v = match (&set, outcome.design()) {
-            // Over every window: on the design's worst window, with T =
-            // the design's kappa (the least over the windows).
-            (Some(set), Some(d)) => {
-                let u = &set.windows[d.window()].unrolled;
-                let g = u.design_graph(&d.selection(spec.tests().len()));
-                validate_design(&g, d.kappa(), policy(o), &|p| bar.report(p)).map(Some)
-            }
-            (Some(_), None) => Ok(None),
-            (None, _) => validate_outcome(&loaded, &outcome, policy(o), &|p| bar.report(p)),
-        };
+        let v = validate_in_windows(&loaded, set.as_ref(), &outcome, policy(o), &|p| {
+            bar.report(p)
+        });
         bar.finish();
         v?
     };
     // The design's kappa in every window: the answer itself with
     // `--alignment every`, beside the start-up answer otherwise.
-    let steady = match (outcome.design(), &set) {
-        (Some(d), Some(set)) => Some(steady_state(set, Some(&d.selection(spec.tests().len())))?),
-        (Some(d), None) => every_window_beside(
-            &loaded,
-            window_settings.max_windows,
-            Some(&d.selection(spec.tests().len())),
-        ),
-        (None, _) => None,
-    };
+    let steady = design_windows(&loaded, set.as_ref(), &outcome, window_settings.max_windows)?;
     let critical = match (a.critical, outcome.design()) {
         (true, Some(d)) => Some(design_criticality(&loaded, d, &settings)?),
         _ => None,
     };
-    let Some((spec, start)) = loaded.spec_and_graph() else {
+    let (Some(spec), Some(u)) = (
+        loaded.spec(),
+        witness_graph(&loaded, set.as_ref(), &outcome),
+    ) else {
         return Err(CliError::Internal("spec expected".into()));
-    };
-    // The witness pair is named in its own window's graph.
-    let u = match &set {
-        Some(set) => &set.windows[outcome.witness_window()].unrolled,
-        None => start,
     };
     let windows_doc = steady
         .as_ref()

@@ -358,6 +358,41 @@ pub fn windows_text(s: &SteadyState, what: &str, answer: Alignment) -> String {
     }
 }
 
+/// `unroll --windows`: one line per window.
+pub fn windows_table(doc: &super::json::WindowsJson, s: &SteadyState) -> String {
+    let mut out = match doc.hyperperiod_s {
+        Some(h) => format!(
+            "{} distinct windows over the {h} s hyperperiod (offset s: [s, s + W))\n",
+            doc.count
+        ),
+        None => "one window: every module is static\n".to_string(),
+    };
+    let _ = writeln!(
+        out,
+        "  {:>12}  {:>7}  {:>7}  kappa",
+        "offset s", "nodes", "edges"
+    );
+    for (i, r) in doc.per_window.iter().enumerate() {
+        let mark = if i == s.worst { "  <- worst" } else { "" };
+        let _ = writeln!(
+            out,
+            "  {:>12}  {:>7}  {:>7}  {:>5}{mark}",
+            fmt_num(r.offset_s),
+            r.nodes,
+            r.edges,
+            r.kappa
+        );
+    }
+    let _ = writeln!(
+        out,
+        "kappa {} in every window (worst at offset {} s); the start-up window alone: {}",
+        doc.worst.kappa,
+        fmt_num(doc.worst.offset_s),
+        doc.start_kappa
+    );
+    out
+}
+
 /// The main job's answer for one target.
 pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: SolverChoice) -> String {
     let g = u.graph();

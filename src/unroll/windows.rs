@@ -259,34 +259,72 @@ pub fn windows(
     if points.first().is_none_or(|&p| p > eps) {
         points.insert(0, 0.0);
     }
-    // One unrolling of [0, H + W): every window [s, s + W) with s < H lies
-    // inside it.
-    let span = spec
-        .with_window(crate::spec::Window::Seconds(h + w))
-        .map_err(|e| InputError::whole(origin, e.to_string()))?;
-    let all = executions_over(&span, Some(h + w), limits, origin)?;
-    let list = points
-        .iter()
-        .map(|&s| {
-            let keep: Vec<bool> = all
-                .nodes
-                .iter()
-                .map(|n| match n.time_s {
-                    None => true,
-                    Some(t) => t >= s - eps && t < s + w - eps,
-                })
-                .collect();
-            Window {
-                offset_s: s,
-                unrolled: cut_window(spec, Some(w), &all, &keep),
-            }
-        })
-        .collect();
+    let all = long_unrolling(spec, limits, origin, h, w)?;
+    let list = points.iter().map(|&s| cut_at(spec, w, &all, s)).collect();
     Ok(WindowSet {
         alignment: Alignment::Every,
         hyperperiod_s: Some(h),
         windows: list,
     })
+}
+
+/// One unrolling of `[0, H + W)`: every window `[s, s + W)` with `s < H`
+/// lies inside it.
+fn long_unrolling(
+    spec: &Spec,
+    limits: &Limits,
+    origin: &str,
+    h: f64,
+    w: f64,
+) -> Result<super::Executions, InputError> {
+    let span = spec
+        .with_window(crate::spec::Window::Seconds(h + w))
+        .map_err(|e| InputError::whole(origin, e.to_string()))?;
+    executions_over(&span, Some(h + w), limits, origin)
+}
+
+/// The window `[s, s + W)` of the long unrolling.
+fn cut_at(spec: &Spec, w: f64, all: &super::Executions, s: f64) -> Window {
+    let eps = TIME_EPS;
+    let keep: Vec<bool> = all
+        .nodes
+        .iter()
+        .map(|n| match n.time_s {
+            None => true,
+            Some(t) => t >= s - eps && t < s + w - eps,
+        })
+        .collect();
+    Window {
+        offset_s: s,
+        unrolled: cut_window(spec, Some(w), all, &keep),
+    }
+}
+
+/// The window `[offset, offset + W)` of `spec`, for any offset in
+/// `[0, H)` (not only a change point). An input error names the
+/// hyperperiod when the offset is outside it; `flag` names the setting.
+pub fn window_at(
+    spec: &Spec,
+    limits: &Limits,
+    origin: &str,
+    offset: f64,
+    flag: &str,
+) -> Result<Window, InputError> {
+    let (Some(w), Some((h, _))) = (window_seconds(spec), window_bound(spec)) else {
+        return Err(InputError::whole(
+            flag,
+            "every module is static, so there is one window and no offset",
+        ));
+    };
+    if !(offset.is_finite() && (0.0..h).contains(&offset)) {
+        return Err(InputError::whole(
+            flag,
+            format!("offset {offset} s is outside [0, {h}) s, the hyperperiod"),
+        )
+        .with_hint("windows repeat every hyperperiod: give the offset modulo it"));
+    }
+    let all = long_unrolling(spec, limits, origin, h, w)?;
+    Ok(cut_at(spec, w, &all, offset))
 }
 
 #[cfg(test)]

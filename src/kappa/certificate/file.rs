@@ -190,12 +190,26 @@ impl CertificateFile {
                 local_nodes: view.local.as_ref().map(Vec::len),
             })
         };
-        if let Ok(text) = std::str::from_utf8(bytes) {
-            if let Ok(checked) = super::stream::verify_str(text) {
-                return Ok(checked);
-            }
+        // A JSON text is UTF-8 throughout (RFC 8259); the parser checks
+        // only the strings it keeps, so a bad byte inside an ignored field
+        // would otherwise pass.
+        let text = std::str::from_utf8(bytes).map_err(|e| {
+            let before = &bytes[..e.valid_up_to()];
+            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+            let column = before.len()
+                - before
+                    .iter()
+                    .rposition(|&b| b == b'\n')
+                    .map_or(0, |p| p + 1)
+                + 1;
+            <serde_json::Error as serde::de::Error>::custom(format!(
+                "the file is not UTF-8: an invalid byte at line {line}, column {column}"
+            ))
+        })?;
+        if let Ok(checked) = super::stream::verify_str(text) {
+            return Ok(checked);
         }
-        let owned: CertificateFile = serde_json::from_slice(bytes)?;
+        let owned: CertificateFile = serde_json::from_str(text)?;
         Ok(verified(&view_of(&owned)))
     }
 }
