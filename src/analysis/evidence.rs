@@ -153,6 +153,12 @@ pub struct Evidence {
     pub sweep: Vec<SweepPoint>,
     /// Seconds per step (reproducibility section only).
     pub timings: Vec<(String, f64)>,
+    /// The report answers for the start-up window: every window's kappa of
+    /// the candidates and of the design beside it (docs/theory.md §13),
+    /// when cheap enough to compute.
+    pub windows_full: Option<super::windows::SteadyState>,
+    /// The design's kappa in every window (see `windows_full`).
+    pub windows_design: Option<super::windows::SteadyState>,
 }
 
 impl Evidence {
@@ -380,6 +386,11 @@ pub fn build_evidence(
         _ => None,
     };
 
+    let max_windows = crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS;
+    let windows_full = super::windows::every_window_beside(loaded, max_windows, None);
+    let windows_design = design
+        .as_ref()
+        .and_then(|d| super::windows::every_window_beside(loaded, max_windows, Some(&d.selection)));
     Ok(Evidence {
         full,
         full_lower,
@@ -389,5 +400,7 @@ pub fn build_evidence(
         robust_pareto,
         sweep,
         timings,
+        windows_full,
+        windows_design,
     })
 }

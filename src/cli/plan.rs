@@ -104,6 +104,14 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             .into());
         }
     }
+    if a.report.is_some() && a.windows.settings().alignment == Alignment::Every {
+        return Err(InputError::whole(
+            "--alignment every",
+            "the evidence report answers for the start-up window only",
+        )
+        .with_hint("write the report with --alignment start (it answers for the start-up window and says what every window gives), or plan with --alignment every without --report")
+        .into());
+    }
     if let (Some(dir), Some(target)) = (&a.report, a.target_kappa) {
         return report(path, target, dir, &a.options);
     }

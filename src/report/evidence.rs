@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 use schemars::JsonSchema;
 use serde::Serialize;
 
-use super::format::{names, round6};
+use super::format::{fmt_num, names, round6};
 use super::json::{
     ids, selected_json, system_json, validation_json, SelectedTestJson, SystemJson, ValidationJson,
 };
@@ -247,6 +247,35 @@ pub const LIMITATIONS: &[&str] = &[
     "Timings in the reproducibility block depend on the machine; every other number is reproducible from the spec, the command line and the seed.",
 ];
 
+/// The first limitation: every figure of the report is the start-up
+/// window's; what every window a running monitor evaluates gives.
+fn windows_limitation(ev: &Evidence) -> String {
+    let start = "Every figure in this report is for the start-up window [0, W), where every module starts at its phase at the same instant; a monitor that has been running evaluates later windows [s, s + W), whose first executions have lost the testers that ran just before s.";
+    let fmt = |st: &crate::analysis::SteadyState| {
+        format!(
+            "kappa {} in the worst of its {} windows (offset {} s; {} in the start-up window)",
+            st.kappa(),
+            st.per_window.len(),
+            fmt_num(st.worst_window().offset_s),
+            st.start_kappa()
+        )
+    };
+    match (&ev.windows_full, &ev.windows_design) {
+        (Some(f), Some(d)) => format!(
+            "{start} Over every window of the hyperperiod the candidates have {} and the design has {}. Plan with `--alignment every` for a design that holds in every window.",
+            fmt(f),
+            fmt(d)
+        ),
+        (Some(f), None) => format!(
+            "{start} Over every window of the hyperperiod the candidates have {}. Plan with `--alignment every` for every window.",
+            fmt(f)
+        ),
+        _ => format!(
+            "{start} kappa over every window was not computed for this report (too many windows or too large); `kappa --alignment every` and `--alignment every` on the main job give it."
+        ),
+    }
+}
+
 fn set_words(g: &DiagGraph, s: &[NodeId]) -> String {
     let v = names(g, s);
     if v.is_empty() {
@@ -415,7 +444,9 @@ pub fn evidence_json(
         validation: ev.design.as_ref().map(|d| validation_json(&d.validation)),
         claims,
         assumptions: ASSUMPTIONS.iter().map(|s| s.to_string()).collect(),
-        limitations: LIMITATIONS.iter().map(|s| s.to_string()).collect(),
+        limitations: std::iter::once(windows_limitation(ev))
+            .chain(LIMITATIONS.iter().map(|s| s.to_string()))
+            .collect(),
         spec_text: String::from_utf8_lossy(loaded.source().bytes()).into_owned(),
         reproducibility: Reproducibility {
             tool_version: env!("CARGO_PKG_VERSION").to_string(),
