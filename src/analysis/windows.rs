@@ -109,7 +109,7 @@ pub fn loaded_windows(
 /// Work above which an answer about the start-up window does not also
 /// compute every window's kappa beside it: windows times the start-up
 /// window's nodes.
-pub const BESIDE_MAX_WORK: u128 = 2_000_000;
+pub const BESIDE_MAX_WORK: u128 = 500_000;
 
 /// For an answer about the start-up window alone: every window's kappa
 /// beside it (of the candidates, or of `selection`), so that the answer can
@@ -122,8 +122,8 @@ pub fn every_window_beside(
     selection: Option<&[bool]>,
 ) -> Option<SteadyState> {
     let (spec, start) = loaded.spec_and_graph()?;
-    let (_, bound) = crate::unroll::windows::window_bound(spec)?;
-    if bound.saturating_mul(start.graph().node_count() as u128) > BESIDE_MAX_WORK {
+    let count = crate::unroll::windows::window_count(spec, max_windows)?;
+    if (count as u128).saturating_mul(start.graph().node_count() as u128) > BESIDE_MAX_WORK {
         return None;
     }
     let settings = WindowSettings {
@@ -189,21 +189,22 @@ pub fn validate_in_windows(
     }
 }
 
-/// A plan's design in every window: the answer itself over every window
-/// (`set`), beside the start-up answer otherwise (when cheap).
+/// A plan's design in every window (the candidates', when the plan has no
+/// design): the answer itself over every window (`set`), beside the
+/// start-up answer otherwise (when cheap).
 pub fn design_windows(
     loaded: &Loaded,
     set: Option<&WindowSet>,
     outcome: &crate::plan::PlanOutcome,
     max_windows: usize,
 ) -> Result<Option<SteadyState>, AnalysisError> {
-    let (Some(d), Some(spec)) = (outcome.design(), loaded.spec()) else {
+    let Some(spec) = loaded.spec() else {
         return Ok(None);
     };
-    let sel = d.selection(spec.tests().len());
+    let sel = outcome.design().map(|d| d.selection(spec.tests().len()));
     match set {
-        Some(set) => steady_state(set, Some(&sel)).map(Some),
-        None => Ok(every_window_beside(loaded, max_windows, Some(&sel))),
+        Some(set) => steady_state(set, sel.as_deref()).map(Some),
+        None => Ok(every_window_beside(loaded, max_windows, sel.as_deref())),
     }
 }
 

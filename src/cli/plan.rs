@@ -247,8 +247,13 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             s += &text::budget_text(b, *c);
         }
         s += &text::plan_text(spec, u, &outcome, settings.solver());
+        let whose = if outcome.design().is_some() {
+            "the design's"
+        } else {
+            "the candidates'"
+        };
         match &steady {
-            Some(st) => s += &text::windows_text(st, "the design's", window_settings.alignment),
+            Some(st) => s += &text::windows_text(st, whose, window_settings.alignment),
             None if outcome.design().is_some() && !every && spec.has_rated_modules() => {
                 s += "windows: this is the start-up window [0, W) alone; the design's kappa over every window a running monitor evaluates was not computed here (too many windows or too large): use --alignment every\n";
             }

@@ -1137,7 +1137,8 @@ pub struct PlanJson {
     /// outcome, does to the design's kappa.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub design_critical: Option<DesignCriticalJson>,
-    /// The design's kappa in every window (specs with rates): with
+    /// The design's kappa in every window (the candidates' for a plan
+    /// without a design; specs with rates): with
     /// `--alignment every` the answer itself (the top-level `kappa` is the
     /// least, `witness`, `nodes` and `candidate_edges` are the worst
     /// window's); with `--alignment start` beside the start-up answer, when

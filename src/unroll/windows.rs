@@ -240,11 +240,24 @@ pub fn windows(
             "the hyperperiod is {h} s ({distinct} executions in it, up to {bound} distinct windows); rates with a short common period (30 and 10 Hz, not 29.97 and 30 Hz) keep it small; raise the limit with --max-windows {bound}, or use --alignment start for the start-up window alone"
         )));
     }
-    // Change points modulo H: every execution time and every execution
-    // time minus W.
+    let points = change_points(&rated, &counts, h, w);
+    let all = long_unrolling(spec, limits, origin, h, w)?;
+    let list = points.iter().map(|&s| cut_at(spec, w, &all, s)).collect();
+    Ok(WindowSet {
+        alignment: Alignment::Every,
+        hyperperiod_s: Some(h),
+        windows: list,
+    })
+}
+
+/// The change points modulo `h`, sorted, with 0 first: every execution
+/// time and every execution time minus `w`, equal within the time
+/// tolerance merged.
+fn change_points(rated: &[&crate::spec::Module], counts: &[u128], h: f64, w: f64) -> Vec<f64> {
     let eps = TIME_EPS;
-    let mut points: Vec<f64> = Vec::with_capacity(bound as usize);
-    for (m, &c) in rated.iter().zip(&counts) {
+    let total: u128 = counts.iter().sum();
+    let mut points: Vec<f64> = Vec::with_capacity(2 * total as usize);
+    for (m, &c) in rated.iter().zip(counts) {
         let (r, phase) = (m.rate_hz().unwrap_or(1.0), m.phase_s());
         for k in 0..c as u64 {
             let t = phase + k as f64 / r;
@@ -259,13 +272,26 @@ pub fn windows(
     if points.first().is_none_or(|&p| p > eps) {
         points.insert(0, 0.0);
     }
-    let all = long_unrolling(spec, limits, origin, h, w)?;
-    let list = points.iter().map(|&s| cut_at(spec, w, &all, s)).collect();
-    Ok(WindowSet {
-        alignment: Alignment::Every,
-        hyperperiod_s: Some(h),
-        windows: list,
-    })
+    points
+}
+
+/// The number of distinct windows of `spec` over one hyperperiod, without
+/// unrolling anything; `None` when every module is static, the rates have
+/// no hyperperiod within 128-bit arithmetic, or there would be more than
+/// `max` change points to list.
+pub fn window_count(spec: &Spec, max: usize) -> Option<usize> {
+    let w = window_seconds(spec)?;
+    let rated: Vec<&crate::spec::Module> = spec
+        .modules()
+        .iter()
+        .filter(|m| m.rate_hz().is_some())
+        .collect();
+    let rates: Vec<f64> = rated.iter().filter_map(|m| m.rate_hz()).collect();
+    let ((hn, hd), counts) = hyperperiod(&rates)?;
+    if counts.iter().sum::<u128>().saturating_mul(2) > max as u128 {
+        return None;
+    }
+    Some(change_points(&rated, &counts, hn as f64 / hd as f64, w).len())
 }
 
 /// One unrolling of `[0, H + W)`: every window `[s, s + W)` with `s < H`
