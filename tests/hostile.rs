@@ -986,21 +986,22 @@ fn robust_planning_keeps_its_time_limit() {
 fn one_run_per_report_folder() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("r");
-    let run = |k: &str, extra: &[&str]| {
-        let mut args = vec![
-            "report",
-            "specs/apollo-obstacles.yaml",
-            "--target-kappa",
-            k,
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-            "--validate-trials",
-            "20",
-        ];
-        args.extend_from_slice(extra);
-        bin().args(&args).output().unwrap()
+    let report_into = |folder: &std::path::Path, k: &str, extra: &[&str]| {
+        bin()
+            .args([
+                "report",
+                "specs/apollo-obstacles.yaml",
+                "--target-kappa",
+                k,
+                "--out",
+            ])
+            .arg(folder)
+            .args(["--quiet", "--validate-trials", "20"])
+            .args(extra)
+            .output()
+            .unwrap()
     };
+    let run = |k: &str, extra: &[&str]| report_into(&out, k, extra);
     assert!(run("1", &[]).status.success());
     assert!(out.join("certificate.json").exists());
     // Again, unreachable this time: the first run's design certificate is
@@ -1014,18 +1015,7 @@ fn one_run_per_report_folder() {
     let other = dir.path().join("other");
     std::fs::create_dir_all(&other).unwrap();
     std::fs::write(other.join("notes.txt"), "mine").unwrap();
-    let refused = bin()
-        .args([
-            "report",
-            "specs/apollo-obstacles.yaml",
-            "--target-kappa",
-            "1",
-            "--out",
-        ])
-        .arg(&other)
-        .args(["--quiet", "--validate-trials", "20"])
-        .output()
-        .unwrap();
+    let refused = report_into(&other, "1", &[]);
     assert_eq!(refused.status.code(), Some(2));
     let msg = String::from_utf8_lossy(&refused.stderr);
     assert!(
@@ -1033,19 +1023,7 @@ fn one_run_per_report_folder() {
         "{msg}"
     );
     assert!(!other.join("report.html").exists());
-    let forced = bin()
-        .args([
-            "report",
-            "specs/apollo-obstacles.yaml",
-            "--target-kappa",
-            "1",
-            "--out",
-        ])
-        .arg(&other)
-        .args(["--quiet", "--validate-trials", "20", "--force"])
-        .output()
-        .unwrap();
-    assert!(forced.status.success());
+    assert!(report_into(&other, "1", &["--force"]).status.success());
     assert_eq!(
         std::fs::read_to_string(other.join("notes.txt")).unwrap(),
         "mine"

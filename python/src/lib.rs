@@ -791,16 +791,9 @@ fn simulate_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> 
 /// A report error as an analysis error: a folder the report may not use, or
 /// cannot write, is the user's input.
 fn report_error(dir: &Path, e: ReportError) -> AnalysisError {
-    match e {
-        ReportError::Io { .. } => {
-            AnalysisError::Input(InputError::write(&dir.display().to_string(), e.to_string()))
-        }
-        ReportError::FolderInUse { .. } => AnalysisError::Input(
-            InputError::whole(&dir.display().to_string(), e.to_string()).with_hint(
-                "give a new or empty folder, or one a report was written into; force=True writes beside the files there",
-            ),
-        ),
-        other => AnalysisError::Internal(other.to_string()),
+    match e.as_input(dir, "force=True") {
+        Ok(input) => AnalysisError::Input(input),
+        Err(internal) => AnalysisError::Internal(internal),
     }
 }
 

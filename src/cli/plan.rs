@@ -344,16 +344,9 @@ pub(crate) fn report_command(a: &ReportArgs) -> Result<u8, CliError> {
 /// A report error as the command line reports it: a folder it may not
 /// write into, or cannot write, is the user's to fix (exit 2).
 fn report_error(dir: &Path, e: ReportError) -> CliError {
-    match e {
-        ReportError::Io { .. } => {
-            CliError::Input(InputError::write(&dir.display().to_string(), e.to_string()))
-        }
-        ReportError::FolderInUse { .. } => CliError::Input(
-            InputError::whole(&dir.display().to_string(), e.to_string()).with_hint(
-                "give a new or empty folder, or one a report was written into; --force writes beside the files there",
-            ),
-        ),
-        other => CliError::Internal(other.to_string()),
+    match e.as_input(dir, "--force") {
+        Ok(input) => CliError::Input(input),
+        Err(internal) => CliError::Internal(internal),
     }
 }
 

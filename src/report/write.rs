@@ -39,6 +39,25 @@ pub enum ReportError {
     },
 }
 
+impl ReportError {
+    /// The error as the user's input error when it is one (a folder the
+    /// report may not use, or cannot write; `force` names the setting that
+    /// writes beside other files, `--force` or `force=True`), or the
+    /// message of an internal failure.
+    pub fn as_input(&self, dir: &Path, force: &str) -> Result<crate::error::InputError, String> {
+        use crate::error::InputError;
+        let shown = dir.display().to_string();
+        match self {
+            ReportError::Io { .. } => Ok(InputError::write(&shown, self.to_string())),
+            ReportError::FolderInUse { .. } => Ok(InputError::whole(&shown, self.to_string())
+                .with_hint(format!(
+                    "give a new or empty folder, or one a report was written into; {force} writes beside the files there"
+                ))),
+            other => Err(other.to_string()),
+        }
+    }
+}
+
 /// The file that marks a folder as an evidence report's, listing the files
 /// the report wrote there (one name a line), so that the next report into
 /// the folder removes exactly those first.
