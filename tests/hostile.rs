@@ -1096,3 +1096,181 @@ fn an_unreachable_robust_target_names_the_lost_test() {
     let text = String::from_utf8_lossy(&text.stdout);
     assert!(text.contains(&format!("losing test `{lost}`")), "{text}");
 }
+
+/// The two-rate example with the phases and tests drawn at random.
+fn windowed_spec(rng: &mut ChaCha8Rng) -> String {
+    let tests = [
+        "  - { name: camera-radar, between: [camera, radar] }",
+        "  - { name: fusion-admits-camera, tester: fusion, tested: camera, instances: tester }",
+        "  - { name: fusion-admits-radar, tester: fusion, tested: radar, instances: tester }",
+        "  - { name: camera-temporal, between: [camera, camera], lag: 1 }",
+        "  - { name: radar-fusion, between: [radar, fusion] }",
+        "  - { name: fusion-temporal, between: [fusion, fusion], lag: 1 }",
+        "  - { name: radar-temporal, between: [radar, radar], lag: 1 }",
+    ];
+    let mut s = format!(
+        "name: w\nwindow: {{ steps: {} }}\nmodules:\n  - {{ name: camera, rate_hz: 20, phase_s: {} }}\n  - {{ name: radar, rate_hz: 10, phase_s: {} }}\n  - {{ name: fusion, rate_hz: 10, phase_s: {} }}\ntests:\n",
+        rng.random_range(1..=2),
+        f64::from(rng.random_range(0..5u8)) / 100.0,
+        f64::from(rng.random_range(0..10u8)) / 100.0,
+        f64::from(rng.random_range(0..10u8)) / 100.0,
+    );
+    for t in tests {
+        if rng.random_bool(0.8) {
+            s += t;
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// One change to a certificate over every window.
+fn mutate_windows_certificate(doc: &mut Value, rng: &mut ChaCha8Rng) {
+    let n = doc
+        .get("windows")
+        .and_then(Value::as_array)
+        .map_or(0, Vec::len);
+    let i = rng.random_range(0..n.max(1));
+    let k = doc.get("kappa").and_then(Value::as_u64).unwrap_or(0);
+    match rng.random_range(0..10) {
+        0 => {
+            if let Some(w) = doc.get_mut("windows").and_then(Value::as_array_mut) {
+                if !w.is_empty() {
+                    w.remove(i);
+                }
+            }
+        }
+        1 => {
+            if let Some(w) = doc.get_mut("windows").and_then(Value::as_array_mut) {
+                if n >= 2 {
+                    w.swap(i, (i + 1) % n);
+                }
+            }
+        }
+        2 => {
+            let other = at(doc, &[&"windows", &((i + 1) % n.max(1)), &"offset_s"]).cloned();
+            if let (Some(o), Some(u)) = (other, at(doc, &[&"upper", &"offset_s"])) {
+                *u = o;
+            }
+        }
+        3 => {
+            if let Some(o) = at(doc, &[&"windows", &i, &"offset_s"]) {
+                *o = json!(o.as_f64().unwrap_or(0.0) + 0.01);
+            }
+        }
+        4 => set(doc, "kappa", hostile_number(rng, k, 8)),
+        5 => {
+            if let Some(u) =
+                at(doc, &[&"windows", &i, &"lower", &0, &"units"]).and_then(Value::as_array_mut)
+            {
+                u.pop();
+            }
+        }
+        6 => {
+            // One window's damage of any kind format 1 knows.
+            if let Some(w) = at(doc, &[&"windows", &i]) {
+                let mut one = w.clone();
+                mutate_certificate(&mut one, rng);
+                *w = one;
+            }
+        }
+        7 => set(doc, "format", json!("persys-plan-certificate/1")),
+        8 => {
+            if let Some(o) = doc.as_object_mut() {
+                o.remove(["windows", "upper", "kappa"][rng.random_range(0..3)]);
+            }
+        }
+        _ => set(doc, "kappa", json!(k.saturating_add(1))),
+    }
+}
+
+/// The differential fuzz of certificates over every window: both
+/// checkers agree on every file; a file `verify` accepts claims the least
+/// of the flow engine's kappa over the windows it lists; against the spec,
+/// a file that leaves a window out or moves one is invalid.
+#[test]
+fn fuzz_windows_certificates_against_the_independent_checker() {
+    use persys_plan::analysis::{
+        answer_windows, verify_certificate, windows_certificate, Loaded, Verdict,
+    };
+    use persys_plan::unroll::windows::WindowSettings;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed() ^ 0x2222);
+    let mut py = PythonChecker::start();
+    let budget = budget(300);
+    let start = Instant::now();
+    let (mut cases, mut accepted) = (0u64, 0u64);
+    while budget.more(start, cases) {
+        let yaml = windowed_spec(&mut rng);
+        let loaded = Loaded::spec_bytes(
+            yaml.clone().into_bytes(),
+            "w.yaml",
+            None,
+            persys_plan::limits::Limits::default(),
+        )
+        .unwrap();
+        let set = answer_windows(&loaded, &WindowSettings::default())
+            .unwrap()
+            .unwrap();
+        let file = windows_certificate(&loaded, &set, None).unwrap();
+        let mut doc = serde_json::to_value(&file).unwrap();
+        let pristine = rng.random_ratio(1, 5);
+        if !pristine {
+            for _ in 0..rng.random_range(1..=2) {
+                mutate_windows_certificate(&mut doc, &mut rng);
+            }
+        }
+        let bytes = serde_json::to_vec(&doc).unwrap();
+        let ours = std::panic::catch_unwind(|| verify_certificate(&bytes, "fuzz", None))
+            .unwrap_or_else(|_| keep_and_fail("windows", &bytes, "verify panicked"));
+        let valid = matches!(ours, Ok(Verdict::Valid { .. }));
+        let (code, theirs) = py.check(&bytes);
+        if valid != (code == 0) {
+            keep_and_fail(
+                "windows",
+                &bytes,
+                &format!("verify says {ours:?}, the independent checker `{theirs}`"),
+            );
+        }
+        if pristine {
+            assert!(valid, "an untouched certificate is rejected: {ours:?}");
+            let against = verify_certificate(&bytes, "fuzz", Some(&loaded)).unwrap();
+            assert!(matches!(against, Verdict::Valid { .. }), "{against:?}");
+        }
+        if valid {
+            accepted += 1;
+            let claimed = doc["kappa"].as_u64().unwrap() as usize;
+            let least = doc["windows"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|w| {
+                    let f = json!({"format": "persys-plan-certificate/1", "graph": w["graph"], "kappa": 0, "upper": {"f1": [], "f2": []}, "lower": []});
+                    let g: CertificateFile = serde_json::from_value(f).unwrap();
+                    let names = g.graph.nodes.clone();
+                    let idx = |s: &str| names.iter().position(|x| x == s).unwrap() as u32;
+                    let edges = g.graph.edges.iter().map(|[a, b]| (idx(a), idx(b)));
+                    kappa(&persys_plan::graph::DiagGraph::from_edges(names.clone(), edges).unwrap()).unwrap().kappa()
+                })
+                .min()
+                .unwrap();
+            assert_eq!(
+                claimed, least,
+                "accepted with a kappa its windows do not have"
+            );
+            // Against the spec: only the untouched windows pass.
+            let against = verify_certificate(&bytes, "fuzz", Some(&loaded)).unwrap();
+            let same_windows = doc["windows"].as_array().unwrap().len() == set.windows.len();
+            if !same_windows {
+                assert!(
+                    matches!(against, Verdict::Invalid(_)),
+                    "a window left out passes against the spec"
+                );
+            }
+        }
+        cases += 1;
+    }
+    eprintln!(
+        "windows certificate fuzz: {cases} files in {:.1} s, {accepted} accepted by both checkers, 0 disagreements",
+        start.elapsed().as_secs_f64()
+    );
+}

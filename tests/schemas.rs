@@ -143,6 +143,11 @@ fn schemas_match_what_the_cli_prints() {
         "certificate.json".into(),
         serde_json::from_str(&text).unwrap(),
     ));
+    let text = std::fs::read_to_string("examples/data/two-rates.windows.cert.json").unwrap();
+    docs.push((
+        "two-rates.windows.cert.json".into(),
+        serde_json::from_str(&text).unwrap(),
+    ));
     for (args, v) in &docs {
         let id = v["schema"]
             .as_str()

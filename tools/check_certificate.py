@@ -19,6 +19,13 @@ model, using nothing but the definitions below (docs/theory.md sections 1,
   set S containing v gives 2 |N[S]| >= |S| + 2K + 1, which is exactly the
   condition for kappa >= K.
 
+* Every window (format 2, `windows`): the same K for a list of windows,
+  each with its own graph and lower half (so the least kappa over them is
+  at least K), and the upper pair checked in the window whose `offset_s` it
+  names (so it is at most K). Whether the list is every window of a spec
+  is for `persys-plan verify CERT SPEC` to check; this script checks the
+  windows the file lists.
+
 * Form: `lower` (and `local`) list one entry per node, in the order of
   `graph.nodes`; each set of the pair lists a node once; no object repeats
   a key.
@@ -38,6 +45,7 @@ import json
 import sys
 
 FORMAT = "persys-plan-certificate/1"
+WINDOWS_FORMAT = "persys-plan-certificate/2"
 
 
 class Invalid(Exception):
@@ -189,10 +197,42 @@ def check_local(k, cert, nodes, edges, testers):
     return len(seen)
 
 
+def check_windows(cert, k):
+    """Format 2: every window's graph and lower half, the pair in its window."""
+    windows, upper = cert.get("windows"), cert.get("upper")
+    if not isinstance(windows, list) or not windows:
+        raise Invalid("`windows` must be a non-empty list")
+    if not isinstance(upper, dict):
+        raise Invalid("missing `upper`")
+    offsets = [w.get("offset_s") if isinstance(w, dict) else None for w in windows]
+    if not all(isinstance(o, (int, float)) and not isinstance(o, bool) for o in offsets):
+        raise Invalid("every window needs a numeric `offset_s`")
+    if any(b <= a for a, b in zip(offsets, offsets[1:])):
+        raise Invalid("windows must be listed once each in increasing offset")
+    if offsets.count(upper.get("offset_s")) != 1:
+        raise Invalid("the upper pair names no window the certificate lists")
+    sizes = None
+    for w in windows:
+        try:
+            nodes, edges, testers = read_graph(w)
+            if w["offset_s"] == upper.get("offset_s"):
+                check_upper(k, cert, nodes, edges)
+                sizes = (len(nodes), len(edges))
+            check_lower(k, w, nodes, edges, testers)
+        except Invalid as e:
+            raise Invalid(f"window at offset {w['offset_s']} s: {e}") from None
+    return k, sizes[0], sizes[1], None
+
+
 def check(cert):
     """Raises Invalid with the first violation; returns (K, nodes, edges)."""
     if not isinstance(cert, dict):
         raise Invalid("a certificate is a JSON object")
+    if cert.get("format") == WINDOWS_FORMAT:
+        k = cert.get("kappa")
+        if not isinstance(k, int) or isinstance(k, bool) or k < 0:
+            raise Invalid("kappa must be a non-negative integer")
+        return check_windows(cert, k)
     if cert.get("format") != FORMAT:
         raise Invalid(f"format is {cert.get('format')!r}, not {FORMAT!r}")
     k = cert.get("kappa")
@@ -251,6 +291,8 @@ def verdict(data):
     except Invalid as e:
         return 1, f"INVALID: {e}"
     extra = f"; local kappa of all {local} nodes" if local is not None else ""
+    if cert.get("format") == WINDOWS_FORMAT:
+        extra += f"; the least over the {len(cert['windows'])} windows listed"
     return 0, f"VALID: kappa = {k} exactly ({n} nodes, {m} edges){extra}"
 
 

@@ -198,3 +198,50 @@ class TamperedLocal(unittest.TestCase):
             if e["kappa"] == c["kappa"]:
                 e["kappa"] += 1
         self.rejected(c, "")
+
+
+class Windows(unittest.TestCase):
+    """Format 2: every window's lower half for one K, the pair in its window."""
+
+    def setUp(self):
+        self.cert = load("two-rates.windows.cert.json")
+        k, _, _, _ = cc.check(self.cert)
+        self.assertEqual(k, self.cert["kappa"])
+        self.assertGreaterEqual(len(self.cert["windows"]), 2)
+
+    def rejected(self, cert, fragment):
+        with self.assertRaises(cc.Invalid) as ctx:
+            cc.check(cert)
+        self.assertIn(fragment, str(ctx.exception))
+
+    def test_a_window_with_a_unit_short(self):
+        c = copy.deepcopy(self.cert)
+        c["windows"][1]["lower"][0]["units"].pop()
+        self.rejected(c, "window at offset")
+
+    def test_a_claim_one_higher(self):
+        c = copy.deepcopy(self.cert)
+        c["kappa"] += 1
+        self.rejected(c, "")
+
+    def test_windows_out_of_order(self):
+        c = copy.deepcopy(self.cert)
+        c["windows"][0], c["windows"][1] = c["windows"][1], c["windows"][0]
+        self.rejected(c, "increasing offset")
+
+    def test_a_pair_naming_an_unlisted_window(self):
+        c = copy.deepcopy(self.cert)
+        c["upper"]["offset_s"] = 0.5
+        self.rejected(c, "names no window")
+
+    def test_a_pair_moved_to_a_window_that_separates_it(self):
+        moved = 0
+        for w in self.cert["windows"]:
+            c = copy.deepcopy(self.cert)
+            c["upper"]["offset_s"] = w["offset_s"]
+            try:
+                cc.check(c)
+            except cc.Invalid as e:
+                self.assertIn("window at offset", str(e))
+                moved += 1
+        self.assertGreaterEqual(moved, 1)

@@ -409,19 +409,18 @@ def kappa(graph_or_spec: GraphOrSpec, *, fault_model: Optional[str] = None,
     ``fault_model`` is ``"execution"`` or ``"module"`` (default: the spec's).
     ``alignment="every"`` answers for every window a running monitor
     evaluates (kappa is the least over them, the witness the worst
+    window's; the certificate is then ``persys-plan-certificate/2``, every
     window's); ``"start"`` (default) for the start-up window, with every
     window's kappa beside it in ``windows`` when it is cheap to compute.
     """
     g = _graph(graph_or_spec, fault_model)
     show_syndrome, local = _flag(show_syndrome, "show_syndrome"), _flag(local, "local")
     critical, certificate = _flag(critical, "critical"), _flag(certificate, "certificate")
-    if certificate and alignment != "start":
-        raise InputError("alignment: the certificate is the start-up window's", origin="alignment",
-                         detail="certificate=True answers for the start-up window only",
-                         hint='use alignment="start" with certificate=True', kind="invalid")
+    max_windows = _opt_count(max_windows, "max_windows")
     doc = json.loads(_native.kappa_json(g._input, show_syndrome, local, critical, method,
-                                        alignment, _opt_count(max_windows, "max_windows")))
-    cert = json.loads(_native.certificate_json(g._input, local)) if certificate else None
+                                        alignment, max_windows))
+    cert = (json.loads(_native.certificate_json(g._input, local, alignment, max_windows))
+            if certificate else None)
     return KappaResult.from_json(doc, cert)
 
 

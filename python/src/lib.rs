@@ -18,8 +18,8 @@ use persys_plan::analysis::{
     answer_windows, build_evidence, certified_kappa, criticality, design_certificate,
     design_criticality, design_windows, export_design, identify_with_kappa, input_certificate,
     kappa_windows, local_diagnosability, planner, simulate_graph, validate_in_windows,
-    verify_certificate, window_planner, witness_graph, Algorithm, AnalysisError, EvidenceSettings,
-    Loaded, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
+    verify_certificate, window_planner, windows_certificate, witness_graph, Algorithm,
+    AnalysisError, EvidenceSettings, Loaded, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
@@ -401,12 +401,33 @@ fn kappa_json(
 /// The two-sided certificate file of the input's graph, as JSON (with
 /// every node's local certificate when `local`).
 #[pyfunction]
-#[pyo3(signature = (input, local=false))]
-fn certificate_json(py: Python<'_>, input: &Input, local: bool) -> PyResult<String> {
-    let file = py
-        .detach(|| input_certificate(&input.loaded, local))
+#[pyo3(signature = (input, local=false, alignment="start", max_windows=None))]
+fn certificate_json(
+    py: Python<'_>,
+    input: &Input,
+    local: bool,
+    alignment: &str,
+    max_windows: Option<usize>,
+) -> PyResult<String> {
+    let windows = window_settings(py, alignment, max_windows)?;
+    let loaded = &input.loaded;
+    let set = py
+        .detach(|| answer_windows(loaded, &windows))
         .map_err(|e| analysis_error(py, e))?;
-    to_json(py, &file)
+    match &set {
+        Some(set) => {
+            let file = py
+                .detach(|| windows_certificate(loaded, set, None))
+                .map_err(|e| analysis_error(py, e))?;
+            to_json(py, &file)
+        }
+        None => {
+            let file = py
+                .detach(|| input_certificate(loaded, local))
+                .map_err(|e| analysis_error(py, e))?;
+            to_json(py, &file)
+        }
+    }
 }
 
 /// The `verify --json` document for certificate bytes, optionally against
@@ -537,12 +558,12 @@ fn plan_json(
     let loaded = &input.loaded;
     let settings = plan_settings(py, loaded, &options)?;
     let windows = window_settings(py, &options.alignment, options.max_windows)?;
-    if windows.alignment == Alignment::Every && (certificate || critical) {
+    if windows.alignment == Alignment::Every && critical {
         return Err(bad_argument(
             py,
             "alignment",
-            "certificate and critical answer for the start-up window only".into(),
-            "use them with alignment=\"start\"; the plan itself holds in every window",
+            "critical answers for the start-up window only".into(),
+            "use it with alignment=\"start\"; the plan itself holds in every window",
         ));
     }
     let set = py
@@ -563,10 +584,25 @@ fn plan_json(
             None
         };
         let steady = design_windows(loaded, set.as_ref(), &outcome, windows.max_windows)?;
-        let cert = if certificate {
-            design_certificate(loaded, &outcome)?
-        } else {
-            None
+        let cert = match (certificate, &set, outcome.design(), loaded.spec()) {
+            (false, ..) => None,
+            (true, Some(set), Some(d), Some(spec)) => {
+                let sel = d.selection(spec.tests().len());
+                let names = d
+                    .selected()
+                    .iter()
+                    .map(|&t| spec.test(t).name().to_string())
+                    .collect();
+                Some(
+                    serde_json::to_value(windows_certificate(loaded, set, Some((&sel, names)))?)
+                        .map_err(|e| AnalysisError::Internal(e.to_string()))?,
+                )
+            }
+            (true, ..) => design_certificate(loaded, &outcome)?
+                .map(|c| {
+                    serde_json::to_value(c).map_err(|e| AnalysisError::Internal(e.to_string()))
+                })
+                .transpose()?,
         };
         let yaml = match (export, outcome.design()) {
             (true, Some(d)) => Some(export_design(loaded, d, &settings)?),

@@ -124,3 +124,16 @@ def test_every_window(cli, spec_path):
     assert strip_timing(p.document) == strip_timing(want)
     if p.kappa is not None:
         assert all(w["kappa"] >= 1 for w in p.windows["per_window"])
+
+
+def test_every_window_certificate(cli, tmp_path):
+    spec_path = "specs/av-stack.yaml"
+    spec = pp.Spec.from_yaml(spec_path)
+    r = pp.kappa(spec, alignment="every", certificate=True)
+    assert r.certificate["format"] == "persys-plan-certificate/2"
+    v = pp.verify(r.certificate, spec)
+    assert v.valid and v.kappa == r.kappa == 2
+    assert v.document["windows"] == len(r.certificate["windows"]) == r.windows["count"]
+    path = tmp_path / "w.json"
+    cli("kappa", spec_path, "--alignment", "every", "--certificate", str(path), "--json")
+    assert json.loads(path.read_text())["windows"] == r.certificate["windows"]

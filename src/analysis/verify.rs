@@ -6,7 +6,10 @@ use std::collections::BTreeSet;
 use super::load::Loaded;
 use crate::error::InputError;
 use crate::graph::{DiagGraph, NodeId};
-use crate::kappa::certificate::CertificateFile;
+use crate::kappa::certificate::{
+    CertificateFile, WindowsCertificateFile, WINDOWS_CERTIFICATE_FORMAT,
+};
+use crate::unroll::windows::{windows, Alignment, WindowSettings};
 
 /// What `verify` concluded.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -22,6 +25,10 @@ pub enum Verdict {
         edges: usize,
         /// Nodes whose local diagnosability the file also certifies.
         local_nodes: Option<usize>,
+        /// For a certificate over every window (`persys-plan-certificate/2`):
+        /// the windows it covers (`nodes` and `edges` are then the pair's
+        /// window's).
+        windows: Option<usize>,
     },
     /// The first violation found, in words.
     Invalid(String),
@@ -35,6 +42,9 @@ pub fn verify_certificate(
     origin: &str,
     against: Option<&Loaded>,
 ) -> Result<Verdict, InputError> {
+    if let Some(v) = verify_windows(bytes, origin, against)? {
+        return Ok(v);
+    }
     let checked = CertificateFile::verify_json(bytes).map_err(|e| {
         let message = format!("not a certificate file: {e}");
         // Errors found before parsing (the file is not UTF-8) carry their
@@ -60,7 +70,95 @@ pub fn verify_certificate(
         nodes: g.node_count(),
         edges: g.edge_count(),
         local_nodes,
+        windows: None,
     })
+}
+
+/// The verdict on a certificate over every window (`format`
+/// `persys-plan-certificate/2`), or `None` for any other file. Against an
+/// input, its windows must be exactly the input's windows, offset by
+/// offset and graph by graph: a window left out would go unchecked.
+fn verify_windows(
+    bytes: &[u8],
+    origin: &str,
+    against: Option<&Loaded>,
+) -> Result<Option<Verdict>, InputError> {
+    #[derive(serde::Deserialize)]
+    struct Format<'a> {
+        #[serde(borrow)]
+        format: Option<&'a str>,
+    }
+    let Ok(text) = std::str::from_utf8(bytes) else {
+        return Ok(None);
+    };
+    // Only a file that says it is a windows certificate is read as one; a
+    // parse failure here is left to the reader of format 1, which reports
+    // it with its position.
+    let is_windows = serde_json::from_str::<Format<'_>>(text)
+        .ok()
+        .and_then(|f| f.format)
+        .is_some_and(|f| f == WINDOWS_CERTIFICATE_FORMAT);
+    if !is_windows {
+        return Ok(None);
+    }
+    let file: WindowsCertificateFile = serde_json::from_str(text).map_err(|e| {
+        InputError::at(
+            origin,
+            e.line(),
+            e.column(),
+            format!("not a certificate file: {e}"),
+        )
+        .with_hint("write one with `persys-plan kappa SPEC --alignment every --certificate FILE`")
+    })?;
+    let checked = match file.verify() {
+        Ok(c) => c,
+        Err(v) => return Ok(Some(Verdict::Invalid(v.to_string()))),
+    };
+    if let Some(input) = against {
+        let Some(spec) = input.spec() else {
+            return Ok(Some(Verdict::Invalid(format!(
+                "a certificate over every window belongs to a spec, and {} is an edge list",
+                input.source().origin()
+            ))));
+        };
+        let settings = WindowSettings {
+            alignment: Alignment::Every,
+            max_windows: checked
+                .windows
+                .len()
+                .max(WindowSettings::DEFAULT_MAX_WINDOWS),
+        };
+        let set = windows(spec, &input.limits(), input.source().origin(), &settings)?;
+        if set.windows.len() != checked.windows.len() {
+            return Ok(Some(Verdict::Invalid(format!(
+                "{} has {} windows over its hyperperiod, and the certificate lists {}",
+                input.source().origin(),
+                set.windows.len(),
+                checked.windows.len()
+            ))));
+        }
+        for (w, (offset, g)) in set.windows.iter().zip(&checked.windows) {
+            if (w.offset_s - offset).abs() > 1e-9 {
+                return Ok(Some(Verdict::Invalid(format!(
+                    "{} has a window at offset {} s where the certificate lists {offset} s",
+                    input.source().origin(),
+                    w.offset_s
+                ))));
+            }
+            let label = format!("{}'s window at offset {offset} s", input.source().origin());
+            if let Some(diff) = graph_difference(g, w.unrolled.graph(), &label) {
+                return Ok(Some(Verdict::Invalid(diff)));
+            }
+        }
+    }
+    let (_, g) = &checked.windows[checked.upper_window];
+    Ok(Some(Verdict::Valid {
+        kappa: checked.kappa,
+        nodes: g.node_count(),
+        edges: g.edge_count(),
+        local_nodes: None,
+        windows: Some(checked.windows.len()),
+    }))
 }
 
 fn edge_names(g: &DiagGraph) -> BTreeSet<(&str, &str)> {

@@ -223,3 +223,68 @@ pub fn witness_graph<'a>(
         None => loaded.spec_and_graph().map(|(_, u)| u),
     }
 }
+
+/// The certificate over every window of `set` (`persys-plan-certificate/2`)
+/// of the candidates, or of the design `selection` with its selected test
+/// names: every window's lower certificate for the least kappa, and the
+/// worst window's pair; checked by the library's checker before it is
+/// returned.
+pub fn windows_certificate(
+    loaded: &Loaded,
+    set: &WindowSet,
+    selection: Option<(&[bool], Vec<String>)>,
+) -> Result<crate::kappa::certificate::WindowsCertificateFile, AnalysisError> {
+    use crate::kappa::certificate::{lower_certificate, WindowPart, WindowsCertificateFile};
+    let sel = selection.as_ref().map(|(s, _)| *s);
+    let st = steady_state(set, sel)?;
+    let k = st.kappa();
+    let graphs: Vec<crate::graph::DiagGraph> = set
+        .windows
+        .iter()
+        .map(|w| match sel {
+            Some(s) => w.unrolled.design_graph(s),
+            None => w.unrolled.graph().clone(),
+        })
+        .collect();
+    let lowers = graphs
+        .par_iter()
+        .map(|g| {
+            lower_certificate(g, k).ok_or_else(|| {
+                AnalysisError::Internal(format!(
+                    "a window has no lower certificate for its least kappa {k}; please report this with the input"
+                ))
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let parts: Vec<WindowPart<'_>> = set
+        .windows
+        .iter()
+        .zip(graphs.iter().zip(&lowers))
+        .map(|(w, (graph, lower))| WindowPart {
+            offset_s: w.offset_s,
+            graph,
+            lower,
+        })
+        .collect();
+    let mut file = WindowsCertificateFile::new(
+        &parts,
+        set.hyperperiod_s,
+        st.worst,
+        st.worst_window().kappa.witness(),
+    );
+    file.source = Some(super::certify::certificate_source(
+        loaded,
+        selection.map(|(_, names)| names),
+    ));
+    let checked = file.verify().map_err(|e| {
+        AnalysisError::Internal(format!(
+            "the certificate over every window does not verify: {e}"
+        ))
+    })?;
+    if checked.kappa != k {
+        return Err(AnalysisError::Internal(
+            "the certificate over every window certifies another kappa".into(),
+        ));
+    }
+    Ok(file)
+}

@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use persys_plan::analysis::{
     answer_windows, criticality, kappa_windows, loaded_windows, local_diagnosability, steady_state,
-    verify_certificate, window_sweep, Loaded, Model, SweepOptions, Verdict,
+    verify_certificate, window_sweep, windows_certificate, Loaded, Model, SweepOptions, Verdict,
 };
 use persys_plan::error::InputError;
 use persys_plan::kappa::{kappa_with, KappaError, Method};
@@ -14,8 +14,8 @@ use persys_plan::unroll::windows::{window_at, Alignment, WindowSettings};
 
 use super::args::{CheckArgs, Format, KappaArgs, MethodArg, UnrollArgs, VerifyArgs};
 use super::common::{
-    load, load_silent, load_spec, out, parse_range, print_json, write_certificate, Bar, CliError,
-    EXIT_NEGATIVE,
+    load, load_silent, load_spec, out, parse_range, print_json, write_certificate, write_json_file,
+    Bar, CliError, EXIT_NEGATIVE,
 };
 
 pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
@@ -196,10 +196,10 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
     let loaded = load(&a.input)?;
     let settings = a.windows.settings();
     let every = settings.alignment == Alignment::Every && loaded.spec().is_some();
-    if every && (a.local || a.critical || a.certificate.is_some()) {
+    if every && (a.local || a.critical) {
         return Err(InputError::whole(
             "--alignment every",
-            "--local, --critical and --certificate answer for the start-up window only",
+            "--local and --critical answer for the start-up window only",
         )
         .with_hint(
             "use them with --alignment start; `--alignment every` gives kappa in every window",
@@ -222,7 +222,10 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
         }
     }
     if let Some(path) = &a.certificate {
-        write_certificate(&loaded, path, a.local)?;
+        match &set {
+            Some(set) => write_json_file(path, &windows_certificate(&loaded, set, None)?)?,
+            None => write_certificate(&loaded, path, a.local)?,
+        }
     }
     let local = a.local.then(|| local_diagnosability(&loaded));
     let critical = if a.critical {

@@ -6,8 +6,8 @@ use std::time::Instant;
 
 use persys_plan::analysis::{
     answer_windows, build_evidence, design_certificate, design_criticality, design_windows,
-    export_design, planner, validate_in_windows, window_planner, witness_graph, EvidenceSettings,
-    Loaded, Validation, ValidationPolicy,
+    export_design, planner, validate_in_windows, window_planner, windows_certificate,
+    witness_graph, EvidenceSettings, Loaded, Validation, ValidationPolicy,
 };
 use persys_plan::error::InputError;
 use persys_plan::plan::{
@@ -130,12 +130,12 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     let settings = plan_settings(o, spec)?;
     let window_settings = a.windows.settings();
     let every = window_settings.alignment == Alignment::Every;
-    if every && (a.certificate.is_some() || a.critical) {
+    if every && a.critical {
         return Err(InputError::whole(
             "--alignment every",
-            "--certificate and --critical answer for the start-up window only",
+            "--critical answers for the start-up window only",
         )
-        .with_hint("use them with --alignment start; the plan itself holds in every window")
+        .with_hint("use it with --alignment start; the plan itself holds in every window")
         .into());
     }
     let set = answer_windows(&loaded, &window_settings)?;
@@ -179,7 +179,21 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         }
     };
     if let Some(path) = &a.certificate {
-        write_design_certificate(&loaded, &outcome, path)?;
+        match (&set, outcome.design()) {
+            (Some(set), Some(d)) => {
+                let sel = d.selection(spec.tests().len());
+                let names = d
+                    .selected()
+                    .iter()
+                    .map(|&t| spec.test(t).name().to_string())
+                    .collect();
+                write_json_file(
+                    path,
+                    &windows_certificate(&loaded, set, Some((&sel, names)))?,
+                )?;
+            }
+            _ => write_design_certificate(&loaded, &outcome, path)?,
+        }
     }
     if let Some(path) = &a.export_design {
         match outcome.design() {

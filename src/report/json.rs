@@ -58,6 +58,8 @@ pub mod ids {
     pub const VERIFY: &str = "persys-plan/verify/1";
     /// A certificate file (`kappa --certificate`).
     pub const CERTIFICATE: &str = "persys-plan/certificate/1";
+    /// Certificate files over every window (`--alignment every`).
+    pub const CERTIFICATE_WINDOWS: &str = "persys-plan/certificate/2";
 }
 
 // ---------------------------------------------------------------- check
@@ -1425,27 +1427,34 @@ pub struct VerifyJson {
     /// certifies (when valid and the file has a `local` section).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub local_nodes: Option<usize>,
+    /// For a certificate over every window (`persys-plan-certificate/2`,
+    /// when valid): the windows it covers; `kappa` is the least over them,
+    /// `nodes` and `edges` the pair's window's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub windows: Option<usize>,
     /// The first violation, in words (when invalid).
     pub violation: Option<String>,
 }
 
 /// Builds the `verify` document.
 pub fn verify_json(certificate: &str, against: Option<&str>, v: &Verdict) -> VerifyJson {
-    let (valid, kappa, nodes, edges, local, violation) = match v {
+    let (valid, kappa, nodes, edges, local, windows, violation) = match v {
         Verdict::Valid {
             kappa,
             nodes,
             edges,
             local_nodes,
+            windows,
         } => (
             true,
             Some(*kappa),
             Some(*nodes),
             Some(*edges),
             *local_nodes,
+            *windows,
             None,
         ),
-        Verdict::Invalid(why) => (false, None, None, None, None, Some(why.clone())),
+        Verdict::Invalid(why) => (false, None, None, None, None, None, Some(why.clone())),
     };
     VerifyJson {
         schema: ids::VERIFY,
@@ -1456,6 +1465,7 @@ pub fn verify_json(certificate: &str, against: Option<&str>, v: &Verdict) -> Ver
         nodes,
         edges,
         local_nodes: local,
+        windows,
         violation,
     }
 }

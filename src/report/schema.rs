@@ -41,5 +41,9 @@ pub fn schemas() -> Vec<(&'static str, serde_json::Value)> {
             stem(ids::CERTIFICATE),
             one::<crate::kappa::certificate::CertificateFile>(ids::CERTIFICATE),
         ),
+        (
+            "certificate-windows",
+            one::<crate::kappa::certificate::WindowsCertificateFile>(ids::CERTIFICATE_WINDOWS),
+        ),
     ]
 }

@@ -870,6 +870,15 @@ pub fn verify_text(doc: &VerifyJson) -> String {
         format!(", and its graph is exactly that of {a}")
     });
     match (&doc.violation, doc.kappa) {
+        (None, Some(k)) if doc.windows.is_some() => format!(
+            "VALID: {} certifies that the least kappa over its {} windows is exactly {k}: every window's assignments show kappa >= {k} in it, and the pair shows kappa < {} in its window ({} nodes, {} edges){}\n",
+            doc.certificate,
+            doc.windows.unwrap_or(0),
+            k + 1,
+            doc.nodes.unwrap_or(0),
+            doc.edges.unwrap_or(0),
+            doc.against.as_ref().map_or(String::new(), |a| format!(", and its windows are exactly those of {a}"))
+        ),
         (None, Some(k)) => format!(
             "VALID: {} certifies kappa = {k} exactly ({} nodes, {} edges): the pair shows kappa < {}, and every node's assignment shows kappa >= {k}{}{against}\n",
             doc.certificate,

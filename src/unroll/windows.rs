@@ -262,7 +262,9 @@ fn change_points(rated: &[&crate::spec::Module], counts: &[u128], h: f64, w: f64
         for k in 0..c as u64 {
             let t = phase + k as f64 / r;
             for x in [t, t - w] {
-                let y = x.rem_euclid(h);
+                // On the nanosecond grid (within the time tolerance), so
+                // that offsets print as written: 0.02, not 0.01999999999999999.
+                let y = (x.rem_euclid(h) * 1e9).round() / 1e9;
                 points.push(if y < eps || h - y < eps { 0.0 } else { y });
             }
         }

@@ -20,6 +20,7 @@ mod check;
 mod file;
 mod stream;
 mod view;
+mod windows;
 
 pub use check::{
     check_both, check_kappa_possible, check_local, check_lower, check_upper,
@@ -31,3 +32,7 @@ pub use file::{
     CertificateSource,
 };
 pub use view::Verified;
+pub use windows::{
+    CertificateWindow, VerifiedWindows, WindowPair, WindowPart, WindowsCertificateFile,
+    WINDOWS_CERTIFICATE_FORMAT,
+};
