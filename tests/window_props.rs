@@ -305,3 +305,69 @@ proptest! {
         }
     }
 }
+
+/// `identify` and `simulate` on one window of the running schedule: the
+/// window's kappa (as `unroll --windows` lists it), a syndrome of that
+/// window identified, and the same syndrome refused for the start-up
+/// window (its executions are other ones).
+#[test]
+fn identify_and_simulate_take_a_window_offset() {
+    use crate::cli::bin;
+    let spec = "specs/av-stack.yaml";
+    let run = |args: &[&str]| {
+        let out = bin().args(args).output().unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (_, listed, _) = run(&["unroll", spec, "--windows", "--json"]);
+    let listed: serde_json::Value = serde_json::from_str(&listed).unwrap();
+    let worst = &listed["worst"];
+    let offset = worst["offset_s"].as_f64().unwrap().to_string();
+    let (code, sim, err) = run(&[
+        "simulate", spec, "--offset", &offset, "--trials", "30", "--quiet", "--json",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let sim: serde_json::Value = serde_json::from_str(&sim).unwrap();
+    assert_eq!(sim["kappa"], worst["kappa"]);
+    assert_eq!(sim["window_offset_s"].as_f64(), worst["offset_s"].as_f64());
+    let (_, window, _) = run(&["unroll", spec, "--offset", &offset, "--json"]);
+    let window: serde_json::Value = serde_json::from_str(&window).unwrap();
+    let syndrome: String = window["edges"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            format!(
+                "{} {} 0\n",
+                e["tester"].as_str().unwrap(),
+                e["tested"].as_str().unwrap()
+            )
+        })
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("w.syn");
+    std::fs::write(&file, syndrome).unwrap();
+    let file = file.to_str().unwrap();
+    let (code, id, err) = run(&[
+        "identify",
+        spec,
+        "--syndrome",
+        file,
+        "--offset",
+        &offset,
+        "--json",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let id: serde_json::Value = serde_json::from_str(&id).unwrap();
+    assert_eq!(id["status"], "identified");
+    assert_eq!(id["faulty"], serde_json::json!([]));
+    let (code, _, _) = run(&["identify", spec, "--syndrome", file, "--json"]);
+    assert_eq!(
+        code,
+        Some(2),
+        "a window's syndrome is not the start-up window's"
+    );
+}

@@ -284,6 +284,10 @@ pub(crate) struct IdentifyArgs {
     /// The syndrome file.
     #[arg(long, value_name = "FILE")]
     pub syndrome: PathBuf,
+    /// The syndrome belongs to the window [S, S + W) of the running
+    /// schedule (seconds, in [0, hyperperiod)), not the start-up window.
+    #[arg(long, value_name = "S")]
+    pub offset: Option<f64>,
     /// Bound T on the number of faulty executions (default: the graph's kappa).
     #[arg(long, value_name = "T")]
     pub max_faults: Option<usize>,
@@ -313,6 +317,10 @@ pub(crate) struct SimulateArgs {
     /// Fault counts A..B (inclusive; default 0..kappa+2).
     #[arg(long, value_name = "A..B")]
     pub faults: Option<String>,
+    /// Simulate the window [S, S + W) of the running schedule (seconds, in
+    /// [0, hyperperiod)), not the start-up window.
+    #[arg(long, value_name = "S")]
+    pub offset: Option<f64>,
     /// Trials per fault count.
     #[arg(long, default_value_t = 1000)]
     pub trials: usize,

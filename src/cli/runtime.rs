@@ -1,19 +1,46 @@
 //! Runtime commands: identify, simulate, gen.
 
-use persys_plan::analysis::{identify_syndrome, simulate_graph, Algorithm, SimRequest};
+use persys_plan::analysis::{identify_syndrome, simulate_graph, Algorithm, Loaded, SimRequest};
 use persys_plan::error::InputError;
 use persys_plan::gen;
+use persys_plan::graph::DiagGraph;
 use persys_plan::identify::{read_syndrome, IdentStatus, IdentifySettings};
 use persys_plan::limits::Limits;
 use persys_plan::report::{json, text};
 use persys_plan::simulate::Adversary;
+use persys_plan::unroll::windows::window_at;
 
 use super::args::{AdversaryArg, AlgorithmArg, GenFamily, IdentifyArgs, SimulateArgs};
 use super::common::{load, out, parse_range, print_json, Bar, CliError, EXIT_NEGATIVE};
 
+/// The graph of the window `[offset, offset + W)` of a loaded spec, or the
+/// loaded graph itself without an offset.
+fn window_graph(
+    loaded: &Loaded,
+    offset: Option<f64>,
+) -> Result<std::borrow::Cow<'_, DiagGraph>, CliError> {
+    let Some(offset) = offset else {
+        return Ok(std::borrow::Cow::Borrowed(loaded.graph()));
+    };
+    let Some(spec) = loaded.spec() else {
+        return Err(
+            InputError::whole("--offset", "an edge list has no schedule, so no windows").into(),
+        );
+    };
+    let w = window_at(
+        spec,
+        &loaded.limits(),
+        loaded.source().origin(),
+        offset,
+        "--offset",
+    )?;
+    Ok(std::borrow::Cow::Owned(w.unrolled.graph().clone()))
+}
+
 pub(crate) fn identify(a: &IdentifyArgs) -> Result<u8, CliError> {
     let loaded = load(&a.input)?;
-    let g = loaded.graph();
+    let g = window_graph(&loaded, a.offset)?;
+    let g = g.as_ref();
     let syndrome = read_syndrome(&a.syndrome, g)?;
     let settings = IdentifySettings {
         max_search_nodes: a.max_search_nodes,
@@ -24,7 +51,8 @@ pub(crate) fn identify(a: &IdentifyArgs) -> Result<u8, CliError> {
         AlgorithmArg::Matching => Algorithm::Matching,
     };
     let run = identify_syndrome(g, &syndrome, a.max_faults, algorithm, &settings)?;
-    let doc = json::identify_json(g, &run, loaded.fault_model());
+    let mut doc = json::identify_json(g, &run, loaded.fault_model());
+    doc.window_offset_s = a.offset;
     if a.json {
         print_json(&doc)?;
     } else {
@@ -47,7 +75,8 @@ fn adversary(a: AdversaryArg) -> Adversary {
 
 pub(crate) fn simulate(a: &SimulateArgs) -> Result<u8, CliError> {
     let loaded = load(&a.input)?;
-    let g = loaded.graph();
+    let g = window_graph(&loaded, a.offset)?;
+    let g = g.as_ref();
     let faults = match &a.faults {
         Some(r) => {
             let (lo, hi) = parse_range(r, "--faults", 0)?;
@@ -82,7 +111,9 @@ pub(crate) fn simulate(a: &SimulateArgs) -> Result<u8, CliError> {
     bar.finish();
     let run = run?;
     if a.json {
-        print_json(&json::simulate_json(g, &run, loaded.fault_model()))?;
+        let mut doc = json::simulate_json(g, &run, loaded.fault_model());
+        doc.window_offset_s = a.offset;
+        print_json(&doc)?;
     } else {
         out(&text::simulate_text(&run))?;
     }

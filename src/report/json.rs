@@ -813,6 +813,10 @@ pub struct SimulateJson {
     pub missing: f64,
     /// One row per fault count.
     pub rows: Vec<SimRowJson>,
+    /// With `--offset S`: the window `[S, S + W)` of the running schedule
+    /// simulated (absent: the start-up window, or an edge list).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub window_offset_s: Option<f64>,
     /// Times.
     pub timing: SimTimingJson,
 }
@@ -836,6 +840,7 @@ pub fn simulate_json(
         exhaustive: run.settings.exhaustive,
         missing: run.settings.missing,
         rows: rows_json(&run.report.rows),
+        window_offset_s: None,
         timing: SimTimingJson {
             total_s: run.total_s,
             syndromes_per_s: {
@@ -895,6 +900,11 @@ pub struct IdentifyJson {
     pub missing_outcomes: usize,
     /// Search nodes visited (the work counted against the cap).
     pub search_nodes: u64,
+    /// With `--offset S`: the window `[S, S + W)` of the running schedule
+    /// the syndrome belongs to (absent: the start-up window, or an edge
+    /// list).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub window_offset_s: Option<f64>,
     /// Times.
     pub timing: IdentifyTiming,
 }
@@ -934,6 +944,7 @@ pub fn identify_json(g: &DiagGraph, run: &IdentifyRun, fault_model: &'static str
         algorithm: run.algorithm.as_str(),
         missing_outcomes: id.missing,
         search_nodes: id.search_nodes,
+        window_offset_s: None,
         timing: IdentifyTiming {
             identify_s: run.identify_s,
         },
