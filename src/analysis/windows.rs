@@ -19,6 +19,11 @@ pub struct WindowKappa {
     pub edges: usize,
     /// Its kappa, with its witness pair (named by global execution).
     pub kappa: Kappa,
+    /// The executions whose few testers limit kappa in this window (the
+    /// witness's set `S`), by name.
+    pub limiting: Vec<String>,
+    /// Their testers from outside `S` in this window, by name.
+    pub boundary: Vec<String>,
 }
 
 /// kappa of a graph (the candidates, or a design) in every window of a
@@ -70,10 +75,15 @@ pub fn steady_state(
                 None => w.unrolled.graph().clone(),
             };
             let k = super::certify::certified_kappa(&g)?;
+            let names = |s: &[crate::graph::NodeId]| {
+                s.iter().map(|&v| g.name(v).to_string()).collect::<Vec<_>>()
+            };
             Ok(WindowKappa {
                 offset_s: w.offset_s,
                 nodes: g.node_count(),
                 edges: g.edge_count(),
+                limiting: names(k.witness().set()),
+                boundary: names(k.witness().boundary()),
                 kappa: k,
             })
         })

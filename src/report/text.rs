@@ -348,14 +348,40 @@ pub fn windows_text(s: &SteadyState, what: &str, answer: Alignment) -> String {
             );
             if k < s.start_kappa() {
                 line += &format!(
-                    "\nwarning: {what} kappa {} holds in the start-up window but not in every window (the window at offset {} s has {k}); use --alignment every for the figure a running monitor can rely on",
+                    "\nwarning: {what} kappa {} holds in the start-up window but not in every window (the window at offset {} s has {k}: {}); use --alignment every for the figure a running monitor can rely on",
                     s.start_kappa(),
-                    fmt_num(worst.offset_s)
+                    fmt_num(worst.offset_s),
+                    limiting_words(worst)
                 );
             }
             line + "\n"
         }
     }
+}
+
+/// Which executions limit a window's kappa, and what would help.
+fn limiting_words(w: &crate::analysis::WindowKappa) -> String {
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "nothing".to_string()
+        } else if v.len() > 6 {
+            format!("{}, ... ({} in all)", v[..6].join(", "), v.len())
+        } else {
+            v.join(", ")
+        }
+    };
+    let who = if w.boundary.is_empty() {
+        format!("{} has no tester inside that window", list(&w.limiting))
+    } else {
+        format!(
+            "{} is tested from outside only by {} inside that window",
+            list(&w.limiting),
+            list(&w.boundary)
+        )
+    };
+    format!(
+        "{who} (instances that pair it with an execution before the window are dropped); tests whose tester runs later (`instances: tester`, a symmetric comparison) would add testers there"
+    )
 }
 
 /// `unroll --windows`: one line per window.
