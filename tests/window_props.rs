@@ -371,3 +371,36 @@ fn identify_and_simulate_take_a_window_offset() {
         "a window's syndrome is not the start-up window's"
     );
 }
+
+/// The main job's validation over every window spreads its syndromes
+/// across the windows (30 per fault count over 15 windows: 2 each) and
+/// identifies every one within the design's kappa.
+#[test]
+fn validation_over_every_window_covers_each_window() {
+    use crate::cli::bin;
+    let out = bin()
+        .args([
+            "specs/av-stack.yaml",
+            "--target-kappa",
+            "2",
+            "--alignment",
+            "every",
+            "--quiet",
+            "--json",
+            "--validate-trials",
+            "30",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = &doc["validation"];
+    assert_eq!(v["passed"], true);
+    assert_eq!(v["trials"], 2, "trials per window");
+    let n = doc["windows"]["count"].as_u64().unwrap();
+    assert_eq!(n, 15);
+    for row in v["within"].as_array().unwrap() {
+        assert_eq!(row["trials"].as_u64(), Some(2 * n));
+        assert_eq!(row["exact"], row["trials"]);
+    }
+}

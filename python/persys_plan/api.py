@@ -457,8 +457,8 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
     ``export_design=True`` the design as a spec (YAML text), ``critical=True``
     what losing one of the design's tests or outcomes does to its kappa
     (``plan.design_critical``). ``alignment="every"`` plans a design that
-    holds in every window a running monitor evaluates (validated on its
-    worst window); ``"start"`` (default) plans for the start-up window and
+    holds in every window a running monitor evaluates (validated across
+    every window, ``trials`` spread evenly); ``"start"`` (default) plans for the start-up window and
     gives the design's kappa in every window beside it (``plan.windows``).
     """
     g = _spec_graph(spec, fault_model)

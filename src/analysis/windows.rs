@@ -178,9 +178,11 @@ pub fn kappa_windows(
     })
 }
 
-/// Validates a plan's design: over every window (`set`) on the design's
-/// worst window, with `T` = the design's kappa (the least over the
-/// windows); for the start-up window, on it.
+/// Validates a plan's design: over every window (`set`), with the trials
+/// spread evenly across the windows (each window `i` with seed `seed + i`,
+/// at least one trial each) and `T` = the design's kappa (the least over
+/// the windows), the rows summed per fault count and the timings the
+/// slowest window's; for the start-up window, on it.
 pub fn validate_in_windows(
     loaded: &Loaded,
     set: Option<&WindowSet>,
@@ -190,9 +192,29 @@ pub fn validate_in_windows(
 ) -> Result<Option<super::validate::Validation>, AnalysisError> {
     match (set, outcome.design(), loaded.spec()) {
         (Some(set), Some(d), Some(spec)) => {
-            let u = &set.windows[d.window()].unrolled;
-            let g = u.design_graph(&d.selection(spec.tests().len()));
-            super::validate::validate_design(&g, d.kappa(), policy, progress).map(Some)
+            let sel = d.selection(spec.tests().len());
+            let n = set.windows.len().max(1);
+            let each = super::validate::ValidationPolicy {
+                trials: policy.trials.div_ceil(n).max(1),
+                ..policy
+            };
+            let mut merged: Option<super::validate::Validation> = None;
+            for (i, w) in set.windows.iter().enumerate() {
+                let g = w.unrolled.design_graph(&sel);
+                let one = super::validate::ValidationPolicy {
+                    seed: each.seed.wrapping_add(i as u64),
+                    ..each
+                };
+                let v = super::validate::validate_design(&g, d.kappa(), one, progress)?;
+                merged = Some(match merged {
+                    None => v,
+                    Some(m) => merge_validations(m, v),
+                });
+            }
+            Ok(merged.map(|mut m| {
+                m.policy = each;
+                m
+            }))
         }
         (Some(_), _, _) => Ok(None),
         (None, _, _) => super::validate::validate_outcome(loaded, outcome, policy, progress),
@@ -297,4 +319,52 @@ pub fn windows_certificate(
         ));
     }
     Ok(file)
+}
+
+/// Two validations of one design on different windows, as one: rows added
+/// per fault count, timings the slower of the two.
+fn merge_validations(
+    a: super::validate::Validation,
+    b: super::validate::Validation,
+) -> super::validate::Validation {
+    fn rows(
+        mut x: crate::simulate::SimReport,
+        y: crate::simulate::SimReport,
+    ) -> crate::simulate::SimReport {
+        for r in y.rows {
+            match x.rows.iter_mut().find(|q| q.faults == r.faults) {
+                Some(q) => {
+                    q.trials += r.trials;
+                    q.detected += r.detected;
+                    q.exact += r.exact;
+                    q.ambiguous += r.ambiguous;
+                    q.wrong += r.wrong;
+                    q.exceeds_bound += r.exceeds_bound;
+                    q.search_limit += r.search_limit;
+                    q.partner_found += r.partner_found;
+                    q.missing_outcomes += r.missing_outcomes;
+                }
+                None => x.rows.push(r),
+            }
+        }
+        x.rows.sort_by_key(|r| r.faults);
+        for t in y.timing {
+            match x.timing.iter_mut().find(|q| q.faults == t.faults) {
+                Some(q) => {
+                    q.median_us = q.median_us.max(t.median_us);
+                    q.p99_us = q.p99_us.max(t.p99_us);
+                }
+                None => x.timing.push(t),
+            }
+        }
+        x.timing.sort_by_key(|t| t.faults);
+        x
+    }
+    super::validate::Validation {
+        policy: a.policy,
+        design_kappa: a.design_kappa,
+        within: rows(a.within, b.within),
+        beyond: rows(a.beyond, b.beyond),
+        at_count: rows(a.at_count, b.at_count),
+    }
 }

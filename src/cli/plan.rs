@@ -273,11 +273,13 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             }
             None => {}
         }
-        if let (Some(v), Some(set), Some(d)) = (&validation, &set, outcome.design()) {
+        if let (Some(v), Some(set)) = (&validation, &set) {
             s += &format!(
-                "validation on the design's worst window (offset {} s of {}):\n",
-                set.windows[d.window()].offset_s,
-                set.windows.len()
+                "validation across every one of the {} windows ({} syndromes per fault count in each, seeds {}..{}):\n",
+                set.windows.len(),
+                v.policy.trials,
+                v.policy.seed,
+                v.policy.seed.wrapping_add(set.windows.len() as u64 - 1)
             );
             s += &text::validation_text(v);
         } else if let Some(v) = &validation {
