@@ -404,3 +404,59 @@ fn validation_over_every_window_covers_each_window() {
         assert_eq!(row["exact"], row["trials"]);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(60))]
+
+    /// Criticality over every window against recomputation: kappa over
+    /// the windows of the spec without each test (the test removed from
+    /// the spec text), and for each instance, named by its executions,
+    /// kappa of every window holding it with it removed.
+    #[test]
+    fn criticality_over_every_window_matches_recomputation(raw in rich()) {
+        use persys_plan::analysis::criticality_windows;
+        let text = costed(&raw);
+        let spec = Spec::from_yaml_str(&text, "c.yaml").unwrap();
+        let limits = Limits::default();
+        let set = windows(&spec, &limits, "c.yaml", &WindowSettings::default()).unwrap();
+        let c = criticality_windows(&spec, &set).unwrap();
+        let least = |s: &persys_plan::unroll::windows::WindowSet| {
+            s.windows.iter().map(|w| kappa(w.unrolled.graph()).unwrap().kappa()).min().unwrap()
+        };
+        let k = least(&set);
+        prop_assert_eq!(c.kappa, k);
+        let mut worst = usize::MAX;
+        for (i, t) in spec.tests().iter().enumerate() {
+            let lines: Vec<&str> = text.lines().filter(|l| !l.contains(&format!("name: {}, ", t.name()))).collect();
+            let reduced = Spec::from_yaml_str(&lines.join("\n"), "r.yaml").unwrap();
+            prop_assert_eq!(reduced.tests().len() + 1, spec.tests().len());
+            let kk = least(&windows(&reduced, &limits, "r.yaml", &WindowSettings::default()).unwrap());
+            worst = worst.min(kk);
+            let listed = c.critical_tests.iter().find(|(n, _)| n == t.name()).map(|(_, v)| *v);
+            prop_assert_eq!(listed, (kk < k).then_some(kk), "test {} ({})\n{}", t.name(), i, text);
+        }
+        prop_assert_eq!(c.kappa_one_test_lost, (worst != usize::MAX).then_some(worst));
+        let mut names = BTreeSet::new();
+        for w in &set.windows {
+            let g = w.unrolled.graph();
+            for &(a, b) in g.edges() {
+                names.insert((g.names()[a as usize].clone(), g.names()[b as usize].clone()));
+            }
+        }
+        let critical = names
+            .iter()
+            .filter(|(a, b)| {
+                set.windows.iter().any(|w| {
+                    let g = w.unrolled.graph();
+                    let without = g.edge_subgraph(|e| {
+                        let (u, v) = g.edges()[e];
+                        !(g.names()[u as usize] == *a && g.names()[v as usize] == *b)
+                    });
+                    kappa(&without).unwrap().kappa() < k
+                })
+            })
+            .count();
+        prop_assert_eq!(c.critical_outcomes, Some(critical));
+        prop_assert_eq!(c.kappa_one_outcome_missing, Some(k - usize::from(critical > 0)));
+    }
+}

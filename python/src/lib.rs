@@ -15,8 +15,8 @@
 use std::path::Path;
 
 use persys_plan::analysis::{
-    answer_windows, build_evidence, certified_kappa, criticality, design_certificate,
-    design_criticality, design_windows, export_design, identify_with_kappa, input_certificate,
+    answer_windows, build_evidence, certified_kappa, criticality_in, design_certificate,
+    design_criticality_in, design_windows, export_design, identify_with_kappa, input_certificate,
     kappa_windows, local_diagnosability, planner, simulate_graph, validate_in_windows,
     verify_certificate, window_planner, windows_certificate, witness_graph, Algorithm,
     AnalysisError, EvidenceSettings, Loaded, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
@@ -334,13 +334,12 @@ fn kappa_json(
     max_windows: Option<usize>,
 ) -> PyResult<String> {
     let windows = window_settings(py, alignment, max_windows)?;
-    if windows.alignment == Alignment::Every && input.loaded.spec().is_some() && (local || critical)
-    {
+    if windows.alignment == Alignment::Every && input.loaded.spec().is_some() && local {
         return Err(bad_argument(
             py,
             "alignment",
-            "local and critical answer for the start-up window only".into(),
-            "use them with alignment=\"start\"",
+            "local answers for the start-up window only".into(),
+            "use it with alignment=\"start\"",
         ));
     }
     let method = match method {
@@ -388,7 +387,7 @@ fn kappa_json(
             doc.local = Some(json::local_json(g, &local_diagnosability(loaded)));
         }
         if critical {
-            json::add_criticality(&mut doc, &criticality(loaded)?);
+            json::add_criticality(&mut doc, &criticality_in(loaded, set.as_ref())?);
         }
         doc.windows = steady
             .as_ref()
@@ -558,14 +557,6 @@ fn plan_json(
     let loaded = &input.loaded;
     let settings = plan_settings(py, loaded, &options)?;
     let windows = window_settings(py, &options.alignment, options.max_windows)?;
-    if windows.alignment == Alignment::Every && critical {
-        return Err(bad_argument(
-            py,
-            "alignment",
-            "critical answers for the start-up window only".into(),
-            "use it with alignment=\"start\"; the plan itself holds in every window",
-        ));
-    }
     let set = py
         .detach(|| answer_windows(loaded, &windows))
         .map_err(|e| analysis_error(py, e))?;
@@ -609,7 +600,12 @@ fn plan_json(
             _ => None,
         };
         let crit = match (critical, outcome.design()) {
-            (true, Some(d)) => Some(design_criticality(loaded, d, &settings)?),
+            (true, Some(d)) => Some(design_criticality_in(
+                loaded,
+                d,
+                &settings,
+                (windows.alignment == Alignment::Every).then_some(&windows),
+            )?),
             _ => None,
         };
         Ok((outcome, validation, cert, yaml, crit, steady))

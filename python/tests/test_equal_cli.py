@@ -137,3 +137,11 @@ def test_every_window_certificate(cli, tmp_path):
     path = tmp_path / "w.json"
     cli("kappa", spec_path, "--alignment", "every", "--certificate", str(path), "--json")
     assert json.loads(path.read_text())["windows"] == r.certificate["windows"]
+
+
+def test_every_window_critical(cli):
+    spec_path = "specs/av-stack.yaml"
+    r = pp.kappa(pp.Spec.from_yaml(spec_path), alignment="every", critical=True)
+    want = cli("kappa", spec_path, "--json", "--alignment", "every", "--critical")
+    assert strip_timing(r.document) == strip_timing(want)
+    assert r.document["kappa_one_test_lost"] < r.kappa

@@ -57,8 +57,8 @@ pub use evidence::{
 pub use load::{Loaded, Model, Source};
 pub use planning::{export_design, planner, window_planner};
 pub use review::{
-    criticality, design_criticality, local_diagnosability, Criticality, LocalReport, ModuleLocal,
-    CRITICAL_MAX_EDGES,
+    criticality, criticality_in, criticality_windows, design_criticality, design_criticality_in,
+    local_diagnosability, Criticality, LocalReport, ModuleLocal, CRITICAL_MAX_EDGES,
 };
 pub use runtime::{
     identify_syndrome, identify_with_kappa, simulate_graph, Algorithm, IdentifyRun, SimRequest,

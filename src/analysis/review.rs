@@ -164,3 +164,104 @@ pub fn design_criticality(
     let design_loaded = Loaded::spec_bytes(yaml.into_bytes(), &origin, None, loaded.limits())?;
     criticality(&design_loaded)
 }
+
+/// [`criticality`] over every window of `set` (docs/theory.md §13): kappa
+/// is the least over the windows; a test is critical when kappa over every
+/// window without it is lower; an outcome (a test instance, named by its
+/// two executions, shared by every window that holds both) is critical
+/// when some window without it falls below kappa. Outcomes are checked
+/// while the windows hold at most [`CRITICAL_MAX_EDGES`] edges in all.
+pub fn criticality_windows(
+    spec: &Spec,
+    set: &crate::unroll::windows::WindowSet,
+) -> Result<Criticality, AnalysisError> {
+    let graphs: Vec<&UnrolledGraph> = set.windows.iter().map(|w| &w.unrolled).collect();
+    let per_window: Vec<usize> = graphs
+        .par_iter()
+        .map(|u| certified_kappa(u.graph()).map(|k| k.kappa()))
+        .collect::<Result<_, _>>()?;
+    let kappa = per_window.iter().copied().min().unwrap_or(0);
+    let t = spec.tests().len();
+    // Losing a test never raises kappa, so a test is critical exactly when
+    // some window without it is not kappa-diagnosable (a cheap check with
+    // an early exit); the exact figure is computed only for those windows.
+    let without: Vec<usize> = (0..t)
+        .into_par_iter()
+        .map(|k| {
+            let mut sel = vec![true; t];
+            sel[k] = false;
+            graphs
+                .iter()
+                .map(|u| u.design_graph(&sel))
+                .filter(|g| !is_diagnosable(g, kappa))
+                .map(|g| crate::kappa::kappa(&g).map_or(0, |r| r.kappa()))
+                .min()
+                .unwrap_or(kappa)
+        })
+        .collect();
+    let critical_tests = (0..t)
+        .filter(|&k| without[k] < kappa)
+        .map(|k| (spec.tests()[k].name().to_string(), without[k]))
+        .collect();
+    let one_test = without.iter().copied().min();
+    let total: usize = graphs.iter().map(|u| u.graph().edge_count()).sum();
+    let (one_outcome, critical_outcomes) = if total <= CRITICAL_MAX_EDGES {
+        let mut critical: std::collections::BTreeSet<(String, String)> = Default::default();
+        for u in &graphs {
+            let g = u.graph();
+            let found: Vec<usize> = (0..g.edge_count())
+                .into_par_iter()
+                .filter(|&e| kappa > 0 && !is_diagnosable(&g.edge_subgraph(|i| i != e), kappa))
+                .collect();
+            for e in found {
+                let (a, b) = g.edges()[e];
+                critical.insert((g.name(NodeId(a)).to_string(), g.name(NodeId(b)).to_string()));
+            }
+        }
+        // One missing outcome lowers each window's kappa by at most one.
+        (
+            Some(kappa - usize::from(!critical.is_empty())),
+            Some(critical.len()),
+        )
+    } else {
+        (None, None)
+    };
+    Ok(Criticality {
+        kappa,
+        critical_tests,
+        kappa_one_test_lost: one_test,
+        kappa_one_outcome_missing: one_outcome,
+        critical_outcomes,
+    })
+}
+
+/// [`criticality`] of the loaded input over the windows of `set` (every
+/// window), or of its start-up window (`None`).
+pub fn criticality_in(
+    loaded: &Loaded,
+    set: Option<&crate::unroll::windows::WindowSet>,
+) -> Result<Criticality, AnalysisError> {
+    match (set, loaded.spec()) {
+        (Some(set), Some(spec)) => criticality_windows(spec, set),
+        _ => criticality(loaded),
+    }
+}
+
+/// [`design_criticality`] over every window (`windows`: the settings the
+/// plan's windows were enumerated with), or of the start-up window
+/// (`None`).
+pub fn design_criticality_in(
+    loaded: &Loaded,
+    design: &crate::plan::Design,
+    settings: &crate::plan::PlanSettings,
+    windows: Option<&crate::unroll::windows::WindowSettings>,
+) -> Result<Criticality, AnalysisError> {
+    let Some(w) = windows else {
+        return design_criticality(loaded, design, settings);
+    };
+    let yaml = super::planning::export_design(loaded, design, settings)?;
+    let origin = format!("{} (design)", loaded.source().origin());
+    let design_loaded = Loaded::spec_bytes(yaml.into_bytes(), &origin, None, loaded.limits())?;
+    let set = super::windows::loaded_windows(&design_loaded, w)?;
+    criticality_in(&design_loaded, set.as_ref())
+}

@@ -3,8 +3,9 @@
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    answer_windows, criticality, kappa_windows, loaded_windows, local_diagnosability, steady_state,
-    verify_certificate, window_sweep, windows_certificate, Loaded, Model, SweepOptions, Verdict,
+    answer_windows, criticality_in, kappa_windows, loaded_windows, local_diagnosability,
+    steady_state, verify_certificate, window_sweep, windows_certificate, Loaded, Model,
+    SweepOptions, Verdict,
 };
 use persys_plan::error::InputError;
 use persys_plan::kappa::{kappa_with, KappaError, Method};
@@ -196,10 +197,10 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
     let loaded = load(&a.input)?;
     let settings = a.windows.settings();
     let every = settings.alignment == Alignment::Every && loaded.spec().is_some();
-    if every && (a.local || a.critical) {
+    if every && a.local {
         return Err(InputError::whole(
             "--alignment every",
-            "--local and --critical answer for the start-up window only",
+            "--local answers for the start-up window only",
         )
         .with_hint(
             "use them with --alignment start; `--alignment every` gives kappa in every window",
@@ -229,7 +230,7 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
     }
     let local = a.local.then(|| local_diagnosability(&loaded));
     let critical = if a.critical {
-        Some(criticality(&loaded)?)
+        Some(criticality_in(&loaded, set.as_ref())?)
     } else {
         None
     };

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    answer_windows, build_evidence, design_certificate, design_criticality, design_windows,
+    answer_windows, build_evidence, design_certificate, design_criticality_in, design_windows,
     export_design, planner, validate_in_windows, window_planner, windows_certificate,
     witness_graph, EvidenceSettings, Loaded, Validation, ValidationPolicy,
 };
@@ -130,14 +130,6 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     let settings = plan_settings(o, spec)?;
     let window_settings = a.windows.settings();
     let every = window_settings.alignment == Alignment::Every;
-    if every && a.critical {
-        return Err(InputError::whole(
-            "--alignment every",
-            "--critical answers for the start-up window only",
-        )
-        .with_hint("use it with --alignment start; the plan itself holds in every window")
-        .into());
-    }
     let set = answer_windows(&loaded, &window_settings)?;
     if a.pareto {
         return pareto(&loaded, set.as_ref(), &settings, o, a.robust);
@@ -227,7 +219,12 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     // `--alignment every`, beside the start-up answer otherwise.
     let steady = design_windows(&loaded, set.as_ref(), &outcome, window_settings.max_windows)?;
     let critical = match (a.critical, outcome.design()) {
-        (true, Some(d)) => Some(design_criticality(&loaded, d, &settings)?),
+        (true, Some(d)) => Some(design_criticality_in(
+            &loaded,
+            d,
+            &settings,
+            every.then_some(&window_settings),
+        )?),
         _ => None,
     };
     let (Some(spec), Some(u)) = (
