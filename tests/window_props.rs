@@ -460,3 +460,37 @@ proptest! {
         prop_assert_eq!(c.kappa_one_outcome_missing, Some(k - usize::from(critical > 0)));
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(80))]
+
+    /// Local diagnosability over every window: each execution's figure is
+    /// the least over the windows that hold it (recomputed window by
+    /// window), each module's the least over its executions, and the least
+    /// of all is kappa over every window (kappa is the least local kappa).
+    #[test]
+    fn local_figures_over_every_window(raw in raw()) {
+        use persys_plan::analysis::local_diagnosability_windows;
+        use persys_plan::kappa::local::local_kappas;
+        let text = yaml(&raw, &phases(&raw));
+        let spec = Spec::from_yaml_str(&text, "l.yaml").unwrap();
+        let set = windows(&spec, &Limits::default(), "l.yaml", &WindowSettings::default()).unwrap();
+        let (g, report) = local_diagnosability_windows(&spec, &set).unwrap();
+        let mut want: std::collections::BTreeMap<String, usize> = Default::default();
+        let mut least = usize::MAX;
+        for w in &set.windows {
+            let wg = w.unrolled.graph();
+            least = least.min(kappa(wg).unwrap().kappa());
+            for (i, l) in local_kappas(wg).iter().enumerate() {
+                let e = want.entry(wg.names()[i].clone()).or_insert(usize::MAX);
+                *e = (*e).min(l.kappa);
+            }
+        }
+        prop_assert_eq!(g.node_count(), want.len());
+        for (i, l) in report.nodes.iter().enumerate() {
+            prop_assert_eq!(Some(&l.kappa), want.get(&g.names()[i]), "{}", g.names()[i]);
+        }
+        prop_assert_eq!(report.nodes.iter().map(|l| l.kappa).min(), Some(least));
+        prop_assert_eq!(report.modules.first().map(|m| m.kappa), Some(least));
+    }
+}

@@ -17,9 +17,10 @@ use std::path::Path;
 use persys_plan::analysis::{
     answer_windows, build_evidence, certified_kappa, criticality_in, design_certificate,
     design_criticality_in, design_windows, export_design, identify_with_kappa, input_certificate,
-    kappa_windows, local_diagnosability, planner, simulate_graph, validate_in_windows,
-    verify_certificate, window_planner, windows_certificate, witness_graph, Algorithm,
-    AnalysisError, EvidenceSettings, Loaded, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
+    kappa_windows, local_diagnosability, local_diagnosability_windows, planner, simulate_graph,
+    validate_in_windows, verify_certificate, window_planner, windows_certificate, witness_graph,
+    Algorithm, AnalysisError, EvidenceSettings, Loaded, SimRequest, ValidationPolicy,
+    DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
@@ -334,14 +335,6 @@ fn kappa_json(
     max_windows: Option<usize>,
 ) -> PyResult<String> {
     let windows = window_settings(py, alignment, max_windows)?;
-    if windows.alignment == Alignment::Every && input.loaded.spec().is_some() && local {
-        return Err(bad_argument(
-            py,
-            "alignment",
-            "local answers for the start-up window only".into(),
-            "use it with alignment=\"start\"",
-        ));
-    }
     let method = match method {
         "flow" => Method::Flow,
         "hakimi" => Method::Hakimi,
@@ -384,7 +377,13 @@ fn kappa_json(
             },
         );
         if local {
-            doc.local = Some(json::local_json(g, &local_diagnosability(loaded)));
+            doc.local = Some(match (&set, loaded.spec()) {
+                (Some(set), Some(spec)) => {
+                    let (lg, l) = local_diagnosability_windows(spec, set)?;
+                    json::local_json(&lg, &l)
+                }
+                _ => json::local_json(g, &local_diagnosability(loaded)),
+            });
         }
         if critical {
             json::add_criticality(&mut doc, &criticality_in(loaded, set.as_ref())?);
@@ -410,6 +409,14 @@ fn certificate_json(
 ) -> PyResult<String> {
     let windows = window_settings(py, alignment, max_windows)?;
     let loaded = &input.loaded;
+    if local && windows.alignment == Alignment::Every && loaded.spec().is_some() {
+        return Err(bad_argument(
+            py,
+            "alignment",
+            "local certificates are written for the start-up window only".into(),
+            "use certificate=True with local=True and alignment=\"start\"",
+        ));
+    }
     let set = py
         .detach(|| answer_windows(loaded, &windows))
         .map_err(|e| analysis_error(py, e))?;

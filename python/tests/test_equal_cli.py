@@ -145,3 +145,11 @@ def test_every_window_critical(cli):
     want = cli("kappa", spec_path, "--json", "--alignment", "every", "--critical")
     assert strip_timing(r.document) == strip_timing(want)
     assert r.document["kappa_one_test_lost"] < r.kappa
+
+
+def test_every_window_local(cli):
+    spec_path = "specs/av-stack.yaml"
+    r = pp.kappa(pp.Spec.from_yaml(spec_path), alignment="every", local=True)
+    want = cli("kappa", spec_path, "--json", "--alignment", "every", "--local")
+    assert strip_timing(r.document) == strip_timing(want)
+    assert min(m["kappa"] for m in r.document["local"]["modules"]) == r.kappa

@@ -58,7 +58,8 @@ pub use load::{Loaded, Model, Source};
 pub use planning::{export_design, planner, window_planner};
 pub use review::{
     criticality, criticality_in, criticality_windows, design_criticality, design_criticality_in,
-    local_diagnosability, Criticality, LocalReport, ModuleLocal, CRITICAL_MAX_EDGES,
+    local_diagnosability, local_diagnosability_windows, Criticality, LocalReport, ModuleLocal,
+    CRITICAL_MAX_EDGES,
 };
 pub use runtime::{
     identify_syndrome, identify_with_kappa, simulate_graph, Algorithm, IdentifyRun, SimRequest,

@@ -265,3 +265,81 @@ pub fn design_criticality_in(
     let set = super::windows::loaded_windows(&design_loaded, w)?;
     criticality_in(&design_loaded, set.as_ref())
 }
+
+/// [`local_diagnosability`] over every window of `set` (docs/theory.md
+/// §13): each execution's `kappa_v` is the least over the windows that
+/// hold it (with the set that limits it there), each module's the least
+/// over its executions. The returned graph names every execution of the
+/// windows once (by module, then execution index), without edges: the
+/// report's node ids refer to it.
+pub fn local_diagnosability_windows(
+    spec: &Spec,
+    set: &crate::unroll::windows::WindowSet,
+) -> Result<(crate::graph::DiagGraph, LocalReport), AnalysisError> {
+    use std::collections::BTreeMap;
+    let per_window: Vec<Vec<LocalKappa>> = set
+        .windows
+        .par_iter()
+        .map(|w| local_kappas(w.unrolled.graph()))
+        .collect();
+    // Every execution once, by (module, index): its best (least) figure
+    // and the window's witness, by name.
+    let mut best: BTreeMap<(usize, u64), (String, usize, Vec<String>)> = BTreeMap::new();
+    for (w, locals) in set.windows.iter().zip(&per_window) {
+        let g = w.unrolled.graph();
+        for (i, (info, l)) in w.unrolled.nodes().iter().zip(locals).enumerate() {
+            let key = (info.module.index(), info.index);
+            let better = best.get(&key).is_none_or(|(_, k, _)| l.kappa < *k);
+            if better {
+                let witness = l.witness.iter().map(|&v| g.name(v).to_string()).collect();
+                best.insert(
+                    key,
+                    (g.name(NodeId(i as u32)).to_string(), l.kappa, witness),
+                );
+            }
+        }
+    }
+    let names: Vec<String> = best.values().map(|(n, _, _)| n.clone()).collect();
+    let id: std::collections::HashMap<&str, u32> = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n.as_str(), i as u32))
+        .collect();
+    let nodes: Vec<LocalKappa> = best
+        .values()
+        .map(|(_, k, witness)| LocalKappa {
+            kappa: *k,
+            witness: witness
+                .iter()
+                .filter_map(|n| id.get(n.as_str()))
+                .map(|&i| NodeId(i))
+                .collect(),
+        })
+        .collect();
+    let mut modules: Vec<ModuleLocal> = Vec::new();
+    for (i, ((m, _), _)) in best.iter().enumerate() {
+        match modules.last_mut() {
+            Some(last) if last.module == spec.modules()[*m].name() => {
+                if nodes[i].kappa < last.kappa {
+                    *last = ModuleLocal {
+                        module: last.module.clone(),
+                        kappa: nodes[i].kappa,
+                        node: NodeId(i as u32),
+                        witness: nodes[i].witness.clone(),
+                    };
+                }
+            }
+            _ => modules.push(ModuleLocal {
+                module: spec.modules()[*m].name().to_string(),
+                kappa: nodes[i].kappa,
+                node: NodeId(i as u32),
+                witness: nodes[i].witness.clone(),
+            }),
+        }
+    }
+    modules.sort_by_key(|m| m.kappa);
+    // The names are distinct (one per execution), so this cannot fail.
+    let graph = crate::graph::DiagGraph::from_edges(names, std::iter::empty())
+        .map_err(|e| AnalysisError::Internal(format!("the executions of the windows: {e}")))?;
+    Ok((graph, LocalReport { nodes, modules }))
+}

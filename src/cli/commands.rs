@@ -4,10 +4,11 @@ use std::time::Instant;
 
 use persys_plan::analysis::{
     answer_windows, criticality_in, kappa_windows, loaded_windows, local_diagnosability,
-    steady_state, verify_certificate, window_sweep, windows_certificate, Loaded, Model,
-    SweepOptions, Verdict,
+    local_diagnosability_windows, steady_state, verify_certificate, window_sweep,
+    windows_certificate, Loaded, LocalReport, Model, SweepOptions, Verdict,
 };
 use persys_plan::error::InputError;
+use persys_plan::graph::DiagGraph;
 use persys_plan::kappa::{kappa_with, KappaError, Method};
 use persys_plan::report::{dot, json, text};
 use persys_plan::spec::Spec;
@@ -197,10 +198,10 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
     let loaded = load(&a.input)?;
     let settings = a.windows.settings();
     let every = settings.alignment == Alignment::Every && loaded.spec().is_some();
-    if every && a.local {
+    if every && a.local && a.certificate.is_some() {
         return Err(InputError::whole(
             "--alignment every",
-            "--local answers for the start-up window only",
+            "local certificates are written for the start-up window only",
         )
         .with_hint(
             "use them with --alignment start; `--alignment every` gives kappa in every window",
@@ -228,7 +229,17 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
             None => write_certificate(&loaded, path, a.local)?,
         }
     }
-    let local = a.local.then(|| local_diagnosability(&loaded));
+    // Over every window the local figures name executions of a graph of
+    // their own (every window's executions once).
+    let local: Option<(std::borrow::Cow<'_, DiagGraph>, LocalReport)> =
+        match (a.local, &set, loaded.spec()) {
+            (false, ..) => None,
+            (true, Some(set), Some(spec)) => {
+                let (lg, l) = local_diagnosability_windows(spec, set)?;
+                Some((std::borrow::Cow::Owned(lg), l))
+            }
+            (true, ..) => Some((std::borrow::Cow::Borrowed(g), local_diagnosability(&loaded))),
+        };
     let critical = if a.critical {
         Some(criticality_in(&loaded, set.as_ref())?)
     } else {
@@ -242,7 +253,7 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
             loaded.fault_model(),
             json::KappaTiming { load_s, kappa_s },
         );
-        doc.local = local.as_ref().map(|l| json::local_json(g, l));
+        doc.local = local.as_ref().map(|(lg, l)| json::local_json(lg, l));
         doc.windows = steady
             .as_ref()
             .map(|st| json::windows_json(st, settings.alignment));
@@ -262,8 +273,11 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
         if loaded.fault_model() != "execution" {
             s += &text::fault_model_note(loaded.fault_model());
         }
-        if let Some(l) = &local {
-            s += &text::local_text(g, l);
+        if let Some((lg, l)) = &local {
+            if every {
+                s += "over every window: each execution's kappa_v is the least over the windows that hold it\n";
+            }
+            s += &text::local_text(lg, l);
         }
         if let Some(c) = &critical {
             s += &text::critical_text(c);
