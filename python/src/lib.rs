@@ -16,11 +16,11 @@ use std::path::Path;
 
 use persys_plan::analysis::{
     answer_windows, build_evidence, certified_kappa, criticality_in, design_certificate,
-    design_criticality_in, design_windows, export_design, identify_with_kappa, input_certificate,
-    kappa_windows, local_diagnosability, local_diagnosability_windows, planner, simulate_graph,
-    validate_in_windows, verify_certificate, window_planner, windows_certificate, witness_graph,
-    Algorithm, AnalysisError, EvidenceSettings, Loaded, SimRequest, ValidationPolicy,
-    DEFAULT_MAX_FAULT_SETS,
+    design_criticality_in, design_windows, every_window_beside, export_design, identify_with_kappa,
+    input_certificate, kappa_windows, local_diagnosability, local_diagnosability_windows, planner,
+    simulate_graph, validate_in_windows, verify_certificate, window_planner, windows_certificate,
+    witness_graph, Algorithm, AnalysisError, EvidenceSettings, Loaded, SimRequest,
+    ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
@@ -254,7 +254,16 @@ impl Input {
     /// The `check --json` document.
     fn check_json(&self, py: Python<'_>) -> PyResult<String> {
         match self.loaded.spec_and_graph() {
-            Some((spec, u)) => to_json(py, &json::check_json(spec, u, self.loaded.warnings())),
+            Some((spec, u)) => {
+                let mut doc = json::check_json(spec, u, self.loaded.warnings());
+                let steady = py.detach(|| {
+                    every_window_beside(&self.loaded, WindowSettings::DEFAULT_MAX_WINDOWS, None)
+                });
+                doc.windows = steady
+                    .as_ref()
+                    .map(|st| json::windows_json(st, Alignment::Start));
+                to_json(py, &doc)
+            }
             None => to_json(py, &json::graph_check_json(self.loaded.graph())),
         }
     }

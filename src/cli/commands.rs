@@ -3,9 +3,9 @@
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    answer_windows, criticality_in, kappa_windows, loaded_windows, local_diagnosability,
-    local_diagnosability_windows, steady_state, verify_certificate, window_sweep,
-    windows_certificate, Loaded, LocalReport, Model, SweepOptions, Verdict,
+    answer_windows, criticality_in, every_window_beside, kappa_windows, loaded_windows,
+    local_diagnosability, local_diagnosability_windows, steady_state, verify_certificate,
+    window_sweep, windows_certificate, Loaded, LocalReport, Model, SweepOptions, Verdict,
 };
 use persys_plan::error::InputError;
 use persys_plan::graph::DiagGraph;
@@ -24,11 +24,19 @@ pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
     let loaded = load_silent(&a.input)?;
     match loaded.model() {
         Model::Spec { spec, unrolled } => {
-            let doc = json::check_json(spec, unrolled, loaded.warnings());
+            let mut doc = json::check_json(spec, unrolled, loaded.warnings());
+            let steady = every_window_beside(&loaded, WindowSettings::DEFAULT_MAX_WINDOWS, None);
+            doc.windows = steady
+                .as_ref()
+                .map(|st| json::windows_json(st, Alignment::Start));
             if a.json {
                 print_json(&doc)?;
             } else {
-                out(&text::check_text(&doc, spec))?;
+                let mut s = text::check_text(&doc, spec);
+                if let Some(st) = &steady {
+                    s += &text::windows_text(st, "the candidates'", Alignment::Start);
+                }
+                out(&s)?;
             }
         }
         Model::Graph(graph) => {

@@ -150,6 +150,11 @@ pub struct CheckJson {
     pub system: SystemJson,
     /// Valid but suspicious things, each with the spec line.
     pub warnings: Vec<SpecWarning>,
+    /// The candidates' kappa in every window a running monitor evaluates,
+    /// beside the start-up window's (specs with rates, when cheap to
+    /// compute).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub windows: Option<WindowsJson>,
 }
 
 /// Builds the system description of an unrolled spec.
@@ -210,6 +215,7 @@ pub fn check_json(spec: &Spec, u: &UnrolledGraph, warnings: &[SpecWarning]) -> C
         schema: ids::CHECK,
         system: system_json(spec, u),
         warnings: warnings.to_vec(),
+        windows: None,
     }
 }
 
