@@ -16,11 +16,11 @@ use std::path::Path;
 
 use persys_plan::analysis::{
     answer_windows, build_evidence, certified_kappa, criticality_in, design_certificate,
-    design_criticality_in, design_windows, every_window_beside, export_design, identify_with_kappa,
-    input_certificate, kappa_windows, local_diagnosability, local_diagnosability_windows, planner,
-    simulate_graph, validate_in_windows, verify_certificate, window_planner, windows_certificate,
-    witness_graph, Algorithm, AnalysisError, EvidenceSettings, Loaded, SimRequest,
-    ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
+    design_criticality_in, design_windows, design_windows_certificate, every_window_beside,
+    export_design, identify_with_kappa, input_certificate, kappa_windows, local_diagnosability,
+    local_diagnosability_windows, planner, simulate_graph, validate_in_windows, verify_certificate,
+    window_planner, windows_certificate, witness_graph, Algorithm, AnalysisError, EvidenceSettings,
+    Loaded, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
@@ -593,17 +593,12 @@ fn plan_json(
         let steady = design_windows(loaded, set.as_ref(), &outcome, windows.max_windows)?;
         let cert = match (certificate, &set, outcome.design(), loaded.spec()) {
             (false, ..) => None,
-            (true, Some(set), Some(d), Some(spec)) => {
-                let sel = d.selection(spec.tests().len());
-                let names = d
-                    .selected()
-                    .iter()
-                    .map(|&t| spec.test(t).name().to_string())
-                    .collect();
-                Some(
-                    serde_json::to_value(windows_certificate(loaded, set, Some((&sel, names)))?)
-                        .map_err(|e| AnalysisError::Internal(e.to_string()))?,
-                )
+            (true, Some(set), Some(_), Some(_)) => {
+                design_windows_certificate(loaded, set, &outcome)?
+                    .map(|c| {
+                        serde_json::to_value(c).map_err(|e| AnalysisError::Internal(e.to_string()))
+                    })
+                    .transpose()?
             }
             (true, ..) => design_certificate(loaded, &outcome)?
                 .map(|c| {

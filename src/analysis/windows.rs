@@ -368,3 +368,42 @@ fn merge_validations(
         at_count: rows(a.at_count, b.at_count),
     }
 }
+
+/// The certificate over every window of `set` of a plan's design (its
+/// selected tests named in the source), or `None` when the plan has no
+/// design: [`windows_certificate`] for the design.
+pub fn design_windows_certificate(
+    loaded: &Loaded,
+    set: &WindowSet,
+    outcome: &crate::plan::PlanOutcome,
+) -> Result<Option<crate::kappa::certificate::WindowsCertificateFile>, AnalysisError> {
+    let (Some(d), Some(spec)) = (outcome.design(), loaded.spec()) else {
+        return Ok(None);
+    };
+    let sel = d.selection(spec.tests().len());
+    let names = super::certify::design_test_names(spec, d);
+    windows_certificate(loaded, set, Some((&sel, names))).map(Some)
+}
+
+/// The window `[offset, offset + W)` of a loaded spec (`flag` names the
+/// setting in errors); an edge list has no schedule, so no windows.
+pub fn loaded_window_at(
+    loaded: &Loaded,
+    offset: f64,
+    flag: &str,
+) -> Result<crate::unroll::windows::Window, AnalysisError> {
+    let Some(spec) = loaded.spec() else {
+        return Err(crate::error::InputError::whole(
+            flag,
+            "an edge list has no schedule, so no windows",
+        )
+        .into());
+    };
+    Ok(crate::unroll::windows::window_at(
+        spec,
+        &loaded.limits(),
+        loaded.source().origin(),
+        offset,
+        flag,
+    )?)
+}

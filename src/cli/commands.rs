@@ -3,16 +3,17 @@
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    answer_windows, criticality_in, every_window_beside, kappa_windows, loaded_windows,
-    local_diagnosability, local_diagnosability_windows, steady_state, verify_certificate,
-    window_sweep, windows_certificate, Loaded, LocalReport, Model, SweepOptions, Verdict,
+    answer_windows, criticality_in, every_window_beside, kappa_windows, loaded_window_at,
+    loaded_windows, local_diagnosability, local_diagnosability_windows, steady_state,
+    verify_certificate, window_sweep, windows_certificate, Loaded, LocalReport, Model,
+    SweepOptions, Verdict,
 };
 use persys_plan::error::InputError;
 use persys_plan::graph::DiagGraph;
 use persys_plan::kappa::{kappa_with, KappaError, Method};
 use persys_plan::report::{dot, json, text};
 use persys_plan::spec::Spec;
-use persys_plan::unroll::windows::{window_at, Alignment, WindowSettings};
+use persys_plan::unroll::windows::{Alignment, WindowSettings};
 
 use super::args::{CheckArgs, Format, KappaArgs, MethodArg, UnrollArgs, VerifyArgs};
 use super::common::{
@@ -79,20 +80,10 @@ pub(crate) fn unroll(a: &UnrollArgs) -> Result<u8, CliError> {
         return Ok(0);
     }
     if let Some(offset) = a.offset {
+        let w = loaded_window_at(&loaded, offset, "--offset")?;
         let Some(spec) = loaded.spec() else {
-            return Err(InputError::whole(
-                "--offset",
-                "an edge list has no schedule, so no windows",
-            )
-            .into());
+            return Err(CliError::Internal("spec expected".into()));
         };
-        let w = window_at(
-            spec,
-            &loaded.limits(),
-            loaded.source().origin(),
-            offset,
-            "--offset",
-        )?;
         let u = &w.unrolled;
         match format {
             Format::Json => print_json(&json::unroll_json(spec, u))?,

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use persys_plan::analysis::{
     answer_windows, build_evidence, design_certificate, design_criticality_in, design_windows,
-    export_design, planner, validate_in_windows, window_planner, windows_certificate,
+    design_windows_certificate, export_design, planner, validate_in_windows, window_planner,
     witness_graph, EvidenceSettings, Loaded, Validation, ValidationPolicy,
 };
 use persys_plan::error::InputError;
@@ -171,20 +171,12 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         }
     };
     if let Some(path) = &a.certificate {
-        match (&set, outcome.design()) {
-            (Some(set), Some(d)) => {
-                let sel = d.selection(spec.tests().len());
-                let names = d
-                    .selected()
-                    .iter()
-                    .map(|&t| spec.test(t).name().to_string())
-                    .collect();
-                write_json_file(
-                    path,
-                    &windows_certificate(&loaded, set, Some((&sel, names)))?,
-                )?;
-            }
-            _ => write_design_certificate(&loaded, &outcome, path)?,
+        match &set {
+            Some(set) => match design_windows_certificate(&loaded, set, &outcome)? {
+                Some(file) => write_json_file(path, &file)?,
+                None => write_design_certificate(&loaded, &outcome, path)?,
+            },
+            None => write_design_certificate(&loaded, &outcome, path)?,
         }
     }
     if let Some(path) = &a.export_design {

@@ -1,6 +1,8 @@
 //! Runtime commands: identify, simulate, gen.
 
-use persys_plan::analysis::{identify_syndrome, simulate_graph, Algorithm, Loaded, SimRequest};
+use persys_plan::analysis::{
+    identify_syndrome, loaded_window_at, simulate_graph, Algorithm, Loaded, SimRequest,
+};
 use persys_plan::error::InputError;
 use persys_plan::gen;
 use persys_plan::graph::DiagGraph;
@@ -8,7 +10,6 @@ use persys_plan::identify::{read_syndrome, IdentStatus, IdentifySettings};
 use persys_plan::limits::Limits;
 use persys_plan::report::{json, text};
 use persys_plan::simulate::Adversary;
-use persys_plan::unroll::windows::window_at;
 
 use super::args::{AdversaryArg, AlgorithmArg, GenFamily, IdentifyArgs, SimulateArgs};
 use super::common::{load, out, parse_range, print_json, Bar, CliError, EXIT_NEGATIVE};
@@ -22,18 +23,7 @@ fn window_graph(
     let Some(offset) = offset else {
         return Ok(std::borrow::Cow::Borrowed(loaded.graph()));
     };
-    let Some(spec) = loaded.spec() else {
-        return Err(
-            InputError::whole("--offset", "an edge list has no schedule, so no windows").into(),
-        );
-    };
-    let w = window_at(
-        spec,
-        &loaded.limits(),
-        loaded.source().origin(),
-        offset,
-        "--offset",
-    )?;
+    let w = loaded_window_at(loaded, offset, "--offset")?;
     Ok(std::borrow::Cow::Owned(w.unrolled.graph().clone()))
 }
 
