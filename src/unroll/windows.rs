@@ -242,6 +242,25 @@ pub fn windows(
     }
     let points = change_points(&rated, &counts, h, w);
     let all = long_unrolling(spec, limits, origin, h, w)?;
+    // Every window is kept in memory: their instances together (about the
+    // long unrolling's share of one window each) must fit the edge limit.
+    let per_window = all.triples.len() as f64 * (w / (h + w));
+    let total = (per_window * points.len() as f64).ceil();
+    if total > limits.max_edges as f64 {
+        let requested = total.min(u128::MAX as f64) as u128;
+        return Err(InputError::limit(
+            origin,
+            "edges over every window",
+            requested,
+            limits.max_edges as u128,
+            "--max-edges",
+        )
+        .with_hint(format!(
+            "{} windows of about {} edges each; raise the limit with --max-edges {requested}, shorten the window, or use --alignment start for the start-up window alone",
+            points.len(),
+            per_window.round()
+        )));
+    }
     let list = points.iter().map(|&s| cut_at(spec, w, &all, s)).collect();
     Ok(WindowSet {
         alignment: Alignment::Every,
