@@ -95,6 +95,15 @@ pub(crate) fn kappa_without_each(u: &UnrolledGraph, sel: &[bool], tests: &[usize
         .collect()
 }
 
+/// The edges of `g` whose loss leaves it not `kappa`-diagnosable, in edge
+/// order (one diagnosability check per edge, in parallel).
+fn critical_edges(g: &crate::graph::DiagGraph, kappa: usize) -> Vec<usize> {
+    (0..g.edge_count())
+        .into_par_iter()
+        .filter(|&e| kappa > 0 && !is_diagnosable(&g.edge_subgraph(|i| i != e), kappa))
+        .collect()
+}
+
 /// What losing one test, or one outcome, costs.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Criticality {
@@ -131,10 +140,7 @@ pub fn criticality(loaded: &Loaded) -> Result<Criticality, AnalysisError> {
         one_test = without.iter().copied().min();
     }
     let (one_outcome, critical_outcomes) = if g.edge_count() <= CRITICAL_MAX_EDGES {
-        let critical = (0..g.edge_count())
-            .into_par_iter()
-            .filter(|&e| kappa > 0 && !is_diagnosable(&g.edge_subgraph(|i| i != e), kappa))
-            .count();
+        let critical = critical_edges(g, kappa).len();
         // One edge changes every |∂S| by at most one, so kappa drops by at
         // most one (docs/theory.md §12).
         (Some(kappa - usize::from(critical > 0)), Some(critical))
@@ -209,11 +215,7 @@ pub fn criticality_windows(
         let mut critical: std::collections::BTreeSet<(String, String)> = Default::default();
         for u in &graphs {
             let g = u.graph();
-            let found: Vec<usize> = (0..g.edge_count())
-                .into_par_iter()
-                .filter(|&e| kappa > 0 && !is_diagnosable(&g.edge_subgraph(|i| i != e), kappa))
-                .collect();
-            for e in found {
+            for e in critical_edges(g, kappa) {
                 let (a, b) = g.edges()[e];
                 critical.insert((g.name(NodeId(a)).to_string(), g.name(NodeId(b)).to_string()));
             }
