@@ -126,22 +126,29 @@ fn python() -> Option<&'static str> {
 fn bundled_certificates_pass_both_checkers() {
     let dir = tempfile::tempdir().unwrap();
     let checker = concat!(env!("CARGO_MANIFEST_DIR"), "/tools/check_certificate.py");
-    for spec in [
+    let specs = [
         "specs/apollo-obstacles.yaml",
         "specs/apollo-localization.yaml",
         "specs/d13-seven-units.yaml",
         "specs/av-stack.yaml",
-    ] {
+    ];
+    for (spec, alignment) in specs
+        .iter()
+        .flat_map(|s| ["start", "every"].map(|a| (*s, a)))
+    {
         let full = dir.path().join("full.json");
         let design = dir.path().join("design.json");
+        let _ = std::fs::remove_file(&design);
         bin()
-            .args(["kappa", spec, "--certificate"])
+            .args(["kappa", spec, "--alignment", alignment, "--certificate"])
             .arg(&full)
             .assert()
             .success();
         let code = bin()
             .args([
                 spec,
+                "--alignment",
+                alignment,
                 "--target-kappa",
                 "1",
                 "--no-validate",
@@ -172,7 +179,8 @@ fn bundled_certificates_pass_both_checkers() {
                 assert!(String::from_utf8_lossy(&out.stdout).starts_with("VALID"));
             }
         }
-        // The full certificate is the spec's; the design's is not.
+        // The full certificate is the spec's; the design's is its design's
+        // (the tests it names), and naming a test the spec lacks breaks it.
         bin().arg("verify").arg(&full).arg(spec).assert().success();
         if design.exists() {
             bin()
@@ -180,15 +188,30 @@ fn bundled_certificates_pass_both_checkers() {
                 .arg(&design)
                 .arg(spec)
                 .assert()
+                .success()
+                .stdout(predicates::str::contains("of the design ("));
+            let mut d: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(&design).unwrap()).unwrap();
+            d["source"]["design_tests"][0] = serde_json::json!("no-such-test");
+            let renamed = dir.path().join("renamed.json");
+            std::fs::write(&renamed, serde_json::to_vec(&d).unwrap()).unwrap();
+            bin()
+                .arg("verify")
+                .arg(&renamed)
+                .arg(spec)
+                .assert()
                 .code(1)
-                .stdout(predicates::str::contains(
-                    "missing from the certificate's graph",
-                ));
+                .stdout(predicates::str::contains("`no-such-test`"));
         }
         // Tamper: drop the last unit of the first node.
         let mut v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&full).unwrap()).unwrap();
-        v["lower"][0]["units"].as_array_mut().unwrap().pop();
+        let lower = if alignment == "start" {
+            &mut v["lower"]
+        } else {
+            &mut v["windows"][0]["lower"]
+        };
+        lower[0]["units"].as_array_mut().unwrap().pop();
         let bad = dir.path().join("bad.json");
         std::fs::write(&bad, serde_json::to_string(&v).unwrap()).unwrap();
         bin()
@@ -343,7 +366,14 @@ fn local_certificate_files_pass_both_checkers() {
     let dir = tempfile::tempdir().unwrap();
     let cert = dir.path().join("local.json");
     bin()
-        .args(["kappa", "specs/av-stack.yaml", "--local", "--certificate"])
+        .args([
+            "kappa",
+            "specs/av-stack.yaml",
+            "--alignment",
+            "start",
+            "--local",
+            "--certificate",
+        ])
         .arg(&cert)
         .assert()
         .success();

@@ -911,7 +911,14 @@ fn a_certificate_claiming_an_enormous_kappa_is_invalid() {
     let cert = dir.path().join("c.json");
     let spec = "specs/apollo-obstacles.yaml";
     let out = bin()
-        .args(["kappa", spec, "--certificate", cert.to_str().unwrap()])
+        .args([
+            "kappa",
+            spec,
+            "--alignment",
+            "start",
+            "--certificate",
+            cert.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(out.status.success());

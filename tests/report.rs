@@ -41,8 +41,13 @@ fn reports_agree_with_kappa_and_plan_for_every_bundled_spec() {
         let r = report(spec, k, dir.path());
         let kap = json(&["kappa", spec, "--json"]);
         assert_eq!(r["full"]["kappa"], kap["kappa"], "{spec}");
-        assert_eq!(r["nodes"], kap["nodes"]);
-        assert_eq!(r["edges"], kap["edges"]);
+        // The report's windows are kappa's, window by window; its system
+        // is the spec's start-up unrolling, as `kappa --alignment start`.
+        assert_eq!(r["windows"]["alignment"], "every", "{spec}");
+        assert_eq!(r["windows"]["full"], kap["windows"], "{spec}");
+        let start = json(&["kappa", spec, "--alignment", "start", "--json"]);
+        assert_eq!(r["nodes"], start["nodes"]);
+        assert_eq!(r["edges"], start["edges"]);
         let plan = json(&[spec, "--target-kappa", k, "--no-validate", "--json"]);
         assert_eq!(r["design"]["cost"], plan["cost"], "{spec}");
         assert_eq!(r["design"]["kappa"], plan["kappa"], "{spec}");
@@ -80,6 +85,11 @@ fn reports_agree_with_kappa_and_plan_for_every_bundled_spec() {
         }
         let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
         assert!(md.contains("## Diagnosability and its certificates"));
+        assert!(md.contains("## Windows"), "{spec}");
+        assert!(
+            md.contains("in any window [s, s + W) the monitor evaluates"),
+            "{spec}"
+        );
         let png = std::fs::read(dir.path().join("pareto.png")).unwrap();
         assert_eq!(&png[1..4], b"PNG");
     }

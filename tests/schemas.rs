@@ -143,6 +143,21 @@ fn schemas_match_what_the_cli_prints() {
         "certificate.json".into(),
         serde_json::from_str(&text).unwrap(),
     ));
+    // A start-up window's certificate is format 1.
+    let one = dir.path().join("one.json");
+    bin()
+        .args([
+            "kappa",
+            "specs/av-stack.yaml",
+            "--alignment",
+            "start",
+            "--certificate",
+        ])
+        .arg(&one)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&one).unwrap();
+    docs.push(("one.json".into(), serde_json::from_str(&text).unwrap()));
     let text = std::fs::read_to_string("examples/data/two-rates.windows.cert.json").unwrap();
     docs.push((
         "two-rates.windows.cert.json".into(),

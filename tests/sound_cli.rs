@@ -23,6 +23,26 @@ fn tmp(name: &str) -> std::path::PathBuf {
     dir.join(name)
 }
 
+/// The window a kappa answer's pair lies in, as `identify` arguments.
+fn worst_window(k: &Value) -> Vec<String> {
+    match k["windows"]["hyperperiod_s"].as_f64() {
+        Some(_) => vec![
+            "--offset".into(),
+            k["windows"]["worst"]["offset_s"].to_string(),
+        ],
+        None => Vec::new(),
+    }
+}
+
+/// `identify` on `spec` in the worst window of `k`, with `args`.
+fn identify(spec: &str, k: &Value, args: &[&str]) -> Value {
+    let mut all: Vec<String> = vec!["identify".into(), spec.into()];
+    all.extend(worst_window(k));
+    all.extend(args.iter().map(|a| a.to_string()));
+    let refs: Vec<&str> = all.iter().map(String::as_str).collect();
+    json(&refs)
+}
+
 /// The certificate's common syndrome, as a syndrome file.
 fn certificate_syndrome(spec: &str) -> (Value, std::path::PathBuf) {
     let k = json(&["kappa", spec, "--json"]);
@@ -61,19 +81,11 @@ fn certificate_syndromes_are_ambiguous_beyond_kappa() {
         let syn = syn.to_str().unwrap();
         // At T = kappa the smaller set is the unique explanation within the
         // bound (or nothing is, when both exceed it).
-        let at = json(&["identify", spec, "--syndrome", syn, "--json"]);
+        let at = identify(spec, &k, &["--syndrome", syn, "--json"]);
         assert_ne!(at["status"], "ambiguous", "{spec}: {at}");
         for t in [kappa + 1, kappa + 2] {
             let t = t.to_string();
-            let id = json(&[
-                "identify",
-                spec,
-                "--syndrome",
-                syn,
-                "--max-faults",
-                &t,
-                "--json",
-            ]);
+            let id = identify(spec, &k, &["--syndrome", syn, "--max-faults", &t, "--json"]);
             assert_eq!(id["status"], "ambiguous", "{spec} T={t}: {id}");
             let certain = names(&id["certainly_faulty"]);
             let undetermined = names(&id["undetermined"]);
@@ -193,7 +205,7 @@ fn an_exported_design_is_a_spec_for_every_command() {
     let k = json(&["kappa", d, "--json"]);
     assert_eq!(k["kappa"], plan["kappa"]);
     let (_, syn) = certificate_syndrome(d);
-    let id = json(&["identify", d, "--syndrome", syn.to_str().unwrap(), "--json"]);
+    let id = identify(d, &k, &["--syndrome", syn.to_str().unwrap(), "--json"]);
     assert_eq!(id["kappa"], k["kappa"]);
     let sim = json(&[
         "simulate",

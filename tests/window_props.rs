@@ -113,7 +113,7 @@ proptest! {
         prop_assert_eq!(first.offset_s, 0.0);
         prop_assert_eq!(first.unrolled.graph().names(), start.graph().names());
         prop_assert_eq!(first.unrolled.graph().edges(), start.graph().edges());
-        let only = windows(&spec, &limits, "w.yaml", &WindowSettings { alignment: Alignment::Start, ..WindowSettings::default() }).unwrap();
+        let only = windows(&spec, &limits, "w.yaml", &WindowSettings { alignment: Some(Alignment::Start), ..WindowSettings::default() }).unwrap();
         prop_assert_eq!(only.windows.len(), 1);
         let h = set.hyperperiod_s.unwrap();
         for w in &set.windows {

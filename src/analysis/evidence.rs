@@ -10,13 +10,14 @@ use super::planning::planner;
 use super::sweep::{window_sweep, SweepOptions, SweepPoint};
 use super::validate::{validate_design, Validation, ValidationPolicy};
 use crate::error::InputError;
-use crate::graph::{DiagGraph, NodeId};
-use crate::kappa::certificate::{CertificateFile, LowerCertificate};
+use crate::graph::DiagGraph;
+use crate::kappa::certificate::{CertificateFile, LowerCertificate, WindowsCertificateFile};
 use crate::kappa::{Kappa, Method, Witness};
-use crate::plan::reference::cheapest_exhaustive;
+use crate::plan::reference::cheapest_exhaustive_windows;
 use crate::plan::{PlanOutcome, PlanSettings};
 use crate::simulate::{simulate, Adversary, SimSettings};
 use crate::spec::{Spec, TestId, Window};
+use crate::unroll::windows::{Alignment, WindowSet};
 use crate::unroll::UnrolledGraph;
 
 /// What the report is built for.
@@ -36,8 +37,12 @@ pub struct EvidenceSettings {
 pub struct DesignEvidence {
     /// One flag per candidate test.
     pub selection: Vec<bool>,
-    /// The design's unrolled graph.
+    /// The design's graph in the window of its pair (its worst window;
+    /// the start-up window for `Alignment::Start`).
     pub graph: DiagGraph,
+    /// That window, over the windows: its offset and its unrolling (for
+    /// the drawing).
+    pub window: Option<(f64, UnrolledGraph)>,
     /// Candidate tests outside the design that would separate its pair.
     pub separating: Vec<TestId>,
     /// The design's validation on synthetic syndromes.
@@ -62,12 +67,15 @@ pub struct DesignEvidence {
 pub struct WeakSpot {
     /// Module name.
     pub module: String,
-    /// `kappa_M` in the design.
+    /// `kappa_M` in the design (the least over the windows).
     pub kappa: usize,
     /// The execution that limits it.
-    pub node: NodeId,
+    pub node: String,
     /// The set `S` that limits that execution.
-    pub witness: Vec<NodeId>,
+    pub witness: Vec<String>,
+    /// The window where it is least (`None` for the start-up window
+    /// alone).
+    pub offset_s: Option<f64>,
     /// Candidate tests outside the design with an edge into `S` from a node
     /// outside `S` and its testers: each would add a tester to `S`.
     pub lifting: Vec<TestId>,
@@ -102,8 +110,9 @@ fn weak_spots(spec: &Spec, u: &UnrolledGraph, dg: &DiagGraph, sel: &[bool]) -> V
             WeakSpot {
                 module: m.module,
                 kappa: m.kappa,
-                node: m.node,
-                witness,
+                node: dg.name(m.node).to_string(),
+                witness: witness.iter().map(|&v| dg.name(v).to_string()).collect(),
+                offset_s: None,
                 lifting,
             }
         })
@@ -134,9 +143,18 @@ pub struct TimePoint {
 /// Everything the evidence report shows.
 #[derive(Clone, Debug)]
 pub struct Evidence {
-    /// kappa of the full candidate set, with its certificate.
+    /// Which windows the report answers for.
+    pub alignment: Alignment,
+    /// kappa of the full candidate set (the least over the windows), with
+    /// its certificate.
     pub full: Kappa,
-    /// The lower half of the full candidate set's certificate (checked).
+    /// The graph `full`'s pair is named in: the full candidate set in its
+    /// worst window (the start-up window for `Alignment::Start`).
+    pub full_graph: DiagGraph,
+    /// The offset of that window, over the windows.
+    pub full_offset_s: Option<f64>,
+    /// The lower half of the full candidate set's certificate in that
+    /// window (checked).
     pub full_lower: LowerCertificate,
     /// The planning outcome for the target.
     pub plan: PlanOutcome,
@@ -149,16 +167,20 @@ pub struct Evidence {
     /// its tests) for every kappa, when the spec has at most
     /// [`ROBUST_PARETO_MAX_TESTS`] allowed candidate tests.
     pub robust_pareto: Option<Vec<PlanOutcome>>,
-    /// kappa against window length (full candidates and the design).
+    /// kappa against window length (full candidates and the design), over
+    /// the same windows as every other figure where they are few enough.
     pub sweep: Vec<SweepPoint>,
     /// Seconds per step (reproducibility section only).
     pub timings: Vec<(String, f64)>,
-    /// The report answers for the start-up window: every window's kappa of
-    /// the candidates and of the design beside it (docs/theory.md §13),
-    /// when cheap enough to compute.
+    /// Every window's kappa of the candidates: the answer over the
+    /// windows, or beside the start-up answer when cheap enough to compute
+    /// (docs/theory.md §13).
     pub windows_full: Option<super::windows::SteadyState>,
     /// The design's kappa in every window (see `windows_full`).
     pub windows_design: Option<super::windows::SteadyState>,
+    /// Over the windows: the certificate files covering every window
+    /// (`persys-plan-certificate/2`), of the candidates and of the design.
+    pub windows_certificates: Option<(WindowsCertificateFile, Option<WindowsCertificateFile>)>,
 }
 
 impl Evidence {
@@ -166,6 +188,12 @@ impl Evidence {
     /// set's and, when the plan has one, the design's, both from the
     /// checked certificates this evidence holds.
     pub fn certificates(&self, loaded: &Loaded) -> EvidenceCertificates {
+        if let Some((full, design)) = &self.windows_certificates {
+            return EvidenceCertificates {
+                full: EvidenceCertificate::Windows(full.clone()),
+                design: design.clone().map(EvidenceCertificate::Windows),
+            };
+        }
         let mut full = CertificateFile::new(loaded.graph(), self.full.witness(), &self.full_lower);
         full.source = Some(certificate_source(loaded, None));
         let design = match (self.plan.design(), &self.design, loaded.spec()) {
@@ -175,21 +203,34 @@ impl Evidence {
                     loaded,
                     Some(super::certify::design_test_names(spec, d)),
                 ));
-                Some(file)
+                Some(EvidenceCertificate::One(file))
             }
             _ => None,
         };
-        EvidenceCertificates { full, design }
+        EvidenceCertificates {
+            full: EvidenceCertificate::One(full),
+            design,
+        }
     }
+}
+
+/// One certificate file beside the report.
+#[derive(Clone, Debug, serde::Serialize)]
+#[serde(untagged)]
+pub enum EvidenceCertificate {
+    /// One window (`persys-plan-certificate/1`).
+    One(CertificateFile),
+    /// Every window of the answer (`persys-plan-certificate/2`).
+    Windows(WindowsCertificateFile),
 }
 
 /// The certificate files of an [`Evidence`].
 #[derive(Clone, Debug)]
 pub struct EvidenceCertificates {
     /// The full candidate set's two-sided certificate.
-    pub full: CertificateFile,
+    pub full: EvidenceCertificate,
     /// The design's, when the target was reachable.
-    pub design: Option<CertificateFile>,
+    pub design: Option<EvidenceCertificate>,
 }
 
 /// Candidate tests (allowed, not excluded by `skip`) with an edge from
@@ -218,7 +259,12 @@ fn separating(u: &UnrolledGraph, w: &Witness, skip: &[bool]) -> Vec<TestId> {
 
 /// The cheapest design by trying every subset of the free tests, when
 /// there are few enough.
-fn exhaustive(spec: &Spec, u: &UnrolledGraph, plan: &PlanSettings, target: usize) -> Option<f64> {
+fn exhaustive(
+    spec: &Spec,
+    windows: &[&UnrolledGraph],
+    plan: &PlanSettings,
+    target: usize,
+) -> Option<f64> {
     let t = spec.tests().len();
     let mut required: Vec<bool> = spec.tests().iter().map(|x| x.required()).collect();
     let mut excluded = vec![false; t];
@@ -232,7 +278,7 @@ fn exhaustive(spec: &Spec, u: &UnrolledGraph, plan: &PlanSettings, target: usize
     if free > EXHAUSTIVE_CROSS_CHECK_MAX_FREE {
         return None;
     }
-    cheapest_exhaustive(spec, u, target, &required, &excluded).map(|(c, _)| c)
+    cheapest_exhaustive_windows(spec, windows, target, &required, &excluded).map(|(c, _)| c)
 }
 
 /// Window lengths the report sweeps: a few beyond the spec's own.
@@ -278,10 +324,13 @@ fn identification_times(
     Ok(out)
 }
 
-/// Builds the report's data for a loaded spec.
+/// Builds the report's data for a loaded spec, over the windows of `set`
+/// (every figure the least over them; `None`: the start-up window alone,
+/// with every window's kappa beside it when cheap).
 pub fn build_evidence(
     loaded: &Loaded,
     settings: &EvidenceSettings,
+    set: Option<&WindowSet>,
     progress: ProgressFn<'_>,
 ) -> Result<Evidence, AnalysisError> {
     let (spec, u) = loaded.spec_and_graph().ok_or_else(|| {
@@ -297,15 +346,31 @@ pub fn build_evidence(
     let mut timings: Vec<(String, f64)> = Vec::new();
     let mut timed =
         |name: &str, t: Instant| timings.push((name.to_string(), t.elapsed().as_secs_f64()));
+    let alignment = set.map_or(Alignment::Start, |s| s.alignment);
+    let max_windows = crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS;
 
     step("kappa of the full candidate set");
     let t = Instant::now();
-    let (full, full_lower) = two_sided(u.graph())?;
+    let windows_full = match set {
+        Some(set) => Some(super::windows::steady_state(set, None)?),
+        None => None,
+    };
+    let (full_graph, full_offset_s) = match (set, &windows_full) {
+        (Some(set), Some(st)) => (
+            set.windows[st.worst].unrolled.graph().clone(),
+            Some(st.worst_window().offset_s),
+        ),
+        _ => (u.graph().clone(), None),
+    };
+    let (full, full_lower) = two_sided(&full_graph)?;
     timed("kappa_full_s", t);
 
     step("planning");
     let t = Instant::now();
-    let mut planner = planner(loaded, &settings.plan)?;
+    let mut planner = match set {
+        Some(set) => super::planning::window_planner(loaded, set, &settings.plan)?,
+        None => planner(loaded, &settings.plan)?,
+    };
     let plan = planner.plan(settings.target)?;
     timed("plan_s", t);
     let selection = plan.design().map(|d| d.selection(spec.tests().len()));
@@ -332,6 +397,10 @@ pub fn build_evidence(
             method: Method::Flow,
             design: selection.as_deref(),
             stop_above_nodes: Some(SWEEP_MAX_NODES),
+            windows: set.map(|s| crate::unroll::windows::WindowSettings {
+                alignment: Some(s.alignment),
+                max_windows,
+            }),
         };
         sweep = window_sweep(
             spec,
@@ -344,11 +413,23 @@ pub fn build_evidence(
     }
     timed("window_sweep_s", t);
 
+    // The windows each design figure is computed in: every window of the
+    // answer, or the start-up window.
+    let windows: Vec<(Option<f64>, &UnrolledGraph)> = match set {
+        Some(set) => set
+            .windows
+            .iter()
+            .map(|w| (Some(w.offset_s), &w.unrolled))
+            .collect(),
+        None => vec![(None, u)],
+    };
     let design = match (plan.design(), selection) {
         (Some(d), Some(selection)) => {
-            let graph = u.design_graph(&selection);
+            let at = set.map_or(0, |_| plan.witness_window());
+            let (offset, du) = windows[at];
+            let graph = du.design_graph(&selection);
             check_certificate(&graph, d.kappa())?;
-            let separating = separating(u, d.kappa().witness(), &selection);
+            let separating = separating(du, d.kappa().witness(), &selection);
             let identification_time = identification_times(
                 spec,
                 loaded,
@@ -359,21 +440,37 @@ pub fn build_evidence(
             )?;
             step("validation on synthetic syndromes");
             let t = Instant::now();
-            let validation = validate_design(&graph, d.kappa(), settings.validation, progress)?;
+            let validation = match set {
+                Some(set) => super::windows::validate_in_windows(
+                    loaded,
+                    Some(set),
+                    &plan,
+                    settings.validation,
+                    progress,
+                )?
+                .ok_or_else(|| AnalysisError::Internal("a design without a validation".into()))?,
+                None => validate_design(&graph, d.kappa(), settings.validation, progress)?,
+            };
             timed("validation_s", t);
             let lower = lower_for(&graph, d.kappa())?;
-            let exhaustive_cost = exhaustive(spec, u, &settings.plan, settings.target);
-            let weak_spots = weak_spots(spec, u, &graph, &selection);
+            let graphs: Vec<&UnrolledGraph> = windows.iter().map(|w| w.1).collect();
+            let exhaustive_cost = exhaustive(spec, &graphs, &settings.plan, settings.target);
+            let weak_spots = weak_spots_over(spec, &windows, &selection);
             let chosen: Vec<usize> = d.selected().iter().map(|t| t.index()).collect();
-            let lost_tests = d
-                .selected()
-                .iter()
-                .copied()
-                .zip(super::review::kappa_without_each(u, &selection, &chosen))
-                .collect();
+            let mut without = vec![usize::MAX; chosen.len()];
+            for (_, wu) in &windows {
+                for (m, k) in without
+                    .iter_mut()
+                    .zip(super::review::kappa_without_each(wu, &selection, &chosen))
+                {
+                    *m = (*m).min(k);
+                }
+            }
+            let lost_tests = d.selected().iter().copied().zip(without).collect();
             Some(DesignEvidence {
                 selection,
                 graph,
+                window: set.and(offset).map(|o| (o, du.clone())),
                 separating,
                 validation,
                 identification_time,
@@ -386,13 +483,32 @@ pub fn build_evidence(
         _ => None,
     };
 
-    let max_windows = crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS;
-    let windows_full = super::windows::every_window_beside(loaded, max_windows, None);
-    let windows_design = design
-        .as_ref()
-        .and_then(|d| super::windows::every_window_beside(loaded, max_windows, Some(&d.selection)));
+    let (windows_full, windows_design, windows_certificates) = match set {
+        Some(set) => {
+            step("certificates over every window");
+            let t = Instant::now();
+            let design_st = match &design {
+                Some(de) => Some(super::windows::steady_state(set, Some(&de.selection))?),
+                None => None,
+            };
+            let full_cert = super::windows::windows_certificate(loaded, set, None)?;
+            let design_cert = super::windows::design_windows_certificate(loaded, set, &plan)?;
+            timed("certificates_s", t);
+            (windows_full, design_st, Some((full_cert, design_cert)))
+        }
+        None => (
+            super::windows::every_window_beside(loaded, max_windows, None),
+            design.as_ref().and_then(|d| {
+                super::windows::every_window_beside(loaded, max_windows, Some(&d.selection))
+            }),
+            None,
+        ),
+    };
     Ok(Evidence {
+        alignment,
         full,
+        full_graph,
+        full_offset_s,
         full_lower,
         plan,
         design,
@@ -402,5 +518,30 @@ pub fn build_evidence(
         timings,
         windows_full,
         windows_design,
+        windows_certificates,
     })
+}
+
+/// The weak spots of a design over `windows`: per module, the least local
+/// kappa over the windows, in the first window where it occurs.
+fn weak_spots_over(
+    spec: &Spec,
+    windows: &[(Option<f64>, &UnrolledGraph)],
+    sel: &[bool],
+) -> Vec<WeakSpot> {
+    let mut best: Vec<WeakSpot> = Vec::new();
+    for &(offset, wu) in windows {
+        let dg = wu.design_graph(sel);
+        for mut spot in weak_spots(spec, wu, &dg, sel) {
+            spot.offset_s = offset;
+            match best.iter_mut().find(|b| b.module == spot.module) {
+                Some(b) if spot.kappa < b.kappa => *b = spot,
+                Some(_) => {}
+                None => best.push(spot),
+            }
+        }
+    }
+    let order = |name: &str| spec.modules().iter().position(|m| m.name() == name);
+    best.sort_by_key(|b| (b.kappa, order(&b.module)));
+    best
 }

@@ -70,7 +70,8 @@ pub use validate::{validate_design, validate_outcome, Validation, ValidationPoli
 pub use verify::{verify_certificate, Verdict};
 pub use warnings::{spec_warnings, SpecWarning, LONG_WINDOW_S};
 pub use windows::{
-    answer_windows, design_windows, design_windows_certificate, every_window_beside, kappa_windows,
-    loaded_window_at, loaded_windows, steady_state, validate_in_windows, windows_certificate,
-    witness_graph, SteadyState, WindowKappa, BESIDE_MAX_WORK,
+    answer_windows, best_phase, design_windows, design_windows_certificate, every_window_beside,
+    kappa_windows, loaded_window_at, loaded_windows, steady_state, validate_in_windows,
+    window_of_execution, windows_certificate, witness_graph, BestPhase, SteadyState, WindowKappa,
+    BESIDE_MAX_WORK, BEST_PHASE_MAX_WORK,
 };

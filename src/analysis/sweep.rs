@@ -19,6 +19,9 @@ pub struct SweepOptions<'a> {
     pub design: Option<&'a [bool]>,
     /// Stop (without error) before a window with more nodes than this.
     pub stop_above_nodes: Option<usize>,
+    /// Which windows each length answers for: every figure is the least
+    /// over them (`None` or `Alignment::Start`: the start-up window).
+    pub windows: Option<crate::unroll::windows::WindowSettings>,
 }
 
 /// kappa at one window length.
@@ -115,12 +118,55 @@ pub fn window_sweep(
 ) -> Result<Vec<SweepPoint>, AnalysisError> {
     check_sweep(spec, origin, limits, lo, hi)?;
     let mut points = Vec::new();
+    let over_windows = match &options.windows {
+        Some(ws) => ws.resolve(Some(spec))? != crate::unroll::windows::Alignment::Start,
+        None => false,
+    };
+    if over_windows && options.method != Method::Flow {
+        return Err(InputError::whole(
+            "--method",
+            format!(
+                "--method {} answers for one window, and this sweep covers every window",
+                options.method.as_str()
+            ),
+        )
+        .with_hint("use --method flow, or --alignment start for the start-up window alone")
+        .into());
+    }
     for steps in lo..=hi {
         let s = spec.with_window(Window::Steps(steps))?;
         let u: UnrolledGraph = unroll(&s, limits, origin)?;
         let g = u.graph();
         if options.stop_above_nodes.is_some_and(|m| g.node_count() > m) {
             break;
+        }
+        if let (true, Some(ws)) = (over_windows, &options.windows) {
+            let set = match crate::unroll::windows::windows(&s, limits, origin, ws) {
+                Ok(set) => set,
+                // The report's sweep stops where the windows get too many.
+                Err(_) if options.stop_above_nodes.is_some() => break,
+                Err(e) => return Err(e.into()),
+            };
+            let st = super::windows::steady_state(&set, None)?;
+            let design_kappa = match options.design {
+                Some(sel) => Some(super::windows::steady_state(&set, Some(sel))?.kappa()),
+                None => None,
+            };
+            let worst = st.worst_window();
+            points.push(SweepPoint {
+                steps,
+                window_s: u.window_s(),
+                nodes: worst.nodes,
+                edges: worst.edges,
+                answer: KappaAnswer::Flow(worst.kappa.clone()),
+                design_kappa,
+            });
+            progress(Progress {
+                step: "window sweep",
+                done: steps - lo + 1,
+                total: hi - lo + 1,
+            });
+            continue;
         }
         let answer = answer(g, options.method)?;
         let design_kappa = match options.design {

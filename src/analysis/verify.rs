@@ -25,6 +25,9 @@ pub enum Verdict {
         edges: usize,
         /// Nodes whose local diagnosability the file also certifies.
         local_nodes: Option<usize>,
+        /// Compared with a spec, for a design's certificate: the design's
+        /// tests, whose graph the certificate's was found to be.
+        design_tests: Option<usize>,
         /// For a certificate over every window (`persys-plan-certificate/2`):
         /// the windows it covers (`nodes` and `edges` are then the pair's
         /// window's).
@@ -60,8 +63,22 @@ pub fn verify_certificate(
         Ok(x) => (x.graph, x.kappa, x.local_nodes),
         Err(v) => return Ok(Verdict::Invalid(v.to_string())),
     };
+    let mut design_tests = None;
     if let Some(input) = against {
-        if let Some(diff) = graph_difference(&g, input.graph(), input.source().origin()) {
+        let selection = match design_selection(bytes, input) {
+            Ok(s) => s,
+            Err(why) => return Ok(Verdict::Invalid(why)),
+        };
+        design_tests = selection.as_ref().map(|s| s.iter().filter(|&&x| x).count());
+        let diff = match (&selection, input.spec_and_graph()) {
+            (Some(sel), Some((_, u))) => graph_difference(
+                &g,
+                &u.design_graph(sel),
+                &format!("the design of {}", input.source().origin()),
+            ),
+            _ => graph_difference(&g, input.graph(), input.source().origin()),
+        };
+        if let Some(diff) = diff {
             return Ok(Verdict::Invalid(diff));
         }
     }
@@ -71,7 +88,46 @@ pub fn verify_certificate(
         edges: g.edge_count(),
         local_nodes,
         windows: None,
+        design_tests,
     })
+}
+
+/// The design a certificate names (its `source.design_tests`) as a
+/// selection of `input`'s candidate tests: `None` for a certificate of
+/// every candidate (or against an edge list); an error in words for a
+/// test the spec does not have.
+fn design_selection(bytes: &[u8], input: &Loaded) -> Result<Option<Vec<bool>>, String> {
+    #[derive(serde::Deserialize)]
+    struct Source {
+        #[serde(default)]
+        design_tests: Option<Vec<String>>,
+    }
+    #[derive(serde::Deserialize)]
+    struct Head {
+        #[serde(default)]
+        source: Option<Source>,
+    }
+    let names = serde_json::from_slice::<Head>(bytes)
+        .ok()
+        .and_then(|h| h.source)
+        .and_then(|s| s.design_tests);
+    let (Some(names), Some(spec)) = (names, input.spec()) else {
+        return Ok(None);
+    };
+    let mut sel = vec![false; spec.tests().len()];
+    for n in &names {
+        match spec.test_by_name(n) {
+            Some(t) => sel[t.index()] = true,
+            None => {
+                return Err(format!(
+                    "the certificate's design names test `{}`, which {} does not have",
+                    crate::naming::clip(n),
+                    input.source().origin()
+                ))
+            }
+        }
+    }
+    Ok(Some(sel))
 }
 
 /// The verdict on a certificate over every window (`format`
@@ -114,6 +170,7 @@ fn verify_windows(
         Ok(c) => c,
         Err(v) => return Ok(Some(Verdict::Invalid(v.to_string()))),
     };
+    let mut design_tests = None;
     if let Some(input) = against {
         let Some(spec) = input.spec() else {
             return Ok(Some(Verdict::Invalid(format!(
@@ -121,18 +178,34 @@ fn verify_windows(
                 input.source().origin()
             ))));
         };
+        let alignment = match file.alignment.as_deref() {
+            None | Some("every") => Alignment::Every,
+            Some("monitor") => Alignment::Monitor,
+            Some(other) => {
+                return Ok(Some(Verdict::Invalid(format!(
+                    "the certificate's alignment is `{}`, not `every` or `monitor`",
+                    crate::naming::clip(other)
+                ))))
+            }
+        };
         let settings = WindowSettings {
-            alignment: Alignment::Every,
+            alignment: Some(alignment),
             max_windows: checked
                 .windows
                 .len()
                 .max(WindowSettings::DEFAULT_MAX_WINDOWS),
         };
         let set = windows(spec, &input.limits(), input.source().origin(), &settings)?;
+        let selection = match design_selection(bytes, input) {
+            Ok(s) => s,
+            Err(why) => return Ok(Some(Verdict::Invalid(why))),
+        };
+        design_tests = selection.as_ref().map(|s| s.iter().filter(|&&x| x).count());
         if set.windows.len() != checked.windows.len() {
             return Ok(Some(Verdict::Invalid(format!(
-                "{} has {} windows over its hyperperiod, and the certificate lists {}",
+                "{} has {} {} windows over its hyperperiod, and the certificate lists {}",
                 input.source().origin(),
+                alignment.as_str(),
                 set.windows.len(),
                 checked.windows.len()
             ))));
@@ -146,7 +219,15 @@ fn verify_windows(
                 ))));
             }
             let label = format!("{}'s window at offset {offset} s", input.source().origin());
-            if let Some(diff) = graph_difference(g, w.unrolled.graph(), &label) {
+            let diff = match &selection {
+                Some(sel) => graph_difference(
+                    g,
+                    &w.unrolled.design_graph(sel),
+                    &format!("the design in {label}"),
+                ),
+                None => graph_difference(g, w.unrolled.graph(), &label),
+            };
+            if let Some(diff) = diff {
                 return Ok(Some(Verdict::Invalid(diff)));
             }
         }
@@ -158,6 +239,7 @@ fn verify_windows(
         edges: g.edge_count(),
         local_nodes: None,
         windows: Some(checked.windows.len()),
+        design_tests,
     }))
 }
 

@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use super::error::AnalysisError;
 use super::load::Loaded;
 use crate::kappa::Kappa;
-use crate::unroll::windows::{windows, Alignment, WindowSet, WindowSettings};
+use crate::unroll::windows::{windows, Alignment, MonitorSchedule, WindowSet, WindowSettings};
 
 /// One window's kappa.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,6 +39,33 @@ pub struct SteadyState {
     pub per_window: Vec<WindowKappa>,
     /// The index of the first window with the least kappa.
     pub worst: usize,
+    /// kappa of the start-up window `[0, W)` (one of the windows, or
+    /// computed beside them when the monitor never evaluates it).
+    pub start: usize,
+    /// The monitor's schedule, with `Alignment::Monitor`.
+    pub monitor: Option<MonitorSchedule>,
+    /// With a monitor schedule that has no phase: the phase that gives the
+    /// highest kappa.
+    pub best_phase: Option<BestPhase>,
+    /// Windows left out because they hold no execution.
+    pub empty_windows: usize,
+}
+
+/// The monitor phase that maximises kappa (docs/theory.md §13).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BestPhase {
+    /// The phase: the middle of the interval of phases that give
+    /// [`BestPhase::kappa`], so that timing jitter up to
+    /// [`BestPhase::tolerance_s`] either way keeps it.
+    pub phase_s: f64,
+    /// kappa of the monitor's windows at that phase.
+    pub kappa: usize,
+    /// Half the width of the interval of phases around `phase_s` with the
+    /// same windows.
+    pub tolerance_s: f64,
+    /// Phases repeat modulo this (the greatest common divisor of the
+    /// monitor's period and the hyperperiod).
+    pub modulo_s: f64,
 }
 
 impl SteadyState {
@@ -53,7 +80,7 @@ impl SteadyState {
     }
     /// kappa of the start-up window `[0, W)`.
     pub fn start_kappa(&self) -> usize {
-        self.per_window[0].kappa.kappa()
+        self.start
     }
 }
 
@@ -91,12 +118,118 @@ pub fn steady_state(
     let worst = (0..per_window.len())
         .min_by_key(|&i| (per_window[i].kappa.kappa(), i))
         .unwrap_or(0);
+    let start = match &set.startup {
+        // An empty start-up window constrains nothing; it is never the
+        // higher figure.
+        Some(w) if w.unrolled.graph().node_count() == 0 => per_window[worst].kappa.kappa(),
+        Some(w) => {
+            let g = match selection {
+                Some(sel) => w.unrolled.design_graph(sel),
+                None => w.unrolled.graph().clone(),
+            };
+            super::certify::certified_kappa(&g)?.kappa()
+        }
+        None => per_window[0].kappa.kappa(),
+    };
+    let best_phase = match (set.monitor, set.hyperperiod_s) {
+        (Some(m), Some(h)) if m.phase_s.is_none() => {
+            best_phase(&per_window, m, h, set.window_s.unwrap_or(0.0))
+        }
+        _ => None,
+    };
     Ok(SteadyState {
         alignment: set.alignment,
         hyperperiod_s: set.hyperperiod_s,
         per_window,
         worst,
+        start,
+        monitor: set.monitor,
+        best_phase,
+        empty_windows: set.empty_windows,
     })
+}
+
+/// Most window look-ups the best-phase search makes (phases tried times
+/// evaluations per cycle); beyond it the phase is not reported.
+pub const BEST_PHASE_MAX_WORK: u128 = 50_000_000;
+
+/// The monitor phase with the highest kappa, from the kappa of every
+/// window (`per_window`, one per change point, sorted, offset 0 first).
+///
+/// A monitor with phase `p` evaluates the windows starting at
+/// `p - W + j g` modulo `H`, where `g` is the greatest common divisor of
+/// its period and `H`; so kappa depends on `p` modulo `g`, and changes only
+/// where one of those starts crosses a change point `c`, that is at
+/// `p = (c + W) mod g`. Between two consecutive crossings every start
+/// stays inside one interval `(c_i, c_{i+1}]` of constant window graph.
+pub fn best_phase(
+    per_window: &[WindowKappa],
+    m: MonitorSchedule,
+    h: f64,
+    w: f64,
+) -> Option<BestPhase> {
+    let eps = crate::unroll::TIME_EPS;
+    let evaluations = m.evaluations_per_cycle.max(1);
+    let g = h / evaluations as f64;
+    if (per_window.len() as u128).saturating_mul(evaluations) > BEST_PHASE_MAX_WORK
+        || per_window.is_empty()
+    {
+        return None;
+    }
+    let offsets: Vec<f64> = per_window.iter().map(|x| x.offset_s).collect();
+    // The window graph at start `s`: that of the first change point at or
+    // after `s` (modulo `h`).
+    let window_of = |s: f64| -> usize {
+        let s = s.rem_euclid(h);
+        let i = offsets.partition_point(|&c| c < s - eps);
+        if i == offsets.len() {
+            0
+        } else {
+            i
+        }
+    };
+    let mut crossings: Vec<f64> = offsets
+        .iter()
+        .map(|&c| {
+            let p = (c + w).rem_euclid(g);
+            if g - p < eps {
+                0.0
+            } else {
+                p
+            }
+        })
+        .collect();
+    crossings.sort_by(f64::total_cmp);
+    crossings.dedup_by(|a, b| (*a - *b).abs() < eps);
+    let kappa_at = |p: f64| -> usize {
+        (0..evaluations as u64)
+            .map(|j| per_window[window_of(p - w + j as f64 * g)].kappa.kappa())
+            .min()
+            .unwrap_or(0)
+    };
+    // Each crossing `p_i` stands for the phases `(p_{i-1}, p_i]`.
+    let mut best: Option<BestPhase> = None;
+    for (i, &p) in crossings.iter().enumerate() {
+        let prev = if i == 0 {
+            crossings[crossings.len() - 1] - g
+        } else {
+            crossings[i - 1]
+        };
+        let k = kappa_at(p);
+        let width = if crossings.len() == 1 { g } else { p - prev };
+        let mid = (prev + width / 2.0).rem_euclid(g);
+        let candidate = BestPhase {
+            phase_s: (mid * 1e9).round() / 1e9,
+            kappa: k,
+            tolerance_s: width / 2.0,
+            modulo_s: g,
+        };
+        best = match best {
+            Some(b) if (b.kappa, b.tolerance_s) >= (k, width / 2.0) => Some(b),
+            _ => Some(candidate),
+        };
+    }
+    best
 }
 
 /// The windows of a loaded spec under `settings` (`None` for an edge
@@ -137,21 +270,22 @@ pub fn every_window_beside(
         return None;
     }
     let settings = WindowSettings {
-        alignment: Alignment::Every,
+        alignment: Some(Alignment::Every),
         max_windows,
     };
     let set = loaded_windows(loaded, &settings).ok()??;
     steady_state(&set, selection).ok()
 }
 
-/// The windows an answer covers: every window with `Alignment::Every` (for
-/// a spec with a schedule), `None` for the start-up window alone.
+/// The windows an answer covers: every window, or the monitor's (for a
+/// spec with a schedule), `None` for the start-up window alone (and for an
+/// edge list).
 pub fn answer_windows(
     loaded: &Loaded,
     settings: &WindowSettings,
 ) -> Result<Option<WindowSet>, AnalysisError> {
-    match settings.alignment {
-        Alignment::Every => loaded_windows(loaded, settings),
+    match settings.resolve(loaded.spec())? {
+        Alignment::Every | Alignment::Monitor => loaded_windows(loaded, settings),
         Alignment::Start => Ok(None),
     }
 }
@@ -304,6 +438,7 @@ pub fn windows_certificate(
         st.worst,
         st.worst_window().kappa.witness(),
     );
+    file.alignment = Some(set.alignment.as_str().to_string());
     file.source = Some(super::certify::certificate_source(
         loaded,
         selection.map(|(_, names)| names),
@@ -406,4 +541,43 @@ pub fn loaded_window_at(
         offset,
         flag,
     )?)
+}
+
+/// For a syndrome that names an execution the window does not hold: the
+/// windows that do hold it, in words (`module@k` runs at
+/// `phase + k / rate`, so it lies in the windows starting in `(t - W, t]`
+/// modulo the hyperperiod). `None` when `name` is not an execution of a
+/// rated module of `spec`.
+pub fn window_of_execution(spec: &crate::spec::Spec, name: &str) -> Option<String> {
+    let (module, k) = name.rsplit_once('@')?;
+    let k: u64 = k.parse().ok()?;
+    let m = spec.modules().iter().find(|m| m.name() == module)?;
+    let rate = m.rate_hz()?;
+    let w = crate::unroll::window_seconds(spec)?;
+    let (h, _) = crate::unroll::windows::window_bound(spec)?;
+    let t = m.phase_s() + k as f64 / rate;
+    let round = |x: f64| (x * 1e9).round() / 1e9;
+    let at = format!("`{}` runs at {} s", crate::naming::clip(name), round(t));
+    // Windows start in [0, h) and name executions by their index in the
+    // unrolling of [0, h + W): `name` is in [s, s + W) for s in
+    // (t - W, t], within [0, h).
+    let (lo, hi) = (t - w, t);
+    if hi < 0.0 || lo >= h {
+        return Some(format!(
+            "{at}, in no window starting in [0, {h}) s (windows repeat every hyperperiod: name the execution as it is numbered in the window, `module@k` with time phase + k / rate in [s, s + W))"
+        ));
+    }
+    let left = if lo < 0.0 {
+        "[0".to_string()
+    } else {
+        format!("({}", round(lo))
+    };
+    let right = if hi >= h {
+        format!("{})", round(h))
+    } else {
+        format!("{}]", round(hi))
+    };
+    Some(format!(
+        "{at}, so it lies in the windows [s, s + W) with s in {left}, {right}: identify with --offset S for one such S (a syndrome belongs to one window)"
+    ))
 }

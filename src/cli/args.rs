@@ -370,6 +370,8 @@ pub(crate) struct ReportArgs {
     pub out: PathBuf,
     #[command(flatten)]
     pub options: PlanOptions,
+    #[command(flatten)]
+    pub windows: AlignmentArgs,
 }
 
 /// Where the graph comes from: a spec (unrolled) or a plain edge list.
@@ -506,13 +508,15 @@ pub(crate) enum MethodArg {
 /// Which windows an answer covers (docs/theory.md §13).
 #[derive(Args, Debug, Clone)]
 pub(crate) struct AlignmentArgs {
-    /// `start`: the start-up window [0, W) alone, where every module
-    /// starts at its phase (no running monitor sees it again); `every`:
-    /// every distinct window [s, s + W) over one hyperperiod, what a
-    /// monitor evaluating at any instant sees.
-    #[arg(long, value_enum, default_value_t = AlignmentArg::Start)]
-    pub alignment: AlignmentArg,
-    /// Most windows enumerated with `--alignment every`.
+    /// `every`: every distinct window [s, s + W) over one hyperperiod,
+    /// what a monitor evaluating at any instant sees; `monitor`: the
+    /// windows of the spec's `monitor:` schedule; `start`: the start-up
+    /// window [0, W) alone, where every module starts at its phase (no
+    /// running monitor sees it again). Default: `monitor` when the spec has
+    /// a `monitor:` block, `every` otherwise.
+    #[arg(long, value_enum)]
+    pub alignment: Option<AlignmentArg>,
+    /// Most windows (or monitor evaluations per cycle) enumerated.
     #[arg(long, value_name = "N", default_value_t = WindowSettings::DEFAULT_MAX_WINDOWS)]
     pub max_windows: usize,
 }
@@ -520,10 +524,11 @@ pub(crate) struct AlignmentArgs {
 impl AlignmentArgs {
     pub fn settings(&self) -> WindowSettings {
         WindowSettings {
-            alignment: match self.alignment {
+            alignment: self.alignment.map(|a| match a {
                 AlignmentArg::Start => Alignment::Start,
                 AlignmentArg::Every => Alignment::Every,
-            },
+                AlignmentArg::Monitor => Alignment::Monitor,
+            }),
             max_windows: self.max_windows,
         }
     }
@@ -536,6 +541,8 @@ pub(crate) enum AlignmentArg {
     Start,
     /// Every distinct window over one hyperperiod.
     Every,
+    /// The windows of the spec's monitor schedule.
+    Monitor,
 }
 
 #[derive(Args, Debug)]

@@ -60,7 +60,7 @@ pub(crate) fn unroll(a: &UnrollArgs) -> Result<u8, CliError> {
     let format = if a.json { Format::Json } else { a.format };
     if a.windows {
         let settings = WindowSettings {
-            alignment: Alignment::Every,
+            alignment: Some(Alignment::Every),
             max_windows: a.max_windows,
         };
         let Some(set) = loaded_windows(&loaded, &settings)? else {
@@ -163,6 +163,7 @@ fn sweep(a: &KappaArgs, range: &str) -> Result<u8, CliError> {
         method: method(a.method),
         design: None,
         stop_above_nodes: None,
+        windows: Some(a.windows.settings()),
     };
     let start = Instant::now();
     let bar = Bar::new(a.json);
@@ -196,14 +197,15 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
     let t0 = Instant::now();
     let loaded = load(&a.input)?;
     let settings = a.windows.settings();
-    let every = settings.alignment == Alignment::Every && loaded.spec().is_some();
+    let answer = settings.resolve(loaded.spec())?;
+    let every = answer != Alignment::Start && loaded.spec().is_some();
     if every && a.local && a.certificate.is_some() {
         return Err(InputError::whole(
-            "--alignment every",
-            "local certificates are written for the start-up window only",
+            "--local --certificate",
+            "local certificates are written for the start-up window only, and this answer covers every window",
         )
         .with_hint(
-            "use them with --alignment start; `--alignment every` gives kappa in every window",
+            "write them with --alignment start; without --local the certificate covers every window",
         )
         .into());
     }
@@ -253,16 +255,21 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
             json::KappaTiming { load_s, kappa_s },
         );
         doc.local = local.as_ref().map(|(lg, l)| json::local_json(lg, l));
-        doc.windows = steady
-            .as_ref()
-            .map(|st| json::windows_json(st, settings.alignment));
+        doc.windows = steady.as_ref().map(|st| json::windows_json(st, answer));
         if let Some(c) = &critical {
             json::add_criticality(&mut doc, c);
         }
         print_json(&doc)?;
     } else {
         let windows = match &steady {
-            Some(st) => text::windows_text(st, "the candidates'", settings.alignment),
+            Some(st) if answer != Alignment::Start && st.worst_window().offset_s != 0.0 => {
+                text::windows_text(st, "the candidates'", answer)
+                    + &format!(
+                        "the pair below is named in the worst window (offset {0} s): `identify --offset {0}` reads its syndrome\n",
+                        st.worst_window().offset_s
+                    )
+            }
+            Some(st) => text::windows_text(st, "the candidates'", answer),
             None if loaded.spec().is_some_and(|sp| sp.has_rated_modules()) => {
                 "windows: this is the start-up window [0, W) alone; kappa over every window a running monitor evaluates was not computed here (too many windows or too large): use --alignment every\n".to_string()
             }

@@ -19,7 +19,7 @@ use persys_plan::report::write::{
 };
 use persys_plan::report::{json, text};
 use persys_plan::spec::{Spec, TestId};
-use persys_plan::unroll::windows::{Alignment, WindowSet};
+use persys_plan::unroll::windows::{Alignment, WindowSet, WindowSettings};
 
 use super::args::{FaultArg, PlanArgs, PlanOptions, ReportArgs, SolverArg};
 use super::common::{
@@ -104,16 +104,8 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             .into());
         }
     }
-    if a.report.is_some() && a.windows.settings().alignment == Alignment::Every {
-        return Err(InputError::whole(
-            "--alignment every",
-            "the evidence report answers for the start-up window only",
-        )
-        .with_hint("write the report with --alignment start (it answers for the start-up window and says what every window gives), or plan with --alignment every without --report")
-        .into());
-    }
     if let (Some(dir), Some(target)) = (&a.report, a.target_kappa) {
-        return report(path, target, dir, &a.options);
+        return report(path, target, dir, &a.options, &a.windows.settings());
     }
     if a.report.is_some() {
         return Err(
@@ -129,7 +121,8 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         .ok_or_else(|| CliError::Internal("spec expected".into()))?;
     let settings = plan_settings(o, spec)?;
     let window_settings = a.windows.settings();
-    let every = window_settings.alignment == Alignment::Every;
+    let answer = window_settings.resolve(Some(spec))?;
+    let every = answer != Alignment::Start;
     let set = answer_windows(&loaded, &window_settings)?;
     if a.pareto {
         return pareto(&loaded, set.as_ref(), &settings, o, a.robust);
@@ -225,9 +218,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     ) else {
         return Err(CliError::Internal("spec expected".into()));
     };
-    let windows_doc = steady
-        .as_ref()
-        .map(|st| json::windows_json(st, window_settings.alignment));
+    let windows_doc = steady.as_ref().map(|st| json::windows_json(st, answer));
     if o.json {
         let doc = match &budget {
             Some((b, c)) => {
@@ -256,9 +247,9 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             "the candidates'"
         };
         match &steady {
-            Some(st) => s += &text::windows_text(st, whose, window_settings.alignment),
+            Some(st) => s += &text::windows_text(st, whose, answer),
             None if outcome.design().is_some() && !every && spec.has_rated_modules() => {
-                s += "windows: this is the start-up window [0, W) alone; the design's kappa over every window a running monitor evaluates was not computed here (too many windows or too large): use --alignment every\n";
+                s += "windows: this is the start-up window [0, W) alone; the design's kappa over every window a running monitor evaluates was not computed here (too many windows or too large): plan without --alignment start\n";
             }
             None => {}
         }
@@ -343,7 +334,13 @@ fn pareto(
 
 /// `persys-plan report SPEC --target-kappa K --out DIR`.
 pub(crate) fn report_command(a: &ReportArgs) -> Result<u8, CliError> {
-    report(&a.spec, a.target_kappa, &a.out, &a.options)
+    report(
+        &a.spec,
+        a.target_kappa,
+        &a.out,
+        &a.options,
+        &a.windows.settings(),
+    )
 }
 
 /// A report error as the command line reports it: a folder it may not
@@ -355,19 +352,26 @@ fn report_error(dir: &Path, e: ReportError) -> CliError {
     }
 }
 
-fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8, CliError> {
+fn report(
+    path: &Path,
+    target: usize,
+    dir: &Path,
+    o: &PlanOptions,
+    windows: &WindowSettings,
+) -> Result<u8, CliError> {
     check_report_dir(dir, o.force).map_err(|e| report_error(dir, e))?;
     let loaded = load_spec(path, &o.window, o.limits.limits())?;
-    let Some((spec, u)) = loaded.spec_and_graph() else {
+    let Some((spec, _)) = loaded.spec_and_graph() else {
         return Err(CliError::Internal("spec expected".into()));
     };
+    let set = answer_windows(&loaded, windows)?;
     let settings = EvidenceSettings {
         target,
         plan: plan_settings(o, spec)?,
         validation: policy(o),
     };
     let bar = Bar::new(o.quiet || o.json);
-    let ev = build_evidence(&loaded, &settings, &|p| bar.report(p));
+    let ev = build_evidence(&loaded, &settings, set.as_ref(), &|p| bar.report(p));
     bar.finish();
     let ev = ev?;
     let prov = Provenance {
@@ -379,16 +383,33 @@ fn report(path: &Path, target: usize, dir: &Path, o: &PlanOptions) -> Result<u8,
     let files = write_evidence_report(&loaded, &ev, &prov, dir, Some(&checker), o.force)
         .map_err(|e| report_error(dir, e))?;
     let solver = settings.plan.solver();
+    let u = witness_graph(&loaded, set.as_ref(), &ev.plan)
+        .ok_or_else(|| CliError::Internal("spec expected".into()))?;
+    let steady = if ev.design.is_some() {
+        ev.windows_design.as_ref()
+    } else {
+        ev.windows_full.as_ref()
+    };
     if o.json {
-        print_json(&json::plan_json(
+        let mut doc = json::plan_json(
             spec,
             u,
             &ev.plan,
             solver,
             ev.design.as_ref().map(|d| &d.validation),
-        ))?;
+        );
+        doc.windows = steady.map(|st| json::windows_json(st, ev.alignment));
+        print_json(&doc)?;
     } else {
         let mut s = text::plan_text(spec, u, &ev.plan, solver);
+        if let Some(st) = steady {
+            let whose = if ev.design.is_some() {
+                "the design's"
+            } else {
+                "the candidates'"
+            };
+            s += &text::windows_text(st, whose, ev.alignment);
+        }
         if let Some(v) = ev.design.as_ref().map(|d| &d.validation) {
             s += &text::validation_text(v);
         }

@@ -1,7 +1,8 @@
 //! Runtime commands: identify, simulate, gen.
 
 use persys_plan::analysis::{
-    identify_syndrome, loaded_window_at, simulate_graph, Algorithm, Loaded, SimRequest,
+    identify_syndrome, loaded_window_at, simulate_graph, window_of_execution, Algorithm, Loaded,
+    SimRequest,
 };
 use persys_plan::error::InputError;
 use persys_plan::gen;
@@ -31,7 +32,22 @@ pub(crate) fn identify(a: &IdentifyArgs) -> Result<u8, CliError> {
     let loaded = load(&a.input)?;
     let g = window_graph(&loaded, a.offset)?;
     let g = g.as_ref();
-    let syndrome = read_syndrome(&a.syndrome, g)?;
+    let syndrome = read_syndrome(&a.syndrome, g).map_err(|e| {
+        // An execution of another window: say which windows hold it.
+        let name = e
+            .message
+            .strip_prefix("unknown node `")
+            .and_then(|r| r.strip_suffix('`'));
+        match (name, loaded.spec()) {
+            (Some(n), Some(spec)) if g.node_by_name(n).is_none() => {
+                match window_of_execution(spec, n) {
+                    Some(hint) => e.with_hint(hint),
+                    None => e,
+                }
+            }
+            _ => e,
+        }
+    })?;
     let settings = IdentifySettings {
         max_search_nodes: a.max_search_nodes,
         ..IdentifySettings::default()

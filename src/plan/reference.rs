@@ -19,6 +19,18 @@ pub fn cheapest_exhaustive(
     required: &[bool],
     excluded: &[bool],
 ) -> Option<(f64, Vec<TestId>)> {
+    cheapest_exhaustive_windows(spec, &[unrolled], target, required, excluded)
+}
+
+/// [`cheapest_exhaustive`] over several windows of one spec: the cheapest
+/// subset that is `target`-diagnosable in every one of `windows`.
+pub fn cheapest_exhaustive_windows(
+    spec: &Spec,
+    windows: &[&UnrolledGraph],
+    target: usize,
+    required: &[bool],
+    excluded: &[bool],
+) -> Option<(f64, Vec<TestId>)> {
     let t = spec.tests().len();
     let free: Vec<usize> = (0..t).filter(|&k| !required[k] && !excluded[k]).collect();
     if free.len() > EXHAUSTIVE_MAX_FREE {
@@ -39,7 +51,10 @@ pub fn cheapest_exhaustive(
         if best.as_ref().is_some_and(|(c, _)| cost >= *c - 1e-12) {
             continue;
         }
-        if is_diagnosable(&unrolled.design_graph(&sel), target) {
+        if windows
+            .iter()
+            .all(|u| is_diagnosable(&u.design_graph(&sel), target))
+        {
             let ids = (0..t)
                 .filter(|&k| sel[k])
                 .map(|k| TestId(k as u32))

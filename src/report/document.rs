@@ -148,6 +148,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         graph_section(j, &has),
         certificates_section(j),
         design_section(j),
+        windows_section(j, &has),
     ];
     out.extend(weak_spots_section(j, &has));
     out.extend(lost_tests_section(j));
@@ -328,6 +329,118 @@ fn certificates_section(j: &EvidenceJson) -> Section {
 }
 
 /// The chosen design.
+/// Most windows listed one per row in the Windows section.
+const WINDOW_ROWS: usize = 60;
+
+/// The windows every figure covers: the assumption, the worst window, the
+/// start-up figure beside it, the monitor's schedule, kappa per window.
+fn windows_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
+    use crate::unroll::windows::Alignment;
+    let w = &j.windows;
+    let mut b = vec![Block::P(format!("Assumption: {}", w.assumption))];
+    let words = |what: &str, x: &super::json::WindowsJson| {
+        let mut s = format!(
+            "{what}: kappa {} in the worst of {} window{} (offset {} s)",
+            x.worst.kappa,
+            x.count,
+            if x.count == 1 { "" } else { "s" },
+            fmt_num(x.worst.offset_s)
+        );
+        if x.start_kappa != x.worst.kappa {
+            s += &format!(
+                "; the start-up window [0, W) alone would give {}",
+                x.start_kappa
+            );
+        }
+        s + "."
+    };
+    let mut lines = Vec::new();
+    if let Some(h) = w.full.as_ref().and_then(|f| f.hyperperiod_s) {
+        lines.push(format!(
+            "The schedule repeats every {} s (the hyperperiod); a window's graph changes only where an execution enters or leaves it, so the windows listed are every distinct one.",
+            fmt_num(h)
+        ));
+    }
+    if let Some(f) = &w.full {
+        lines.push(words("Every candidate test", f));
+    }
+    if let Some(d) = &w.design {
+        lines.push(words("The chosen design", d));
+    }
+    match w.full.as_ref().and_then(|f| f.monitor.as_ref()) {
+        Some(m) => {
+            let mut s = match m.phase_s {
+                Some(p) => format!(
+                    "The monitor evaluates at {} Hz with phase {} s, each time on [t - W, t): {} evaluation{} before its schedule repeats every {} s.",
+                    fmt_num(m.rate_hz),
+                    fmt_num(p),
+                    m.evaluations_per_cycle,
+                    if m.evaluations_per_cycle == 1 { "" } else { "s" },
+                    fmt_num(m.cycle_s)
+                ),
+                None => format!(
+                    "The monitor evaluates at {} Hz with no fixed phase, so every window counts.",
+                    fmt_num(m.rate_hz)
+                ),
+            };
+            if let Some(bp) = &m.best_phase {
+                s += &format!(
+                    " The phase {} s (jitter up to {} s either way keeps it; phases repeat every {} s) gives kappa {} for the candidates.",
+                    fmt_num(bp.phase_s),
+                    fmt_num(bp.tolerance_s),
+                    fmt_num(bp.modulo_s),
+                    bp.kappa
+                );
+            }
+            lines.push(s);
+        }
+        None if w.alignment == Alignment::Start => lines.push(
+            "These figures are for the start-up window alone (--alignment start): the kappa per window below is what a running monitor gets.".into(),
+        ),
+        None => lines.push(
+            "The spec gives no monitor schedule, so every window counts: the figures hold for a monitor evaluating at any instant.".into(),
+        ),
+    }
+    b.extend(lines.into_iter().map(Block::P));
+    if has("kappa_per_window") {
+        b.push(Block::Plot("kappa_per_window".into()));
+    }
+    if let Some(f) = &w.full {
+        let mut t = vec![vec![
+            "window start s (s)".to_string(),
+            "executions".into(),
+            "test instances".into(),
+            "kappa, every candidate".into(),
+            "kappa, design".into(),
+        ]];
+        for (i, r) in f.per_window.iter().enumerate().take(WINDOW_ROWS) {
+            let design = w
+                .design
+                .as_ref()
+                .and_then(|d| d.per_window.get(i))
+                .map_or("-".into(), |x| x.kappa.to_string());
+            t.push(vec![
+                fmt_num(r.offset_s),
+                r.nodes.to_string(),
+                r.edges.to_string(),
+                r.kappa.to_string(),
+                design,
+            ]);
+        }
+        b.push(Block::T(Table(t)));
+        if f.per_window.len() > WINDOW_ROWS {
+            b.push(Block::P(format!(
+                "The first {WINDOW_ROWS} of {} windows; report.json lists every one.",
+                f.per_window.len()
+            )));
+        }
+    }
+    Section {
+        title: "Windows".into(),
+        blocks: b,
+    }
+}
+
 fn design_section(j: &EvidenceJson) -> Section {
     let d = &j.design;
     let mut b = vec![Block::P(format!(

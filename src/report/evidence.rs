@@ -23,6 +23,7 @@ use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::Witness;
 use crate::plan::{PlanSettings, PlanStatus};
 use crate::spec::{Spec, TestId};
+use crate::unroll::windows::Alignment;
 
 /// The solvers and their versions, as locked in Cargo.lock (a test checks
 /// this string against the lock file).
@@ -105,6 +106,9 @@ pub struct WeakSpotJson {
     pub limited_at: String,
     /// The set of executions that limits it.
     pub witness: Vec<String>,
+    /// The window where it is least, over the windows (`null`: the
+    /// start-up window alone).
+    pub window_offset_s: Option<f64>,
     /// Candidate tests outside the design that would add a tester to that
     /// set.
     pub lifting_tests: Vec<String>,
@@ -198,8 +202,12 @@ pub struct EvidenceJson {
     /// The same for robust designs (K-diagnosable after losing any one of
     /// their tests); `null` above the report's test limit for it.
     pub robust_pareto: Option<Vec<ParetoPoint>>,
-    /// kappa against window length.
+    /// kappa against window length (each the least over the windows of
+    /// `windows.alignment`).
     pub window_sweep: Vec<WindowPoint>,
+    /// The windows every figure covers, with kappa in each: of the
+    /// candidates and of the design.
+    pub windows: ReportWindowsJson,
     /// Synthetic-syndrome validation (the main job's policy).
     pub validation: Option<ValidationJson>,
     /// Each headline number with how it is established.
@@ -212,6 +220,20 @@ pub struct EvidenceJson {
     pub spec_text: String,
     /// Reproducibility.
     pub reproducibility: Reproducibility,
+}
+
+/// The windows of the report.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct ReportWindowsJson {
+    /// Which windows the report's figures hold for.
+    pub alignment: crate::unroll::windows::Alignment,
+    /// The assumption in words.
+    pub assumption: String,
+    /// Every window's kappa of the full candidate set (`null` when not
+    /// computed).
+    pub full: Option<super::json::WindowsJson>,
+    /// Every window's kappa of the design.
+    pub design: Option<super::json::WindowsJson>,
 }
 
 /// One claim of the report and its evidence.
@@ -247,10 +269,49 @@ pub const LIMITATIONS: &[&str] = &[
     "Timings in the reproducibility block depend on the machine; every other number is reproducible from the spec, the command line and the seed.",
 ];
 
-/// The first limitation: every figure of the report is the start-up
-/// window's; what every window a running monitor evaluates gives.
+/// The assumption about windows every figure rests on, in words.
+pub fn window_assumption(ev: &Evidence) -> String {
+    let k = ev.plan.target();
+    let count = |st: Option<&crate::analysis::SteadyState>| st.map_or(0, |s| s.per_window.len());
+    let n = count(ev.windows_full.as_ref());
+    match ev.alignment {
+        Alignment::Start => format!(
+            "At most {k} faulty executions in the start-up window [0, W), where every module starts at its phase; no running monitor evaluates that window again."
+        ),
+        Alignment::Every => format!(
+            "At most {k} faulty executions in any window [s, s + W) the monitor evaluates, whenever it evaluates: every figure is the least over the {n} distinct windows of one hyperperiod, so it holds for a monitor evaluating at any instant, with any timing jitter."
+        ),
+        Alignment::Monitor => {
+            let m = ev.windows_full.as_ref().and_then(|s| s.monitor);
+            match m {
+                Some(m) if m.phase_s.is_some() => format!(
+                    "At most {k} faulty executions in any window [t - W, t) the monitor evaluates, at t = {} + j / {} s: every figure is the least over those {n} windows, and holds only while the monitor keeps that schedule exactly (see the Windows section for what jitter would give).",
+                    fmt_num(m.phase_s.unwrap_or(0.0)),
+                    fmt_num(m.rate_hz)
+                ),
+                _ => format!(
+                    "At most {k} faulty executions in any window the monitor evaluates: the monitor's phase is not fixed, so every figure is the least over the {n} distinct windows of one hyperperiod."
+                ),
+            }
+        }
+    }
+}
+
+/// What every claim assumes, for this report's windows.
+fn assumptions(ev: &Evidence) -> Vec<String> {
+    ASSUMPTIONS
+        .iter()
+        .map(|s| s.to_string())
+        .chain(std::iter::once(format!(
+            "Windows: {}",
+            window_assumption(ev)
+        )))
+        .collect()
+}
+
+/// The first limitation: which windows the figures hold for, and what the
+/// others give.
 fn windows_limitation(ev: &Evidence) -> String {
-    let start = "Every figure in this report is for the start-up window [0, W), where every module starts at its phase at the same instant; a monitor that has been running evaluates later windows [s, s + W), whose first executions have lost the testers that ran just before s.";
     let fmt = |st: &crate::analysis::SteadyState| {
         format!(
             "kappa {} in the worst of its {} windows (offset {} s; {} in the start-up window)",
@@ -260,18 +321,30 @@ fn windows_limitation(ev: &Evidence) -> String {
             st.start_kappa()
         )
     };
+    if ev.alignment != Alignment::Start {
+        let mut s = "Every figure in this report is the least over the windows the monitor evaluates (see the Windows section); the start-up window [0, W), where every module starts at its phase at the same instant, can give a higher kappa, which no running monitor can rely on.".to_string();
+        if let (Some(f), Some(d)) = (&ev.windows_full, &ev.windows_design) {
+            s += &format!(
+                " The candidates have {} and the design has {}.",
+                fmt(f),
+                fmt(d)
+            );
+        }
+        return s;
+    }
+    let start = "Every figure in this report is for the start-up window [0, W), where every module starts at its phase at the same instant; a monitor that has been running evaluates later windows [s, s + W), whose first executions have lost the testers that ran just before s.";
     match (&ev.windows_full, &ev.windows_design) {
         (Some(f), Some(d)) => format!(
-            "{start} Over every window of the hyperperiod the candidates have {} and the design has {}. Plan with `--alignment every` for a design that holds in every window.",
+            "{start} Over every window of the hyperperiod the candidates have {} and the design has {}. Plan without `--alignment start` for a design that holds in every window.",
             fmt(f),
             fmt(d)
         ),
         (Some(f), None) => format!(
-            "{start} Over every window of the hyperperiod the candidates have {}. Plan with `--alignment every` for every window.",
+            "{start} Over every window of the hyperperiod the candidates have {}. Plan without `--alignment start` for every window.",
             fmt(f)
         ),
         _ => format!(
-            "{start} kappa over every window was not computed for this report (too many windows or too large); `kappa --alignment every` and `--alignment every` on the main job give it."
+            "{start} kappa over every window was not computed for this report (too many windows or too large); `kappa` and the main job without `--alignment start` give it."
         ),
     }
 }
@@ -353,13 +426,16 @@ pub fn evidence_json(
     independent: &[IndependentVerdict],
 ) -> Option<EvidenceJson> {
     let (spec, u) = loaded.spec_and_graph()?;
-    let g = u.graph();
+    let in_window = |offset: Option<f64>| match offset {
+        Some(o) => format!(" in its worst window [{0}, {0} + W)", fmt_num(o)),
+        None => String::new(),
+    };
     let full = certificate(
-        g,
+        &ev.full_graph,
         ev.full.kappa(),
         ev.full.witness(),
         Vec::new(),
-        "The full candidate set",
+        &format!("The full candidate set{}", in_window(ev.full_offset_s)),
     );
     let o = &ev.plan;
     let design = DesignJson {
@@ -378,7 +454,10 @@ pub fn evidence_json(
                 d.kappa().kappa(),
                 d.kappa().witness(),
                 test_names(spec, &de.separating),
-                "The chosen design",
+                &format!(
+                    "The chosen design{}",
+                    in_window(de.window.as_ref().map(|w| w.0))
+                ),
             )),
             _ => None,
         },
@@ -397,8 +476,9 @@ pub fn evidence_json(
                 .map(|w| WeakSpotJson {
                     module: w.module.clone(),
                     kappa: w.kappa,
-                    limited_at: de.graph.name(w.node).to_string(),
-                    witness: super::format::names(&de.graph, &w.witness),
+                    limited_at: w.node.clone(),
+                    witness: w.witness.clone(),
+                    window_offset_s: w.offset_s.map(super::format::round9),
                     lifting_tests: test_names(spec, &w.lifting),
                 })
                 .collect()
@@ -441,9 +521,21 @@ pub fn evidence_json(
         pareto,
         robust_pareto,
         window_sweep,
+        windows: ReportWindowsJson {
+            alignment: ev.alignment,
+            assumption: window_assumption(ev),
+            full: ev
+                .windows_full
+                .as_ref()
+                .map(|st| super::json::windows_json(st, ev.alignment)),
+            design: ev
+                .windows_design
+                .as_ref()
+                .map(|st| super::json::windows_json(st, ev.alignment)),
+        },
         validation: ev.design.as_ref().map(|d| validation_json(&d.validation)),
         claims,
-        assumptions: ASSUMPTIONS.iter().map(|s| s.to_string()).collect(),
+        assumptions: assumptions(ev),
         limitations: std::iter::once(windows_limitation(ev))
             .chain(LIMITATIONS.iter().map(|s| s.to_string()))
             .collect(),
@@ -511,8 +603,16 @@ fn claims(
             k + 1
         )
     };
+    let over = match (&ev.alignment, &ev.windows_full) {
+        (Alignment::Start, _) => " in the start-up window [0, W)".to_string(),
+        (_, Some(st)) => format!(
+            " in every one of the {} windows the monitor evaluates (the least over them)",
+            st.per_window.len()
+        ),
+        _ => String::new(),
+    };
     let mut out = vec![ClaimJson {
-        claim: format!("With every candidate test, kappa = {}.", full.kappa),
+        claim: format!("With every candidate test, kappa = {}{over}.", full.kappa),
         established_by: two_sided(full.kappa, ev.full_lower.move_count()),
         checks: vec![
             "both halves checked by persys-plan's certificate checker: valid".into(),
@@ -525,7 +625,7 @@ fn claims(
         (Some(d), Some(de)) => {
             out.push(ClaimJson {
                 claim: format!(
-                    "The chosen design ({} tests) has kappa = {} (target {}).",
+                    "The chosen design ({} tests) has kappa = {}{over} (target {}).",
                     d.selected().len(),
                     d.kappa().kappa(),
                     o.target()
@@ -566,7 +666,7 @@ fn claims(
             let (claim, by) = match o.status() {
                 PlanStatus::Optimal => (
                     format!(
-                        "No design reaching kappa {} costs less than {}.",
+                        "No design reaching kappa {}{over} costs less than {}.",
                         o.target(),
                         super::format::fmt_num(d.cost())
                     ),

@@ -431,20 +431,63 @@ pub struct KappaJson {
 #[derive(Serialize, Debug, Clone, JsonSchema)]
 pub struct WindowsJson {
     /// The answer's windows: `start` (the start-up window alone answers;
-    /// `per_window` lists every window beside it) or `every` (every
+    /// `per_window` lists every window beside it), `every` (every
     /// distinct window over one hyperperiod answers; the top-level figure
-    /// is the least).
+    /// is the least) or `monitor` (the windows of the spec's monitor
+    /// schedule; every window when it has no phase).
     pub alignment: Alignment,
+    /// The monitor's schedule, with `monitor`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub monitor: Option<MonitorJson>,
     /// The hyperperiod in seconds (`null` when every module is static).
     pub hyperperiod_s: Option<f64>,
     /// Distinct windows over one hyperperiod (those listed).
     pub count: usize,
+    /// Windows not listed because they hold no execution (nothing in them
+    /// can be faulty).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub empty_windows: usize,
     /// The window with the least kappa (the first, by offset).
     pub worst: WorstWindowJson,
     /// kappa of the start-up window `[0, W)`.
     pub start_kappa: usize,
     /// Every window's offset, size and kappa.
     pub per_window: Vec<WindowRowJson>,
+}
+
+/// When the monitor evaluates.
+#[derive(Serialize, Debug, Clone, JsonSchema)]
+pub struct MonitorJson {
+    /// Evaluations per second.
+    pub rate_hz: f64,
+    /// The first evaluation's time (`null`: not fixed, so every window
+    /// counts).
+    pub phase_s: Option<f64>,
+    /// Evaluations before the schedule repeats modulo the hyperperiod.
+    pub evaluations_per_cycle: u128,
+    /// That cycle in seconds.
+    pub cycle_s: f64,
+    /// Without a phase: the phase with the highest kappa (`null` when not
+    /// computed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub best_phase: Option<BestPhaseJson>,
+}
+
+/// The monitor phase with the highest kappa.
+#[derive(Serialize, Debug, Clone, JsonSchema)]
+pub struct BestPhaseJson {
+    /// The phase in seconds (the middle of its interval).
+    pub phase_s: f64,
+    /// kappa of the monitor's windows at that phase.
+    pub kappa: usize,
+    /// Timing jitter up to this either way keeps that kappa.
+    pub tolerance_s: f64,
+    /// Phases repeat modulo this.
+    pub modulo_s: f64,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// The worst window.
@@ -475,8 +518,24 @@ pub fn windows_json(s: &SteadyState, answer: Alignment) -> WindowsJson {
     let w = s.worst_window();
     WindowsJson {
         alignment: answer,
+        monitor: s
+            .monitor
+            .filter(|_| answer == Alignment::Monitor)
+            .map(|m| MonitorJson {
+                rate_hz: m.rate_hz,
+                phase_s: m.phase_s,
+                evaluations_per_cycle: m.evaluations_per_cycle,
+                cycle_s: round9(m.cycle_s),
+                best_phase: s.best_phase.map(|b| BestPhaseJson {
+                    phase_s: round9(b.phase_s),
+                    kappa: b.kappa,
+                    tolerance_s: (b.tolerance_s * 1e9).floor() / 1e9,
+                    modulo_s: round9(b.modulo_s),
+                }),
+            }),
         hyperperiod_s: s.hyperperiod_s.map(round9),
         count: s.per_window.len(),
+        empty_windows: s.empty_windows,
         worst: WorstWindowJson {
             offset_s: round9(w.offset_s),
             kappa: w.kappa.kappa(),
@@ -1449,19 +1508,24 @@ pub struct VerifyJson {
     /// `nodes` and `edges` the pair's window's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub windows: Option<usize>,
+    /// For a design's certificate compared with its spec (when valid): the
+    /// design's tests, whose graph the certificate's is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub design_tests: Option<usize>,
     /// The first violation, in words (when invalid).
     pub violation: Option<String>,
 }
 
 /// Builds the `verify` document.
 pub fn verify_json(certificate: &str, against: Option<&str>, v: &Verdict) -> VerifyJson {
-    let (valid, kappa, nodes, edges, local, windows, violation) = match v {
+    let (valid, kappa, nodes, edges, local, windows, design_tests, violation) = match v {
         Verdict::Valid {
             kappa,
             nodes,
             edges,
             local_nodes,
             windows,
+            design_tests,
         } => (
             true,
             Some(*kappa),
@@ -1469,9 +1533,10 @@ pub fn verify_json(certificate: &str, against: Option<&str>, v: &Verdict) -> Ver
             Some(*edges),
             *local_nodes,
             *windows,
+            *design_tests,
             None,
         ),
-        Verdict::Invalid(why) => (false, None, None, None, None, None, Some(why.clone())),
+        Verdict::Invalid(why) => (false, None, None, None, None, None, None, Some(why.clone())),
     };
     VerifyJson {
         schema: ids::VERIFY,
@@ -1483,6 +1548,7 @@ pub fn verify_json(certificate: &str, against: Option<&str>, v: &Verdict) -> Ver
         edges,
         local_nodes: local,
         windows,
+        design_tests,
         violation,
     }
 }

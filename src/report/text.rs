@@ -324,39 +324,74 @@ pub fn windows_text(s: &SteadyState, what: &str, answer: Alignment) -> String {
     let k = s.kappa();
     let n = s.per_window.len();
     let worst = s.worst_window();
+    let plural = if n == 1 { "" } else { "s" };
     let period = s.hyperperiod_s.map_or_else(
         || "a schedule of static modules".to_string(),
         |h| format!("the {h} s hyperperiod"),
     );
-    match answer {
-        Alignment::Every => {
-            let mut line = format!(
-                "windows: {what} kappa {k} in every one of {n} window{} of {period} (worst at offset {} s)",
-                if n == 1 { "" } else { "s" },
-                fmt_num(worst.offset_s)
+    let at = fmt_num(worst.offset_s);
+    let mut line = match (answer, s.monitor) {
+        (Alignment::Start, _) => format!(
+            "windows: this is the start-up window [0, W) alone, where every module starts at its phase; a running monitor evaluates {n} distinct window{plural} of {period}, where {what} kappa is {k} (worst at offset {at} s)"
+        ),
+        (Alignment::Monitor, Some(m)) if m.phase_s.is_some() => format!(
+            "windows: {what} kappa {k} in every one of the {n} window{plural} [t - W, t) a {} Hz monitor with phase {} s evaluates ({} evaluation{} per {} s before its schedule repeats; worst at offset {at} s)",
+            fmt_num(m.rate_hz),
+            fmt_num(m.phase_s.unwrap_or(0.0)),
+            m.evaluations_per_cycle,
+            if m.evaluations_per_cycle == 1 { "" } else { "s" },
+            fmt_num(m.cycle_s)
+        ),
+        (Alignment::Monitor, Some(m)) => {
+            let mut l = format!(
+                "windows: the monitor's phase is not fixed, so any window may be evaluated: {what} kappa {k} in every one of {n} window{plural} of {period} (worst at offset {at} s)"
             );
-            if s.start_kappa() != k {
-                line += &format!("; the start-up window alone: {}", s.start_kappa());
+            match s.best_phase {
+                Some(b) => {
+                    l += &format!(
+                        "\nbest monitor phase: a {} Hz monitor with `phase_s: {}` (jitter up to {} s either way keeps it; phases repeat every {} s) evaluates windows where {what} kappa is {}",
+                        fmt_num(m.rate_hz),
+                        fmt_num(b.phase_s),
+                        fmt_num((b.tolerance_s * 1e9).floor() / 1e9),
+                        fmt_num(b.modulo_s),
+                        b.kappa
+                    );
+                    if b.kappa > k {
+                        l += "; set it in the spec's `monitor:` block to plan for those windows alone";
+                    }
+                }
+                None => l += "\nbest monitor phase: not computed (too many phases to try)",
             }
-            line + "\n"
+            l
         }
-        Alignment::Start => {
-            let mut line = format!(
-                "windows: this is the start-up window [0, W) alone, where every module starts at its phase; a running monitor evaluates {n} distinct window{} of {period}, where {what} kappa is {k} (worst at offset {} s)",
-                if n == 1 { "" } else { "s" },
-                fmt_num(worst.offset_s)
-            );
-            if k < s.start_kappa() {
-                line += &format!(
-                    "\nwarning: {what} kappa {} holds in the start-up window but not in every window (the window at offset {} s has {k}: {}); use --alignment every for the figure a running monitor can rely on",
-                    s.start_kappa(),
-                    fmt_num(worst.offset_s),
-                    limiting_words(worst)
-                );
-            }
-            line + "\n"
-        }
+        _ => format!(
+            "windows: {what} kappa {k} in every one of {n} window{plural} of {period} (worst at offset {at} s)"
+        ),
+    };
+    if answer != Alignment::Start && s.start_kappa() != k {
+        line += &format!("; the start-up window alone: {}", s.start_kappa());
     }
+    if s.empty_windows > 0 {
+        line += &format!(
+            "; {} more window{} hold no execution and constrain nothing",
+            s.empty_windows,
+            if s.empty_windows == 1 { "" } else { "s" }
+        );
+    }
+    if k < s.start_kappa() {
+        let advice = match answer {
+            Alignment::Start => {
+                "; use --alignment every for the figure a running monitor can rely on"
+            }
+            _ => "",
+        };
+        line += &format!(
+            "\nwarning: {what} kappa {} holds in the start-up window but not in every window (the window at offset {at} s has {k}: {}){advice}",
+            s.start_kappa(),
+            limiting_words(worst)
+        );
+    }
+    line + "\n"
 }
 
 /// Which executions limit a window's kappa, and what would help.
@@ -892,18 +927,25 @@ pub fn pareto_text(doc: &ParetoJson) -> String {
 
 /// `verify`'s verdict in words.
 pub fn verify_text(doc: &VerifyJson) -> String {
+    let of = |a: &str| match doc.design_tests {
+        Some(t) => format!("the design ({t} tests) of {a}"),
+        None => a.to_string(),
+    };
     let against = doc.against.as_ref().map_or(String::new(), |a| {
-        format!(", and its graph is exactly that of {a}")
+        format!(", and its graph is exactly that of {}", of(a))
     });
     match (&doc.violation, doc.kappa) {
         (None, Some(k)) if doc.windows.is_some() => format!(
-            "VALID: {} certifies that the least kappa over its {} windows is exactly {k}: every window's assignments show kappa >= {k} in it, and the pair shows kappa < {} in its window ({} nodes, {} edges){}\n",
+            "VALID: {} certifies that the least kappa over its {} is exactly {k}: every window's assignments show kappa >= {k} in it, and the pair shows kappa < {} in its window ({} nodes, {} edges){}\n",
             doc.certificate,
-            doc.windows.unwrap_or(0),
+            match doc.windows.unwrap_or(0) {
+                1 => "1 window".to_string(),
+                n => format!("{n} windows"),
+            },
             k + 1,
             doc.nodes.unwrap_or(0),
             doc.edges.unwrap_or(0),
-            doc.against.as_ref().map_or(String::new(), |a| format!(", and its windows are exactly those of {a}"))
+            doc.against.as_ref().map_or(String::new(), |a| format!(", and its windows are exactly those of {}", of(a)))
         ),
         (None, Some(k)) => format!(
             "VALID: {} certifies kappa = {k} exactly ({} nodes, {} edges): the pair shows kappa < {}, and every node's assignment shows kappa >= {k}{}{against}\n",

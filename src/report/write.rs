@@ -146,6 +146,7 @@ fn write_marker(dir: &Path, files: &[PathBuf]) -> Result<(), ReportError> {
 /// The report's charts, by file stem.
 pub fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
     [
+        windows_chart(j),
         window_chart(j),
         pareto_chart(j),
         weak_spots_chart(j),
@@ -188,6 +189,61 @@ fn weak_spots_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             integer_y: true,
             y_range: None,
             legend: Legend::UpperLeft,
+        },
+    ))
+}
+
+/// kappa against the window's start over one hyperperiod, as steps: the
+/// window at offset `o_i` stands for every start in `(o_{i-1}, o_i]`
+/// (docs/theory.md §13). Drawn only when the windows are every window (a
+/// monitor with a fixed phase evaluates isolated instants, listed in the
+/// table instead).
+fn windows_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
+    let full = j.windows.full.as_ref()?;
+    let h = full.hyperperiod_s?;
+    let fixed_phase = full.monitor.as_ref().is_some_and(|m| m.phase_s.is_some());
+    if full.per_window.len() < 2 || fixed_phase {
+        return None;
+    }
+    let steps = |w: &super::json::WindowsJson| -> Vec<(f64, f64)> {
+        let rows = &w.per_window;
+        let k = |i: usize| rows[i].kappa as f64;
+        let mut pts = vec![(0.0, k(0))];
+        for i in 1..rows.len() {
+            pts.push((rows[i - 1].offset_s, k(i)));
+            pts.push((rows[i].offset_s, k(i)));
+        }
+        pts.push((rows[rows.len() - 1].offset_s, k(0)));
+        pts.push((h, k(0)));
+        pts
+    };
+    let mut series = vec![Series {
+        label: "every candidate test".into(),
+        points: steps(full),
+        dashed: true,
+    }];
+    if let Some(d) = &j.windows.design {
+        series.push(Series {
+            label: "chosen design".into(),
+            points: steps(d),
+            dashed: false,
+        });
+    }
+    let kmax = full.per_window.iter().map(|r| r.kappa).max().unwrap_or(1) as f64;
+    Some((
+        "kappa_per_window".into(),
+        Chart {
+            title: format!(
+                "{}: kappa of each window over one hyperperiod",
+                j.system.name
+            ),
+            x_label: "window start s modulo the hyperperiod (s); the window is [s, s + W)".into(),
+            y_label: "kappa (faulty executions identifiable)".into(),
+            series,
+            integer_x: false,
+            integer_y: true,
+            y_range: Some((0.0, kmax + 1.0)),
+            legend: Legend::LowerRight,
         },
     ))
 }
@@ -422,7 +478,7 @@ pub fn write_evidence_report(
     let graph_dot = match &ev.design {
         Some(d) => dot::design_dot(
             spec,
-            u,
+            d.window.as_ref().map_or(u, |w| &w.1),
             &d.selection,
             ev.plan.design().map(|x| x.kappa().witness()),
         ),

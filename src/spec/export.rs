@@ -34,6 +34,16 @@ pub fn to_yaml(spec: &Spec, keep: &[bool], required: &[bool], comment: &str) -> 
             let _ = writeln!(s, "window: {{ seconds: {w} }}");
         }
     }
+    if let Some(m) = spec.monitor() {
+        match m.phase_s() {
+            Some(p) => {
+                let _ = writeln!(s, "monitor: {{ rate_hz: {}, phase_s: {p} }}", m.rate_hz());
+            }
+            None => {
+                let _ = writeln!(s, "monitor: {{ rate_hz: {} }}", m.rate_hz());
+            }
+        }
+    }
     let _ = writeln!(s, "modules:");
     for m in spec.modules() {
         let _ = write!(s, "  - {{ name: {}", quoted(m.name()));

@@ -154,6 +154,31 @@ impl Module {
     }
 }
 
+/// When the runtime monitor evaluates: at `phase_s + j / rate_hz` for every
+/// integer `j`, each time on the window `[t - W, t)` (docs/theory.md §13).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Monitor {
+    rate_hz: f64,
+    phase_s: Option<f64>,
+}
+
+impl Monitor {
+    /// A monitor evaluating at `rate_hz` with `phase_s` (`None`: the phase
+    /// is not fixed yet). Validated like the spec's own block.
+    pub fn new(rate_hz: f64, phase_s: Option<f64>) -> Result<Monitor, InputError> {
+        raw::check_monitor(rate_hz, phase_s, "monitor")?;
+        Ok(Monitor { rate_hz, phase_s })
+    }
+    /// Evaluations per second.
+    pub fn rate_hz(&self) -> f64 {
+        self.rate_hz
+    }
+    /// The first evaluation's time in seconds, when the spec fixes it.
+    pub fn phase_s(&self) -> Option<f64> {
+        self.phase_s
+    }
+}
+
 /// Which modules a test involves and in which direction it judges.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -281,6 +306,8 @@ pub struct Spec {
     name: String,
     description: Option<String>,
     window: Window,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    monitor: Option<Monitor>,
     modules: Vec<Module>,
     tests: Vec<TestSpec>,
 }
@@ -323,6 +350,10 @@ impl Spec {
     /// The unrolling window.
     pub fn window(&self) -> Window {
         self.window
+    }
+    /// When the monitor evaluates, if the spec says (`monitor:`).
+    pub fn monitor(&self) -> Option<&Monitor> {
+        self.monitor.as_ref()
     }
     /// Modules, in spec order.
     pub fn modules(&self) -> &[Module] {

@@ -30,6 +30,8 @@ pub(super) struct RawSpec {
     description: Option<String>,
     #[serde(default)]
     window: Option<Spanned<RawWindow>>,
+    #[serde(default)]
+    monitor: Option<Spanned<RawMonitor>>,
     modules: Spanned<Vec<Spanned<RawModule>>>,
     #[serde(default)]
     tests: Option<Spanned<Vec<Spanned<RawTest>>>>,
@@ -42,6 +44,14 @@ struct RawWindow {
     steps: Option<Spanned<f64>>,
     #[serde(default)]
     seconds: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMonitor {
+    rate_hz: Spanned<f64>,
+    #[serde(default)]
+    phase_s: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -120,6 +130,45 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<RawSpec, InputError> {
         e = e.with_hint(hint);
         e
     })
+}
+
+/// The monitor's rate and phase: a positive rate written as a short
+/// decimal (so that its period is exact) and a phase in `[0, 1 / rate)`.
+/// The error's message names the field; the caller locates it.
+pub(super) fn check_monitor(rate: f64, phase: Option<f64>, origin: &str) -> Result<(), InputError> {
+    if !(rate.is_finite() && rate > 0.0 && rate <= MAX_RATE_HZ) {
+        return Err(InputError::whole(
+            origin,
+            format!(
+                "`monitor.rate_hz` must be a number in (0, {MAX_RATE_HZ}], not {}",
+                num(rate)
+            ),
+        ));
+    }
+    if crate::unroll::windows::decimal_fraction(rate).is_none() {
+        return Err(InputError::whole(
+            origin,
+            format!(
+                "`monitor.rate_hz` {} has more than 12 decimals, so its period is not exact",
+                num(rate)
+            ),
+        )
+        .with_hint("write the rate as a short decimal, e.g. 29.97"));
+    }
+    if let Some(p) = phase {
+        if !(p.is_finite() && p >= 0.0 && p < 1.0 / rate) {
+            return Err(InputError::whole(
+                origin,
+                format!(
+                    "`monitor.phase_s` must be in [0, {}) s (one monitor period), not {}",
+                    1.0 / rate,
+                    num(p)
+                ),
+            )
+            .with_hint("the phase repeats every period: give it modulo 1 / rate_hz, or leave it out to have persys-plan report the best phase"));
+        }
+    }
+    Ok(())
 }
 
 pub(super) fn check_window(w: Window, origin: &str) -> Result<(), InputError> {
@@ -317,6 +366,27 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
         },
     };
 
+    // Monitor.
+    let monitor = match &raw.monitor {
+        None => None,
+        Some(m) => {
+            let rate = &m.value.rate_hz;
+            let phase = m.value.phase_s.as_ref();
+            let locate = |e: InputError, s: &serde_saphyr::Location| {
+                e.located(s.line() as usize, s.column() as usize)
+            };
+            check_monitor(rate.value, None, origin).map_err(|e| locate(e, &rate.referenced))?;
+            if let Some(p) = phase {
+                check_monitor(rate.value, Some(p.value), origin)
+                    .map_err(|e| locate(e, &p.referenced))?;
+            }
+            Some(super::Monitor {
+                rate_hz: rate.value,
+                phase_s: phase.map(|p| p.value),
+            })
+        }
+    };
+
     // Tests.
     let resolve = |s: &Spanned<String>, test: &str| -> Result<ModuleId, InputError> {
         let key = s.value.trim();
@@ -509,6 +579,7 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
         name,
         description: raw.description,
         window,
+        monitor,
         modules,
         tests,
     })

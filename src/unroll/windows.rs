@@ -34,6 +34,10 @@ pub enum Alignment {
     /// evaluates at arbitrary instants (or with jitter) sees.
     #[default]
     Every,
+    /// The windows `[t - W, t)` of the spec's `monitor:` schedule
+    /// `t = phase + j / rate`; every window when the schedule has no phase
+    /// (any phase may occur), with the best phase reported beside.
+    Monitor,
 }
 
 impl Alignment {
@@ -42,6 +46,7 @@ impl Alignment {
         match self {
             Alignment::Start => "start",
             Alignment::Every => "every",
+            Alignment::Monitor => "monitor",
         }
     }
 }
@@ -49,8 +54,9 @@ impl Alignment {
 /// Settings of the window enumeration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WindowSettings {
-    /// Which windows.
-    pub alignment: Alignment,
+    /// Which windows; `None` is the default for the spec: its monitor's
+    /// windows when it has a `monitor:` block, every window otherwise.
+    pub alignment: Option<Alignment>,
     /// Most windows enumerated (refused beyond, with the count).
     pub max_windows: usize,
 }
@@ -58,15 +64,57 @@ pub struct WindowSettings {
 impl WindowSettings {
     /// Default of [`WindowSettings::max_windows`].
     pub const DEFAULT_MAX_WINDOWS: usize = 2_000;
+
+    /// These settings with `alignment`.
+    pub fn with_alignment(alignment: Alignment) -> WindowSettings {
+        WindowSettings {
+            alignment: Some(alignment),
+            ..WindowSettings::default()
+        }
+    }
+
+    /// The alignment these settings mean for `spec` (`None` for an edge
+    /// list, which has one window); an input error when `monitor` is asked
+    /// of a spec without a `monitor:` block.
+    pub fn resolve(&self, spec: Option<&Spec>) -> Result<Alignment, InputError> {
+        let Some(spec) = spec else {
+            return Ok(self.alignment.unwrap_or(Alignment::Start));
+        };
+        match (self.alignment, spec.monitor()) {
+            (None, Some(_)) => Ok(Alignment::Monitor),
+            (None, None) => Ok(Alignment::Every),
+            (Some(Alignment::Monitor), None) => Err(InputError::whole(
+                "--alignment monitor",
+                "the spec has no `monitor:` block, so there is no monitor schedule",
+            )
+            .with_hint("add `monitor: { rate_hz: 10, phase_s: 0.05 }` to the spec (docs/spec.md), or use --alignment every")),
+            (Some(a), _) => Ok(a),
+        }
+    }
 }
 
 impl Default for WindowSettings {
     fn default() -> Self {
         WindowSettings {
-            alignment: Alignment::Every,
+            alignment: None,
             max_windows: Self::DEFAULT_MAX_WINDOWS,
         }
     }
+}
+
+/// The monitor's schedule as the windows see it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MonitorSchedule {
+    /// Evaluations per second.
+    pub rate_hz: f64,
+    /// The first evaluation's time, when the spec fixes it.
+    pub phase_s: Option<f64>,
+    /// Distinct evaluations before the schedule repeats modulo the
+    /// hyperperiod (the least common multiple of the hyperperiod and the
+    /// monitor's period, times its rate).
+    pub evaluations_per_cycle: u128,
+    /// That cycle in seconds.
+    pub cycle_s: f64,
 }
 
 /// One window: its offset `s` modulo the hyperperiod and its graph.
@@ -87,14 +135,27 @@ pub struct WindowSet {
     /// The hyperperiod in seconds (`None` when every module is static:
     /// one window).
     pub hyperperiod_s: Option<f64>,
-    /// The windows; the first is the start-up window `[0, W)`.
+    /// The window length `W` in seconds (`None` when every module is
+    /// static).
+    pub window_s: Option<f64>,
+    /// The windows, in increasing offset.
     pub windows: Vec<Window>,
+    /// The start-up window `[0, W)` when it is not one of `windows` (a
+    /// monitor that never evaluates it), so that answers can name its
+    /// figure beside theirs.
+    pub startup: Option<Window>,
+    /// The monitor's schedule, with `Alignment::Monitor`.
+    pub monitor: Option<MonitorSchedule>,
+    /// Windows left out of `windows` because they hold no execution (a
+    /// window shorter than the gaps between executions): nothing in them
+    /// can be faulty, so they constrain nothing.
+    pub empty_windows: usize,
 }
 
 impl WindowSet {
-    /// The window with offset 0 (the start-up window).
+    /// The start-up window `[0, W)`.
     pub fn start(&self) -> &Window {
-        &self.windows[0]
+        self.startup.as_ref().unwrap_or(&self.windows[0])
     }
 }
 
@@ -185,6 +246,7 @@ pub fn windows(
     origin: &str,
     settings: &WindowSettings,
 ) -> Result<WindowSet, InputError> {
+    let alignment = settings.resolve(Some(spec))?;
     let w = window_seconds(spec);
     let rated: Vec<&crate::spec::Module> = spec
         .modules()
@@ -194,12 +256,16 @@ pub fn windows(
     let (Some(w), false) = (w, rated.is_empty()) else {
         let unrolled = super::unroll(spec, limits, origin)?;
         return Ok(WindowSet {
-            alignment: settings.alignment,
+            alignment,
             hyperperiod_s: None,
+            window_s: None,
             windows: vec![Window {
                 offset_s: 0.0,
                 unrolled,
             }],
+            startup: None,
+            monitor: None,
+            empty_windows: 0,
         });
     };
     let rates: Vec<f64> = rated.iter().filter_map(|m| m.rate_hz()).collect();
@@ -211,15 +277,56 @@ pub fn windows(
         .with_hint("write rates as short decimals (29.97, not 29.970029970029973), or use --alignment start for the start-up window alone"));
     };
     let h = hn as f64 / hd as f64;
-    if settings.alignment == Alignment::Start {
+    if alignment == Alignment::Start {
         let unrolled = super::unroll(spec, limits, origin)?;
         return Ok(WindowSet {
             alignment: Alignment::Start,
             hyperperiod_s: Some(h),
+            window_s: Some(w),
             windows: vec![Window {
                 offset_s: 0.0,
                 unrolled,
             }],
+            startup: None,
+            monitor: None,
+            empty_windows: 0,
+        });
+    }
+    let schedule = match (alignment, spec.monitor()) {
+        (Alignment::Monitor, Some(m)) => Some(monitor_schedule(m, (hn, hd), origin, settings)?),
+        _ => None,
+    };
+    if let Some(MonitorSchedule {
+        phase_s: Some(phase),
+        rate_hz,
+        evaluations_per_cycle,
+        ..
+    }) = schedule
+    {
+        let offsets = monitor_offsets(phase, rate_hz, evaluations_per_cycle, h, w);
+        let all = long_unrolling(spec, limits, origin, h, w)?;
+        check_edges_over_windows(limits, origin, &all, h, w, offsets.len())?;
+        let list: Vec<Window> = offsets.iter().map(|&s| cut_at(spec, w, &all, s)).collect();
+        let startup = (offsets[0] != 0.0).then(|| cut_at(spec, w, &all, 0.0));
+        let (list, empty_windows) = without_empty(list, origin)?;
+        if startup
+            .as_ref()
+            .is_some_and(|s| s.unrolled.graph().node_count() == 0)
+        {
+            return Err(InputError::whole(
+                origin,
+                "the start-up window [0, W) holds no execution",
+            )
+            .with_hint("lengthen the window (window: { steps: 1 } holds one period of the slowest module)"));
+        }
+        return Ok(WindowSet {
+            alignment,
+            hyperperiod_s: Some(h),
+            window_s: Some(w),
+            windows: list,
+            startup,
+            monitor: schedule,
+            empty_windows,
         });
     }
     // At most two change points per execution of one hyperperiod.
@@ -242,10 +349,54 @@ pub fn windows(
     }
     let points = change_points(&rated, &counts, h, w);
     let all = long_unrolling(spec, limits, origin, h, w)?;
-    // Every window is kept in memory: their instances together (about the
-    // long unrolling's share of one window each) must fit the edge limit.
+    check_edges_over_windows(limits, origin, &all, h, w, points.len())?;
+    let list = points.iter().map(|&s| cut_at(spec, w, &all, s)).collect();
+    let (list, empty_windows) = without_empty(list, origin)?;
+    // The start-up window is the first change point, 0, unless it holds
+    // no execution (then it constrains nothing, and is named beside).
+    let startup = (list[0].offset_s != 0.0).then(|| cut_at(spec, w, &all, 0.0));
+    Ok(WindowSet {
+        alignment,
+        hyperperiod_s: Some(h),
+        window_s: Some(w),
+        windows: list,
+        startup,
+        monitor: schedule,
+        empty_windows,
+    })
+}
+
+/// The windows that hold at least one execution, and how many did not; an
+/// input error when none does.
+fn without_empty(list: Vec<Window>, origin: &str) -> Result<(Vec<Window>, usize), InputError> {
+    let all = list.len();
+    let kept: Vec<Window> = list
+        .into_iter()
+        .filter(|w| w.unrolled.graph().node_count() > 0)
+        .collect();
+    if kept.is_empty() {
+        return Err(InputError::whole(
+            origin,
+            "no window the monitor evaluates holds an execution",
+        )
+        .with_hint("lengthen the window, or change the monitor's schedule"));
+    }
+    let dropped = all - kept.len();
+    Ok((kept, dropped))
+}
+
+/// Every window is kept in memory: their instances together (about the
+/// long unrolling's share of one window each) must fit the edge limit.
+fn check_edges_over_windows(
+    limits: &Limits,
+    origin: &str,
+    all: &super::Executions,
+    h: f64,
+    w: f64,
+    count: usize,
+) -> Result<(), InputError> {
     let per_window = all.triples.len() as f64 * (w / (h + w));
-    let total = (per_window * points.len() as f64).ceil();
+    let total = (per_window * count as f64).ceil();
     if total > limits.max_edges as f64 {
         let requested = total.min(u128::MAX as f64) as u128;
         return Err(InputError::limit(
@@ -256,17 +407,82 @@ pub fn windows(
             "--max-edges",
         )
         .with_hint(format!(
-            "{} windows of about {} edges each; raise the limit with --max-edges {requested}, shorten the window, or use --alignment start for the start-up window alone",
-            points.len(),
+            "{count} windows of about {} edges each; raise the limit with --max-edges {requested}, shorten the window, or use --alignment start for the start-up window alone",
             per_window.round()
         )));
     }
-    let list = points.iter().map(|&s| cut_at(spec, w, &all, s)).collect();
-    Ok(WindowSet {
-        alignment: Alignment::Every,
-        hyperperiod_s: Some(h),
-        windows: list,
+    Ok(())
+}
+
+/// The monitor's cycle: the least common multiple of the hyperperiod
+/// `hn / hd` and the monitor's period, and the evaluations in it; refused
+/// beyond `settings.max_windows` evaluations.
+fn monitor_schedule(
+    m: &crate::spec::Monitor,
+    (hn, hd): (u128, u128),
+    origin: &str,
+    settings: &WindowSettings,
+) -> Result<MonitorSchedule, InputError> {
+    let too_long = || {
+        InputError::whole(
+            origin,
+            "the monitor's period and the hyperperiod have no common multiple that persys-plan can compute exactly",
+        )
+        .with_hint("write monitor.rate_hz as a short decimal that divides into the module rates, or use --alignment every")
+    };
+    // Period q/p for a rate p/q; lcm(a/b, c/d) = lcm(a, c) / gcd(b, d) for
+    // reduced fractions.
+    let (p, q) = decimal_fraction(m.rate_hz()).ok_or_else(too_long)?;
+    let (ln, ld) = (lcm(hn, q).ok_or_else(too_long)?, gcd(hd, p));
+    // Evaluations in the cycle: (ln / ld) * (p / q), a whole number.
+    let evaluations = ln
+        .checked_mul(p)
+        .and_then(|x| x.checked_div(ld.checked_mul(q)?))
+        .ok_or_else(too_long)?;
+    let cycle_s = ln as f64 / ld as f64;
+    if evaluations > settings.max_windows as u128 {
+        return Err(InputError::limit(
+            origin,
+            "monitor evaluations before the schedule repeats",
+            evaluations,
+            settings.max_windows as u128,
+            "--max-windows",
+        )
+        .with_hint(format!(
+            "the monitor at {} Hz and the {} s hyperperiod repeat together every {cycle_s} s; a monitor rate that divides the module rates keeps it short; raise the limit with --max-windows {evaluations}, or use --alignment every",
+            m.rate_hz(),
+            hn as f64 / hd as f64
+        )));
+    }
+    Ok(MonitorSchedule {
+        rate_hz: m.rate_hz(),
+        phase_s: m.phase_s(),
+        evaluations_per_cycle: evaluations,
+        cycle_s,
     })
+}
+
+/// The offsets (modulo `h`) of the windows `[t - w, t)` a monitor with
+/// `phase` and `rate` evaluates, sorted, equal ones merged, on the
+/// nanosecond grid like the change points.
+pub fn monitor_offsets(phase: f64, rate: f64, evaluations: u128, h: f64, w: f64) -> Vec<f64> {
+    let mut out: Vec<f64> = (0..evaluations as u64)
+        .map(|j| on_grid(phase + j as f64 / rate - w, h))
+        .collect();
+    out.sort_by(f64::total_cmp);
+    out.dedup_by(|a, b| (*a - *b).abs() < TIME_EPS);
+    out
+}
+
+/// `x` modulo `h` on the nanosecond grid, with values within the time
+/// tolerance of 0 or `h` read as 0.
+fn on_grid(x: f64, h: f64) -> f64 {
+    let y = (x.rem_euclid(h) * 1e9).round() / 1e9;
+    if y < TIME_EPS || h - y < TIME_EPS {
+        0.0
+    } else {
+        y
+    }
 }
 
 /// The change points modulo `h`, sorted, with 0 first: every execution
@@ -283,8 +499,7 @@ fn change_points(rated: &[&crate::spec::Module], counts: &[u128], h: f64, w: f64
             for x in [t, t - w] {
                 // On the nanosecond grid (within the time tolerance), so
                 // that offsets print as written: 0.02, not 0.01999999999999999.
-                let y = (x.rem_euclid(h) * 1e9).round() / 1e9;
-                points.push(if y < eps || h - y < eps { 0.0 } else { y });
+                points.push(on_grid(x, h));
             }
         }
     }

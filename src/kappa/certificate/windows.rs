@@ -33,6 +33,11 @@ pub struct WindowsCertificateFile {
     /// The hyperperiod the windows repeat with (informative).
     #[serde(default)]
     pub hyperperiod_s: Option<f64>,
+    /// Which windows the file covers: `every` (every distinct window of
+    /// the hyperperiod) or `monitor` (the spec's monitor schedule); absent
+    /// means `every`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alignment: Option<String>,
     /// kappa is not higher: a pair no fault-free tester of the window at
     /// `offset_s` tells apart.
     pub upper: WindowPair,
@@ -115,6 +120,7 @@ impl WindowsCertificateFile {
             schema: "persys-plan/certificate/2".to_string(),
             kappa,
             hyperperiod_s,
+            alignment: None,
             upper: WindowPair {
                 offset_s: parts[upper_window].offset_s,
                 f1: names(ug, upper.f1()),
