@@ -494,3 +494,148 @@ proptest! {
         prop_assert_eq!(report.modules.first().map(|m| m.kappa), Some(least));
     }
 }
+
+const MONITOR_HZ: [f64; 5] = [5.0, 10.0, 20.0, 25.0, 40.0];
+
+/// `raw`'s spec with a monitor block.
+fn with_monitor(raw: &Raw, rate: f64, phase: Option<f64>) -> String {
+    let block = match phase {
+        Some(p) => format!("monitor: {{ rate_hz: {rate}, phase_s: {p} }}\n"),
+        None => format!("monitor: {{ rate_hz: {rate} }}\n"),
+    };
+    block + &yaml(raw, &phases(raw))
+}
+
+/// kappa of the window `[s, s + W)` built independently: the start-up
+/// window of the spec with every phase shifted by `-s`.
+fn shifted_kappa(raw: &Raw, s: f64) -> usize {
+    let shifted: Vec<f64> = raw
+        .modules
+        .iter()
+        .zip(phases(raw))
+        .map(|(&(r, _, _), p)| {
+            let period = 1.0 / HZ[r];
+            let x = (p - s).rem_euclid(period);
+            if period - x < 1e-9 {
+                0.0
+            } else {
+                x
+            }
+        })
+        .collect();
+    let other = Spec::from_yaml_str(&yaml(raw, &shifted), "s.yaml").unwrap();
+    let u = unroll(&other, &Limits::default(), "s.yaml").unwrap();
+    kappa(u.graph()).unwrap().kappa()
+}
+
+/// The window starts `(phase + j / rate - W) mod h` of a monitor, listed by
+/// walking `j` far enough (independent of the library's cycle).
+fn monitor_starts(rate: f64, phase: f64, w: f64, h: f64) -> Vec<f64> {
+    let mut out: Vec<f64> = (0..4000)
+        .map(|j| {
+            let s = (phase + j as f64 / rate - w).rem_euclid(h);
+            let s = (s * 1e9).round() / 1e9;
+            if (h - s).abs() < 1e-9 {
+                0.0
+            } else {
+                s
+            }
+        })
+        .collect();
+    out.sort_by(f64::total_cmp);
+    out.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+
+    /// A monitor with a phase: its windows are exactly the starts
+    /// `phase + j / rate - W` modulo the hyperperiod, each the shifted
+    /// start-up window, and kappa is the least of theirs. Without a phase:
+    /// every window counts, and the best phase reported is at least as good
+    /// as every phase of a fine grid and gives its kappa when written into
+    /// the spec.
+    #[test]
+    fn monitor_windows_and_the_best_phase(raw in raw(), mr in 0usize..5, eighth in 0u8..8) {
+        let rate = MONITOR_HZ[mr];
+        let phase = f64::from(eighth) / 8.0 / rate;
+        let limits = Limits::default();
+        let text = with_monitor(&raw, rate, Some(phase));
+        let spec = Spec::from_yaml_str(&text, "m.yaml").unwrap();
+        let every = windows(&spec, &limits, "m.yaml", &WindowSettings::with_alignment(Alignment::Every)).unwrap();
+        let h = every.hyperperiod_s.unwrap();
+        let w = every.window_s.unwrap();
+        let set = windows(&spec, &limits, "m.yaml", &WindowSettings::default()).unwrap();
+        prop_assert_eq!(set.alignment, Alignment::Monitor);
+        let starts = monitor_starts(rate, phase, w, h);
+        let offsets: Vec<f64> = set.windows.iter().map(|x| x.offset_s).collect();
+        prop_assert_eq!(&offsets, &starts, "{}", text);
+        let mut least = usize::MAX;
+        for x in &set.windows {
+            let k = kappa(x.unrolled.graph()).unwrap().kappa();
+            prop_assert_eq!(k, shifted_kappa(&raw, x.offset_s), "offset {}\n{}", x.offset_s, text);
+            least = least.min(k);
+        }
+        let st = persys_plan::analysis::steady_state(&set, None).unwrap();
+        prop_assert_eq!(st.kappa(), least);
+        prop_assert_eq!(st.start_kappa(), shifted_kappa(&raw, 0.0));
+
+        // No phase: every window, and the best phase.
+        let free = with_monitor(&raw, rate, None);
+        let spec = Spec::from_yaml_str(&free, "f.yaml").unwrap();
+        let set = windows(&spec, &limits, "f.yaml", &WindowSettings::default()).unwrap();
+        prop_assert_eq!(set.windows.len(), every.windows.len());
+        let st = persys_plan::analysis::steady_state(&set, None).unwrap();
+        let best = st.best_phase.expect("a best phase");
+        prop_assert!(best.phase_s >= 0.0 && best.phase_s < 1.0 / rate + 1e-12);
+        let at = |p: f64| -> usize {
+            monitor_starts(rate, p, w, h)
+                .into_iter()
+                .map(|s| shifted_kappa(&raw, s))
+                .min()
+                .unwrap()
+        };
+        prop_assert_eq!(at(best.phase_s), best.kappa, "best phase {}\n{}", best.phase_s, free);
+        for i in 0..24 {
+            let p = (i as f64 + 0.37) / 24.0 / rate;
+            prop_assert!(at(p) <= best.kappa, "phase {} beats the best {}\n{}", p, best.phase_s, free);
+        }
+        // Written into the spec, the best phase is a monitor schedule with
+        // that kappa.
+        let fixed = with_monitor(&raw, rate, Some(best.phase_s));
+        let spec = Spec::from_yaml_str(&fixed, "b.yaml").unwrap();
+        let set = windows(&spec, &limits, "b.yaml", &WindowSettings::default()).unwrap();
+        prop_assert_eq!(persys_plan::analysis::steady_state(&set, None).unwrap().kappa(), best.kappa);
+    }
+}
+
+/// The monitor block is validated where it is written.
+#[test]
+fn a_bad_monitor_block_is_refused_with_its_position() {
+    let base = "name: m\nwindow: { steps: 1 }\nmodules:\n  - { name: a, rate_hz: 10 }\n";
+    for (block, needle) in [
+        ("monitor: { rate_hz: 0 }\n", "`monitor.rate_hz` must be"),
+        ("monitor: { rate_hz: 10, phase_s: 0.1 }\n", "`monitor.phase_s` must be in [0, 0.1)"),
+        ("monitor: { rate_hz: 10, phase_s: -1 }\n", "`monitor.phase_s`"),
+        ("monitor: { rate_hz: 0.1234567890123 }\n", "more than 12 decimals"),
+        ("monitor: { phase_s: 0 }\n", "rate_hz"),
+        ("monitor: { rate_hz: 10, jitter: 1 }\n", "jitter"),
+    ] {
+        let text = format!("{block}{base}");
+        let e = Spec::from_yaml_str(&text, "m.yaml").unwrap_err();
+        let shown = e.to_string();
+        assert!(shown.contains(needle), "{block}: {shown}");
+        assert_eq!(e.line, Some(1), "{block}: {shown}");
+    }
+    // --alignment monitor needs the block.
+    let spec = Spec::from_yaml_str(base, "m.yaml").unwrap();
+    let e = windows(
+        &spec,
+        &Limits::default(),
+        "m.yaml",
+        &WindowSettings::with_alignment(Alignment::Monitor),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("no `monitor:` block"), "{e}");
+}

@@ -49,6 +49,10 @@ pub struct SteadyState {
     pub best_phase: Option<BestPhase>,
     /// Windows left out because they hold no execution.
     pub empty_windows: usize,
+    /// When the figure rests on executions that coincide exactly: what a
+    /// microsecond of jitter gives ([`jitter_check`]; filled in by the
+    /// answers that run it).
+    pub jitter: Option<JitterCheck>,
 }
 
 /// The monitor phase that maximises kappa (docs/theory.md §13).
@@ -146,6 +150,7 @@ pub fn steady_state(
         monitor: set.monitor,
         best_phase,
         empty_windows: set.empty_windows,
+        jitter: None,
     })
 }
 
@@ -255,7 +260,8 @@ pub fn loaded_windows(
 pub const BESIDE_MAX_WORK: u128 = 500_000;
 
 /// For an answer about the start-up window alone: every window's kappa
-/// beside it (of the candidates, or of `selection`), so that the answer can
+/// (the monitor's windows, for a spec with a `monitor:` block) beside it
+/// (of the candidates, or of `selection`), so that the answer can
 /// say what a running monitor gets. `None` for an edge list, or when it
 /// would cost more than [`BESIDE_MAX_WORK`] or fails (too many windows):
 /// the answer then says it was not computed.
@@ -269,12 +275,16 @@ pub fn every_window_beside(
     if (count as u128).saturating_mul(start.graph().node_count() as u128) > BESIDE_MAX_WORK {
         return None;
     }
+    // The monitor's windows when the spec has a schedule, every window
+    // otherwise: what a running monitor gets.
     let settings = WindowSettings {
-        alignment: Some(Alignment::Every),
+        alignment: None,
         max_windows,
     };
     let set = loaded_windows(loaded, &settings).ok()??;
-    steady_state(&set, selection).ok()
+    let mut st = steady_state(&set, selection).ok()?;
+    st.jitter = jitter_check(loaded, &settings, &set, &st, selection);
+    Some(st)
 }
 
 /// The windows an answer covers: every window, or the monitor's (for a
@@ -301,7 +311,8 @@ pub fn kappa_windows(
 ) -> Result<(crate::graph::DiagGraph, Option<SteadyState>), AnalysisError> {
     Ok(match set {
         Some(set) => {
-            let st = steady_state(set, None)?;
+            let mut st = steady_state(set, None)?;
+            st.jitter = jitter_check(loaded, &same_windows(set, max_windows), set, &st, None);
             let g = set.windows[st.worst].unrolled.graph().clone();
             (g, Some(st))
         }
@@ -369,7 +380,17 @@ pub fn design_windows(
     };
     let sel = outcome.design().map(|d| d.selection(spec.tests().len()));
     match set {
-        Some(set) => steady_state(set, sel.as_deref()).map(Some),
+        Some(set) => {
+            let mut st = steady_state(set, sel.as_deref())?;
+            st.jitter = jitter_check(
+                loaded,
+                &same_windows(set, max_windows),
+                set,
+                &st,
+                sel.as_deref(),
+            );
+            Ok(Some(st))
+        }
         None => Ok(every_window_beside(loaded, max_windows, sel.as_deref())),
     }
 }
@@ -580,4 +601,84 @@ pub fn window_of_execution(spec: &crate::spec::Spec, name: &str) -> Option<Strin
     Some(format!(
         "{at}, so it lies in the windows [s, s + W) with s in {left}, {right}: identify with --offset S for one such S (a syndrome belongs to one window)"
     ))
+}
+
+/// Settings that enumerate the windows of `set` again (for a changed
+/// schedule).
+fn same_windows(set: &WindowSet, max_windows: usize) -> WindowSettings {
+    WindowSettings {
+        alignment: Some(set.alignment),
+        max_windows,
+    }
+}
+
+/// The phase shift of the jitter check: module `i` (in spec order) moves
+/// by `(i + 1)` times this, once later and once earlier.
+pub const JITTER_SHIFT_S: f64 = 1e-6;
+
+/// An answer that holds only while executions of different modules
+/// coincide exactly (docs/theory.md §13).
+#[derive(Clone, Debug, PartialEq)]
+pub struct JitterCheck {
+    /// The largest phase shift tried, in seconds.
+    pub shift_s: f64,
+    /// The least kappa over the shifted schedules.
+    pub kappa: usize,
+    /// Test instances whose two executions, of different modules, run at
+    /// the same instant in the answer's worst window: (tester, tested,
+    /// time).
+    pub coinciding: Vec<(String, String, f64)>,
+}
+
+/// Whether kappa (of the candidates, or of `selection`) changes when every
+/// module's phase moves by a microsecond or so (module `i` by
+/// `(i + 1) * JITTER_SHIFT_S`, later and earlier): real schedules jitter,
+/// so an answer that changes rests on exact coincidences. `None` when it
+/// does not change, for an edge list, the start-up window, or when the
+/// check would cost more than [`BESIDE_MAX_WORK`].
+pub fn jitter_check(
+    loaded: &Loaded,
+    settings: &WindowSettings,
+    set: &WindowSet,
+    steady: &SteadyState,
+    selection: Option<&[bool]>,
+) -> Option<JitterCheck> {
+    let spec = loaded.spec()?;
+    if set.alignment == Alignment::Start || !spec.has_rated_modules() {
+        return None;
+    }
+    let nodes: usize = set.windows.iter().map(|w| w.unrolled.graph().node_count()).sum();
+    if nodes as u128 > BESIDE_MAX_WORK {
+        return None;
+    }
+    let mut least = steady.kappa();
+    for sign in [1.0, -1.0] {
+        let shifted = spec.with_phase_shifts(|i| sign * (i + 1) as f64 * JITTER_SHIFT_S);
+        let s = windows(&shifted, &loaded.limits(), loaded.source().origin(), settings).ok()?;
+        least = least.min(steady_state(&s, selection).ok()?.kappa());
+    }
+    if least == steady.kappa() {
+        return None;
+    }
+    let w = &set.windows[steady.worst].unrolled;
+    let g = w.graph();
+    let info = w.nodes();
+    let mut coinciding = Vec::new();
+    for &(a, b) in g.edges() {
+        let (x, y) = (&info[a as usize], &info[b as usize]);
+        if let (Some(tx), Some(ty)) = (x.time_s, y.time_s) {
+            if x.module != y.module && (tx - ty).abs() < crate::unroll::TIME_EPS {
+                coinciding.push((
+                    g.name(crate::graph::NodeId(a)).to_string(),
+                    g.name(crate::graph::NodeId(b)).to_string(),
+                    (tx * 1e9).round() / 1e9,
+                ));
+            }
+        }
+    }
+    Some(JitterCheck {
+        shift_s: spec.modules().len() as f64 * JITTER_SHIFT_S,
+        kappa: least,
+        coinciding,
+    })
 }

@@ -29,13 +29,13 @@ pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
             let steady = every_window_beside(&loaded, WindowSettings::DEFAULT_MAX_WINDOWS, None);
             doc.windows = steady
                 .as_ref()
-                .map(|st| json::windows_json(st, Alignment::Start));
+                .map(|st| json::windows_json(st, st.alignment));
             if a.json {
                 print_json(&doc)?;
             } else {
                 let mut s = text::check_text(&doc, spec);
                 if let Some(st) = &steady {
-                    s += &text::windows_text(st, "the candidates'", Alignment::Start);
+                    s += &text::windows_text(st, "the candidates'", st.alignment);
                 }
                 out(&s)?;
             }

@@ -453,6 +453,34 @@ pub struct WindowsJson {
     pub start_kappa: usize,
     /// Every window's offset, size and kappa.
     pub per_window: Vec<WindowRowJson>,
+    /// Present when the figure rests on executions of different modules
+    /// that run at exactly the same instant: kappa with the phases shifted
+    /// by a microsecond or so.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub jitter: Option<JitterJson>,
+}
+
+/// What a microsecond of jitter gives.
+#[derive(Serialize, Debug, Clone, JsonSchema)]
+pub struct JitterJson {
+    /// The largest phase shift tried, in seconds (module `i` moves by
+    /// `(i + 1)` microseconds, later and earlier).
+    pub shift_s: f64,
+    /// The least kappa over the shifted schedules.
+    pub kappa: usize,
+    /// Test instances whose executions coincide in the worst window.
+    pub coinciding: Vec<CoincidenceJson>,
+}
+
+/// Two executions of a test instance that run at the same instant.
+#[derive(Serialize, Debug, Clone, JsonSchema)]
+pub struct CoincidenceJson {
+    /// The tester execution.
+    pub tester: String,
+    /// The tested execution.
+    pub tested: String,
+    /// Their time in seconds.
+    pub time_s: f64,
 }
 
 /// When the monitor evaluates.
@@ -551,6 +579,19 @@ pub fn windows_json(s: &SteadyState, answer: Alignment) -> WindowsJson {
                 kappa: r.kappa.kappa(),
             })
             .collect(),
+        jitter: s.jitter.as_ref().map(|j| JitterJson {
+            shift_s: j.shift_s,
+            kappa: j.kappa,
+            coinciding: j
+                .coinciding
+                .iter()
+                .map(|(a, b, t)| CoincidenceJson {
+                    tester: a.clone(),
+                    tested: b.clone(),
+                    time_s: *t,
+                })
+                .collect(),
+        }),
     }
 }
 

@@ -342,28 +342,9 @@ pub fn windows_text(s: &SteadyState, what: &str, answer: Alignment) -> String {
             if m.evaluations_per_cycle == 1 { "" } else { "s" },
             fmt_num(m.cycle_s)
         ),
-        (Alignment::Monitor, Some(m)) => {
-            let mut l = format!(
-                "windows: the monitor's phase is not fixed, so any window may be evaluated: {what} kappa {k} in every one of {n} window{plural} of {period} (worst at offset {at} s)"
-            );
-            match s.best_phase {
-                Some(b) => {
-                    l += &format!(
-                        "\nbest monitor phase: a {} Hz monitor with `phase_s: {}` (jitter up to {} s either way keeps it; phases repeat every {} s) evaluates windows where {what} kappa is {}",
-                        fmt_num(m.rate_hz),
-                        fmt_num(b.phase_s),
-                        fmt_num((b.tolerance_s * 1e9).floor() / 1e9),
-                        fmt_num(b.modulo_s),
-                        b.kappa
-                    );
-                    if b.kappa > k {
-                        l += "; set it in the spec's `monitor:` block to plan for those windows alone";
-                    }
-                }
-                None => l += "\nbest monitor phase: not computed (too many phases to try)",
-            }
-            l
-        }
+        (Alignment::Monitor, Some(_)) => format!(
+            "windows: the monitor's phase is not fixed, so any window may be evaluated: {what} kappa {k} in every one of {n} window{plural} of {period} (worst at offset {at} s)"
+        ),
         _ => format!(
             "windows: {what} kappa {k} in every one of {n} window{plural} of {period} (worst at offset {at} s)"
         ),
@@ -377,6 +358,53 @@ pub fn windows_text(s: &SteadyState, what: &str, answer: Alignment) -> String {
             s.empty_windows,
             if s.empty_windows == 1 { "" } else { "s" }
         );
+    }
+    if let Some(j) = &s.jitter {
+        let list: Vec<String> = j
+            .coinciding
+            .iter()
+            .take(6)
+            .map(|(a, b, t)| format!("{a} tests {b} at {} s", fmt_num(*t)))
+            .collect();
+        line += &format!(
+            "\nwarning: {what} kappa {k} rests on executions of different modules that run at exactly the same instant: shifting the module phases by at most {} s gives {}{}; real schedules jitter, so plan with phases that keep executions apart or with tests that do not pair coinciding executions",
+            fmt_num(j.shift_s),
+            j.kappa,
+            if list.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " (coinciding in the worst window: {}{})",
+                    list.join(", "),
+                    if j.coinciding.len() > 6 {
+                        format!(", ... {} in all", j.coinciding.len())
+                    } else {
+                        String::new()
+                    }
+                )
+            }
+        );
+    }
+    if let (Alignment::Monitor, Some(m)) = (answer, s.monitor) {
+        if m.phase_s.is_none() {
+            line += &match s.best_phase {
+                Some(b) => {
+                    let mut l = format!(
+                        "\nbest monitor phase: a {} Hz monitor with `phase_s: {}` evaluates windows where {what} kappa is {} (timing jitter up to {} s either way keeps it; phases repeat every {} s)",
+                        fmt_num(m.rate_hz),
+                        fmt_num(b.phase_s),
+                        b.kappa,
+                        fmt_num((b.tolerance_s * 1e9).floor() / 1e9),
+                        fmt_num(b.modulo_s)
+                    );
+                    if b.kappa > k {
+                        l += "; set it in the spec's `monitor:` block to plan for those windows alone";
+                    }
+                    l
+                }
+                None => "\nbest monitor phase: not computed (too many phases to try)".to_string(),
+            };
+        }
     }
     if k < s.start_kappa() {
         let advice = match answer {

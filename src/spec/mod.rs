@@ -406,6 +406,19 @@ impl Spec {
         s.window = window;
         Ok(s)
     }
+    /// The same spec with every rated module's phase moved by
+    /// `shift(i)` seconds (`i` its index), modulo its period: the schedule
+    /// a small timing jitter gives.
+    pub fn with_phase_shifts(&self, shift: impl Fn(usize) -> f64) -> Spec {
+        let mut s = self.clone();
+        for (i, m) in s.modules.iter_mut().enumerate() {
+            if let Some(r) = m.rate_hz {
+                let p = (m.phase_s + shift(i)).rem_euclid(1.0 / r);
+                m.phase_s = if p >= 1.0 / r { 0.0 } else { p };
+            }
+        }
+        s
+    }
     /// The same spec with every module's fault kind set to `fault` (the
     /// `--fault-model` override: `execution` = all intermittent, `module` =
     /// all persistent).
