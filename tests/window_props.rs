@@ -616,9 +616,18 @@ fn a_bad_monitor_block_is_refused_with_its_position() {
     let base = "name: m\nwindow: { steps: 1 }\nmodules:\n  - { name: a, rate_hz: 10 }\n";
     for (block, needle) in [
         ("monitor: { rate_hz: 0 }\n", "`monitor.rate_hz` must be"),
-        ("monitor: { rate_hz: 10, phase_s: 0.1 }\n", "`monitor.phase_s` must be in [0, 0.1)"),
-        ("monitor: { rate_hz: 10, phase_s: -1 }\n", "`monitor.phase_s`"),
-        ("monitor: { rate_hz: 0.1234567890123 }\n", "more than 12 decimals"),
+        (
+            "monitor: { rate_hz: 10, phase_s: 0.1 }\n",
+            "`monitor.phase_s` must be in [0, 0.1)",
+        ),
+        (
+            "monitor: { rate_hz: 10, phase_s: -1 }\n",
+            "`monitor.phase_s`",
+        ),
+        (
+            "monitor: { rate_hz: 0.1234567890123 }\n",
+            "more than 12 decimals",
+        ),
         ("monitor: { phase_s: 0 }\n", "rate_hz"),
         ("monitor: { rate_hz: 10, jitter: 1 }\n", "jitter"),
     ] {
@@ -638,4 +647,46 @@ fn a_bad_monitor_block_is_refused_with_its_position() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("no `monitor:` block"), "{e}");
+}
+
+/// Three modules firing at the same instants, each testing the others:
+/// kappa 1 holds only while they coincide exactly; the answer says so,
+/// names the coinciding executions, and gives what a microsecond of jitter
+/// leaves, which a schedule with the phases visibly apart confirms.
+#[test]
+fn an_answer_resting_on_coinciding_executions_is_flagged() {
+    let tests = "tests:\n  - { name: ab, tester: a, tested: b }\n  - { name: bc, tester: b, tested: c }\n  - { name: ca, tester: c, tested: a }\n  - { name: ba, tester: b, tested: a }\n  - { name: cb, tester: c, tested: b }\n  - { name: ac, tester: a, tested: c }\n";
+    let spec = |pb: f64, pc: f64| {
+        format!("name: co\nwindow: {{ steps: 3 }}\nmodules:\n  - {{ name: a, rate_hz: 10 }}\n  - {{ name: b, rate_hz: 10, phase_s: {pb} }}\n  - {{ name: c, rate_hz: 10, phase_s: {pc} }}\n{tests}")
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let exact = dir.path().join("exact.yaml");
+    std::fs::write(&exact, spec(0.0, 0.0)).unwrap();
+    let apart = dir.path().join("apart.yaml");
+    std::fs::write(&apart, spec(0.002, 0.001)).unwrap();
+    let run = |p: &std::path::Path| -> serde_json::Value {
+        let out = crate::cli::bin()
+            .args(["kappa", p.to_str().unwrap(), "--json"])
+            .output()
+            .unwrap();
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let e = run(&exact);
+    assert_eq!(e["kappa"], 1);
+    let j = &e["windows"]["jitter"];
+    let shifted = run(&apart)["kappa"].as_u64().unwrap();
+    assert_eq!(j["kappa"].as_u64(), Some(shifted), "{e}");
+    assert!(shifted < 1);
+    assert!(j["coinciding"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c["tester"] == "a@0" && c["tested"] == "b@0"));
+    assert!(run(&apart)["windows"].get("jitter").is_none());
+    let text = crate::cli::bin()
+        .args(["check", exact.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(text.contains("run at exactly the same instant"), "{text}");
 }

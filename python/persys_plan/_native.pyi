@@ -25,6 +25,7 @@ class Identifier:
         bound: Optional[int] = None,
         algorithm: str = "search",
         max_search_nodes: Optional[int] = None,
+        offset: Optional[float] = None,
     ) -> None: ...
     @property
     def kappa(self) -> int: ...
@@ -53,11 +54,14 @@ def kappa_json(
     local: bool = False,
     critical: bool = False,
     method: str = "flow",
-    alignment: str = "start",
+    alignment: Optional[str] = None,
     max_windows: Optional[int] = None,
 ) -> str: ...
 def certificate_json(
-    input: Input, local: bool = False, alignment: str = "start", max_windows: Optional[int] = None
+    input: Input,
+    local: bool = False,
+    alignment: Optional[str] = None,
+    max_windows: Optional[int] = None,
 ) -> str: ...
 def verify_json(data: bytes, origin: str, against: Optional[Input] = None) -> str: ...
 def plan_json(

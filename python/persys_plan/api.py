@@ -397,7 +397,7 @@ def _spec_graph(x: GraphOrSpec, fault_model: Optional[str]) -> Graph:
 
 def kappa(graph_or_spec: GraphOrSpec, *, fault_model: Optional[str] = None,
           local: bool = False, critical: bool = False, certificate: bool = False,
-          show_syndrome: bool = False, method: str = "flow", alignment: str = "start",
+          show_syndrome: bool = False, method: str = "flow", alignment: Optional[str] = None,
           max_windows: Optional[int] = None) -> KappaResult:
     """Exact diagnosability kappa with its witness pair (why not higher).
 
@@ -405,13 +405,18 @@ def kappa(graph_or_spec: GraphOrSpec, *, fault_model: Optional[str] = None,
     spots); ``critical=True`` the tests whose loss lowers kappa and kappa
     with any one test lost or outcome missing; ``certificate=True`` the
     two-sided certificate file (both halves, checked) as a dict; with
-    ``local=True`` as well, it also certifies every execution's own kappa.
+    ``local=True`` as well and ``alignment="start"``, it also certifies
+    every execution's own kappa (over every window the file certifies kappa
+    in each window, and the local figures are computed, not certified).
     ``fault_model`` is ``"execution"`` or ``"module"`` (default: the spec's).
-    ``alignment="every"`` answers for every window a running monitor
-    evaluates (kappa is the least over them, the witness the worst
-    window's; the certificate is then ``persys-plan-certificate/2``, every
-    window's); ``"start"`` (default) for the start-up window, with every
-    window's kappa beside it in ``windows`` when it is cheap to compute.
+    ``alignment`` says which windows the answer covers (``windows``):
+    ``"every"`` every window a running monitor evaluates (kappa is the
+    least over them, the witness the worst window's; the certificate is
+    ``persys-plan-certificate/2``, every window's), ``"monitor"`` the
+    windows of the spec's ``monitor:`` schedule, ``"start"`` the start-up
+    window alone (every window's kappa beside it when cheap). ``None``
+    (default): ``"monitor"`` when the spec has a ``monitor:`` block,
+    ``"every"`` otherwise.
     """
     g = _graph(graph_or_spec, fault_model)
     show_syndrome, local = _flag(show_syndrome, "show_syndrome"), _flag(local, "local")
@@ -445,8 +450,8 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
          require: Sequence[str] = (), robust: bool = False, fault_model: Optional[str] = None,
          solver: str = "highs", time_limit: Optional[float] = None, validate: bool = True,
          trials: int = 1000, seed: int = 1, certificate: bool = False,
-         export_design: bool = False, critical: bool = False, alignment: str = "start",
-         max_windows: Optional[int] = None) -> Plan:
+         export_design: bool = False, critical: bool = False,
+         alignment: Optional[str] = None, max_windows: Optional[int] = None) -> Plan:
     """The cheapest set of candidate tests whose monitor identifies any
     ``target_kappa`` simultaneous faults, proven optimal (the main job).
 
@@ -456,10 +461,11 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
     ``validate=False``. ``certificate=True`` adds the design's certificate,
     ``export_design=True`` the design as a spec (YAML text), ``critical=True``
     what losing one of the design's tests or outcomes does to its kappa
-    (``plan.design_critical``). ``alignment="every"`` plans a design that
-    holds in every window a running monitor evaluates (validated across
-    every window, ``trials`` spread evenly); ``"start"`` (default) plans for the start-up window and
-    gives the design's kappa in every window beside it (``plan.windows``).
+    (``plan.design_critical``). The design holds in every window a running
+    monitor evaluates (``alignment`` as in :func:`kappa`; validated across
+    those windows, ``trials`` spread evenly); ``alignment="start"`` plans
+    for the start-up window alone and gives the design's kappa in every
+    window beside it (``plan.windows``).
     """
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
@@ -474,7 +480,7 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
 
 def pareto(spec: GraphOrSpec, *, exclude: Sequence[str] = (), require: Sequence[str] = (),
            robust: bool = False, fault_model: Optional[str] = None, solver: str = "highs",
-           time_limit: Optional[float] = None, alignment: str = "start",
+           time_limit: Optional[float] = None, alignment: Optional[str] = None,
            max_windows: Optional[int] = None) -> Pareto:
     """The minimum cost for every kappa from 0 to the largest reachable
     (``alignment`` as in :func:`plan`)."""
@@ -489,7 +495,7 @@ def budget(spec: GraphOrSpec, cost: float, *, exclude: Sequence[str] = (),
            require: Sequence[str] = (), robust: bool = False,
            fault_model: Optional[str] = None, solver: str = "highs",
            time_limit: Optional[float] = None, validate: bool = True, trials: int = 1000,
-           seed: int = 1, alignment: str = "start",
+           seed: int = 1, alignment: Optional[str] = None,
            max_windows: Optional[int] = None) -> BudgetResult:
     """The largest kappa reachable with tests costing at most ``cost`` in
     all, with its cheapest design (``alignment`` as in :func:`plan`)."""
@@ -510,15 +516,21 @@ class Identifier:
     kappa and the edge index are computed once; each :meth:`identify` call
     only reads the outcomes and runs the identifier (sound under the bound:
     ``identified`` only when exactly one explanation of at most ``bound``
-    faults exists). ``bound`` defaults to kappa.
+    faults exists). ``bound`` defaults to kappa. A syndrome belongs to one
+    window: ``offset`` (seconds, in ``[0, hyperperiod)``) picks the window
+    ``[offset, offset + W)`` of a spec; ``None`` is the start-up window.
+    Executions are named ``module@k`` with ``k`` counted from time 0, so a
+    name means the same execution in every window that holds it.
     """
 
     def __init__(self, graph: GraphOrSpec, bound: Optional[int] = None, *,
-                 algorithm: str = "search", max_search_nodes: Optional[int] = None) -> None:
+                 algorithm: str = "search", max_search_nodes: Optional[int] = None,
+                 offset: Optional[float] = None) -> None:
         self._graph = _graph(graph)
         self._native = _native.Identifier(self._graph._input, _opt_count(bound, "bound"),
                                           algorithm,
-                                          _opt_count(max_search_nodes, "max_search_nodes"))
+                                          _opt_count(max_search_nodes, "max_search_nodes"),
+                                          None if offset is None else _number(offset, "offset"))
 
     @property
     def graph(self) -> Graph:
@@ -562,7 +574,8 @@ def simulate(graph_or_spec: GraphOrSpec, *, faults: Union[int, Tuple[int, int], 
              trials: int = 1000, seed: int = 1, adversary: str = "random",
              bound: Optional[int] = None, missing: float = 0.0, all_fault_sets: bool = False,
              max_fault_sets: Optional[int] = None, max_search_nodes: Optional[int] = None,
-             fault_model: Optional[str] = None, as_frame: Optional[bool] = None) -> Any:
+             fault_model: Optional[str] = None, as_frame: Optional[bool] = None,
+             offset: Optional[float] = None) -> Any:
     """Identification on synthetic syndromes, one row per fault count.
 
     Returns a pandas DataFrame when pandas is installed (``as_frame=None``)
@@ -572,6 +585,8 @@ def simulate(graph_or_spec: GraphOrSpec, *, faults: Union[int, Tuple[int, int], 
     ``faults`` is a count or an inclusive ``(lo, hi)`` range (default
     ``0..kappa+2``); ``adversary`` is how faulty testers report:
     ``random``, ``pass``, ``fail`` or ``worst`` (an exact worst case).
+    ``offset`` simulates on the window ``[offset, offset + W)`` of a spec
+    (default: the start-up window).
     """
     g = _graph(graph_or_spec, fault_model)
     if faults is not None and not isinstance(faults, tuple):
@@ -588,6 +603,8 @@ def simulate(graph_or_spec: GraphOrSpec, *, faults: Union[int, Tuple[int, int], 
         "missing": _number(missing, "missing"),
         "all_fault_sets": _flag(all_fault_sets, "all_fault_sets"),
     }
+    if offset is not None:
+        opts["offset"] = _number(offset, "offset")
     if max_fault_sets is not None:
         opts["max_fault_sets"] = _count(max_fault_sets, "max_fault_sets")
     if max_search_nodes is not None:
@@ -627,15 +644,19 @@ def report(spec: GraphOrSpec, target_kappa: int, out_dir: PathLike, *,
            exclude: Sequence[str] = (), require: Sequence[str] = (),
            fault_model: Optional[str] = None, solver: str = "highs",
            time_limit: Optional[float] = None, trials: int = 1000, seed: int = 1,
-           force: bool = False) -> Report:
+           force: bool = False, alignment: Optional[str] = None,
+           max_windows: Optional[int] = None) -> Report:
     """Writes the evidence report (HTML, Markdown, JSON, plots, DOT and both
     certificate files) for ``target_kappa`` into ``out_dir``: a new or empty
     folder, or one an earlier report was written into (its files are
     replaced); any other non-empty folder raises ``InputError`` unless
-    ``force``."""
+    ``force``. Its figures cover the windows of ``alignment`` (as in
+    :func:`kappa`)."""
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, False, True, trials, seed)
     opts["force"] = _flag(force, "force")
+    opts["alignment"] = alignment
+    opts["max_windows"] = _opt_count(max_windows, "max_windows")
     target = _count(target_kappa, "target_kappa")
     command_line = [
         "python:persys_plan.report",

@@ -195,6 +195,18 @@ class KappaResult:
         ``per_window``); ``None`` for an edge list, or when not computed."""
         return self.document.get("windows")
 
+    @property
+    def witness_offset_s(self) -> Optional[float]:
+        """The offset of the window the witness pair and its syndrome are
+        named in (the worst window), for ``Identifier(..., offset=...)``;
+        ``None`` when it is the start-up window or the input has no
+        schedule."""
+        w = self.windows
+        if not w or w.get("alignment") == "start" or w.get("hyperperiod_s") is None:
+            return None
+        off = w["worst"]["offset_s"]
+        return None if off == 0 else float(off)
+
     def to_dict(self) -> Dict[str, Any]:
         """The ``kappa --json`` document."""
         return self.document

@@ -17,10 +17,11 @@ use std::path::Path;
 use persys_plan::analysis::{
     answer_windows, build_evidence, certified_kappa, criticality_in, design_certificate,
     design_criticality_in, design_windows, design_windows_certificate, every_window_beside,
-    export_design, identify_with_kappa, input_certificate, kappa_windows, local_diagnosability,
-    local_diagnosability_windows, planner, simulate_graph, validate_in_windows, verify_certificate,
-    window_planner, windows_certificate, witness_graph, Algorithm, AnalysisError, EvidenceSettings,
-    Loaded, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
+    export_design, identify_with_kappa, input_certificate, kappa_windows, loaded_window_at,
+    local_diagnosability, local_diagnosability_windows, planner, simulate_graph,
+    validate_in_windows, verify_certificate, window_planner, windows_certificate, witness_graph,
+    Algorithm, AnalysisError, EvidenceSettings, Loaded, SimRequest, ValidationPolicy,
+    DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
@@ -35,7 +36,7 @@ use persys_plan::report::write::{
 use persys_plan::report::{dot, json};
 use persys_plan::simulate::Adversary;
 use persys_plan::spec::{FaultKind, Window};
-use persys_plan::unroll::windows::{Alignment, WindowSettings};
+use persys_plan::unroll::windows::{Alignment, WindowSet, WindowSettings};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -261,7 +262,7 @@ impl Input {
                 });
                 doc.windows = steady
                     .as_ref()
-                    .map(|st| json::windows_json(st, Alignment::Start));
+                    .map(|st| json::windows_json(st, st.alignment));
                 to_json(py, &doc)
             }
             None => to_json(py, &json::graph_check_json(self.loaded.graph())),
@@ -305,22 +306,29 @@ impl Input {
     }
 }
 
-/// The `kappa --json` document.
+/// The windows an answer covers: those of `set`, the start-up window
+/// without one.
+fn answer_alignment(set: &Option<WindowSet>) -> Alignment {
+    set.as_ref().map_or(Alignment::Start, |s| s.alignment)
+}
+
 /// The windows an answer covers, from the Python spelling.
 fn window_settings(
     py: Python<'_>,
-    alignment: &str,
+    alignment: Option<&str>,
     max_windows: Option<usize>,
 ) -> PyResult<WindowSettings> {
     let alignment = match alignment {
-        "start" => Alignment::Start,
-        "every" => Alignment::Every,
-        other => {
+        None => None,
+        Some("start") => Some(Alignment::Start),
+        Some("every") => Some(Alignment::Every),
+        Some("monitor") => Some(Alignment::Monitor),
+        Some(other) => {
             return Err(bad_argument(
                 py,
                 "alignment",
                 format!("unknown alignment `{other}`"),
-                "use \"start\" (the start-up window alone) or \"every\" (every window a running monitor evaluates)",
+                "use \"every\" (every window a running monitor evaluates), \"monitor\" (the spec's monitor schedule), \"start\" (the start-up window alone), or None (monitor when the spec has a monitor block, every otherwise)",
             ))
         }
     };
@@ -331,7 +339,7 @@ fn window_settings(
 }
 
 #[pyfunction]
-#[pyo3(signature = (input, show_syndrome=false, local=false, critical=false, method="flow", alignment="start", max_windows=None))]
+#[pyo3(signature = (input, show_syndrome=false, local=false, critical=false, method="flow", alignment=None, max_windows=None))]
 #[allow(clippy::too_many_arguments)]
 fn kappa_json(
     py: Python<'_>,
@@ -340,10 +348,13 @@ fn kappa_json(
     local: bool,
     critical: bool,
     method: &str,
-    alignment: &str,
+    alignment: Option<&str>,
     max_windows: Option<usize>,
 ) -> PyResult<String> {
     let windows = window_settings(py, alignment, max_windows)?;
+    let answer = windows
+        .resolve(input.loaded.spec())
+        .map_err(|e| analysis_error(py, e.into()))?;
     let method = match method {
         "flow" => Method::Flow,
         "hakimi" => Method::Hakimi,
@@ -397,9 +408,7 @@ fn kappa_json(
         if critical {
             json::add_criticality(&mut doc, &criticality_in(loaded, set.as_ref())?);
         }
-        doc.windows = steady
-            .as_ref()
-            .map(|st| json::windows_json(st, windows.alignment));
+        doc.windows = steady.as_ref().map(|st| json::windows_json(st, answer));
         Ok(doc)
     });
     to_json(py, &doc.map_err(|e| analysis_error(py, e))?)
@@ -408,24 +417,22 @@ fn kappa_json(
 /// The two-sided certificate file of the input's graph, as JSON (with
 /// every node's local certificate when `local`).
 #[pyfunction]
-#[pyo3(signature = (input, local=false, alignment="start", max_windows=None))]
+#[pyo3(signature = (input, local=false, alignment=None, max_windows=None))]
 fn certificate_json(
     py: Python<'_>,
     input: &Input,
     local: bool,
-    alignment: &str,
+    alignment: Option<&str>,
     max_windows: Option<usize>,
 ) -> PyResult<String> {
     let windows = window_settings(py, alignment, max_windows)?;
     let loaded = &input.loaded;
-    if local && windows.alignment == Alignment::Every && loaded.spec().is_some() {
-        return Err(bad_argument(
-            py,
-            "alignment",
-            "local certificates are written for the start-up window only".into(),
-            "use certificate=True with local=True and alignment=\"start\"",
-        ));
-    }
+    let answer = windows
+        .resolve(loaded.spec())
+        .map_err(|e| analysis_error(py, e.into()))?;
+    // Over every window the file certifies kappa in each window; local
+    // certificates are written for the start-up window alone.
+    let local = local && answer == Alignment::Start;
     let set = py
         .detach(|| answer_windows(loaded, &windows))
         .map_err(|e| analysis_error(py, e))?;
@@ -479,8 +486,9 @@ struct PlanOptions {
     /// With a report: write into a non-empty folder without an earlier
     /// report.
     force: bool,
-    /// Which windows the plan must hold in: `start` or `every`.
-    alignment: String,
+    /// Which windows the plan must hold in: `every`, `monitor`, `start`,
+    /// or `None` (the spec's default).
+    alignment: Option<String>,
     /// Most windows with `every`.
     max_windows: Option<usize>,
 }
@@ -498,7 +506,7 @@ impl PlanOptions {
             trials: get("trials")?.map_or(Ok(1000), |v| v.extract())?,
             seed: get("seed")?.map_or(Ok(1), |v| v.extract())?,
             force: get("force")?.map_or(Ok(false), |v| v.extract())?,
-            alignment: get("alignment")?.map_or(Ok("start".to_string()), |v| v.extract())?,
+            alignment: get("alignment")?.map_or(Ok(None), |v| v.extract())?,
             max_windows: get("max_windows")?.map_or(Ok(None), |v| v.extract())?,
         })
     }
@@ -572,7 +580,7 @@ fn plan_json(
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
     let settings = plan_settings(py, loaded, &options)?;
-    let windows = window_settings(py, &options.alignment, options.max_windows)?;
+    let windows = window_settings(py, options.alignment.as_deref(), options.max_windows)?;
     let set = py
         .detach(|| answer_windows(loaded, &windows))
         .map_err(|e| analysis_error(py, e))?;
@@ -615,7 +623,7 @@ fn plan_json(
                 loaded,
                 d,
                 &settings,
-                (windows.alignment == Alignment::Every).then_some(&windows),
+                set.is_some().then_some(&windows),
             )?),
             _ => None,
         };
@@ -630,7 +638,7 @@ fn plan_json(
     doc.design_critical = crit.as_ref().map(json::design_critical_json);
     doc.windows = steady
         .as_ref()
-        .map(|st| json::windows_json(st, windows.alignment));
+        .map(|st| json::windows_json(st, answer_alignment(&set)));
     let cert = cert.map(|c| to_json(py, &c)).transpose()?;
     Ok((to_json(py, &doc)?, cert, yaml))
 }
@@ -641,7 +649,7 @@ fn pareto_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> Py
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
     let settings = plan_settings(py, loaded, &options)?;
-    let windows = window_settings(py, &options.alignment, options.max_windows)?;
+    let windows = window_settings(py, options.alignment.as_deref(), options.max_windows)?;
     let start = std::time::Instant::now();
     let rows = py
         .detach(|| -> Result<_, AnalysisError> {
@@ -690,7 +698,7 @@ fn budget_json(
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
     let settings = plan_settings(py, loaded, &options)?;
-    let windows = window_settings(py, &options.alignment, options.max_windows)?;
+    let windows = window_settings(py, options.alignment.as_deref(), options.max_windows)?;
     let set = py
         .detach(|| answer_windows(loaded, &windows))
         .map_err(|e| analysis_error(py, e))?;
@@ -734,7 +742,7 @@ fn budget_json(
         Some(mut doc) => {
             doc.windows = steady
                 .as_ref()
-                .map(|st| json::windows_json(st, windows.alignment));
+                .map(|st| json::windows_json(st, answer_alignment(&set)));
             to_json(py, &doc)
         }
         None => to_json(py, &json::over_budget_json(cost, required)),
@@ -753,6 +761,9 @@ struct SimOptions {
     all_fault_sets: bool,
     max_fault_sets: u64,
     max_search_nodes: u64,
+    /// The window `[offset, offset + W)` to simulate on (`None`: the
+    /// start-up window).
+    offset: Option<f64>,
 }
 
 impl SimOptions {
@@ -768,6 +779,7 @@ impl SimOptions {
             all_fault_sets: get("all_fault_sets")?.map_or(Ok(false), |v| v.extract())?,
             max_fault_sets: get("max_fault_sets")?
                 .map_or(Ok(DEFAULT_MAX_FAULT_SETS), |v| v.extract())?,
+            offset: get("offset")?.map_or(Ok(None), |v| v.extract())?,
             max_search_nodes: get("max_search_nodes")?
                 .map_or(Ok(IdentifySettings::default().max_search_nodes), |v| {
                     v.extract()
@@ -809,8 +821,9 @@ fn simulate_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> 
         max_fault_sets: options.max_fault_sets,
     };
     let loaded = &input.loaded;
+    let graph = window_graph(py, loaded, options.offset)?;
     let run = py
-        .detach(|| simulate_graph(loaded.graph(), &request, &|_| {}))
+        .detach(|| simulate_graph(&graph, &request, &|_| {}))
         .map_err(|e| analysis_error(py, e))?;
     if run.wrong_within_bound() > 0 {
         return Err(py_error(
@@ -825,10 +838,23 @@ fn simulate_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> 
             None,
         ));
     }
-    to_json(
-        py,
-        &json::simulate_json(loaded.graph(), &run, loaded.fault_model()),
-    )
+    to_json(py, &{
+        let mut doc = json::simulate_json(&graph, &run, loaded.fault_model());
+        doc.window_offset_s = options.offset;
+        doc
+    })
+}
+
+/// The graph of the window `[offset, offset + W)` of a loaded spec, or the
+/// loaded graph itself without an offset.
+fn window_graph(py: Python<'_>, loaded: &Loaded, offset: Option<f64>) -> PyResult<DiagGraph> {
+    match offset {
+        None => Ok(loaded.graph().clone()),
+        Some(o) => py
+            .detach(|| loaded_window_at(loaded, o, "offset"))
+            .map(|w| w.unrolled.graph().clone())
+            .map_err(|e| analysis_error(py, e)),
+    }
 }
 
 /// A report error as an analysis error: a folder the report may not use, or
@@ -862,9 +888,11 @@ fn write_report(
         plan: plan_settings(py, loaded, &options)?,
         validation: policy(&options),
     };
-    let (ev, files) = py
+    let windows = window_settings(py, options.alignment.as_deref(), options.max_windows)?;
+    let (ev, files, set) = py
         .detach(|| -> Result<_, AnalysisError> {
-            let ev = build_evidence(loaded, &settings, &|_| {})?;
+            let set = answer_windows(loaded, &windows)?;
+            let ev = build_evidence(loaded, &settings, set.as_ref(), &|_| {})?;
             let prov = Provenance {
                 command_line,
                 settings: &settings.plan,
@@ -873,19 +901,26 @@ fn write_report(
             let checker = python_checker(&python);
             let files = write_evidence_report(loaded, &ev, &prov, dir, Some(&checker), force)
                 .map_err(|e| report_error(dir, e))?;
-            Ok((ev, files))
+            Ok((ev, files, set))
         })
         .map_err(|e| analysis_error(py, e))?;
-    let (spec, u) = loaded
-        .spec_and_graph()
-        .ok_or_else(|| py_error(py, "InternalError", "spec expected".into(), None))?;
-    let doc = json::plan_json(
+    let (Some(spec), Some(u)) = (loaded.spec(), witness_graph(loaded, set.as_ref(), &ev.plan))
+    else {
+        return Err(py_error(py, "InternalError", "spec expected".into(), None));
+    };
+    let mut doc = json::plan_json(
         spec,
         u,
         &ev.plan,
         settings.plan.solver(),
         ev.design.as_ref().map(|d| &d.validation),
     );
+    let steady = if ev.design.is_some() {
+        ev.windows_design.as_ref()
+    } else {
+        ev.windows_full.as_ref()
+    };
+    doc.windows = steady.map(|st| json::windows_json(st, ev.alignment));
     Ok((
         to_json(py, &doc)?,
         files.iter().map(|f| f.display().to_string()).collect(),
@@ -903,6 +938,8 @@ struct Identifier {
     algorithm: Algorithm,
     settings: IdentifySettings,
     fault_model: &'static str,
+    /// The window's offset, when not the start-up window.
+    offset: Option<f64>,
     /// `(tester, tested)` name tuples to edge index, a Python dict so that
     /// a lookup uses the key strings' cached hashes and allocates nothing.
     edge_of: Py<PyDict>,
@@ -911,13 +948,14 @@ struct Identifier {
 #[pymethods]
 impl Identifier {
     #[new]
-    #[pyo3(signature = (input, bound=None, algorithm="search", max_search_nodes=None))]
+    #[pyo3(signature = (input, bound=None, algorithm="search", max_search_nodes=None, offset=None))]
     fn new(
         py: Python<'_>,
         input: &Input,
         bound: Option<usize>,
         algorithm: &str,
         max_search_nodes: Option<u64>,
+        offset: Option<f64>,
     ) -> PyResult<Self> {
         let algorithm = match algorithm {
             "search" => Algorithm::Search,
@@ -929,7 +967,7 @@ impl Identifier {
                 "use \"search\" (exact for any bound) or \"matching\" (polynomial, bound <= kappa)",
             )),
         };
-        let graph = input.loaded.graph().clone();
+        let graph = window_graph(py, &input.loaded, offset)?;
         let kappa = py
             .detach(|| certified_kappa(&graph))
             .map_err(|e| analysis_error(py, e))?
@@ -950,6 +988,7 @@ impl Identifier {
                 ..IdentifySettings::default()
             },
             fault_model: input.loaded.fault_model(),
+            offset,
             graph,
             edge_of,
         })
@@ -1070,10 +1109,11 @@ impl Identifier {
                 )
             })
             .map_err(|e| analysis_error(py, e))?;
-        to_json(
-            py,
-            &json::identify_json(&self.graph, &run, self.fault_model),
-        )
+        to_json(py, &{
+            let mut doc = json::identify_json(&self.graph, &run, self.fault_model);
+            doc.window_offset_s = self.offset;
+            doc
+        })
     }
 }
 

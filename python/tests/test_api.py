@@ -51,7 +51,7 @@ def test_to_networkx():
 
 def test_kappa_certificate_and_local():
     spec = pp.Spec.from_yaml(AV)
-    r = pp.kappa(spec, local=True, critical=True, certificate=True)
+    r = pp.kappa(spec, local=True, critical=True, certificate=True, alignment="start")
     assert r.kappa == 3 == r.upper_bound
     assert len(r.witness.f1) <= r.kappa + 1 and set(r.witness.f1) != set(r.witness.f2)
     assert r.certificate["format"] == "persys-plan-certificate/1"
@@ -179,7 +179,7 @@ def test_identifier_beyond_kappa_never_overstates():
     spec = pp.Spec.from_yaml(AV)
     k = pp.kappa(spec, show_syndrome=True)
     outcomes = {(b["tester"], b["tested"]): b["outcome"] for b in k.syndrome}
-    r = pp.Identifier(spec, bound=k.kappa + 1).identify(outcomes)
+    r = pp.Identifier(spec, bound=k.kappa + 1, offset=k.witness_offset_s).identify(outcomes)
     assert r.status is pp.IdentStatus.AMBIGUOUS and not r.identified
     f1, f2 = set(k.witness.f1), set(k.witness.f2)
     assert set(r.certainly_faulty) <= f1 & f2
@@ -350,3 +350,32 @@ def test_one_run_per_report_folder(tmp_path):
         pp.report(spec, 1, other, trials=20)
     pp.report(spec, 1, other, trials=20, force=True)
     assert (other / "notes.txt").read_text() == "mine"
+
+
+def test_every_window_is_the_default_and_a_monitor_block_narrows_it():
+    spec = pp.Spec.from_yaml(AV)
+    r = pp.kappa(spec)
+    assert r.windows["alignment"] == "every" and r.kappa == 2
+    assert r.windows["start_kappa"] == 3 == pp.kappa(spec, alignment="start").kappa
+    with pytest.raises(pp.InputError, match="no `monitor:` block"):
+        pp.kappa(spec, alignment="monitor")
+    # The worst window's pair is named in that window, and an Identifier
+    # on it reads its syndrome.
+    k = pp.kappa(spec, show_syndrome=True)
+    outcomes = {(b["tester"], b["tested"]): b["outcome"] for b in k.syndrome}
+    ident = pp.Identifier(spec, offset=k.witness_offset_s)
+    assert ident.identify(outcomes).document["window_offset_s"] == k.witness_offset_s
+    rows = pp.simulate(spec, offset=0.01, trials=20, faults=1, as_frame=False)
+    assert rows.attrs["document"]["window_offset_s"] == 0.01
+    with pytest.raises(pp.InputError, match="outside"):
+        pp.simulate(spec, offset=0.5, trials=20, faults=1, as_frame=False)
+    text = open(AV).read()
+    free = pp.Spec.from_yaml("monitor: { rate_hz: 20 }\n" + text)
+    m = pp.kappa(free)
+    assert m.windows["alignment"] == "monitor"
+    best = m.windows["monitor"]["best_phase"]
+    assert best["kappa"] >= m.kappa
+    fixed = pp.Spec.from_yaml(f"monitor: {{ rate_hz: 20, phase_s: {best['phase_s']} }}\n" + text)
+    f = pp.kappa(fixed)
+    assert f.kappa == best["kappa"] and f.windows["count"] == 2
+    assert pp.kappa(fixed, alignment="every").kappa == m.kappa

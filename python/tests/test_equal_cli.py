@@ -97,9 +97,12 @@ def test_identify_certificate_syndrome(cli, spec_path, tmp_path):
     lines = "".join(f"{t} {d} {o}\n" for (t, d), o in outcomes.items())
     f = tmp_path / "syndrome.txt"
     f.write_text(lines)
+    offset = k.witness_offset_s
+    where = () if offset is None else ("--offset", offset)
     for bound in (k.kappa, k.kappa + 1):
-        got = pp.Identifier(spec, bound=bound).identify(outcomes)
-        want = cli("identify", spec_path, "--syndrome", f, "--max-faults", bound, "--json")
+        got = pp.Identifier(spec, bound=bound, offset=offset).identify(outcomes)
+        want = cli("identify", spec_path, "--syndrome", f, "--max-faults", bound, *where,
+                   "--json")
         assert strip_timing(got.document) == strip_timing(want)
 
 

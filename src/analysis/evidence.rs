@@ -487,10 +487,25 @@ pub fn build_evidence(
         Some(set) => {
             step("certificates over every window");
             let t = Instant::now();
+            let again = crate::unroll::windows::WindowSettings {
+                alignment: Some(set.alignment),
+                max_windows,
+            };
+            let jitter = |st: &super::windows::SteadyState, sel: Option<&[bool]>| {
+                super::windows::jitter_check(loaded, &again, set, st, sel)
+            };
             let design_st = match &design {
-                Some(de) => Some(super::windows::steady_state(set, Some(&de.selection))?),
+                Some(de) => {
+                    let mut st = super::windows::steady_state(set, Some(&de.selection))?;
+                    st.jitter = jitter(&st, Some(&de.selection));
+                    Some(st)
+                }
                 None => None,
             };
+            let windows_full = windows_full.map(|mut st| {
+                st.jitter = jitter(&st, None);
+                st
+            });
             let full_cert = super::windows::windows_certificate(loaded, set, None)?;
             let design_cert = super::windows::design_windows_certificate(loaded, set, &plan)?;
             timed("certificates_s", t);

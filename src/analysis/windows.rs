@@ -647,14 +647,24 @@ pub fn jitter_check(
     if set.alignment == Alignment::Start || !spec.has_rated_modules() {
         return None;
     }
-    let nodes: usize = set.windows.iter().map(|w| w.unrolled.graph().node_count()).sum();
+    let nodes: usize = set
+        .windows
+        .iter()
+        .map(|w| w.unrolled.graph().node_count())
+        .sum();
     if nodes as u128 > BESIDE_MAX_WORK {
         return None;
     }
     let mut least = steady.kappa();
     for sign in [1.0, -1.0] {
         let shifted = spec.with_phase_shifts(|i| sign * (i + 1) as f64 * JITTER_SHIFT_S);
-        let s = windows(&shifted, &loaded.limits(), loaded.source().origin(), settings).ok()?;
+        let s = windows(
+            &shifted,
+            &loaded.limits(),
+            loaded.source().origin(),
+            settings,
+        )
+        .ok()?;
         least = least.min(steady_state(&s, selection).ok()?.kappa());
     }
     if least == steady.kappa() {

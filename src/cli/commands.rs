@@ -200,14 +200,9 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
     let answer = settings.resolve(loaded.spec())?;
     let every = answer != Alignment::Start && loaded.spec().is_some();
     if every && a.local && a.certificate.is_some() {
-        return Err(InputError::whole(
-            "--local --certificate",
-            "local certificates are written for the start-up window only, and this answer covers every window",
-        )
-        .with_hint(
-            "write them with --alignment start; without --local the certificate covers every window",
-        )
-        .into());
+        eprintln!(
+            "note: the certificate covers kappa in every window; local figures over every window are not certified in it (local certificates are written for the start-up window: --alignment start)"
+        );
     }
     let set = answer_windows(&loaded, &settings)?;
     let load_s = t0.elapsed().as_secs_f64();

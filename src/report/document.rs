@@ -401,6 +401,30 @@ fn windows_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
             "The spec gives no monitor schedule, so every window counts: the figures hold for a monitor evaluating at any instant.".into(),
         ),
     }
+    for (what, x) in [
+        ("every candidate test", &w.full),
+        ("the chosen design", &w.design),
+    ] {
+        if let Some(j) = x.as_ref().and_then(|x| x.jitter.as_ref()) {
+            let list: Vec<String> = j
+                .coinciding
+                .iter()
+                .take(8)
+                .map(|c| format!("{} tests {} at {} s", c.tester, c.tested, fmt_num(c.time_s)))
+                .collect();
+            lines.push(format!(
+                "Warning: with {what}, kappa rests on executions of different modules that run at exactly the same instant: shifting the module phases by at most {} s gives kappa {}. Real schedules jitter; keep executions apart or use tests that do not pair coinciding executions. Coinciding in the worst window: {}{}.",
+                fmt_num(j.shift_s),
+                j.kappa,
+                list.join(", "),
+                if j.coinciding.len() > 8 {
+                    format!(", ... ({} in all)", j.coinciding.len())
+                } else {
+                    String::new()
+                }
+            ));
+        }
+    }
     b.extend(lines.into_iter().map(Block::P));
     if has("kappa_per_window") {
         b.push(Block::Plot("kappa_per_window".into()));

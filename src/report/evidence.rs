@@ -330,6 +330,18 @@ fn windows_limitation(ev: &Evidence) -> String {
                 fmt(d)
             );
         }
+        let shaky = ev
+            .windows_design
+            .as_ref()
+            .or(ev.windows_full.as_ref())
+            .and_then(|st| st.jitter.as_ref());
+        if let Some(j) = shaky {
+            s += &format!(
+                " That kappa rests on executions of different modules running at exactly the same instant: a phase shift of at most {} s gives {} (see the Windows section).",
+                fmt_num(j.shift_s),
+                j.kappa
+            );
+        }
         return s;
     }
     let start = "Every figure in this report is for the start-up window [0, W), where every module starts at its phase at the same instant; a monitor that has been running evaluates later windows [s, s + W), whose first executions have lost the testers that ran just before s.";

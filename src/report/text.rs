@@ -345,6 +345,9 @@ pub fn windows_text(s: &SteadyState, what: &str, answer: Alignment) -> String {
         (Alignment::Monitor, Some(_)) => format!(
             "windows: the monitor's phase is not fixed, so any window may be evaluated: {what} kappa {k} in every one of {n} window{plural} of {period} (worst at offset {at} s)"
         ),
+        _ if n == 1 => format!(
+            "windows: {what} kappa {k} in the one distinct window of {period} (every start gives the same graph)"
+        ),
         _ => format!(
             "windows: {what} kappa {k} in every one of {n} window{plural} of {period} (worst at offset {at} s)"
         ),
