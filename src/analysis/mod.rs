@@ -66,7 +66,9 @@ pub use runtime::{
     SimulationRun, DEFAULT_MAX_FAULT_SETS, MAX_TRIALS,
 };
 pub use sweep::{window_sweep, SweepOptions, SweepPoint, MAX_SWEEP};
-pub use validate::{validate_design, validate_outcome, Validation, ValidationPolicy};
+pub use validate::{
+    validate_design, validate_outcome, Validation, ValidationPolicy, WindowValidation,
+};
 pub use verify::{verify_certificate, Verdict};
 pub use warnings::{spec_warnings, SpecWarning, LONG_WINDOW_S};
 pub use windows::{

@@ -58,6 +58,49 @@ pub struct Validation {
     pub beyond: SimReport,
     /// Worst-case adversary beyond kappa, `T` = the fault count.
     pub at_count: SimReport,
+    /// Over several windows: each window's own counts, in window order
+    /// (empty for one window).
+    pub per_window: Vec<WindowValidation>,
+}
+
+/// One window's share of a validation across windows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WindowValidation {
+    /// The window's offset.
+    pub offset_s: f64,
+    /// The seed its syndromes were drawn with.
+    pub seed: u64,
+    /// Syndromes with at most kappa faults.
+    pub within: usize,
+    /// Of those, identified exactly.
+    pub within_exact: usize,
+    /// Syndromes beyond kappa (worst-case adversary, `T = kappa`).
+    pub beyond: usize,
+    /// Of those, flagged (no consistent set within the bound).
+    pub beyond_flagged: usize,
+    /// Of those, ambiguous.
+    pub beyond_ambiguous: usize,
+    /// Of those, confidently wrong.
+    pub beyond_wrong: usize,
+}
+
+impl WindowValidation {
+    /// The counts of one window's validation.
+    pub fn of(offset_s: f64, seed: u64, v: &Validation) -> WindowValidation {
+        let sum = |r: &SimReport, f: fn(&crate::simulate::SimRow) -> usize| {
+            r.rows.iter().map(f).sum::<usize>()
+        };
+        WindowValidation {
+            offset_s,
+            seed,
+            within: sum(&v.within, |r| r.trials),
+            within_exact: sum(&v.within, |r| r.exact),
+            beyond: sum(&v.beyond, |r| r.trials),
+            beyond_flagged: sum(&v.beyond, |r| r.exceeds_bound),
+            beyond_ambiguous: sum(&v.beyond, |r| r.ambiguous),
+            beyond_wrong: sum(&v.beyond, |r| r.wrong),
+        }
+    }
 }
 
 impl Validation {
@@ -115,6 +158,7 @@ pub fn validate_design(
     };
     if policy.beyond_kappa == 0 || kappa >= n {
         return Ok(Validation {
+            per_window: Vec::new(),
             policy,
             design_kappa: kappa,
             within,
@@ -157,6 +201,7 @@ pub fn validate_design(
         at_count.timing.extend(r.timing);
     }
     Ok(Validation {
+        per_window: Vec::new(),
         policy,
         design_kappa: kappa,
         within,

@@ -351,10 +351,14 @@ pub fn validate_in_windows(
                     ..each
                 };
                 let v = super::validate::validate_design(&g, d.kappa(), one, progress)?;
+                let share = super::validate::WindowValidation::of(w.offset_s, one.seed, &v);
                 merged = Some(match merged {
                     None => v,
                     Some(m) => merge_validations(m, v),
                 });
+                if let Some(m) = merged.as_mut() {
+                    m.per_window.push(share);
+                }
             }
             Ok(merged.map(|mut m| {
                 m.policy = each;
@@ -522,6 +526,7 @@ fn merge_validations(
         within: rows(a.within, b.within),
         beyond: rows(a.beyond, b.beyond),
         at_count: rows(a.at_count, b.at_count),
+        per_window: a.per_window,
     }
 }
 

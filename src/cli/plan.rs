@@ -262,6 +262,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
                 v.policy.seed.wrapping_add(set.windows.len() as u64 - 1)
             );
             s += &text::validation_text(v);
+            s += &text::validation_windows_text(v);
         } else if let Some(v) = &validation {
             s += &text::validation_text(v);
         }

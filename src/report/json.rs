@@ -864,6 +864,32 @@ pub struct ValidationJson {
     /// the assumption holds, `wrong` is always 0, `exact` is the share
     /// identifiable whatever the faulty modules report.
     pub beyond_at_fault_count: Vec<SimRowJson>,
+    /// Across several windows: each window's own counts (`trials` is then
+    /// per fault count in each window, each window drawn with its own
+    /// seed); absent for one window.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub per_window: Vec<WindowValidationJson>,
+}
+
+/// One window's share of a validation across windows.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct WindowValidationJson {
+    /// The window is `[offset_s, offset_s + W)`.
+    pub offset_s: f64,
+    /// The seed of its syndromes.
+    pub seed: u64,
+    /// Syndromes with at most kappa faults.
+    pub within: usize,
+    /// Of those, identified exactly.
+    pub within_exact: usize,
+    /// Syndromes beyond kappa (exact worst-case adversary, T = kappa).
+    pub beyond: usize,
+    /// Of those, flagged: no consistent set within the bound.
+    pub beyond_flagged: usize,
+    /// Of those, ambiguous.
+    pub beyond_ambiguous: usize,
+    /// Of those, confidently wrong.
+    pub beyond_wrong: usize,
 }
 
 /// Builds the validation document.
@@ -877,6 +903,20 @@ pub fn validation_json(v: &Validation) -> ValidationJson {
         within: rows_json(&v.within.rows),
         beyond: rows_json(&v.beyond.rows),
         beyond_at_fault_count: rows_json(&v.at_count.rows),
+        per_window: v
+            .per_window
+            .iter()
+            .map(|w| WindowValidationJson {
+                offset_s: round9(w.offset_s),
+                seed: w.seed,
+                within: w.within,
+                within_exact: w.within_exact,
+                beyond: w.beyond,
+                beyond_flagged: w.beyond_flagged,
+                beyond_ambiguous: w.beyond_ambiguous,
+                beyond_wrong: w.beyond_wrong,
+            })
+            .collect(),
     }
 }
 

@@ -993,3 +993,41 @@ pub fn verify_text(doc: &VerifyJson) -> String {
         (None, None) => format!("INVALID: {}\n", doc.certificate),
     }
 }
+
+/// A validation across windows, window by window, where the windows differ
+/// (beyond kappa; within kappa every window is exact or the run fails):
+/// nothing when every window gave the same shares.
+pub fn validation_windows_text(v: &crate::analysis::Validation) -> String {
+    let w = &v.per_window;
+    let share = |x: &crate::analysis::WindowValidation| {
+        (
+            x.within_exact == x.within,
+            x.beyond_flagged,
+            x.beyond_ambiguous,
+            x.beyond_wrong,
+        )
+    };
+    if w.len() < 2 || w.iter().all(|x| share(x) == share(&w[0])) {
+        return String::new();
+    }
+    let mut s = String::from(
+        "  per window (beyond kappa, T = kappa): offset s, syndromes, flagged, ambiguous, confidently wrong\n",
+    );
+    for x in w {
+        let _ = writeln!(
+            s,
+            "    {:>10}  {:>6}  {:>6}  {:>6}  {:>6}{}",
+            fmt_num(x.offset_s),
+            x.beyond,
+            x.beyond_flagged,
+            x.beyond_ambiguous,
+            x.beyond_wrong,
+            if x.within_exact == x.within {
+                String::new()
+            } else {
+                format!("  ({} of {} within kappa exact)", x.within_exact, x.within)
+            }
+        );
+    }
+    s
+}
