@@ -182,5 +182,53 @@ fn generator(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bundled, generated, full_stack, generator);
+/// av-stack planned for every window a running monitor evaluates, beside
+/// the start-up window alone (the same target, one group, for the ratio),
+/// and kappa over every window beside the start-up window's.
+fn windows(c: &mut Criterion) {
+    use persys_plan::unroll::windows::{windows, WindowSettings};
+    let mut group = c.benchmark_group("windows");
+    group.sample_size(10);
+    let (spec, u) = load("specs/av-stack.yaml");
+    let set = windows(&spec, &Limits::default(), "av", &WindowSettings::default()).unwrap();
+    group.bench_function("av_stack_k2_start", |b| {
+        b.iter(|| {
+            Planner::new(&spec, &u, &PlanSettings::new())
+                .unwrap()
+                .plan(2)
+                .unwrap()
+        })
+    });
+    group.bench_function("av_stack_k2_every", |b| {
+        b.iter(|| {
+            let graphs = set.windows.iter().map(|w| &w.unrolled).collect();
+            let out = Planner::over_windows(&spec, graphs, &PlanSettings::new())
+                .unwrap()
+                .plan(2)
+                .unwrap();
+            assert_eq!(out.status(), PlanStatus::Optimal);
+        })
+    });
+    group.bench_function("av_stack_kappa_start", |b| {
+        b.iter(|| persys_plan::kappa::kappa(u.graph()).unwrap().kappa())
+    });
+    group.bench_function("av_stack_kappa_every", |b| {
+        b.iter(|| {
+            persys_plan::analysis::steady_state(&set, None)
+                .unwrap()
+                .kappa()
+        })
+    });
+    group.bench_function("av_stack_enumerate_windows", |b| {
+        b.iter(|| {
+            windows(&spec, &Limits::default(), "av", &WindowSettings::default())
+                .unwrap()
+                .windows
+                .len()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bundled, generated, full_stack, generator, windows);
 criterion_main!(benches);
