@@ -690,3 +690,50 @@ fn an_answer_resting_on_coinciding_executions_is_flagged() {
     let text = String::from_utf8_lossy(&text.stdout);
     assert!(text.contains("run at exactly the same instant"), "{text}");
 }
+
+/// Without timings and the `windows` block (which says what every window
+/// gives beside), the start-up answers under `--alignment start` are the
+/// documents persys-plan printed when the start-up window was its only
+/// answer (`tests/data/start-up/*.json`, written by that version).
+#[test]
+fn start_up_answers_are_unchanged_under_alignment_start() {
+    fn strip(v: &serde_json::Value) -> serde_json::Value {
+        match v {
+            serde_json::Value::Object(m) => serde_json::Value::Object(
+                m.iter()
+                    .filter(|(k, _)| *k != "timing" && *k != "windows")
+                    .map(|(k, x)| (k.clone(), strip(x)))
+                    .collect(),
+            ),
+            serde_json::Value::Array(a) => serde_json::Value::Array(a.iter().map(strip).collect()),
+            x => x.clone(),
+        }
+    }
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/start-up");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let golden: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let args: Vec<String> = golden["args"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a.as_str().unwrap().to_string())
+            .collect();
+        let out = crate::cli::bin()
+            .args(&args)
+            .args(["--json", "--alignment", "start"])
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code().map(i64::from),
+            golden["exit"].as_i64(),
+            "{args:?}"
+        );
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(strip(&doc), golden["document"], "{args:?}");
+        seen += 1;
+    }
+    assert!(seen >= 5);
+}
