@@ -56,13 +56,8 @@ def kappa_json(
     method: str = "flow",
     alignment: Optional[str] = None,
     max_windows: Optional[int] = None,
-) -> str: ...
-def certificate_json(
-    input: Input,
-    local: bool = False,
-    alignment: Optional[str] = None,
-    max_windows: Optional[int] = None,
-) -> str: ...
+    certificate: bool = False,
+) -> Tuple[str, Optional[str]]: ...
 def verify_json(data: bytes, origin: str, against: Optional[Input] = None) -> str: ...
 def plan_json(
     input: Input,

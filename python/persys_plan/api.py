@@ -422,11 +422,9 @@ def kappa(graph_or_spec: GraphOrSpec, *, fault_model: Optional[str] = None,
     show_syndrome, local = _flag(show_syndrome, "show_syndrome"), _flag(local, "local")
     critical, certificate = _flag(critical, "critical"), _flag(certificate, "certificate")
     max_windows = _opt_count(max_windows, "max_windows")
-    doc = json.loads(_native.kappa_json(g._input, show_syndrome, local, critical, method,
-                                        alignment, max_windows))
-    cert = (json.loads(_native.certificate_json(g._input, local, alignment, max_windows))
-            if certificate else None)
-    return KappaResult.from_json(doc, cert)
+    doc, cert = _native.kappa_json(g._input, show_syndrome, local, critical, method,
+                                   alignment, max_windows, certificate)
+    return KappaResult.from_json(json.loads(doc), None if cert is None else json.loads(cert))
 
 
 def _plan_options(exclude: Sequence[str], require: Sequence[str], solver: str,

@@ -15,18 +15,15 @@
 use std::path::Path;
 
 use persys_plan::analysis::{
-    answer_windows, build_evidence, certified_kappa, criticality_in, design_certificate,
-    design_criticality_in, design_windows, design_windows_certificate, every_window_beside,
-    export_design, identify_with_kappa, input_certificate, kappa_windows, loaded_window_at,
-    local_diagnosability, local_diagnosability_windows, planner, simulate_graph,
-    validate_in_windows, verify_certificate, window_planner, windows_certificate, witness_graph,
-    Algorithm, AnalysisError, EvidenceSettings, Loaded, SimRequest, ValidationPolicy,
-    DEFAULT_MAX_FAULT_SETS,
+    answer_windows, build_evidence, certified_kappa, every_window_beside, identify_with_kappa,
+    kappa_job, loaded_window_at, pareto_job, plan_job, simulate_graph, verify_certificate,
+    witness_graph, Algorithm, AnalysisError, EvidenceSettings, KappaJob, Loaded, ParetoJob,
+    PlanGoal, PlanJob, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
 use persys_plan::identify::{IdentifySettings, Syndrome};
-use persys_plan::kappa::{kappa_with, Method};
+use persys_plan::kappa::Method;
 use persys_plan::limits::Limits;
 use persys_plan::plan::{PlanError, PlanSettings, SolverChoice};
 use persys_plan::report::evidence::Provenance;
@@ -36,7 +33,7 @@ use persys_plan::report::write::{
 use persys_plan::report::{dot, json};
 use persys_plan::simulate::Adversary;
 use persys_plan::spec::{FaultKind, Window};
-use persys_plan::unroll::windows::{Alignment, WindowSet, WindowSettings};
+use persys_plan::unroll::windows::{Alignment, WindowSettings};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -306,12 +303,6 @@ impl Input {
     }
 }
 
-/// The windows an answer covers: those of `set`, the start-up window
-/// without one.
-fn answer_alignment(set: &Option<WindowSet>) -> Alignment {
-    set.as_ref().map_or(Alignment::Start, |s| s.alignment)
-}
-
 /// The windows an answer covers, from the Python spelling.
 fn window_settings(
     py: Python<'_>,
@@ -339,7 +330,7 @@ fn window_settings(
 }
 
 #[pyfunction]
-#[pyo3(signature = (input, show_syndrome=false, local=false, critical=false, method="flow", alignment=None, max_windows=None))]
+#[pyo3(signature = (input, show_syndrome=false, local=false, critical=false, method="flow", alignment=None, max_windows=None, certificate=false))]
 #[allow(clippy::too_many_arguments)]
 fn kappa_json(
     py: Python<'_>,
@@ -350,11 +341,8 @@ fn kappa_json(
     method: &str,
     alignment: Option<&str>,
     max_windows: Option<usize>,
-) -> PyResult<String> {
-    let windows = window_settings(py, alignment, max_windows)?;
-    let answer = windows
-        .resolve(input.loaded.spec())
-        .map_err(|e| analysis_error(py, e.into()))?;
+    certificate: bool,
+) -> PyResult<(String, Option<String>)> {
     let method = match method {
         "flow" => Method::Flow,
         "hakimi" => Method::Hakimi,
@@ -368,88 +356,41 @@ fn kappa_json(
             ))
         }
     };
+    let job = KappaJob {
+        method,
+        windows: window_settings(py, alignment, max_windows)?,
+        local,
+        critical,
+        certificate,
+    };
     let loaded = &input.loaded;
-    let doc = py.detach(|| -> Result<_, AnalysisError> {
-        let t = std::time::Instant::now();
-        let set = answer_windows(loaded, &windows)?;
-        let (g, steady) = kappa_windows(loaded, set.as_ref(), windows.max_windows)?;
-        let g = &g;
-        let r = kappa_with(g, method).map_err(|e| {
-            InputError::whole("input", e.to_string())
-                .with_hint("method=\"flow\" is exact and polynomial")
-        })?;
-        let kappa_s = t.elapsed().as_secs_f64();
-        if let Some(w) = r.witness() {
-            if !w.verify(g) {
-                return Err(AnalysisError::Internal(
-                    "the witness pair does not verify; please report this with the input".into(),
-                ));
-            }
-        }
-        let mut doc = json::kappa_json(
-            g,
-            &r,
-            show_syndrome,
-            loaded.fault_model(),
-            json::KappaTiming {
-                load_s: 0.0,
-                kappa_s,
-            },
-        );
-        if local {
-            doc.local = Some(match (&set, loaded.spec()) {
-                (Some(set), Some(spec)) => {
-                    let (lg, l) = local_diagnosability_windows(spec, set)?;
-                    json::local_json(&lg, &l)
-                }
-                _ => json::local_json(g, &local_diagnosability(loaded)),
-            });
-        }
-        if critical {
-            json::add_criticality(&mut doc, &criticality_in(loaded, set.as_ref())?);
-        }
-        doc.windows = steady.as_ref().map(|st| json::windows_json(st, answer));
-        Ok(doc)
-    });
-    to_json(py, &doc.map_err(|e| analysis_error(py, e))?)
-}
-
-/// The two-sided certificate file of the input's graph, as JSON (with
-/// every node's local certificate when `local`).
-#[pyfunction]
-#[pyo3(signature = (input, local=false, alignment=None, max_windows=None))]
-fn certificate_json(
-    py: Python<'_>,
-    input: &Input,
-    local: bool,
-    alignment: Option<&str>,
-    max_windows: Option<usize>,
-) -> PyResult<String> {
-    let windows = window_settings(py, alignment, max_windows)?;
-    let loaded = &input.loaded;
-    let answer = windows
-        .resolve(loaded.spec())
-        .map_err(|e| analysis_error(py, e.into()))?;
-    // Over every window the file certifies kappa in each window; local
-    // certificates are written for the start-up window alone.
-    let local = local && answer == Alignment::Start;
-    let set = py
-        .detach(|| answer_windows(loaded, &windows))
+    let run = py
+        .detach(|| kappa_job(loaded, &job))
         .map_err(|e| analysis_error(py, e))?;
-    match &set {
-        Some(set) => {
-            let file = py
-                .detach(|| windows_certificate(loaded, set, None))
-                .map_err(|e| analysis_error(py, e))?;
-            to_json(py, &file)
-        }
-        None => {
-            let file = py
-                .detach(|| input_certificate(loaded, local))
-                .map_err(|e| analysis_error(py, e))?;
-            to_json(py, &file)
-        }
+    let mut doc = json::kappa_json(
+        &run.graph,
+        &run.answer,
+        show_syndrome,
+        loaded.fault_model(),
+        json::KappaTiming {
+            load_s: 0.0,
+            kappa_s: run.kappa_s,
+        },
+    );
+    doc.local = run.local.as_ref().map(|(lg, l)| json::local_json(lg, l));
+    if let Some(c) = &run.critical {
+        json::add_criticality(&mut doc, c);
     }
+    doc.windows = run
+        .steady
+        .as_ref()
+        .map(|st| json::windows_json(st, run.alignment));
+    let cert = run
+        .certificate
+        .as_ref()
+        .map(|c| to_json(py, c))
+        .transpose()?;
+    Ok((to_json(py, &doc)?, cert))
 }
 
 /// The `verify --json` document for certificate bytes, optionally against
@@ -567,7 +508,6 @@ fn policy(o: &PlanOptions) -> ValidationPolicy {
 /// the design's certificate file and the design exported as a spec.
 /// Returns `(plan_json, certificate_json | None, design_yaml | None)`.
 #[pyfunction]
-#[pyo3(signature = (input, target, options, certificate=false, export=false, critical=false))]
 fn plan_json(
     py: Python<'_>,
     input: &Input,
@@ -579,68 +519,41 @@ fn plan_json(
 ) -> PyResult<(String, Option<String>, Option<String>)> {
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
-    let settings = plan_settings(py, loaded, &options)?;
-    let windows = window_settings(py, options.alignment.as_deref(), options.max_windows)?;
-    let set = py
-        .detach(|| answer_windows(loaded, &windows))
+    let job = PlanJob {
+        robust: options.robust,
+        windows: window_settings(py, options.alignment.as_deref(), options.max_windows)?,
+        validation: options.validate.then(|| policy(&options)),
+        certificate,
+        export_design: export,
+        critical,
+        ..PlanJob::new(
+            PlanGoal::Target(target),
+            plan_settings(py, loaded, &options)?,
+        )
+    };
+    let run = py
+        .detach(|| plan_job(loaded, &job, &|_| {}))
         .map_err(|e| analysis_error(py, e))?;
-    let run = py.detach(|| -> Result<_, AnalysisError> {
-        let mut p = match &set {
-            Some(set) => window_planner(loaded, set, &settings)?,
-            None => planner(loaded, &settings)?,
-        };
-        if options.robust {
-            p = p.robust();
-        }
-        let outcome = p.plan(target)?;
-        let validation = if options.validate {
-            validate_in_windows(loaded, set.as_ref(), &outcome, policy(&options), &|_| {})?
-        } else {
-            None
-        };
-        let steady = design_windows(loaded, set.as_ref(), &outcome, windows.max_windows)?;
-        let cert = match (certificate, &set, outcome.design(), loaded.spec()) {
-            (false, ..) => None,
-            (true, Some(set), Some(_), Some(_)) => {
-                design_windows_certificate(loaded, set, &outcome)?
-                    .map(|c| {
-                        serde_json::to_value(c).map_err(|e| AnalysisError::Internal(e.to_string()))
-                    })
-                    .transpose()?
-            }
-            (true, ..) => design_certificate(loaded, &outcome)?
-                .map(|c| {
-                    serde_json::to_value(c).map_err(|e| AnalysisError::Internal(e.to_string()))
-                })
-                .transpose()?,
-        };
-        let yaml = match (export, outcome.design()) {
-            (true, Some(d)) => Some(export_design(loaded, d, &settings)?),
-            _ => None,
-        };
-        let crit = match (critical, outcome.design()) {
-            (true, Some(d)) => Some(design_criticality_in(
-                loaded,
-                d,
-                &settings,
-                set.is_some().then_some(&windows),
-            )?),
-            _ => None,
-        };
-        Ok((outcome, validation, cert, yaml, crit, steady))
-    });
-    let (outcome, validation, cert, yaml, crit, steady) = run.map_err(|e| analysis_error(py, e))?;
-    let (Some(spec), Some(u)) = (loaded.spec(), witness_graph(loaded, set.as_ref(), &outcome))
-    else {
+    run.self_check().map_err(|e| analysis_error(py, e))?;
+    let (Some(spec), Some(u), Some(outcome)) = (
+        loaded.spec(),
+        run.witness_graph(loaded),
+        run.outcome.as_ref(),
+    ) else {
         return Err(py_error(py, "InternalError", "spec expected".into(), None));
     };
-    let mut doc = json::plan_json(spec, u, &outcome, settings.solver(), validation.as_ref());
-    doc.design_critical = crit.as_ref().map(json::design_critical_json);
-    doc.windows = steady
+    let mut doc = json::plan_json(spec, u, outcome, job.plan.solver(), run.validation.as_ref());
+    doc.design_critical = run.critical.as_ref().map(json::design_critical_json);
+    doc.windows = run
+        .steady
         .as_ref()
-        .map(|st| json::windows_json(st, answer_alignment(&set)));
-    let cert = cert.map(|c| to_json(py, &c)).transpose()?;
-    Ok((to_json(py, &doc)?, cert, yaml))
+        .map(|st| json::windows_json(st, run.alignment));
+    let cert = run
+        .certificate
+        .as_ref()
+        .map(|c| to_json(py, c))
+        .transpose()?;
+    Ok((to_json(py, &doc)?, cert, run.design_yaml.clone()))
 }
 
 /// The `--pareto --json` document.
@@ -648,21 +561,14 @@ fn plan_json(
 fn pareto_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> PyResult<String> {
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
-    let settings = plan_settings(py, loaded, &options)?;
-    let windows = window_settings(py, options.alignment.as_deref(), options.max_windows)?;
+    let job = ParetoJob {
+        robust: options.robust,
+        plan: plan_settings(py, loaded, &options)?,
+        windows: window_settings(py, options.alignment.as_deref(), options.max_windows)?,
+    };
     let start = std::time::Instant::now();
     let rows = py
-        .detach(|| -> Result<_, AnalysisError> {
-            let set = answer_windows(loaded, &windows)?;
-            let mut p = match &set {
-                Some(set) => window_planner(loaded, set, &settings)?,
-                None => planner(loaded, &settings)?,
-            };
-            if options.robust {
-                p = p.robust();
-            }
-            Ok(p.pareto(&|_, _| {})?)
-        })
+        .detach(|| pareto_job(loaded, &job, &|_| {}))
         .map_err(|e| analysis_error(py, e))?;
     let spec = loaded
         .spec()
@@ -672,7 +578,7 @@ fn pareto_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> Py
         &json::pareto_json(
             spec,
             &rows,
-            settings.solver(),
+            job.plan.solver(),
             start.elapsed().as_secs_f64(),
         ),
     )
@@ -687,65 +593,42 @@ fn budget_json(
     cost: f64,
     options: &Bound<'_, PyDict>,
 ) -> PyResult<String> {
-    if !(cost.is_finite() && cost >= 0.0) {
-        return Err(bad_argument(
-            py,
-            "cost",
-            format!("the budget must be a non-negative number, not {cost}"),
-            "give the largest total test cost you accept",
-        ));
-    }
     let options = PlanOptions::from_dict(options)?;
     let loaded = &input.loaded;
-    let settings = plan_settings(py, loaded, &options)?;
-    let windows = window_settings(py, options.alignment.as_deref(), options.max_windows)?;
-    let set = py
-        .detach(|| answer_windows(loaded, &windows))
-        .map_err(|e| analysis_error(py, e))?;
-    let run = py.detach(|| -> Result<_, AnalysisError> {
-        let mut p = match &set {
-            Some(set) => window_planner(loaded, set, &settings)?,
-            None => planner(loaded, &settings)?,
-        };
-        if options.robust {
-            p = p.robust();
-        }
-        let answer = p.best_within_budget(cost, &|_, _| {})?;
-        let (validation, steady) = match answer.plan() {
-            Some(plan) => (
-                if options.validate {
-                    validate_in_windows(loaded, set.as_ref(), plan, policy(&options), &|_| {})?
-                } else {
-                    None
-                },
-                design_windows(loaded, set.as_ref(), plan, windows.max_windows)?,
-            ),
-            None => (None, None),
-        };
-        Ok((answer, p.required_cost(), validation, steady))
-    });
-    let (answer, required, validation, steady) = run.map_err(|e| analysis_error(py, e))?;
-    let Some(plan) = answer.plan() else {
-        return to_json(py, &json::over_budget_json(cost, required));
+    let job = PlanJob {
+        robust: options.robust,
+        windows: window_settings(py, options.alignment.as_deref(), options.max_windows)?,
+        validation: options.validate.then(|| policy(&options)),
+        ..PlanJob::new(PlanGoal::Budget(cost), plan_settings(py, loaded, &options)?)
     };
-    let (Some(spec), Some(u)) = (loaded.spec(), witness_graph(loaded, set.as_ref(), plan)) else {
-        return Err(py_error(py, "InternalError", "spec expected".into(), None));
+    let run = py
+        .detach(|| plan_job(loaded, &job, &|_| {}))
+        .map_err(|e| analysis_error(py, e))?;
+    run.self_check().map_err(|e| analysis_error(py, e))?;
+    let over = || to_json(py, &json::over_budget_json(cost, run.required_cost));
+    let (Some(spec), Some(u), Some((answer, _))) = (
+        loaded.spec(),
+        run.witness_graph(loaded),
+        run.budget.as_ref(),
+    ) else {
+        return over();
     };
     match json::budget_plan_json(
         spec,
         u,
-        &answer,
+        answer,
         cost,
-        settings.solver(),
-        validation.as_ref(),
+        job.plan.solver(),
+        run.validation.as_ref(),
     ) {
         Some(mut doc) => {
-            doc.windows = steady
+            doc.windows = run
+                .steady
                 .as_ref()
-                .map(|st| json::windows_json(st, answer_alignment(&set)));
+                .map(|st| json::windows_json(st, run.alignment));
             to_json(py, &doc)
         }
-        None => to_json(py, &json::over_budget_json(cost, required)),
+        None => over(),
     }
 }
 
@@ -1150,7 +1033,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_spec, m)?)?;
     m.add_function(wrap_pyfunction!(load_edge_list, m)?)?;
     m.add_function(wrap_pyfunction!(kappa_json, m)?)?;
-    m.add_function(wrap_pyfunction!(certificate_json, m)?)?;
     m.add_function(wrap_pyfunction!(verify_json, m)?)?;
     m.add_function(wrap_pyfunction!(plan_json, m)?)?;
     m.add_function(wrap_pyfunction!(pareto_json, m)?)?;

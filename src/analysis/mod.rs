@@ -35,6 +35,7 @@
 mod certify;
 mod error;
 mod evidence;
+mod jobs;
 mod load;
 mod planning;
 mod review;
@@ -53,6 +54,9 @@ pub use error::{no_progress, AnalysisError, Progress, ProgressFn};
 pub use evidence::{
     build_evidence, DesignEvidence, Evidence, EvidenceCertificates, EvidenceSettings, TimePoint,
     WeakSpot, EXHAUSTIVE_CROSS_CHECK_MAX_FREE, ROBUST_PARETO_MAX_TESTS,
+};
+pub use jobs::{
+    kappa_job, pareto_job, plan_job, KappaJob, KappaRun, ParetoJob, PlanGoal, PlanJob, PlanRun,
 };
 pub use load::{Loaded, Model, Source};
 pub use planning::{export_design, planner, window_planner};

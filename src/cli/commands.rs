@@ -3,22 +3,19 @@
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    answer_windows, criticality_in, every_window_beside, kappa_windows, loaded_window_at,
-    loaded_windows, local_diagnosability, local_diagnosability_windows, steady_state,
-    verify_certificate, window_sweep, windows_certificate, Loaded, LocalReport, Model,
-    SweepOptions, Verdict,
+    every_window_beside, kappa_job, loaded_window_at, loaded_windows, steady_state,
+    verify_certificate, window_sweep, KappaJob, Loaded, Model, SweepOptions, Verdict,
 };
 use persys_plan::error::InputError;
-use persys_plan::graph::DiagGraph;
-use persys_plan::kappa::{kappa_with, KappaError, Method};
+use persys_plan::kappa::Method;
 use persys_plan::report::{dot, json, text};
 use persys_plan::spec::Spec;
 use persys_plan::unroll::windows::{Alignment, WindowSettings};
 
 use super::args::{CheckArgs, Format, KappaArgs, MethodArg, UnrollArgs, VerifyArgs};
 use super::common::{
-    load, load_silent, load_spec, out, parse_range, print_json, write_certificate, write_json_file,
-    Bar, CliError, EXIT_NEGATIVE,
+    load, load_silent, load_spec, out, parse_range, print_json, write_json_file, Bar, CliError,
+    EXIT_NEGATIVE,
 };
 
 pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
@@ -142,16 +139,6 @@ fn method(m: MethodArg) -> Method {
     }
 }
 
-fn kappa_error(e: KappaError) -> CliError {
-    match e {
-        KappaError::Hakimi(h) => CliError::from(
-            InputError::whole("--method hakimi", h.to_string())
-                .with_hint("the reference is exponential; --method flow is exact and polynomial"),
-        ),
-        other => CliError::from(InputError::whole("input", other.to_string())),
-    }
-}
-
 fn sweep(a: &KappaArgs, range: &str) -> Result<u8, CliError> {
     let (lo, hi) = parse_range(range, "--sweep-steps", 1)?;
     let Some(path) = &a.input.spec else {
@@ -196,67 +183,45 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
     }
     let t0 = Instant::now();
     let loaded = load(&a.input)?;
-    let settings = a.windows.settings();
-    let answer = settings.resolve(loaded.spec())?;
-    let every = answer != Alignment::Start && loaded.spec().is_some();
-    if every && a.local && a.certificate.is_some() {
-        eprintln!(
-            "note: the certificate covers kappa in every window; local figures over every window are not certified in it (local certificates are written for the start-up window: --alignment start)"
-        );
-    }
-    let set = answer_windows(&loaded, &settings)?;
     let load_s = t0.elapsed().as_secs_f64();
-    let t1 = Instant::now();
-    let (g, steady) = kappa_windows(&loaded, set.as_ref(), settings.max_windows)?;
-    let g = &g;
-    let r = kappa_with(g, method(a.method)).map_err(kappa_error)?;
-    let kappa_s = t1.elapsed().as_secs_f64();
-    if let Some(w) = r.witness() {
-        // A certificate is printed only after it has been checked.
-        if !w.verify(g) {
-            return Err(CliError::Internal(
-                "the witness pair does not verify; please report this with the input".into(),
-            ));
-        }
-    }
-    if let Some(path) = &a.certificate {
-        match &set {
-            Some(set) => write_json_file(path, &windows_certificate(&loaded, set, None)?)?,
-            None => write_certificate(&loaded, path, a.local)?,
-        }
-    }
-    // Over every window the local figures name executions of a graph of
-    // their own (every window's executions once).
-    let local: Option<(std::borrow::Cow<'_, DiagGraph>, LocalReport)> =
-        match (a.local, &set, loaded.spec()) {
-            (false, ..) => None,
-            (true, Some(set), Some(spec)) => {
-                let (lg, l) = local_diagnosability_windows(spec, set)?;
-                Some((std::borrow::Cow::Owned(lg), l))
-            }
-            (true, ..) => Some((std::borrow::Cow::Borrowed(g), local_diagnosability(&loaded))),
-        };
-    let critical = if a.critical {
-        Some(criticality_in(&loaded, set.as_ref())?)
-    } else {
-        None
+    let job = KappaJob {
+        method: method(a.method),
+        windows: a.windows.settings(),
+        local: a.local,
+        critical: a.critical,
+        certificate: a.certificate.is_some(),
     };
+    let run = kappa_job(&loaded, &job)?;
+    let answer = run.alignment;
+    let every = answer != Alignment::Start && loaded.spec().is_some();
+    if let (Some(path), Some(file)) = (&a.certificate, &run.certificate) {
+        if every && a.local {
+            eprintln!(
+                "note: the certificate covers kappa in every window; local figures over every window are not certified in it (local certificates are written for the start-up window: --alignment start)"
+            );
+        }
+        write_json_file(path, file)?;
+    }
+    let (g, r) = (&run.graph, &run.answer);
     if a.json {
         let mut doc = json::kappa_json(
             g,
-            &r,
+            r,
             a.show_syndrome,
             loaded.fault_model(),
-            json::KappaTiming { load_s, kappa_s },
+            json::KappaTiming {
+                load_s,
+                kappa_s: run.kappa_s,
+            },
         );
-        doc.local = local.as_ref().map(|(lg, l)| json::local_json(lg, l));
-        doc.windows = steady.as_ref().map(|st| json::windows_json(st, answer));
-        if let Some(c) = &critical {
+        doc.local = run.local.as_ref().map(|(lg, l)| json::local_json(lg, l));
+        doc.windows = run.steady.as_ref().map(|st| json::windows_json(st, answer));
+        if let Some(c) = &run.critical {
             json::add_criticality(&mut doc, c);
         }
         print_json(&doc)?;
     } else {
-        let windows = match &steady {
+        let windows = match &run.steady {
             Some(st) if answer != Alignment::Start && st.worst_window().offset_s != 0.0 => {
                 text::windows_text(st, "the candidates'", answer)
                     + &format!(
@@ -266,21 +231,21 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
             }
             Some(st) => text::windows_text(st, "the candidates'", answer),
             None if loaded.spec().is_some_and(|sp| sp.has_rated_modules()) => {
-                "windows: this is the start-up window [0, W) alone; kappa over every window a running monitor evaluates was not computed here (too many windows or too large): use --alignment every\n".to_string()
+                "windows: this is the start-up window [0, W) alone; kappa over every window a running monitor evaluates was not computed here (too many windows or too large): answer without --alignment start\n".to_string()
             }
             None => String::new(),
         };
-        let mut s = text::kappa_text(g, &r, a.show_syndrome, &windows);
+        let mut s = text::kappa_text(g, r, a.show_syndrome, &windows);
         if loaded.fault_model() != "execution" {
             s += &text::fault_model_note(loaded.fault_model());
         }
-        if let Some((lg, l)) = &local {
+        if let Some((lg, l)) = &run.local {
             if every {
                 s += "over every window: each execution's kappa_v is the least over the windows that hold it\n";
             }
             s += &text::local_text(lg, l);
         }
-        if let Some(c) = &critical {
+        if let Some(c) = &run.critical {
             s += &text::critical_text(c);
         }
         out(&s)?;

@@ -6,7 +6,7 @@ use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use persys_plan::analysis::{input_certificate, AnalysisError, Loaded, Progress};
+use persys_plan::analysis::{AnalysisError, Loaded, Progress};
 use persys_plan::error::InputError;
 use persys_plan::plan::PlanError;
 use persys_plan::spec::Window;
@@ -217,7 +217,12 @@ impl Bar {
         Bar(b)
     }
 
+    /// One progress report: a bar of `total` units, or a spinner when the
+    /// total is unknown (0).
     pub(crate) fn report(&self, p: Progress<'_>) {
+        if p.total == 0 && p.done > 0 {
+            return self.spin(p.step, p.done);
+        }
         if self.0.length() != Some(p.total) {
             self.0.set_length(p.total);
         }
@@ -239,26 +244,7 @@ impl Bar {
         self.0.tick();
     }
 
-    /// The planner's progress: `done` of `total` targets.
-    pub(crate) fn targets(&self, step: &str, done: usize, total: usize) {
-        self.report(Progress {
-            step,
-            done: done as u64,
-            total: total as u64,
-        });
-    }
-
     pub(crate) fn finish(&self) {
         self.0.finish_and_clear();
     }
-}
-
-/// Computes, checks and writes the two-sided certificate of a loaded
-/// input's graph (with the local certificates when `local`).
-pub(crate) fn write_certificate(
-    loaded: &Loaded,
-    path: &std::path::Path,
-    local: bool,
-) -> Result<(), CliError> {
-    write_json_file(path, &input_certificate(loaded, local)?)
 }

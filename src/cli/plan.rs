@@ -5,13 +5,12 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    answer_windows, build_evidence, design_certificate, design_criticality_in, design_windows,
-    design_windows_certificate, export_design, planner, validate_in_windows, window_planner,
-    witness_graph, EvidenceSettings, Loaded, Validation, ValidationPolicy,
+    answer_windows, build_evidence, pareto_job, plan_job, witness_graph, EvidenceSettings, Loaded,
+    ParetoJob, PlanGoal, PlanJob, PlanRun, Validation, ValidationPolicy,
 };
 use persys_plan::error::InputError;
 use persys_plan::plan::{
-    settings::InjectedFault, PlanOutcome, PlanProgress, PlanSettings, PlanStatus, SolverChoice,
+    settings::InjectedFault, PlanOutcome, PlanSettings, PlanStatus, SolverChoice,
 };
 use persys_plan::report::evidence::Provenance;
 use persys_plan::report::write::{
@@ -19,7 +18,7 @@ use persys_plan::report::write::{
 };
 use persys_plan::report::{json, text};
 use persys_plan::spec::{Spec, TestId};
-use persys_plan::unroll::windows::{Alignment, WindowSet, WindowSettings};
+use persys_plan::unroll::windows::{Alignment, WindowSettings};
 
 use super::args::{FaultArg, PlanArgs, PlanOptions, ReportArgs, SolverArg};
 use super::common::{
@@ -120,114 +119,83 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         .spec()
         .ok_or_else(|| CliError::Internal("spec expected".into()))?;
     let settings = plan_settings(o, spec)?;
-    let window_settings = a.windows.settings();
-    let answer = window_settings.resolve(Some(spec))?;
-    let every = answer != Alignment::Start;
-    let set = answer_windows(&loaded, &window_settings)?;
     if a.pareto {
-        return pareto(&loaded, set.as_ref(), &settings, o, a.robust);
+        let job = ParetoJob {
+            robust: a.robust,
+            plan: settings,
+            windows: a.windows.settings(),
+        };
+        return pareto(&loaded, &job, o);
     }
-    let mut planner = match &set {
-        Some(set) => window_planner(&loaded, set, &settings)?,
-        None => planner(&loaded, &settings)?,
+    let goal = match a.budget {
+        Some(b) => PlanGoal::Budget(b),
+        None => PlanGoal::Target(a.target_kappa.unwrap_or(0)),
     };
-    if a.robust {
-        planner = planner.robust();
-    }
+    let job = PlanJob {
+        robust: a.robust,
+        windows: a.windows.settings(),
+        validation: (!a.no_validate).then(|| policy(o)),
+        certificate: a.certificate.is_some(),
+        export_design: a.export_design.is_some(),
+        critical: a.critical,
+        ..PlanJob::new(goal, settings)
+    };
     let bar = Bar::new(o.quiet || o.json);
-    let (outcome, budget) = match a.budget {
-        Some(b) => {
-            let answer =
-                planner.best_within_budget(b, &|d, t| bar.targets("planning within budget", d, t));
-            bar.finish();
-            let answer = answer?;
-            let Some(plan) = answer.plan().cloned() else {
-                if o.json {
-                    print_json(&json::over_budget_json(b, planner.required_cost()))?;
-                } else {
-                    out(&text::budget_text(&answer, b))?;
-                }
-                return Ok(EXIT_NEGATIVE);
-            };
-            (plan, Some((answer, b)))
+    let run = plan_job(&loaded, &job, &|p| bar.report(p));
+    bar.finish();
+    let run = run?;
+    let Some(outcome) = &run.outcome else {
+        let b = match job.goal {
+            PlanGoal::Budget(b) => b,
+            PlanGoal::Target(_) => 0.0,
+        };
+        match (&run.budget, o.json) {
+            (_, true) => print_json(&json::over_budget_json(b, run.required_cost))?,
+            (Some((answer, _)), false) => out(&text::budget_text(answer, b))?,
+            (None, false) => {}
         }
-        None => {
-            let plan = planner.plan_observed(a.target_kappa.unwrap_or(0), &|p| match p {
-                PlanProgress::Round(r) => bar.spin("planning, MILP round", r as u64),
-                PlanProgress::LostTests { round, remaining } => bar.spin(
-                    &format!("planning, round {round}: lost-test checks left"),
-                    remaining as u64,
-                ),
-            });
-            bar.finish();
-            (plan?, None)
-        }
+        return Ok(EXIT_NEGATIVE);
+    };
+    let no_design = |what: &str, path: &Path| {
+        eprintln!(
+            "note: no {what} written to {}: target kappa {} is unreachable, so there is no design",
+            path.display(),
+            outcome.target()
+        )
     };
     if let Some(path) = &a.certificate {
-        match &set {
-            Some(set) => match design_windows_certificate(&loaded, set, &outcome)? {
-                Some(file) => write_json_file(path, &file)?,
-                None => write_design_certificate(&loaded, &outcome, path)?,
-            },
-            None => write_design_certificate(&loaded, &outcome, path)?,
+        match &run.certificate {
+            Some(file) => write_json_file(path, file)?,
+            None => no_design("certificate", path),
         }
     }
     if let Some(path) = &a.export_design {
-        match outcome.design() {
-            Some(d) => {
-                let yaml = export_design(&loaded, d, &settings)?;
-                std::fs::write(path, yaml).map_err(|e| {
-                    CliError::from(InputError::whole(
-                        &path.display().to_string(),
-                        format!("cannot write the design: {e}"),
-                    ))
-                })?;
-            }
-            None => eprintln!(
-                "note: no design written to {}: target kappa {} is unreachable, so there is no design",
-                path.display(),
-                outcome.target()
-            ),
+        match &run.design_yaml {
+            Some(yaml) => std::fs::write(path, yaml).map_err(|e| {
+                CliError::from(InputError::write(
+                    &path.display().to_string(),
+                    format!("cannot write the design: {e}"),
+                ))
+            })?,
+            None => no_design("design", path),
         }
     }
-    let validation = if a.no_validate {
-        None
-    } else {
-        let bar = Bar::new(o.quiet || o.json);
-        let v = validate_in_windows(&loaded, set.as_ref(), &outcome, policy(o), &|p| {
-            bar.report(p)
-        });
-        bar.finish();
-        v?
-    };
-    // The design's kappa in every window: the answer itself with
-    // `--alignment every`, beside the start-up answer otherwise.
-    let steady = design_windows(&loaded, set.as_ref(), &outcome, window_settings.max_windows)?;
-    let critical = match (a.critical, outcome.design()) {
-        (true, Some(d)) => Some(design_criticality_in(
-            &loaded,
-            d,
-            &settings,
-            every.then_some(&window_settings),
-        )?),
-        _ => None,
-    };
-    let (Some(spec), Some(u)) = (
-        loaded.spec(),
-        witness_graph(&loaded, set.as_ref(), &outcome),
-    ) else {
+    let Some(u) = run.witness_graph(&loaded) else {
         return Err(CliError::Internal("spec expected".into()));
     };
-    let windows_doc = steady.as_ref().map(|st| json::windows_json(st, answer));
+    let windows_doc = run
+        .steady
+        .as_ref()
+        .map(|st| json::windows_json(st, run.alignment));
     if o.json {
-        let doc = match &budget {
+        let doc = match &run.budget {
             Some((b, c)) => {
-                json::budget_plan_json(spec, u, b, *c, settings.solver(), validation.as_ref())
+                json::budget_plan_json(spec, u, b, *c, job.plan.solver(), run.validation.as_ref())
             }
             None => {
                 let mut doc =
-                    json::plan_json(spec, u, &outcome, settings.solver(), validation.as_ref());
-                doc.design_critical = critical.as_ref().map(json::design_critical_json);
+                    json::plan_json(spec, u, outcome, job.plan.solver(), run.validation.as_ref());
+                doc.design_critical = run.critical.as_ref().map(json::design_critical_json);
                 Some(doc)
             }
         };
@@ -236,80 +204,66 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             print_json(&doc)?;
         }
     } else {
-        let mut s = String::new();
-        if let Some((b, c)) = &budget {
-            s += &text::budget_text(b, *c);
-        }
-        s += &text::plan_text(spec, u, &outcome, settings.solver());
-        let whose = if outcome.design().is_some() {
-            "the design's"
-        } else {
-            "the candidates'"
-        };
-        match &steady {
-            Some(st) => s += &text::windows_text(st, whose, answer),
-            None if outcome.design().is_some() && !every && spec.has_rated_modules() => {
-                s += "windows: this is the start-up window [0, W) alone; the design's kappa over every window a running monitor evaluates was not computed here (too many windows or too large): plan without --alignment start\n";
-            }
-            None => {}
-        }
-        if let (Some(v), Some(set)) = (&validation, &set) {
-            s += &format!(
-                "validation across every one of the {} windows ({} syndromes per fault count in each, seeds {}..{}):\n",
-                set.windows.len(),
-                v.policy.trials,
-                v.policy.seed,
-                v.policy.seed.wrapping_add(set.windows.len() as u64 - 1)
-            );
-            s += &text::validation_text(v);
-            s += &text::validation_windows_text(v);
-        } else if let Some(v) = &validation {
-            s += &text::validation_text(v);
-        }
-        if let Some(c) = &critical {
-            s += "\nthe design, losing a test or an outcome:\n";
-            s += &text::critical_text(c);
-        }
-        out(&s)?;
+        out(&plan_words(spec, u, &run, &job))?;
     }
-    validation_bug(validation.as_ref(), o.seed)?;
-    Ok(exit_code(&outcome))
+    run.self_check().map_err(CliError::from)?;
+    Ok(exit_code(outcome))
 }
 
-/// Writes the certificate of a plan's design (its kappa, both halves).
-/// An unreachable target has no design: nothing is written and the
-/// output says why.
-fn write_design_certificate(loaded: &Loaded, o: &PlanOutcome, path: &Path) -> Result<(), CliError> {
-    match design_certificate(loaded, o)? {
-        Some(file) => write_json_file(path, &file),
-        None => {
-            eprintln!(
-                "note: no certificate written to {}: target kappa {} is unreachable, so there is no design",
-                path.display(),
-                o.target()
-            );
-            Ok(())
-        }
-    }
-}
-
-fn pareto(
-    loaded: &Loaded,
-    set: Option<&WindowSet>,
-    settings: &PlanSettings,
-    o: &PlanOptions,
-    robust: bool,
-) -> Result<u8, CliError> {
-    let start = Instant::now();
-    let mut planner = match set {
-        Some(set) => window_planner(loaded, set, settings)?,
-        None => planner(loaded, settings)?,
+/// The main job's answer in words.
+fn plan_words(
+    spec: &Spec,
+    u: &persys_plan::unroll::UnrolledGraph,
+    run: &PlanRun,
+    job: &PlanJob,
+) -> String {
+    let mut s = String::new();
+    let Some(outcome) = &run.outcome else {
+        return s;
     };
-    if robust {
-        planner = planner.robust();
+    if let Some((b, c)) = &run.budget {
+        s += &text::budget_text(b, *c);
     }
+    s += &text::plan_text(spec, u, outcome, job.plan.solver());
+    let whose = if outcome.design().is_some() {
+        "the design's"
+    } else {
+        "the candidates'"
+    };
+    match &run.steady {
+        Some(st) => s += &text::windows_text(st, whose, run.alignment),
+        None if outcome.design().is_some()
+            && run.alignment == Alignment::Start
+            && spec.has_rated_modules() =>
+        {
+            s += "windows: this is the start-up window [0, W) alone; the design's kappa over every window a running monitor evaluates was not computed here (too many windows or too large): plan without --alignment start\n";
+        }
+        None => {}
+    }
+    if let (Some(v), Some(set)) = (&run.validation, &run.windows) {
+        s += &format!(
+            "validation across every one of the {} windows ({} syndromes per fault count in each, seeds {}..{}):\n",
+            set.windows.len(),
+            v.policy.trials,
+            v.policy.seed,
+            v.policy.seed.wrapping_add(set.windows.len() as u64 - 1)
+        );
+        s += &text::validation_text(v);
+        s += &text::validation_windows_text(v);
+    } else if let Some(v) = &run.validation {
+        s += &text::validation_text(v);
+    }
+    if let Some(c) = &run.critical {
+        s += "\nthe design, losing a test or an outcome:\n";
+        s += &text::critical_text(c);
+    }
+    s
+}
+
+fn pareto(loaded: &Loaded, job: &ParetoJob, o: &PlanOptions) -> Result<u8, CliError> {
+    let start = Instant::now();
     let bar = Bar::new(o.quiet || o.json);
-    let rows = planner.pareto(&|d, t| bar.targets("Pareto sweep", d, t));
+    let rows = pareto_job(loaded, job, &|p| bar.report(p));
     bar.finish();
     let rows = rows?;
     let spec = loaded
@@ -318,7 +272,7 @@ fn pareto(
     let doc = json::pareto_json(
         spec,
         &rows,
-        settings.solver(),
+        job.plan.solver(),
         start.elapsed().as_secs_f64(),
     );
     if o.json {
