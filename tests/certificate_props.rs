@@ -111,13 +111,20 @@ proptest! {
     }
 }
 
-fn python() -> Option<&'static str> {
-    ["python3", "python"].into_iter().find(|p| {
+/// A Python 3 interpreter, if one runs; with `PERSYS_PLAN_REQUIRE_PYTHON=1`
+/// (as CI sets) a missing interpreter fails the test instead of skipping
+/// the independent checker.
+pub(crate) fn python() -> Option<&'static str> {
+    let found = ["python3", "python"].into_iter().find(|p| {
         std::process::Command::new(p)
             .arg("--version")
             .output()
             .is_ok_and(|o| o.status.success())
-    })
+    });
+    if found.is_none() && std::env::var("PERSYS_PLAN_REQUIRE_PYTHON").as_deref() == Ok("1") {
+        panic!("PERSYS_PLAN_REQUIRE_PYTHON=1 and no python3 or python runs");
+    }
+    found
 }
 
 /// Every bundled spec's certificate (full candidates and a design) passes

@@ -100,6 +100,40 @@ fn document() -> impl Strategy<Value = String> {
         })
 }
 
+/// A valid spec (modules `a`, `b`, `c` at small rates, a few tests between
+/// them), with a random entry appended as a module or a test half the
+/// time: mostly valid documents, some refused.
+fn near_valid() -> impl Strategy<Value = String> {
+    (
+        1u8..4,
+        proptest::collection::vec(prop_oneof![Just(5), Just(10), Just(20)], 3),
+        proptest::collection::vec((0usize..3, 0usize..3, 0u8..2), 1..6),
+        proptest::option::weighted(0.5, (any::<bool>(), entry())),
+    )
+        .prop_map(|(steps, rates, tests, extra)| {
+            let names = ["a", "b", "c"];
+            let mut s = format!("name: nv\nwindow: {{ steps: {steps} }}\nmodules:\n");
+            for (n, r) in names.iter().zip(&rates) {
+                s += &format!("  - {{ name: {n}, rate_hz: {r} }}\n");
+            }
+            if let Some((true, e)) = &extra {
+                s += &format!("  - {e}\n");
+            }
+            s += "tests:\n";
+            for (i, &(x, y, lag)) in tests.iter().enumerate() {
+                let lag = if x == y { lag.max(1) } else { lag };
+                s += &format!(
+                    "  - {{ name: t{i}, between: [{}, {}], lag: {lag} }}\n",
+                    names[x], names[y]
+                );
+            }
+            if let Some((false, e)) = &extra {
+                s += &format!("  - {e}\n");
+            }
+            s
+        })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
@@ -115,21 +149,49 @@ proptest! {
     fn arbitrary_text_lines_never_panic(lines in proptest::collection::vec("[a-c0-2 #\\t@]{0,12}", 0..20)) {
         let text = lines.join("\n");
         let _ = Spec::from_yaml_str(&text, "x.yaml");
-        if let Ok(g) = parse_edge_list(text.as_bytes(), "x.txt", &small()) {
-            let r = persys_plan::kappa::kappa(&g).unwrap();
-            prop_assert!(r.witness().verify(&g));
+        match parse_edge_list(text.as_bytes(), "x.txt", &small()) {
+            Ok(g) => {
+                let r = persys_plan::kappa::kappa(&g).unwrap();
+                prop_assert!(r.witness().verify(&g));
+            }
+            Err(e) => prop_assert!(e.to_string().starts_with("x.txt"), "{}", e),
         }
         let g = crate::common::complete(3);
         let _ = parse_syndrome(text.as_bytes(), "x.syn", &g);
     }
 
     #[test]
-    fn arbitrary_spec_documents_never_panic(doc in document()) {
-        if let Ok(spec) = Spec::from_yaml_str(&doc, "x.yaml") {
-            if let Ok(u) = persys_plan::unroll::unroll(&spec, &small(), "x.yaml") {
+    fn arbitrary_spec_documents_never_panic(doc in prop_oneof![document(), near_valid()]) {
+        match Spec::from_yaml_str(&doc, "x.yaml")
+            .and_then(|spec| persys_plan::unroll::unroll(&spec, &small(), "x.yaml"))
+        {
+            Ok(u) => {
                 let r = persys_plan::kappa::kappa(u.graph()).unwrap();
                 prop_assert!(r.witness().verify(u.graph()));
             }
+            // Refused input names its origin and says why.
+            Err(e) => prop_assert!(e.to_string().starts_with("x.yaml") && e.message.len() > 3, "{}", e),
         }
     }
+}
+
+/// The generators above reach the kappa assertions often, not only the
+/// error path: most generated edge lists and spec documents are valid.
+#[test]
+fn the_generators_reach_the_kappa_checks() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    let mut runner = TestRunner::deterministic();
+    let mut valid = 0;
+    for _ in 0..200 {
+        let doc = prop_oneof![document(), near_valid()]
+            .new_tree(&mut runner)
+            .unwrap()
+            .current();
+        let ok = Spec::from_yaml_str(&doc, "x.yaml")
+            .and_then(|spec| persys_plan::unroll::unroll(&spec, &small(), "x.yaml"))
+            .is_ok();
+        valid += usize::from(ok);
+    }
+    assert!(valid >= 50, "only {valid} of 200 generated specs are valid");
 }

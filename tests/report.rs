@@ -136,10 +136,13 @@ fn solver_versions_match_the_lock_file() {
 /// and that verdict agrees with the claim.
 #[test]
 fn report_claims_carry_the_independent_checkers_verdict() {
-    let has_python = std::process::Command::new("python3")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
+    // The report runs `python3`; with PERSYS_PLAN_REQUIRE_PYTHON=1 a
+    // missing interpreter fails here instead of testing the other branch.
+    let has_python = crate::certificate_props::python() == Some("python3")
+        || std::process::Command::new("python3")
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success());
     let dir = tempfile::tempdir().unwrap();
     let doc = report("specs/av-stack.yaml", "2", dir.path());
     let claims = doc["claims"].as_array().unwrap();

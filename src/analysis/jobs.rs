@@ -193,6 +193,10 @@ pub fn plan_job(
     Ok(run)
 }
 
+/// The planning's result: the outcome (`None` over budget), the budget's
+/// answer and budget, the required tests' cost.
+type Planned = (Option<PlanOutcome>, Option<(BudgetOutcome, f64)>, f64);
+
 /// The planning itself: the outcome for the goal (`None` over budget), the
 /// budget's answer, and the required tests' cost.
 fn plan_goal(
@@ -200,7 +204,7 @@ fn plan_goal(
     job: &PlanJob,
     set: Option<&WindowSet>,
     progress: ProgressFn<'_>,
-) -> Result<(Option<PlanOutcome>, Option<(BudgetOutcome, f64)>, f64), AnalysisError> {
+) -> Result<Planned, AnalysisError> {
     let mut planner = match set {
         Some(set) => super::planning::window_planner(loaded, set, &job.plan)?,
         None => super::planning::planner(loaded, &job.plan)?,
