@@ -448,3 +448,9 @@ pub fn simulate(
     progress(done.load(std::sync::atomic::Ordering::Relaxed));
     SimReport { rows, timing }
 }
+
+impl std::fmt::Display for Adversary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}

@@ -121,7 +121,7 @@ proptest! {
                     Some(m) => {
                         prop_assert!(target > 0);
                         prop_assert!(m.proven());
-                        prop_assert_eq!(m.status(), "optimal");
+                        prop_assert_eq!(m.status(), persys_plan::plan::MilpStatus::Optimal);
                         prop_assert!(m.best_bound() <= cost + 1e-6, "best bound {} above the exhaustive minimum {}", m.best_bound(), cost);
                         prop_assert!((m.objective() - cost).abs() < 1e-6, "incumbent {} vs minimum {}", m.objective(), cost);
                         prop_assert!(m.best_bound() >= cost - 1e-6 * cost.max(1.0), "gap left open: bound {} cost {}", m.best_bound(), cost);
@@ -276,7 +276,7 @@ fn solver_faults_keep_a_verified_partial_result() {
         .unwrap();
     assert_eq!(timed.status(), PlanStatus::TimeLimit);
     if let Some(m) = timed.milp() {
-        assert!(!m.proven() && m.status() != "optimal");
+        assert!(!m.proven() && m.status() != persys_plan::plan::MilpStatus::Optimal);
         assert!(m.best_bound() <= ok.cost().unwrap() + 1e-6);
     }
     assert!(timed.kappa().unwrap() >= 2);

@@ -211,7 +211,7 @@ impl Input {
     }
     /// `execution`, `module` or `mixed`.
     fn fault_model(&self) -> &'static str {
-        self.loaded.fault_model()
+        self.loaded.fault_model().as_str()
     }
     /// Node names, in the engines' order.
     fn node_names(&self) -> Vec<String> {
@@ -820,7 +820,7 @@ struct Identifier {
     bound: Option<usize>,
     algorithm: Algorithm,
     settings: IdentifySettings,
-    fault_model: &'static str,
+    fault_model: persys_plan::spec::FaultModel,
     /// The window's offset, when not the start-up window.
     offset: Option<f64>,
     /// `(tester, tested)` name tuples to edge index, a Python dict so that

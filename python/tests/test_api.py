@@ -379,3 +379,19 @@ def test_every_window_is_the_default_and_a_monitor_block_narrows_it():
     f = pp.kappa(fixed)
     assert f.kappa == best["kappa"] and f.windows["count"] == 2
     assert pp.kappa(fixed, alignment="every").kappa == m.kappa
+
+
+def test_result_enums_are_the_schemas_enums():
+    """The package's enums spell exactly the values the committed JSON
+    schemas allow (BudgetAnswer adds `over_budget`, the over-budget
+    document's status)."""
+    defs = {}
+    for f in (REPO / "schemas").glob("*.schema.json"):
+        for name, d in json.loads(f.read_text()).get("$defs", {}).items():
+            if "enum" in d:
+                defs[name] = set(d["enum"])
+            elif "oneOf" in d and all("const" in x for x in d["oneOf"]):
+                defs[name] = {x["const"] for x in d["oneOf"]}
+    assert {s.value for s in pp.PlanStatus} == defs["PlanStatus"]
+    assert {s.value for s in pp.IdentStatus} == defs["IdentStatus"]
+    assert {s.value for s in pp.BudgetAnswer} == defs["BudgetAnswer"] | defs["OverBudget"]

@@ -187,7 +187,8 @@ impl Loaded {
     }
     /// The fault granularity of the graph: the spec's (`execution`,
     /// `module` or `mixed`), `execution` for an edge list.
-    pub fn fault_model(&self) -> &'static str {
-        self.spec().map_or("execution", Spec::fault_model)
+    pub fn fault_model(&self) -> crate::spec::FaultModel {
+        self.spec()
+            .map_or(crate::spec::FaultModel::Execution, Spec::fault_model)
     }
 }

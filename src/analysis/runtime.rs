@@ -14,7 +14,8 @@ use crate::kappa::Kappa;
 use crate::simulate::{simulate, Adversary, SimReport, SimSettings};
 
 /// Which identification engine to run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
 pub enum Algorithm {
     /// Branch and propagate: exact for any bound (default).
     #[default]
@@ -338,4 +339,10 @@ pub fn simulate_graph(
         report,
         total_s: start.elapsed().as_secs_f64(),
     })
+}
+
+impl std::fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }

@@ -165,7 +165,7 @@ fn sweep(a: &KappaArgs, range: &str) -> Result<u8, CliError> {
     bar.finish();
     let doc = json::sweep_json(
         &spec,
-        options.method.as_str(),
+        options.method,
         &points?,
         start.elapsed().as_secs_f64(),
     );
@@ -236,7 +236,7 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
             None => String::new(),
         };
         let mut s = text::kappa_text(g, r, a.show_syndrome, &windows);
-        if loaded.fault_model() != "execution" {
+        if loaded.fault_model() != persys_plan::spec::FaultModel::Execution {
             s += &text::fault_model_note(loaded.fault_model());
         }
         if let Some((lg, l)) = &run.local {

@@ -44,7 +44,7 @@ use crate::graph::{DiagGraph, NodeId};
 pub use syndrome::{parse_syndrome, read_syndrome, Syndrome, SyndromeLengthError};
 
 /// How an identification ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum IdentStatus {
     /// Exactly one consistent fault set of size at most the bound.
@@ -359,4 +359,10 @@ pub fn syndrome_of(
         }
     }
     Syndrome::from_bits(bits)
+}
+
+impl std::fmt::Display for IdentStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }

@@ -37,7 +37,7 @@ pub use hakimi::{kappa_hakimi, HakimiError};
 pub use witness::Witness;
 
 /// Which engine computed a result.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Local augmenting flows (exact, polynomial; default).
@@ -223,4 +223,10 @@ pub fn enough_nodes(n: usize, t: usize) -> bool {
 /// limited to `t` (cheaper than computing kappa when `t` is small).
 pub fn is_diagnosable(g: &DiagGraph, t: usize) -> bool {
     enough_nodes(g.node_count(), t) && violated_sets(g, t, 1).is_empty()
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }

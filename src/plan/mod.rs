@@ -88,8 +88,8 @@ use crate::kappa::{self, violated_sets, witness, Kappa};
 use crate::spec::{Spec, TestId};
 use crate::unroll::UnrolledGraph;
 pub use error::{PlanError, SolverError, SolverStage};
-pub use model::MilpStats;
 use model::{MilpOutcome, Rows};
+pub use model::{MilpStats, MilpStatus};
 pub use settings::{PlanSettings, SolverChoice};
 
 /// How a planning run ended: the kind of a [`PlanResult`], for tables and
@@ -1253,4 +1253,10 @@ enum Ended {
 /// which [`Planner::new`] checked is not empty).
 fn graph_kappa(g: &DiagGraph) -> Result<Kappa, PlanError> {
     kappa::kappa(g).map_err(|e| PlanError::Input(InputError::whole("planner", e.to_string())))
+}
+
+impl std::fmt::Display for PlanStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }

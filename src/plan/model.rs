@@ -103,24 +103,54 @@ impl Rows {
 /// them).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MilpStats {
-    pub(crate) status: &'static str,
-    pub(crate) proven: bool,
+    pub(crate) status: MilpStatus,
     pub(crate) objective: f64,
     pub(crate) best_bound: f64,
     pub(crate) gap: f64,
     pub(crate) nodes: u64,
 }
 
+/// HiGHS's model status at the end of a MILP: optimal, or the limit that
+/// stopped it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum MilpStatus {
+    /// Solved to optimality.
+    Optimal,
+    /// The time limit.
+    TimeLimit,
+    /// A solution-count limit.
+    SolutionLimit,
+    /// Interrupted.
+    Interrupt,
+    /// The iteration limit.
+    IterationLimit,
+    /// The memory limit.
+    MemoryLimit,
+}
+
+impl MilpStatus {
+    /// The JSON and text spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MilpStatus::Optimal => "optimal",
+            MilpStatus::TimeLimit => "time_limit",
+            MilpStatus::SolutionLimit => "solution_limit",
+            MilpStatus::Interrupt => "interrupt",
+            MilpStatus::IterationLimit => "iteration_limit",
+            MilpStatus::MemoryLimit => "memory_limit",
+        }
+    }
+}
+
 impl MilpStats {
-    /// HiGHS's model status: `optimal`, or the limit that stopped it
-    /// (`time_limit`, `iteration_limit`, `solution_limit`, `memory_limit`,
-    /// `interrupt`).
-    pub fn status(&self) -> &'static str {
+    /// HiGHS's model status: optimal, or the limit that stopped it.
+    pub fn status(&self) -> MilpStatus {
         self.status
     }
     /// Whether HiGHS ended with status optimal (else a limit stopped it).
     pub fn proven(&self) -> bool {
-        self.proven
+        self.status == MilpStatus::Optimal
     }
     /// The objective of HiGHS's incumbent (the cost of the MILP's point,
     /// before the planner drops free tests or prefers a cheaper fallback).
@@ -318,9 +348,8 @@ fn solve_highs(b: Built, time_limit_s: f64, verbose: bool) -> Result<MilpOutcome
     let solved = m
         .try_solve()
         .map_err(|e| format!("HiGHS error while solving model: {e:?}"))?;
-    let stats = |status: &'static str| MilpStats {
+    let stats = |status: MilpStatus| MilpStats {
         status,
-        proven: status == "optimal",
         objective: solved.objective_value(),
         best_bound: solved
             .double_info_value(c"mip_dual_bound")
@@ -331,12 +360,12 @@ fn solve_highs(b: Built, time_limit_s: f64, verbose: bool) -> Result<MilpOutcome
             .map_or(0, |n| n.max(0) as u64),
     };
     let status = match solved.status() {
-        HighsModelStatus::Optimal => "optimal",
-        HighsModelStatus::ReachedTimeLimit => "time_limit",
-        HighsModelStatus::ReachedSolutionLimit => "solution_limit",
-        HighsModelStatus::ReachedInterrupt => "interrupt",
-        HighsModelStatus::ReachedIterationLimit => "iteration_limit",
-        HighsModelStatus::ReachedMemoryLimit => "memory_limit",
+        HighsModelStatus::Optimal => MilpStatus::Optimal,
+        HighsModelStatus::ReachedTimeLimit => MilpStatus::TimeLimit,
+        HighsModelStatus::ReachedSolutionLimit => MilpStatus::SolutionLimit,
+        HighsModelStatus::ReachedInterrupt => MilpStatus::Interrupt,
+        HighsModelStatus::ReachedIterationLimit => MilpStatus::IterationLimit,
+        HighsModelStatus::ReachedMemoryLimit => MilpStatus::MemoryLimit,
         HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {
             return Ok(MilpOutcome::Infeasible)
         }
@@ -351,7 +380,7 @@ fn solve_highs(b: Built, time_limit_s: f64, verbose: bool) -> Result<MilpOutcome
             .map(|c| c.is_some_and(|c| cols.get(c).is_some_and(|&v| v > 0.5)))
             .collect::<Vec<bool>>()
     });
-    let proven = status == "optimal";
+    let proven = status == MilpStatus::Optimal;
     let st = Some(stats(status));
     Ok(match (proven, sel) {
         (true, Some(sel)) => MilpOutcome::Optimal(sel, st),
@@ -465,5 +494,11 @@ pub(crate) fn solve_lp_clarabel(rows: &Rows, target: usize) -> Result<f64, Strin
     match m.solve() {
         Ok(s) => Ok(objective.eval_with(&s)),
         Err(e) => Err(e.to_string()),
+    }
+}
+
+impl std::fmt::Display for MilpStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
     }
 }

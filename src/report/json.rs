@@ -22,6 +22,7 @@ use crate::analysis::{
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::IdentStatus;
 use crate::kappa::{KappaAnswer, Witness};
+use crate::plan::PlanStatus;
 use crate::plan::{BudgetOutcome, Design, PlanOutcome, PlanResult, PlanTiming, SolverChoice};
 use crate::simulate::{SimRow, SimTiming};
 use crate::spec::{Direction, Spec, Window};
@@ -75,7 +76,7 @@ pub struct ModuleJson {
     pub phase_s: f64,
     /// `intermittent` (each execution fails on its own) or `persistent`
     /// (all of them together).
-    pub fault: &'static str,
+    pub fault: crate::spec::FaultKind,
     /// Executions in the window.
     pub executions: u64,
 }
@@ -88,7 +89,7 @@ pub struct TestJson {
     /// Kind label, if given.
     pub kind: Option<String>,
     /// `one-way` or `symmetric`.
-    pub direction: &'static str,
+    pub direction: crate::spec::Shape,
     /// The modules (tester then tested, or the two compared).
     pub modules: [String; 2],
     /// Lag in tester executions.
@@ -101,7 +102,7 @@ pub struct TestJson {
     pub instances: usize,
     /// Where instances sit: `tested` (each tested execution) or `tester`
     /// (each tester execution).
-    pub instances_at: &'static str,
+    pub instances_at: crate::spec::Instances,
     /// The spec line that names the test.
     pub line: usize,
 }
@@ -109,7 +110,7 @@ pub struct TestJson {
 impl TestJson {
     /// `A -> B` for a one-way test, `A <-> B` for a symmetric one.
     pub fn modules_text(&self) -> String {
-        let arrow = if self.direction == "symmetric" {
+        let arrow = if self.direction == crate::spec::Shape::Symmetric {
             "<->"
         } else {
             "->"
@@ -125,7 +126,7 @@ pub struct SystemJson {
     pub name: String,
     /// Fault granularity: `execution` (each execution fails on its own),
     /// `module` (all of a module's executions together) or `mixed`.
-    pub fault_model: &'static str,
+    pub fault_model: crate::spec::FaultModel,
     /// Window as written (`{"steps": N}` or `{"seconds": W}`).
     pub window: Window,
     /// Window length in seconds (`null` if every module is static).
@@ -174,7 +175,7 @@ pub fn system_json(spec: &Spec, u: &UnrolledGraph) -> SystemJson {
                 name: m.name().to_string(),
                 rate_hz: m.rate_hz(),
                 phase_s: m.phase_s(),
-                fault: m.fault().as_str(),
+                fault: m.fault(),
                 executions: c,
             })
             .collect(),
@@ -184,8 +185,10 @@ pub fn system_json(spec: &Spec, u: &UnrolledGraph) -> SystemJson {
             .zip(&per_test)
             .map(|(t, edges)| {
                 let (dir, a, b) = match t.direction() {
-                    Direction::OneWay { tester, tested } => ("one-way", tester, tested),
-                    Direction::Symmetric { a, b } => ("symmetric", a, b),
+                    Direction::OneWay { tester, tested } => {
+                        (crate::spec::Shape::OneWay, tester, tested)
+                    }
+                    Direction::Symmetric { a, b } => (crate::spec::Shape::Symmetric, a, b),
                 };
                 TestJson {
                     name: t.name().to_string(),
@@ -199,7 +202,7 @@ pub fn system_json(spec: &Spec, u: &UnrolledGraph) -> SystemJson {
                     cost: t.cost(),
                     required: t.required(),
                     instances: edges.len(),
-                    instances_at: t.instances().as_str(),
+                    instances_at: t.instances(),
                     line: t.line(),
                 }
             })
@@ -219,13 +222,21 @@ pub fn check_json(spec: &Spec, u: &UnrolledGraph, warnings: &[SpecWarning]) -> C
     }
 }
 
+/// Where a graph comes from.
+#[derive(Serialize, Clone, Copy, Debug, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum GraphSource {
+    /// A plain edge list.
+    EdgeList,
+}
+
 /// The `check` document for an edge list.
 #[derive(Serialize, Clone, Debug, JsonSchema)]
 pub struct GraphCheckJson {
     /// `persys-plan/check-graph/1`.
     pub schema: &'static str,
     /// Always `edge-list`.
-    pub source: &'static str,
+    pub source: GraphSource,
     /// Nodes.
     pub nodes: usize,
     /// Edges (merged).
@@ -240,7 +251,7 @@ pub struct GraphCheckJson {
 pub fn graph_check_json(g: &DiagGraph) -> GraphCheckJson {
     GraphCheckJson {
         schema: ids::CHECK_GRAPH,
-        source: "edge-list",
+        source: GraphSource::EdgeList,
         nodes: g.node_count(),
         edges: g.edge_count(),
         isolated_nodes: g
@@ -380,7 +391,7 @@ pub struct KappaJson {
     pub schema: &'static str,
     /// Fault granularity: `execution` (each execution fails on its own),
     /// `module` (all of a module's executions together) or `mixed`.
-    pub fault_model: &'static str,
+    pub fault_model: crate::spec::FaultModel,
     /// Exact kappa (`null` with `--method bounds` when the bounds differ).
     pub kappa: Option<usize>,
     /// Nodes of the graph.
@@ -388,7 +399,7 @@ pub struct KappaJson {
     /// Edges of the graph.
     pub edges: usize,
     /// `flow`, `hakimi` or `bounds`.
-    pub method: &'static str,
+    pub method: crate::kappa::Method,
     /// Certified upper bound.
     pub upper_bound: usize,
     /// Certified lower bound.
@@ -700,7 +711,7 @@ pub fn kappa_json(
     g: &DiagGraph,
     r: &KappaAnswer,
     show_syndrome: bool,
-    fault_model: &'static str,
+    fault_model: crate::spec::FaultModel,
     timing: KappaTiming,
 ) -> KappaJson {
     let b = r.bounds();
@@ -710,7 +721,7 @@ pub fn kappa_json(
         kappa: r.exact(),
         nodes: g.node_count(),
         edges: g.edge_count(),
-        method: r.method().as_str(),
+        method: r.method(),
         upper_bound: b.upper,
         lower_bound: b.lower,
         witness: r.witness().map(|w| witness_json(g, w)),
@@ -763,7 +774,7 @@ pub struct SweepJson {
     /// Spec name.
     pub name: String,
     /// Engine.
-    pub method: &'static str,
+    pub method: crate::kappa::Method,
     /// One row per window length.
     pub sweep: Vec<SweepRowJson>,
     /// Times.
@@ -773,7 +784,7 @@ pub struct SweepJson {
 /// Builds the sweep document.
 pub fn sweep_json(
     spec: &Spec,
-    method: &'static str,
+    method: crate::kappa::Method,
     points: &[SweepPoint],
     total_s: f64,
 ) -> SweepJson {
@@ -938,7 +949,7 @@ pub struct SimulateJson {
     pub schema: &'static str,
     /// Fault granularity: `execution` (each execution fails on its own),
     /// `module` (all of a module's executions together) or `mixed`.
-    pub fault_model: &'static str,
+    pub fault_model: crate::spec::FaultModel,
     /// Nodes.
     pub nodes: usize,
     /// Edges.
@@ -950,7 +961,7 @@ pub struct SimulateJson {
     /// Seed.
     pub seed: u64,
     /// Faulty-tester model.
-    pub adversary: &'static str,
+    pub adversary: crate::simulate::Adversary,
     /// Trials per fault count (sampled runs).
     pub trials: usize,
     /// Every fault set of each size was enumerated (`--all-fault-sets`).
@@ -971,7 +982,7 @@ pub struct SimulateJson {
 pub fn simulate_json(
     g: &DiagGraph,
     run: &SimulationRun,
-    fault_model: &'static str,
+    fault_model: crate::spec::FaultModel,
 ) -> SimulateJson {
     SimulateJson {
         schema: ids::SIMULATE,
@@ -981,7 +992,7 @@ pub fn simulate_json(
         kappa: run.kappa.kappa(),
         bound: run.settings.bound,
         seed: run.settings.seed,
-        adversary: run.settings.adversary.as_str(),
+        adversary: run.settings.adversary,
         trials: run.settings.trials,
         exhaustive: run.settings.exhaustive,
         missing: run.settings.missing,
@@ -1016,11 +1027,11 @@ pub struct IdentifyJson {
     pub schema: &'static str,
     /// Fault granularity: `execution` (each execution fails on its own),
     /// `module` (all of a module's executions together) or `mixed`.
-    pub fault_model: &'static str,
+    pub fault_model: crate::spec::FaultModel,
     /// Some test failed.
     pub detected: bool,
     /// `identified`, `ambiguous`, `exceeds_bound` or `search_limit`.
-    pub status: &'static str,
+    pub status: crate::identify::IdentStatus,
     /// What the user may conclude, in words.
     pub conclusion: String,
     /// The executions the user may treat as faulty under the bound: the
@@ -1041,7 +1052,7 @@ pub struct IdentifyJson {
     /// kappa of the graph.
     pub kappa: usize,
     /// `search` or `matching`.
-    pub algorithm: &'static str,
+    pub algorithm: crate::analysis::Algorithm,
     /// Outcomes marked `-` (the test did not run).
     pub missing_outcomes: usize,
     /// Search nodes visited (the work counted against the cap).
@@ -1072,13 +1083,17 @@ pub fn conclusion(status: IdentStatus, t: usize) -> String {
 }
 
 /// Builds the `identify` document.
-pub fn identify_json(g: &DiagGraph, run: &IdentifyRun, fault_model: &'static str) -> IdentifyJson {
+pub fn identify_json(
+    g: &DiagGraph,
+    run: &IdentifyRun,
+    fault_model: crate::spec::FaultModel,
+) -> IdentifyJson {
     let id = &run.identification;
     IdentifyJson {
         schema: ids::IDENTIFY,
         fault_model,
         detected: id.detected,
-        status: id.status.as_str(),
+        status: id.status,
         conclusion: conclusion(id.status, run.bound),
         faulty: names(g, &id.faulty),
         certainly_faulty: names(g, &id.certainly_faulty),
@@ -1087,7 +1102,7 @@ pub fn identify_json(g: &DiagGraph, run: &IdentifyRun, fault_model: &'static str
         candidates_truncated: id.candidates_truncated,
         bound: run.bound,
         kappa: run.kappa,
-        algorithm: run.algorithm.as_str(),
+        algorithm: run.algorithm,
         missing_outcomes: id.missing,
         search_nodes: id.search_nodes,
         window_offset_s: None,
@@ -1163,7 +1178,7 @@ pub struct BudgetJson {
     pub budget: f64,
     /// `largest` (target kappa is the largest within budget, proven) or
     /// `at_least` (a larger kappa within budget is not ruled out).
-    pub answer: &'static str,
+    pub answer: BudgetAnswer,
     /// For `at_least`: the first target whose cost within budget is unknown.
     pub unknown_from: Option<usize>,
 }
@@ -1174,7 +1189,7 @@ pub struct BudgetJson {
 pub struct MilpJson {
     /// HiGHS's model status: `optimal`, or the limit that stopped it
     /// (`time_limit`, ...).
-    pub status: &'static str,
+    pub status: crate::plan::MilpStatus,
     /// The objective of HiGHS's incumbent, rounded to 6 decimals (`null`
     /// without one).
     pub objective: Option<f64>,
@@ -1235,12 +1250,12 @@ pub struct PlanJson {
     pub schema: &'static str,
     /// Fault granularity: `execution` (each execution fails on its own),
     /// `module` (all of a module's executions together) or `mixed`.
-    pub fault_model: &'static str,
+    pub fault_model: crate::spec::FaultModel,
     /// The design must stay K-diagnosable after losing any one of its
     /// tests (`--robust`).
     pub robust: bool,
     /// `optimal`, `unreachable`, `time_limit` or `solver_error`.
-    pub status: &'static str,
+    pub status: PlanStatus,
     /// The target kappa.
     pub target_kappa: usize,
     /// Total cost of the selected tests (`null` if unreachable).
@@ -1388,7 +1403,7 @@ pub fn plan_json(
         schema: ids::PLAN,
         fault_model: spec.fault_model(),
         robust: o.robust(),
-        status: o.status().as_str(),
+        status: o.status(),
         target_kappa: o.target(),
         cost: o.cost().map(round6),
         lp_bound: o.lp_bound(),
@@ -1425,8 +1440,10 @@ pub fn budget_plan_json(
     validation: Option<&Validation>,
 ) -> Option<PlanJson> {
     let (o, answer, unknown_from) = match b {
-        BudgetOutcome::Largest(o) => (o, "largest", None),
-        BudgetOutcome::AtLeast { plan, unknown_from } => (plan, "at_least", Some(*unknown_from)),
+        BudgetOutcome::Largest(o) => (o, BudgetAnswer::Largest, None),
+        BudgetOutcome::AtLeast { plan, unknown_from } => {
+            (plan, BudgetAnswer::AtLeast, Some(*unknown_from))
+        }
         BudgetOutcome::OverBudget { .. } => return None,
     };
     let mut doc = plan_json(spec, u, o, solver, validation);
@@ -1438,13 +1455,31 @@ pub fn budget_plan_json(
     Some(doc)
 }
 
+/// The over-budget document's one status.
+#[derive(Serialize, Clone, Copy, Debug, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum OverBudget {
+    /// The required tests alone cost more than the budget.
+    OverBudget,
+}
+
+/// What a budget answer establishes.
+#[derive(Serialize, Clone, Copy, Debug, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum BudgetAnswer {
+    /// The target kappa is the largest within the budget, proven.
+    Largest,
+    /// A larger kappa within the budget is not ruled out.
+    AtLeast,
+}
+
 /// `--budget` when even the required tests cost more.
 #[derive(Serialize, Debug, JsonSchema)]
 pub struct OverBudgetJson {
     /// `persys-plan/over-budget/1`.
     pub schema: &'static str,
     /// Always `over_budget`.
-    pub status: &'static str,
+    pub status: OverBudget,
     /// The budget.
     pub budget: f64,
     /// Cost of the required tests.
@@ -1457,7 +1492,7 @@ pub struct OverBudgetJson {
 pub fn over_budget_json(budget: f64, required_cost: f64) -> OverBudgetJson {
     OverBudgetJson {
         schema: ids::OVER_BUDGET,
-        status: "over_budget",
+        status: OverBudget::OverBudget,
         budget,
         required_cost,
         message: format!(
@@ -1474,7 +1509,7 @@ pub struct ParetoRow {
     /// Target kappa.
     pub target_kappa: usize,
     /// Status of that target.
-    pub status: &'static str,
+    pub status: PlanStatus,
     /// Minimum cost.
     pub cost: Option<f64>,
     /// LP bound (the same number `--target-kappa` reports).
@@ -1508,7 +1543,7 @@ pub struct ParetoJson {
     pub schema: &'static str,
     /// Fault granularity: `execution` (each execution fails on its own),
     /// `module` (all of a module's executions together) or `mixed`.
-    pub fault_model: &'static str,
+    pub fault_model: crate::spec::FaultModel,
     /// Every design must stay K-diagnosable after losing any one of its
     /// tests (`--robust`).
     pub robust: bool,
@@ -1544,7 +1579,7 @@ pub fn pareto_json(
             .iter()
             .map(|o| ParetoRow {
                 target_kappa: o.target(),
-                status: o.status().as_str(),
+                status: o.status(),
                 cost: o.cost().map(round6),
                 lp_bound: o.lp_bound(),
                 kappa: o.kappa(),

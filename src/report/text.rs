@@ -124,7 +124,11 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
         let _ = writeln!(
             s,
             "  {:<w$}  {:>9}  {:>8}  {:>10}  {}",
-            m.name, rate, m.phase_s, m.executions, m.fault
+            m.name,
+            rate,
+            m.phase_s,
+            m.executions,
+            m.fault.as_str()
         );
     }
     let _ = writeln!(s, "\ncandidate tests ({}):", sys.tests.len());
@@ -142,9 +146,9 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
     );
     for t in &sys.tests {
         let req = match (t.required, t.instances_at) {
-            (true, "tester") => " (required; instances at the tester)",
+            (true, crate::spec::Instances::Tester) => " (required; instances at the tester)",
             (true, _) => " (required)",
-            (false, "tester") => " (instances at the tester)",
+            (false, crate::spec::Instances::Tester) => " (instances at the tester)",
             _ => "",
         };
         let _ = writeln!(
@@ -254,7 +258,7 @@ pub fn critical_text(c: &Criticality) -> String {
 }
 
 /// What kappa counts at a granularity other than executions.
-pub fn fault_model_note(model: &str) -> String {
+pub fn fault_model_note(model: crate::spec::FaultModel) -> String {
     format!(
         "fault model: {model}: a persistent module's executions fail together and count as one fault (its node is the module's name); kappa counts such faults\n"
     )
@@ -498,7 +502,7 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
         g.edge_count(),
         o.target()
     );
-    if spec.fault_model() != "execution" {
+    if spec.fault_model() != crate::spec::FaultModel::Execution {
         s += &fault_model_note(spec.fault_model());
     }
     if o.robust() {

@@ -74,7 +74,7 @@ impl fmt::Display for Window {
 }
 
 /// How a module's executions fail (docs/theory.md §10).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum FaultKind {
     /// Each execution fails on its own (the default).
@@ -95,7 +95,7 @@ impl FaultKind {
 }
 
 /// Where a test's instances sit (docs/theory.md §4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Instances {
     /// One per execution of the tested module (for `between: [A, B]`, of
@@ -177,6 +177,45 @@ impl Monitor {
     pub fn phase_s(&self) -> Option<f64> {
         self.phase_s
     }
+}
+
+/// The granularity of a graph's fault hypotheses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultModel {
+    /// Every module intermittent: each execution fails on its own.
+    Execution,
+    /// Every module persistent: a module's executions fail together.
+    Module,
+    /// Some of each.
+    Mixed,
+}
+
+impl FaultModel {
+    /// The JSON and text spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FaultModel::Execution => "execution",
+            FaultModel::Module => "module",
+            FaultModel::Mixed => "mixed",
+        }
+    }
+}
+
+impl std::fmt::Display for FaultModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A test's shape: one-directional or a symmetric comparison.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum Shape {
+    /// One PMC edge per instance.
+    OneWay,
+    /// Two PMC edges per instance.
+    Symmetric,
 }
 
 /// Which modules a test involves and in which direction it judges.
@@ -431,20 +470,26 @@ impl Spec {
     }
     /// The granularity of fault hypotheses: `execution` (every module
     /// intermittent), `module` (every module persistent) or `mixed`.
-    pub fn fault_model(&self) -> &'static str {
+    pub fn fault_model(&self) -> FaultModel {
         let persistent = self
             .modules
             .iter()
             .filter(|m| m.fault == FaultKind::Persistent)
             .count();
         match persistent {
-            0 => "execution",
-            p if p == self.modules.len() => "module",
-            _ => "mixed",
+            0 => FaultModel::Execution,
+            p if p == self.modules.len() => FaultModel::Module,
+            _ => FaultModel::Mixed,
         }
     }
     /// Whether any module has a rate (so the window matters).
     pub fn has_rated_modules(&self) -> bool {
         self.modules.iter().any(|m| m.rate_hz.is_some())
+    }
+}
+
+impl std::fmt::Display for FaultKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
     }
 }
