@@ -121,11 +121,11 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<RawSpec, InputError> {
         let hint = if plain.contains("duplicate mapping key") {
             "each key may appear once in an entry; remove the repeated one"
         } else if plain.contains("unknown field") {
-            "remove the field or fix its spelling; the fields each entry accepts are listed in README.md"
+            "remove the field or fix its spelling; the fields each entry accepts are listed in docs/spec.md"
         } else if plain.contains("missing field") {
-            "add the field; README.md shows a complete example spec"
+            "add the field; docs/spec.md shows a complete example spec"
         } else {
-            "check the YAML syntax and the value's type against README.md's spec format"
+            "check the YAML syntax and the value's type against docs/spec.md"
         };
         e = e.with_hint(hint);
         e
