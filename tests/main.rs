@@ -16,6 +16,7 @@ mod no_panic;
 mod plan_props;
 mod report;
 mod review_cli;
+mod risk_props;
 mod schemas;
 mod sound_cli;
 mod structure;

@@ -143,6 +143,17 @@ fn schemas_match_what_the_cli_prints() {
         "certificate.json".into(),
         serde_json::from_str(&text).unwrap(),
     ));
+    let risk = bin()
+        .args([
+            "risk",
+            "examples/data/av-stack-rates.yaml",
+            "--trials",
+            "100",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    docs.push(("risk".into(), serde_json::from_slice(&risk.stdout).unwrap()));
     // A start-up window's certificate is format 1.
     let one = dir.path().join("one.json");
     bin()

@@ -58,6 +58,15 @@ def kappa_json(
     max_windows: Optional[int] = None,
     certificate: bool = False,
 ) -> Tuple[str, Optional[str]]: ...
+def risk_json(
+    input: Input,
+    bound: Optional[int] = None,
+    target_rate: Optional[float] = None,
+    trials: Optional[int] = None,
+    seed: int = 1,
+    alignment: Optional[str] = None,
+    max_windows: Optional[int] = None,
+) -> str: ...
 def verify_json(data: bytes, origin: str, against: Optional[Input] = None) -> str: ...
 def plan_json(
     input: Input,

@@ -24,6 +24,7 @@ from .results import (
     Pareto,
     Plan,
     Report,
+    Risk,
     Verification,
 )
 
@@ -38,6 +39,7 @@ __all__ = [
     "simulate",
     "report",
     "verify",
+    "risk",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -444,12 +446,13 @@ def _plan_options(exclude: Sequence[str], require: Sequence[str], solver: str,
     }
 
 
-def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
+def plan(spec: GraphOrSpec, target_kappa: Optional[int] = None, *, exclude: Sequence[str] = (),
          require: Sequence[str] = (), robust: bool = False, fault_model: Optional[str] = None,
          solver: str = "highs", time_limit: Optional[float] = None, validate: bool = True,
          trials: int = 1000, seed: int = 1, certificate: bool = False,
          export_design: bool = False, critical: bool = False,
-         alignment: Optional[str] = None, max_windows: Optional[int] = None) -> Plan:
+         alignment: Optional[str] = None, max_windows: Optional[int] = None,
+         target_rate: Optional[float] = None) -> Plan:
     """The cheapest set of candidate tests whose monitor identifies any
     ``target_kappa`` simultaneous faults, proven optimal (the main job).
 
@@ -469,7 +472,11 @@ def plan(spec: GraphOrSpec, target_kappa: int, *, exclude: Sequence[str] = (),
     opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
     opts["alignment"] = alignment
     opts["max_windows"] = _opt_count(max_windows, "max_windows")
-    target = _count(target_kappa, "target_kappa")
+    if (target_kappa is None) == (target_rate is None):
+        raise TypeError("give exactly one of target_kappa and target_rate")
+    if target_rate is not None:
+        opts["target_rate"] = _number(target_rate, "target_rate")
+    target = 0 if target_kappa is None else _count(target_kappa, "target_kappa")
     doc, cert, yaml = _native.plan_json(g._input, target, opts, _flag(certificate, "certificate"),
                                         _flag(export_design, "export_design"),
                                         _flag(critical, "critical"))
@@ -666,6 +673,25 @@ def report(spec: GraphOrSpec, target_kappa: int, out_dir: PathLike, *,
     doc, files = _native.write_report(g._input, target, os.fspath(out_dir), opts,
                                       command_line, sys.executable or "python3")
     return Report(Path(out_dir), tuple(Path(f) for f in files), Plan.from_json(json.loads(doc)))
+
+
+def risk(spec: GraphOrSpec, *, bound: Optional[int] = None,
+         target_rate: Optional[float] = None, trials: int = 10000, seed: int = 1,
+         alignment: Optional[str] = None, max_windows: Optional[int] = None,
+         fault_model: Optional[str] = None) -> Risk:
+    """How often more than kappa faults occur per hour, from the modules'
+    ``fault_probability`` (docs/theory.md §15): per bound 0..kappa+2 the worst
+    window's probability and the rate per hour ``R(K)`` (a union bound over
+    the evaluated windows), the smallest kappa meeting ``target_rate``, and
+    beyond the bound (``bound``, default kappa) the probability of a
+    confidently wrong diagnosis under the exact worst-case adversary, from
+    ``trials`` draws (``seed``), with its Wilson interval."""
+    g = _spec_graph(spec, fault_model)
+    doc = _native.risk_json(g._input, _opt_count(bound, "bound"),
+                            None if target_rate is None else _number(target_rate, "target_rate"),
+                            _count(trials, "trials"), _count(seed, "seed"), alignment,
+                            _opt_count(max_windows, "max_windows"))
+    return Risk.from_json(json.loads(doc))
 
 
 def verify(certificate: Union[PathLike, bytes, Mapping[str, Any]],

@@ -584,6 +584,50 @@ class Verification:
 
 
 @dataclass(frozen=True)
+class Risk:
+    """kappa as a rate per hour (docs/theory.md §15), under the
+    independence assumption every figure states in ``assumptions``."""
+
+    #: kappa over the windows the monitor evaluates.
+    kappa: int
+    #: Evaluations per hour counted in every rate.
+    evaluations_per_hour: float
+    #: One dict per bound 0..kappa+2: ``bound``, ``worst_window_p``,
+    #: ``worst_window_offset_s``, ``rate_per_hour``.
+    bounds: List[Dict[str, Any]]
+    #: With a target rate: the smallest kappa meeting it (``None`` when no
+    #: bound does, or without a target).
+    kappa_needed: Optional[int]
+    #: Beyond the bound: ``bound``, ``trials``, ``confidently_wrong``,
+    #: ``p_wrong``, ``wilson95``, ``wrong_rate_per_hour``, ...; ``None``
+    #: when not computed.
+    beyond: Optional[Dict[str, Any]]
+    #: The assumptions, in words.
+    assumptions: List[str]
+    document: Dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    def rate(self, bound: int) -> float:
+        """R(bound): evaluations per hour whose window holds more than
+        ``bound`` faulty nodes (union bound)."""
+        for b in self.bounds:
+            if b["bound"] == bound:
+                return float(b["rate_per_hour"])
+        raise KeyError(bound)
+
+    @classmethod
+    def from_json(cls, doc: Dict[str, Any]) -> "Risk":
+        return cls(
+            kappa=doc["kappa"],
+            evaluations_per_hour=doc["evaluations_per_hour"],
+            bounds=list(doc["bounds"]),
+            kappa_needed=doc.get("kappa_needed"),
+            beyond=doc.get("beyond"),
+            assumptions=list(doc["assumptions"]),
+            document=doc,
+        )
+
+
+@dataclass(frozen=True)
 class Report:
     """An evidence report written to a directory."""
 

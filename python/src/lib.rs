@@ -16,9 +16,10 @@ use std::path::Path;
 
 use persys_plan::analysis::{
     answer_windows, build_evidence, certified_kappa, every_window_beside, identify_with_kappa,
-    kappa_job, loaded_window_at, pareto_job, plan_job, simulate_graph, verify_certificate,
-    witness_graph, Algorithm, AnalysisError, EvidenceSettings, KappaJob, Loaded, ParetoJob,
-    PlanGoal, PlanJob, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
+    kappa_job, loaded_window_at, pareto_job, plan_job, risk_job, simulate_graph,
+    verify_certificate, witness_graph, Algorithm, AnalysisError, EvidenceSettings, KappaJob,
+    Loaded, ParetoJob, PlanGoal, PlanJob, RiskJob, SimRequest, ValidationPolicy,
+    DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
@@ -432,6 +433,8 @@ struct PlanOptions {
     alignment: Option<String>,
     /// Most windows with `every`.
     max_windows: Option<usize>,
+    /// Plan for the smallest kappa meeting this rate per hour.
+    target_rate: Option<f64>,
 }
 
 impl PlanOptions {
@@ -449,6 +452,7 @@ impl PlanOptions {
             force: get("force")?.map_or(Ok(false), |v| v.extract())?,
             alignment: get("alignment")?.map_or(Ok(None), |v| v.extract())?,
             max_windows: get("max_windows")?.map_or(Ok(None), |v| v.extract())?,
+            target_rate: get("target_rate")?.map_or(Ok(None), |v| v.extract())?,
         })
     }
 }
@@ -527,7 +531,10 @@ fn plan_json(
         export_design: export,
         critical,
         ..PlanJob::new(
-            PlanGoal::Target(target),
+            match options.target_rate {
+                Some(r) => PlanGoal::Rate(r),
+                None => PlanGoal::Target(target),
+            },
             plan_settings(py, loaded, &options)?,
         )
     };
@@ -544,6 +551,7 @@ fn plan_json(
     };
     let mut doc = json::plan_json(spec, u, outcome, job.plan.solver(), run.validation.as_ref());
     doc.design_critical = run.critical.as_ref().map(json::design_critical_json);
+    doc.target_rate = run.rate.map(json::rate_choice_json);
     doc.windows = run
         .steady
         .as_ref()
@@ -567,7 +575,7 @@ fn pareto_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> Py
         windows: window_settings(py, options.alignment.as_deref(), options.max_windows)?,
     };
     let start = std::time::Instant::now();
-    let rows = py
+    let run = py
         .detach(|| pareto_job(loaded, &job, &|_| {}))
         .map_err(|e| analysis_error(py, e))?;
     let spec = loaded
@@ -577,11 +585,42 @@ fn pareto_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> Py
         py,
         &json::pareto_json(
             spec,
-            &rows,
+            &run.rows,
+            run.rates.as_deref(),
             job.plan.solver(),
             start.elapsed().as_secs_f64(),
         ),
     )
+}
+
+/// The `risk --json` document.
+#[pyfunction]
+#[pyo3(signature = (input, bound=None, target_rate=None, trials=None, seed=1, alignment=None, max_windows=None))]
+#[allow(clippy::too_many_arguments)]
+fn risk_json(
+    py: Python<'_>,
+    input: &Input,
+    bound: Option<usize>,
+    target_rate: Option<f64>,
+    trials: Option<usize>,
+    seed: u64,
+    alignment: Option<&str>,
+    max_windows: Option<usize>,
+) -> PyResult<String> {
+    let job = RiskJob {
+        bound,
+        windows: window_settings(py, alignment, max_windows)?,
+        target_rate,
+        trials: trials.unwrap_or(RiskJob::DEFAULT_TRIALS),
+        seed,
+        ..RiskJob::default()
+    };
+    let loaded = &input.loaded;
+    let run = py
+        .detach(|| risk_job(loaded, &job))
+        .map_err(|e| analysis_error(py, e))?;
+    let name = loaded.spec().map_or("graph", |s| s.name());
+    to_json(py, &persys_plan::report::risk::risk_json(name, &run, seed))
 }
 
 /// The `--budget C --json` document (a plan document with a `budget`
@@ -1036,6 +1075,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(verify_json, m)?)?;
     m.add_function(wrap_pyfunction!(plan_json, m)?)?;
     m.add_function(wrap_pyfunction!(pareto_json, m)?)?;
+    m.add_function(wrap_pyfunction!(risk_json, m)?)?;
     m.add_function(wrap_pyfunction!(budget_json, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_json, m)?)?;
     m.add_function(wrap_pyfunction!(write_report, m)?)?;

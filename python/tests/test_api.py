@@ -395,3 +395,18 @@ def test_result_enums_are_the_schemas_enums():
     assert {s.value for s in pp.PlanStatus} == defs["PlanStatus"]
     assert {s.value for s in pp.IdentStatus} == defs["IdentStatus"]
     assert {s.value for s in pp.BudgetAnswer} == defs["BudgetAnswer"] | defs["OverBudget"]
+
+
+def test_risk_and_a_target_rate():
+    spec = pp.Spec.from_yaml(REPO / "examples" / "data" / "av-stack-rates.yaml")
+    r = pp.risk(spec, target_rate=1e-8, trials=500)
+    assert r.kappa == 2 and r.kappa_needed == 2
+    assert r.rate(2) <= 1e-8 < r.rate(1)
+    assert r.beyond["trials"] == 500 and r.beyond["wilson95"][1] > 0
+    assert "independently" in r.assumptions[0]
+    p = pp.plan(spec, target_rate=1e-8, validate=False)
+    assert p.document["target_rate"]["kappa"] == 2 and p.kappa == 2
+    with pytest.raises(TypeError):
+        pp.plan(spec)
+    with pytest.raises(pp.InputError, match="fault_probability"):
+        pp.risk(pp.Spec.from_yaml(AV))

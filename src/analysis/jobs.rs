@@ -23,6 +23,23 @@ pub enum PlanGoal {
     /// The largest kappa reachable within this cost, with its cheapest
     /// design.
     Budget(f64),
+    /// The cheapest design for the smallest kappa whose rate per hour of
+    /// evaluated windows with more faults than kappa is at most this
+    /// (docs/theory.md §15).
+    Rate(f64),
+}
+
+/// The kappa a target rate chose (docs/theory.md §15).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RateChoice {
+    /// The target rate per hour.
+    pub target: f64,
+    /// The smallest kappa meeting it.
+    pub kappa: usize,
+    /// R(kappa), at most the target.
+    pub rate: f64,
+    /// R(kappa - 1), above the target (`None` for kappa 0).
+    pub rate_below: Option<f64>,
 }
 
 /// The main job's settings; [`PlanJob::new`] gives the defaults every
@@ -90,6 +107,8 @@ pub struct PlanRun {
     pub design_yaml: Option<String>,
     /// The design's critical tests and outcomes, when asked.
     pub critical: Option<Criticality>,
+    /// With [`PlanGoal::Rate`]: the kappa the rate chose, and why.
+    pub rate: Option<RateChoice>,
 }
 
 impl PlanRun {
@@ -144,6 +163,26 @@ pub fn plan_job(
         }
     }
     let alignment = job.windows.resolve(Some(spec))?;
+    let mut rate = None;
+    let mut job = job.clone();
+    if let PlanGoal::Rate(r) = job.goal {
+        let Some((kappa, at, below)) = super::risk::kappa_for_rate(loaded, &job.windows, r)? else {
+            return Err(InputError::whole(
+                "target rate",
+                format!("no kappa up to the windows' sizes has a rate of at most {r:e} per hour"),
+            )
+            .with_hint("`persys-plan risk SPEC` gives the rate of every bound")
+            .into());
+        };
+        rate = Some(RateChoice {
+            target: r,
+            kappa,
+            rate: at,
+            rate_below: below,
+        });
+        job.goal = PlanGoal::Target(kappa);
+    }
+    let job = &job;
     let set = super::windows::answer_windows(loaded, &job.windows)?;
     let (outcome, budget, required_cost) = plan_goal(loaded, job, set.as_ref(), progress)?;
     let mut run = PlanRun {
@@ -157,6 +196,7 @@ pub fn plan_job(
         certificate: None,
         design_yaml: None,
         critical: None,
+        rate,
     };
     let Some(outcome) = outcome else {
         run.windows = set;
@@ -224,6 +264,11 @@ fn plan_goal(
             })?;
             (answer.plan().cloned(), Some((answer, b)))
         }
+        PlanGoal::Rate(_) => {
+            return Err(AnalysisError::Internal(
+                "a target rate is turned into a target kappa before planning".into(),
+            ))
+        }
         PlanGoal::Target(k) => {
             let plan = planner.plan_observed(k, &|p| match p {
                 PlanProgress::Round(r) => progress(Progress {
@@ -254,13 +299,24 @@ pub struct ParetoJob {
     pub windows: WindowSettings,
 }
 
+/// The Pareto curve.
+#[derive(Clone, Debug)]
+pub struct ParetoRun {
+    /// The cheapest design for every kappa from 0 to the largest reachable.
+    pub rows: Vec<PlanOutcome>,
+    /// `R(K)` for each row's target, when the spec has fault probabilities
+    /// (docs/theory.md §15).
+    pub rates: Option<Vec<f64>>,
+}
+
 /// The cheapest design for every kappa from 0 to the largest reachable,
-/// over the windows of `job.windows`.
+/// over the windows of `job.windows`, with each target's rate per hour
+/// when the spec has fault probabilities.
 pub fn pareto_job(
     loaded: &Loaded,
     job: &ParetoJob,
     progress: ProgressFn<'_>,
-) -> Result<Vec<PlanOutcome>, AnalysisError> {
+) -> Result<ParetoRun, AnalysisError> {
     let set = super::windows::answer_windows(loaded, &job.windows)?;
     let mut planner = match &set {
         Some(set) => super::planning::window_planner(loaded, set, &job.plan)?,
@@ -269,13 +325,17 @@ pub fn pareto_job(
     if job.robust {
         planner = planner.robust();
     }
-    Ok(planner.pareto(&|done, total| {
+    let rows = planner.pareto(&|done, total| {
         progress(Progress {
             step: "Pareto sweep",
             done: done as u64,
             total: total as u64,
         })
-    })?)
+    })?;
+    drop(planner);
+    let kmax = rows.len().saturating_sub(1);
+    let rates = super::risk::rates_per_bound(loaded, &job.windows, kmax)?;
+    Ok(ParetoRun { rows, rates })
 }
 
 /// The `kappa` job's settings; `Default` is what every front end does

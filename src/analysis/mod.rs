@@ -39,6 +39,7 @@ mod jobs;
 mod load;
 mod planning;
 mod review;
+mod risk;
 mod runtime;
 mod sweep;
 mod validate;
@@ -56,7 +57,8 @@ pub use evidence::{
     WeakSpot, EXHAUSTIVE_CROSS_CHECK_MAX_FREE, ROBUST_PARETO_MAX_TESTS,
 };
 pub use jobs::{
-    kappa_job, pareto_job, plan_job, KappaJob, KappaRun, ParetoJob, PlanGoal, PlanJob, PlanRun,
+    kappa_job, pareto_job, plan_job, KappaJob, KappaRun, ParetoJob, ParetoRun, PlanGoal, PlanJob,
+    PlanRun, RateChoice,
 };
 pub use load::{Loaded, Model, Source};
 pub use planning::{export_design, planner, window_planner};
@@ -64,6 +66,10 @@ pub use review::{
     criticality, criticality_in, criticality_windows, design_criticality, design_criticality_in,
     local_diagnosability, local_diagnosability_windows, Criticality, LocalReport, ModuleLocal,
     CRITICAL_MAX_EDGES,
+};
+pub use risk::{
+    kappa_for_rate, rates_per_bound, risk_job, tail_probabilities, wilson95, Beyond, BoundRisk,
+    RiskJob, RiskRun,
 };
 pub use runtime::{
     identify_syndrome, identify_with_kappa, simulate_graph, Algorithm, IdentifyRun, SimRequest,

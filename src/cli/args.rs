@@ -63,6 +63,11 @@ pub(crate) struct PlanArgs {
     /// The largest kappa reachable within cost C, with its cheapest design.
     #[arg(long, value_name = "C")]
     pub budget: Option<f64>,
+    /// Plan for the smallest kappa whose rate per hour of windows with more
+    /// faults than kappa is at most R (needs the modules' fault
+    /// probabilities; see `risk`).
+    #[arg(long, value_name = "R", conflicts_with_all = ["target_kappa", "pareto", "budget"])]
+    pub target_rate: Option<f64>,
     /// Plan for robustness: the cheapest design that stays K-diagnosable
     /// after losing any one of its tests (with --target-kappa or --pareto).
     #[arg(long, conflicts_with = "budget")]
@@ -182,6 +187,12 @@ pub(crate) enum Command {
         after_help = "Examples:\n  persys-plan simulate specs/apollo-obstacles.yaml --faults 0..4 --trials 1000 --seed 7\n  persys-plan simulate --graph examples/data/k5.txt --faults 0..3 --adversary worst --json"
     )]
     Simulate(SimulateArgs),
+    /// How often more than kappa faults occur per hour, from the modules'
+    /// fault probabilities, and how often the monitor is then wrong.
+    #[command(
+        after_help = "Examples:\n  persys-plan risk examples/data/av-stack-rates.yaml\n  persys-plan risk examples/data/av-stack-rates.yaml --target-rate 1e-8 --json\n\nEvery module needs `fault_probability` (or a top-level default); see docs/spec.md."
+    )]
+    Risk(RiskArgs),
     /// Generate a graph as an edge list (random with exact kappa, or a
     /// classic family).
     #[command(
@@ -503,6 +514,30 @@ pub(crate) enum MethodArg {
     Hakimi,
     /// Certified interval only.
     Bounds,
+}
+
+/// `risk`.
+#[derive(Args, Debug)]
+pub(crate) struct RiskArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// The monitor's bound T for the beyond-bound figure (default: kappa).
+    #[arg(long, value_name = "K")]
+    pub bound: Option<usize>,
+    /// A target rate per hour: also print the smallest kappa meeting it.
+    #[arg(long, value_name = "R")]
+    pub target_rate: Option<f64>,
+    /// Fault sets drawn beyond the bound.
+    #[arg(long, value_name = "N", default_value_t = persys_plan::analysis::RiskJob::DEFAULT_TRIALS)]
+    pub trials: usize,
+    /// Seed of the draws.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub windows: AlignmentArgs,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Which windows an answer covers (docs/theory.md §13).

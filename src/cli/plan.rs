@@ -89,9 +89,9 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     let Some(path) = &a.spec else {
         return Err(InputError::whole("command line", "no spec given").into());
     };
-    if a.target_kappa.is_none() && !a.pareto && a.budget.is_none() {
+    if a.target_kappa.is_none() && !a.pareto && a.budget.is_none() && a.target_rate.is_none() {
         return Err(InputError::whole("command line", "a spec was given without a question")
-            .with_hint("add --target-kappa K, --pareto or --budget C; or use a subcommand (check, unroll, kappa)")
+            .with_hint("add --target-kappa K, --target-rate R, --pareto or --budget C; or use a subcommand (check, unroll, kappa, risk)")
             .into());
     }
     if let Some(b) = a.budget {
@@ -127,9 +127,10 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         };
         return pareto(&loaded, &job, o);
     }
-    let goal = match a.budget {
-        Some(b) => PlanGoal::Budget(b),
-        None => PlanGoal::Target(a.target_kappa.unwrap_or(0)),
+    let goal = match (a.budget, a.target_rate) {
+        (Some(b), _) => PlanGoal::Budget(b),
+        (None, Some(r)) => PlanGoal::Rate(r),
+        (None, None) => PlanGoal::Target(a.target_kappa.unwrap_or(0)),
     };
     let job = PlanJob {
         robust: a.robust,
@@ -147,7 +148,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     let Some(outcome) = &run.outcome else {
         let b = match job.goal {
             PlanGoal::Budget(b) => b,
-            PlanGoal::Target(_) => 0.0,
+            PlanGoal::Target(_) | PlanGoal::Rate(_) => 0.0,
         };
         match (&run.budget, o.json) {
             (_, true) => print_json(&json::over_budget_json(b, run.required_cost))?,
@@ -196,6 +197,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
                 let mut doc =
                     json::plan_json(spec, u, outcome, job.plan.solver(), run.validation.as_ref());
                 doc.design_critical = run.critical.as_ref().map(json::design_critical_json);
+                doc.target_rate = run.rate.map(json::rate_choice_json);
                 Some(doc)
             }
         };
@@ -223,6 +225,9 @@ fn plan_words(
     };
     if let Some((b, c)) = &run.budget {
         s += &text::budget_text(b, *c);
+    }
+    if let Some(r) = &run.rate {
+        s += &text::rate_choice_text(r);
     }
     s += &text::plan_text(spec, u, outcome, job.plan.solver());
     let whose = if outcome.design().is_some() {
@@ -265,13 +270,15 @@ fn pareto(loaded: &Loaded, job: &ParetoJob, o: &PlanOptions) -> Result<u8, CliEr
     let bar = Bar::new(o.quiet || o.json);
     let rows = pareto_job(loaded, job, &|p| bar.report(p));
     bar.finish();
-    let rows = rows?;
+    let run = rows?;
+    let rows = &run.rows;
     let spec = loaded
         .spec()
         .ok_or_else(|| CliError::Internal("spec expected".into()))?;
     let doc = json::pareto_json(
         spec,
-        &rows,
+        rows,
+        run.rates.as_deref(),
         job.plan.solver(),
         start.elapsed().as_secs_f64(),
     );

@@ -12,7 +12,7 @@ use persys_plan::limits::Limits;
 use persys_plan::report::{json, text};
 use persys_plan::simulate::Adversary;
 
-use super::args::{AdversaryArg, AlgorithmArg, GenFamily, IdentifyArgs, SimulateArgs};
+use super::args::{AdversaryArg, AlgorithmArg, GenFamily, IdentifyArgs, RiskArgs, SimulateArgs};
 use super::common::{load, out, parse_range, print_json, Bar, CliError, EXIT_NEGATIVE};
 
 /// The graph of the window `[offset, offset + W)` of a loaded spec, or the
@@ -201,4 +201,30 @@ pub(crate) fn gen(family: &GenFamily, as_json: bool) -> Result<u8, CliError> {
         out(&gen::edge_list(&g, &comment))?;
     }
     Ok(0)
+}
+
+/// `persys-plan risk`.
+pub(crate) fn risk(a: &RiskArgs) -> Result<u8, CliError> {
+    let loaded = load(&a.input)?;
+    let job = persys_plan::analysis::RiskJob {
+        bound: a.bound,
+        windows: a.windows.settings(),
+        target_rate: a.target_rate,
+        trials: a.trials,
+        seed: a.seed,
+        ..persys_plan::analysis::RiskJob::default()
+    };
+    let run = persys_plan::analysis::risk_job(&loaded, &job)?;
+    let name = loaded.spec().map_or("graph", |s| s.name());
+    let doc = persys_plan::report::risk::risk_json(name, &run, a.seed);
+    if a.json {
+        print_json(&doc)?;
+    } else {
+        out(&persys_plan::report::risk::risk_text(&doc))?;
+    }
+    Ok(match run.target {
+        Some((_, Some(k))) if k > run.kappa => EXIT_NEGATIVE,
+        Some((_, None)) => EXIT_NEGATIVE,
+        _ => 0,
+    })
 }

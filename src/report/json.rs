@@ -57,6 +57,8 @@ pub mod ids {
     pub const REPORT: &str = "persys-plan/report/2";
     /// `verify`.
     pub const VERIFY: &str = "persys-plan/verify/1";
+    /// `risk --json`.
+    pub const RISK: &str = "persys-plan/risk/1";
     /// A certificate file (`kappa --certificate`).
     pub const CERTIFICATE: &str = "persys-plan/certificate/1";
     /// Certificate files over every window (`--alignment every`).
@@ -1254,6 +1256,9 @@ pub struct PlanJson {
     /// The design must stay K-diagnosable after losing any one of its
     /// tests (`--robust`).
     pub robust: bool,
+    /// With `--target-rate`: the kappa the rate chose, and why.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_rate: Option<RateChoiceJson>,
     /// `optimal`, `unreachable`, `time_limit` or `solver_error`.
     pub status: PlanStatus,
     /// The target kappa.
@@ -1403,6 +1408,7 @@ pub fn plan_json(
         schema: ids::PLAN,
         fault_model: spec.fault_model(),
         robust: o.robust(),
+        target_rate: None,
         status: o.status(),
         target_kappa: o.target(),
         cost: o.cost().map(round6),
@@ -1461,6 +1467,30 @@ pub fn budget_plan_json(
 pub enum OverBudget {
     /// The required tests alone cost more than the budget.
     OverBudget,
+}
+
+/// The kappa a target rate chose.
+#[derive(Serialize, Clone, Copy, Debug, JsonSchema)]
+pub struct RateChoiceJson {
+    /// The target rate per hour.
+    pub rate: f64,
+    /// The smallest kappa whose rate R(kappa) is at most the target: the
+    /// plan's target kappa.
+    pub kappa: usize,
+    /// R(kappa).
+    pub rate_at_kappa: f64,
+    /// R(kappa - 1), above the target (`null` for kappa 0).
+    pub rate_below: Option<f64>,
+}
+
+/// The `target_rate` block of a plan.
+pub fn rate_choice_json(r: crate::analysis::RateChoice) -> RateChoiceJson {
+    RateChoiceJson {
+        rate: r.target,
+        kappa: r.kappa,
+        rate_at_kappa: r.rate,
+        rate_below: r.rate_below,
+    }
 }
 
 /// What a budget answer establishes.
@@ -1525,6 +1555,10 @@ pub struct ParetoRow {
     /// What HiGHS reported about this target's last MILP (cuts carry over
     /// between targets, so it may differ from `--target-kappa`'s).
     pub milp: Option<MilpJson>,
+    /// R(K) for this target: evaluations per hour whose window holds more
+    /// than K faulty nodes (when the spec has fault probabilities).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rate_per_hour: Option<f64>,
 }
 
 /// Times of a Pareto sweep.
@@ -1565,6 +1599,7 @@ pub struct ParetoJson {
 pub fn pareto_json(
     spec: &Spec,
     rows: &[PlanOutcome],
+    rates: Option<&[f64]>,
     solver: SolverChoice,
     total_s: f64,
 ) -> ParetoJson {
@@ -1587,6 +1622,7 @@ pub fn pareto_json(
                 rounds: o.rounds(),
                 cuts: o.cuts(),
                 milp: o.milp().map(milp_json),
+                rate_per_hour: rates.and_then(|r| r.get(o.target()).copied()),
             })
             .collect(),
         solver,

@@ -2,7 +2,8 @@
 //! (Markdown, HTML, plots). Every function here takes finished values from
 //! [`crate::analysis`] and the engines and computes nothing but layout.
 //!
-//! * [`json`] — every JSON document, in one place, with its schema;
+//! * [`json`] — the JSON documents and their schemas ([`risk`] has its
+//!   own file, with its text);
 //! * [`text`] — the terminal renderings;
 //! * [`dot`] — Graphviz;
 //! * [`evidence`] and [`document`] — `report.json`, Markdown and HTML;
@@ -15,6 +16,7 @@ mod format;
 pub mod json;
 #[cfg(feature = "plots")]
 pub mod plots;
+pub mod risk;
 pub mod schema;
 pub mod text;
 #[cfg(feature = "plots")]

@@ -949,6 +949,17 @@ pub fn pareto_text(doc: &ParetoJson) -> String {
                 .join(", ")
         );
     }
+    if doc.pareto.iter().any(|r| r.rate_per_hour.is_some()) {
+        let _ = writeln!(
+            s,
+            "rate per hour R(K) of evaluated windows with more than K faulty executions (docs/theory.md §15):"
+        );
+        for r in &doc.pareto {
+            if let Some(x) = r.rate_per_hour {
+                let _ = writeln!(s, "{:>6}  {x:.3e}", r.target_kappa);
+            }
+        }
+    }
     if let Some(e) = &doc.solver_error {
         let _ = writeln!(s, "solver failure: {e}");
     }
@@ -1034,4 +1045,16 @@ pub fn validation_windows_text(v: &crate::analysis::Validation) -> String {
         );
     }
     s
+}
+
+/// Why a target rate chose its kappa.
+pub fn rate_choice_text(r: &crate::analysis::RateChoice) -> String {
+    let below = match r.rate_below {
+        Some(b) => format!(", while R({}) = {b:.3e} is above it", r.kappa - 1),
+        None => String::new(),
+    };
+    format!(
+        "target rate {:.3e} per hour: kappa {} is the smallest bound meeting it (R({}) = {:.3e} evaluations per hour whose window holds more than {} faulty{below}; `risk` gives every bound)\n",
+        r.target, r.kappa, r.kappa, r.rate, r.kappa
+    )
 }

@@ -56,6 +56,9 @@ pub fn to_yaml(spec: &Spec, keep: &[bool], required: &[bool], comment: &str) -> 
         if m.fault() != super::FaultKind::Intermittent {
             let _ = write!(s, ", fault: {}", m.fault().as_str());
         }
+        if let Some(p) = m.fault_probability() {
+            let _ = write!(s, ", fault_probability: {p:e}");
+        }
         let _ = writeln!(s, " }}");
     }
     let kept: Vec<usize> = (0..spec.tests().len())

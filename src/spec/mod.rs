@@ -125,6 +125,8 @@ pub struct Module {
     rate_hz: Option<f64>,
     phase_s: f64,
     fault: FaultKind,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fault_probability: Option<f64>,
     /// Line of the module's `name` in the spec file (0 if not from text).
     #[serde(skip)]
     line: usize,
@@ -146,6 +148,12 @@ impl Module {
     /// How the module's executions fail.
     pub fn fault(&self) -> FaultKind {
         self.fault
+    }
+    /// The probability that one execution is faulty (intermittent), or
+    /// that the module is faulty during a window (persistent); the spec's
+    /// default when the module gives none; `None` when neither does.
+    pub fn fault_probability(&self) -> Option<f64> {
+        self.fault_probability
     }
     /// The line of the spec file that names this module (1-based; 0 for a
     /// spec not read from text).
@@ -481,6 +489,11 @@ impl Spec {
             p if p == self.modules.len() => FaultModel::Module,
             _ => FaultModel::Mixed,
         }
+    }
+    /// Whether every module has a fault probability (its own or the
+    /// spec's default), so that rates can be computed.
+    pub fn has_fault_probabilities(&self) -> bool {
+        self.modules.iter().all(|m| m.fault_probability.is_some())
     }
     /// Whether any module has a rate (so the window matters).
     pub fn has_rated_modules(&self) -> bool {

@@ -32,6 +32,8 @@ pub(super) struct RawSpec {
     window: Option<Spanned<RawWindow>>,
     #[serde(default)]
     monitor: Option<Spanned<RawMonitor>>,
+    #[serde(default)]
+    fault_probability: Option<Spanned<f64>>,
     modules: Spanned<Vec<Spanned<RawModule>>>,
     #[serde(default)]
     tests: Option<Spanned<Vec<Spanned<RawTest>>>>,
@@ -64,6 +66,8 @@ struct RawModule {
     rate_hz: Option<Spanned<f64>>,
     #[serde(default)]
     phase_s: Option<Spanned<f64>>,
+    #[serde(default)]
+    fault_probability: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -169,6 +173,18 @@ pub(super) fn check_monitor(rate: f64, phase: Option<f64>, origin: &str) -> Resu
         }
     }
     Ok(())
+}
+
+/// What a fault probability means, for error hints.
+const PROBABILITY_HINT: &str = "a probability in [0, 1): per execution for an intermittent module, for a persistent one the probability that it is faulty during a window";
+
+/// A fault probability: finite, in `[0, 1)`; the reason in words otherwise.
+fn check_probability(p: f64) -> Result<f64, String> {
+    if p.is_finite() && (0.0..1.0).contains(&p) {
+        Ok(p)
+    } else {
+        Err(format!("must be a number in [0, 1), not {}", num(p)))
+    }
 }
 
 pub(super) fn check_window(w: Window, origin: &str) -> Result<(), InputError> {
@@ -319,12 +335,24 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
                 }
             },
         };
+        let fault_probability = match &m.fault_probability {
+            None => None,
+            Some(p) => Some(check_probability(p.value).map_err(|why| {
+                at(
+                    origin,
+                    p,
+                    format!("module `{mname}`: `fault_probability` {why}"),
+                )
+                .with_hint(PROBABILITY_HINT)
+            })?),
+        };
         module_index.insert(mname.clone(), ModuleId(modules.len() as u32));
         modules.push(Module {
             name: mname,
             rate_hz: rate,
             phase_s: phase,
             fault,
+            fault_probability,
             line: m.name.referenced.line() as usize,
         });
     }
@@ -365,6 +393,19 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
             }
         },
     };
+
+    // The default fault probability.
+    let default_probability = match &raw.fault_probability {
+        None => None,
+        Some(p) => Some(check_probability(p.value).map_err(|why| {
+            at(origin, p, format!("`fault_probability` {why}")).with_hint(PROBABILITY_HINT)
+        })?),
+    };
+    if let Some(p) = default_probability {
+        for m in &mut modules {
+            m.fault_probability.get_or_insert(p);
+        }
+    }
 
     // Monitor.
     let monitor = match &raw.monitor {
