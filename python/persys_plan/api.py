@@ -680,7 +680,7 @@ def risk(spec: GraphOrSpec, *, bound: Optional[int] = None,
          alignment: Optional[str] = None, max_windows: Optional[int] = None,
          fault_model: Optional[str] = None) -> Risk:
     """How often more than kappa faults occur per hour, from the modules'
-    ``fault_probability`` (docs/theory.md §15): per bound 0..kappa+2 the worst
+    ``fault_probability`` (docs/theory.md §14): per bound 0..kappa+2 the worst
     window's probability and the rate per hour ``R(K)`` (a union bound over
     the evaluated windows), the smallest kappa meeting ``target_rate``, and
     beyond the bound (``bound``, default kappa) the probability of a

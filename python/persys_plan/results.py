@@ -585,7 +585,7 @@ class Verification:
 
 @dataclass(frozen=True)
 class Risk:
-    """kappa as a rate per hour (docs/theory.md §15), under the
+    """kappa as a rate per hour (docs/theory.md §14), under the
     independence assumption every figure states in ``assumptions``."""
 
     #: kappa over the windows the monitor evaluates.

@@ -25,11 +25,11 @@ pub enum PlanGoal {
     Budget(f64),
     /// The cheapest design for the smallest kappa whose rate per hour of
     /// evaluated windows with more faults than kappa is at most this
-    /// (docs/theory.md §15).
+    /// (docs/theory.md §14).
     Rate(f64),
 }
 
-/// The kappa a target rate chose (docs/theory.md §15).
+/// The kappa a target rate chose (docs/theory.md §14).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RateChoice {
     /// The target rate per hour.
@@ -305,7 +305,7 @@ pub struct ParetoRun {
     /// The cheapest design for every kappa from 0 to the largest reachable.
     pub rows: Vec<PlanOutcome>,
     /// `R(K)` for each row's target, when the spec has fault probabilities
-    /// (docs/theory.md §15).
+    /// (docs/theory.md §14).
     pub rates: Option<Vec<f64>>,
 }
 

@@ -1,4 +1,4 @@
-//! From kappa to a rate per hour (docs/theory.md §15): with independent
+//! From kappa to a rate per hour (docs/theory.md §14): with independent
 //! failure probabilities per node, the probability that a window holds
 //! more than K faulty nodes, the rate per hour of evaluated windows that
 //! do (a union bound), the kappa a target rate needs, and how often a

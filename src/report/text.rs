@@ -952,7 +952,7 @@ pub fn pareto_text(doc: &ParetoJson) -> String {
     if doc.pareto.iter().any(|r| r.rate_per_hour.is_some()) {
         let _ = writeln!(
             s,
-            "rate per hour R(K) of evaluated windows with more than K faulty executions (docs/theory.md §15):"
+            "rate per hour R(K) of evaluated windows with more than K faulty executions (docs/theory.md §14):"
         );
         for r in &doc.pareto {
             if let Some(x) = r.rate_per_hour {
