@@ -181,6 +181,10 @@ pub struct Evidence {
     /// Over the windows: the certificate files covering every window
     /// (`persys-plan-certificate/2`), of the candidates and of the design.
     pub windows_certificates: Option<(WindowsCertificateFile, Option<WindowsCertificateFile>)>,
+    /// Rates per hour, when the spec gives fault probabilities
+    /// (docs/theory.md §14): of the candidates' windows, with the beyond
+    /// figure for the design's kappa.
+    pub risk: Option<super::risk::RiskRun>,
 }
 
 impl Evidence {
@@ -519,7 +523,28 @@ pub fn build_evidence(
             None,
         ),
     };
+    let risk = if spec.has_fault_probabilities() {
+        step("rates per hour");
+        let t = Instant::now();
+        let job = super::risk::RiskJob {
+            bound: plan.design().map(|d| d.kappa().kappa()),
+            windows: crate::unroll::windows::WindowSettings {
+                alignment: Some(alignment),
+                max_windows,
+            },
+            target_rate: Some(super::risk::REFERENCE_RATE),
+            seed: settings.validation.seed,
+            selection: design.as_ref().map(|d| d.selection.clone()),
+            ..super::risk::RiskJob::default()
+        };
+        let r = super::risk::risk_job(loaded, &job)?;
+        timed("risk_s", t);
+        Some(r)
+    } else {
+        None
+    };
     Ok(Evidence {
+        risk,
         alignment,
         full,
         full_graph,

@@ -112,6 +112,9 @@ pub struct RiskJob {
     pub seed: u64,
     /// Identification settings for the beyond-bound draws.
     pub identify: IdentifySettings,
+    /// The design's tests (one flag per candidate), for kappa and the
+    /// beyond-bound figure; `None`: every candidate.
+    pub selection: Option<Vec<bool>>,
 }
 
 impl Default for RiskJob {
@@ -123,6 +126,7 @@ impl Default for RiskJob {
             trials: RiskJob::DEFAULT_TRIALS,
             seed: 1,
             identify: IdentifySettings::default(),
+            selection: None,
         }
     }
 }
@@ -196,6 +200,10 @@ pub struct RiskRun {
     /// impossible).
     pub beyond: Option<Beyond>,
 }
+
+/// The reference rate the evidence report draws: 1e-8 per hour, of the
+/// order of the ISO 26262 ASIL D target for random hardware failures.
+pub const REFERENCE_RATE: f64 = 1e-8;
 
 /// Most bounds the target-rate search tries.
 const MAX_BOUND_SEARCHED: usize = 4096;
@@ -382,7 +390,7 @@ pub fn risk_job(loaded: &Loaded, job: &RiskJob) -> Result<RiskRun, AnalysisError
     let spec = loaded
         .spec()
         .ok_or_else(|| AnalysisError::Internal("a spec".into()))?;
-    let st = super::windows::steady_state(&set, None)?;
+    let st = super::windows::steady_state(&set, job.selection.as_deref())?;
     let kappa = st.kappa();
     let bound = job.bound.unwrap_or(kappa);
     let kmax = (kappa + 2).max(bound);
@@ -436,7 +444,7 @@ enum Draw {
 
 /// A window ready for draws: its nodes' probabilities, the sampler's
 /// table and its graph.
-type Prepared<'a> = (Vec<f64>, Vec<Vec<f64>>, &'a DiagGraph);
+type Prepared = (Vec<f64>, Vec<Vec<f64>>, DiagGraph);
 
 /// The beyond-bound figure: fault sets drawn from the product distribution
 /// conditioned on more than `bound` faulty (the window chosen with
@@ -455,13 +463,17 @@ fn beyond_bound(
     if total <= 0.0 || job.trials == 0 {
         return Ok(None);
     }
-    let prepared: Vec<Prepared<'_>> = set
+    let prepared: Vec<Prepared> = set
         .windows
         .iter()
         .map(|w| {
             let ps = node_probabilities(spec, &w.unrolled);
             let table = at_least_table(&ps, bound + 1);
-            (ps, table, w.unrolled.graph())
+            let g = match &job.selection {
+                Some(sel) => w.unrolled.design_graph(sel),
+                None => w.unrolled.graph().clone(),
+            };
+            (ps, table, g)
         })
         .collect();
     let settings = IdentifySettings {

@@ -150,6 +150,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         design_section(j),
         windows_section(j, &has),
     ];
+    out.extend(rates_section(j, &has));
     out.extend(weak_spots_section(j, &has));
     out.extend(lost_tests_section(j));
     out.extend(pareto_section(j, &has));
@@ -329,6 +330,51 @@ fn certificates_section(j: &EvidenceJson) -> Section {
 }
 
 /// The chosen design.
+/// Rates per hour from the spec's fault probabilities, when it gives them.
+fn rates_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Section> {
+    let r = j.rates.as_ref()?;
+    let mut b = vec![Block::P(format!(
+        "With the spec's fault probabilities, the monitor's {} windows ({} evaluations per hour) hold more than K faulty nodes at the rates below: R(K) is the expected number of evaluations per hour whose window holds more than K, an upper bound whatever the windows' overlap. The planned kappa is {}.",
+        r.windows,
+        fmt_num(r.evaluations_per_hour),
+        j.design.kappa.map_or("-".to_string(), |k| k.to_string())
+    ))];
+    let mut t = vec![vec![
+        "bound K".to_string(),
+        "worst window P(more than K)".into(),
+        "rate per hour R(K)".into(),
+        "meets 1e-8 per hour".into(),
+    ]];
+    for x in &r.bounds {
+        t.push(vec![
+            x.bound.to_string(),
+            format!("{:.3e}", x.worst_window_p),
+            format!("{:.3e}", x.rate_per_hour),
+            if x.rate_per_hour <= 1e-8 { "yes" } else { "no" }.into(),
+        ]);
+    }
+    b.push(Block::T(Table(t)));
+    if let Some(Some(k)) = r.kappa_needed {
+        b.push(Block::P(format!(
+            "The smallest kappa with R(K) at most 1e-8 per hour (of the order of the ISO 26262 ASIL D target for random hardware failures) is {k}."
+        )));
+    }
+    if has("rates_per_hour") {
+        b.push(Block::Plot("rates_per_hour".into()));
+    }
+    if let Some(x) = &r.beyond {
+        b.push(Block::P(format!(
+            "Beyond the bound T = {}: of {} fault sets drawn from the probabilities conditioned on more than {} faulty (seed {}), the exact worst-case adversary made the monitor confidently wrong {} times (Wilson 95 % interval [{:.3e}, {:.3e}]), so confidently wrong diagnoses occur at most {:.3e} times per hour, at that confidence; {} were flagged, {} ambiguous.",
+            x.bound, x.trials, x.bound, x.seed, x.confidently_wrong, x.wilson95[0], x.wilson95[1], x.wrong_rate_per_hour, x.flagged, x.ambiguous
+        )));
+    }
+    b.push(Block::List(r.assumptions.clone()));
+    Some(Section {
+        title: "Rates".into(),
+        blocks: b,
+    })
+}
+
 /// Most windows listed one per row in the Windows section.
 const WINDOW_ROWS: usize = 60;
 

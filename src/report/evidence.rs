@@ -208,6 +208,11 @@ pub struct EvidenceJson {
     /// The windows every figure covers, with kappa in each: of the
     /// candidates and of the design.
     pub windows: ReportWindowsJson,
+    /// Rates per hour of windows with more faulty nodes than each bound,
+    /// when the spec gives fault probabilities (the `risk` document, with
+    /// the 1e-8 per hour reference as its target and the design's kappa
+    /// as the bound beyond which it counts wrong diagnoses).
+    pub rates: Option<super::risk::RiskJson>,
     /// Synthetic-syndrome validation (the main job's policy).
     pub validation: Option<ValidationJson>,
     /// Each headline number with how it is established.
@@ -545,6 +550,10 @@ pub fn evidence_json(
                 .as_ref()
                 .map(|st| super::json::windows_json(st, ev.alignment)),
         },
+        rates: ev
+            .risk
+            .as_ref()
+            .map(|r| super::risk::risk_json(spec.name(), r, prov.seed)),
         validation: ev.design.as_ref().map(|d| validation_json(&d.validation)),
         claims,
         assumptions: assumptions(ev),

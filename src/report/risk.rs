@@ -16,7 +16,7 @@ pub const INDEPENDENCE: &str = "every node (an execution of an intermittent modu
 pub const UNION_BOUND: &str = "the rate per hour adds the probability of every evaluated window of one hour holding more than the bound: an upper bound on the expected number of such evaluations per hour, whatever the overlap between windows";
 
 /// One bound's figures.
-#[derive(Serialize, Debug, JsonSchema)]
+#[derive(Serialize, Clone, Debug, JsonSchema)]
 pub struct RiskBoundJson {
     /// The bound K.
     pub bound: usize,
@@ -31,7 +31,7 @@ pub struct RiskBoundJson {
 }
 
 /// Beyond the bound.
-#[derive(Serialize, Debug, JsonSchema)]
+#[derive(Serialize, Clone, Debug, JsonSchema)]
 pub struct BeyondJson {
     /// The monitor's bound T (kappa unless `--bound` says otherwise).
     pub bound: usize,
@@ -60,7 +60,7 @@ pub struct BeyondJson {
 }
 
 /// The `risk --json` document.
-#[derive(Serialize, Debug, JsonSchema)]
+#[derive(Serialize, Clone, Debug, JsonSchema)]
 pub struct RiskJson {
     /// `persys-plan/risk/1`.
     pub schema: &'static str,

@@ -147,6 +147,7 @@ fn write_marker(dir: &Path, files: &[PathBuf]) -> Result<(), ReportError> {
 pub fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
     [
         windows_chart(j),
+        risk_chart(j),
         window_chart(j),
         pareto_chart(j),
         weak_spots_chart(j),
@@ -244,6 +245,48 @@ fn windows_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             integer_y: true,
             y_range: Some((0.0, kmax + 1.0)),
             legend: Legend::LowerRight,
+        },
+    ))
+}
+
+/// log10 of R(K) against K, with the 1e-8 per hour reference line.
+fn risk_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
+    let r = j.rates.as_ref()?;
+    let points: Vec<(f64, f64)> = r
+        .bounds
+        .iter()
+        .filter(|b| b.rate_per_hour > 0.0)
+        .map(|b| (b.bound as f64, b.rate_per_hour.log10()))
+        .collect();
+    if points.len() < 2 {
+        return None;
+    }
+    let (lo, hi) = (points[0].0, points[points.len() - 1].0);
+    Some((
+        "rates_per_hour".into(),
+        Chart {
+            title: format!(
+                "{}: windows with more than K faulty, per hour",
+                j.system.name
+            ),
+            x_label: "bound K".into(),
+            y_label: "log10 of the rate per hour R(K)".into(),
+            series: vec![
+                Series {
+                    label: "R(K), union bound over the evaluated windows".into(),
+                    points,
+                    dashed: false,
+                },
+                Series {
+                    label: "1e-8 per hour (order of ASIL D)".into(),
+                    points: vec![(lo, -8.0), (hi, -8.0)],
+                    dashed: true,
+                },
+            ],
+            integer_x: true,
+            integer_y: false,
+            y_range: None,
+            legend: Legend::UpperLeft,
         },
     ))
 }
