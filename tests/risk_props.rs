@@ -50,6 +50,23 @@ proptest! {
     }
 }
 
+#[test]
+fn tails_of_a_fair_coin() {
+    let t = tail_probabilities(&[0.5, 0.5, 0.5], 3);
+    assert_eq!(t, vec![0.875, 0.5, 0.125, 0.0]);
+}
+
+#[test]
+fn wilson_matches_a_known_interval() {
+    // 10 of 100: the textbook Wilson interval [0.0552, 0.1744].
+    let (lo, hi) = persys_plan::analysis::wilson95(10, 100);
+    assert!(
+        (lo - 0.05523).abs() < 1e-4 && (hi - 0.17437).abs() < 1e-4,
+        "{lo} {hi}"
+    );
+    assert_eq!(persys_plan::analysis::wilson95(0, 0), (0.0, 1.0));
+}
+
 /// Equal probabilities: the binomial closed form, down to tails near
 /// 1e-40, with 64 bounds.
 #[test]

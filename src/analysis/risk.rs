@@ -555,23 +555,3 @@ fn draw_seed(seed: u64, i: usize) -> u64 {
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn tails_of_a_fair_coin() {
-        let t = tail_probabilities(&[0.5, 0.5, 0.5], 3);
-        assert_eq!(t, vec![0.875, 0.5, 0.125, 0.0]);
-    }
-
-    #[test]
-    fn wilson_matches_a_known_interval() {
-        let (lo, hi) = wilson95(10, 100);
-        assert!(
-            (lo - 0.05523).abs() < 1e-4 && (hi - 0.17437).abs() < 1e-4,
-            "{lo} {hi}"
-        );
-    }
-}
