@@ -5,6 +5,7 @@ mod common;
 mod certificate_props;
 mod cli;
 mod cli_help;
+mod delays_props;
 mod determinism;
 mod families;
 mod granularity_props;

@@ -154,6 +154,14 @@ fn schemas_match_what_the_cli_prints() {
         .output()
         .unwrap();
     docs.push(("risk".into(), serde_json::from_slice(&risk.stdout).unwrap()));
+    let delays = bin()
+        .args(["delays", "specs/av-stack.yaml", "--json"])
+        .output()
+        .unwrap();
+    docs.push((
+        "delays".into(),
+        serde_json::from_slice(&delays.stdout).unwrap(),
+    ));
     // A start-up window's certificate is format 1.
     let one = dir.path().join("one.json");
     bin()

@@ -33,6 +33,7 @@
 //! ```
 
 mod certify;
+mod delays;
 mod error;
 mod evidence;
 mod jobs;
@@ -51,6 +52,7 @@ pub use certify::{
     certificate_file, certificate_source, certified_kappa, check_certificate, design_certificate,
     input_certificate, lower_for, two_sided,
 };
+pub use delays::{delays_job, Budget, DelaysJob, DelaysRun, ModuleDelay};
 pub use error::{no_progress, AnalysisError, Progress, ProgressFn};
 pub use evidence::{
     build_evidence, DesignEvidence, Evidence, EvidenceCertificates, EvidenceSettings, TimePoint,

@@ -46,6 +46,23 @@ pub fn spec_warnings(spec: &Spec, u: &UnrolledGraph, file: &str) -> Vec<SpecWarn
         message,
         hint: hint.to_string(),
     };
+    // An FTTI shorter than the module's own period cannot be met: the next
+    // execution, and with it the next test, comes later.
+    for m in spec.modules() {
+        if let (Some(f), Some(r)) = (m.ftti_s(), m.rate_hz()) {
+            if f < 1.0 / r {
+                out.push(warn(
+                    m.line(),
+                    format!(
+                        "module `{}`: `ftti_s` {f} s is shorter than its period {} s",
+                        m.name(),
+                        1.0 / r
+                    ),
+                    "no monitor can decide about an execution before the tests that follow it run; check the FTTI's unit, or run the module faster",
+                ));
+            }
+        }
+    }
     // A window of many seconds usually means a period typed as a rate.
     if let Some(w) = u.window_s() {
         if w > LONG_WINDOW_S {

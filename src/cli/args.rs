@@ -193,6 +193,13 @@ pub(crate) enum Command {
         after_help = "Examples:\n  persys-plan risk examples/data/av-stack-rates.yaml\n  persys-plan risk examples/data/av-stack-rates.yaml --target-rate 1e-8 --json\n\nEvery module needs `fault_probability` (or a top-level default); see docs/spec.md."
     )]
     Risk(RiskArgs),
+    /// When each fault is decided: every module's detection and
+    /// identification delays over the windows the monitor evaluates,
+    /// against its `ftti_s`.
+    #[command(
+        after_help = "Examples:\n  persys-plan delays specs/av-stack.yaml\n  persys-plan delays specs/av-stack.yaml --bound 1 --json\n\nExit 1 when a module with `ftti_s` misses it."
+    )]
+    Delays(DelaysArgs),
     /// Generate a graph as an edge list (random with exact kappa, or a
     /// classic family).
     #[command(
@@ -514,6 +521,21 @@ pub(crate) enum MethodArg {
     Hakimi,
     /// Certified interval only.
     Bounds,
+}
+
+/// `delays`.
+#[derive(Args, Debug)]
+pub(crate) struct DelaysArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// The bound K (default: kappa over the windows).
+    #[arg(long, value_name = "K")]
+    pub bound: Option<usize>,
+    #[command(flatten)]
+    pub windows: AlignmentArgs,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `risk`.

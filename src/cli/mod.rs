@@ -47,6 +47,7 @@ pub fn run() -> ExitCode {
         Some(Command::Identify(a)) => runtime::identify(&a),
         Some(Command::Simulate(a)) => runtime::simulate(&a),
         Some(Command::Risk(a)) => runtime::risk(&a),
+        Some(Command::Delays(a)) => runtime::delays(&a),
         Some(Command::Gen { family, json }) => runtime::gen(&family, json),
         Some(Command::Report(a)) => plan::report_command(&a),
         Some(Command::Completions { shell }) => {

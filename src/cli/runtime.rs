@@ -12,7 +12,9 @@ use persys_plan::limits::Limits;
 use persys_plan::report::{json, text};
 use persys_plan::simulate::Adversary;
 
-use super::args::{AdversaryArg, AlgorithmArg, GenFamily, IdentifyArgs, RiskArgs, SimulateArgs};
+use super::args::{
+    AdversaryArg, AlgorithmArg, DelaysArgs, GenFamily, IdentifyArgs, RiskArgs, SimulateArgs,
+};
 use super::common::{load, out, parse_range, print_json, Bar, CliError, EXIT_NEGATIVE};
 
 /// The graph of the window `[offset, offset + W)` of a loaded spec, or the
@@ -227,4 +229,23 @@ pub(crate) fn risk(a: &RiskArgs) -> Result<u8, CliError> {
         Some((_, None)) => EXIT_NEGATIVE,
         _ => 0,
     })
+}
+
+/// `persys-plan delays`: exit 1 when a module misses its FTTI.
+pub(crate) fn delays(a: &DelaysArgs) -> Result<u8, CliError> {
+    let loaded = load(&a.input)?;
+    let job = persys_plan::analysis::DelaysJob {
+        bound: a.bound,
+        windows: a.windows.settings(),
+        selection: None,
+    };
+    let run = persys_plan::analysis::delays_job(&loaded, &job)?;
+    let name = loaded.spec().map_or("graph", |s| s.name());
+    let doc = persys_plan::report::delays::delays_json(name, &run);
+    if a.json {
+        print_json(&doc)?;
+    } else {
+        out(&persys_plan::report::delays::delays_text(&doc))?;
+    }
+    Ok(if run.passes() { 0 } else { EXIT_NEGATIVE })
 }

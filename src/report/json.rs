@@ -59,6 +59,8 @@ pub mod ids {
     pub const VERIFY: &str = "persys-plan/verify/1";
     /// `risk --json`.
     pub const RISK: &str = "persys-plan/risk/1";
+    /// `delays --json`.
+    pub const DELAYS: &str = "persys-plan/delays/1";
     /// A certificate file (`kappa --certificate`).
     pub const CERTIFICATE: &str = "persys-plan/certificate/1";
     /// Certificate files over every window (`--alignment every`).

@@ -9,6 +9,7 @@
 //! * [`evidence`] and [`document`] — `report.json`, Markdown and HTML;
 //! * `plots` and `write` (feature `plots`) — charts and the report files.
 
+pub mod delays;
 pub mod document;
 pub mod dot;
 pub mod evidence;

@@ -39,6 +39,10 @@ pub fn schemas() -> Vec<(&'static str, serde_json::Value)> {
         (stem(ids::VERIFY), one::<VerifyJson>(ids::VERIFY)),
         (stem(ids::RISK), one::<super::risk::RiskJson>(ids::RISK)),
         (
+            stem(ids::DELAYS),
+            one::<super::delays::DelaysJson>(ids::DELAYS),
+        ),
+        (
             stem(ids::CERTIFICATE),
             one::<crate::kappa::certificate::CertificateFile>(ids::CERTIFICATE),
         ),

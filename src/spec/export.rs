@@ -34,15 +34,18 @@ pub fn to_yaml(spec: &Spec, keep: &[bool], required: &[bool], comment: &str) -> 
             let _ = writeln!(s, "window: {{ seconds: {w} }}");
         }
     }
+    let mut monitor: Vec<String> = Vec::new();
     if let Some(m) = spec.monitor() {
-        match m.phase_s() {
-            Some(p) => {
-                let _ = writeln!(s, "monitor: {{ rate_hz: {}, phase_s: {p} }}", m.rate_hz());
-            }
-            None => {
-                let _ = writeln!(s, "monitor: {{ rate_hz: {} }}", m.rate_hz());
-            }
+        monitor.push(format!("rate_hz: {}", m.rate_hz()));
+        if let Some(p) = m.phase_s() {
+            monitor.push(format!("phase_s: {p}"));
         }
+    }
+    if let Some(r) = spec.reaction_s() {
+        monitor.push(format!("reaction_s: {r}"));
+    }
+    if !monitor.is_empty() {
+        let _ = writeln!(s, "monitor: {{ {} }}", monitor.join(", "));
     }
     let _ = writeln!(s, "modules:");
     for m in spec.modules() {
@@ -58,6 +61,9 @@ pub fn to_yaml(spec: &Spec, keep: &[bool], required: &[bool], comment: &str) -> 
         }
         if let Some(p) = m.fault_probability() {
             let _ = write!(s, ", fault_probability: {p:e}");
+        }
+        if let Some(f) = m.ftti_s() {
+            let _ = write!(s, ", ftti_s: {f}");
         }
         let _ = writeln!(s, " }}");
     }

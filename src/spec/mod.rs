@@ -127,6 +127,8 @@ pub struct Module {
     fault: FaultKind,
     #[serde(skip_serializing_if = "Option::is_none")]
     fault_probability: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ftti_s: Option<f64>,
     /// Line of the module's `name` in the spec file (0 if not from text).
     #[serde(skip)]
     line: usize,
@@ -154,6 +156,10 @@ impl Module {
     /// default when the module gives none; `None` when neither does.
     pub fn fault_probability(&self) -> Option<f64> {
         self.fault_probability
+    }
+    /// The fault-tolerant time interval its faults must be handled in.
+    pub fn ftti_s(&self) -> Option<f64> {
+        self.ftti_s
     }
     /// The line of the spec file that names this module (1-based; 0 for a
     /// spec not read from text).
@@ -355,6 +361,8 @@ pub struct Spec {
     window: Window,
     #[serde(skip_serializing_if = "Option::is_none")]
     monitor: Option<Monitor>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reaction_s: Option<f64>,
     modules: Vec<Module>,
     tests: Vec<TestSpec>,
 }
@@ -398,9 +406,15 @@ impl Spec {
     pub fn window(&self) -> Window {
         self.window
     }
-    /// When the monitor evaluates, if the spec says (`monitor:`).
+    /// When the monitor evaluates, if the spec says (`monitor:` with a
+    /// rate).
     pub fn monitor(&self) -> Option<&Monitor> {
         self.monitor.as_ref()
+    }
+    /// The time the system needs after the monitor decides
+    /// (`monitor.reaction_s`), if the spec says.
+    pub fn reaction_s(&self) -> Option<f64> {
+        self.reaction_s
     }
     /// Modules, in spec order.
     pub fn modules(&self) -> &[Module] {

@@ -51,9 +51,12 @@ struct RawWindow {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawMonitor {
-    rate_hz: Spanned<f64>,
+    #[serde(default)]
+    rate_hz: Option<Spanned<f64>>,
     #[serde(default)]
     phase_s: Option<Spanned<f64>>,
+    #[serde(default)]
+    reaction_s: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -68,6 +71,8 @@ struct RawModule {
     phase_s: Option<Spanned<f64>>,
     #[serde(default)]
     fault_probability: Option<Spanned<f64>>,
+    #[serde(default)]
+    ftti_s: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -346,8 +351,25 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
                 .with_hint(PROBABILITY_HINT)
             })?),
         };
+        let ftti_s =
+            match &m.ftti_s {
+                None => None,
+                Some(f) if f.value.is_finite() && f.value > 0.0 => Some(f.value),
+                Some(f) => return Err(at(
+                    origin,
+                    f,
+                    format!(
+                        "module `{mname}`: `ftti_s` must be a positive number of seconds, not {}",
+                        num(f.value)
+                    ),
+                )
+                .with_hint(
+                    "the fault-tolerant time interval of the hazards this module's faults lead to",
+                )),
+            };
         module_index.insert(mname.clone(), ModuleId(modules.len() as u32));
         modules.push(Module {
+            ftti_s,
             name: mname,
             rate_hz: rate,
             phase_s: phase,
@@ -408,24 +430,51 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
     }
 
     // Monitor.
+    let locate = |e: InputError, s: &serde_saphyr::Location| {
+        e.located(s.line() as usize, s.column() as usize)
+    };
+    let reaction_s = match raw
+        .monitor
+        .as_ref()
+        .and_then(|m| m.value.reaction_s.as_ref())
+    {
+        None => None,
+        Some(r) if r.value.is_finite() && r.value >= 0.0 => Some(r.value),
+        Some(r) => {
+            return Err(at(
+                origin,
+                r,
+                format!(
+                    "`monitor.reaction_s` must be a non-negative number of seconds, not {}",
+                    num(r.value)
+                ),
+            )
+            .with_hint("the time the system needs to react after the monitor decides"))
+        }
+    };
     let monitor = match &raw.monitor {
         None => None,
-        Some(m) => {
-            let rate = &m.value.rate_hz;
-            let phase = m.value.phase_s.as_ref();
-            let locate = |e: InputError, s: &serde_saphyr::Location| {
-                e.located(s.line() as usize, s.column() as usize)
-            };
-            check_monitor(rate.value, None, origin).map_err(|e| locate(e, &rate.referenced))?;
-            if let Some(p) = phase {
-                check_monitor(rate.value, Some(p.value), origin)
-                    .map_err(|e| locate(e, &p.referenced))?;
+        Some(m) => match (&m.value.rate_hz, &m.value.phase_s) {
+            (None, None) => None,
+            (None, Some(p)) => {
+                return Err(
+                    at(origin, p, "`monitor.phase_s` needs `monitor.rate_hz`").with_hint(
+                        "the phase is the first evaluation's time within the monitor's period",
+                    ),
+                )
             }
-            Some(super::Monitor {
-                rate_hz: rate.value,
-                phase_s: phase.map(|p| p.value),
-            })
-        }
+            (Some(rate), phase) => {
+                check_monitor(rate.value, None, origin).map_err(|e| locate(e, &rate.referenced))?;
+                if let Some(p) = phase {
+                    check_monitor(rate.value, Some(p.value), origin)
+                        .map_err(|e| locate(e, &p.referenced))?;
+                }
+                Some(super::Monitor {
+                    rate_hz: rate.value,
+                    phase_s: phase.as_ref().map(|p| p.value),
+                })
+            }
+        },
     };
 
     // Tests.
@@ -621,6 +670,7 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
         description: raw.description,
         window,
         monitor,
+        reaction_s,
         modules,
         tests,
     })
