@@ -58,6 +58,12 @@ def kappa_json(
     max_windows: Optional[int] = None,
     certificate: bool = False,
 ) -> Tuple[str, Optional[str]]: ...
+def delays_json(
+    input: Input,
+    bound: Optional[int] = None,
+    alignment: Optional[str] = None,
+    max_windows: Optional[int] = None,
+) -> str: ...
 def risk_json(
     input: Input,
     bound: Optional[int] = None,

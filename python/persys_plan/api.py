@@ -23,6 +23,7 @@ from .results import (
     KappaResult,
     Pareto,
     Plan,
+    Delays,
     Report,
     Risk,
     Verification,
@@ -40,6 +41,7 @@ __all__ = [
     "report",
     "verify",
     "risk",
+    "delays",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -673,6 +675,17 @@ def report(spec: GraphOrSpec, target_kappa: int, out_dir: PathLike, *,
     doc, files = _native.write_report(g._input, target, os.fspath(out_dir), opts,
                                       command_line, sys.executable or "python3")
     return Report(Path(out_dir), tuple(Path(f) for f in files), Plan.from_json(json.loads(doc)))
+
+
+def delays(spec: GraphOrSpec, *, bound: Optional[int] = None, alignment: Optional[str] = None,
+           max_windows: Optional[int] = None, fault_model: Optional[str] = None) -> Delays:
+    """Every module's worst detection and identification delays under the
+    bound (default kappa) over the windows the monitor evaluates, with the
+    margin to its ``ftti_s`` (docs/theory.md §15)."""
+    g = _spec_graph(spec, fault_model)
+    doc = _native.delays_json(g._input, _opt_count(bound, "bound"), alignment,
+                              _opt_count(max_windows, "max_windows"))
+    return Delays.from_json(json.loads(doc))
 
 
 def risk(spec: GraphOrSpec, *, bound: Optional[int] = None,

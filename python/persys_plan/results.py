@@ -584,6 +584,36 @@ class Verification:
 
 
 @dataclass(frozen=True)
+class Delays:
+    """When each fault is decided (docs/theory.md §15): per module the
+    worst detection and identification delays over the evaluated windows,
+    against its FTTI."""
+
+    #: The bound K.
+    bound: int
+    #: One dict per module: ``name``, ``period_s``, ``detection_s``,
+    #: ``identification_s`` (``None``: never, see ``never_reason``),
+    #: ``worst_execution``, ``worst_window_offset_s``, ``ftti_s``,
+    #: ``margin_s``, ``margin_percent``, ``passes``.
+    modules: List[Dict[str, Any]]
+    #: Every module with an FTTI meets it.
+    passes: bool
+    document: Dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    def module(self, name: str) -> Dict[str, Any]:
+        """The row of module ``name``."""
+        for m in self.modules:
+            if m["name"] == name:
+                return m
+        raise KeyError(name)
+
+    @classmethod
+    def from_json(cls, doc: Dict[str, Any]) -> "Delays":
+        return cls(bound=doc["bound"], modules=list(doc["modules"]), passes=doc["passes"],
+                   document=doc)
+
+
+@dataclass(frozen=True)
 class Risk:
     """kappa as a rate per hour (docs/theory.md §14), under the
     independence assumption every figure states in ``assumptions``."""

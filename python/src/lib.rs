@@ -593,6 +593,29 @@ fn pareto_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> Py
     )
 }
 
+/// The `delays --json` document.
+#[pyfunction]
+#[pyo3(signature = (input, bound=None, alignment=None, max_windows=None))]
+fn delays_json(
+    py: Python<'_>,
+    input: &Input,
+    bound: Option<usize>,
+    alignment: Option<&str>,
+    max_windows: Option<usize>,
+) -> PyResult<String> {
+    let job = persys_plan::analysis::DelaysJob {
+        bound,
+        windows: window_settings(py, alignment, max_windows)?,
+        selection: None,
+    };
+    let loaded = &input.loaded;
+    let run = py
+        .detach(|| persys_plan::analysis::delays_job(loaded, &job))
+        .map_err(|e| analysis_error(py, e))?;
+    let name = loaded.spec().map_or("graph", |s| s.name());
+    to_json(py, &persys_plan::report::delays::delays_json(name, &run))
+}
+
 /// The `risk --json` document.
 #[pyfunction]
 #[pyo3(signature = (input, bound=None, target_rate=None, trials=None, seed=1, alignment=None, max_windows=None))]
@@ -1076,6 +1099,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_json, m)?)?;
     m.add_function(wrap_pyfunction!(pareto_json, m)?)?;
     m.add_function(wrap_pyfunction!(risk_json, m)?)?;
+    m.add_function(wrap_pyfunction!(delays_json, m)?)?;
     m.add_function(wrap_pyfunction!(budget_json, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_json, m)?)?;
     m.add_function(wrap_pyfunction!(write_report, m)?)?;

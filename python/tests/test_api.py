@@ -410,3 +410,15 @@ def test_risk_and_a_target_rate():
         pp.plan(spec)
     with pytest.raises(pp.InputError, match="fault_probability"):
         pp.risk(pp.Spec.from_yaml(AV))
+
+
+def test_delays_with_budgets():
+    text = AV.read_text().replace(
+        "  - { name: imu, rate_hz: 100 }", "  - { name: imu, rate_hz: 100, ftti_s: 0.5 }")
+    spec = pp.Spec.from_yaml("monitor: { rate_hz: 10, phase_s: 0.05, reaction_s: 0.02 }\n" + text)
+    d = pp.delays(spec)
+    imu = d.module("imu")
+    assert d.bound == 2 and d.passes and imu["passes"]
+    assert abs(imu["margin_s"] - (0.5 - imu["identification_s"] - 0.02)) < 1e-9
+    assert d.module("lidar")["ftti_s"] is None
+    assert pp.delays(spec, bound=0).module("imu")["identification_s"] <= imu["identification_s"]

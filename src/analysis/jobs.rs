@@ -63,6 +63,8 @@ pub struct PlanJob {
     pub export_design: bool,
     /// What losing one of the design's tests or outcomes does to its kappa.
     pub critical: bool,
+    /// The design's decision delays under its target (docs/theory.md §15).
+    pub delays: bool,
 }
 
 impl PlanJob {
@@ -78,6 +80,7 @@ impl PlanJob {
             certificate: false,
             export_design: false,
             critical: false,
+            delays: false,
         }
     }
 }
@@ -109,6 +112,16 @@ pub struct PlanRun {
     pub critical: Option<Criticality>,
     /// With [`PlanGoal::Rate`]: the kappa the rate chose, and why.
     pub rate: Option<RateChoice>,
+    /// The design's decision delays, when asked (or when a module has an
+    /// FTTI).
+    pub delays: Option<super::delays::DelaysRun>,
+}
+
+impl PlanRun {
+    /// Every module with an FTTI meets it (true without delays).
+    pub fn meets_ftti(&self) -> bool {
+        self.delays.as_ref().is_none_or(|d| d.passes())
+    }
 }
 
 impl PlanRun {
@@ -197,6 +210,7 @@ pub fn plan_job(
         design_yaml: None,
         critical: None,
         rate,
+        delays: None,
     };
     let Some(outcome) = outcome else {
         run.windows = set;
@@ -227,6 +241,21 @@ pub fn plan_job(
             &job.plan,
             set.is_some().then_some(&job.windows),
         )?);
+    }
+    let wants_delays = job.delays || spec.modules().iter().any(|m| m.ftti_s().is_some());
+    if let (true, Some(d)) = (wants_delays, outcome.design()) {
+        let monitor_free = spec.monitor().is_some_and(|m| m.phase_s().is_none())
+            && alignment == Alignment::Monitor;
+        if !monitor_free {
+            run.delays = Some(super::delays::delays_job(
+                loaded,
+                &super::delays::DelaysJob {
+                    bound: Some(outcome.target()),
+                    windows: job.windows,
+                    selection: Some(d.selection(spec.tests().len())),
+                },
+            )?);
+        }
     }
     run.outcome = Some(outcome);
     run.windows = set;

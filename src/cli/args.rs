@@ -76,6 +76,11 @@ pub(crate) struct PlanArgs {
     /// tests, or one outcome, does to the design's kappa.
     #[arg(long, conflicts_with_all = ["pareto", "budget"])]
     pub critical: bool,
+    /// Also give the design's decision delays under the target kappa (as
+    /// `delays` does; on whenever a module has `ftti_s`), and exit 1 when a
+    /// module misses its FTTI.
+    #[arg(long, conflicts_with = "pareto")]
+    pub delays: bool,
     /// Skip the validation of the design on synthetic syndromes.
     #[arg(long)]
     pub no_validate: bool,

@@ -139,6 +139,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         certificate: a.certificate.is_some(),
         export_design: a.export_design.is_some(),
         critical: a.critical,
+        delays: a.delays,
         ..PlanJob::new(goal, settings)
     };
     let bar = Bar::new(o.quiet || o.json);
@@ -198,6 +199,10 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
                     json::plan_json(spec, u, outcome, job.plan.solver(), run.validation.as_ref());
                 doc.design_critical = run.critical.as_ref().map(json::design_critical_json);
                 doc.target_rate = run.rate.map(json::rate_choice_json);
+                doc.delays = run
+                    .delays
+                    .as_ref()
+                    .map(|d| persys_plan::report::delays::delays_json(spec.name(), d));
                 Some(doc)
             }
         };
@@ -209,7 +214,10 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         out(&plan_words(spec, u, &run, &job))?;
     }
     run.self_check().map_err(CliError::from)?;
-    Ok(exit_code(outcome))
+    Ok(match exit_code(outcome) {
+        0 if !run.meets_ftti() => EXIT_NEGATIVE,
+        code => code,
+    })
 }
 
 /// The main job's answer in words.
@@ -261,6 +269,13 @@ fn plan_words(
     if let Some(c) = &run.critical {
         s += "\nthe design, losing a test or an outcome:\n";
         s += &text::critical_text(c);
+    }
+    if let Some(d) = &run.delays {
+        s += "\n";
+        s += &persys_plan::report::delays::delays_text(&persys_plan::report::delays::delays_json(
+            spec.name(),
+            d,
+        ));
     }
     s
 }

@@ -1261,6 +1261,10 @@ pub struct PlanJson {
     /// With `--target-rate`: the kappa the rate chose, and why.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target_rate: Option<RateChoiceJson>,
+    /// The design's decision delays under the target (`--delays`, or when
+    /// a module has `ftti_s`): the `delays` document.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub delays: Option<super::delays::DelaysJson>,
     /// `optimal`, `unreachable`, `time_limit` or `solver_error`.
     pub status: PlanStatus,
     /// The target kappa.
@@ -1411,6 +1415,7 @@ pub fn plan_json(
         fault_model: spec.fault_model(),
         robust: o.robust(),
         target_rate: None,
+        delays: None,
         status: o.status(),
         target_kappa: o.target(),
         cost: o.cost().map(round6),
