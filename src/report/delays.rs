@@ -6,9 +6,11 @@ use schemars::JsonSchema;
 use serde::Serialize;
 
 use super::format::fmt_num;
-use super::json::ids;
 use crate::analysis::DelaysRun;
 use crate::unroll::windows::Alignment;
+
+/// The document's schema id (also `json::ids::DELAYS`).
+pub const ID: &str = "persys-plan/delays/1";
 
 /// One module's delays.
 #[derive(Serialize, Clone, Debug, JsonSchema)]
@@ -83,7 +85,7 @@ pub fn delays_json(name: &str, r: &DelaysRun) -> DelaysJson {
         _ => None,
     };
     DelaysJson {
-        schema: ids::DELAYS,
+        schema: ID,
         name: name.to_string(),
         alignment: r.alignment,
         bound: r.bound,

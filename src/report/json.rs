@@ -60,7 +60,7 @@ pub mod ids {
     /// `risk --json`.
     pub const RISK: &str = "persys-plan/risk/1";
     /// `delays --json`.
-    pub const DELAYS: &str = "persys-plan/delays/1";
+    pub const DELAYS: &str = super::super::delays::ID;
     /// A certificate file (`kappa --certificate`).
     pub const CERTIFICATE: &str = "persys-plan/certificate/1";
     /// Certificate files over every window (`--alignment every`).
