@@ -185,6 +185,10 @@ pub struct Evidence {
     /// (docs/theory.md §14): of the candidates' windows, with the beyond
     /// figure for the design's kappa.
     pub risk: Option<super::risk::RiskRun>,
+    /// The design's decision delays under the target (docs/theory.md §15),
+    /// when it has a design and the monitor's phase is fixed (or there is
+    /// no schedule).
+    pub delays: Option<super::delays::DelaysRun>,
 }
 
 impl Evidence {
@@ -543,7 +547,30 @@ pub fn build_evidence(
     } else {
         None
     };
+    let phase_free =
+        spec.monitor().is_some_and(|m| m.phase_s().is_none()) && alignment == Alignment::Monitor;
+    let delays = match (&design, phase_free) {
+        (Some(de), false) => {
+            step("decision delays");
+            let t = Instant::now();
+            let d = super::delays::delays_job(
+                loaded,
+                &super::delays::DelaysJob {
+                    bound: Some(settings.target),
+                    windows: crate::unroll::windows::WindowSettings {
+                        alignment: Some(alignment),
+                        max_windows,
+                    },
+                    selection: Some(de.selection.clone()),
+                },
+            )?;
+            timed("delays_s", t);
+            Some(d)
+        }
+        _ => None,
+    };
     Ok(Evidence {
+        delays,
         risk,
         alignment,
         full,

@@ -150,6 +150,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         design_section(j),
         windows_section(j, &has),
     ];
+    out.extend(delays_section(j));
     out.extend(rates_section(j, &has));
     out.extend(weak_spots_section(j, &has));
     out.extend(lost_tests_section(j));
@@ -330,6 +331,74 @@ fn certificates_section(j: &EvidenceJson) -> Section {
 }
 
 /// The chosen design.
+/// When each fault is decided, against the FTTIs.
+fn delays_section(j: &EvidenceJson) -> Option<Section> {
+    let d = j.delays.as_ref()?;
+    let mut b = vec![Block::P(format!(
+        "Assumption: {}. Detection: the first evaluated window in which any {} faulty executions including this one fail a test; identification: the first in which the execution's own kappa is at least {} (docs/theory.md §15). Each figure is the worst over the module's executions of one hyperperiod.",
+        d.assumption, d.bound, d.bound
+    ))];
+    let secs = |x: Option<f64>| x.map_or("never".to_string(), |v| format!("{} s", fmt_num(v)));
+    let mut t = vec![vec![
+        "module".to_string(),
+        "period".into(),
+        "FTTI".into(),
+        "detection".into(),
+        "identification".into(),
+        "reaction".into(),
+        "margin".into(),
+        "verdict".into(),
+    ]];
+    for m in &d.modules {
+        let timed = m.period_s.is_some()
+            && !m
+                .never_reason
+                .as_deref()
+                .is_some_and(|r| r.contains("no execution time"));
+        t.push(vec![
+            m.name.clone(),
+            m.period_s
+                .map_or("-".into(), |p| format!("{} s", fmt_num(p))),
+            m.ftti_s.map_or("-".into(), |f| format!("{} s", fmt_num(f))),
+            if timed {
+                secs(m.detection_s)
+            } else {
+                "-".into()
+            },
+            if timed {
+                secs(m.identification_s)
+            } else {
+                "-".into()
+            },
+            d.reaction_s
+                .map_or("-".into(), |r| format!("{} s", fmt_num(r))),
+            match (m.margin_s, m.margin_percent) {
+                (Some(x), Some(p)) => format!("{} s ({}%)", fmt_num(x), fmt_num(p)),
+                _ => "-".into(),
+            },
+            match m.passes {
+                Some(true) => "meets the FTTI".into(),
+                Some(false) => "MISSES the FTTI".into(),
+                None => "no FTTI given".into(),
+            },
+        ]);
+    }
+    b.push(Block::T(Table(t)));
+    let never: Vec<String> = d
+        .modules
+        .iter()
+        .filter(|m| m.period_s.is_some())
+        .filter_map(|m| m.never_reason.as_ref().map(|r| format!("{}: {r}", m.name)))
+        .collect();
+    if !never.is_empty() {
+        b.push(Block::List(never));
+    }
+    Some(Section {
+        title: "Time to decide".into(),
+        blocks: b,
+    })
+}
+
 /// Rates per hour from the spec's fault probabilities, when it gives them.
 fn rates_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Section> {
     let r = j.rates.as_ref()?;

@@ -213,6 +213,9 @@ pub struct EvidenceJson {
     /// the 1e-8 per hour reference as its target and the design's kappa
     /// as the bound beyond which it counts wrong diagnoses).
     pub rates: Option<super::risk::RiskJson>,
+    /// The design's decision delays under the target kappa (the `delays`
+    /// document), when computed.
+    pub delays: Option<super::delays::DelaysJson>,
     /// Synthetic-syndrome validation (the main job's policy).
     pub validation: Option<ValidationJson>,
     /// Each headline number with how it is established.
@@ -550,6 +553,10 @@ pub fn evidence_json(
                 .as_ref()
                 .map(|st| super::json::windows_json(st, ev.alignment)),
         },
+        delays: ev
+            .delays
+            .as_ref()
+            .map(|d| super::delays::delays_json(spec.name(), d)),
         rates: ev
             .risk
             .as_ref()
