@@ -208,3 +208,61 @@ fn budgets_pass_just_above_and_miss_just_below() {
         String::from_utf8_lossy(&out.stderr).to_string() + &String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("shorter than its period"), "{text}");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(30))]
+
+    /// `--max-delay`: the planner's design is the cheapest meeting the
+    /// deadline policy's requirements (every subset tried, each execution's
+    /// own kappa recomputed by enumeration), and it meets every FTTI.
+    #[test]
+    fn max_delay_designs_are_optimal_and_meet_their_fttis(
+        rates in proptest::collection::vec(0u8..2, 2..4),
+        tests in proptest::collection::vec((0usize..4, 0usize..4, any::<bool>()), 2..7),
+        ftti_tenths in 1u8..6,
+        bound in 1usize..3,
+    ) {
+        let base = spec_text(&rates, &tests, 2);
+        let text = base.replacen("  - { name: m0, rate_hz: ", &format!("  - {{ name: m0, ftti_s: {}, rate_hz: ", f64::from(ftti_tenths) / 10.0), 1);
+        let spec = Spec::from_yaml_str(&text, "d.yaml").unwrap();
+        let limits = Limits::default();
+        let set = windows(&spec, &limits, "d.yaml", &WindowSettings::default()).unwrap();
+        prop_assume!(set.windows.iter().all(|w| w.unrolled.graph().node_count() <= 12));
+        let list: Vec<(f64, &persys_plan::unroll::UnrolledGraph)> = set.windows.iter().map(|w| (w.offset_s, &w.unrolled)).collect();
+        let Ok(reqs) = persys_plan::analysis::deadline_requirements(&spec, &list, set.window_s.unwrap(), set.hyperperiod_s) else {
+            return Ok(());
+        };
+        let graphs: Vec<&persys_plan::unroll::UnrolledGraph> = set.windows.iter().map(|w| &w.unrolled).collect();
+        let planner = persys_plan::plan::Planner::over_windows(&spec, graphs, &persys_plan::plan::PlanSettings::new()).unwrap();
+        let mut planner = planner.only_local_requirements(reqs.clone());
+        let feasible = planner.unmet_local_requirements(bound).is_empty();
+        // Exhaustive: the cheapest subset settling every requirement.
+        let t = spec.tests().len();
+        let mut best: Option<f64> = None;
+        for mask in 0u32..(1 << t) {
+            let sel: Vec<bool> = (0..t).map(|k| mask & (1 << k) != 0).collect();
+            let ok = reqs.iter().all(|&(w, v)| {
+                let g = set.windows[w].unrolled.design_graph(&sel);
+                persys_plan::kappa::local::local_kappa_brute(&g, v).unwrap() >= bound
+            });
+            if ok {
+                let cost: f64 = (0..t).filter(|&k| sel[k]).map(|k| spec.tests()[k].cost()).sum();
+                if best.is_none_or(|b| cost < b - 1e-9) {
+                    best = Some(cost);
+                }
+            }
+        }
+        prop_assert_eq!(feasible, best.is_some());
+        if !feasible {
+            return Ok(());
+        }
+        let out = planner.plan(bound).unwrap();
+        let cost = out.cost().unwrap();
+        prop_assert!((cost - best.unwrap()).abs() < 1e-6, "planner {} vs exhaustive {:?}\n{}", cost, best, text);
+        // The design meets m0's FTTI.
+        let sel = out.design().unwrap().selection(t);
+        let loaded = Loaded::spec_bytes(text.clone().into_bytes(), "d.yaml", None, limits).unwrap();
+        let run = delays_job(&loaded, &DelaysJob { bound: Some(bound), selection: Some(sel), ..DelaysJob::default() }).unwrap();
+        prop_assert!(run.modules[0].budget.unwrap().passes, "{:?}\n{}", run.modules[0], text);
+    }
+}

@@ -454,7 +454,7 @@ def plan(spec: GraphOrSpec, target_kappa: Optional[int] = None, *, exclude: Sequ
          trials: int = 1000, seed: int = 1, certificate: bool = False,
          export_design: bool = False, critical: bool = False,
          alignment: Optional[str] = None, max_windows: Optional[int] = None,
-         target_rate: Optional[float] = None) -> Plan:
+         target_rate: Optional[float] = None, max_delay: bool = False) -> Plan:
     """The cheapest set of candidate tests whose monitor identifies any
     ``target_kappa`` simultaneous faults, proven optimal (the main job).
 
@@ -478,6 +478,7 @@ def plan(spec: GraphOrSpec, target_kappa: Optional[int] = None, *, exclude: Sequ
         raise TypeError("give exactly one of target_kappa and target_rate")
     if target_rate is not None:
         opts["target_rate"] = _number(target_rate, "target_rate")
+    opts["max_delay"] = _flag(max_delay, "max_delay")
     target = 0 if target_kappa is None else _count(target_kappa, "target_kappa")
     doc, cert, yaml = _native.plan_json(g._input, target, opts, _flag(certificate, "certificate"),
                                         _flag(export_design, "export_design"),

@@ -435,6 +435,8 @@ struct PlanOptions {
     max_windows: Option<usize>,
     /// Plan for the smallest kappa meeting this rate per hour.
     target_rate: Option<f64>,
+    /// Plan for delays within every FTTI.
+    max_delay: bool,
 }
 
 impl PlanOptions {
@@ -453,6 +455,7 @@ impl PlanOptions {
             alignment: get("alignment")?.map_or(Ok(None), |v| v.extract())?,
             max_windows: get("max_windows")?.map_or(Ok(None), |v| v.extract())?,
             target_rate: get("target_rate")?.map_or(Ok(None), |v| v.extract())?,
+            max_delay: get("max_delay")?.map_or(Ok(false), |v| v.extract())?,
         })
     }
 }
@@ -530,6 +533,7 @@ fn plan_json(
         certificate,
         export_design: export,
         critical,
+        max_delay: options.max_delay,
         ..PlanJob::new(
             match options.target_rate {
                 Some(r) => PlanGoal::Rate(r),
@@ -552,6 +556,13 @@ fn plan_json(
     let mut doc = json::plan_json(spec, u, outcome, job.plan.solver(), run.validation.as_ref());
     doc.design_critical = run.critical.as_ref().map(json::design_critical_json);
     doc.target_rate = run.rate.map(json::rate_choice_json);
+    doc.delays = run
+        .delays
+        .as_ref()
+        .map(|d| persys_plan::report::delays::delays_json(spec.name(), d));
+    doc.max_delay_policy = job
+        .max_delay
+        .then(|| persys_plan::analysis::DEADLINE_POLICY.to_string());
     doc.windows = run
         .steady
         .as_ref()

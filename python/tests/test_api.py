@@ -422,3 +422,14 @@ def test_delays_with_budgets():
     assert abs(imu["margin_s"] - (0.5 - imu["identification_s"] - 0.02)) < 1e-9
     assert d.module("lidar")["ftti_s"] is None
     assert pp.delays(spec, bound=0).module("imu")["identification_s"] <= imu["identification_s"]
+
+
+def test_plan_for_delays():
+    text = AV.read_text().replace(
+        "  - { name: imu, rate_hz: 100 }", "  - { name: imu, rate_hz: 100, ftti_s: 0.05 }")
+    spec = pp.Spec.from_yaml(text)
+    p = pp.plan(spec, 2, max_delay=True, validate=False)
+    assert p.status is pp.PlanStatus.OPTIMAL
+    assert "last evaluated window" in p.document["max_delay_policy"]
+    assert p.document["delays"]["passes"]
+    assert p.cost < pp.plan(spec, 2, validate=False).cost

@@ -330,3 +330,61 @@ fn fill_module(
 fn round9(x: f64) -> f64 {
     (x * 1e9).round() / 1e9
 }
+
+/// The policy `--max-delay` plans under, in words.
+pub const DEADLINE_POLICY: &str = "each execution of a module with `ftti_s` is decided in the last evaluated window that ends by its deadline (its time plus the FTTI minus the reaction time): one local-diagnosability requirement per execution. The design is the cheapest meeting that policy; a design deciding some executions in earlier windows instead could be cheaper";
+
+/// The requirements of [`DEADLINE_POLICY`] over `windows` (each with its
+/// offset): for every execution of a module with an FTTI, the last window
+/// that holds it and ends by its deadline, as `(window index, node)`. An
+/// input error names an execution no window decides in time.
+pub fn deadline_requirements(
+    spec: &crate::spec::Spec,
+    windows: &[(f64, &crate::unroll::UnrolledGraph)],
+    window_s: f64,
+    hyperperiod_s: Option<f64>,
+) -> Result<Vec<(usize, NodeId)>, AnalysisError> {
+    let reaction = spec.reaction_s().unwrap_or(0.0);
+    // (module, canonical index) -> (delay, window, node)
+    let mut last: std::collections::BTreeMap<(usize, u64), (f64, usize, NodeId)> =
+        Default::default();
+    let mut seen: std::collections::BTreeSet<(usize, u64)> = Default::default();
+    for (wi, (offset, u)) in windows.iter().enumerate() {
+        for (i, n) in u.nodes().iter().enumerate() {
+            let m = spec.module(n.module);
+            let (Some(t), Some(f), Some(r)) = (n.time_s, m.ftti_s(), m.rate_hz()) else {
+                continue;
+            };
+            if m.fault() == crate::spec::FaultKind::Persistent {
+                continue;
+            }
+            let key = match hyperperiod_s {
+                Some(h) => (
+                    n.module.index(),
+                    n.index % ((r * h).round().max(1.0) as u64),
+                ),
+                None => (n.module.index(), n.index),
+            };
+            seen.insert(key);
+            let delay = offset + window_s - t;
+            if delay <= f - reaction + 1e-9 && last.get(&key).is_none_or(|x| delay > x.0) {
+                last.insert(key, (delay, wi, NodeId(i as u32)));
+            }
+        }
+    }
+    if let Some(&(m, k)) = seen.iter().find(|key| !last.contains_key(key)) {
+        let module = &spec.modules()[m];
+        return Err(InputError::whole(
+            "--max-delay",
+            format!(
+                "{}@{k} is in no evaluated window that ends by its deadline ({} s FTTI, {} s reaction)",
+                module.name(),
+                module.ftti_s().unwrap_or(0.0),
+                reaction
+            ),
+        )
+        .with_hint("a longer FTTI, a shorter reaction, or a monitor that evaluates more often")
+        .into());
+    }
+    Ok(last.into_values().map(|(_, w, v)| (w, v)).collect())
+}

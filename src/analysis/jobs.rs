@@ -65,6 +65,9 @@ pub struct PlanJob {
     pub critical: bool,
     /// The design's decision delays under its target (docs/theory.md §15).
     pub delays: bool,
+    /// Plan for identification delays within every module's FTTI, under
+    /// [`super::delays::DEADLINE_POLICY`].
+    pub max_delay: bool,
 }
 
 impl PlanJob {
@@ -81,6 +84,7 @@ impl PlanJob {
             export_design: false,
             critical: false,
             delays: false,
+            max_delay: false,
         }
     }
 }
@@ -281,6 +285,9 @@ fn plan_goal(
     if job.robust {
         planner = planner.robust();
     }
+    if job.max_delay {
+        planner = with_deadlines(loaded, planner, set, job)?;
+    }
     let required_cost = planner.required_cost();
     let (outcome, budget) = match job.goal {
         PlanGoal::Budget(b) => {
@@ -315,6 +322,62 @@ fn plan_goal(
         }
     };
     Ok((outcome, budget, required_cost))
+}
+
+/// `planner` with the local requirements of the deadline policy, refused
+/// when no design can meet them.
+fn with_deadlines<'a>(
+    loaded: &'a Loaded,
+    planner: crate::plan::Planner<'a>,
+    set: Option<&'a WindowSet>,
+    job: &PlanJob,
+) -> Result<crate::plan::Planner<'a>, AnalysisError> {
+    let (spec, start) = loaded
+        .spec_and_graph()
+        .ok_or_else(|| AnalysisError::Internal("a spec".into()))?;
+    if spec.modules().iter().all(|m| m.ftti_s().is_none()) {
+        return Err(InputError::whole(
+            "--max-delay",
+            "no module has `ftti_s`, so no delay to meet",
+        )
+        .with_hint("give the modules' fault-tolerant time intervals as `ftti_s` (docs/spec.md)")
+        .into());
+    }
+    let windows: Vec<(f64, &UnrolledGraph)> = match set {
+        Some(set) => set
+            .windows
+            .iter()
+            .map(|w| (w.offset_s, &w.unrolled))
+            .collect(),
+        None => vec![(0.0, start)],
+    };
+    let w = crate::unroll::window_seconds(spec).unwrap_or(0.0);
+    let h = set.and_then(|s| s.hyperperiod_s);
+    let reqs = super::delays::deadline_requirements(spec, &windows, w, h)?;
+    let target = match job.goal {
+        PlanGoal::Target(k) => k,
+        _ => {
+            return Err(
+                InputError::whole("--max-delay", "a delay budget needs a target kappa")
+                    .with_hint("use --max-delay with --target-kappa K")
+                    .into(),
+            )
+        }
+    };
+    let planner = planner.only_local_requirements(reqs);
+    if let Some(&(wi, v)) = planner.unmet_local_requirements(target).first() {
+        let name = windows[wi].1.graph().name(v).to_string();
+        return Err(InputError::whole(
+            "--max-delay",
+            format!(
+                "{name} cannot be decided by its deadline: even with every allowed test its own kappa in the last window ending by then (offset {} s) is below {target}",
+                windows[wi].0
+            ),
+        )
+        .with_hint("a longer FTTI, a lower target kappa, or more candidate tests that check it after it runs")
+        .into());
+    }
+    Ok(planner)
 }
 
 /// The Pareto curve's settings.

@@ -52,7 +52,9 @@ pub use certify::{
     certificate_file, certificate_source, certified_kappa, check_certificate, design_certificate,
     input_certificate, lower_for, two_sided,
 };
-pub use delays::{delays_job, Budget, DelaysJob, DelaysRun, ModuleDelay};
+pub use delays::{
+    deadline_requirements, delays_job, Budget, DelaysJob, DelaysRun, ModuleDelay, DEADLINE_POLICY,
+};
 pub use error::{no_progress, AnalysisError, Progress, ProgressFn};
 pub use evidence::{
     build_evidence, DesignEvidence, Evidence, EvidenceCertificates, EvidenceSettings, TimePoint,

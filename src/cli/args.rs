@@ -81,6 +81,12 @@ pub(crate) struct PlanArgs {
     /// module misses its FTTI.
     #[arg(long, conflicts_with = "pareto")]
     pub delays: bool,
+    /// With --target-kappa: the cheapest design whose identification
+    /// delays also meet every module's `ftti_s` (after
+    /// `monitor.reaction_s`), under the policy that each execution is
+    /// decided in the last evaluated window ending by its deadline.
+    #[arg(long, conflicts_with_all = ["pareto", "budget", "target_rate"])]
+    pub max_delay: bool,
     /// Skip the validation of the design on synthetic syndromes.
     #[arg(long)]
     pub no_validate: bool,

@@ -140,6 +140,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
         export_design: a.export_design.is_some(),
         critical: a.critical,
         delays: a.delays,
+        max_delay: a.max_delay,
         ..PlanJob::new(goal, settings)
     };
     let bar = Bar::new(o.quiet || o.json);
@@ -203,6 +204,9 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
                     .delays
                     .as_ref()
                     .map(|d| persys_plan::report::delays::delays_json(spec.name(), d));
+                doc.max_delay_policy = job
+                    .max_delay
+                    .then(|| persys_plan::analysis::DEADLINE_POLICY.to_string());
                 Some(doc)
             }
         };
@@ -236,6 +240,12 @@ fn plan_words(
     }
     if let Some(r) = &run.rate {
         s += &text::rate_choice_text(r);
+    }
+    if job.max_delay {
+        s += &format!(
+            "planned for delays within every FTTI, under the policy: {}\n",
+            persys_plan::analysis::DEADLINE_POLICY
+        );
     }
     s += &text::plan_text(spec, u, outcome, job.plan.solver());
     let whose = if outcome.design().is_some() {

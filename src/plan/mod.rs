@@ -78,6 +78,7 @@ mod model;
 pub mod reference;
 pub mod settings;
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -479,6 +480,12 @@ pub struct Planner<'a> {
     /// Plan for designs that stay K-diagnosable after losing any one
     /// selected test (docs/theory.md §12).
     robust: bool,
+    /// Executions that must be settled (own kappa at least the target) in
+    /// a given window: `(window index, node)` (docs/theory.md §15).
+    local: Vec<(usize, NodeId)>,
+    /// Only the local requirements count: no window need be
+    /// K-diagnosable as a whole.
+    local_only: bool,
 }
 
 /// Rounds an LP optimum down so that solver accuracy and decimal rounding
@@ -545,7 +552,60 @@ impl<'a> Planner<'a> {
             full,
             full_kappa: None,
             robust: false,
+            local: Vec::new(),
+            local_only: false,
         })
+    }
+
+    /// The same planner, with executions that must also be settled (their
+    /// own kappa at least the target) in given windows: `(window index,
+    /// node)` pairs over this planner's windows (docs/theory.md §15).
+    /// Every design it returns meets them; it is the cheapest that does.
+    pub fn with_local_requirements(mut self, local: Vec<(usize, NodeId)>) -> Planner<'a> {
+        self.local = local;
+        self
+    }
+
+    /// A planner for the local requirements `local` alone: the cheapest
+    /// design that settles each listed execution in its window (own kappa
+    /// at least the target), with no window required to be K-diagnosable
+    /// as a whole. Its rows are the in-degree rows of those executions and
+    /// the cuts of their violated local sets.
+    pub fn only_local_requirements(mut self, local: Vec<(usize, NodeId)>) -> Planner<'a> {
+        let costs = self.spec.tests().iter().map(|x| x.cost()).collect();
+        let mut rows = Rows::new(costs, self.allowed.clone(), self.fixed.clone());
+        for &(w, v) in &local {
+            let u = self.windows[w];
+            let g = u.graph();
+            let sets: Vec<Vec<u32>> = g
+                .in_edges(v)
+                .iter()
+                .filter_map(|&e| {
+                    let set: Vec<u32> = u
+                        .edge_tests(e as usize)
+                        .iter()
+                        .filter(|k| rows.allowed[k.index()])
+                        .map(|k| k.0)
+                        .collect();
+                    (!set.is_empty()).then_some(set)
+                })
+                .collect();
+            rows.add_indeg(sets);
+        }
+        self.rows = rows;
+        self.local = local;
+        self.local_only = true;
+        self
+    }
+
+    /// The local requirements no design can meet (with every allowed
+    /// test, the execution's own kappa is below `target` in its window).
+    pub fn unmet_local_requirements(&self, target: usize) -> Vec<(usize, NodeId)> {
+        self.local
+            .iter()
+            .copied()
+            .filter(|&(w, v)| local_kappa_of(&self.full[w], v) < target)
+            .collect()
     }
 
     /// One in-degree row per node: its testers, each as the set of allowed
@@ -615,11 +675,21 @@ impl<'a> Planner<'a> {
         Ok(Reach::Yes)
     }
 
-    /// Whether selection `sel` is `target`-diagnosable in every window.
+    /// Whether selection `sel` is `target`-diagnosable in every window and
+    /// meets the local requirements.
     fn diagnosable(&self, sel: &[bool], target: usize) -> bool {
-        self.windows
-            .iter()
-            .all(|u| kappa::is_diagnosable(&u.design_graph(sel), target))
+        if self.local.is_empty() {
+            return self
+                .windows
+                .iter()
+                .all(|u| kappa::is_diagnosable(&u.design_graph(sel), target));
+        }
+        let graphs: Vec<DiagGraph> = self.windows.iter().map(|u| u.design_graph(sel)).collect();
+        (self.local_only || graphs.iter().all(|g| kappa::is_diagnosable(g, target)))
+            && self
+                .local
+                .iter()
+                .all(|&(w, v)| local_kappa_of(&graphs[w], v) >= target)
     }
 
     /// The least kappa over the windows of selection `sel`, with the first
@@ -755,10 +825,11 @@ impl<'a> Planner<'a> {
         };
         let mut timing = PlanTiming::default();
         let tk = Instant::now();
-        let too_few_nodes = self
-            .windows
-            .iter()
-            .any(|u| !kappa::enough_nodes(u.graph().node_count(), target));
+        let too_few_nodes = !self.local_only
+            && self
+                .windows
+                .iter()
+                .any(|u| !kappa::enough_nodes(u.graph().node_count(), target));
         let reach = if too_few_nodes {
             Reach::No
         } else {
@@ -914,11 +985,35 @@ impl<'a> Planner<'a> {
             // Violated sets of every window, each with its window.
             let mut violated: Vec<(usize, DiagGraph, Vec<Vec<NodeId>>)> = Vec::new();
             for (w, u) in self.windows.iter().enumerate() {
+                if self.local_only {
+                    break;
+                }
                 let design = u.design_graph(&sel);
                 let found = violated_sets(&design, target, self.settings.max_cuts_per_round);
                 if !found.is_empty() {
                     violated.push((w, design, found));
                 }
+            }
+            // Executions that must be settled in a given window: a
+            // violated local set gives the same kind of cut.
+            if violated.is_empty() {
+                let mut local: BTreeMap<usize, (DiagGraph, Vec<Vec<NodeId>>)> = BTreeMap::new();
+                for &(w, v) in &self.local {
+                    let entry = local
+                        .entry(w)
+                        .or_insert_with(|| (self.windows[w].design_graph(&sel), Vec::new()));
+                    if let Some((twice, set)) = crate::kappa::flow::local_minimum(&entry.0, v) {
+                        if twice.div_ceil(2).saturating_sub(1) < target {
+                            entry.1.push(set);
+                        }
+                    }
+                }
+                violated.extend(
+                    local
+                        .into_iter()
+                        .filter(|(_, (_, sets))| !sets.is_empty())
+                        .map(|(w, (g, sets))| (w, g, sets)),
+                );
             }
             let sets_empty = violated.is_empty();
             let robust_added = if sets_empty && self.robust {
@@ -1259,4 +1354,10 @@ impl std::fmt::Display for PlanStatus {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.as_str())
     }
+}
+
+/// `kappa_v` of `v` in `g` (0 when `v` is not a node of `g`).
+fn local_kappa_of(g: &DiagGraph, v: NodeId) -> usize {
+    crate::kappa::flow::local_minimum(g, v)
+        .map_or(0, |(twice, _)| twice.div_ceil(2).saturating_sub(1))
 }

@@ -1265,6 +1265,9 @@ pub struct PlanJson {
     /// a module has `ftti_s`): the `delays` document.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub delays: Option<super::delays::DelaysJson>,
+    /// With `--max-delay`: the policy the design is optimal for, in words.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_delay_policy: Option<String>,
     /// `optimal`, `unreachable`, `time_limit` or `solver_error`.
     pub status: PlanStatus,
     /// The target kappa.
@@ -1416,6 +1419,7 @@ pub fn plan_json(
         robust: o.robust(),
         target_rate: None,
         delays: None,
+        max_delay_policy: None,
         status: o.status(),
         target_kappa: o.target(),
         cost: o.cost().map(round6),
