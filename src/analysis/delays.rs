@@ -77,6 +77,8 @@ pub struct DelaysRun {
     pub window_s: Option<f64>,
     /// The reaction time (`monitor.reaction_s`), when the spec gives it.
     pub reaction_s: Option<f64>,
+    /// The monitor's schedule used (rate, phase), with `Alignment::Monitor`.
+    pub monitor: Option<(f64, Option<f64>)>,
     /// One row per module, in spec order.
     pub modules: Vec<ModuleDelay>,
 }
@@ -263,6 +265,10 @@ pub fn delays_job(loaded: &Loaded, job: &DelaysJob) -> Result<DelaysRun, Analysi
         windows: set.windows.len(),
         window_s: set.window_s,
         reaction_s: reaction,
+        monitor: spec
+            .monitor()
+            .filter(|_| alignment == Alignment::Monitor)
+            .map(|m| (m.rate_hz(), m.phase_s())),
         modules,
     })
 }

@@ -51,6 +51,15 @@ pub struct ModuleDelayJson {
     pub passes: Option<bool>,
 }
 
+/// A monitor's schedule.
+#[derive(Serialize, Clone, Copy, Debug, JsonSchema)]
+pub struct ScheduleJson {
+    /// Evaluations per second.
+    pub rate_hz: f64,
+    /// The first evaluation's time.
+    pub phase_s: Option<f64>,
+}
+
 /// The `delays --json` document.
 #[derive(Serialize, Clone, Debug, JsonSchema)]
 pub struct DelaysJson {
@@ -70,6 +79,9 @@ pub struct DelaysJson {
     pub window_s: Option<f64>,
     /// The reaction time after a decision (`monitor.reaction_s`).
     pub reaction_s: Option<f64>,
+    /// The monitor's schedule used, with alignment `monitor`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub monitor: Option<ScheduleJson>,
     /// One row per module, in spec order.
     pub modules: Vec<ModuleDelayJson>,
     /// Every module with an FTTI meets it.
@@ -93,6 +105,7 @@ pub fn delays_json(name: &str, r: &DelaysRun) -> DelaysJson {
         windows: r.windows,
         window_s: r.window_s.map(super::round9),
         reaction_s: r.reaction_s,
+        monitor: r.monitor.map(|(rate_hz, phase_s)| ScheduleJson { rate_hz, phase_s }),
         modules: r
             .modules
             .iter()
