@@ -150,7 +150,7 @@ fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
         design_section(j),
         windows_section(j, &has),
     ];
-    out.extend(delays_section(j));
+    out.extend(delays_section(j, &has));
     out.extend(rates_section(j, &has));
     out.extend(weak_spots_section(j, &has));
     out.extend(lost_tests_section(j));
@@ -332,7 +332,7 @@ fn certificates_section(j: &EvidenceJson) -> Section {
 
 /// The chosen design.
 /// When each fault is decided, against the FTTIs.
-fn delays_section(j: &EvidenceJson) -> Option<Section> {
+fn delays_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Section> {
     let d = j.delays.as_ref()?;
     let mut b = vec![Block::P(format!(
         "Assumption: {}. Detection: the first evaluated window in which any {} faulty executions including this one fail a test; identification: the first in which the execution's own kappa is at least {} (docs/theory.md §15). Each figure is the worst over the module's executions of one hyperperiod.",
@@ -340,6 +340,7 @@ fn delays_section(j: &EvidenceJson) -> Option<Section> {
     ))];
     let secs = |x: Option<f64>| x.map_or("never".to_string(), |v| format!("{} s", fmt_num(v)));
     let mut t = vec![vec![
+        "#".to_string(),
         "module".to_string(),
         "period".into(),
         "FTTI".into(),
@@ -349,13 +350,14 @@ fn delays_section(j: &EvidenceJson) -> Option<Section> {
         "margin".into(),
         "verdict".into(),
     ]];
-    for m in &d.modules {
+    for (i, m) in d.modules.iter().enumerate() {
         let timed = m.period_s.is_some()
             && !m
                 .never_reason
                 .as_deref()
                 .is_some_and(|r| r.contains("no execution time"));
         t.push(vec![
+            (i + 1).to_string(),
             m.name.clone(),
             m.period_s
                 .map_or("-".into(), |p| format!("{} s", fmt_num(p))),
@@ -384,6 +386,9 @@ fn delays_section(j: &EvidenceJson) -> Option<Section> {
         ]);
     }
     b.push(Block::T(Table(t)));
+    if has("decision_delays") {
+        b.push(Block::Plot("decision_delays".into()));
+    }
     let never: Vec<String> = d
         .modules
         .iter()

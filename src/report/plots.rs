@@ -19,6 +19,9 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Dashed line (for bounds and references).
     pub dashed: bool,
+    /// Markers alone, no line: for points of categories, between which a
+    /// line would mean nothing.
+    pub markers_only: bool,
 }
 
 /// A chart description.
@@ -156,7 +159,10 @@ where
         if integer_y || y.abs() >= 100.0 || y.fract() == 0.0 {
             format!("{}", y.round() as i64)
         } else {
-            format!("{y:.1}")
+            // Enough decimals to tell neighbouring ticks apart (0.05, not
+            // 0.1 twice), without trailing zeros.
+            let t = format!("{y:.3}");
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
         }
     };
     let n_y = if integer_y {
@@ -180,7 +186,14 @@ where
         let color = PALETTE[i % PALETTE.len()];
         let style = color.stroke_width(3);
         let points = s.points.clone();
-        let anno = if s.dashed {
+        let anno = if s.markers_only {
+            c.draw_series(
+                points
+                    .iter()
+                    .map(|&(x, y)| Circle::new((x, y), 7, color.filled())),
+            )
+            .map_err(|e| e.to_string())?
+        } else if s.dashed {
             c.draw_series(DashedLineSeries::new(points.clone(), 10, 6, style))
                 .map_err(|e| e.to_string())?
         } else {

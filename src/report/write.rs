@@ -147,6 +147,7 @@ fn write_marker(dir: &Path, files: &[PathBuf]) -> Result<(), ReportError> {
 pub fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
     [
         windows_chart(j),
+        delays_chart(j),
         risk_chart(j),
         window_chart(j),
         pareto_chart(j),
@@ -185,6 +186,7 @@ fn weak_spots_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                 ),
                 points,
                 dashed: false,
+                markers_only: false,
             }],
             integer_x: true,
             integer_y: true,
@@ -222,12 +224,14 @@ fn windows_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
         label: "every candidate test".into(),
         points: steps(full),
         dashed: true,
+        markers_only: false,
     }];
     if let Some(d) = &j.windows.design {
         series.push(Series {
             label: "chosen design".into(),
             points: steps(d),
             dashed: false,
+            markers_only: false,
         });
     }
     let kmax = full.per_window.iter().map(|r| r.kappa).max().unwrap_or(1) as f64;
@@ -245,6 +249,61 @@ fn windows_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             integer_y: true,
             y_range: Some((0.0, kmax + 1.0)),
             legend: Legend::LowerRight,
+        },
+    ))
+}
+
+/// Each module's identification delay (plus reaction) against its budget,
+/// as markers per module (numbered in the Time to decide table's order).
+fn delays_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
+    let d = j.delays.as_ref()?;
+    let reaction = d.reaction_s.unwrap_or(0.0);
+    let needed: Vec<(f64, f64)> = d
+        .modules
+        .iter()
+        .enumerate()
+        .filter_map(|(i, m)| m.identification_s.map(|x| ((i + 1) as f64, x + reaction)))
+        .collect();
+    if needed.is_empty() {
+        return None;
+    }
+    let budgets: Vec<(f64, f64)> = d
+        .modules
+        .iter()
+        .enumerate()
+        .filter_map(|(i, m)| m.ftti_s.map(|f| ((i + 1) as f64, f)))
+        .collect();
+    let top = needed
+        .iter()
+        .chain(&budgets)
+        .map(|p| p.1)
+        .fold(0.0f64, f64::max);
+    let mut series = vec![Series {
+        label: "identification delay + reaction".into(),
+        points: needed,
+        dashed: false,
+        markers_only: true,
+    }];
+    if !budgets.is_empty() {
+        series.push(Series {
+            label: "FTTI".into(),
+            points: budgets,
+            dashed: false,
+            markers_only: true,
+        });
+    }
+    Some((
+        "decision_delays".into(),
+        Chart {
+            title: format!("{}: time to decide, per module", j.system.name),
+            x_label: "module (row of the Time to decide table)".into(),
+            y_label: "seconds".into(),
+            series,
+            integer_x: true,
+            integer_y: false,
+            // Room above the points for the legend.
+            y_range: Some((0.0, top * 1.45)),
+            legend: Legend::UpperLeft,
         },
     ))
 }
@@ -276,11 +335,13 @@ fn risk_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                     label: "R(K), union bound over the evaluated windows".into(),
                     points,
                     dashed: false,
+                    markers_only: false,
                 },
                 Series {
                     label: "1e-8 per hour (order of ASIL D)".into(),
                     points: vec![(lo, -8.0), (hi, -8.0)],
                     dashed: true,
+                    markers_only: false,
                 },
             ],
             integer_x: true,
@@ -304,6 +365,7 @@ fn window_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             .map(|p| (p.steps as f64, p.kappa_full as f64))
             .collect(),
         dashed: true,
+        markers_only: false,
     }];
     if j.window_sweep.iter().all(|p| p.kappa_design.is_some()) {
         series.push(Series {
@@ -314,6 +376,7 @@ fn window_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                 .map(|p| (p.steps as f64, p.kappa_design.unwrap_or(0) as f64))
                 .collect(),
             dashed: false,
+            markers_only: false,
         });
     }
     let kmax = j
@@ -353,6 +416,7 @@ fn pareto_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                     label: "optimal design (MILP)".into(),
                     points: j.pareto.iter().map(|p| (p.kappa as f64, p.cost)).collect(),
                     dashed: false,
+                    markers_only: false,
                 },
                 Series {
                     label: "LP lower bound".into(),
@@ -362,6 +426,7 @@ fn pareto_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                         .map(|p| (p.kappa as f64, p.lp_bound))
                         .collect(),
                     dashed: true,
+                    markers_only: false,
                 },
             ]
             .into_iter()
@@ -369,6 +434,7 @@ fn pareto_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                 label: "robust to losing any one test (MILP)".into(),
                 points: r.iter().map(|p| (p.kappa as f64, p.cost)).collect(),
                 dashed: false,
+                markers_only: false,
             }))
             .collect(),
             integer_x: true,
@@ -405,31 +471,37 @@ fn rates_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                     label: "exact, random adversary (within kappa)".into(),
                     points: pct(&v.within, |r| r.exact),
                     dashed: false,
+                    markers_only: false,
                 },
                 Series {
                     label: "exact, worst-case adversary, T = kappa".into(),
                     points: pct(&v.beyond, |r| r.exact),
                     dashed: false,
+                    markers_only: false,
                 },
                 Series {
                     label: "flagged (ambiguous or exceeds bound), worst-case".into(),
                     points: pct(&v.beyond, |r| r.ambiguous + r.exceeds_bound),
                     dashed: true,
+                    markers_only: false,
                 },
                 Series {
                     label: "confidently wrong, worst-case".into(),
                     points: pct(&v.beyond, |r| r.wrong),
                     dashed: true,
+                    markers_only: false,
                 },
                 Series {
                     label: "exact, worst-case adversary, T = faults".into(),
                     points: pct(&v.beyond_at_fault_count, |r| r.exact),
                     dashed: false,
+                    markers_only: false,
                 },
                 Series {
                     label: "detected, random adversary".into(),
                     points: pct(&v.within, |r| r.detected),
                     dashed: true,
+                    markers_only: false,
                 },
             ],
             integer_x: true,
@@ -460,6 +532,7 @@ fn time_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
                 ),
                 points: tp.iter().map(|p| (p.nodes as f64, p.median_us)).collect(),
                 dashed: false,
+                markers_only: false,
             }],
             integer_x: false,
             integer_y: false,
