@@ -432,26 +432,31 @@ def kappa(graph_or_spec: GraphOrSpec, *, fault_model: Optional[str] = None,
 
 
 def _plan_options(exclude: Sequence[str], require: Sequence[str], solver: str,
-                  time_limit: Optional[float], robust: bool, validate: bool, trials: int,
-                  seed: int) -> Dict[str, Any]:
+                  time_limit: Optional[float], robust: bool, validate: bool,
+                  trials: Optional[int], seed: Optional[int]) -> Dict[str, Any]:
     if isinstance(exclude, str) or isinstance(require, str):
         raise TypeError("exclude and require take lists of test names, not one string")
-    return {
+    opts: Dict[str, Any] = {
         "exclude": list(exclude),
         "require": list(require),
         "solver": solver,
         "time_limit": _opt_number(time_limit, "time_limit"),
         "robust": _flag(robust, "robust"),
         "validate": _flag(validate, "validate"),
-        "trials": _count(trials, "trials"),
-        "seed": _count(seed, "seed"),
     }
+    # Unset, the library's defaults apply (1000 syndromes per fault count,
+    # seed 1): they are defined once, there.
+    if trials is not None:
+        opts["trials"] = _count(trials, "trials")
+    if seed is not None:
+        opts["seed"] = _count(seed, "seed")
+    return opts
 
 
 def plan(spec: GraphOrSpec, target_kappa: Optional[int] = None, *, exclude: Sequence[str] = (),
          require: Sequence[str] = (), robust: bool = False, fault_model: Optional[str] = None,
          solver: str = "highs", time_limit: Optional[float] = None, validate: bool = True,
-         trials: int = 1000, seed: int = 1, certificate: bool = False,
+         trials: Optional[int] = None, seed: Optional[int] = None, certificate: bool = False,
          export_design: bool = False, critical: bool = False,
          alignment: Optional[str] = None, max_windows: Optional[int] = None,
          target_rate: Optional[float] = None, max_delay: bool = False) -> Plan:
@@ -493,7 +498,7 @@ def pareto(spec: GraphOrSpec, *, exclude: Sequence[str] = (), require: Sequence[
     """The minimum cost for every kappa from 0 to the largest reachable
     (``alignment`` as in :func:`plan`)."""
     g = _spec_graph(spec, fault_model)
-    opts = _plan_options(exclude, require, solver, time_limit, robust, False, 0, 1)
+    opts = _plan_options(exclude, require, solver, time_limit, robust, False, None, None)
     opts["alignment"] = alignment
     opts["max_windows"] = _opt_count(max_windows, "max_windows")
     return Pareto.from_json(json.loads(_native.pareto_json(g._input, opts)))
@@ -502,8 +507,9 @@ def pareto(spec: GraphOrSpec, *, exclude: Sequence[str] = (), require: Sequence[
 def budget(spec: GraphOrSpec, cost: float, *, exclude: Sequence[str] = (),
            require: Sequence[str] = (), robust: bool = False,
            fault_model: Optional[str] = None, solver: str = "highs",
-           time_limit: Optional[float] = None, validate: bool = True, trials: int = 1000,
-           seed: int = 1, alignment: Optional[str] = None,
+           time_limit: Optional[float] = None, validate: bool = True,
+           trials: Optional[int] = None, seed: Optional[int] = None,
+           alignment: Optional[str] = None,
            max_windows: Optional[int] = None) -> BudgetResult:
     """The largest kappa reachable with tests costing at most ``cost`` in
     all, with its cheapest design (``alignment`` as in :func:`plan`)."""
@@ -579,7 +585,7 @@ class Identifier:
 
 
 def simulate(graph_or_spec: GraphOrSpec, *, faults: Union[int, Tuple[int, int], None] = None,
-             trials: int = 1000, seed: int = 1, adversary: str = "random",
+             trials: Optional[int] = None, seed: Optional[int] = None, adversary: str = "random",
              bound: Optional[int] = None, missing: float = 0.0, all_fault_sets: bool = False,
              max_fault_sets: Optional[int] = None, max_search_nodes: Optional[int] = None,
              fault_model: Optional[str] = None, as_frame: Optional[bool] = None,
@@ -604,8 +610,6 @@ def simulate(graph_or_spec: GraphOrSpec, *, faults: Union[int, Tuple[int, int], 
     opts: Dict[str, Any] = {
         "faults": None if faults is None else (_count(faults[0], "faults"),
                                                _count(faults[1], "faults")),
-        "trials": _count(trials, "trials"),
-        "seed": _count(seed, "seed"),
         "adversary": adversary,
         "bound": _opt_count(bound, "bound"),
         "missing": _number(missing, "missing"),
@@ -613,6 +617,10 @@ def simulate(graph_or_spec: GraphOrSpec, *, faults: Union[int, Tuple[int, int], 
     }
     if offset is not None:
         opts["offset"] = _number(offset, "offset")
+    if trials is not None:
+        opts["trials"] = _count(trials, "trials")
+    if seed is not None:
+        opts["seed"] = _count(seed, "seed")
     if max_fault_sets is not None:
         opts["max_fault_sets"] = _count(max_fault_sets, "max_fault_sets")
     if max_search_nodes is not None:
@@ -651,7 +659,7 @@ class SimulationRows(list):  # type: ignore[type-arg]
 def report(spec: GraphOrSpec, target_kappa: int, out_dir: PathLike, *,
            exclude: Sequence[str] = (), require: Sequence[str] = (),
            fault_model: Optional[str] = None, solver: str = "highs",
-           time_limit: Optional[float] = None, trials: int = 1000, seed: int = 1,
+           time_limit: Optional[float] = None, trials: Optional[int] = None, seed: Optional[int] = None,
            force: bool = False, alignment: Optional[str] = None,
            max_windows: Optional[int] = None) -> Report:
     """Writes the evidence report (HTML, Markdown, JSON, plots, DOT and both

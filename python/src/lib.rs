@@ -449,8 +449,9 @@ impl PlanOptions {
             time_limit: get("time_limit")?.map_or(Ok(None), |v| v.extract())?,
             robust: get("robust")?.map_or(Ok(false), |v| v.extract())?,
             validate: get("validate")?.map_or(Ok(true), |v| v.extract())?,
-            trials: get("trials")?.map_or(Ok(1000), |v| v.extract())?,
-            seed: get("seed")?.map_or(Ok(1), |v| v.extract())?,
+            trials: get("trials")?
+                .map_or(Ok(ValidationPolicy::default().trials), |v| v.extract())?,
+            seed: get("seed")?.map_or(Ok(ValidationPolicy::default().seed), |v| v.extract())?,
             force: get("force")?.map_or(Ok(false), |v| v.extract())?,
             alignment: get("alignment")?.map_or(Ok(None), |v| v.extract())?,
             max_windows: get("max_windows")?.map_or(Ok(None), |v| v.extract())?,

@@ -133,10 +133,10 @@ pub(crate) struct PlanOptions {
     #[arg(long)]
     pub verbose: bool,
     /// Syndromes per fault count in the validation.
-    #[arg(long, value_name = "N", default_value_t = 1000)]
+    #[arg(long, value_name = "N", default_value_t = persys_plan::analysis::ValidationPolicy::default().trials)]
     pub validate_trials: usize,
     /// Seed of the validation.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = persys_plan::analysis::ValidationPolicy::default().seed)]
     pub seed: u64,
     /// No progress bar.
     #[arg(long)]
@@ -564,7 +564,7 @@ pub(crate) struct RiskArgs {
     #[arg(long, value_name = "N", default_value_t = persys_plan::analysis::RiskJob::DEFAULT_TRIALS)]
     pub trials: usize,
     /// Seed of the draws.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = persys_plan::analysis::RiskJob::default().seed)]
     pub seed: u64,
     #[command(flatten)]
     pub windows: AlignmentArgs,

@@ -9,18 +9,11 @@
 //! needs two different units.
 
 use std::collections::HashMap;
-use std::path::Path;
 
 use super::DiagGraph;
 use crate::error::InputError;
-use crate::limits::{read_input, Limits};
+use crate::limits::Limits;
 use crate::naming::clip;
-
-/// Reads an edge-list file. See [`parse_edge_list`].
-pub fn read_edge_list(path: &Path, limits: &Limits) -> Result<DiagGraph, InputError> {
-    let (bytes, shown) = read_input(path)?;
-    parse_edge_list(&bytes, &shown, limits)
-}
 
 /// Parses edge-list text. `origin` names the input in error messages.
 ///

@@ -89,11 +89,6 @@ impl PlanSettings {
         self.require.extend(tests);
         self
     }
-    /// How many distinct violated sets become cuts per round (at least 1).
-    pub fn with_max_cuts_per_round(mut self, n: usize) -> Self {
-        self.max_cuts_per_round = n.max(1);
-        self
-    }
     /// Makes the solvers fail on purpose (tests of the failure paths).
     #[doc(hidden)]
     pub fn with_injected_fault(mut self, fault: InjectedFault) -> Self {

@@ -347,10 +347,6 @@ impl TestSpec {
     pub fn kind(&self) -> Option<TestKind> {
         self.kind
     }
-    /// Whether the test is symmetric (`between`).
-    pub fn is_symmetric(&self) -> bool {
-        matches!(self.direction, Direction::Symmetric { .. })
-    }
 }
 
 /// A validated system spec.
@@ -431,10 +427,6 @@ impl Spec {
     /// A test by id.
     pub fn test(&self, id: TestId) -> &TestSpec {
         &self.tests[id.index()]
-    }
-    /// Every test id, in spec order.
-    pub fn test_ids(&self) -> impl ExactSizeIterator<Item = TestId> + '_ {
-        (0..self.tests.len() as u32).map(TestId)
     }
     /// The test with index `i`, if the spec has one.
     pub fn test_id(&self, i: usize) -> Option<TestId> {
