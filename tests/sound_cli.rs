@@ -316,3 +316,34 @@ fn bundled_specs_export_and_read_back_unchanged() {
         );
     }
 }
+
+/// The library's reusable identifier answers as `identify` does, and
+/// refuses outcomes that do not match its graph.
+#[test]
+fn the_library_identifier_matches_identify() {
+    let spec = "specs/apollo-obstacles.yaml";
+    let loaded = persys_plan::analysis::Loaded::spec_bytes(
+        std::fs::read(spec).unwrap(),
+        spec,
+        None,
+        persys_plan::limits::Limits::default(),
+    )
+    .unwrap();
+    let ident = persys_plan::analysis::Identifier::new(
+        loaded.graph().clone(),
+        None,
+        persys_plan::analysis::Algorithm::Search,
+        persys_plan::identify::IdentifySettings::default(),
+    )
+    .unwrap();
+    let k = json(&["kappa", spec, "--alignment", "start", "--json"]);
+    assert_eq!(Some(ident.kappa() as u64), k["kappa"].as_u64());
+    let clean = vec![Some(false); ident.graph().edge_count()];
+    let run = ident.identify(&clean).unwrap();
+    assert_eq!(
+        run.identification.status,
+        persys_plan::identify::IdentStatus::Identified
+    );
+    assert!(run.identification.faulty.is_empty());
+    assert!(ident.identify(&clean[1..]).is_err());
+}

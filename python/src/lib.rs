@@ -15,15 +15,14 @@
 use std::path::Path;
 
 use persys_plan::analysis::{
-    answer_windows, build_evidence, certified_kappa, every_window_beside, identify_with_kappa,
-    kappa_job, loaded_window_at, pareto_job, plan_job, risk_job, simulate_graph,
-    verify_certificate, witness_graph, Algorithm, AnalysisError, EvidenceSettings, KappaJob,
-    Loaded, ParetoJob, PlanGoal, PlanJob, RiskJob, SimRequest, ValidationPolicy,
-    DEFAULT_MAX_FAULT_SETS,
+    answer_windows, build_evidence, every_window_beside, kappa_job, loaded_window_at, pareto_job,
+    plan_job, risk_job, simulate_graph, verify_certificate, witness_graph, Algorithm,
+    AnalysisError, EvidenceSettings, KappaJob, Loaded, ParetoJob, PlanGoal, PlanJob, RiskJob,
+    SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
-use persys_plan::identify::{IdentifySettings, Syndrome};
+use persys_plan::identify::IdentifySettings;
 use persys_plan::kappa::Method;
 use persys_plan::limits::Limits;
 use persys_plan::plan::{PlanError, PlanSettings, SolverChoice};
@@ -889,11 +888,8 @@ fn write_report(
 /// runs the identifier.
 #[pyclass(frozen, module = "persys_plan._native")]
 struct Identifier {
-    graph: DiagGraph,
-    kappa: usize,
-    bound: Option<usize>,
-    algorithm: Algorithm,
-    settings: IdentifySettings,
+    /// The library's identifier: the graph and its certified kappa.
+    inner: persys_plan::analysis::Identifier,
     fault_model: persys_plan::spec::FaultModel,
     /// The window's offset, when not the start-up window.
     offset: Option<f64>,
@@ -925,10 +921,15 @@ impl Identifier {
             )),
         };
         let graph = window_graph(py, &input.loaded, offset)?;
-        let kappa = py
-            .detach(|| certified_kappa(&graph))
-            .map_err(|e| analysis_error(py, e))?
-            .kappa();
+        let settings = IdentifySettings {
+            max_search_nodes: max_search_nodes
+                .unwrap_or(IdentifySettings::default().max_search_nodes),
+            ..IdentifySettings::default()
+        };
+        let inner = py
+            .detach(|| persys_plan::analysis::Identifier::new(graph, bound, algorithm, settings))
+            .map_err(|e| analysis_error(py, e))?;
+        let graph = inner.graph();
         let names = graph.names();
         let edge_of = PyDict::new(py);
         for (e, &(a, b)) in graph.edges().iter().enumerate() {
@@ -936,17 +937,9 @@ impl Identifier {
         }
         let edge_of = edge_of.unbind();
         Ok(Identifier {
-            kappa,
-            bound,
-            algorithm,
-            settings: IdentifySettings {
-                max_search_nodes: max_search_nodes
-                    .unwrap_or(IdentifySettings::default().max_search_nodes),
-                ..IdentifySettings::default()
-            },
+            inner,
             fault_model: input.loaded.fault_model(),
             offset,
-            graph,
             edge_of,
         })
     }
@@ -954,19 +947,19 @@ impl Identifier {
     /// kappa of the graph.
     #[getter]
     fn kappa(&self) -> usize {
-        self.kappa
+        self.inner.kappa()
     }
 
     /// The bound T (kappa unless given).
     #[getter]
     fn bound(&self) -> usize {
-        self.bound.unwrap_or(self.kappa)
+        self.inner.bound()
     }
 
     /// Number of edges (the length of an outcome array).
     #[getter]
     fn edge_count(&self) -> usize {
-        self.graph.edge_count()
+        self.inner.graph().edge_count()
     }
 
     /// Identifies from outcomes aligned with the graph's edges: a sequence
@@ -997,7 +990,7 @@ impl Identifier {
     /// of the graph the dict leaves out is an error (say `None` for a test
     /// that did not run), and so is a pair that is not an edge.
     fn identify_pairs(&self, py: Python<'_>, outcomes: &Bound<'_, PyDict>) -> PyResult<String> {
-        let mut values: Vec<Option<Option<bool>>> = vec![None; self.graph.edge_count()];
+        let mut values: Vec<Option<Option<bool>>> = vec![None; self.inner.graph().edge_count()];
         let index = self.edge_of.bind(py);
         for (k, v) in outcomes.iter() {
             let found = index.get_item(&k).ok().flatten();
@@ -1014,8 +1007,8 @@ impl Identifier {
                 ));
             };
             let x: Option<i64> = v.extract().map_err(|_| {
-                let (a, b) = self.graph.edges()[e];
-                let names = self.graph.names();
+                let (a, b) = self.inner.graph().edges()[e];
+                let names = self.inner.graph().names();
                 PyTypeError::new_err(format!(
                     "the outcome of {} -> {} must be 0, 1 or None",
                     names[a as usize], names[b as usize]
@@ -1025,8 +1018,8 @@ impl Identifier {
         }
         let mut missing_keys = values.iter().enumerate().filter(|(_, v)| v.is_none());
         if let Some((e, _)) = missing_keys.next() {
-            let (a, b) = self.graph.edges()[e];
-            let names = self.graph.names();
+            let (a, b) = self.inner.graph().edges()[e];
+            let names = self.inner.graph().names();
             return Err(bad_argument(
                 py,
                 "outcomes",
@@ -1046,28 +1039,11 @@ impl Identifier {
 
 impl Identifier {
     fn run(&self, py: Python<'_>, outcomes: &[Option<bool>]) -> PyResult<String> {
-        let syndrome = Syndrome::from_outcomes(&self.graph, outcomes).map_err(|e| {
-            bad_argument(
-                py,
-                "outcomes",
-                e.to_string(),
-                "give one outcome per edge, in Graph.edges order",
-            )
-        })?;
         let run = py
-            .detach(|| {
-                identify_with_kappa(
-                    &self.graph,
-                    self.kappa,
-                    &syndrome,
-                    self.bound,
-                    self.algorithm,
-                    &self.settings,
-                )
-            })
+            .detach(|| self.inner.identify(outcomes))
             .map_err(|e| analysis_error(py, e))?;
         to_json(py, &{
-            let mut doc = json::identify_json(&self.graph, &run, self.fault_model);
+            let mut doc = json::identify_json(self.inner.graph(), &run, self.fault_model);
             doc.window_offset_s = self.offset;
             doc
         })

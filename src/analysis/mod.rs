@@ -76,8 +76,8 @@ pub use risk::{
     RiskJob, RiskRun,
 };
 pub use runtime::{
-    identify_syndrome, identify_with_kappa, simulate_graph, Algorithm, IdentifyRun, SimRequest,
-    SimulationRun, DEFAULT_MAX_FAULT_SETS, MAX_TRIALS,
+    identify_syndrome, identify_with_kappa, simulate_graph, Algorithm, Identifier, IdentifyRun,
+    SimRequest, SimulationRun, DEFAULT_MAX_FAULT_SETS, MAX_TRIALS,
 };
 pub use sweep::{window_sweep, SweepOptions, SweepPoint, MAX_SWEEP};
 pub use validate::{

@@ -346,3 +346,65 @@ impl std::fmt::Display for Algorithm {
         f.write_str(self.as_str())
     }
 }
+
+/// A runtime identifier bound to one graph: kappa is certified once, and
+/// each [`Identifier::identify`] only reads the outcomes and runs the
+/// engine (a monitor identifying syndrome after syndrome on one window).
+#[derive(Clone, Debug)]
+pub struct Identifier {
+    graph: DiagGraph,
+    kappa: usize,
+    bound: Option<usize>,
+    algorithm: Algorithm,
+    settings: IdentifySettings,
+}
+
+impl Identifier {
+    /// The identifier of `graph` (kappa certified here), with bound `bound`
+    /// (default kappa).
+    pub fn new(
+        graph: DiagGraph,
+        bound: Option<usize>,
+        algorithm: Algorithm,
+        settings: IdentifySettings,
+    ) -> Result<Identifier, AnalysisError> {
+        let kappa = certified_kappa(&graph)?.kappa();
+        Ok(Identifier {
+            graph,
+            kappa,
+            bound,
+            algorithm,
+            settings,
+        })
+    }
+    /// The graph.
+    pub fn graph(&self) -> &DiagGraph {
+        &self.graph
+    }
+    /// kappa of the graph (certified).
+    pub fn kappa(&self) -> usize {
+        self.kappa
+    }
+    /// The bound `T` (kappa unless given).
+    pub fn bound(&self) -> usize {
+        self.bound.unwrap_or(self.kappa)
+    }
+    /// Identifies from outcomes aligned with the graph's edges (`None`: the
+    /// test did not run).
+    pub fn identify(&self, outcomes: &[Option<bool>]) -> Result<IdentifyRun, AnalysisError> {
+        let syndrome = Syndrome::from_outcomes(&self.graph, outcomes).map_err(|e| {
+            AnalysisError::Input(
+                InputError::whole("outcomes", e.to_string())
+                    .with_hint("give one outcome per edge, in the graph's edge order"),
+            )
+        })?;
+        identify_with_kappa(
+            &self.graph,
+            self.kappa,
+            &syndrome,
+            self.bound,
+            self.algorithm,
+            &self.settings,
+        )
+    }
+}
