@@ -209,3 +209,43 @@ fn hostile_but_valid_specs_work() {
         assert!(matches!(out.status.code(), Some(0) | Some(1)), "{s}");
     }
 }
+
+/// A value of the wrong type names its field and what it takes; a write
+/// failure says it could not write.
+#[test]
+fn wrong_types_name_the_field_and_writes_say_write() {
+    let dir = tempfile::tempdir().unwrap();
+    for (body, needle) in [
+        ("modules:\n  - { name: a, rate_hz: \"four\" }\n", "`rate_hz` must be a number"),
+        (
+            "modules:\n  - { name: a, rate_hz: 10 }\ntests:\n  - { name: t, between: [a, a], lag: 1, cost: [4] }\n",
+            "`cost` must be a number",
+        ),
+        (
+            "modules:\n  - { name: a, rate_hz: 10 }\ntests:\n  - { name: t, between: a, lag: 1 }\n",
+            "`between` must be a list of two module names",
+        ),
+    ] {
+        let p = dir.path().join("s.yaml");
+        std::fs::write(&p, format!("name: x\nwindow: {{ steps: 1 }}\n{body}")).unwrap();
+        let out = crate::cli::bin().args(["check"]).arg(&p).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{body}: {err}");
+    }
+    let out = crate::cli::bin()
+        .args([
+            "kappa",
+            "specs/apollo-obstacles.yaml",
+            "--certificate",
+            "/proc/no/x.json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("cannot write") && !err.contains("cannot read"),
+        "{err}"
+    );
+}

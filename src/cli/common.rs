@@ -98,8 +98,12 @@ pub(crate) fn write_json_file<T: serde::Serialize>(path: &Path, value: &T) -> Re
     let mut text = serde_json::to_string(value)
         .map_err(|e| CliError::Internal(format!("cannot serialise JSON: {e}")))?;
     text.push('\n');
-    std::fs::write(path, text)
-        .map_err(|e| CliError::Input(InputError::io(&path.display().to_string(), e.to_string())))
+    std::fs::write(path, text).map_err(|e| {
+        CliError::Input(InputError::write(
+            &path.display().to_string(),
+            e.to_string(),
+        ))
+    })
 }
 
 /// The window override the flags ask for, if any.

@@ -121,6 +121,19 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<RawSpec, InputError> {
             Some(p) if p > 0 => first[..p].to_string(),
             _ => first.to_string(),
         };
+        // Name the field the value belongs to, and what it takes.
+        let field = err
+            .location()
+            .and_then(|loc| field_at(text, loc.line() as usize, loc.column() as usize));
+        let message = match field.as_deref() {
+            Some(f) if plain.contains("expected") || plain.contains("invalid") => {
+                match expected_of(f) {
+                    Some(want) => format!("`{f}` must be {want} ({message})"),
+                    None => format!("`{f}`: {message}"),
+                }
+            }
+            _ => message,
+        };
         let mut e = match err.location() {
             Some(loc) if loc.line() > 0 => {
                 InputError::at(origin, loc.line() as usize, loc.column() as usize, message)
@@ -190,6 +203,36 @@ fn check_probability(p: f64) -> Result<f64, String> {
     } else {
         Err(format!("must be a number in [0, 1), not {}", num(p)))
     }
+}
+
+/// The key whose value starts at `line`, `column` (1-based) of `text`:
+/// the identifier before the last `:` that precedes the column on that
+/// line, or on the line before for a value on its own line.
+fn field_at(text: &str, line: usize, column: usize) -> Option<String> {
+    let l = text.lines().nth(line.checked_sub(1)?)?;
+    let upto: String = l.chars().take(column.saturating_sub(1)).collect();
+    let colon = upto.rfind(':')?;
+    let key: String = upto[..colon]
+        .chars()
+        .rev()
+        .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
+    (!key.is_empty()).then_some(key)
+}
+
+/// What a field takes, in words, for type errors.
+fn expected_of(field: &str) -> Option<&'static str> {
+    Some(match field {
+        "rate_hz" | "phase_s" | "cost" | "lag" | "steps" | "seconds" | "ftti_s"
+        | "fault_probability" | "reaction_s" => "a number",
+        "name" | "tester" | "tested" | "kind" | "instances" | "fault" | "description" => "a string",
+        "between" => "a list of two module names, e.g. `[camera, radar]`",
+        "required" => "`true` or `false`",
+        _ => return None,
+    })
 }
 
 pub(super) fn check_window(w: Window, origin: &str) -> Result<(), InputError> {
