@@ -553,20 +553,7 @@ fn plan_json(
     ) else {
         return Err(py_error(py, "InternalError", "spec expected".into(), None));
     };
-    let mut doc = json::plan_json(spec, u, outcome, job.plan.solver(), run.validation.as_ref());
-    doc.design_critical = run.critical.as_ref().map(json::design_critical_json);
-    doc.target_rate = run.rate.map(json::rate_choice_json);
-    doc.delays = run
-        .delays
-        .as_ref()
-        .map(|d| persys_plan::report::delays::delays_json(spec.name(), d));
-    doc.max_delay_policy = job
-        .max_delay
-        .then(|| persys_plan::analysis::DEADLINE_POLICY.to_string());
-    doc.windows = run
-        .steady
-        .as_ref()
-        .map(|st| json::windows_json(st, run.alignment));
+    let doc = json::plan_run_json(spec, u, outcome, &run, &job);
     let cert = run
         .certificate
         .as_ref()

@@ -195,20 +195,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             Some((b, c)) => {
                 json::budget_plan_json(spec, u, b, *c, job.plan.solver(), run.validation.as_ref())
             }
-            None => {
-                let mut doc =
-                    json::plan_json(spec, u, outcome, job.plan.solver(), run.validation.as_ref());
-                doc.design_critical = run.critical.as_ref().map(json::design_critical_json);
-                doc.target_rate = run.rate.map(json::rate_choice_json);
-                doc.delays = run
-                    .delays
-                    .as_ref()
-                    .map(|d| persys_plan::report::delays::delays_json(spec.name(), d));
-                doc.max_delay_policy = job
-                    .max_delay
-                    .then(|| persys_plan::analysis::DEADLINE_POLICY.to_string());
-                Some(doc)
-            }
+            None => Some(json::plan_run_json(spec, u, outcome, &run, &job)),
         };
         if let Some(mut doc) = doc {
             doc.windows = windows_doc;

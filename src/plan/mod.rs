@@ -575,21 +575,7 @@ impl<'a> Planner<'a> {
         let costs = self.spec.tests().iter().map(|x| x.cost()).collect();
         let mut rows = Rows::new(costs, self.allowed.clone(), self.fixed.clone());
         for &(w, v) in &local {
-            let u = self.windows[w];
-            let g = u.graph();
-            let sets: Vec<Vec<u32>> = g
-                .in_edges(v)
-                .iter()
-                .filter_map(|&e| {
-                    let set: Vec<u32> = u
-                        .edge_tests(e as usize)
-                        .iter()
-                        .filter(|k| rows.allowed[k.index()])
-                        .map(|k| k.0)
-                        .collect();
-                    (!set.is_empty()).then_some(set)
-                })
-                .collect();
+            let sets = Self::testers_of(self.windows[w], v, &rows);
             rows.add_indeg(sets);
         }
         self.rows = rows;
@@ -608,24 +594,30 @@ impl<'a> Planner<'a> {
             .collect()
     }
 
+    /// `v`'s testers in `unrolled`, each as the set of allowed tests
+    /// producing that edge: the terms of its in-degree row.
+    fn testers_of(unrolled: &UnrolledGraph, v: NodeId, rows: &Rows) -> Vec<Vec<u32>> {
+        unrolled
+            .graph()
+            .in_edges(v)
+            .iter()
+            .filter_map(|&e| {
+                let set: Vec<u32> = unrolled
+                    .edge_tests(e as usize)
+                    .iter()
+                    .filter(|k| rows.allowed[k.index()])
+                    .map(|k| k.0)
+                    .collect();
+                (!set.is_empty()).then_some(set)
+            })
+            .collect()
+    }
+
     /// One in-degree row per node: its testers, each as the set of allowed
     /// tests producing that edge.
     fn indegree_rows(unrolled: &UnrolledGraph, mut rows: Rows) -> Rows {
-        let g = unrolled.graph();
-        for v in g.node_ids() {
-            let sets: Vec<Vec<u32>> = g
-                .in_edges(v)
-                .iter()
-                .filter_map(|&e| {
-                    let set: Vec<u32> = unrolled
-                        .edge_tests(e as usize)
-                        .iter()
-                        .filter(|k| rows.allowed[k.index()])
-                        .map(|k| k.0)
-                        .collect();
-                    (!set.is_empty()).then_some(set)
-                })
-                .collect();
+        for v in unrolled.graph().node_ids() {
+            let sets = Self::testers_of(unrolled, v, &rows);
             rows.add_indeg(sets);
         }
         rows

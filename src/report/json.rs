@@ -1715,3 +1715,31 @@ pub fn verify_json(certificate: &str, against: Option<&str>, v: &Verdict) -> Ver
         violation,
     }
 }
+
+/// The plan document of a main job's run for a target (not a budget):
+/// the plan with what the job added (critical tests, the rate's choice,
+/// the delays and their policy, the windows). Every front end renders a
+/// run through this one function.
+pub fn plan_run_json(
+    spec: &Spec,
+    u: &UnrolledGraph,
+    outcome: &PlanOutcome,
+    run: &crate::analysis::PlanRun,
+    job: &crate::analysis::PlanJob,
+) -> PlanJson {
+    let mut doc = plan_json(spec, u, outcome, job.plan.solver(), run.validation.as_ref());
+    doc.design_critical = run.critical.as_ref().map(design_critical_json);
+    doc.target_rate = run.rate.map(rate_choice_json);
+    doc.delays = run
+        .delays
+        .as_ref()
+        .map(|d| super::delays::delays_json(spec.name(), d));
+    doc.max_delay_policy = job
+        .max_delay
+        .then(|| crate::analysis::DEADLINE_POLICY.to_string());
+    doc.windows = run
+        .steady
+        .as_ref()
+        .map(|st| windows_json(st, run.alignment));
+    doc
+}
