@@ -834,6 +834,22 @@ fn counts_at_the_type_limits_are_refused_or_answered() {
             vec!["kappa".into(), spec.into(), format!("--sweep-steps=1..{x}")],
             vec!["kappa".into(), spec.into(), flag("max-nodes")],
             vec![
+                "risk".into(),
+                "examples/data/av-stack-rates.yaml".into(),
+                flag("bound"),
+            ],
+            vec![
+                "risk".into(),
+                "examples/data/av-stack-rates.yaml".into(),
+                flag("trials"),
+            ],
+            vec![
+                "risk".into(),
+                "examples/data/av-stack-rates.yaml".into(),
+                flag("target-rate"),
+            ],
+            vec!["delays".into(), spec.into(), flag("bound")],
+            vec![
                 "simulate".into(),
                 spec.into(),
                 flag("trials"),

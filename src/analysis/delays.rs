@@ -164,6 +164,7 @@ pub fn delays_job(loaded: &Loaded, job: &DelaysJob) -> Result<DelaysRun, Analysi
     let st = super::windows::steady_state(&set, job.selection.as_deref())?;
     let kappa = st.kappa();
     let bound = job.bound.unwrap_or(kappa);
+    super::risk::check_bound(bound, &set)?;
     let w = set.window_s.unwrap_or(0.0);
     let h = set.hyperperiod_s;
     // Executions per hyperperiod of each rated module.

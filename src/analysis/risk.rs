@@ -353,6 +353,29 @@ pub fn rates_per_bound(
     ))
 }
 
+/// A bound above the executions of the largest window asks nothing (no
+/// window can hold more faults than it has nodes): refused, before any
+/// table is sized by it.
+pub(crate) fn check_bound(bound: usize, set: &WindowSet) -> Result<(), AnalysisError> {
+    let largest = set
+        .windows
+        .iter()
+        .map(|w| w.unrolled.graph().node_count())
+        .max()
+        .unwrap_or(0);
+    if bound > largest {
+        return Err(InputError::whole(
+            "bound",
+            format!("the bound K = {bound} exceeds the {largest} executions of the largest window"),
+        )
+        .with_hint(format!(
+            "no window holds more than {largest} faulty executions; give a bound of at most {largest}"
+        ))
+        .into());
+    }
+    Ok(())
+}
+
 /// A target rate must be a positive, finite number.
 fn check_rate(target: f64) -> Result<(), AnalysisError> {
     if target.is_finite() && target > 0.0 {
@@ -393,6 +416,7 @@ pub fn risk_job(loaded: &Loaded, job: &RiskJob) -> Result<RiskRun, AnalysisError
     let st = super::windows::steady_state(&set, job.selection.as_deref())?;
     let kappa = st.kappa();
     let bound = job.bound.unwrap_or(kappa);
+    check_bound(bound, &set)?;
     let kmax = (kappa + 2).max(bound);
     let tails = window_tails(spec, &set, kmax);
     let rows = bound_rows(&set, &tails, kmax, per_hour);
