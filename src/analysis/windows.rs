@@ -223,8 +223,14 @@ pub fn best_phase(
         let k = kappa_at(p);
         let width = if crossings.len() == 1 { g } else { p - prev };
         let mid = (prev + width / 2.0).rem_euclid(g);
+        // On the nanosecond grid, and still below `g` (rounding up to `g`
+        // would be the phase 0 of the next cycle, refused as a phase).
+        let mut phase = (mid * 1e9).round() / 1e9;
+        if phase >= g {
+            phase = ((phase - g).max(0.0) * 1e9).round() / 1e9;
+        }
         let candidate = BestPhase {
-            phase_s: (mid * 1e9).round() / 1e9,
+            phase_s: phase,
             kappa: k,
             tolerance_s: width / 2.0,
             modulo_s: g,
