@@ -20,7 +20,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let spec = loaded.spec().expect("a spec file loads as a spec");
+    let spec = loaded.spec();
     let mut planner = planner(&loaded, &PlanSettings::new()).expect("valid settings");
     let out = planner.plan(target).expect("solver available");
     match out.result() {

@@ -24,9 +24,185 @@ pub enum InputErrorKind {
         requested: u128,
         /// The limit in force.
         limit: u128,
-        /// The flag that raises the limit, if any.
-        flag: Option<&'static str>,
+        /// The setting that raises the limit, if any.
+        setting: Option<Setting>,
     },
+}
+
+/// A setting a user can change, which errors name. The library and
+/// Python spell it by its field (`max_nodes`), the command line by its
+/// flag (`--max-nodes`): [`InputError::render`] spells it for each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Setting {
+    /// Nodes an input may unroll into.
+    MaxNodes,
+    /// Edges an input may unroll into.
+    MaxEdges,
+    /// Windows one answer may cover.
+    MaxWindows,
+    /// The MILP solver's time limit, in seconds.
+    TimeLimit,
+    /// Nodes the identification search may visit.
+    MaxSearchNodes,
+    /// Fault sets an exhaustive simulation may enumerate.
+    MaxFaultSets,
+    /// Random trials of a simulation or a rate estimate.
+    Trials,
+    /// Syndromes the design's validation draws.
+    ValidateTrials,
+    /// The window lengths a sweep covers.
+    SweepSteps,
+    /// The fault counts a simulation covers.
+    Faults,
+    /// The bound `T` on the faults an identification considers.
+    MaxFaults,
+    /// Tests a plan may not select.
+    Exclude,
+    /// Tests a plan must select.
+    Require,
+    /// The MILP solver.
+    Solver,
+    /// Planning for the decision deadlines.
+    MaxDelay,
+    /// The kappa engine.
+    Method,
+    /// The identification algorithm.
+    Algorithm,
+    /// The chance that an outcome is missing.
+    Missing,
+    /// Enumerating every fault set.
+    AllFaultSets,
+    /// The start of one window of the running schedule.
+    Offset,
+    /// Which windows an answer covers.
+    Alignment,
+    /// The fault granularity override.
+    FaultModel,
+    /// The largest total test cost accepted.
+    Budget,
+    /// The kappa a plan must reach.
+    TargetKappa,
+    /// The rate per hour a plan must meet.
+    TargetRate,
+}
+
+impl Setting {
+    /// Every setting, for the front ends' spelling tables.
+    pub const ALL: [Setting; 25] = [
+        Setting::MaxNodes,
+        Setting::MaxEdges,
+        Setting::MaxWindows,
+        Setting::TimeLimit,
+        Setting::MaxSearchNodes,
+        Setting::MaxFaultSets,
+        Setting::Trials,
+        Setting::ValidateTrials,
+        Setting::SweepSteps,
+        Setting::Faults,
+        Setting::MaxFaults,
+        Setting::Exclude,
+        Setting::Require,
+        Setting::Solver,
+        Setting::MaxDelay,
+        Setting::Method,
+        Setting::Algorithm,
+        Setting::Missing,
+        Setting::AllFaultSets,
+        Setting::Offset,
+        Setting::Alignment,
+        Setting::FaultModel,
+        Setting::Budget,
+        Setting::TargetKappa,
+        Setting::TargetRate,
+    ];
+
+    /// The field's name in the library's settings and in Python.
+    pub fn field(self) -> &'static str {
+        match self {
+            Setting::MaxNodes => "max_nodes",
+            Setting::MaxEdges => "max_edges",
+            Setting::MaxWindows => "max_windows",
+            Setting::TimeLimit => "time_limit",
+            Setting::MaxSearchNodes => "max_search_nodes",
+            Setting::MaxFaultSets => "max_fault_sets",
+            Setting::Trials => "trials",
+            Setting::ValidateTrials => "validate_trials",
+            Setting::SweepSteps => "sweep_steps",
+            Setting::Faults => "faults",
+            Setting::MaxFaults => "max_faults",
+            Setting::Exclude => "exclude",
+            Setting::Require => "require",
+            Setting::Solver => "solver",
+            Setting::MaxDelay => "max_delay",
+            Setting::Method => "method",
+            Setting::Algorithm => "algorithm",
+            Setting::Missing => "missing",
+            Setting::AllFaultSets => "all_fault_sets",
+            Setting::Offset => "offset",
+            Setting::Alignment => "alignment",
+            Setting::FaultModel => "fault_model",
+            Setting::Budget => "budget",
+            Setting::TargetKappa => "target_kappa",
+            Setting::TargetRate => "target_rate",
+        }
+    }
+
+    /// The command line's flag.
+    pub fn flag(self) -> &'static str {
+        match self {
+            Setting::MaxNodes => "--max-nodes",
+            Setting::MaxEdges => "--max-edges",
+            Setting::MaxWindows => "--max-windows",
+            Setting::TimeLimit => "--time-limit",
+            Setting::MaxSearchNodes => "--max-search-nodes",
+            Setting::MaxFaultSets => "--max-fault-sets",
+            Setting::Trials => "--trials",
+            Setting::ValidateTrials => "--validate-trials",
+            Setting::SweepSteps => "--sweep-steps",
+            Setting::Faults => "--faults",
+            Setting::MaxFaults => "--max-faults",
+            Setting::Exclude => "--exclude",
+            Setting::Require => "--require",
+            Setting::Solver => "--solver",
+            Setting::MaxDelay => "--max-delay",
+            Setting::Method => "--method",
+            Setting::Algorithm => "--algorithm",
+            Setting::Missing => "--missing",
+            Setting::AllFaultSets => "--all-fault-sets",
+            Setting::Offset => "--offset",
+            Setting::Alignment => "--alignment",
+            Setting::FaultModel => "--fault-model",
+            Setting::Budget => "--budget",
+            Setting::TargetKappa => "--target-kappa",
+            Setting::TargetRate => "--target-rate",
+        }
+    }
+
+    /// The setting as `front` spells it in a sentence.
+    pub fn spelled(self, front: Front) -> String {
+        match front {
+            Front::Library => format!("`{}`", self.field()),
+            Front::Cli => self.flag().to_string(),
+        }
+    }
+}
+
+/// Who shows an error to the user, and so how settings are spelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Front {
+    /// The library and Python: settings by their field names.
+    Library,
+    /// The command line: settings by their flags.
+    Cli,
+}
+
+/// What raises an exceeded limit: a setting, or (for fixed limits) advice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Raise {
+    /// The setting that raises it.
+    By(Setting),
+    /// A fixed limit: what to do instead.
+    Advice(&'static str),
 }
 
 /// A problem with user input, located as precisely as the reader can.
@@ -128,7 +304,7 @@ impl InputError {
                 what: "bytes",
                 requested: limit as u128 + 1,
                 limit: limit as u128,
-                flag: None,
+                setting: None,
             },
             format!("the file is larger than the {limit}-byte input limit"),
         )
@@ -137,30 +313,58 @@ impl InputError {
         )
     }
 
-    /// An explicit size limit would be exceeded. `flag` is the option that
-    /// raises it (starting with `--`) or, for fixed limits, advice.
+    /// An explicit size limit would be exceeded; `raise` says how to lift
+    /// it.
     pub fn limit(
         origin: &str,
         what: &'static str,
         requested: u128,
         limit: u128,
-        flag: &'static str,
+        raise: Raise,
     ) -> Self {
+        let (setting, hint) = match raise {
+            Raise::By(s) => (
+                Some(s),
+                format!(
+                    "raise the limit with `{}` = {requested}, or make the input smaller",
+                    s.field()
+                ),
+            ),
+            Raise::Advice(a) => (None, a.to_string()),
+        };
         Self::new(
             origin,
             InputErrorKind::Limit {
                 what,
                 requested,
                 limit,
-                flag: flag.starts_with("--").then_some(flag),
+                setting,
             },
             format!("the input needs {requested} {what}, more than the limit of {limit}"),
         )
-        .with_hint(if flag.starts_with("--") {
-            format!("raise the limit with {flag} {requested}, or make the input smaller")
-        } else {
-            flag.to_string()
-        })
+        .with_hint(hint)
+    }
+
+    /// The error as `front` shows it: every setting named in the origin,
+    /// message and hint (written `` `field` `` or `` `field` = value `` in
+    /// the library) spelled as `front` spells it (`--flag` or
+    /// `--flag value` on the command line).
+    pub fn render(&self, front: Front) -> String {
+        let text = self.to_string();
+        if front == Front::Library {
+            return text;
+        }
+        // A setting named as the origin is spelled like the settings in
+        // the text.
+        let mut text = match Setting::ALL.iter().find(|s| s.field() == self.origin) {
+            Some(s) => format!("{}{}", s.flag(), &text[self.origin.len()..]),
+            None => text,
+        };
+        for s in Setting::ALL {
+            text = text.replace(&format!("`{}` = ", s.field()), &format!("{} ", s.flag()));
+            text = text.replace(&format!("`{}`", s.field()), &s.spelled(front));
+        }
+        text
     }
 
     /// Attaches a hint.

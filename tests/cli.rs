@@ -491,26 +491,7 @@ fn gen_produces_graphs_of_the_requested_kappa() {
 }
 
 #[test]
-fn solver_failures_exit_3_and_still_show_the_design() {
-    for fault in ["milp", "lp"] {
-        let out = bin()
-            .args([
-                "specs/av-stack.yaml",
-                "--target-kappa",
-                "2",
-                "--no-validate",
-                "--json",
-                "--inject-fault",
-                fault,
-            ])
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(3), "{fault}");
-        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-        assert!(v["solver_error"].as_str().unwrap().contains("injected"));
-        assert!(v["kappa"].as_u64().unwrap() >= 2);
-        assert!(!v["selected_tests"].as_array().unwrap().is_empty());
-    }
+fn a_time_limit_exits_1_and_still_shows_the_design() {
     let out = bin()
         .args([
             "specs/av-stack.yaml",

@@ -232,44 +232,17 @@ fn pareto_costs_are_non_decreasing_and_reuse_cuts() {
     assert_eq!(costs(&warm.pareto(&|_, _| {}).unwrap()), costs(&fresh));
 }
 
+/// A time limit too short for any MILP point keeps a design that reaches
+/// the target, marked unproven. (A failing solver is tested where the
+/// planner's backend can be swapped: `plan::backend`.)
 #[test]
-fn solver_faults_keep_a_verified_partial_result() {
-    use persys_plan::plan::settings::InjectedFault;
+fn a_time_limit_keeps_a_verified_partial_result() {
     let spec = Spec::from_path(std::path::Path::new("specs/av-stack.yaml")).unwrap();
     let u = unroll(&spec, &Limits::default(), "x").unwrap();
-    let milp = Planner::new(
-        &spec,
-        &u,
-        &PlanSettings::new().with_injected_fault(InjectedFault::Milp),
-    )
-    .unwrap()
-    .plan(2)
-    .unwrap();
-    assert_eq!(milp.status(), PlanStatus::SolverError);
-    assert!(milp.milp().is_none(), "no MILP report from a failed solver");
-    assert!(milp
-        .solver_errors()
-        .iter()
-        .any(|e| e.to_string().contains("injected")));
-    assert!(
-        milp.kappa().unwrap() >= 2,
-        "the fallback design still reaches the target"
-    );
-    let lp = Planner::new(
-        &spec,
-        &u,
-        &PlanSettings::new().with_injected_fault(InjectedFault::Lp),
-    )
-    .unwrap()
-    .plan(2)
-    .unwrap();
-    assert_eq!(lp.status(), PlanStatus::Optimal);
-    assert_eq!(lp.lp_bound(), None);
     let ok = Planner::new(&spec, &u, &PlanSettings::new())
         .unwrap()
         .plan(2)
         .unwrap();
-    assert_eq!(lp.cost(), ok.cost());
     let timed = Planner::new(&spec, &u, &PlanSettings::new().with_time_limit(1e-9))
         .unwrap()
         .plan(2)

@@ -116,7 +116,7 @@ fn local_and_critical_figures_match_recomputation() {
     assert!(out.status.success());
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     let loaded = Loaded::spec_file(std::path::Path::new(spec), None, Default::default()).unwrap();
-    let (s, u) = loaded.spec_and_graph().unwrap();
+    let (s, u) = loaded.spec_and_graph();
     let g = u.graph();
     let kappa = |g: &persys_plan::graph::DiagGraph| persys_plan::kappa::kappa(g).unwrap().kappa();
     let k = kappa(g);

@@ -186,7 +186,8 @@ fn av_stack_has_a_lower_steady_state_kappa() {
 }
 
 /// 29.97 Hz beside 30 Hz: a hyperperiod of 100/3 s and thousands of
-/// windows, refused with the numbers and the flag.
+/// windows, refused with the numbers and the setting (its field in the
+/// library, its flag on the command line).
 #[test]
 fn an_awkward_hyperperiod_is_refused_with_the_numbers() {
     let text = "name: ntsc\nwindow: { steps: 2 }\nmodules:\n  - { name: a, rate_hz: 29.97 }\n  - { name: b, rate_hz: 30 }\ntests:\n  - { name: ab, between: [a, b] }\n";
@@ -198,11 +199,13 @@ fn an_awkward_hyperperiod_is_refused_with_the_numbers() {
         &WindowSettings::default(),
     )
     .unwrap_err();
-    let msg = format!("{e} {}", e.hint.clone().unwrap_or_default());
+    let msg = e.to_string();
     assert!(
-        msg.contains("windows") && msg.contains("--max-windows") && msg.contains("33.3"),
+        msg.contains("windows") && msg.contains("`max_windows` = ") && msg.contains("33.3"),
         "{msg}"
     );
+    let cli = e.render(persys_plan::error::Front::Cli);
+    assert!(cli.contains("--max-windows ") && !cli.contains("max_windows"), "{cli}");
 }
 
 /// Specs the planner can often satisfy: a ring of comparisons between

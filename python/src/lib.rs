@@ -17,7 +17,7 @@ use std::path::Path;
 use persys_plan::analysis::{
     answer_windows, build_evidence, every_window_beside, kappa_job, loaded_window_at, pareto_job,
     plan_job, risk_job, simulate_graph, verify_certificate, witness_graph, Algorithm,
-    AnalysisError, EvidenceSettings, KappaJob, Loaded, ParetoJob, PlanGoal, PlanJob, RiskJob,
+    AnalysisError, EvidenceSettings, KappaJob, Loaded, LoadedSpec, ParetoJob, PlanGoal, PlanJob, RiskJob,
     SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
@@ -82,8 +82,8 @@ fn analysis_error(py: Python<'_>, e: AnalysisError) -> PyErr {
             py_error(py, "SolverError", s.to_string(), None)
         }
         AnalysisError::Identify(i) => {
-            let e = InputError::whole("identification", i.to_string()).with_hint(
-                "the bound makes the search exponential; lower `bound` or raise `max_search_nodes`",
+            let e = InputError::whole("syndrome", i.to_string()).with_hint(
+                "give one outcome per test instance of this graph, in its edge order",
             );
             input_error(py, &e)
         }
@@ -112,7 +112,35 @@ fn bad_argument(py: Python<'_>, name: &str, message: String, hint: &str) -> PyEr
 /// A loaded input (spec or edge list) with its unrolled graph, built once.
 #[pyclass(frozen, module = "persys_plan._native")]
 struct Input {
-    loaded: Loaded,
+    held: Held,
+}
+
+/// What an [`Input`] holds, resolved once at loading.
+enum Held {
+    Spec(LoadedSpec),
+    Graph(Loaded),
+}
+
+impl Input {
+    /// The input as either kind.
+    fn loaded(&self) -> &Loaded {
+        match &self.held {
+            Held::Spec(s) => s,
+            Held::Graph(l) => l,
+        }
+    }
+    /// The spec a spec-only `job` needs; an edge list is the caller's error.
+    fn spec(&self, py: Python<'_>, job: &str) -> PyResult<&LoadedSpec> {
+        match &self.held {
+            Held::Spec(s) => Ok(s),
+            Held::Graph(l) => Err(bad_argument(
+                py,
+                l.source().origin(),
+                format!("{job} needs a spec, not an edge list"),
+                "an edge list has no modules or candidate tests",
+            )),
+        }
+    }
 }
 
 fn limits(max_nodes: Option<usize>, max_edges: Option<usize>) -> Limits {
@@ -175,7 +203,9 @@ fn load_spec(
             }
         })
         .map_err(|e| input_error(py, &e))?;
-    Ok(Input { loaded })
+    Ok(Input {
+        held: Held::Spec(loaded),
+    })
 }
 
 /// Parses an edge list (`TESTER TESTED` per line).
@@ -192,40 +222,42 @@ fn load_edge_list(
     let loaded = py
         .detach(|| Loaded::edge_list_bytes(data, origin, lim))
         .map_err(|e| input_error(py, &e))?;
-    Ok(Input { loaded })
+    Ok(Input {
+        held: Held::Graph(loaded),
+    })
 }
 
 #[pymethods]
 impl Input {
     /// `True` for a spec, `False` for an edge list.
     fn is_spec(&self) -> bool {
-        self.loaded.spec().is_some()
+        matches!(self.held, Held::Spec(_))
     }
     /// Where the input came from.
     fn origin(&self) -> &str {
-        self.loaded.source().origin()
+        self.loaded().source().origin()
     }
     /// SHA-256 of the input's bytes.
     fn sha256(&self) -> &str {
-        self.loaded.source().sha256()
+        self.loaded().source().sha256()
     }
     /// `execution`, `module` or `mixed`.
     fn fault_model(&self) -> &'static str {
-        self.loaded.fault_model().as_str()
+        self.loaded().fault_model().as_str()
     }
     /// Node names, in the engines' order.
     fn node_names(&self) -> Vec<String> {
-        self.loaded.graph().names().to_vec()
+        self.loaded().graph().names().to_vec()
     }
     /// Edges as `(tester, tested)` node indices, in the engines' order
     /// (the order syndromes are aligned with).
     fn edges(&self) -> Vec<(u32, u32)> {
-        self.loaded.graph().edges().to_vec()
+        self.loaded().graph().edges().to_vec()
     }
     /// For each edge, the names of the candidate tests it instantiates
     /// (empty lists for an edge list).
     fn edge_tests(&self) -> Vec<Vec<String>> {
-        match self.loaded.spec_and_graph() {
+        match self.loaded().spec_and_graph() {
             Some((spec, u)) => (0..u.graph().edge_count())
                 .map(|e| {
                     u.edge_tests(e)
@@ -234,40 +266,40 @@ impl Input {
                         .collect()
                 })
                 .collect(),
-            None => vec![Vec::new(); self.loaded.graph().edge_count()],
+            None => vec![Vec::new(); self.loaded().graph().edge_count()],
         }
     }
     /// The spec's candidate tests, by name, in spec order.
     fn test_names(&self) -> Vec<String> {
-        self.loaded.spec().map_or_else(Vec::new, |s| {
+        self.loaded().spec().map_or_else(Vec::new, |s| {
             s.tests().iter().map(|t| t.name().to_string()).collect()
         })
     }
     /// The spec's name (the origin for an edge list).
     fn name(&self) -> String {
-        self.loaded
+        self.loaded()
             .spec()
             .map_or_else(|| self.origin().to_string(), |s| s.name().to_string())
     }
     /// The `check --json` document.
     fn check_json(&self, py: Python<'_>) -> PyResult<String> {
-        match self.loaded.spec_and_graph() {
+        match self.loaded().spec_and_graph() {
             Some((spec, u)) => {
-                let mut doc = json::check_json(spec, u, self.loaded.warnings());
+                let mut doc = json::check_json(spec, u, self.loaded().warnings());
                 let steady = py.detach(|| {
-                    every_window_beside(&self.loaded, WindowSettings::DEFAULT_MAX_WINDOWS, None)
+                    every_window_beside(self.loaded(), WindowSettings::DEFAULT_MAX_WINDOWS, None)
                 });
                 doc.windows = steady
                     .as_ref()
                     .map(|st| json::windows_json(st, st.alignment));
                 to_json(py, &doc)
             }
-            None => to_json(py, &json::graph_check_json(self.loaded.graph())),
+            None => to_json(py, &json::graph_check_json(self.loaded().graph())),
         }
     }
     /// The `unroll --json` document (specs only).
     fn unroll_json(&self, py: Python<'_>) -> PyResult<String> {
-        match self.loaded.spec_and_graph() {
+        match self.loaded().spec_and_graph() {
             Some((spec, u)) => to_json(py, &json::unroll_json(spec, u)),
             None => Err(bad_argument(
                 py,
@@ -281,7 +313,7 @@ impl Input {
     /// `modules`, the module view (one node per module, one arc per test).
     #[pyo3(signature = (modules=false))]
     fn dot(&self, py: Python<'_>, modules: bool) -> PyResult<String> {
-        match (self.loaded.spec_and_graph(), modules) {
+        match (self.loaded().spec_and_graph(), modules) {
             (Some((spec, _)), true) => Ok(dot::module_dot(spec, None)),
             (Some((spec, u)), false) => Ok(dot::unrolled_dot(spec, u)),
             (None, true) => Err(bad_argument(
@@ -290,12 +322,12 @@ impl Input {
                 "an edge list has no modules to draw".into(),
                 "the module view needs a spec",
             )),
-            (None, false) => Ok(dot::graph_dot(self.loaded.graph())),
+            (None, false) => Ok(dot::graph_dot(self.loaded().graph())),
         }
     }
     /// The spec's warnings (valid but suspicious), as rendered text.
     fn warnings(&self) -> Vec<String> {
-        self.loaded
+        self.loaded()
             .warnings()
             .iter()
             .map(|w| w.to_string())
@@ -363,7 +395,7 @@ fn kappa_json(
         critical,
         certificate,
     };
-    let loaded = &input.loaded;
+    let loaded = input.loaded();
     let run = py
         .detach(|| kappa_job(loaded, &job))
         .map_err(|e| analysis_error(py, e))?;
@@ -403,7 +435,7 @@ fn verify_json(
     origin: &str,
     against: Option<&Input>,
 ) -> PyResult<String> {
-    let loaded = against.map(|a| &a.loaded);
+    let loaded = against.map(Input::loaded);
     let verdict = py
         .detach(|| verify_certificate(&data, origin, loaded))
         .map_err(|e| input_error(py, &e))?;
@@ -460,15 +492,8 @@ impl PlanOptions {
     }
 }
 
-fn plan_settings(py: Python<'_>, loaded: &Loaded, o: &PlanOptions) -> PyResult<PlanSettings> {
-    let Some(spec) = loaded.spec() else {
-        return Err(bad_argument(
-            py,
-            loaded.source().origin(),
-            "planning needs a spec, not an edge list".into(),
-            "an edge list has no candidate tests to choose from",
-        ));
-    };
+fn plan_settings(py: Python<'_>, loaded: &LoadedSpec, o: &PlanOptions) -> PyResult<PlanSettings> {
+    let spec = loaded.spec();
     let resolve = |names: &[String], flag: &str| -> PyResult<Vec<_>> {
         names
             .iter()
@@ -525,7 +550,7 @@ fn plan_json(
     critical: bool,
 ) -> PyResult<(String, Option<String>, Option<String>)> {
     let options = PlanOptions::from_dict(options)?;
-    let loaded = &input.loaded;
+    let loaded = input.spec(py, "planning")?;
     let job = PlanJob {
         robust: options.robust,
         windows: window_settings(py, options.alignment.as_deref(), options.max_windows)?,
@@ -546,14 +571,13 @@ fn plan_json(
         .detach(|| plan_job(loaded, &job, &|_| {}))
         .map_err(|e| analysis_error(py, e))?;
     run.self_check().map_err(|e| analysis_error(py, e))?;
-    let (Some(spec), Some(u), Some(outcome)) = (
-        loaded.spec(),
-        run.witness_graph(loaded),
-        run.outcome.as_ref(),
-    ) else {
-        return Err(py_error(py, "InternalError", "spec expected".into(), None));
+    let doc = match &run.outcome {
+        Some(outcome) => {
+            json::plan_run_json(loaded.spec(), run.witness_graph(loaded), outcome, &run, &job)
+        }
+        // Only a budget goal leaves no outcome; this job plans for a target.
+        None => return Err(py_error(py, "InternalError", "a target plan has an outcome".into(), None)),
     };
-    let doc = json::plan_run_json(spec, u, outcome, &run, &job);
     let cert = run
         .certificate
         .as_ref()
@@ -566,7 +590,7 @@ fn plan_json(
 #[pyfunction]
 fn pareto_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> PyResult<String> {
     let options = PlanOptions::from_dict(options)?;
-    let loaded = &input.loaded;
+    let loaded = input.spec(py, "planning")?;
     let job = ParetoJob {
         robust: options.robust,
         plan: plan_settings(py, loaded, &options)?,
@@ -576,9 +600,7 @@ fn pareto_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> Py
     let run = py
         .detach(|| pareto_job(loaded, &job, &|_| {}))
         .map_err(|e| analysis_error(py, e))?;
-    let spec = loaded
-        .spec()
-        .ok_or_else(|| py_error(py, "InternalError", "spec expected".into(), None))?;
+    let spec = loaded.spec();
     to_json(
         py,
         &json::pareto_json(
@@ -606,11 +628,11 @@ fn delays_json(
         windows: window_settings(py, alignment, max_windows)?,
         selection: None,
     };
-    let loaded = &input.loaded;
+    let loaded = input.spec(py, "a decision delay")?;
     let run = py
         .detach(|| persys_plan::analysis::delays_job(loaded, &job))
         .map_err(|e| analysis_error(py, e))?;
-    let name = loaded.spec().map_or("graph", |s| s.name());
+    let name = loaded.spec().name();
     to_json(py, &persys_plan::report::delays::delays_json(name, &run))
 }
 
@@ -636,11 +658,11 @@ fn risk_json(
         seed,
         ..RiskJob::default()
     };
-    let loaded = &input.loaded;
+    let loaded = input.spec(py, "the rate per hour")?;
     let run = py
         .detach(|| risk_job(loaded, &job))
         .map_err(|e| analysis_error(py, e))?;
-    let name = loaded.spec().map_or("graph", |s| s.name());
+    let name = loaded.spec().name();
     to_json(py, &persys_plan::report::risk::risk_json(name, &run, seed))
 }
 
@@ -654,7 +676,7 @@ fn budget_json(
     options: &Bound<'_, PyDict>,
 ) -> PyResult<String> {
     let options = PlanOptions::from_dict(options)?;
-    let loaded = &input.loaded;
+    let loaded = input.spec(py, "planning")?;
     let job = PlanJob {
         robust: options.robust,
         windows: window_settings(py, options.alignment.as_deref(), options.max_windows)?,
@@ -666,11 +688,8 @@ fn budget_json(
         .map_err(|e| analysis_error(py, e))?;
     run.self_check().map_err(|e| analysis_error(py, e))?;
     let over = || to_json(py, &json::over_budget_json(cost, run.required_cost));
-    let (Some(spec), Some(u), Some((answer, _))) = (
-        loaded.spec(),
-        run.witness_graph(loaded),
-        run.budget.as_ref(),
-    ) else {
+    let (spec, u) = (loaded.spec(), run.witness_graph(loaded));
+    let Some((answer, _)) = run.budget.as_ref() else {
         return over();
     };
     match json::budget_plan_json(
@@ -763,7 +782,7 @@ fn simulate_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> 
         exhaustive: options.all_fault_sets,
         max_fault_sets: options.max_fault_sets,
     };
-    let loaded = &input.loaded;
+    let loaded = input.loaded();
     let graph = window_graph(py, loaded, options.offset)?;
     let run = py
         .detach(|| simulate_graph(&graph, &request, &|_| {}))
@@ -795,7 +814,7 @@ fn window_graph(py: Python<'_>, loaded: &Loaded, offset: Option<f64>) -> PyResul
         None => Ok(loaded.graph().clone()),
         Some(o) => py
             .detach(|| loaded_window_at(loaded, o, "offset"))
-            .map(|w| w.unrolled.graph().clone())
+            .map(|(_, w)| w.unrolled.graph().clone())
             .map_err(|e| analysis_error(py, e)),
     }
 }
@@ -823,7 +842,7 @@ fn write_report(
 ) -> PyResult<(String, Vec<String>)> {
     let options = PlanOptions::from_dict(options)?;
     let force = options.force;
-    let loaded = &input.loaded;
+    let loaded = input.spec(py, "the evidence report")?;
     let dir = Path::new(out_dir);
     check_report_dir(dir, force).map_err(|e| analysis_error(py, report_error(dir, e)))?;
     let settings = EvidenceSettings {
@@ -847,10 +866,7 @@ fn write_report(
             Ok((ev, files, set))
         })
         .map_err(|e| analysis_error(py, e))?;
-    let (Some(spec), Some(u)) = (loaded.spec(), witness_graph(loaded, set.as_ref(), &ev.plan))
-    else {
-        return Err(py_error(py, "InternalError", "spec expected".into(), None));
-    };
+    let (spec, u) = (loaded.spec(), witness_graph(loaded, set.as_ref(), &ev.plan));
     let mut doc = json::plan_json(
         spec,
         u,
@@ -907,7 +923,7 @@ impl Identifier {
                 "use \"search\" (exact for any bound) or \"matching\" (polynomial, bound <= kappa)",
             )),
         };
-        let graph = window_graph(py, &input.loaded, offset)?;
+        let graph = window_graph(py, input.loaded(), offset)?;
         let settings = IdentifySettings {
             max_search_nodes: max_search_nodes
                 .unwrap_or(IdentifySettings::default().max_search_nodes),
@@ -925,7 +941,7 @@ impl Identifier {
         let edge_of = edge_of.unbind();
         Ok(Identifier {
             inner,
-            fault_model: input.loaded.fault_model(),
+            fault_model: input.loaded().fault_model(),
             offset,
             edge_of,
         })

@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 
 use super::error::AnalysisError;
-use super::load::Loaded;
+use super::load::LoadedSpec;
 use crate::error::InputError;
 use crate::graph::{DiagGraph, NodeId};
 use crate::unroll::windows::{Alignment, WindowSet, WindowSettings};
@@ -137,13 +137,8 @@ struct Best {
 type Sighting = (usize, u64, f64, bool, usize);
 
 /// The delays of every module under bound `K` (docs/theory.md §15).
-pub fn delays_job(loaded: &Loaded, job: &DelaysJob) -> Result<DelaysRun, AnalysisError> {
-    let spec = loaded.spec().ok_or_else(|| {
-        InputError::whole(
-            loaded.source().origin(),
-            "delays need a spec (execution times), not an edge list",
-        )
-    })?;
+pub fn delays_job(loaded: &LoadedSpec, job: &DelaysJob) -> Result<DelaysRun, AnalysisError> {
+    let spec = loaded.spec();
     let alignment = job.windows.resolve(Some(spec))?;
     if let (Alignment::Monitor, Some(m)) = (alignment, spec.monitor()) {
         if m.phase_s().is_none() {
@@ -151,7 +146,7 @@ pub fn delays_job(loaded: &Loaded, job: &DelaysJob) -> Result<DelaysRun, Analysi
                 "monitor",
                 "the monitor's phase is not fixed, and decision delays depend on it",
             )
-            .with_hint("set `monitor.phase_s` (kappa with `monitor: { rate_hz }` reports the best phase), or use --alignment every for a monitor that evaluates every window")
+            .with_hint("set `monitor.phase_s` (kappa with `monitor: { rate_hz }` reports the best phase), or use `alignment` = every for a monitor that evaluates every window")
             .into());
         }
     }
@@ -382,7 +377,7 @@ pub fn deadline_requirements(
     if let Some(&(m, k)) = seen.iter().find(|key| !last.contains_key(key)) {
         let module = &spec.modules()[m];
         return Err(InputError::whole(
-            "--max-delay",
+            "max_delay",
             format!(
                 "{}@{k} is in no evaluated window that ends by its deadline ({} s FTTI, {} s reaction)",
                 module.name(),

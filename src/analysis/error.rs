@@ -14,7 +14,8 @@ pub enum AnalysisError {
     /// The planner failed (bad settings or a solver failure without answer).
     #[error(transparent)]
     Plan(#[from] PlanError),
-    /// Identification gave up (its search cap).
+    /// Identification was given outcomes that do not fit the graph (one
+    /// per edge, in edge order).
     #[error(transparent)]
     Identify(#[from] IdentifyError),
     /// A result failed its own check: a bug in persys-plan.

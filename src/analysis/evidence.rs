@@ -5,11 +5,10 @@ use std::time::Instant;
 
 use super::certify::{certificate_source, check_certificate, lower_for, two_sided};
 use super::error::{AnalysisError, Progress, ProgressFn};
-use super::load::Loaded;
+use super::load::LoadedSpec;
 use super::planning::planner;
 use super::sweep::{window_sweep, SweepOptions, SweepPoint};
 use super::validate::{validate_design, Validation, ValidationPolicy};
-use crate::error::InputError;
 use crate::graph::DiagGraph;
 use crate::kappa::certificate::{CertificateFile, LowerCertificate, WindowsCertificateFile};
 use crate::kappa::{Kappa, Method, Witness};
@@ -195,7 +194,7 @@ impl Evidence {
     /// The certificate files that go beside the report: the full candidate
     /// set's and, when the plan has one, the design's, both from the
     /// checked certificates this evidence holds.
-    pub fn certificates(&self, loaded: &Loaded) -> EvidenceCertificates {
+    pub fn certificates(&self, loaded: &LoadedSpec) -> EvidenceCertificates {
         if let Some((full, design)) = &self.windows_certificates {
             return EvidenceCertificates {
                 full: EvidenceCertificate::Windows(full.clone()),
@@ -204,8 +203,9 @@ impl Evidence {
         }
         let mut full = CertificateFile::new(loaded.graph(), self.full.witness(), &self.full_lower);
         full.source = Some(certificate_source(loaded, None));
-        let design = match (self.plan.design(), &self.design, loaded.spec()) {
-            (Some(d), Some(de), Some(spec)) => {
+        let spec = loaded.spec();
+        let design = match (self.plan.design(), &self.design) {
+            (Some(d), Some(de)) => {
                 let mut file = CertificateFile::new(&de.graph, d.kappa().witness(), &de.lower);
                 file.source = Some(certificate_source(
                     loaded,
@@ -304,7 +304,7 @@ const SWEEP_MAX_NODES: usize = 50_000;
 /// Median identification time at `faults` faults on each swept window.
 fn identification_times(
     spec: &Spec,
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     sel: &[bool],
     sweep: &[SweepPoint],
     faults: usize,
@@ -336,14 +336,12 @@ fn identification_times(
 /// (every figure the least over them; `None`: the start-up window alone,
 /// with every window's kappa beside it when cheap).
 pub fn build_evidence(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     settings: &EvidenceSettings,
     set: Option<&WindowSet>,
     progress: ProgressFn<'_>,
 ) -> Result<Evidence, AnalysisError> {
-    let (spec, u) = loaded.spec_and_graph().ok_or_else(|| {
-        InputError::whole(loaded.source().origin(), "the evidence report needs a spec")
-    })?;
+    let (spec, u) = loaded.spec_and_graph();
     let step = |s: &str| {
         progress(Progress {
             step: s,

@@ -6,7 +6,7 @@
 
 use super::error::{AnalysisError, Progress, ProgressFn};
 use super::evidence::EvidenceCertificate;
-use super::load::Loaded;
+use super::load::{Loaded, LoadedSpec};
 use super::review::Criticality;
 use super::validate::{Validation, ValidationPolicy};
 use super::windows::SteadyState;
@@ -131,11 +131,11 @@ impl PlanRun {
 impl PlanRun {
     /// The unrolled graph the plan's witness pair is named in (its window's
     /// over windows, the start-up window's otherwise).
-    pub fn witness_graph<'a>(&'a self, loaded: &'a Loaded) -> Option<&'a UnrolledGraph> {
-        let o = self.outcome.as_ref()?;
+    pub fn witness_graph<'a>(&'a self, loaded: &'a LoadedSpec) -> &'a UnrolledGraph {
+        let window = self.outcome.as_ref().map_or(0, |o| o.witness_window());
         match &self.windows {
-            Some(set) => set.windows.get(o.witness_window()).map(|w| &w.unrolled),
-            None => loaded.spec_and_graph().map(|(_, u)| u),
+            Some(set) => set.windows.get(window).map_or(loaded.unrolled(), |w| &w.unrolled),
+            None => loaded.unrolled(),
         }
     }
 
@@ -158,17 +158,11 @@ impl PlanRun {
 /// The main job: plans for `job.goal` over the windows of `job.windows`,
 /// then validates, certifies, exports and reviews the design as asked.
 pub fn plan_job(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     job: &PlanJob,
     progress: ProgressFn<'_>,
 ) -> Result<PlanRun, AnalysisError> {
-    let spec = loaded.spec().ok_or_else(|| {
-        InputError::whole(
-            loaded.source().origin(),
-            "planning needs a spec, not an edge list",
-        )
-        .with_hint("an edge list has no candidate tests to choose from")
-    })?;
+    let spec = loaded.spec();
     if let PlanGoal::Budget(b) = job.goal {
         if !(b.is_finite() && b >= 0.0) {
             return Err(InputError::whole(
@@ -230,7 +224,7 @@ pub fn plan_job(
         };
     }
     if let (true, Some(d)) = (job.export_design, outcome.design()) {
-        run.design_yaml = Some(super::planning::export_design(loaded, d, &job.plan)?);
+        run.design_yaml = Some(super::planning::export_design(loaded, d, &job.plan));
     }
     if let Some(policy) = job.validation {
         run.validation =
@@ -273,7 +267,7 @@ type Planned = (Option<PlanOutcome>, Option<(BudgetOutcome, f64)>, f64);
 /// The planning itself: the outcome for the goal (`None` over budget), the
 /// budget's answer, and the required tests' cost.
 fn plan_goal(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     job: &PlanJob,
     set: Option<&WindowSet>,
     progress: ProgressFn<'_>,
@@ -327,17 +321,15 @@ fn plan_goal(
 /// `planner` with the local requirements of the deadline policy, refused
 /// when no design can meet them.
 fn with_deadlines<'a>(
-    loaded: &'a Loaded,
+    loaded: &'a LoadedSpec,
     planner: crate::plan::Planner<'a>,
     set: Option<&'a WindowSet>,
     job: &PlanJob,
 ) -> Result<crate::plan::Planner<'a>, AnalysisError> {
-    let (spec, start) = loaded
-        .spec_and_graph()
-        .ok_or_else(|| AnalysisError::Internal("a spec".into()))?;
+    let (spec, start) = loaded.spec_and_graph();
     if spec.modules().iter().all(|m| m.ftti_s().is_none()) {
         return Err(InputError::whole(
-            "--max-delay",
+            "max_delay",
             "no module has `ftti_s`, so no delay to meet",
         )
         .with_hint("give the modules' fault-tolerant time intervals as `ftti_s` (docs/spec.md)")
@@ -358,8 +350,8 @@ fn with_deadlines<'a>(
         PlanGoal::Target(k) => k,
         _ => {
             return Err(
-                InputError::whole("--max-delay", "a delay budget needs a target kappa")
-                    .with_hint("use --max-delay with --target-kappa K")
+                InputError::whole("max_delay", "a delay budget needs a target kappa")
+                    .with_hint("use `max_delay` with `target_kappa` K")
                     .into(),
             )
         }
@@ -368,7 +360,7 @@ fn with_deadlines<'a>(
     if let Some(&(wi, v)) = planner.unmet_local_requirements(target).first() {
         let name = windows[wi].1.graph().name(v).to_string();
         return Err(InputError::whole(
-            "--max-delay",
+            "max_delay",
             format!(
                 "{name} cannot be decided by its deadline: even with every allowed test its own kappa in the last window ending by then (offset {} s) is below {target}",
                 windows[wi].0
@@ -405,7 +397,7 @@ pub struct ParetoRun {
 /// over the windows of `job.windows`, with each target's rate per hour
 /// when the spec has fault probabilities.
 pub fn pareto_job(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     job: &ParetoJob,
     progress: ProgressFn<'_>,
 ) -> Result<ParetoRun, AnalysisError> {

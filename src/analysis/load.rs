@@ -77,7 +77,7 @@ impl Loaded {
         path: &Path,
         window: Option<Window>,
         limits: Limits,
-    ) -> Result<Loaded, InputError> {
+    ) -> Result<LoadedSpec, InputError> {
         let (bytes, shown) = read_input(path)?;
         Self::spec_bytes(bytes, &shown, window, limits)
     }
@@ -88,14 +88,14 @@ impl Loaded {
         origin: &str,
         window: Option<Window>,
         limits: Limits,
-    ) -> Result<Loaded, InputError> {
+    ) -> Result<LoadedSpec, InputError> {
         let mut spec = Spec::from_yaml_bytes(&bytes, origin)?;
         if let Some(w) = window {
             spec = spec.with_window(w)?;
         }
         let unrolled = unroll(&spec, &limits, origin)?;
         let warnings = super::warnings::spec_warnings(&spec, &unrolled, origin);
-        Ok(Loaded {
+        Ok(LoadedSpec(Loaded {
             source: Source::new(bytes, origin),
             model: Model::Spec {
                 spec: Box::new(spec),
@@ -103,7 +103,20 @@ impl Loaded {
             },
             limits,
             warnings,
-        })
+        }))
+    }
+
+    /// The spec this input is, for a job that needs one; an edge list is
+    /// the user's error, named with `job` (for example "planning").
+    pub fn into_spec(self, job: &str) -> Result<LoadedSpec, InputError> {
+        match self.model {
+            Model::Spec { .. } => Ok(LoadedSpec(self)),
+            Model::Graph(_) => Err(InputError::whole(
+                self.source.origin(),
+                format!("{job} needs a spec, not an edge list"),
+            )
+            .with_hint("an edge list has no modules or candidate tests")),
+        }
     }
 
     /// The same spec with every module's fault kind set to `fault` (the
@@ -113,7 +126,7 @@ impl Loaded {
         let Model::Spec { spec, .. } = &self.model else {
             return Err(InputError::whole(
                 self.source.origin(),
-                "--fault-model applies to specs, not to edge lists",
+                "`fault_model` applies to specs, not to edge lists",
             )
             .with_hint("an edge list has no modules to group executions by"));
         };
@@ -190,5 +203,51 @@ impl Loaded {
     pub fn fault_model(&self) -> crate::spec::FaultModel {
         self.spec()
             .map_or(crate::spec::FaultModel::Execution, Spec::fault_model)
+    }
+}
+
+/// An input known to be a spec: what the planning, delay, rate and report
+/// jobs take, so none of them has an edge-list case to reject. It derefs to
+/// [`Loaded`] for the jobs that take either.
+#[derive(Clone, Debug)]
+pub struct LoadedSpec(Loaded);
+
+impl LoadedSpec {
+    /// The spec and its unrolled (start-up) graph.
+    pub fn spec_and_graph(&self) -> (&Spec, &UnrolledGraph) {
+        match &self.0.model {
+            Model::Spec { spec, unrolled } => (spec, unrolled),
+            // Every constructor checks the model; a graph cannot get here.
+            Model::Graph(_) => unreachable!("a LoadedSpec holds a spec"),
+        }
+    }
+    /// The spec, window override applied.
+    pub fn spec(&self) -> &Spec {
+        self.spec_and_graph().0
+    }
+    /// Its start-up window's temporal diagnostic graph.
+    pub fn unrolled(&self) -> &UnrolledGraph {
+        self.spec_and_graph().1
+    }
+    /// The same spec with every module's fault kind set to `fault`.
+    pub fn with_fault(self, fault: FaultKind) -> Result<LoadedSpec, InputError> {
+        self.0.with_fault(fault).and_then(|l| l.into_spec("a fault model"))
+    }
+    /// The input as either kind.
+    pub fn into_loaded(self) -> Loaded {
+        self.0
+    }
+}
+
+impl std::ops::Deref for LoadedSpec {
+    type Target = Loaded;
+    fn deref(&self) -> &Loaded {
+        &self.0
+    }
+}
+
+impl From<LoadedSpec> for Loaded {
+    fn from(s: LoadedSpec) -> Loaded {
+        s.0
     }
 }

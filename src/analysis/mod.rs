@@ -64,7 +64,7 @@ pub use jobs::{
     kappa_job, pareto_job, plan_job, KappaJob, KappaRun, ParetoJob, ParetoRun, PlanGoal, PlanJob,
     PlanRun, RateChoice,
 };
-pub use load::{Loaded, Model, Source};
+pub use load::{Loaded, LoadedSpec, Model, Source};
 pub use planning::{export_design, planner, window_planner};
 pub use review::{
     criticality, criticality_in, criticality_windows, design_criticality, design_criticality_in,

@@ -1,40 +1,26 @@
 //! Planning on a loaded input.
 
 use super::error::AnalysisError;
-use super::load::Loaded;
-use crate::error::InputError;
+use super::load::LoadedSpec;
 use crate::plan::{Design, PlanSettings, Planner};
 
-/// A planner over a loaded spec (an edge list has no candidate tests to
-/// choose from, so it is an input error).
+/// A planner over a loaded spec's start-up window.
 pub fn planner<'a>(
-    loaded: &'a Loaded,
+    loaded: &'a LoadedSpec,
     settings: &PlanSettings,
 ) -> Result<Planner<'a>, AnalysisError> {
-    let (spec, unrolled) = loaded.spec_and_graph().ok_or_else(|| {
-        InputError::whole(
-            loaded.source().origin(),
-            "planning needs a spec, not an edge list",
-        )
-        .with_hint("an edge list has no candidate tests to choose from")
-    })?;
+    let (spec, unrolled) = loaded.spec_and_graph();
     Ok(Planner::new(spec, unrolled, settings)?)
 }
 
 /// A planner whose designs must hold in every window of `set` (the windows
 /// of the loaded spec, docs/theory.md §13).
 pub fn window_planner<'a>(
-    loaded: &'a Loaded,
+    loaded: &'a LoadedSpec,
     set: &'a crate::unroll::windows::WindowSet,
     settings: &PlanSettings,
 ) -> Result<Planner<'a>, AnalysisError> {
-    let spec = loaded.spec().ok_or_else(|| {
-        InputError::whole(
-            loaded.source().origin(),
-            "planning needs a spec, not an edge list",
-        )
-        .with_hint("an edge list has no candidate tests to choose from")
-    })?;
+    let spec = loaded.spec();
     let windows = set.windows.iter().map(|w| &w.unrolled).collect();
     Ok(Planner::over_windows(spec, windows, settings)?)
 }
@@ -44,16 +30,11 @@ pub fn window_planner<'a>(
 /// required too), headed by a comment naming the source spec, its SHA-256
 /// and the design. Every command accepts the result like any spec.
 pub fn export_design(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     design: &Design,
     settings: &PlanSettings,
-) -> Result<String, AnalysisError> {
-    let spec = loaded.spec().ok_or_else(|| {
-        InputError::whole(
-            loaded.source().origin(),
-            "only a spec's design can be exported",
-        )
-    })?;
+) -> String {
+    let spec = loaded.spec();
     let n = spec.tests().len();
     let keep = design.selection(n);
     let mut required = vec![false; n];
@@ -73,7 +54,5 @@ pub fn export_design(
         loaded.source().origin(),
         loaded.source().sha256(),
     );
-    Ok(crate::spec::export::to_yaml(
-        spec, &keep, &required, &comment,
-    ))
+    crate::spec::export::to_yaml(spec, &keep, &required, &comment)
 }

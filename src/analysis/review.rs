@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use super::certify::certified_kappa;
 use super::error::AnalysisError;
-use super::load::Loaded;
+use super::load::{Loaded, LoadedSpec};
 use crate::graph::NodeId;
 use crate::kappa::is_diagnosable;
 use crate::kappa::local::{local_kappas, LocalKappa};
@@ -161,11 +161,11 @@ pub fn criticality(loaded: &Loaded) -> Result<Criticality, AnalysisError> {
 /// loaded again, so "a test" means one of the design's tests and kappa is
 /// the design's.
 pub fn design_criticality(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     design: &crate::plan::Design,
     settings: &crate::plan::PlanSettings,
 ) -> Result<Criticality, AnalysisError> {
-    let yaml = super::planning::export_design(loaded, design, settings)?;
+    let yaml = super::planning::export_design(loaded, design, settings);
     let origin = format!("{} (design)", loaded.source().origin());
     let design_loaded = Loaded::spec_bytes(yaml.into_bytes(), &origin, None, loaded.limits())?;
     criticality(&design_loaded)
@@ -253,7 +253,7 @@ pub fn criticality_in(
 /// plan's windows were enumerated with), or of the start-up window
 /// (`None`).
 pub fn design_criticality_in(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     design: &crate::plan::Design,
     settings: &crate::plan::PlanSettings,
     windows: Option<&crate::unroll::windows::WindowSettings>,
@@ -261,7 +261,7 @@ pub fn design_criticality_in(
     let Some(w) = windows else {
         return design_criticality(loaded, design, settings);
     };
-    let yaml = super::planning::export_design(loaded, design, settings)?;
+    let yaml = super::planning::export_design(loaded, design, settings);
     let origin = format!("{} (design)", loaded.source().origin());
     let design_loaded = Loaded::spec_bytes(yaml.into_bytes(), &origin, None, loaded.limits())?;
     let set = super::windows::loaded_windows(&design_loaded, w)?;

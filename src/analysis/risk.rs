@@ -9,8 +9,8 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::error::AnalysisError;
-use super::load::Loaded;
-use crate::error::InputError;
+use super::load::LoadedSpec;
+use crate::error::{InputError, Raise};
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::{identify, IdentStatus, IdentifySettings};
 use crate::unroll::windows::{Alignment, WindowSet, WindowSettings};
@@ -218,15 +218,10 @@ fn node_probabilities(spec: &crate::spec::Spec, u: &UnrolledGraph) -> Vec<f64> {
 
 /// The windows of a risk answer, with their evaluations per hour in all.
 fn risk_windows(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     settings: &WindowSettings,
 ) -> Result<(WindowSet, Alignment, f64), AnalysisError> {
-    let spec = loaded.spec().ok_or_else(|| {
-        InputError::whole(
-            loaded.source().origin(),
-            "rates need a spec with fault probabilities, not an edge list",
-        )
-    })?;
+    let spec = loaded.spec();
     if !spec.has_fault_probabilities() {
         let missing: Vec<&str> = spec
             .modules()
@@ -302,15 +297,13 @@ fn bound_rows(set: &WindowSet, tails: &[Vec<f64>], kmax: usize, per_hour: f64) -
 /// graph of that window, so the answer depends on the spec and its windows
 /// only, not on the tests.
 pub fn kappa_for_rate(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     settings: &WindowSettings,
     target: f64,
 ) -> Result<Option<(usize, f64, Option<f64>)>, AnalysisError> {
     check_rate(target)?;
     let (set, _, per_hour) = risk_windows(loaded, settings)?;
-    let spec = loaded
-        .spec()
-        .ok_or_else(|| AnalysisError::Internal("a spec".into()))?;
+    let spec = loaded.spec();
     let largest = set
         .windows
         .iter()
@@ -336,13 +329,14 @@ pub fn kappa_for_rate(
 /// `R(K)` for `K = 0..=kmax` over the windows of `settings`, or `None`
 /// when the spec has no fault probabilities (or is an edge list).
 pub fn rates_per_bound(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     settings: &WindowSettings,
     kmax: usize,
 ) -> Result<Option<Vec<f64>>, AnalysisError> {
-    let Some(spec) = loaded.spec().filter(|s| s.has_fault_probabilities()) else {
+    let spec = loaded.spec();
+    if !spec.has_fault_probabilities() {
         return Ok(None);
-    };
+    }
     let (set, _, per_hour) = risk_windows(loaded, settings)?;
     let tails = window_tails(spec, &set, kmax);
     Ok(Some(
@@ -395,7 +389,7 @@ fn check_rate(target: f64) -> Result<(), AnalysisError> {
 /// The risk job: per bound, the worst window's probability and the rate
 /// per hour; the kappa a target rate needs; the beyond-bound figure under
 /// the exact worst-case adversary.
-pub fn risk_job(loaded: &Loaded, job: &RiskJob) -> Result<RiskRun, AnalysisError> {
+pub fn risk_job(loaded: &LoadedSpec, job: &RiskJob) -> Result<RiskRun, AnalysisError> {
     if let Some(t) = job.target_rate {
         check_rate(t)?;
     }
@@ -405,14 +399,12 @@ pub fn risk_job(loaded: &Loaded, job: &RiskJob) -> Result<RiskRun, AnalysisError
             "fault sets drawn beyond the bound",
             job.trials as u128,
             RiskJob::MAX_TRIALS as u128,
-            "trials",
+            Raise::Advice("lower `trials`: the estimate's interval narrows with its square root"),
         )
         .into());
     }
     let (set, alignment, per_hour) = risk_windows(loaded, &job.windows)?;
-    let spec = loaded
-        .spec()
-        .ok_or_else(|| AnalysisError::Internal("a spec".into()))?;
+    let spec = loaded.spec();
     let st = super::windows::steady_state(&set, job.selection.as_deref())?;
     let kappa = st.kappa();
     let bound = job.bound.unwrap_or(kappa);

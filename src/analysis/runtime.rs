@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use super::certify::certified_kappa;
 use super::error::{AnalysisError, Progress, ProgressFn};
-use crate::error::InputError;
+use crate::error::{InputError, Raise, Setting};
 use crate::graph::DiagGraph;
 use crate::identify::matching::identify_matching;
 use crate::identify::{identify, IdentStatus, Identification, IdentifySettings, Syndrome};
@@ -89,22 +89,22 @@ pub fn identify_with_kappa(
         Algorithm::Matching => {
             if t > kappa {
                 return Err(InputError::whole(
-                    "--algorithm matching",
+                    "`algorithm` = matching",
                     format!("the matching identifier is exact only for at most kappa = {kappa} faults, not T = {t}"),
                 )
-                .with_hint("use --algorithm search to go beyond kappa")
+                .with_hint("use `algorithm` = search to go beyond kappa")
                 .into());
             }
             if syndrome.missing_count() > 0 {
                 return Err(InputError::whole(
-                    "--algorithm matching",
+                    "`algorithm` = matching",
                     format!(
                         "{} outcomes are missing; the matching identifier needs every outcome",
                         syndrome.missing_count()
                     ),
                 )
                 .with_hint(
-                    "use --algorithm search, which treats a missing outcome as an absent test",
+                    "use `algorithm` = search, which treats a missing outcome as an absent test",
                 )
                 .into());
             }
@@ -153,13 +153,15 @@ pub const TRIAL_BYTES: u128 = 48;
 
 /// Checks a run of `syndromes` in all, at most `per_row` of them for one
 /// fault count, against [`MAX_TRIALS`] and [`MAX_SIMULATION_BYTES`] before
-/// anything is allocated; `flag` is the setting that asks for them.
+/// anything is allocated; `setting` is what asks for them.
 pub(crate) fn check_syndrome_budget(
     syndromes: u128,
     per_row: u128,
-    flag: &'static str,
+    setting: Setting,
     hint: &'static str,
 ) -> Result<(), InputError> {
+    let flag = setting.field();
+    let hint = Raise::Advice(hint);
     if syndromes > MAX_TRIALS {
         return Err(InputError::limit(
             flag,
@@ -250,7 +252,7 @@ pub fn simulate_graph(
     let n = g.node_count();
     if lo > hi || hi > n {
         return Err(InputError::whole(
-            "--faults",
+            "faults",
             if lo > hi {
                 format!("the range {lo}..{hi} is empty")
             } else {
@@ -262,10 +264,10 @@ pub fn simulate_graph(
     }
     if !(0.0..1.0).contains(&request.missing) {
         return Err(InputError::whole(
-            "--missing",
+            "missing",
             format!("{} is not a probability below 1", request.missing),
         )
-        .with_hint("give the chance that an outcome is missing, e.g. --missing 0.05")
+        .with_hint("give the chance that an outcome is missing, e.g. `missing` = 0.05")
         .into());
     }
     let counts = (hi.min(n) + 1).saturating_sub(lo) as u128;
@@ -283,14 +285,14 @@ pub fn simulate_graph(
                 .collect::<Vec<_>>()
                 .join(", ");
             return Err(InputError::limit(
-                "--all-fault-sets",
+                "all_fault_sets",
                 "fault sets",
                 sets,
                 request.max_fault_sets as u128,
-                "narrow --faults, raise --max-fault-sets, or sample with --trials",
+                Raise::By(Setting::MaxFaultSets),
             )
             .with_hint(format!(
-                "{sizes}{}; raise the limit with --max-fault-sets, narrow --faults, or sample with --trials instead",
+                "{sizes}{}; raise the limit with `max_fault_sets`, narrow `faults`, or sample with `trials` instead",
                 if hi.min(n) - lo >= 6 { ", ..." } else { "" }
             ))
             .into());
@@ -307,8 +309,8 @@ pub fn simulate_graph(
     check_syndrome_budget(
         syndromes,
         per_row,
-        "--trials",
-        "lower --trials or narrow --faults",
+        Setting::Trials,
+        "lower `trials` or narrow `faults`",
     )?;
     let settings = SimSettings {
         min_faults: lo,

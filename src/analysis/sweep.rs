@@ -1,7 +1,7 @@
 //! kappa against the window length, for the full candidates and a design.
 
 use super::error::{AnalysisError, Progress, ProgressFn};
-use crate::error::InputError;
+use crate::error::{InputError, Raise, Setting};
 use crate::kappa::{kappa_with, KappaAnswer, KappaError, Method};
 use crate::limits::Limits;
 use crate::spec::{Spec, Window};
@@ -44,8 +44,8 @@ pub struct SweepPoint {
 fn kappa_input_error(e: KappaError) -> AnalysisError {
     match e {
         KappaError::Hakimi(h) => AnalysisError::Input(
-            InputError::whole("--method hakimi", h.to_string())
-                .with_hint("the reference is exponential; --method flow is exact and polynomial"),
+            InputError::whole("`method` = hakimi", h.to_string())
+                .with_hint("the reference is exponential; `method` = flow is exact and polynomial"),
         ),
         KappaError::Empty => AnalysisError::Input(InputError::whole("input", e.to_string())),
     }
@@ -71,7 +71,7 @@ fn check_sweep(
 ) -> Result<(), AnalysisError> {
     if lo == 0 || lo > hi {
         return Err(InputError::whole(
-            "--sweep-steps",
+            "sweep_steps",
             format!("{lo}..{hi} is not a range of window lengths"),
         )
         .with_hint("write A..B with whole numbers 1 <= A <= B, e.g. 1..5")
@@ -80,11 +80,11 @@ fn check_sweep(
     let count = hi - lo + 1;
     if count > MAX_SWEEP {
         return Err(InputError::limit(
-            "--sweep-steps",
+            "sweep_steps",
             "window lengths",
             count as u128,
             MAX_SWEEP as u128,
-            "sweep in several smaller ranges",
+            Raise::Advice("sweep in several smaller ranges"),
         )
         .into());
     }
@@ -93,14 +93,14 @@ fn check_sweep(
     let estimate = largest.graph().node_count() as u128 * count as u128 / 2;
     if estimate > budget {
         return Err(InputError::limit(
-            "--sweep-steps",
+            "sweep_steps",
             "nodes over the whole sweep",
             estimate,
             budget,
-            "--max-nodes",
+            Raise::By(Setting::MaxNodes),
         )
         .with_hint(
-            "sweep a shorter range, or raise --max-nodes (the sweep may visit ten times that)",
+            "sweep a shorter range, or raise `max_nodes` (the sweep may visit ten times that)",
         )
         .into());
     }
@@ -124,13 +124,13 @@ pub fn window_sweep(
     };
     if over_windows && options.method != Method::Flow {
         return Err(InputError::whole(
-            "--method",
+            "method",
             format!(
-                "--method {} answers for one window, and this sweep covers every window",
+                "`method` = {} answers for one window, and this sweep covers every window",
                 options.method.as_str()
             ),
         )
-        .with_hint("use --method flow, or --alignment start for the start-up window alone")
+        .with_hint("use `method` = flow, or `alignment` = start for the start-up window alone")
         .into());
     }
     for steps in lo..=hi {

@@ -133,8 +133,8 @@ pub fn validate_design(
     super::runtime::check_syndrome_budget(
         (within_rows + 2 * beyond_rows) * trials,
         trials,
-        "--validate-trials",
-        "lower --validate-trials",
+        crate::error::Setting::ValidateTrials,
+        "lower `validate_trials`",
     )?;
     let mut within_settings = SimSettings::sampled(
         (0, kappa.min(n)),

@@ -164,7 +164,7 @@ fn verify_windows(
             e.column(),
             format!("not a certificate file: {e}"),
         )
-        .with_hint("write one with `persys-plan kappa SPEC --alignment every --certificate FILE`")
+        .with_hint("write one with `persys-plan kappa SPEC `alignment` = every --certificate FILE`")
     })?;
     let checked = match file.verify() {
         Ok(c) => c,

@@ -408,17 +408,12 @@ pub fn design_windows(
 /// The unrolled graph a plan's witness pair is named in: its window's over
 /// every window, the start-up window's otherwise.
 pub fn witness_graph<'a>(
-    loaded: &'a Loaded,
+    loaded: &'a super::load::LoadedSpec,
     set: Option<&'a WindowSet>,
     outcome: &crate::plan::PlanOutcome,
-) -> Option<&'a crate::unroll::UnrolledGraph> {
-    match set {
-        Some(set) => set
-            .windows
-            .get(outcome.witness_window())
-            .map(|w| &w.unrolled),
-        None => loaded.spec_and_graph().map(|(_, u)| u),
-    }
+) -> &'a crate::unroll::UnrolledGraph {
+    set.and_then(|set| set.windows.get(outcome.witness_window()))
+        .map_or(loaded.unrolled(), |w| &w.unrolled)
 }
 
 /// The certificate over every window of `set` (`persys-plan-certificate/2`)
@@ -554,11 +549,11 @@ pub fn design_windows_certificate(
 
 /// The window `[offset, offset + W)` of a loaded spec (`flag` names the
 /// setting in errors); an edge list has no schedule, so no windows.
-pub fn loaded_window_at(
-    loaded: &Loaded,
+pub fn loaded_window_at<'a>(
+    loaded: &'a Loaded,
     offset: f64,
     flag: &str,
-) -> Result<crate::unroll::windows::Window, AnalysisError> {
+) -> Result<(&'a crate::spec::Spec, crate::unroll::windows::Window), AnalysisError> {
     let Some(spec) = loaded.spec() else {
         return Err(crate::error::InputError::whole(
             flag,
@@ -566,13 +561,14 @@ pub fn loaded_window_at(
         )
         .into());
     };
-    Ok(crate::unroll::windows::window_at(
+    let window = crate::unroll::windows::window_at(
         spec,
         &loaded.limits(),
         loaded.source().origin(),
         offset,
         flag,
-    )?)
+    )?;
+    Ok((spec, window))
 }
 
 /// For a syndrome that names an execution the window does not hold: the
@@ -610,7 +606,7 @@ pub fn window_of_execution(spec: &crate::spec::Spec, name: &str) -> Option<Strin
         format!("{}]", round(hi))
     };
     Some(format!(
-        "{at}, so it lies in the windows [s, s + W) with s in {left}, {right}: identify with --offset S for one such S (a syndrome belongs to one window)"
+        "{at}, so it lies in the windows [s, s + W) with s in {left}, {right}: identify with `offset` S for one such S (a syndrome belongs to one window)"
     ))
 }
 

@@ -145,15 +145,6 @@ pub(crate) struct PlanOptions {
     /// report of persys-plan (its files stay beside the report's).
     #[arg(long)]
     pub force: bool,
-    /// Simulate a solver failure (for testing the failure paths).
-    #[arg(long, value_enum, hide = true)]
-    pub inject_fault: Option<FaultArg>,
-}
-
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum FaultArg {
-    Milp,
-    Lp,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -77,10 +77,7 @@ pub(crate) fn unroll(a: &UnrollArgs) -> Result<u8, CliError> {
         return Ok(0);
     }
     if let Some(offset) = a.offset {
-        let w = loaded_window_at(&loaded, offset, "--offset")?;
-        let Some(spec) = loaded.spec() else {
-            return Err(CliError::Internal("spec expected".into()));
-        };
+        let (spec, w) = loaded_window_at(&loaded, offset, "--offset")?;
         let u = &w.unrolled;
         match format {
             Format::Json => print_json(&json::unroll_json(spec, u))?,
@@ -259,7 +256,7 @@ pub(crate) fn verify(a: &VerifyArgs) -> Result<u8, CliError> {
     let bytes =
         std::fs::read(&a.certificate).map_err(|e| InputError::io(&origin, e.to_string()))?;
     let against = match (&a.spec, &a.graph) {
-        (Some(spec), _) => Some(load_spec(spec, &a.window, a.limits.limits())?),
+        (Some(spec), _) => Some(load_spec(spec, &a.window, a.limits.limits())?.into()),
         (None, Some(graph)) => Some(Loaded::edge_list_file(graph, a.limits.limits())?),
         (None, None) => None,
     };

@@ -6,7 +6,7 @@ use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use persys_plan::analysis::{AnalysisError, Loaded, Progress};
+use persys_plan::analysis::{AnalysisError, Loaded, LoadedSpec, Progress};
 use persys_plan::error::InputError;
 use persys_plan::plan::PlanError;
 use persys_plan::spec::Window;
@@ -51,9 +51,8 @@ impl From<AnalysisError> for CliError {
             AnalysisError::Input(i) => CliError::Input(i),
             AnalysisError::Plan(p) => p.into(),
             AnalysisError::Identify(i) => CliError::Input(
-                InputError::whole("identification", i.to_string()).with_hint(
-                    "the bound T makes the search exponential; lower --max-faults or raise --max-search-nodes",
-                ),
+                InputError::whole("syndrome", i.to_string())
+                    .with_hint("give one outcome per test instance of this graph, in its edge order"),
             ),
             other => CliError::Internal(other.to_string()),
         }
@@ -120,8 +119,9 @@ pub(crate) fn load_spec(
     path: &Path,
     w: &WindowArgs,
     limits: persys_plan::limits::Limits,
-) -> Result<Loaded, CliError> {
-    let loaded = with_fault_model(Loaded::spec_file(path, window(w), limits)?, w)?;
+) -> Result<LoadedSpec, CliError> {
+    let loaded = with_fault_model(Loaded::spec_file(path, window(w), limits)?.into(), w)?
+        .into_spec("a spec command")?;
     warn(&loaded);
     Ok(loaded)
 }
@@ -171,7 +171,7 @@ pub(crate) fn load_silent(input: &InputArgs) -> Result<Loaded, CliError> {
             .into());
     };
     with_fault_model(
-        Loaded::spec_file(path, window(&input.window), limits)?,
+        Loaded::spec_file(path, window(&input.window), limits)?.into(),
         &input.window,
     )
 }

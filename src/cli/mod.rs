@@ -59,7 +59,7 @@ pub fn run() -> ExitCode {
     match result {
         Ok(code) => ExitCode::from(code),
         Err(CliError::Input(e)) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", e.render(persys_plan::error::Front::Cli));
             ExitCode::from(EXIT_INPUT)
         }
         Err(CliError::Internal(msg)) => {

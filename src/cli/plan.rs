@@ -5,12 +5,12 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    answer_windows, build_evidence, pareto_job, plan_job, witness_graph, EvidenceSettings, Loaded,
+    answer_windows, build_evidence, pareto_job, plan_job, witness_graph, EvidenceSettings, LoadedSpec,
     ParetoJob, PlanGoal, PlanJob, PlanRun, Validation, ValidationPolicy,
 };
 use persys_plan::error::InputError;
 use persys_plan::plan::{
-    settings::InjectedFault, PlanOutcome, PlanSettings, PlanStatus, SolverChoice,
+    PlanOutcome, PlanSettings, PlanStatus, SolverChoice,
 };
 use persys_plan::report::evidence::Provenance;
 use persys_plan::report::write::{
@@ -20,7 +20,7 @@ use persys_plan::report::{json, text};
 use persys_plan::spec::{Spec, TestId};
 use persys_plan::unroll::windows::{Alignment, WindowSettings};
 
-use super::args::{FaultArg, PlanArgs, PlanOptions, ReportArgs, SolverArg};
+use super::args::{PlanArgs, PlanOptions, ReportArgs, SolverArg};
 use super::common::{
     load_spec, out, print_json, write_json_file, Bar, CliError, EXIT_INTERNAL, EXIT_NEGATIVE,
 };
@@ -33,7 +33,7 @@ fn plan_settings(o: &PlanOptions, spec: &Spec) -> Result<PlanSettings, CliError>
             .map(|n| spec.resolve_test(n, flag).map_err(CliError::from))
             .collect()
     };
-    let mut s = PlanSettings::new()
+    let s = PlanSettings::new()
         .with_solver(match o.solver {
             SolverArg::Highs => SolverChoice::Highs,
             SolverArg::Cbc => SolverChoice::Cbc,
@@ -42,12 +42,6 @@ fn plan_settings(o: &PlanOptions, spec: &Spec) -> Result<PlanSettings, CliError>
         .with_exclude(resolve(&o.exclude, "--exclude")?)
         .with_require(resolve(&o.require, "--require")?)
         .with_verbose(o.verbose && !o.json);
-    if let Some(f) = o.inject_fault {
-        s = s.with_injected_fault(match f {
-            FaultArg::Milp => InjectedFault::Milp,
-            FaultArg::Lp => InjectedFault::Lp,
-        });
-    }
     Ok(s)
 }
 
@@ -115,9 +109,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
     }
     let o = &a.options;
     let loaded = load_spec(path, &o.window, o.limits.limits())?;
-    let spec = loaded
-        .spec()
-        .ok_or_else(|| CliError::Internal("spec expected".into()))?;
+    let spec = loaded.spec();
     let settings = plan_settings(o, spec)?;
     if a.pareto {
         let job = ParetoJob {
@@ -183,9 +175,7 @@ pub(crate) fn plan(a: &PlanArgs) -> Result<u8, CliError> {
             None => no_design("design", path),
         }
     }
-    let Some(u) = run.witness_graph(&loaded) else {
-        return Err(CliError::Internal("spec expected".into()));
-    };
+    let u = run.witness_graph(&loaded);
     let windows_doc = run
         .steady
         .as_ref()
@@ -277,16 +267,14 @@ fn plan_words(
     s
 }
 
-fn pareto(loaded: &Loaded, job: &ParetoJob, o: &PlanOptions) -> Result<u8, CliError> {
+fn pareto(loaded: &LoadedSpec, job: &ParetoJob, o: &PlanOptions) -> Result<u8, CliError> {
     let start = Instant::now();
     let bar = Bar::new(o.quiet || o.json);
     let rows = pareto_job(loaded, job, &|p| bar.report(p));
     bar.finish();
     let run = rows?;
     let rows = &run.rows;
-    let spec = loaded
-        .spec()
-        .ok_or_else(|| CliError::Internal("spec expected".into()))?;
+    let spec = loaded.spec();
     let doc = json::pareto_json(
         spec,
         rows,
@@ -335,9 +323,7 @@ fn report(
 ) -> Result<u8, CliError> {
     check_report_dir(dir, o.force).map_err(|e| report_error(dir, e))?;
     let loaded = load_spec(path, &o.window, o.limits.limits())?;
-    let Some((spec, _)) = loaded.spec_and_graph() else {
-        return Err(CliError::Internal("spec expected".into()));
-    };
+    let spec = loaded.spec();
     let set = answer_windows(&loaded, windows)?;
     let settings = EvidenceSettings {
         target,
@@ -357,8 +343,7 @@ fn report(
     let files = write_evidence_report(&loaded, &ev, &prov, dir, Some(&checker), o.force)
         .map_err(|e| report_error(dir, e))?;
     let solver = settings.plan.solver();
-    let u = witness_graph(&loaded, set.as_ref(), &ev.plan)
-        .ok_or_else(|| CliError::Internal("spec expected".into()))?;
+    let u = witness_graph(&loaded, set.as_ref(), &ev.plan);
     let steady = if ev.design.is_some() {
         ev.windows_design.as_ref()
     } else {

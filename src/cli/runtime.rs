@@ -4,7 +4,7 @@ use persys_plan::analysis::{
     identify_syndrome, loaded_window_at, simulate_graph, window_of_execution, Algorithm, Loaded,
     SimRequest,
 };
-use persys_plan::error::InputError;
+use persys_plan::error::{InputError, Raise};
 use persys_plan::gen;
 use persys_plan::graph::DiagGraph;
 use persys_plan::identify::{read_syndrome, IdentStatus, IdentifySettings};
@@ -26,7 +26,7 @@ fn window_graph(
     let Some(offset) = offset else {
         return Ok(std::borrow::Cow::Borrowed(loaded.graph()));
     };
-    let w = loaded_window_at(loaded, offset, "--offset")?;
+    let (_, w) = loaded_window_at(loaded, offset, "--offset")?;
     Ok(std::borrow::Cow::Owned(w.unrolled.graph().clone()))
 }
 
@@ -165,7 +165,7 @@ pub(crate) fn gen(family: &GenFamily, as_json: bool) -> Result<u8, CliError> {
             let max = Limits::DEFAULT_MAX_EDGES as u128;
             if edges > max {
                 return Err(
-                    InputError::limit("gen d1t", "edges", edges, max, "lower --nodes or --t").into(),
+                    InputError::limit("gen d1t", "edges", edges, max, Raise::Advice("lower --nodes or --t")).into(),
                 );
             }
             (
@@ -207,7 +207,7 @@ pub(crate) fn gen(family: &GenFamily, as_json: bool) -> Result<u8, CliError> {
 
 /// `persys-plan risk`.
 pub(crate) fn risk(a: &RiskArgs) -> Result<u8, CliError> {
-    let loaded = load(&a.input)?;
+    let loaded = load(&a.input)?.into_spec("the rate per hour")?;
     let job = persys_plan::analysis::RiskJob {
         bound: a.bound,
         windows: a.windows.settings(),
@@ -217,7 +217,7 @@ pub(crate) fn risk(a: &RiskArgs) -> Result<u8, CliError> {
         ..persys_plan::analysis::RiskJob::default()
     };
     let run = persys_plan::analysis::risk_job(&loaded, &job)?;
-    let name = loaded.spec().map_or("graph", |s| s.name());
+    let name = loaded.spec().name();
     let doc = persys_plan::report::risk::risk_json(name, &run, a.seed);
     if a.json {
         print_json(&doc)?;
@@ -233,14 +233,14 @@ pub(crate) fn risk(a: &RiskArgs) -> Result<u8, CliError> {
 
 /// `persys-plan delays`: exit 1 when a module misses its FTTI.
 pub(crate) fn delays(a: &DelaysArgs) -> Result<u8, CliError> {
-    let loaded = load(&a.input)?;
+    let loaded = load(&a.input)?.into_spec("a decision delay")?;
     let job = persys_plan::analysis::DelaysJob {
         bound: a.bound,
         windows: a.windows.settings(),
         selection: None,
     };
     let run = persys_plan::analysis::delays_job(&loaded, &job)?;
-    let name = loaded.spec().map_or("graph", |s| s.name());
+    let name = loaded.spec().name();
     let doc = persys_plan::report::delays::delays_json(name, &run);
     if a.json {
         print_json(&doc)?;

@@ -11,7 +11,7 @@
 use std::collections::HashMap;
 
 use super::DiagGraph;
-use crate::error::InputError;
+use crate::error::{InputError, Raise, Setting};
 use crate::limits::Limits;
 use crate::naming::clip;
 
@@ -90,7 +90,7 @@ pub fn parse_edge_list(
                             "nodes",
                             (names.len() + 1) as u128,
                             limits.max_nodes as u128,
-                            "--max-nodes",
+                            Raise::By(Setting::MaxNodes),
                         ));
                     }
                     let id = names.len() as u32;
@@ -116,7 +116,7 @@ pub fn parse_edge_list(
                     "edges",
                     (edges.len() + 1) as u128,
                     limits.max_edges as u128,
-                    "--max-edges",
+                    Raise::By(Setting::MaxEdges),
                 ));
             }
             edges.push((ids[0], ids[1]));

@@ -35,7 +35,7 @@ pub enum HakimiError {
         max: usize,
     },
     /// The estimated subset enumeration is too long.
-    #[error("the Hakimi-Amin reference would enumerate about {work} subset-node steps (limit {limit}, roughly a minute); use --method flow")]
+    #[error("the Hakimi-Amin reference would enumerate about {work} subset-node steps (limit {limit}, roughly a minute); use `method` = flow")]
     TooMuchWork {
         /// Estimated work.
         work: u128,

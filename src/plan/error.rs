@@ -38,9 +38,6 @@ pub enum SolverError {
     /// Row generation found a violated set but no new cut: a bug.
     #[error("row generation produced no new cut; this is a bug")]
     NoNewCut,
-    /// A failure injected on purpose (testing the failure paths).
-    #[error("injected {0:?} failure (testing)")]
-    Injected(SolverStage),
 }
 
 /// Why planning failed (as opposed to an outcome such as `unreachable`).

@@ -73,6 +73,7 @@
 //! assert_eq!(out.kappa(), Some(1));
 //! ```
 
+mod backend;
 mod error;
 mod model;
 pub mod reference;
@@ -486,6 +487,8 @@ pub struct Planner<'a> {
     /// Only the local requirements count: no window need be
     /// K-diagnosable as a whole.
     local_only: bool,
+    /// The solver.
+    backend: std::sync::Arc<dyn backend::Backend>,
 }
 
 /// Rounds an LP optimum down so that solver accuracy and decimal rounding
@@ -554,7 +557,15 @@ impl<'a> Planner<'a> {
             robust: false,
             local: Vec::new(),
             local_only: false,
+            backend: backend::backend_for(settings.solver),
         })
+    }
+
+    /// The same planner on another solver (the tests' failing one).
+    #[cfg(test)]
+    pub(crate) fn with_backend(mut self, backend: std::sync::Arc<dyn backend::Backend>) -> Self {
+        self.backend = backend;
+        self
     }
 
     /// The same planner, with executions that must also be settled (their
@@ -941,18 +952,9 @@ impl<'a> Planner<'a> {
                 return Ok((Ended::NoPoint, rounds, last));
             }
             let tm = Instant::now();
-            let out = match self.settings.fault {
-                Some(settings::InjectedFault::Milp) => {
-                    MilpOutcome::Failed(SolverError::Injected(SolverStage::Milp))
-                }
-                _ => model::solve_milp(
-                    &self.rows,
-                    target,
-                    self.settings.solver,
-                    remaining,
-                    self.settings.verbose,
-                ),
-            };
+            let out = self
+                .backend
+                .milp(&self.rows, target, remaining, self.settings.verbose);
             timing.milp_s += tm.elapsed().as_secs_f64();
             let (sel, proven) = match out {
                 MilpOutcome::Optimal(sel, stats) => {
@@ -1170,16 +1172,9 @@ impl<'a> Planner<'a> {
     /// The LP bound for `target`: the in-degree rows only (see the module
     /// documentation), never above the design's cost.
     fn lp_bound(&self, target: usize, cost: f64) -> LpBound {
-        if let Some(settings::InjectedFault::Lp) = self.settings.fault {
-            return LpBound::Failed(SolverError::Injected(SolverStage::Lp));
-        }
-        match model::solve_lp(&self.rows, target) {
+        match self.backend.lp(&self.rows, target) {
             Ok(v) => LpBound::Bound(sound_lp_bound(v).min(cost)),
-            Err(message) => LpBound::Failed(SolverError::Failed {
-                solver: "clarabel",
-                stage: SolverStage::Lp,
-                message,
-            }),
+            Err(e) => LpBound::Failed(e),
         }
     }
 

@@ -34,17 +34,6 @@ pub struct PlanSettings {
     pub(crate) require: Vec<TestId>,
     pub(crate) max_cuts_per_round: usize,
     pub(crate) verbose: bool,
-    pub(crate) fault: Option<InjectedFault>,
-}
-
-/// A solver failure to simulate, for testing the failure paths.
-#[doc(hidden)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum InjectedFault {
-    /// Every MILP solve fails.
-    Milp,
-    /// The LP bound fails.
-    Lp,
 }
 
 impl Default for PlanSettings {
@@ -56,7 +45,6 @@ impl Default for PlanSettings {
             require: Vec::new(),
             max_cuts_per_round: 4096,
             verbose: false,
-            fault: None,
         }
     }
 }
@@ -89,12 +77,6 @@ impl PlanSettings {
         self.require.extend(tests);
         self
     }
-    /// Makes the solvers fail on purpose (tests of the failure paths).
-    #[doc(hidden)]
-    pub fn with_injected_fault(mut self, fault: InjectedFault) -> Self {
-        self.fault = Some(fault);
-        self
-    }
     /// Sends the MILP solver's log to stderr.
     pub fn with_verbose(mut self, v: bool) -> Self {
         self.verbose = v;
@@ -124,7 +106,7 @@ impl PlanSettings {
     pub fn validate(&self, spec: &Spec) -> Result<(), InputError> {
         if !(self.time_limit_s.is_finite() && self.time_limit_s > 0.0) {
             return Err(InputError::whole(
-                "--time-limit",
+                "time_limit",
                 format!(
                     "the time limit must be a positive number of seconds, not {}",
                     self.time_limit_s
@@ -151,21 +133,21 @@ impl PlanSettings {
         for &t in &self.exclude {
             if self.require.contains(&t) || spec.test(t).required() {
                 return Err(InputError::whole(
-                    "--exclude",
+                    "exclude",
                     format!(
                         "test `{}` is both required and excluded",
                         spec.test(t).name()
                     ),
                 )
-                .with_hint("drop it from --exclude, or remove `required: true` / --require"));
+                .with_hint("drop it from `exclude`, or remove `required: true` / `require`"));
             }
         }
         if self.solver == SolverChoice::Cbc && !cfg!(feature = "cbc") {
             return Err(InputError::whole(
-                "--solver",
+                "solver",
                 "this build of persys-plan has no CBC support",
             )
-            .with_hint("rebuild with `cargo build --features cbc` (needs coinor-libcbc-dev), or use --solver highs"));
+            .with_hint("rebuild with `cargo build --features cbc` (needs coinor-libcbc-dev), or use `solver` = highs"));
         }
         Ok(())
     }

@@ -18,7 +18,7 @@ use super::format::{fmt_num, names, round6};
 use super::json::{
     ids, selected_json, system_json, validation_json, SelectedTestJson, SystemJson, ValidationJson,
 };
-use crate::analysis::{Evidence, Loaded};
+use crate::analysis::{Evidence, LoadedSpec};
 use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::Witness;
 use crate::plan::{PlanSettings, PlanStatus};
@@ -440,12 +440,12 @@ pub type IndependentVerdict = (&'static str, String);
 /// holds the independent checker's verdicts on the certificate files, when
 /// it was run.
 pub fn evidence_json(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     ev: &Evidence,
     prov: &Provenance<'_>,
     independent: &[IndependentVerdict],
-) -> Option<EvidenceJson> {
-    let (spec, u) = loaded.spec_and_graph()?;
+) -> EvidenceJson {
+    let (spec, u) = loaded.spec_and_graph();
     let in_window = |offset: Option<f64>| match offset {
         Some(o) => format!(" in its worst window [{0}, {0} + W)", fmt_num(o)),
         None => String::new(),
@@ -532,7 +532,7 @@ pub fn evidence_json(
         })
         .collect();
     let claims = claims(ev, &full, independent);
-    Some(EvidenceJson {
+    EvidenceJson {
         schema: ids::REPORT,
         description: spec.description().map(|d| d.trim().to_string()),
         system: system_json(spec, u),
@@ -599,7 +599,7 @@ pub fn evidence_json(
                 })
                 .collect(),
         },
-    })
+    }
 }
 
 /// File names of the certificates written beside the report.

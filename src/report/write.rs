@@ -10,7 +10,7 @@ use super::evidence::{
 };
 use super::json::SimRowJson;
 use super::plots::{self, Chart, Legend, Series};
-use crate::analysis::{Evidence, Loaded};
+use crate::analysis::{Evidence, LoadedSpec};
 use crate::simulate::SimRow;
 
 /// Why a report could not be written.
@@ -27,9 +27,6 @@ pub enum ReportError {
         /// The OS message.
         message: String,
     },
-    /// The evidence report is written for a spec, not an edge list.
-    #[error("the evidence report needs a spec, not an edge list")]
-    NeedsSpec,
     /// The output folder holds files that no earlier report wrote, so a
     /// report written there would sit beside them.
     #[error("{path} is not empty and holds no earlier report of persys-plan (no {REPORT_MARKER}); a report there would mix with its files")]
@@ -559,16 +556,14 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> ReportError {
 /// holds no earlier report), and the report's files are listed in its
 /// [`REPORT_MARKER`].
 pub fn write_evidence_report(
-    loaded: &Loaded,
+    loaded: &LoadedSpec,
     ev: &Evidence,
     prov: &Provenance<'_>,
     dir: &Path,
     independent: Option<&IndependentChecker<'_>>,
     force: bool,
 ) -> Result<Vec<PathBuf>, ReportError> {
-    let Some((spec, u)) = loaded.spec_and_graph() else {
-        return Err(ReportError::NeedsSpec);
-    };
+    let (spec, u) = loaded.spec_and_graph();
     prepare_report_dir(dir, force)?;
     // The certificates first, so that the independent checker's verdicts
     // on the very files a reviewer gets go into the report.
@@ -590,7 +585,7 @@ pub fn write_evidence_report(
         }
         cert_files.push(p);
     }
-    let doc = evidence_json(loaded, ev, prov, &verdicts).ok_or(ReportError::NeedsSpec)?;
+    let doc = evidence_json(loaded, ev, prov, &verdicts);
     let graph_dot = match &ev.design {
         Some(d) => dot::design_dot(
             spec,

@@ -551,7 +551,7 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
                 format!("test name `{}` contains whitespace", clip(&tname)),
             )
             .with_hint(
-                "use `-` or `_` instead of spaces, so the name can be passed to --exclude",
+                "use `-` or `_` instead of spaces, so the name can be passed to `exclude`",
             ));
         }
         if test_names.insert(tname.clone(), ()).is_some() {
@@ -705,7 +705,7 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
             "candidate tests",
             tests.len() as u128,
             u16::MAX as u128,
-            "split the spec into parts",
+            crate::error::Raise::Advice("split the spec into parts"),
         ));
     }
     Ok(Spec {

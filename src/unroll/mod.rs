@@ -28,7 +28,7 @@
 
 use serde::Serialize;
 
-use crate::error::InputError;
+use crate::error::{InputError, Raise, Setting};
 use crate::graph::DiagGraph;
 use crate::limits::Limits;
 use crate::spec::{Direction, FaultKind, Instances, ModuleId, Spec, TestId, Window};
@@ -309,10 +309,10 @@ fn execution_counts(
                 "nodes",
                 requested,
                 limits.max_nodes as u128,
-                "--max-nodes",
+                Raise::By(Setting::MaxNodes),
             )
             .with_hint(format!(
-                "shorten the window (--steps) or lower the rates, or raise the limit with --max-nodes {requested}"
+                "shorten the window (--steps) or lower the rates, or raise the limit with `max_nodes` = {requested}"
             )));
         }
         counts.push(c as u64);
@@ -350,10 +350,10 @@ fn check_edge_bound(
             "edges",
             edge_bound,
             limits.max_edges as u128,
-            "--max-edges",
+            Raise::By(Setting::MaxEdges),
         )
         .with_hint(format!(
-            "shorten the window (--steps), or raise the limit with --max-edges {edge_bound}"
+            "shorten the window (--steps), or raise the limit with `max_edges` = {edge_bound}"
         )));
     }
 
@@ -641,14 +641,20 @@ mod tests {
     fn limits_are_enforced_before_allocation() {
         let s = spec("name: big\nwindow: { steps: 1000000 }\nmodules:\n  - { name: a, rate_hz: 10 }\n  - { name: b, rate_hz: 1000 }\n");
         let e = unroll(&s, &Limits::default(), "big.yaml").unwrap_err();
-        assert!(e.to_string().contains("--max-nodes"), "{e}");
+        // The library names the field; the command line, the flag.
+        assert!(e.to_string().contains("`max_nodes` = "), "{e}");
+        let cli = e.render(crate::error::Front::Cli);
+        assert!(cli.contains("raise the limit with --max-nodes "), "{cli}");
+        assert!(!cli.contains("max_nodes"), "{cli}");
         let small = Limits {
             max_nodes: 100,
             max_edges: 3,
         };
         let s = spec("name: e\nwindow: { steps: 4 }\nmodules:\n  - { name: a, rate_hz: 10 }\ntests:\n  - { name: t, between: [a, a], lag: 1 }\n");
         let e = unroll(&s, &small, "e.yaml").unwrap_err();
-        assert!(e.to_string().contains("--max-edges"), "{e}");
+        assert!(e.to_string().contains("`max_edges` = "), "{e}");
+        let cli = e.render(crate::error::Front::Cli);
+        assert!(cli.contains("--max-edges "), "{cli}");
     }
 
     #[test]

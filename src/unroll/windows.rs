@@ -17,7 +17,7 @@
 //! schedule, so an instance whose partner ran before `s` is dropped, never
 //! re-paired), and persistent modules are merged per window.
 
-use crate::error::InputError;
+use crate::error::{InputError, Raise, Setting};
 use crate::limits::Limits;
 use crate::spec::Spec;
 
@@ -84,10 +84,10 @@ impl WindowSettings {
             (None, Some(_)) => Ok(Alignment::Monitor),
             (None, None) => Ok(Alignment::Every),
             (Some(Alignment::Monitor), None) => Err(InputError::whole(
-                "--alignment monitor",
+                "`alignment` = monitor",
                 "the spec has no `monitor:` block, so there is no monitor schedule",
             )
-            .with_hint("add `monitor: { rate_hz: 10, phase_s: 0.05 }` to the spec (docs/spec.md), or use --alignment every")),
+            .with_hint("add `monitor: { rate_hz: 10, phase_s: 0.05 }` to the spec (docs/spec.md), or use `alignment` = every")),
             (Some(a), _) => Ok(a),
         }
     }
@@ -274,7 +274,7 @@ pub fn windows(
             origin,
             "the module rates have no hyperperiod that persys-plan can compute exactly (a rate with more than 12 decimals, or periods whose least common multiple does not fit in 128 bits)",
         )
-        .with_hint("write rates as short decimals (29.97, not 29.970029970029973), or use --alignment start for the start-up window alone"));
+        .with_hint("write rates as short decimals (29.97, not 29.970029970029973), or use `alignment` = start for the start-up window alone"));
     };
     let h = hn as f64 / hd as f64;
     if alignment == Alignment::Start {
@@ -341,10 +341,10 @@ pub fn windows(
             "windows",
             bound,
             settings.max_windows as u128,
-            "--max-windows",
+            Raise::By(Setting::MaxWindows),
         )
         .with_hint(format!(
-            "the hyperperiod is {h} s ({distinct} executions in it, up to {bound} distinct windows); rates with a short common period (30 and 10 Hz, not 29.97 and 30 Hz) keep it small; raise the limit with --max-windows {bound}, or use --alignment start for the start-up window alone"
+            "the hyperperiod is {h} s ({distinct} executions in it, up to {bound} distinct windows); rates with a short common period (30 and 10 Hz, not 29.97 and 30 Hz) keep it small; raise the limit with `max_windows` = {bound}, or use `alignment` = start for the start-up window alone"
         )));
     }
     let points = change_points(&rated, &counts, h, w);
@@ -404,10 +404,10 @@ fn check_edges_over_windows(
             "edges over every window",
             requested,
             limits.max_edges as u128,
-            "--max-edges",
+            Raise::By(Setting::MaxEdges),
         )
         .with_hint(format!(
-            "{count} windows of about {} edges each; raise the limit with --max-edges {requested}, shorten the window, or use --alignment start for the start-up window alone",
+            "{count} windows of about {} edges each; raise the limit with `max_edges` = {requested}, shorten the window, or use `alignment` = start for the start-up window alone",
             per_window.round()
         )));
     }
@@ -428,7 +428,7 @@ fn monitor_schedule(
             origin,
             "the monitor's period and the hyperperiod have no common multiple that persys-plan can compute exactly",
         )
-        .with_hint("write monitor.rate_hz as a short decimal that divides into the module rates, or use --alignment every")
+        .with_hint("write monitor.rate_hz as a short decimal that divides into the module rates, or use `alignment` = every")
     };
     // Period q/p for a rate p/q; lcm(a/b, c/d) = lcm(a, c) / gcd(b, d) for
     // reduced fractions.
@@ -446,10 +446,10 @@ fn monitor_schedule(
             "monitor evaluations before the schedule repeats",
             evaluations,
             settings.max_windows as u128,
-            "--max-windows",
+            Raise::By(Setting::MaxWindows),
         )
         .with_hint(format!(
-            "the monitor at {} Hz and the {} s hyperperiod repeat together every {cycle_s} s; a monitor rate that divides the module rates keeps it short; raise the limit with --max-windows {evaluations}, or use --alignment every",
+            "the monitor at {} Hz and the {} s hyperperiod repeat together every {cycle_s} s; a monitor rate that divides the module rates keeps it short; raise the limit with `max_windows` = {evaluations}, or use `alignment` = every",
             m.rate_hz(),
             hn as f64 / hd as f64
         )));
