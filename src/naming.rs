@@ -25,8 +25,10 @@ pub(crate) fn name_problem(name: &str, allow_at: bool) -> Option<String> {
         .chars()
         .find(|&c| c.is_whitespace() || c.is_control() || c == '#' || (!allow_at && c == '@'))
     {
-        let shown = if c.is_control() || c.is_whitespace() {
-            format!("U+{:04X}", c as u32)
+        let shown = if c.is_whitespace() {
+            format!("whitespace (U+{:04X})", c as u32)
+        } else if c.is_control() {
+            format!("a control character (U+{:04X})", c as u32)
         } else {
             format!("`{c}`")
         };

@@ -205,7 +205,10 @@ fn an_awkward_hyperperiod_is_refused_with_the_numbers() {
         "{msg}"
     );
     let cli = e.render(persys_plan::error::Front::Cli);
-    assert!(cli.contains("--max-windows ") && !cli.contains("max_windows"), "{cli}");
+    assert!(
+        cli.contains("--max-windows ") && !cli.contains("max_windows"),
+        "{cli}"
+    );
 }
 
 /// Specs the planner can often satisfy: a ring of comparisons between

@@ -17,8 +17,8 @@ use std::path::Path;
 use persys_plan::analysis::{
     answer_windows, build_evidence, every_window_beside, kappa_job, loaded_window_at, pareto_job,
     plan_job, risk_job, simulate_graph, verify_certificate, witness_graph, Algorithm,
-    AnalysisError, EvidenceSettings, KappaJob, Loaded, LoadedSpec, ParetoJob, PlanGoal, PlanJob, RiskJob,
-    SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
+    AnalysisError, EvidenceSettings, KappaJob, Loaded, LoadedSpec, ParetoJob, PlanGoal, PlanJob,
+    RiskJob, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
@@ -82,9 +82,8 @@ fn analysis_error(py: Python<'_>, e: AnalysisError) -> PyErr {
             py_error(py, "SolverError", s.to_string(), None)
         }
         AnalysisError::Identify(i) => {
-            let e = InputError::whole("syndrome", i.to_string()).with_hint(
-                "give one outcome per test instance of this graph, in its edge order",
-            );
+            let e = InputError::whole("syndrome", i.to_string())
+                .with_hint("give one outcome per test instance of this graph, in its edge order");
             input_error(py, &e)
         }
         AnalysisError::Internal(m) => py_error(py, "InternalError", m, None),
@@ -572,11 +571,22 @@ fn plan_json(
         .map_err(|e| analysis_error(py, e))?;
     run.self_check().map_err(|e| analysis_error(py, e))?;
     let doc = match &run.outcome {
-        Some(outcome) => {
-            json::plan_run_json(loaded.spec(), run.witness_graph(loaded), outcome, &run, &job)
-        }
+        Some(outcome) => json::plan_run_json(
+            loaded.spec(),
+            run.witness_graph(loaded),
+            outcome,
+            &run,
+            &job,
+        ),
         // Only a budget goal leaves no outcome; this job plans for a target.
-        None => return Err(py_error(py, "InternalError", "a target plan has an outcome".into(), None)),
+        None => {
+            return Err(py_error(
+                py,
+                "InternalError",
+                "a target plan has an outcome".into(),
+                None,
+            ))
+        }
     };
     let cert = run
         .certificate

@@ -350,10 +350,10 @@ pub fn build_evidence(
         })
     };
     let mut timings: Vec<(String, f64)> = Vec::new();
-    let mut timed =
-        |name: &str, t: Instant| timings.push((name.to_string(), t.elapsed().as_secs_f64()));
+    let timed = |timings: &mut Vec<(String, f64)>, name: &str, t: Instant| {
+        timings.push((name.to_string(), t.elapsed().as_secs_f64()))
+    };
     let alignment = set.map_or(Alignment::Start, |s| s.alignment);
-    let max_windows = crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS;
 
     step("kappa of the full candidate set");
     let t = Instant::now();
@@ -369,7 +369,7 @@ pub fn build_evidence(
         _ => (u.graph().clone(), None),
     };
     let (full, full_lower) = two_sided(&full_graph)?;
-    timed("kappa_full_s", t);
+    timed(&mut timings, "kappa_full_s", t);
 
     step("planning");
     let t = Instant::now();
@@ -378,18 +378,18 @@ pub fn build_evidence(
         None => planner(loaded, &settings.plan)?,
     };
     let plan = planner.plan(settings.target)?;
-    timed("plan_s", t);
+    timed(&mut timings, "plan_s", t);
     let selection = plan.design().map(|d| d.selection(spec.tests().len()));
 
     step("Pareto curve");
     let t = Instant::now();
     let pareto = planner.pareto(&|_, _| {})?;
-    timed("pareto_s", t);
+    timed(&mut timings, "pareto_s", t);
     let robust_pareto = if spec.tests().len() <= ROBUST_PARETO_MAX_TESTS {
         step("robust Pareto curve");
         let t = Instant::now();
         let rows = planner.robust().pareto(&|_, _| {})?;
-        timed("robust_pareto_s", t);
+        timed(&mut timings, "robust_pareto_s", t);
         Some(rows)
     } else {
         None
@@ -397,27 +397,8 @@ pub fn build_evidence(
 
     step("window sweep");
     let t = Instant::now();
-    let mut sweep = Vec::new();
-    if spec.has_rated_modules() {
-        let options = SweepOptions {
-            method: Method::Flow,
-            design: selection.as_deref(),
-            stop_above_nodes: Some(SWEEP_MAX_NODES),
-            windows: set.map(|s| crate::unroll::windows::WindowSettings {
-                alignment: Some(s.alignment),
-                max_windows,
-            }),
-        };
-        sweep = window_sweep(
-            spec,
-            loaded.source().origin(),
-            &loaded.limits(),
-            sweep_range(spec),
-            &options,
-            progress,
-        )?;
-    }
-    timed("window_sweep_s", t);
+    let sweep = evidence_sweep(loaded, set, selection.as_deref(), progress)?;
+    timed(&mut timings, "window_sweep_s", t);
 
     // The windows each design figure is computed in: every window of the
     // answer, or the start-up window.
@@ -431,142 +412,33 @@ pub fn build_evidence(
     };
     let design = match (plan.design(), selection) {
         (Some(d), Some(selection)) => {
-            let at = set.map_or(0, |_| plan.witness_window());
-            let (offset, du) = windows[at];
-            let graph = du.design_graph(&selection);
-            check_certificate(&graph, d.kappa())?;
-            let separating = separating(du, d.kappa().witness(), &selection);
-            let identification_time = identification_times(
-                spec,
-                loaded,
-                &selection,
-                &sweep,
-                d.kappa().kappa().max(1),
-                settings.validation.seed,
+            let (de, validation_s) = design_evidence(
+                loaded, settings, set, &windows, &plan, d, selection, &sweep, progress,
             )?;
-            step("validation on synthetic syndromes");
-            let t = Instant::now();
-            let validation = match set {
-                Some(set) => super::windows::validate_in_windows(
-                    loaded,
-                    Some(set),
-                    &plan,
-                    settings.validation,
-                    progress,
-                )?
-                .ok_or_else(|| AnalysisError::Internal("a design without a validation".into()))?,
-                None => validate_design(&graph, d.kappa(), settings.validation, progress)?,
-            };
-            timed("validation_s", t);
-            let lower = lower_for(&graph, d.kappa())?;
-            let graphs: Vec<&UnrolledGraph> = windows.iter().map(|w| w.1).collect();
-            let exhaustive_cost = exhaustive(spec, &graphs, &settings.plan, settings.target);
-            let weak_spots = weak_spots_over(spec, &windows, &selection);
-            let chosen: Vec<usize> = d.selected().iter().map(|t| t.index()).collect();
-            let mut without = vec![usize::MAX; chosen.len()];
-            for (_, wu) in &windows {
-                for (m, k) in without
-                    .iter_mut()
-                    .zip(super::review::kappa_without_each(wu, &selection, &chosen))
-                {
-                    *m = (*m).min(k);
-                }
-            }
-            let lost_tests = d.selected().iter().copied().zip(without).collect();
-            Some(DesignEvidence {
-                selection,
-                graph,
-                window: set.and(offset).map(|o| (o, du.clone())),
-                separating,
-                validation,
-                identification_time,
-                lower,
-                exhaustive_cost,
-                weak_spots,
-                lost_tests,
-            })
+            timings.push(("validation_s".into(), validation_s));
+            Some(de)
         }
         _ => None,
     };
 
-    let (windows_full, windows_design, windows_certificates) = match set {
-        Some(set) => {
-            step("certificates over every window");
-            let t = Instant::now();
-            let again = crate::unroll::windows::WindowSettings {
-                alignment: Some(set.alignment),
-                max_windows,
-            };
-            let jitter = |st: &super::windows::SteadyState, sel: Option<&[bool]>| {
-                super::windows::jitter_check(loaded, &again, set, st, sel)
-            };
-            let design_st = match &design {
-                Some(de) => {
-                    let mut st = super::windows::steady_state(set, Some(&de.selection))?;
-                    st.jitter = jitter(&st, Some(&de.selection));
-                    Some(st)
-                }
-                None => None,
-            };
-            let windows_full = windows_full.map(|mut st| {
-                st.jitter = jitter(&st, None);
-                st
-            });
-            let full_cert = super::windows::windows_certificate(loaded, set, None)?;
-            let design_cert = super::windows::design_windows_certificate(loaded, set, &plan)?;
-            timed("certificates_s", t);
-            (windows_full, design_st, Some((full_cert, design_cert)))
-        }
-        None => (
-            super::windows::every_window_beside(loaded, max_windows, None),
-            design.as_ref().and_then(|d| {
-                super::windows::every_window_beside(loaded, max_windows, Some(&d.selection))
-            }),
-            None,
-        ),
-    };
-    let risk = if spec.has_fault_probabilities() {
-        step("rates per hour");
-        let t = Instant::now();
-        let job = super::risk::RiskJob {
-            bound: plan.design().map(|d| d.kappa().kappa()),
-            windows: crate::unroll::windows::WindowSettings {
-                alignment: Some(alignment),
-                max_windows,
-            },
-            target_rate: Some(super::risk::REFERENCE_RATE),
-            seed: settings.validation.seed,
-            selection: design.as_ref().map(|d| d.selection.clone()),
-            ..super::risk::RiskJob::default()
-        };
-        let r = super::risk::risk_job(loaded, &job)?;
-        timed("risk_s", t);
-        Some(r)
-    } else {
-        None
-    };
-    let phase_free =
-        spec.monitor().is_some_and(|m| m.phase_s().is_none()) && alignment == Alignment::Monitor;
-    let delays = match (&design, phase_free) {
-        (Some(de), false) => {
-            step("decision delays");
-            let t = Instant::now();
-            let d = super::delays::delays_job(
-                loaded,
-                &super::delays::DelaysJob {
-                    bound: Some(settings.target),
-                    windows: crate::unroll::windows::WindowSettings {
-                        alignment: Some(alignment),
-                        max_windows,
-                    },
-                    selection: Some(de.selection.clone()),
-                },
-            )?;
-            timed("delays_s", t);
-            Some(d)
-        }
-        _ => None,
-    };
+    let (windows_full, windows_design, windows_certificates) = steady_evidence(
+        loaded,
+        set,
+        windows_full,
+        design.as_ref(),
+        &plan,
+        progress,
+        &mut timings,
+    )?;
+    let (risk, delays) = rates_and_delays(
+        loaded,
+        settings,
+        alignment,
+        &plan,
+        design.as_ref(),
+        progress,
+        &mut timings,
+    )?;
     Ok(Evidence {
         delays,
         risk,
@@ -585,6 +457,259 @@ pub fn build_evidence(
         windows_design,
         windows_certificates,
     })
+}
+
+/// The window-length sweep of the report (rated specs only): kappa of the
+/// candidates and of the design per length, over the same windows.
+fn evidence_sweep(
+    loaded: &LoadedSpec,
+    set: Option<&WindowSet>,
+    selection: Option<&[bool]>,
+    progress: ProgressFn<'_>,
+) -> Result<Vec<SweepPoint>, AnalysisError> {
+    let spec = loaded.spec();
+    let max_windows = crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS;
+    let mut sweep = Vec::new();
+    if spec.has_rated_modules() {
+        let options = SweepOptions {
+            method: Method::Flow,
+            design: selection,
+            stop_above_nodes: Some(SWEEP_MAX_NODES),
+            windows: set.map(|s| crate::unroll::windows::WindowSettings {
+                alignment: Some(s.alignment),
+                max_windows,
+            }),
+        };
+        sweep = window_sweep(
+            spec,
+            loaded.source().origin(),
+            &loaded.limits(),
+            sweep_range(spec),
+            &options,
+            progress,
+        )?;
+    }
+    Ok(sweep)
+}
+
+/// Type of the steady-state part of the evidence: the candidates' and the
+/// design's figures over every window, and the certificates of both.
+type SteadyEvidence = (
+    Option<super::windows::SteadyState>,
+    Option<super::windows::SteadyState>,
+    Option<(WindowsCertificateFile, Option<WindowsCertificateFile>)>,
+);
+
+/// The figures over every window of `set` with the jitter check and the
+/// certificates of both; without `set`, every window's kappa beside the
+/// start-up figures when cheap.
+fn steady_evidence(
+    loaded: &LoadedSpec,
+    set: Option<&WindowSet>,
+    windows_full: Option<super::windows::SteadyState>,
+    design: Option<&DesignEvidence>,
+    plan: &PlanOutcome,
+    progress: ProgressFn<'_>,
+    timings: &mut Vec<(String, f64)>,
+) -> Result<SteadyEvidence, AnalysisError> {
+    let max_windows = crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS;
+    let step = |s: &str| {
+        progress(Progress {
+            step: s,
+            done: 0,
+            total: 0,
+        })
+    };
+    Ok(match set {
+        Some(set) => {
+            step("certificates over every window");
+            let t = Instant::now();
+            let again = crate::unroll::windows::WindowSettings {
+                alignment: Some(set.alignment),
+                max_windows,
+            };
+            let jitter = |st: &super::windows::SteadyState, sel: Option<&[bool]>| {
+                super::windows::jitter_check(loaded, &again, set, st, sel)
+            };
+            let design_st = match design {
+                Some(de) => {
+                    let mut st = super::windows::steady_state(set, Some(&de.selection))?;
+                    st.jitter = jitter(&st, Some(&de.selection));
+                    Some(st)
+                }
+                None => None,
+            };
+            let windows_full = windows_full.map(|mut st| {
+                st.jitter = jitter(&st, None);
+                st
+            });
+            let full_cert = super::windows::windows_certificate(loaded, set, None)?;
+            let design_cert = super::windows::design_windows_certificate(loaded, set, plan)?;
+            timings.push(("certificates_s".into(), t.elapsed().as_secs_f64()));
+            (windows_full, design_st, Some((full_cert, design_cert)))
+        }
+        None => (
+            super::windows::every_window_beside(loaded, max_windows, None),
+            design.and_then(|d| {
+                super::windows::every_window_beside(loaded, max_windows, Some(&d.selection))
+            }),
+            None,
+        ),
+    })
+}
+
+/// The rates per hour (when the spec has fault probabilities) and the
+/// decision delays of the design (unless the monitor's phase is free).
+fn rates_and_delays(
+    loaded: &LoadedSpec,
+    settings: &EvidenceSettings,
+    alignment: Alignment,
+    plan: &PlanOutcome,
+    design: Option<&DesignEvidence>,
+    progress: ProgressFn<'_>,
+    timings: &mut Vec<(String, f64)>,
+) -> Result<
+    (
+        Option<super::risk::RiskRun>,
+        Option<super::delays::DelaysRun>,
+    ),
+    AnalysisError,
+> {
+    let spec = loaded.spec();
+    let max_windows = crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS;
+    let step = |s: &str| {
+        progress(Progress {
+            step: s,
+            done: 0,
+            total: 0,
+        })
+    };
+    let risk = if spec.has_fault_probabilities() {
+        step("rates per hour");
+        let t = Instant::now();
+        let job = super::risk::RiskJob {
+            bound: plan.design().map(|d| d.kappa().kappa()),
+            windows: crate::unroll::windows::WindowSettings {
+                alignment: Some(alignment),
+                max_windows,
+            },
+            target_rate: Some(super::risk::REFERENCE_RATE),
+            seed: settings.validation.seed,
+            selection: design.map(|d| d.selection.clone()),
+            ..super::risk::RiskJob::default()
+        };
+        let r = super::risk::risk_job(loaded, &job)?;
+        timings.push(("risk_s".into(), t.elapsed().as_secs_f64()));
+        Some(r)
+    } else {
+        None
+    };
+    let phase_free =
+        spec.monitor().is_some_and(|m| m.phase_s().is_none()) && alignment == Alignment::Monitor;
+    let delays = match (design, phase_free) {
+        (Some(de), false) => {
+            step("decision delays");
+            let t = Instant::now();
+            let d = super::delays::delays_job(
+                loaded,
+                &super::delays::DelaysJob {
+                    bound: Some(settings.target),
+                    windows: crate::unroll::windows::WindowSettings {
+                        alignment: Some(alignment),
+                        max_windows,
+                    },
+                    selection: Some(de.selection.clone()),
+                },
+            )?;
+            timings.push(("delays_s".into(), t.elapsed().as_secs_f64()));
+            Some(d)
+        }
+        _ => None,
+    };
+    Ok((risk, delays))
+}
+
+/// The design's evidence in the window its witness is named in: its
+/// certificate checked, the separating tests, identification times, the
+/// validation (with its time in seconds), the exhaustive cross-check, weak
+/// spots and lost tests over `windows`.
+#[allow(clippy::too_many_arguments)]
+fn design_evidence(
+    loaded: &LoadedSpec,
+    settings: &EvidenceSettings,
+    set: Option<&WindowSet>,
+    windows: &[(Option<f64>, &UnrolledGraph)],
+    plan: &PlanOutcome,
+    d: &crate::plan::Design,
+    selection: Vec<bool>,
+    sweep: &[SweepPoint],
+    progress: ProgressFn<'_>,
+) -> Result<(DesignEvidence, f64), AnalysisError> {
+    let spec = loaded.spec();
+    let step = |s: &str| {
+        progress(Progress {
+            step: s,
+            done: 0,
+            total: 0,
+        })
+    };
+    let at = set.map_or(0, |_| plan.witness_window());
+    let (offset, du) = windows[at];
+    let graph = du.design_graph(&selection);
+    check_certificate(&graph, d.kappa())?;
+    let separating = separating(du, d.kappa().witness(), &selection);
+    let identification_time = identification_times(
+        spec,
+        loaded,
+        &selection,
+        &sweep,
+        d.kappa().kappa().max(1),
+        settings.validation.seed,
+    )?;
+    step("validation on synthetic syndromes");
+    let t = Instant::now();
+    let validation = match set {
+        Some(set) => super::windows::validate_in_windows(
+            loaded,
+            Some(set),
+            &plan,
+            settings.validation,
+            progress,
+        )?
+        .ok_or_else(|| AnalysisError::Internal("a design without a validation".into()))?,
+        None => validate_design(&graph, d.kappa(), settings.validation, progress)?,
+    };
+    let validation_s = t.elapsed().as_secs_f64();
+    let lower = lower_for(&graph, d.kappa())?;
+    let graphs: Vec<&UnrolledGraph> = windows.iter().map(|w| w.1).collect();
+    let exhaustive_cost = exhaustive(spec, &graphs, &settings.plan, settings.target);
+    let weak_spots = weak_spots_over(spec, &windows, &selection);
+    let chosen: Vec<usize> = d.selected().iter().map(|t| t.index()).collect();
+    let mut without = vec![usize::MAX; chosen.len()];
+    for (_, wu) in windows {
+        for (m, k) in without
+            .iter_mut()
+            .zip(super::review::kappa_without_each(wu, &selection, &chosen))
+        {
+            *m = (*m).min(k);
+        }
+    }
+    let lost_tests = d.selected().iter().copied().zip(without).collect();
+    Ok((
+        DesignEvidence {
+            selection,
+            graph,
+            window: set.and(offset).map(|o| (o, du.clone())),
+            separating,
+            validation,
+            identification_time,
+            lower,
+            exhaustive_cost,
+            weak_spots,
+            lost_tests,
+        },
+        validation_s,
+    ))
 }
 
 /// The weak spots of a design over `windows`: per module, the least local

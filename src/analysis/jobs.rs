@@ -134,7 +134,10 @@ impl PlanRun {
     pub fn witness_graph<'a>(&'a self, loaded: &'a LoadedSpec) -> &'a UnrolledGraph {
         let window = self.outcome.as_ref().map_or(0, |o| o.witness_window());
         match &self.windows {
-            Some(set) => set.windows.get(window).map_or(loaded.unrolled(), |w| &w.unrolled),
+            Some(set) => set
+                .windows
+                .get(window)
+                .map_or(loaded.unrolled(), |w| &w.unrolled),
             None => loaded.unrolled(),
         }
     }
@@ -328,12 +331,13 @@ fn with_deadlines<'a>(
 ) -> Result<crate::plan::Planner<'a>, AnalysisError> {
     let (spec, start) = loaded.spec_and_graph();
     if spec.modules().iter().all(|m| m.ftti_s().is_none()) {
-        return Err(InputError::whole(
-            "max_delay",
-            "no module has `ftti_s`, so no delay to meet",
-        )
-        .with_hint("give the modules' fault-tolerant time intervals as `ftti_s` (docs/spec.md)")
-        .into());
+        return Err(
+            InputError::whole("max_delay", "no module has `ftti_s`, so no delay to meet")
+                .with_hint(
+                    "give the modules' fault-tolerant time intervals as `ftti_s` (docs/spec.md)",
+                )
+                .into(),
+        );
     }
     let windows: Vec<(f64, &UnrolledGraph)> = match set {
         Some(set) => set

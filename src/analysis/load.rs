@@ -231,7 +231,9 @@ impl LoadedSpec {
     }
     /// The same spec with every module's fault kind set to `fault`.
     pub fn with_fault(self, fault: FaultKind) -> Result<LoadedSpec, InputError> {
-        self.0.with_fault(fault).and_then(|l| l.into_spec("a fault model"))
+        self.0
+            .with_fault(fault)
+            .and_then(|l| l.into_spec("a fault model"))
     }
     /// The input as either kind.
     pub fn into_loaded(self) -> Loaded {

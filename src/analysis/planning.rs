@@ -29,11 +29,7 @@ pub fn window_planner<'a>(
 /// tests (`required` flags kept, tests forced by the plan's settings marked
 /// required too), headed by a comment naming the source spec, its SHA-256
 /// and the design. Every command accepts the result like any spec.
-pub fn export_design(
-    loaded: &LoadedSpec,
-    design: &Design,
-    settings: &PlanSettings,
-) -> String {
+pub fn export_design(loaded: &LoadedSpec, design: &Design, settings: &PlanSettings) -> String {
     let spec = loaded.spec();
     let n = spec.tests().len();
     let keep = design.selection(n);

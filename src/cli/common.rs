@@ -50,10 +50,11 @@ impl From<AnalysisError> for CliError {
         match e {
             AnalysisError::Input(i) => CliError::Input(i),
             AnalysisError::Plan(p) => p.into(),
-            AnalysisError::Identify(i) => CliError::Input(
-                InputError::whole("syndrome", i.to_string())
-                    .with_hint("give one outcome per test instance of this graph, in its edge order"),
-            ),
+            AnalysisError::Identify(i) => {
+                CliError::Input(InputError::whole("syndrome", i.to_string()).with_hint(
+                    "give one outcome per test instance of this graph, in its edge order",
+                ))
+            }
             other => CliError::Internal(other.to_string()),
         }
     }

@@ -5,13 +5,11 @@ use std::path::Path;
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    answer_windows, build_evidence, pareto_job, plan_job, witness_graph, EvidenceSettings, LoadedSpec,
-    ParetoJob, PlanGoal, PlanJob, PlanRun, Validation, ValidationPolicy,
+    answer_windows, build_evidence, pareto_job, plan_job, witness_graph, EvidenceSettings,
+    LoadedSpec, ParetoJob, PlanGoal, PlanJob, PlanRun, Validation, ValidationPolicy,
 };
 use persys_plan::error::InputError;
-use persys_plan::plan::{
-    PlanOutcome, PlanSettings, PlanStatus, SolverChoice,
-};
+use persys_plan::plan::{PlanOutcome, PlanSettings, PlanStatus, SolverChoice};
 use persys_plan::report::evidence::Provenance;
 use persys_plan::report::write::{
     check_report_dir, python_checker, write_evidence_report, ReportError,

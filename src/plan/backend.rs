@@ -115,7 +115,10 @@ mod tests {
         // The JSON document names the failure and still shows the design.
         let doc = crate::report::json::plan_json(&spec, &u, &o, SolverChoice::Highs, None);
         let v = serde_json::to_value(&doc).unwrap();
-        assert!(v["solver_error"].as_str().unwrap().contains("fails on purpose"));
+        assert!(v["solver_error"]
+            .as_str()
+            .unwrap()
+            .contains("fails on purpose"));
         assert!(!v["selected_tests"].as_array().unwrap().is_empty());
     }
 

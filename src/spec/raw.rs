@@ -249,7 +249,21 @@ pub(super) fn check_window(w: Window, origin: &str) -> Result<(), InputError> {
     }
 }
 
-fn check_name(origin: &str, s: &Spanned<String>, what: &str) -> Result<String, InputError> {
+/// Why module names are restricted, for the hint.
+const MODULE_NAME_HINT: &str =
+    "node names are `module@k` and appear in edge-list and syndrome files";
+/// Why test names are restricted, for the hint.
+const TEST_NAME_HINT: &str =
+    "test names are passed to `--exclude` and `--require` and appear in design files; use `-` or `_` instead of spaces";
+
+/// A module or test name under the one naming rule of [`crate::naming`]
+/// (`why`: what the names are used for, in the hint).
+fn check_name(
+    origin: &str,
+    s: &Spanned<String>,
+    what: &str,
+    why: &str,
+) -> Result<String, InputError> {
     let name = s.value.trim();
     if name.is_empty() {
         return Err(at(origin, s, format!("the {what} name is empty")));
@@ -260,33 +274,13 @@ fn check_name(origin: &str, s: &Spanned<String>, what: &str) -> Result<String, I
             s,
             format!("the {what} name `{}` is not valid: {problem}", clip(name)),
         )
-        .with_hint(format!(
-            "node names are `module@k` and appear in edge-list and syndrome files; {}",
-            crate::naming::NAME_HINT
-        )));
+        .with_hint(format!("{why}; {}", crate::naming::NAME_HINT)));
     }
     Ok(name.to_string())
 }
 
 pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
-    let name = raw.name.value.trim().to_string();
-    if name.is_empty() {
-        return Err(at(origin, &raw.name, "the spec's `name` is empty"));
-    }
-    let chars = name.chars().count();
-    if chars > crate::naming::MAX_NAME_CHARS {
-        return Err(at(
-            origin,
-            &raw.name,
-            format!(
-                "the spec's `name` has {chars} characters; at most {} are allowed",
-                crate::naming::MAX_NAME_CHARS
-            ),
-        )
-        .with_hint("put longer text in `description`"));
-    }
-
-    // Modules.
+    let name = check_spec_name(origin, &raw.name)?;
     if raw.modules.value.is_empty() {
         return Err(
             at(origin, &raw.modules, "the spec lists no modules").with_hint(
@@ -297,169 +291,20 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
     let mut modules = Vec::with_capacity(raw.modules.value.len());
     let mut module_index: HashMap<String, ModuleId> = HashMap::new();
     for m in &raw.modules.value {
-        let m = &m.value;
-        let mname = check_name(origin, &m.name, "module")?;
-        if module_index.contains_key(&mname) {
+        let module = check_module(origin, &m.value)?;
+        if module_index.contains_key(&module.name) {
             return Err(at(
                 origin,
-                &m.name,
-                format!("a second module is named `{mname}`"),
+                &m.value.name,
+                format!("a second module is named `{}`", module.name),
             )
             .with_hint("module names must be unique"));
         }
-        let rate = match &m.rate_hz {
-            None => None,
-            Some(r) => {
-                let v = r.value;
-                if !v.is_finite() || v <= 0.0 {
-                    return Err(at(
-                        origin,
-                        r,
-                        format!(
-                            "module `{mname}`: `rate_hz` must be a positive, finite number, not {}",
-                            num(v)
-                        ),
-                    )
-                    .with_hint("omit `rate_hz` for a static module that runs once"));
-                }
-                if v > MAX_RATE_HZ {
-                    return Err(at(
-                        origin,
-                        r,
-                        format!(
-                            "module `{mname}`: `rate_hz` {} exceeds the supported {MAX_RATE_HZ} Hz",
-                            num(v)
-                        ),
-                    )
-                    .with_hint("rates are in Hz; a 10 ms period is `rate_hz: 100`"));
-                }
-                Some(v)
-            }
-        };
-        let phase = match (&m.phase_s, rate) {
-            (None, _) => 0.0,
-            (Some(p), None) => {
-                return Err(at(
-                    origin,
-                    p,
-                    format!("module `{mname}` has `phase_s` but no `rate_hz`"),
-                )
-                .with_hint("a static module runs once; remove `phase_s` or add `rate_hz`"))
-            }
-            (Some(p), Some(r)) => {
-                let v = p.value;
-                if !v.is_finite() || v < 0.0 || v >= 1.0 / r {
-                    return Err(at(
-                        origin,
-                        p,
-                        format!(
-                            "module `{mname}`: `phase_s` must be in [0, {}) (one period), not {}",
-                            1.0 / r,
-                            num(v)
-                        ),
-                    )
-                    .with_hint(
-                        "the phase is the time of the first execution within the first period",
-                    ));
-                }
-                v
-            }
-        };
-        let fault = match &m.fault {
-            None => FaultKind::Intermittent,
-            Some(f) => match f.value.as_str() {
-                "intermittent" => FaultKind::Intermittent,
-                "persistent" => FaultKind::Persistent,
-                other => {
-                    return Err(at(
-                        origin,
-                        f,
-                        format!(
-                            "module `{mname}`: `fault` must be `persistent` or `intermittent`, not `{}`",
-                            clip(other)
-                        ),
-                    )
-                    .with_hint("persistent: all its executions in the window fail together; intermittent (default): each on its own"))
-                }
-            },
-        };
-        let fault_probability = match &m.fault_probability {
-            None => None,
-            Some(p) => Some(check_probability(p.value).map_err(|why| {
-                at(
-                    origin,
-                    p,
-                    format!("module `{mname}`: `fault_probability` {why}"),
-                )
-                .with_hint(PROBABILITY_HINT)
-            })?),
-        };
-        let ftti_s =
-            match &m.ftti_s {
-                None => None,
-                Some(f) if f.value.is_finite() && f.value > 0.0 => Some(f.value),
-                Some(f) => return Err(at(
-                    origin,
-                    f,
-                    format!(
-                        "module `{mname}`: `ftti_s` must be a positive number of seconds, not {}",
-                        num(f.value)
-                    ),
-                )
-                .with_hint(
-                    "the fault-tolerant time interval of the hazards this module's faults lead to",
-                )),
-            };
-        module_index.insert(mname.clone(), ModuleId(modules.len() as u32));
-        modules.push(Module {
-            ftti_s,
-            name: mname,
-            rate_hz: rate,
-            phase_s: phase,
-            fault,
-            fault_probability,
-            line: m.name.referenced.line() as usize,
-        });
+        module_index.insert(module.name.clone(), ModuleId(modules.len() as u32));
+        modules.push(module);
     }
     let rated = modules.iter().any(|m| m.rate_hz.is_some());
-
-    // Window.
-    let window = match &raw.window {
-        None if rated => {
-            return Err(InputError::whole(origin, "the spec has rated modules but no `window`")
-                .with_hint("add `window: { steps: 2 }` (periods of the slowest module) or `window: { seconds: 0.5 }`"))
-        }
-        None => Window::Steps(1),
-        Some(w) => match (&w.value.steps, &w.value.seconds) {
-            (Some(_), Some(_)) | (None, None) => {
-                return Err(at(origin, w, "`window` needs exactly one of `steps` or `seconds`")
-                    .with_hint("e.g. `window: { steps: 2 }`"))
-            }
-            (Some(s), None) => {
-                let v = s.value;
-                if !v.is_finite() || v < 1.0 || v.fract() != 0.0 {
-                    return Err(at(
-                        origin,
-                        s,
-                        format!("`window.steps` must be a whole number >= 1, not {}", num(v)),
-                    ));
-                }
-                if v > u64::MAX as f64 / 2.0 {
-                    return Err(at(origin, s, format!("`window.steps` {} is too large", num(v))));
-                }
-                Window::Steps(v as u64)
-            }
-            (None, Some(s)) => {
-                let v = s.value;
-                check_window(Window::Seconds(v), origin).map_err(|e| {
-                    e.located(s.referenced.line() as usize, s.referenced.column() as usize)
-                })?;
-                Window::Seconds(v)
-            }
-        },
-    };
-
-    // The default fault probability.
+    let window = check_spec_window(origin, raw.window.as_ref(), rated)?;
     let default_probability = match &raw.fault_probability {
         None => None,
         Some(p) => Some(check_probability(p.value).map_err(|why| {
@@ -471,16 +316,233 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
             m.fault_probability.get_or_insert(p);
         }
     }
+    let (monitor, reaction_s) = check_monitor_block(origin, raw.monitor.as_ref())?;
+    let mut tests: Vec<TestSpec> = Vec::new();
+    let mut test_names: HashMap<String, ()> = HashMap::new();
+    let raw_tests = raw.tests.map(|t| t.value).unwrap_or_default();
+    for t in &raw_tests {
+        let test = check_test(origin, &t.value, &modules, &module_index)?;
+        if test_names.insert(test.name.clone(), ()).is_some() {
+            return Err(at(
+                origin,
+                &t.value.name,
+                format!("a second test is named `{}`", test.name),
+            )
+            .with_hint("test names must be unique"));
+        }
+        tests.push(test);
+    }
+    if tests.len() > u16::MAX as usize {
+        return Err(InputError::limit(
+            origin,
+            "candidate tests",
+            tests.len() as u128,
+            u16::MAX as u128,
+            crate::error::Raise::Advice("split the spec into parts"),
+        ));
+    }
+    Ok(Spec {
+        name,
+        description: raw.description,
+        window,
+        monitor,
+        reaction_s,
+        modules,
+        tests,
+    })
+}
 
-    // Monitor.
+/// The spec's own name: not empty, not longer than names may be.
+fn check_spec_name(origin: &str, raw: &Spanned<String>) -> Result<String, InputError> {
+    let name = raw.value.trim().to_string();
+    if name.is_empty() {
+        return Err(at(origin, raw, "the spec's `name` is empty"));
+    }
+    let chars = name.chars().count();
+    if chars > crate::naming::MAX_NAME_CHARS {
+        return Err(at(
+            origin,
+            raw,
+            format!(
+                "the spec's `name` has {chars} characters; at most {} are allowed",
+                crate::naming::MAX_NAME_CHARS
+            ),
+        )
+        .with_hint("put longer text in `description`"));
+    }
+    Ok(name)
+}
+
+/// One module: its name, rate, phase, fault kind and probability, FTTI.
+fn check_module(origin: &str, m: &RawModule) -> Result<Module, InputError> {
+    let mname = check_name(origin, &m.name, "module", MODULE_NAME_HINT)?;
+    let rate = match &m.rate_hz {
+        None => None,
+        Some(r) => {
+            let v = r.value;
+            if !v.is_finite() || v <= 0.0 {
+                return Err(at(
+                    origin,
+                    r,
+                    format!(
+                        "module `{mname}`: `rate_hz` must be a positive, finite number, not {}",
+                        num(v)
+                    ),
+                )
+                .with_hint("omit `rate_hz` for a static module that runs once"));
+            }
+            if v > MAX_RATE_HZ {
+                return Err(at(
+                    origin,
+                    r,
+                    format!(
+                        "module `{mname}`: `rate_hz` {} exceeds the supported {MAX_RATE_HZ} Hz",
+                        num(v)
+                    ),
+                )
+                .with_hint("rates are in Hz; a 10 ms period is `rate_hz: 100`"));
+            }
+            Some(v)
+        }
+    };
+    let phase = match (&m.phase_s, rate) {
+        (None, _) => 0.0,
+        (Some(p), None) => {
+            return Err(at(
+                origin,
+                p,
+                format!("module `{mname}` has `phase_s` but no `rate_hz`"),
+            )
+            .with_hint("a static module runs once; remove `phase_s` or add `rate_hz`"))
+        }
+        (Some(p), Some(r)) => {
+            let v = p.value;
+            if !v.is_finite() || v < 0.0 || v >= 1.0 / r {
+                return Err(at(
+                    origin,
+                    p,
+                    format!(
+                        "module `{mname}`: `phase_s` must be in [0, {}) (one period), not {}",
+                        1.0 / r,
+                        num(v)
+                    ),
+                )
+                .with_hint(
+                    "the phase is the time of the first execution within the first period",
+                ));
+            }
+            v
+        }
+    };
+    let fault = match &m.fault {
+        None => FaultKind::Intermittent,
+        Some(f) => match f.value.as_str() {
+            "intermittent" => FaultKind::Intermittent,
+            "persistent" => FaultKind::Persistent,
+            other => {
+                return Err(at(
+                    origin,
+                    f,
+                    format!(
+                        "module `{mname}`: `fault` must be `persistent` or `intermittent`, not `{}`",
+                        clip(other)
+                    ),
+                )
+                .with_hint("persistent: all its executions in the window fail together; intermittent (default): each on its own"))
+            }
+        },
+    };
+    let fault_probability = match &m.fault_probability {
+        None => None,
+        Some(p) => Some(check_probability(p.value).map_err(|why| {
+            at(
+                origin,
+                p,
+                format!("module `{mname}`: `fault_probability` {why}"),
+            )
+            .with_hint(PROBABILITY_HINT)
+        })?),
+    };
+    let ftti_s = match &m.ftti_s {
+        None => None,
+        Some(f) if f.value.is_finite() && f.value > 0.0 => Some(f.value),
+        Some(f) => {
+            return Err(at(
+                origin,
+                f,
+                format!(
+                    "module `{mname}`: `ftti_s` must be a positive number of seconds, not {}",
+                    num(f.value)
+                ),
+            )
+            .with_hint(
+                "the fault-tolerant time interval of the hazards this module's faults lead to",
+            ))
+        }
+    };
+    Ok(Module {
+        ftti_s,
+        name: mname,
+        rate_hz: rate,
+        phase_s: phase,
+        fault,
+        fault_probability,
+        line: m.name.referenced.line() as usize,
+    })
+}
+
+/// The `window` block (required once a module has a rate).
+fn check_spec_window(
+    origin: &str,
+    raw: Option<&Spanned<RawWindow>>,
+    rated: bool,
+) -> Result<Window, InputError> {
+    Ok(match raw {
+    None if rated => {
+        return Err(InputError::whole(origin, "the spec has rated modules but no `window`")
+            .with_hint("add `window: { steps: 2 }` (periods of the slowest module) or `window: { seconds: 0.5 }`"))
+    }
+    None => Window::Steps(1),
+    Some(w) => match (&w.value.steps, &w.value.seconds) {
+        (Some(_), Some(_)) | (None, None) => {
+            return Err(at(origin, w, "`window` needs exactly one of `steps` or `seconds`")
+                .with_hint("e.g. `window: { steps: 2 }`"))
+        }
+        (Some(s), None) => {
+            let v = s.value;
+            if !v.is_finite() || v < 1.0 || v.fract() != 0.0 {
+                return Err(at(
+                    origin,
+                    s,
+                    format!("`window.steps` must be a whole number >= 1, not {}", num(v)),
+                ));
+            }
+            if v > u64::MAX as f64 / 2.0 {
+                return Err(at(origin, s, format!("`window.steps` {} is too large", num(v))));
+            }
+            Window::Steps(v as u64)
+        }
+        (None, Some(s)) => {
+            let v = s.value;
+            check_window(Window::Seconds(v), origin).map_err(|e| {
+                e.located(s.referenced.line() as usize, s.referenced.column() as usize)
+            })?;
+            Window::Seconds(v)
+        }
+    },
+})
+}
+
+/// The `monitor` block: its schedule, and the reaction time (which may
+/// stand alone).
+fn check_monitor_block(
+    origin: &str,
+    raw: Option<&Spanned<RawMonitor>>,
+) -> Result<(Option<super::Monitor>, Option<f64>), InputError> {
     let locate = |e: InputError, s: &serde_saphyr::Location| {
         e.located(s.line() as usize, s.column() as usize)
     };
-    let reaction_s = match raw
-        .monitor
-        .as_ref()
-        .and_then(|m| m.value.reaction_s.as_ref())
-    {
+    let reaction_s = match raw.and_then(|m| m.value.reaction_s.as_ref()) {
         None => None,
         Some(r) if r.value.is_finite() && r.value >= 0.0 => Some(r.value),
         Some(r) => {
@@ -495,7 +557,7 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
             .with_hint("the time the system needs to react after the monitor decides"))
         }
     };
-    let monitor = match &raw.monitor {
+    let monitor = match raw {
         None => None,
         Some(m) => match (&m.value.rate_hz, &m.value.phase_s) {
             (None, None) => None,
@@ -519,8 +581,133 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
             }
         },
     };
+    Ok((monitor, reaction_s))
+}
 
-    // Tests.
+/// One candidate test, its modules resolved against `module_index`.
+fn check_test(
+    origin: &str,
+    t: &RawTest,
+    modules: &[Module],
+    module_index: &HashMap<String, ModuleId>,
+) -> Result<TestSpec, InputError> {
+    let tname = check_name(origin, &t.name, "test", TEST_NAME_HINT)?;
+    let lag = match &t.lag {
+        None => 0,
+        Some(l) => {
+            let v = l.value;
+            if !v.is_finite() || v < 0.0 || v.fract() != 0.0 || v > 1.0e15 {
+                return Err(at(
+                    origin,
+                    l,
+                    format!("test `{tname}`: `lag` must be a whole number >= 0, not {}", num(v)),
+                )
+                .with_hint("0 pairs same-time executions; k >= 1 pairs with the tester's execution k steps earlier"));
+            }
+            v as u64
+        }
+    };
+    let direction = check_direction(origin, t, &tname, module_index)?;
+    let (p, q) = match direction {
+        Direction::OneWay { tester, tested } => (tester, tested),
+        Direction::Symmetric { a, b } => (a, b),
+    };
+    if p == q && lag == 0 {
+        return Err(at(
+            origin,
+            &t.name,
+            format!(
+                "test `{tname}`: module `{}` tests itself with lag 0",
+                modules[p.0 as usize].name
+            ),
+        )
+        .with_hint("a module can check itself only against an earlier execution: add `lag: 1`"));
+    }
+    if lag > 0 {
+        for id in [p, q] {
+            let m = &modules[id.0 as usize];
+            if m.rate_hz.is_none() {
+                return Err(at(
+                    origin,
+                    &t.name,
+                    format!(
+                        "test `{tname}` has lag {lag} but module `{}` is static (runs once)",
+                        m.name
+                    ),
+                )
+                .with_hint(
+                    "lags count earlier executions; give the module a `rate_hz` or use lag 0",
+                ));
+            }
+        }
+    }
+    let cost = match &t.cost {
+        None => 1.0,
+        Some(c) => {
+            let v = c.value;
+            if !v.is_finite() || v < 0.0 {
+                return Err(at(
+                    origin,
+                    c,
+                    format!(
+                        "test `{tname}`: `cost` must be a non-negative, finite number, not {}",
+                        num(v)
+                    ),
+                ));
+            }
+            if v > 1.0e12 {
+                return Err(at(
+                    origin,
+                    c,
+                    format!("test `{tname}`: `cost` {} is too large", num(v)),
+                )
+                .with_hint("costs above 1e12 lose precision in the MILP; rescale them"));
+            }
+            v
+        }
+    };
+    let kind = match &t.kind {
+        None => None,
+        Some(k) => Some(parse_kind(origin, k, &tname)?),
+    };
+    let instances = match &t.instances {
+        None => Instances::Tested,
+        Some(i) => match i.value.as_str() {
+            "tested" => Instances::Tested,
+            "tester" => Instances::Tester,
+            other => {
+                return Err(at(
+                    origin,
+                    i,
+                    format!(
+                        "test `{tname}`: `instances` must be `tested` or `tester`, not `{}`",
+                        clip(other)
+                    ),
+                )
+                .with_hint("tested (default): one instance per tested execution, paired with the tester's latest at or before it; tester: one per tester execution, checking the tested module's latest at or before it"))
+            }
+        },
+    };
+    Ok(TestSpec {
+        name: tname,
+        direction,
+        lag,
+        cost,
+        required: t.required.unwrap_or(false),
+        kind,
+        instances,
+        line: t.name.referenced.line() as usize,
+    })
+}
+
+/// Who tests whom: `tester` and `tested`, or `between` (never both), with
+/// the modules resolved.
+fn check_direction(
+    origin: &str,
+    t: &RawTest,
+    tname: &str,
+    module_index: &HashMap<String, ModuleId>,
+) -> Result<Direction, InputError> {
     let resolve = |s: &Spanned<String>, test: &str| -> Result<ModuleId, InputError> {
         let key = s.value.trim();
         module_index.get(key).copied().ok_or_else(|| {
@@ -531,191 +718,55 @@ pub(super) fn validate(raw: RawSpec, origin: &str) -> Result<Spec, InputError> {
             );
             match did_you_mean(key, module_index.keys().map(String::as_str)) {
                 Some(m) => e.with_hint(format!("did you mean `{m}`?")),
-                None => e.with_hint(format!("the modules are: {}", modules_list(&module_index))),
+                None => e.with_hint(format!("the modules are: {}", modules_list(module_index))),
             }
         })
     };
-    let mut tests: Vec<TestSpec> = Vec::new();
-    let mut test_names: HashMap<String, ()> = HashMap::new();
-    let raw_tests = raw.tests.map(|t| t.value).unwrap_or_default();
-    for t in &raw_tests {
-        let t = &t.value;
-        let tname = t.name.value.trim().to_string();
-        if tname.is_empty() {
-            return Err(at(origin, &t.name, "a test has an empty name"));
-        }
-        if tname.chars().any(char::is_whitespace) {
-            return Err(at(
-                origin,
-                &t.name,
-                format!("test name `{}` contains whitespace", clip(&tname)),
-            )
-            .with_hint(
-                "use `-` or `_` instead of spaces, so the name can be passed to `exclude`",
-            ));
-        }
-        if test_names.insert(tname.clone(), ()).is_some() {
-            return Err(
-                at(origin, &t.name, format!("a second test is named `{tname}`"))
-                    .with_hint("test names must be unique"),
-            );
-        }
-        let lag = match &t.lag {
-            None => 0,
-            Some(l) => {
-                let v = l.value;
-                if !v.is_finite() || v < 0.0 || v.fract() != 0.0 || v > 1.0e15 {
-                    return Err(at(
-                        origin,
-                        l,
-                        format!("test `{tname}`: `lag` must be a whole number >= 0, not {}", num(v)),
-                    )
-                    .with_hint("0 pairs same-time executions; k >= 1 pairs with the tester's execution k steps earlier"));
-                }
-                v as u64
-            }
-        };
-        let direction = match (&t.tester, &t.tested, &t.between) {
-            (Some(a), Some(b), None) => Direction::OneWay {
-                tester: resolve(a, &tname)?,
-                tested: resolve(b, &tname)?,
-            },
-            (None, None, Some(list)) => {
-                if list.value.len() != 2 {
-                    return Err(at(
-                        origin,
-                        list,
-                        format!(
-                            "test `{tname}`: `between` needs exactly two modules, found {}",
-                            list.value.len()
-                        ),
-                    )
-                    .with_hint("write `between: [A, B]`"));
-                }
-                Direction::Symmetric {
-                    a: resolve(&list.value[0], &tname)?,
-                    b: resolve(&list.value[1], &tname)?,
-                }
-            }
-            _ => {
+    Ok(match (&t.tester, &t.tested, &t.between) {
+        (Some(a), Some(b), None) => Direction::OneWay {
+            tester: resolve(a, tname)?,
+            tested: resolve(b, tname)?,
+        },
+        (None, None, Some(list)) => {
+            if list.value.len() != 2 {
                 return Err(at(
                     origin,
-                    &t.name,
-                    format!("test `{tname}` needs either `tester` and `tested`, or `between`"),
+                    list,
+                    format!(
+                        "test `{tname}`: `between` needs exactly two modules, found {}",
+                        list.value.len()
+                    ),
                 )
-                .with_hint("one-directional: `tester: fusion, tested: lidar`; symmetric: `between: [lidar, radar]`"))
+                .with_hint("write `between: [A, B]`"));
             }
-        };
-        let (p, q) = match direction {
-            Direction::OneWay { tester, tested } => (tester, tested),
-            Direction::Symmetric { a, b } => (a, b),
-        };
-        if p == q && lag == 0 {
-            return Err(at(
-                origin,
-                &t.name,
-                format!(
-                    "test `{tname}`: module `{}` tests itself with lag 0",
-                    modules[p.0 as usize].name
+            Direction::Symmetric {
+                a: resolve(&list.value[0], tname)?,
+                b: resolve(&list.value[1], tname)?,
+            }
+        }
+        (tester, tested, between) => {
+            let given: Vec<&str> = [
+                tester.as_ref().map(|_| "`tester`"),
+                tested.as_ref().map(|_| "`tested`"),
+                between.as_ref().map(|_| "`between`"),
+            ]
+            .into_iter()
+            .flatten()
+            .collect();
+            let message = match (between.is_some(), given.len()) {
+                (_, 0) => format!("test `{tname}` names no modules: it needs `tester` and `tested`, or `between`"),
+                (true, _) => format!(
+                    "test `{tname}` has both `between` and {}: a test is one-directional or symmetric, not both",
+                    given[..given.len() - 1].join(" and ")
                 ),
-            )
-            .with_hint(
-                "a module can check itself only against an earlier execution: add `lag: 1`",
-            ));
+                (false, _) => format!(
+                    "test `{tname}` has {} but not {}: a one-directional test needs both",
+                    given[0],
+                    if tester.is_some() { "`tested`" } else { "`tester`" }
+                ),
+            };
+            return Err(at(origin, &t.name, message).with_hint("one-directional: `tester: fusion, tested: lidar`; symmetric: `between: [lidar, radar]` (docs/spec.md, Tests)"));
         }
-        if lag > 0 {
-            for id in [p, q] {
-                let m = &modules[id.0 as usize];
-                if m.rate_hz.is_none() {
-                    return Err(at(
-                        origin,
-                        &t.name,
-                        format!(
-                            "test `{tname}` has lag {lag} but module `{}` is static (runs once)",
-                            m.name
-                        ),
-                    )
-                    .with_hint(
-                        "lags count earlier executions; give the module a `rate_hz` or use lag 0",
-                    ));
-                }
-            }
-        }
-        let cost = match &t.cost {
-            None => 1.0,
-            Some(c) => {
-                let v = c.value;
-                if !v.is_finite() || v < 0.0 {
-                    return Err(at(
-                        origin,
-                        c,
-                        format!(
-                            "test `{tname}`: `cost` must be a non-negative, finite number, not {}",
-                            num(v)
-                        ),
-                    ));
-                }
-                if v > 1.0e12 {
-                    return Err(at(
-                        origin,
-                        c,
-                        format!("test `{tname}`: `cost` {} is too large", num(v)),
-                    )
-                    .with_hint("costs above 1e12 lose precision in the MILP; rescale them"));
-                }
-                v
-            }
-        };
-        let kind = match &t.kind {
-            None => None,
-            Some(k) => Some(parse_kind(origin, k, &tname)?),
-        };
-        let instances = match &t.instances {
-            None => Instances::Tested,
-            Some(i) => match i.value.as_str() {
-                "tested" => Instances::Tested,
-                "tester" => Instances::Tester,
-                other => {
-                    return Err(at(
-                        origin,
-                        i,
-                        format!(
-                            "test `{tname}`: `instances` must be `tested` or `tester`, not `{}`",
-                            clip(other)
-                        ),
-                    )
-                    .with_hint("tested (default): one instance per tested execution, paired with the tester's latest at or before it; tester: one per tester execution, checking the tested module's latest at or before it"))
-                }
-            },
-        };
-        tests.push(TestSpec {
-            name: tname,
-            direction,
-            lag,
-            cost,
-            required: t.required.unwrap_or(false),
-            kind,
-            instances,
-            line: t.name.referenced.line() as usize,
-        });
-    }
-    if tests.len() > u16::MAX as usize {
-        return Err(InputError::limit(
-            origin,
-            "candidate tests",
-            tests.len() as u128,
-            u16::MAX as u128,
-            crate::error::Raise::Advice("split the spec into parts"),
-        ));
-    }
-    Ok(Spec {
-        name,
-        description: raw.description,
-        window,
-        monitor,
-        reaction_s,
-        modules,
-        tests,
     })
 }
 

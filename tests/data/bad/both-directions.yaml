@@ -1,4 +1,4 @@
-# expect: needs either `tester` and `tested`, or `between`
+# expect: has both `between` and `tester` and `tested`
 name: x
 window: { steps: 1 }
 modules:

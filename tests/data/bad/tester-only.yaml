@@ -1,4 +1,4 @@
-# expect: needs either `tester` and `tested`, or `between`
+# expect: has `tester` but not `tested`
 name: x
 window: { steps: 1 }
 modules:
