@@ -662,7 +662,7 @@ fn design_evidence(
         spec,
         loaded,
         &selection,
-        &sweep,
+        sweep,
         d.kappa().kappa().max(1),
         settings.validation.seed,
     )?;
@@ -672,7 +672,7 @@ fn design_evidence(
         Some(set) => super::windows::validate_in_windows(
             loaded,
             Some(set),
-            &plan,
+            plan,
             settings.validation,
             progress,
         )?
@@ -683,7 +683,7 @@ fn design_evidence(
     let lower = lower_for(&graph, d.kappa())?;
     let graphs: Vec<&UnrolledGraph> = windows.iter().map(|w| w.1).collect();
     let exhaustive_cost = exhaustive(spec, &graphs, &settings.plan, settings.target);
-    let weak_spots = weak_spots_over(spec, &windows, &selection);
+    let weak_spots = weak_spots_over(spec, windows, &selection);
     let chosen: Vec<usize> = d.selected().iter().map(|t| t.index()).collect();
     let mut without = vec![usize::MAX; chosen.len()];
     for (_, wu) in windows {
