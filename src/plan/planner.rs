@@ -1,0 +1,912 @@
+//! The planner: in-degree rows, the row-generation loop with the flow
+//! engine's cuts, the robust and local variants, the greedy fallback.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use super::backend;
+use super::error::{PlanError, SolverError};
+use super::model::{self, MilpOutcome, MilpStats, Rows};
+use super::outcome::*;
+use super::settings::PlanSettings;
+use crate::error::InputError;
+use crate::graph::{DiagGraph, NodeId};
+use crate::kappa::{self, violated_sets, witness, Kappa};
+use crate::spec::{Spec, TestId};
+use crate::unroll::UnrolledGraph;
+
+/// The deadline and progress display of one planning run.
+struct Run<'c> {
+    /// `None`: a limit beyond what the clock can represent, so no limit.
+    deadline: Option<Instant>,
+    progress: &'c dyn Fn(PlanProgress),
+    round: std::cell::Cell<usize>,
+}
+
+impl Run<'_> {
+    fn out_of_time(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+}
+
+/// The time limit struck in the middle of a check; `checked` of its
+/// lost-test checks were done.
+struct OutOfTime {
+    checked: usize,
+}
+
+/// Whether a selection reaches a target.
+enum Reach {
+    Yes,
+    /// Not even without a loss.
+    No,
+    /// Only until the loss of this selected test (robust planners).
+    NotAfterLosing(usize),
+}
+
+/// A planner over one unrolled spec; keeps its cuts between targets so a
+/// Pareto sweep reuses them. A cut derived for target `K` is valid for every
+/// target `>= K` and is only used for those.
+#[derive(Clone)]
+pub struct Planner<'a> {
+    spec: &'a Spec,
+    /// The windows every design must hold in (docs/theory.md §13); one for
+    /// the start-up window alone.
+    windows: Vec<&'a UnrolledGraph>,
+    settings: PlanSettings,
+    allowed: Vec<bool>,
+    fixed: Vec<bool>,
+    pub(super) rows: Rows,
+    /// Each window's graph with every allowed test.
+    full: Vec<DiagGraph>,
+    full_kappa: Option<(usize, Kappa)>,
+    /// Plan for designs that stay K-diagnosable after losing any one
+    /// selected test (docs/theory.md §12).
+    robust: bool,
+    /// Executions that must be settled (own kappa at least the target) in
+    /// a given window: `(window index, node)` (docs/theory.md §15).
+    local: Vec<(usize, NodeId)>,
+    /// Only the local requirements count: no window need be
+    /// K-diagnosable as a whole.
+    local_only: bool,
+    /// The solver.
+    backend: std::sync::Arc<dyn backend::Backend>,
+}
+
+/// Rounds an LP optimum down so that solver accuracy and decimal rounding
+/// never lift it above the true value.
+fn sound_lp_bound(v: f64) -> f64 {
+    let margin = 1e-7 * v.abs().max(1.0);
+    (((v - margin) * 1e6).floor() / 1e6).max(0.0)
+}
+
+impl<'a> Planner<'a> {
+    /// Validates the settings and builds the in-degree rows.
+    pub fn new(
+        spec: &'a Spec,
+        unrolled: &'a UnrolledGraph,
+        settings: &PlanSettings,
+    ) -> Result<Self, PlanError> {
+        Self::over_windows(spec, vec![unrolled], settings)
+    }
+
+    /// A planner whose designs must hold in every one of `windows` (the
+    /// windows a running monitor evaluates, docs/theory.md §13): one set of
+    /// test variables, the in-degree rows and cuts of every window (rows
+    /// with the same tests merged), each design checked in every window.
+    pub fn over_windows(
+        spec: &'a Spec,
+        windows: Vec<&'a UnrolledGraph>,
+        settings: &PlanSettings,
+    ) -> Result<Self, PlanError> {
+        settings.validate(spec)?;
+        let bad = windows.is_empty()
+            || windows
+                .iter()
+                .any(|u| u.graph().node_count() == 0 || u.test_count() != spec.tests().len());
+        if bad {
+            return Err(InputError::whole(
+                "planner",
+                "the unrolled graph has no executions, or was not unrolled from this spec",
+            )
+            .with_hint("check the window: every module must run at least once in it")
+            .into());
+        }
+        let t = spec.tests().len();
+        let mut allowed = vec![true; t];
+        for &e in &settings.exclude {
+            allowed[e.index()] = false;
+        }
+        let mut fixed: Vec<bool> = spec.tests().iter().map(|x| x.required()).collect();
+        for &r in &settings.require {
+            fixed[r.index()] = true;
+        }
+        let costs = spec.tests().iter().map(|x| x.cost()).collect();
+        let mut rows = Rows::new(costs, allowed.clone(), fixed.clone());
+        for u in &windows {
+            rows = Self::indegree_rows(u, rows);
+        }
+        let full = windows.iter().map(|u| u.design_graph(&allowed)).collect();
+        Ok(Planner {
+            spec,
+            windows,
+            settings: settings.clone(),
+            allowed,
+            fixed,
+            rows,
+            full,
+            full_kappa: None,
+            robust: false,
+            local: Vec::new(),
+            local_only: false,
+            backend: backend::backend_for(settings.solver),
+        })
+    }
+
+    /// The same planner on another solver (the tests' failing one).
+    #[cfg(test)]
+    pub(crate) fn with_backend(mut self, backend: std::sync::Arc<dyn backend::Backend>) -> Self {
+        self.backend = backend;
+        self
+    }
+
+    /// The same planner, with executions that must also be settled (their
+    /// own kappa at least the target) in given windows: `(window index,
+    /// node)` pairs over this planner's windows (docs/theory.md §15).
+    /// Every design it returns meets them; it is the cheapest that does.
+    pub fn with_local_requirements(mut self, local: Vec<(usize, NodeId)>) -> Planner<'a> {
+        self.local = local;
+        self
+    }
+
+    /// A planner for the local requirements `local` alone: the cheapest
+    /// design that settles each listed execution in its window (own kappa
+    /// at least the target), with no window required to be K-diagnosable
+    /// as a whole. Its rows are the in-degree rows of those executions and
+    /// the cuts of their violated local sets.
+    pub fn only_local_requirements(mut self, local: Vec<(usize, NodeId)>) -> Planner<'a> {
+        let costs = self.spec.tests().iter().map(|x| x.cost()).collect();
+        let mut rows = Rows::new(costs, self.allowed.clone(), self.fixed.clone());
+        for &(w, v) in &local {
+            let sets = Self::testers_of(self.windows[w], v, &rows);
+            rows.add_indeg(sets);
+        }
+        self.rows = rows;
+        self.local = local;
+        self.local_only = true;
+        self
+    }
+
+    /// The local requirements no design can meet (with every allowed
+    /// test, the execution's own kappa is below `target` in its window).
+    pub fn unmet_local_requirements(&self, target: usize) -> Vec<(usize, NodeId)> {
+        self.local
+            .iter()
+            .copied()
+            .filter(|&(w, v)| local_kappa_of(&self.full[w], v) < target)
+            .collect()
+    }
+
+    /// `v`'s testers in `unrolled`, each as the set of allowed tests
+    /// producing that edge: the terms of its in-degree row.
+    fn testers_of(unrolled: &UnrolledGraph, v: NodeId, rows: &Rows) -> Vec<Vec<u32>> {
+        unrolled
+            .graph()
+            .in_edges(v)
+            .iter()
+            .filter_map(|&e| {
+                let set: Vec<u32> = unrolled
+                    .edge_tests(e as usize)
+                    .iter()
+                    .filter(|k| rows.allowed[k.index()])
+                    .map(|k| k.0)
+                    .collect();
+                (!set.is_empty()).then_some(set)
+            })
+            .collect()
+    }
+
+    /// One in-degree row per node: its testers, each as the set of allowed
+    /// tests producing that edge.
+    fn indegree_rows(unrolled: &UnrolledGraph, mut rows: Rows) -> Rows {
+        for v in unrolled.graph().node_ids() {
+            let sets = Self::testers_of(unrolled, v, &rows);
+            rows.add_indeg(sets);
+        }
+        rows
+    }
+
+    /// A planner for *robust* designs: K-diagnosable, and still
+    /// K-diagnosable after losing any one selected test (docs/theory.md
+    /// §12). Its lost-test cuts are its own (they are not valid for plain
+    /// plans).
+    pub fn robust(&self) -> Planner<'a> {
+        // The plain cuts hold for robust designs too (they are
+        // K-diagnosable); the robust cuts stay in this copy's rows, so they
+        // never reach plain plans.
+        let mut p = self.clone();
+        p.robust = true;
+        p
+    }
+
+    /// Whether selection `sel` reaches `target` (and, for a robust planner,
+    /// keeps it after losing any one selected test). Only a robust planner
+    /// can run out of time here: it checks one loss at a time, against the
+    /// run's deadline.
+    fn reach(&self, sel: &[bool], target: usize, run: &Run<'_>) -> Result<Reach, OutOfTime> {
+        if !self.diagnosable(sel, target) {
+            return Ok(Reach::No);
+        }
+        if !self.robust {
+            return Ok(Reach::Yes);
+        }
+        let tests: Vec<usize> = (0..sel.len()).filter(|&k| sel[k]).collect();
+        let mut without = sel.to_vec();
+        for (i, &k) in tests.iter().enumerate() {
+            if run.out_of_time() {
+                return Err(OutOfTime { checked: i });
+            }
+            (run.progress)(PlanProgress::LostTests {
+                round: run.round.get(),
+                remaining: tests.len() - i,
+            });
+            without[k] = false;
+            let keeps = self.diagnosable(&without, target);
+            without[k] = true;
+            if !keeps {
+                return Ok(Reach::NotAfterLosing(k));
+            }
+        }
+        Ok(Reach::Yes)
+    }
+
+    /// Whether selection `sel` is `target`-diagnosable in every window and
+    /// meets the local requirements.
+    fn diagnosable(&self, sel: &[bool], target: usize) -> bool {
+        if self.local.is_empty() {
+            return self
+                .windows
+                .iter()
+                .all(|u| kappa::is_diagnosable(&u.design_graph(sel), target));
+        }
+        let graphs: Vec<DiagGraph> = self.windows.iter().map(|u| u.design_graph(sel)).collect();
+        (self.local_only || graphs.iter().all(|g| kappa::is_diagnosable(g, target)))
+            && self
+                .local
+                .iter()
+                .all(|&(w, v)| local_kappa_of(&graphs[w], v) >= target)
+    }
+
+    /// The least kappa over the windows of selection `sel`, with the first
+    /// window attaining it.
+    fn least_kappa(&self, sel: &[bool]) -> Result<(usize, Kappa), PlanError> {
+        self.least_of(self.windows.iter().map(|u| u.design_graph(sel)))
+    }
+
+    fn least_of(
+        &self,
+        graphs: impl Iterator<Item = DiagGraph>,
+    ) -> Result<(usize, Kappa), PlanError> {
+        let mut best: Option<(usize, Kappa)> = None;
+        for (i, g) in graphs.enumerate() {
+            let k = graph_kappa(&g)?;
+            if best.as_ref().is_none_or(|(_, b)| k.kappa() < b.kappa()) {
+                best = Some((i, k));
+            }
+        }
+        best.ok_or_else(|| PlanError::Input(InputError::whole("planner", "no window to plan for")))
+    }
+
+    /// The windows the planner's designs must hold in.
+    pub fn windows(&self) -> &[&'a UnrolledGraph] {
+        &self.windows
+    }
+
+    /// [`Planner::reach`] as a yes or no.
+    fn reaches(&self, sel: &[bool], target: usize, run: &Run<'_>) -> Result<bool, OutOfTime> {
+        Ok(matches!(self.reach(sel, target, run)?, Reach::Yes))
+    }
+
+    /// kappa of the design with every allowed test, with its certificate.
+    pub fn max_kappa(&mut self) -> Result<Kappa, PlanError> {
+        Ok(self.max_kappa_in()?.1)
+    }
+
+    /// [`Planner::max_kappa`] with the window it is attained in.
+    fn max_kappa_in(&mut self) -> Result<(usize, Kappa), PlanError> {
+        if let Some(x) = &self.full_kappa {
+            return Ok(x.clone());
+        }
+        let x = self.least_of(self.full.iter().cloned())?;
+        self.full_kappa = Some(x.clone());
+        Ok(x)
+    }
+
+    fn selection_cost(&self, sel: &[bool]) -> f64 {
+        // An empty float sum is -0.0; adding 0.0 makes it print as 0.
+        sel.iter()
+            .enumerate()
+            .filter(|(_, &on)| on)
+            .map(|(k, _)| self.spec.tests()[k].cost())
+            .sum::<f64>()
+            + 0.0
+    }
+
+    fn ids(sel: &[bool]) -> Vec<TestId> {
+        sel.iter()
+            .enumerate()
+            .filter(|(_, &on)| on)
+            .map(|(k, _)| TestId(k as u32))
+            .collect()
+    }
+
+    /// Cost of the tests every plan must keep.
+    pub fn required_cost(&self) -> f64 {
+        self.selection_cost(&self.fixed)
+    }
+
+    /// Greedy: from every allowed test, drop tests from the most expensive
+    /// down while the design stays `target`-diagnosable. Every step keeps a
+    /// design that reaches the target, so when the deadline strikes the
+    /// design so far is returned.
+    fn greedy(&self, target: usize, run: &Run<'_>) -> Vec<bool> {
+        let mut sel = self.allowed.clone();
+        let mut order: Vec<usize> = (0..sel.len())
+            .filter(|&k| sel[k] && !self.fixed[k])
+            .collect();
+        order.sort_by(|&a, &b| {
+            let (ca, cb) = (self.spec.tests()[a].cost(), self.spec.tests()[b].cost());
+            cb.total_cmp(&ca).then(a.cmp(&b))
+        });
+        for k in order {
+            sel[k] = false;
+            if !matches!(self.reaches(&sel, target, run), Ok(true)) {
+                sel[k] = true;
+            }
+            if run.out_of_time() {
+                break;
+            }
+        }
+        sel
+    }
+
+    fn design(&self, sel: &[bool]) -> Result<Design, PlanError> {
+        let (window, kappa) = self.least_kappa(sel)?;
+        let selected = Self::ids(sel);
+        let required = selected
+            .iter()
+            .copied()
+            .filter(|t| self.fixed[t.index()])
+            .collect();
+        Ok(Design {
+            cost: self.selection_cost(sel),
+            selected,
+            required,
+            kappa,
+            window,
+        })
+    }
+
+    /// The cheapest design reaching `target`.
+    pub fn plan(&mut self, target: usize) -> Result<PlanOutcome, PlanError> {
+        self.plan_observed(target, &|_| {})
+    }
+
+    /// [`Planner::plan`], reporting its progress (MILP rounds, and a robust
+    /// planner's lost-test checks) to `on_progress`.
+    pub fn plan_observed(
+        &mut self,
+        target: usize,
+        on_progress: &dyn Fn(PlanProgress),
+    ) -> Result<PlanOutcome, PlanError> {
+        let start = Instant::now();
+        let run = Run {
+            // The limit was validated finite and positive.
+            deadline: std::time::Duration::try_from_secs_f64(self.settings.time_limit_s)
+                .ok()
+                .and_then(|d| start.checked_add(d)),
+            progress: on_progress,
+            round: std::cell::Cell::new(0),
+        };
+        let mut timing = PlanTiming::default();
+        let tk = Instant::now();
+        let too_few_nodes = !self.local_only
+            && self
+                .windows
+                .iter()
+                .any(|u| !kappa::enough_nodes(u.graph().node_count(), target));
+        let reach = if too_few_nodes {
+            Reach::No
+        } else {
+            match self.reach(&self.allowed.clone(), target, &run) {
+                Ok(r) => r,
+                Err(OutOfTime { checked }) => {
+                    let (window, max_kappa) = self.max_kappa_in()?;
+                    timing.kappa_s = tk.elapsed().as_secs_f64();
+                    timing.total_s = start.elapsed().as_secs_f64();
+                    return Ok(PlanOutcome {
+                        target,
+                        witness_window: window,
+                        result: PlanResult::Undecided {
+                            max_kappa,
+                            checked,
+                            total: self.allowed.iter().filter(|&&a| a).count(),
+                        },
+                        milp: None,
+                        rounds: 0,
+                        cuts: 0,
+                        timing,
+                        robust: self.robust,
+                    });
+                }
+            }
+        };
+        if !matches!(reach, Reach::Yes) {
+            let (full_window, max_kappa) = self.max_kappa_in()?;
+            let (lost, max_robust_kappa, lost_window) = match reach {
+                Reach::NotAfterLosing(t) => self.explain_lost_test(t, &run)?,
+                _ => (None, None, full_window),
+            };
+            timing.kappa_s = tk.elapsed().as_secs_f64();
+            timing.total_s = start.elapsed().as_secs_f64();
+            return Ok(PlanOutcome {
+                target,
+                witness_window: lost_window,
+                result: PlanResult::Unreachable {
+                    max_kappa,
+                    lost,
+                    max_robust_kappa,
+                    too_few_nodes,
+                },
+                milp: None,
+                rounds: 0,
+                cuts: 0,
+                timing,
+                robust: self.robust,
+            });
+        }
+        timing.kappa_s += tk.elapsed().as_secs_f64();
+        let cuts_before = self.rows.cuts_for(target);
+        let (ended, rounds, milp) = if target == 0 {
+            // Every design is 0-diagnosable, so the required tests alone
+            // are optimal: no solver is needed (and none can fail).
+            (Ended::Proven(self.fixed.clone()), 0, None)
+        } else {
+            self.row_generation(target, start, &mut timing, &run)?
+        };
+        let tk = Instant::now();
+        let chosen = match &ended {
+            Ended::Proven(sel) | Ended::Unproven(sel) => {
+                let sel = match &ended {
+                    Ended::Unproven(_) => self.better_of(sel.clone(), target, &run),
+                    _ => sel.clone(),
+                };
+                self.prune_free_tests(sel, target, &run)
+            }
+            Ended::NoPoint | Ended::Failed(_) => self.greedy(target, &run),
+        };
+        let design = self.design(&chosen)?;
+        timing.kappa_s += tk.elapsed().as_secs_f64();
+        let tl = Instant::now();
+        let lp_bound = self.lp_bound(target, design.cost());
+        timing.lp_s = tl.elapsed().as_secs_f64();
+        let witness_window = design.window;
+        let result = match ended {
+            Ended::Proven(_) => PlanResult::Optimal { design, lp_bound },
+            Ended::Unproven(_) | Ended::NoPoint => PlanResult::TimeLimit { design, lp_bound },
+            Ended::Failed(error) => PlanResult::SolverFailed {
+                design,
+                error,
+                lp_bound,
+            },
+        };
+        timing.total_s = start.elapsed().as_secs_f64();
+        Ok(PlanOutcome {
+            target,
+            witness_window,
+            result,
+            milp,
+            rounds,
+            cuts: self.rows.cuts_for(target) - cuts_before,
+            timing,
+            robust: self.robust,
+        })
+    }
+
+    /// The row-generation loop: solve, check the design with the flow
+    /// engine, add the cuts of its violated sets, repeat.
+    fn row_generation(
+        &mut self,
+        target: usize,
+        start: Instant,
+        timing: &mut PlanTiming,
+        run: &Run<'_>,
+    ) -> Result<(Ended, usize, Option<MilpStats>), PlanError> {
+        let solver = self.settings.solver.as_str();
+        let mut rounds = 0;
+        let mut last: Option<MilpStats> = None;
+        loop {
+            rounds += 1;
+            run.round.set(rounds);
+            (run.progress)(PlanProgress::Round(rounds));
+            let remaining = self.settings.time_limit_s - start.elapsed().as_secs_f64();
+            if remaining <= 0.0 {
+                return Ok((Ended::NoPoint, rounds, last));
+            }
+            let tm = Instant::now();
+            let out = self
+                .backend
+                .milp(&self.rows, target, remaining, self.settings.verbose);
+            timing.milp_s += tm.elapsed().as_secs_f64();
+            let (sel, proven) = match out {
+                MilpOutcome::Optimal(sel, stats) => {
+                    last = stats;
+                    (sel, true)
+                }
+                MilpOutcome::TimeLimit(Some(sel), stats) => {
+                    last = stats;
+                    (sel, false)
+                }
+                MilpOutcome::TimeLimit(None, stats) => {
+                    return Ok((Ended::NoPoint, rounds, stats.or(last)))
+                }
+                MilpOutcome::Infeasible => {
+                    return Err(SolverError::InfeasibleModel { solver }.into())
+                }
+                // Keep going with a fallback design (it reaches the target)
+                // so the user still gets an answer, marked as a failure.
+                MilpOutcome::Failed(e) => return Ok((Ended::Failed(e), rounds, None)),
+            };
+            let tk = Instant::now();
+            // Violated sets of every window, each with its window.
+            let mut violated: Vec<(usize, DiagGraph, Vec<Vec<NodeId>>)> = Vec::new();
+            for (w, u) in self.windows.iter().enumerate() {
+                if self.local_only {
+                    break;
+                }
+                let design = u.design_graph(&sel);
+                let found = violated_sets(&design, target, self.settings.max_cuts_per_round);
+                if !found.is_empty() {
+                    violated.push((w, design, found));
+                }
+            }
+            // Executions that must be settled in a given window: a
+            // violated local set gives the same kind of cut.
+            if violated.is_empty() {
+                let mut local: BTreeMap<usize, (DiagGraph, Vec<Vec<NodeId>>)> = BTreeMap::new();
+                for &(w, v) in &self.local {
+                    let entry = local
+                        .entry(w)
+                        .or_insert_with(|| (self.windows[w].design_graph(&sel), Vec::new()));
+                    if let Some((twice, set)) = crate::kappa::flow::local_minimum(&entry.0, v) {
+                        if twice.div_ceil(2).saturating_sub(1) < target {
+                            entry.1.push(set);
+                        }
+                    }
+                }
+                violated.extend(
+                    local
+                        .into_iter()
+                        .filter(|(_, (_, sets))| !sets.is_empty())
+                        .map(|(w, (g, sets))| (w, g, sets)),
+                );
+            }
+            let sets_empty = violated.is_empty();
+            let robust_added = if sets_empty && self.robust {
+                match self.robust_cuts(&sel, target, run) {
+                    Ok(added) => added,
+                    Err(_) => {
+                        timing.kappa_s += tk.elapsed().as_secs_f64();
+                        return Ok((Ended::NoPoint, rounds, last));
+                    }
+                }
+            } else {
+                0
+            };
+            if robust_added > 0 {
+                timing.kappa_s += tk.elapsed().as_secs_f64();
+                continue;
+            }
+            // Verified by recomputation: the design and every design one
+            // test smaller reach the target.
+            if sets_empty && self.robust {
+                match self.reaches(&sel, target, run) {
+                    Ok(true) => {}
+                    Ok(false) => return Err(SolverError::NoNewCut.into()),
+                    Err(_) => {
+                        timing.kappa_s += tk.elapsed().as_secs_f64();
+                        return Ok((Ended::NoPoint, rounds, last));
+                    }
+                }
+            }
+            timing.kappa_s += tk.elapsed().as_secs_f64();
+            if sets_empty {
+                let ended = if proven {
+                    Ended::Proven(sel)
+                } else {
+                    Ended::Unproven(sel)
+                };
+                return Ok((ended, rounds, last));
+            }
+            let mut added = 0;
+            for (w, design, sets) in &violated {
+                for s in sets {
+                    if let Some(cut) = self.cut_for(*w, design, s) {
+                        if self.rows.add_cut(cut, target) {
+                            added += 1;
+                        }
+                    }
+                }
+            }
+            if added == 0 {
+                return Err(SolverError::NoNewCut.into());
+            }
+        }
+    }
+
+    /// The cuts of docs/theory.md §12 for a K-diagnosable selection: for
+    /// each selected test `t` whose loss leaves a violated set `S`, every
+    /// robust design selects some allowed test other than `t` with an edge
+    /// into `S` from outside `S ∪ ∂S` (the boundary without `t`). Returns
+    /// how many new cuts were added.
+    fn robust_cuts(
+        &mut self,
+        sel: &[bool],
+        target: usize,
+        run: &Run<'_>,
+    ) -> Result<usize, OutOfTime> {
+        let mut added = 0;
+        let tests: Vec<usize> = (0..sel.len()).filter(|&k| sel[k]).collect();
+        for (i, &t) in tests.iter().enumerate() {
+            if run.out_of_time() {
+                return Err(OutOfTime { checked: i });
+            }
+            (run.progress)(PlanProgress::LostTests {
+                round: run.round.get(),
+                remaining: tests.len() - i,
+            });
+            let mut without = sel.to_vec();
+            without[t] = false;
+            for (w, u) in self.windows.iter().enumerate() {
+                let design = u.design_graph(&without);
+                for s in violated_sets(&design, target, self.settings.max_cuts_per_round) {
+                    if let Some(mut cut) = self.cut_for(w, &design, &s) {
+                        cut.retain(|&k| k as usize != t);
+                        if !cut.is_empty() && self.rows.add_cut(cut, target) {
+                            added += 1;
+                        }
+                    }
+                }
+            }
+        }
+        Ok(added)
+    }
+
+    /// The evidence that a robust target is unreachable although every
+    /// allowed test together reaches it: losing allowed test `first`
+    /// breaks it. Returns the most damaging loss (least kappa left, the
+    /// first such test in id order) with its kappa, and the largest robust
+    /// kappa (the least kappa left after any one loss), unless the deadline
+    /// strikes first (then the loss found first, and `None`). The witness
+    /// pair is checked against the graph without the test before it is
+    /// returned.
+    fn explain_lost_test(
+        &self,
+        first: usize,
+        run: &Run<'_>,
+    ) -> Result<(Option<LostTest>, Option<usize>, usize), PlanError> {
+        let without = |k: usize| {
+            let mut sel = self.allowed.clone();
+            sel[k] = false;
+            sel
+        };
+        let (w0, k0) = self.least_kappa(&without(first))?;
+        let mut worst = (first, w0, k0);
+        let mut complete = true;
+        for k in (0..self.allowed.len()).filter(|&k| self.allowed[k] && k != first) {
+            if run.out_of_time() {
+                complete = false;
+                break;
+            }
+            let sel = without(k);
+            // Only a loss that leaves less than the worst so far matters.
+            if self.diagnosable(&sel, worst.2.kappa()) {
+                continue;
+            }
+            let (wk, kk) = self.least_kappa(&sel)?;
+            if kk.kappa() < worst.2.kappa() || (kk.kappa() == worst.2.kappa() && k < worst.0) {
+                worst = (k, wk, kk);
+            }
+        }
+        let (test, window, kk) = worst;
+        let w = kk.witness();
+        let graph = self.windows[window].design_graph(&without(test));
+        crate::kappa::certificate::check_upper(&graph, kk.kappa(), w.f1(), w.f2()).map_err(
+            |e| {
+                PlanError::Input(InputError::whole(
+                    "planner",
+                    format!("BUG: the pair shown for losing a test does not hold: {e}"),
+                ))
+            },
+        )?;
+        let robust = complete.then_some(kk.kappa());
+        Ok((
+            Some(LostTest {
+                test: TestId(test as u32),
+                kappa: kk,
+            }),
+            robust,
+            window,
+        ))
+    }
+
+    /// A time-limited MILP point that reaches the target, or the greedy
+    /// design when that is cheaper.
+    fn better_of(&self, sel: Vec<bool>, target: usize, run: &Run<'_>) -> Vec<bool> {
+        let greedy = self.greedy(target, run);
+        if self.selection_cost(&greedy) < self.selection_cost(&sel) {
+            greedy
+        } else {
+            sel
+        }
+    }
+
+    /// The LP bound for `target`: the in-degree rows only (see the module
+    /// documentation), never above the design's cost.
+    fn lp_bound(&self, target: usize, cost: f64) -> LpBound {
+        match self.backend.lp(&self.rows, target) {
+            Ok(v) => LpBound::Bound(sound_lp_bound(v).min(cost)),
+            Err(e) => LpBound::Failed(e),
+        }
+    }
+
+    /// Drops selected zero-cost tests that the target does not need (the
+    /// solver may switch them on for free), in id order. The cost, and so
+    /// optimality, is unchanged; the design gets smaller.
+    fn prune_free_tests(&self, mut sel: Vec<bool>, target: usize, run: &Run<'_>) -> Vec<bool> {
+        for k in 0..sel.len() {
+            if sel[k] && !self.fixed[k] && self.spec.tests()[k].cost() == 0.0 {
+                sel[k] = false;
+                if !matches!(self.reaches(&sel, target, run), Ok(true)) {
+                    sel[k] = true;
+                }
+            }
+        }
+        sel
+    }
+
+    /// The cut of a violated set `S` of `design`: the allowed tests with an
+    /// edge from outside `S ∪ ∂S` into `S`.
+    fn cut_for(&self, window: usize, design: &DiagGraph, s: &[NodeId]) -> Option<Vec<u32>> {
+        let unrolled = self.windows[window];
+        let g = unrolled.graph();
+        let mut inside = vec![false; g.node_count()];
+        for v in s {
+            inside[v.index()] = true;
+        }
+        for v in witness::boundary(design, s) {
+            inside[v.index()] = true;
+        }
+        let mut cut = Vec::new();
+        for &w in s {
+            for (&u, &e) in g.testers(w).iter().zip(g.in_edges(w)) {
+                if inside[u as usize] {
+                    continue;
+                }
+                cut.extend(
+                    unrolled
+                        .edge_tests(e as usize)
+                        .iter()
+                        .filter(|k| self.allowed[k.index()])
+                        .map(|k| k.0),
+                );
+            }
+        }
+        (!cut.is_empty()).then_some(cut)
+    }
+    /// The LP relaxation behind the LP bound for `target`, solved by
+    /// Clarabel instead of HiGHS and not rounded: an independent value to
+    /// cross-check the bound against (the bound is at most this, up to
+    /// Clarabel's accuracy).
+    pub fn lp_relaxation_reference(&self, target: usize) -> Result<f64, String> {
+        model::solve_lp_clarabel(&self.rows, target)
+    }
+
+    /// The settings in force.
+    pub fn settings(&self) -> &PlanSettings {
+        &self.settings
+    }
+}
+
+/// How the row-generation loop ended.
+enum Ended {
+    /// A proven-optimal, `K`-diagnosable selection.
+    Proven(Vec<bool>),
+    /// A `K`-diagnosable selection without an optimality proof.
+    Unproven(Vec<bool>),
+    /// The time limit struck before any usable selection.
+    NoPoint,
+    /// The MILP solver failed.
+    Failed(SolverError),
+}
+
+/// kappa of a graph the planner built (same nodes as the unrolled graph,
+/// which [`Planner::new`] checked is not empty).
+fn graph_kappa(g: &DiagGraph) -> Result<Kappa, PlanError> {
+    kappa::kappa(g).map_err(|e| PlanError::Input(InputError::whole("planner", e.to_string())))
+}
+
+/// `kappa_v` of `v` in `g` (0 when `v` is not a node of `g`).
+fn local_kappa_of(g: &DiagGraph, v: NodeId) -> usize {
+    crate::kappa::flow::local_minimum(g, v)
+        .map_or(0, |(twice, _)| twice.div_ceil(2).saturating_sub(1))
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use crate::limits::Limits;
+    use crate::plan::backend::Failing;
+    use crate::plan::outcome::PlanStatus;
+    use crate::plan::settings::PlanSettings;
+    use crate::spec::Spec;
+    use crate::unroll::unroll;
+
+    fn av_stack() -> (Spec, crate::unroll::UnrolledGraph) {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/specs/av-stack.yaml");
+        let spec = Spec::from_path(std::path::Path::new(path)).unwrap();
+        let u = unroll(&spec, &Limits::default(), "av-stack.yaml").unwrap();
+        (spec, u)
+    }
+
+    #[test]
+    fn a_failed_milp_keeps_a_verified_fallback_design_and_says_so() {
+        let (spec, u) = av_stack();
+        let failing = Arc::new(Failing {
+            milp: true,
+            lp: false,
+        });
+        let o = crate::plan::planner::Planner::new(&spec, &u, &PlanSettings::new())
+            .unwrap()
+            .with_backend(failing)
+            .plan(2)
+            .unwrap();
+        assert_eq!(o.status(), PlanStatus::SolverError);
+        assert!(o.milp().is_none(), "no MILP report from a failed solver");
+        assert!(o
+            .solver_errors()
+            .iter()
+            .any(|e| e.to_string().contains("fails on purpose")));
+        let design = o.design().expect("the fallback design");
+        // Checked against the design's own graph, not taken from the plan.
+        let g = u.design_graph(&design.selection(spec.tests().len()));
+        assert!(crate::kappa::is_diagnosable(&g, 2));
+    }
+
+    #[test]
+    fn a_failed_lp_leaves_the_design_optimal_without_a_bound() {
+        let (spec, u) = av_stack();
+        let failing = Arc::new(Failing {
+            milp: false,
+            lp: true,
+        });
+        let o = crate::plan::planner::Planner::new(&spec, &u, &PlanSettings::new())
+            .unwrap()
+            .with_backend(failing)
+            .plan(2)
+            .unwrap();
+        let ok = crate::plan::planner::Planner::new(&spec, &u, &PlanSettings::new())
+            .unwrap()
+            .plan(2)
+            .unwrap();
+        assert_eq!(o.status(), PlanStatus::Optimal);
+        assert_eq!(o.lp_bound(), None);
+        assert!(ok.lp_bound().is_some());
+        assert_eq!(o.cost(), ok.cost());
+        assert!(o
+            .solver_errors()
+            .iter()
+            .any(|e| e.to_string().contains("fails on purpose")));
+    }
+}
