@@ -41,7 +41,7 @@ fn paper_curve(c: &mut Criterion) {
         let g = persys_plan::gen::random_with_kappa(n, 5, 11).unwrap();
         let cases = syndromes(&g, 5, 64, 5);
         for (f, s) in &cases {
-            assert_eq!(&identify(&g, s, 5, &settings).unwrap().faulty, f);
+            assert_eq!(&identify(&g, s, 5, &settings).unwrap().faulty(), f);
         }
         let told = IdentifySettings {
             kappa: Some(5),
@@ -83,7 +83,7 @@ fn large(c: &mut Criterion) {
     let cases = syndromes(g, k, 32, 9);
     let settings = IdentifySettings::default();
     for (f, s) in &cases {
-        assert_eq!(&identify(g, s, k, &settings).unwrap().faulty, f);
+        assert_eq!(&identify(g, s, k, &settings).unwrap().faulty(), f);
     }
     let told = IdentifySettings {
         kappa: Some(k),

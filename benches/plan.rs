@@ -37,7 +37,7 @@ fn bundled(c: &mut Criterion) {
         b.iter(|| {
             Planner::new(&spec, &u, &PlanSettings::new())
                 .unwrap()
-                .pareto(&|_, _| {})
+                .pareto(&persys_plan::progress::no_progress)
                 .unwrap()
         })
     });
@@ -62,7 +62,7 @@ fn generated(c: &mut Criterion) {
     );
     let pareto = Planner::new(&spec, &u, &PlanSettings::new())
         .unwrap()
-        .pareto(&|_, _| {})
+        .pareto(&persys_plan::progress::no_progress)
         .unwrap();
     for o in &pareto {
         eprintln!(
@@ -146,7 +146,7 @@ fn full_stack(c: &mut Criterion) {
         if modules == 100 {
             let rows = Planner::new(&spec, &u, &PlanSettings::new())
                 .unwrap()
-                .pareto(&|_, _| {})
+                .pareto(&persys_plan::progress::no_progress)
                 .unwrap();
             let milp: f64 = rows.iter().map(|r| r.timing().milp_s).sum();
             let total: f64 = rows.iter().map(|r| r.timing().total_s).sum();
@@ -158,7 +158,7 @@ fn full_stack(c: &mut Criterion) {
                 b.iter(|| {
                     Planner::new(&spec, &u, &PlanSettings::new())
                         .unwrap()
-                        .pareto(&|_, _| {})
+                        .pareto(&persys_plan::progress::no_progress)
                         .unwrap()
                 })
             });

@@ -28,7 +28,7 @@ fn main() {
             println!(
                 "{}: kappa {} reached with {} tests at cost {} (LP bound {:?})",
                 spec.name(),
-                design.kappa().kappa(),
+                design.kappa(),
                 design.selected().len(),
                 design.cost(),
                 lp_bound.value()

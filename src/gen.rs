@@ -53,10 +53,10 @@ fn built(names: Vec<String>, edges: Vec<(u32, u32)>) -> DiagGraph {
 /// edge raises kappa by at most one (it changes each `|∂S|` by at most
 /// one) and never lowers it, so that prefix has kappa exactly `k`.
 pub fn random_with_kappa(n: usize, k: usize, seed: u64) -> Result<DiagGraph, GenError> {
-    random_with_kappa_progress(n, k, seed, &|_| {})
+    random_with_kappa_progress(n, k, seed, &crate::progress::no_progress)
 }
 
-/// [`random_with_kappa`], calling `progress(runs)` after each kappa run.
+/// [`random_with_kappa`], telling `progress` after each kappa run.
 ///
 /// The shortest prefix is found without looking at long prefixes: kappa
 /// `k` needs every in-degree to be at least `k`, so the search starts at
@@ -69,7 +69,7 @@ pub fn random_with_kappa_progress(
     n: usize,
     k: usize,
     seed: u64,
-    progress: &dyn Fn(usize),
+    progress: crate::progress::ProgressFn<'_>,
 ) -> Result<DiagGraph, GenError> {
     if !crate::kappa::enough_nodes(n, k) {
         return Err(GenError::TooFewNodes { n, k });
@@ -90,7 +90,11 @@ pub fn random_with_kappa_progress(
     let kappa_of = |len: usize| -> usize {
         let g = built(names.clone(), pairs[..len].to_vec());
         runs.set(runs.get() + 1);
-        progress(runs.get());
+        progress(crate::progress::Progress {
+            step: "generating, kappa runs",
+            done: runs.get() as u64,
+            total: 0,
+        });
         kappa(&g).map_or(0, |r| r.kappa())
     };
     // Shortest prefix where every node has in-degree >= k.

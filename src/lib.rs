@@ -64,6 +64,7 @@ pub mod kappa;
 pub mod limits;
 pub mod naming;
 pub mod plan;
+pub mod progress;
 pub mod report;
 pub mod simulate;
 pub mod spec;

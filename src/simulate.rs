@@ -349,7 +349,7 @@ fn run_trial(g: &DiagGraph, settings: &SimSettings, f: usize, trial: usize) -> T
     let (outcome, detected) = match id {
         Ok(id) => (
             match id.status {
-                IdentStatus::Identified if id.faulty == faulty => Outcome::Exact,
+                IdentStatus::Identified if id.faulty() == faulty => Outcome::Exact,
                 IdentStatus::Identified => Outcome::Wrong,
                 IdentStatus::Ambiguous => Outcome::Ambiguous,
                 IdentStatus::ExceedsBound => Outcome::Exceeds,
@@ -379,12 +379,12 @@ pub fn trials_for(n: usize, f: usize, settings: &SimSettings) -> Option<usize> {
     }
 }
 
-/// Runs the simulation. `progress` is called with the number of trials
-/// finished so far (from worker threads).
+/// Runs the simulation. `progress` is told the number of trials finished
+/// so far (from worker threads; `total` 0, the caller knows it).
 pub fn simulate(
     g: &DiagGraph,
     settings: &SimSettings,
-    progress: &(dyn Fn(u64) + Sync),
+    progress: crate::progress::ProgressFn<'_>,
 ) -> SimReport {
     let n = g.node_count();
     let mut rows = Vec::new();
@@ -398,7 +398,11 @@ pub fn simulate(
                 let r = run_trial(g, settings, f, trial);
                 let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 if d.is_multiple_of(64) {
-                    progress(d);
+                    progress(crate::progress::Progress {
+                        step: "simulating",
+                        done: d,
+                        total: 0,
+                    });
                 }
                 r
             })
@@ -445,7 +449,11 @@ pub fn simulate(
         });
         rows.push(row);
     }
-    progress(done.load(std::sync::atomic::Ordering::Relaxed));
+    progress(crate::progress::Progress {
+        step: "simulating",
+        done: done.load(std::sync::atomic::Ordering::Relaxed),
+        total: 0,
+    });
     SimReport { rows, timing }
 }
 

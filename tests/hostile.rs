@@ -735,7 +735,7 @@ fn fuzz_syndromes_with_missing_outcomes() {
                         "identified with {} consistent sets\n{text}",
                         sets.len()
                     );
-                    assert_eq!(id.faulty, sets[0], "\n{text}");
+                    assert_eq!(id.faulty(), sets[0], "\n{text}");
                 }
                 IdentStatus::ExceedsBound => assert!(sets.is_empty(), "\n{text}"),
                 IdentStatus::Ambiguous => assert!(sets.len() > 1, "\n{text}"),
@@ -968,24 +968,27 @@ fn a_certificate_claiming_an_enormous_kappa_is_invalid() {
 #[test]
 fn robust_planning_keeps_its_time_limit() {
     use persys_plan::limits::Limits;
-    use persys_plan::plan::{PlanProgress, PlanResult, PlanSettings, PlanStatus, Planner};
+    use persys_plan::plan::{PlanResult, PlanSettings, PlanStatus, Planner, LOST_TESTS_STEP};
     use persys_plan::spec::Spec;
     let yaml = persys_plan::gen::full_stack_yaml(40, 400, 10, 1);
     let spec = Spec::from_yaml_str(&yaml, "gen.yaml").unwrap();
     let u = persys_plan::unroll::unroll(&spec, &Limits::default(), "gen.yaml").unwrap();
     let settings = PlanSettings::new().with_time_limit(0.5);
     let mut planner = Planner::new(&spec, &u, &settings).unwrap().robust();
-    let seen = std::cell::Cell::new(0usize);
+    let seen = std::sync::atomic::AtomicUsize::new(0);
     let out = planner
         .plan_observed(2, &|p| {
-            if let PlanProgress::LostTests { remaining, .. } = p {
-                assert!(remaining > 0);
-                seen.set(seen.get() + 1);
+            if p.step == LOST_TESTS_STEP {
+                assert!(p.done > 0);
+                seen.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             }
         })
         .unwrap();
     assert_eq!(out.status(), PlanStatus::TimeLimit, "{:?}", out.result());
-    assert!(seen.get() > 0, "no lost-test progress was reported");
+    assert!(
+        seen.load(std::sync::atomic::Ordering::Relaxed) > 0,
+        "no lost-test progress was reported"
+    );
     match out.result() {
         PlanResult::Undecided { checked, total, .. } => assert!(checked < total),
         _ => {

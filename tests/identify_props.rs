@@ -55,7 +55,7 @@ proptest! {
         // that no status is claimed without a consistent set behind it.
         let id = identify(&g, &s, t, &IdentifySettings::default()).unwrap();
         prop_assert_eq!(id.status == IdentStatus::ExceedsBound, want.is_empty());
-        for v in &id.faulty {
+        for v in id.faulty() {
             prop_assert!(want.iter().all(|s| s.contains(v)));
         }
         // The matching identifier, when it answers, gives a consistent set
@@ -84,7 +84,7 @@ proptest! {
         });
         let id = identify(&g, &s, k, &IdentifySettings::default()).unwrap();
         prop_assert_eq!(id.status, IdentStatus::Identified);
-        prop_assert_eq!(&id.faulty, &f);
+        prop_assert_eq!(&id.faulty(), &f);
         prop_assert_eq!(id.detected, s.bits().iter().any(|&b| b));
         let m = identify_matching(&g, &s, k);
         prop_assert_eq!(m.as_ref(), Some(&f), "matching identifier");
@@ -150,7 +150,7 @@ fn worst_adversary_defeats_identification_beyond_kappa() {
     // or flag it; with T = 2 it must decline to decide.
     let id = identify(&g, &s, 2, &IdentifySettings::default()).unwrap();
     assert_eq!(id.status, IdentStatus::Ambiguous);
-    assert!(id.faulty.iter().all(|v| f.contains(v) && p.contains(v)));
+    assert!(id.faulty().iter().all(|v| f.contains(v) && p.contains(v)));
 }
 
 #[test]
@@ -219,9 +219,9 @@ proptest! {
         prop_assert_eq!(&id.undetermined, &undetermined);
         if count > 0 {
             prop_assert_eq!(&id.certainly_faulty, &certain);
-            prop_assert_eq!(&id.faulty, &certain);
+            prop_assert_eq!(&id.faulty(), &certain);
         } else {
-            prop_assert!(id.faulty.is_empty() && id.certainly_faulty.is_empty());
+            prop_assert!(id.faulty().is_empty() && id.certainly_faulty.is_empty());
         }
         let mut cands = id.candidates.clone();
         cands.sort();
@@ -231,7 +231,7 @@ proptest! {
         let k = kappa(&g).unwrap().kappa();
         let told = identify(&g, &s, t, &IdentifySettings { kappa: Some(k), ..many() }).unwrap();
         prop_assert_eq!(told.status, id.status);
-        prop_assert_eq!(&told.faulty, &id.faulty);
+        prop_assert_eq!(&told.faulty(), &id.faulty());
         prop_assert_eq!(&told.undetermined, &id.undetermined);
     }
 

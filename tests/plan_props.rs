@@ -207,7 +207,7 @@ fn pareto_costs_are_non_decreasing_and_reuse_cuts() {
     let spec = Spec::from_path(std::path::Path::new("specs/apollo-obstacles.yaml")).unwrap();
     let u = unroll(&spec, &Limits::default(), "x").unwrap();
     let mut p = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
-    let rows = p.pareto(&|_, _| {}).unwrap();
+    let rows = p.pareto(&persys_plan::progress::no_progress).unwrap();
     assert_eq!(rows.len(), 3);
     for w in rows.windows(2) {
         assert!(w[0].cost().unwrap() <= w[1].cost().unwrap());
@@ -216,7 +216,7 @@ fn pareto_costs_are_non_decreasing_and_reuse_cuts() {
     // Cuts from a higher target must not leak into lower ones.
     let mut q = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
     q.plan(2).unwrap();
-    let again = q.pareto(&|_, _| {}).unwrap();
+    let again = q.pareto(&persys_plan::progress::no_progress).unwrap();
     let costs =
         |r: &[persys_plan::plan::PlanOutcome]| r.iter().map(|o| o.cost()).collect::<Vec<_>>();
     assert_eq!(costs(&again), costs(&rows));
@@ -224,12 +224,15 @@ fn pareto_costs_are_non_decreasing_and_reuse_cuts() {
     let ua = unroll(&av, &Limits::default(), "x").unwrap();
     let fresh = Planner::new(&av, &ua, &PlanSettings::new())
         .unwrap()
-        .pareto(&|_, _| {})
+        .pareto(&persys_plan::progress::no_progress)
         .unwrap();
     let mut warm = Planner::new(&av, &ua, &PlanSettings::new()).unwrap();
     warm.plan(3).unwrap();
     warm.plan(1).unwrap();
-    assert_eq!(costs(&warm.pareto(&|_, _| {}).unwrap()), costs(&fresh));
+    assert_eq!(
+        costs(&warm.pareto(&persys_plan::progress::no_progress).unwrap()),
+        costs(&fresh)
+    );
 }
 
 /// A time limit too short for any MILP point keeps a design that reaches
@@ -270,7 +273,7 @@ fn cbc_agrees_with_highs() {
         let u = unroll(&spec, &Limits::default(), path).unwrap();
         let h = Planner::new(&spec, &u, &PlanSettings::new())
             .unwrap()
-            .pareto(&|_, _| {})
+            .pareto(&persys_plan::progress::no_progress)
             .unwrap();
         let c = Planner::new(
             &spec,
@@ -278,7 +281,7 @@ fn cbc_agrees_with_highs() {
             &PlanSettings::new().with_solver(SolverChoice::Cbc),
         )
         .unwrap()
-        .pareto(&|_, _| {})
+        .pareto(&persys_plan::progress::no_progress)
         .unwrap();
         let costs =
             |r: &[persys_plan::plan::PlanOutcome]| r.iter().map(|o| o.cost()).collect::<Vec<_>>();
@@ -301,7 +304,7 @@ proptest! {
         let mut warm = fresh();
         warm.plan(target + 1).unwrap();
         prop_assert_eq!(warm.plan(target).unwrap().lp_bound(), single.lp_bound());
-        let rows = fresh().pareto(&|_, _| {}).unwrap();
+        let rows = fresh().pareto(&persys_plan::progress::no_progress).unwrap();
         if let Some(row) = rows.get(target) {
             prop_assert_eq!(row.lp_bound(), single.lp_bound());
         }
@@ -310,7 +313,7 @@ proptest! {
                 prop_assert!(lp <= cost + 1e-9, "LP bound {} above the optimum {}", lp, cost);
             }
         }
-        let answer = fresh().best_within_budget(budget, &|_, _| {}).unwrap();
+        let answer = fresh().best_within_budget(budget, &persys_plan::progress::no_progress).unwrap();
         if let Some(p) = answer.plan() {
             prop_assert_eq!(p.lp_bound(), rows[p.target()].lp_bound());
         }
@@ -335,7 +338,7 @@ proptest! {
         let settings = if hurried { PlanSettings::new().with_time_limit(1e-9) } else { PlanSettings::new() };
         let mut planner = Planner::new(&spec, &u, &settings).unwrap();
         let required: f64 = spec.tests().iter().filter(|t| t.required()).map(|t| t.cost()).sum();
-        match planner.best_within_budget(budget, &|_, _| {}).unwrap() {
+        match planner.best_within_budget(budget, &persys_plan::progress::no_progress).unwrap() {
             BudgetOutcome::Largest(p) => {
                 prop_assert!(p.cost().unwrap() <= budget + 1e-9);
                 prop_assert_eq!(p.status(), PlanStatus::Optimal);
@@ -403,7 +406,7 @@ proptest! {
             want.sort();
             got.sort();
             prop_assert_eq!(got, want);
-            prop_assert_eq!(persys_plan::kappa::kappa(du.graph()).unwrap().kappa(), d.kappa().kappa());
+            prop_assert_eq!(persys_plan::kappa::kappa(du.graph()).unwrap().kappa(), d.kappa());
         }
     }
 }

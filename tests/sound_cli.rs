@@ -344,6 +344,6 @@ fn the_library_identifier_matches_identify() {
         run.identification.status,
         persys_plan::identify::IdentStatus::Identified
     );
-    assert!(run.identification.faulty.is_empty());
+    assert!(run.identification.faulty().is_empty());
     assert!(ident.identify(&clean[1..]).is_err());
 }

@@ -305,8 +305,8 @@ proptest! {
                 // Its kappa is the least over the windows, and the witness
                 // belongs to the window it names.
                 let least = graphs.iter().map(|u| kappa(&u.design_graph(&d.selection(t))).unwrap().kappa()).min().unwrap();
-                prop_assert_eq!(d.kappa().kappa(), least);
-                prop_assert!(d.kappa().witness().verify(&graphs[d.window()].design_graph(&d.selection(t))));
+                prop_assert_eq!(d.kappa(), least);
+                prop_assert!(d.certified().witness().verify(&graphs[d.window()].design_graph(&d.selection(t))));
             }
         }
     }

@@ -18,7 +18,7 @@ use persys_plan::analysis::{
     answer_windows, build_evidence, every_window_beside, kappa_job, loaded_window_at, pareto_job,
     plan_job, risk_job, simulate_graph, verify_certificate, witness_graph, Algorithm,
     AnalysisError, EvidenceSettings, KappaJob, Loaded, LoadedSpec, ParetoJob, PlanGoal, PlanJob,
-    RiskJob, SimRequest, ValidationPolicy, DEFAULT_MAX_FAULT_SETS,
+    RiskJob, SimulateJob, ValidationSettings, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
@@ -480,8 +480,8 @@ impl PlanOptions {
             robust: get("robust")?.map_or(Ok(false), |v| v.extract())?,
             validate: get("validate")?.map_or(Ok(true), |v| v.extract())?,
             trials: get("trials")?
-                .map_or(Ok(ValidationPolicy::default().trials), |v| v.extract())?,
-            seed: get("seed")?.map_or(Ok(ValidationPolicy::default().seed), |v| v.extract())?,
+                .map_or(Ok(ValidationSettings::default().trials), |v| v.extract())?,
+            seed: get("seed")?.map_or(Ok(ValidationSettings::default().seed), |v| v.extract())?,
             force: get("force")?.map_or(Ok(false), |v| v.extract())?,
             alignment: get("alignment")?.map_or(Ok(None), |v| v.extract())?,
             max_windows: get("max_windows")?.map_or(Ok(None), |v| v.extract())?,
@@ -527,11 +527,11 @@ fn plan_settings(py: Python<'_>, loaded: &LoadedSpec, o: &PlanOptions) -> PyResu
         .with_require(resolve(&o.require, "require")?))
 }
 
-fn policy(o: &PlanOptions) -> ValidationPolicy {
-    ValidationPolicy {
+fn policy(o: &PlanOptions) -> ValidationSettings {
+    ValidationSettings {
         trials: o.trials,
         seed: o.seed,
-        ..ValidationPolicy::default()
+        ..ValidationSettings::default()
     }
 }
 
@@ -778,7 +778,7 @@ fn simulate_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> 
             ))
         }
     };
-    let request = SimRequest {
+    let request = SimulateJob {
         faults: options.faults,
         trials: options.trials,
         seed: options.seed,

@@ -125,7 +125,12 @@ pub fn design_certificate(
     };
     let g = u.design_graph(&d.selection(spec.tests().len()));
     let tests = design_test_names(spec, d);
-    certificate_file(&g, d.kappa(), Some(certificate_source(loaded, Some(tests)))).map(Some)
+    certificate_file(
+        &g,
+        d.certified(),
+        Some(certificate_source(loaded, Some(tests))),
+    )
+    .map(Some)
 }
 
 /// The names of a design's tests, in the design's order.

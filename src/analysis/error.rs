@@ -23,19 +23,4 @@ pub enum AnalysisError {
     Internal(String),
 }
 
-/// How far a long step has got, for progress displays.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Progress<'a> {
-    /// What is running.
-    pub step: &'a str,
-    /// Units done.
-    pub done: u64,
-    /// Units in all (0 when unknown).
-    pub total: u64,
-}
-
-/// A progress callback; called from worker threads too.
-pub type ProgressFn<'a> = &'a (dyn Fn(Progress<'_>) + Sync);
-
-/// A callback that ignores progress.
-pub fn no_progress(_: Progress<'_>) {}
+pub use crate::progress::{no_progress, Progress, ProgressFn};

@@ -7,8 +7,8 @@ use super::certify::{certificate_source, check_certificate, lower_for, two_sided
 use super::error::{AnalysisError, Progress, ProgressFn};
 use super::load::LoadedSpec;
 use super::planning::planner;
-use super::sweep::{window_sweep, SweepOptions, SweepPoint};
-use super::validate::{validate_design, Validation, ValidationPolicy};
+use super::sweep::{window_sweep, SweepPoint, SweepSettings};
+use super::validate::{validate_design, Validation, ValidationSettings};
 use crate::graph::DiagGraph;
 use crate::kappa::certificate::{CertificateFile, LowerCertificate, WindowsCertificateFile};
 use crate::kappa::{Kappa, Method, Witness};
@@ -27,7 +27,7 @@ pub struct EvidenceSettings {
     /// Planner settings.
     pub plan: PlanSettings,
     /// Validation policy (also the seed of the timing runs).
-    pub validation: ValidationPolicy,
+    pub validation: ValidationSettings,
 }
 
 /// What the report shows about the chosen design (its plan is
@@ -206,7 +206,7 @@ impl Evidence {
         let spec = loaded.spec();
         let design = match (self.plan.design(), &self.design) {
             (Some(d), Some(de)) => {
-                let mut file = CertificateFile::new(&de.graph, d.kappa().witness(), &de.lower);
+                let mut file = CertificateFile::new(&de.graph, d.certified().witness(), &de.lower);
                 file.source = Some(certificate_source(
                     loaded,
                     Some(super::certify::design_test_names(spec, d)),
@@ -383,12 +383,12 @@ pub fn build_evidence(
 
     step("Pareto curve");
     let t = Instant::now();
-    let pareto = planner.pareto(&|_, _| {})?;
+    let pareto = planner.pareto(&crate::progress::no_progress)?;
     timed(&mut timings, "pareto_s", t);
     let robust_pareto = if spec.tests().len() <= ROBUST_PARETO_MAX_TESTS {
         step("robust Pareto curve");
         let t = Instant::now();
-        let rows = planner.robust().pareto(&|_, _| {})?;
+        let rows = planner.robust().pareto(&crate::progress::no_progress)?;
         timed(&mut timings, "robust_pareto_s", t);
         Some(rows)
     } else {
@@ -471,7 +471,7 @@ fn evidence_sweep(
     let max_windows = crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS;
     let mut sweep = Vec::new();
     if spec.has_rated_modules() {
-        let options = SweepOptions {
+        let options = SweepSettings {
             method: Method::Flow,
             design: selection,
             stop_above_nodes: Some(SWEEP_MAX_NODES),
@@ -588,7 +588,7 @@ fn rates_and_delays(
         step("rates per hour");
         let t = Instant::now();
         let job = super::risk::RiskJob {
-            bound: plan.design().map(|d| d.kappa().kappa()),
+            bound: plan.design().map(|d| d.kappa()),
             windows: crate::unroll::windows::WindowSettings {
                 alignment: Some(alignment),
                 max_windows,
@@ -656,14 +656,14 @@ fn design_evidence(
     let at = set.map_or(0, |_| plan.witness_window());
     let (offset, du) = windows[at];
     let graph = du.design_graph(&selection);
-    check_certificate(&graph, d.kappa())?;
-    let separating = separating(du, d.kappa().witness(), &selection);
+    check_certificate(&graph, d.certified())?;
+    let separating = separating(du, d.certified().witness(), &selection);
     let identification_time = identification_times(
         spec,
         loaded,
         &selection,
         sweep,
-        d.kappa().kappa().max(1),
+        d.kappa().max(1),
         settings.validation.seed,
     )?;
     step("validation on synthetic syndromes");
@@ -677,10 +677,10 @@ fn design_evidence(
             progress,
         )?
         .ok_or_else(|| AnalysisError::Internal("a design without a validation".into()))?,
-        None => validate_design(&graph, d.kappa(), settings.validation, progress)?,
+        None => validate_design(&graph, d.certified(), settings.validation, progress)?,
     };
     let validation_s = t.elapsed().as_secs_f64();
-    let lower = lower_for(&graph, d.kappa())?;
+    let lower = lower_for(&graph, d.certified())?;
     let graphs: Vec<&UnrolledGraph> = windows.iter().map(|w| w.1).collect();
     let exhaustive_cost = exhaustive(spec, &graphs, &settings.plan, settings.target);
     let weak_spots = weak_spots_over(spec, windows, &selection);

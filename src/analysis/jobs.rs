@@ -4,14 +4,14 @@
 //! workflow (which windows, validation, certificates, the self-checks) is
 //! written once, here.
 
-use super::error::{AnalysisError, Progress, ProgressFn};
+use super::error::{AnalysisError, ProgressFn};
 use super::evidence::EvidenceCertificate;
 use super::load::{Loaded, LoadedSpec};
 use super::review::Criticality;
-use super::validate::{Validation, ValidationPolicy};
+use super::validate::{Validation, ValidationSettings};
 use super::windows::SteadyState;
 use crate::error::InputError;
-use crate::plan::{BudgetOutcome, PlanOutcome, PlanProgress, PlanSettings};
+use crate::plan::{BudgetOutcome, PlanOutcome, PlanSettings};
 use crate::unroll::windows::{Alignment, WindowSet, WindowSettings};
 use crate::unroll::UnrolledGraph;
 
@@ -56,7 +56,7 @@ pub struct PlanJob {
     /// Which windows the design must hold in.
     pub windows: WindowSettings,
     /// Validation on synthetic syndromes (`None`: skipped).
-    pub validation: Option<ValidationPolicy>,
+    pub validation: Option<ValidationSettings>,
     /// Compute the design's certificate (every window of the answer).
     pub certificate: bool,
     /// Write the design as a spec.
@@ -72,14 +72,14 @@ pub struct PlanJob {
 
 impl PlanJob {
     /// The defaults: every window (the monitor's with a `monitor:` block),
-    /// validation with [`ValidationPolicy::default`], nothing else extra.
+    /// validation with [`ValidationSettings::default`], nothing else extra.
     pub fn new(goal: PlanGoal, plan: PlanSettings) -> PlanJob {
         PlanJob {
             goal,
             robust: false,
             plan,
             windows: WindowSettings::default(),
-            validation: Some(ValidationPolicy::default()),
+            validation: Some(ValidationSettings::default()),
             certificate: false,
             export_design: false,
             critical: false,
@@ -288,13 +288,7 @@ fn plan_goal(
     let required_cost = planner.required_cost();
     let (outcome, budget) = match job.goal {
         PlanGoal::Budget(b) => {
-            let answer = planner.best_within_budget(b, &|done, total| {
-                progress(Progress {
-                    step: "planning within budget",
-                    done: done as u64,
-                    total: total as u64,
-                })
-            })?;
+            let answer = planner.best_within_budget(b, progress)?;
             (answer.plan().cloned(), Some((answer, b)))
         }
         PlanGoal::Rate(_) => {
@@ -303,18 +297,7 @@ fn plan_goal(
             ))
         }
         PlanGoal::Target(k) => {
-            let plan = planner.plan_observed(k, &|p| match p {
-                PlanProgress::Round(r) => progress(Progress {
-                    step: "planning, MILP round",
-                    done: r as u64,
-                    total: 0,
-                }),
-                PlanProgress::LostTests { remaining, .. } => progress(Progress {
-                    step: "planning: lost-test checks left",
-                    done: remaining as u64,
-                    total: 0,
-                }),
-            })?;
+            let plan = planner.plan_observed(k, progress)?;
             (Some(plan), None)
         }
     };
@@ -413,13 +396,7 @@ pub fn pareto_job(
     if job.robust {
         planner = planner.robust();
     }
-    let rows = planner.pareto(&|done, total| {
-        progress(Progress {
-            step: "Pareto sweep",
-            done: done as u64,
-            total: total as u64,
-        })
-    })?;
+    let rows = planner.pareto(progress)?;
     drop(planner);
     let kmax = rows.len().saturating_sub(1);
     let rates = super::risk::rates_per_bound(loaded, &job.windows, kmax)?;

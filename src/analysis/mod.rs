@@ -77,11 +77,11 @@ pub use risk::{
 };
 pub use runtime::{
     identify_syndrome, identify_with_kappa, simulate_graph, Algorithm, Identifier, IdentifyRun,
-    SimRequest, SimulationRun, DEFAULT_MAX_FAULT_SETS, MAX_TRIALS,
+    SimulateJob, SimulationRun, DEFAULT_MAX_FAULT_SETS, MAX_TRIALS,
 };
-pub use sweep::{window_sweep, SweepOptions, SweepPoint, MAX_SWEEP};
+pub use sweep::{window_sweep, SweepPoint, SweepSettings, MAX_SWEEP};
 pub use validate::{
-    validate_design, validate_outcome, Validation, ValidationPolicy, WindowValidation,
+    validate_design, validate_outcome, Validation, ValidationSettings, WindowValidation,
 };
 pub use verify::{verify_certificate, Verdict};
 pub use warnings::{spec_warnings, SpecWarning, LONG_WINDOW_S};

@@ -46,7 +46,7 @@ pub fn export_design(loaded: &LoadedSpec, design: &Design, settings: &PlanSettin
         design.selected().len(),
         n,
         (design.cost() * 1e6).round() / 1e6,
-        design.kappa().kappa(),
+        design.kappa(),
         loaded.source().origin(),
         loaded.source().sha256(),
     );

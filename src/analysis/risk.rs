@@ -554,7 +554,7 @@ fn answer_worst(g: &DiagGraph, f: &[NodeId], t: usize, settings: &IdentifySettin
     let syndrome = crate::simulate::mimic_syndrome(g, f, &p);
     match identify(g, &syndrome, t, settings) {
         Ok(id) => match id.status {
-            IdentStatus::Identified if id.faulty != f => Draw::Wrong,
+            IdentStatus::Identified if id.faulty() != f => Draw::Wrong,
             IdentStatus::Identified => Draw::Ambiguous,
             IdentStatus::Ambiguous => Draw::Ambiguous,
             IdentStatus::ExceedsBound => Draw::Flagged,

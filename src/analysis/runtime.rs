@@ -121,8 +121,7 @@ pub fn identify_with_kappa(
                 } else {
                     vec![faulty.clone()]
                 },
-                certainly_faulty: faulty.clone(),
-                faulty,
+                certainly_faulty: faulty,
                 undetermined: Vec::new(),
                 candidates_truncated: false,
                 bound: t,
@@ -186,7 +185,7 @@ pub(crate) fn check_syndrome_budget(
 
 /// What to simulate; `None` fields take the defaults.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SimRequest {
+pub struct SimulateJob {
     /// Fault counts `lo..=hi` (default `0..=kappa + 2`, capped at `n`).
     pub faults: Option<(usize, usize)>,
     /// Trials per fault count.
@@ -209,7 +208,7 @@ pub struct SimRequest {
     pub max_fault_sets: u64,
 }
 
-/// Default of [`SimRequest::max_fault_sets`].
+/// Default of [`SimulateJob::max_fault_sets`].
 pub const DEFAULT_MAX_FAULT_SETS: u64 = 1_000_000;
 
 /// A simulation with its context.
@@ -241,7 +240,7 @@ impl SimulationRun {
 /// Runs a simulation on `g`.
 pub fn simulate_graph(
     g: &DiagGraph,
-    request: &SimRequest,
+    request: &SimulateJob,
     progress: ProgressFn<'_>,
 ) -> Result<SimulationRun, AnalysisError> {
     let k = certified_kappa(g)?;
@@ -328,10 +327,10 @@ pub fn simulate_graph(
     };
     let total = syndromes as u64;
     let start = Instant::now();
-    let report = simulate(g, &settings, &|d| {
+    let report = simulate(g, &settings, &|d: Progress<'_>| {
         progress(Progress {
             step: "simulating",
-            done: d,
+            done: d.done,
             total,
         })
     });

@@ -12,7 +12,7 @@ pub const MAX_SWEEP: u64 = 10_000;
 
 /// What a sweep computes at each window length.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SweepOptions<'a> {
+pub struct SweepSettings<'a> {
     /// The engine for the full candidate set.
     pub method: Method,
     /// A design (one flag per candidate test) whose kappa is also computed.
@@ -113,7 +113,7 @@ pub fn window_sweep(
     origin: &str,
     limits: &Limits,
     (lo, hi): (u64, u64),
-    options: &SweepOptions<'_>,
+    options: &SweepSettings<'_>,
     progress: ProgressFn<'_>,
 ) -> Result<Vec<SweepPoint>, AnalysisError> {
     check_sweep(spec, origin, limits, lo, hi)?;

@@ -9,7 +9,7 @@ use crate::simulate::{simulate, Adversary, SimReport, SimSettings};
 /// How a design is validated. The main job and the evidence report use the
 /// same policy; only the trial count and the seed are the user's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ValidationPolicy {
+pub struct ValidationSettings {
     /// Syndromes per fault count.
     pub trials: usize,
     /// Seed of every random choice.
@@ -19,9 +19,9 @@ pub struct ValidationPolicy {
     pub beyond_kappa: usize,
 }
 
-impl Default for ValidationPolicy {
+impl Default for ValidationSettings {
     fn default() -> Self {
-        ValidationPolicy {
+        ValidationSettings {
             trials: 1000,
             seed: 1,
             beyond_kappa: 2,
@@ -48,7 +48,7 @@ impl Default for ValidationPolicy {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Validation {
     /// The policy used.
-    pub policy: ValidationPolicy,
+    pub policy: ValidationSettings,
     /// kappa of the design (the identifier's bound in `within` and
     /// `beyond`).
     pub design_kappa: usize,
@@ -118,7 +118,7 @@ impl Validation {
 pub fn validate_design(
     g: &DiagGraph,
     k: &Kappa,
-    policy: ValidationPolicy,
+    policy: ValidationSettings,
     progress: ProgressFn<'_>,
 ) -> Result<Validation, AnalysisError> {
     let kappa = k.kappa();
@@ -145,10 +145,10 @@ pub fn validate_design(
     );
     within_settings.identify.kappa = Some(kappa);
     let total = (kappa.min(n) + 1) as u64 * policy.trials as u64;
-    let within = simulate(g, &within_settings, &|d| {
+    let within = simulate(g, &within_settings, &|d: Progress<'_>| {
         progress(Progress {
             step: "validating",
-            done: d,
+            done: d.done,
             total,
         })
     });
@@ -174,10 +174,10 @@ pub fn validate_design(
         ..within_settings
     };
     let total = (hi - kappa) as u64 * policy.trials as u64;
-    let beyond = simulate(g, &settings, &|d| {
+    let beyond = simulate(g, &settings, &|d: Progress<'_>| {
         progress(Progress {
             step: "validating beyond kappa (T = kappa)",
-            done: d,
+            done: d.done,
             total,
         })
     });
@@ -190,10 +190,10 @@ pub fn validate_design(
             ..settings.clone()
         };
         let done_before = (f - kappa - 1) as u64 * policy.trials as u64;
-        let r = simulate(g, &s, &|d| {
+        let r = simulate(g, &s, &|d: Progress<'_>| {
             progress(Progress {
                 step: "validating beyond kappa (T = faults)",
-                done: done_before + d,
+                done: done_before + d.done,
                 total,
             })
         });
@@ -216,12 +216,12 @@ pub fn validate_design(
 pub fn validate_outcome(
     loaded: &super::load::Loaded,
     outcome: &crate::plan::PlanOutcome,
-    policy: ValidationPolicy,
+    policy: ValidationSettings,
     progress: ProgressFn<'_>,
 ) -> Result<Option<Validation>, AnalysisError> {
     let (Some(d), Some((spec, u))) = (outcome.design(), loaded.spec_and_graph()) else {
         return Ok(None);
     };
     let design = u.design_graph(&d.selection(spec.tests().len()));
-    validate_design(&design, d.kappa(), policy, progress).map(Some)
+    validate_design(&design, d.certified(), policy, progress).map(Some)
 }

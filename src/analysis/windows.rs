@@ -338,25 +338,25 @@ pub fn validate_in_windows(
     loaded: &Loaded,
     set: Option<&WindowSet>,
     outcome: &crate::plan::PlanOutcome,
-    policy: super::validate::ValidationPolicy,
+    policy: super::validate::ValidationSettings,
     progress: super::error::ProgressFn<'_>,
 ) -> Result<Option<super::validate::Validation>, AnalysisError> {
     match (set, outcome.design(), loaded.spec()) {
         (Some(set), Some(d), Some(spec)) => {
             let sel = d.selection(spec.tests().len());
             let n = set.windows.len().max(1);
-            let each = super::validate::ValidationPolicy {
+            let each = super::validate::ValidationSettings {
                 trials: policy.trials.div_ceil(n).max(1),
                 ..policy
             };
             let mut merged: Option<super::validate::Validation> = None;
             for (i, w) in set.windows.iter().enumerate() {
                 let g = w.unrolled.design_graph(&sel);
-                let one = super::validate::ValidationPolicy {
+                let one = super::validate::ValidationSettings {
                     seed: each.seed.wrapping_add(i as u64),
                     ..each
                 };
-                let v = super::validate::validate_design(&g, d.kappa(), one, progress)?;
+                let v = super::validate::validate_design(&g, d.certified(), one, progress)?;
                 let share = super::validate::WindowValidation::of(w.offset_s, one.seed, &v);
                 merged = Some(match merged {
                     None => v,

@@ -133,10 +133,10 @@ pub(crate) struct PlanOptions {
     #[arg(long)]
     pub verbose: bool,
     /// Syndromes per fault count in the validation.
-    #[arg(long, value_name = "N", default_value_t = persys_plan::analysis::ValidationPolicy::default().trials)]
+    #[arg(long, value_name = "N", default_value_t = persys_plan::analysis::ValidationSettings::default().trials)]
     pub validate_trials: usize,
     /// Seed of the validation.
-    #[arg(long, default_value_t = persys_plan::analysis::ValidationPolicy::default().seed)]
+    #[arg(long, default_value_t = persys_plan::analysis::ValidationSettings::default().seed)]
     pub seed: u64,
     /// No progress bar.
     #[arg(long)]

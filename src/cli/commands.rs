@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use persys_plan::analysis::{
     every_window_beside, kappa_job, loaded_window_at, loaded_windows, steady_state,
-    verify_certificate, window_sweep, KappaJob, Loaded, Model, SweepOptions, Verdict,
+    verify_certificate, window_sweep, KappaJob, Loaded, Model, SweepSettings, Verdict,
 };
 use persys_plan::error::InputError;
 use persys_plan::kappa::Method;
@@ -143,7 +143,7 @@ fn sweep(a: &KappaArgs, range: &str) -> Result<u8, CliError> {
     };
     let origin = path.display().to_string();
     let spec = Spec::from_path(path)?;
-    let options = SweepOptions {
+    let options = SweepSettings {
         method: method(a.method),
         design: None,
         stop_above_nodes: None,

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use persys_plan::analysis::{
     answer_windows, build_evidence, pareto_job, plan_job, witness_graph, EvidenceSettings,
-    LoadedSpec, ParetoJob, PlanGoal, PlanJob, PlanRun, Validation, ValidationPolicy,
+    LoadedSpec, ParetoJob, PlanGoal, PlanJob, PlanRun, Validation, ValidationSettings,
 };
 use persys_plan::error::InputError;
 use persys_plan::plan::{PlanOutcome, PlanSettings, PlanStatus, SolverChoice};
@@ -43,11 +43,11 @@ fn plan_settings(o: &PlanOptions, spec: &Spec) -> Result<PlanSettings, CliError>
     Ok(s)
 }
 
-fn policy(o: &PlanOptions) -> ValidationPolicy {
-    ValidationPolicy {
+fn policy(o: &PlanOptions) -> ValidationSettings {
+    ValidationSettings {
         trials: o.validate_trials,
         seed: o.seed,
-        ..ValidationPolicy::default()
+        ..ValidationSettings::default()
     }
 }
 

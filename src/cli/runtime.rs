@@ -2,7 +2,7 @@
 
 use persys_plan::analysis::{
     identify_syndrome, loaded_window_at, simulate_graph, window_of_execution, Algorithm, Loaded,
-    SimRequest,
+    SimulateJob,
 };
 use persys_plan::error::{InputError, Raise};
 use persys_plan::gen;
@@ -100,7 +100,7 @@ pub(crate) fn simulate(a: &SimulateArgs) -> Result<u8, CliError> {
         }
         None => None,
     };
-    let request = SimRequest {
+    let request = SimulateJob {
         faults,
         trials: a.trials,
         seed: a.seed,
@@ -141,9 +141,7 @@ pub(crate) fn gen(family: &GenFamily, as_json: bool) -> Result<u8, CliError> {
         GenFamily::Random { nodes, kappa, seed } => (
             {
                 let bar = Bar::new(false);
-                let g = gen::random_with_kappa_progress(nodes, kappa, seed, &|runs| {
-                    bar.spin("generating, kappa runs", runs as u64)
-                });
+                let g = gen::random_with_kappa_progress(nodes, kappa, seed, &|p| bar.report(p));
                 bar.finish();
                 g.map_err(|e| CliError::from(InputError::whole("gen random", e.to_string())))?
             },

@@ -76,12 +76,9 @@ pub struct Identification {
     pub detected: bool,
     /// The outcome.
     pub status: IdentStatus,
-    /// The nodes the user may treat as faulty under the bound: the unique
-    /// set when identified, the certainly faulty nodes when ambiguous,
-    /// empty otherwise.
-    pub faulty: Vec<NodeId>,
-    /// Nodes in every consistent set of size at most the bound (equal to
-    /// `faulty` when identified or ambiguous).
+    /// Nodes in every consistent set of size at most the bound: the unique
+    /// set when identified, empty when no set is consistent or the search
+    /// gave up ([`Identification::faulty`]).
     pub certainly_faulty: Vec<NodeId>,
     /// Nodes in some consistent set of size at most the bound but not in
     /// all (empty unless ambiguous).
@@ -98,6 +95,15 @@ pub struct Identification {
     pub missing: usize,
     /// Search nodes visited (the work counted against the cap).
     pub search_nodes: u64,
+}
+
+impl Identification {
+    /// The nodes the user may treat as faulty under the bound: the unique
+    /// set when identified, the certainly faulty nodes when ambiguous,
+    /// empty otherwise.
+    pub fn faulty(&self) -> &[NodeId] {
+        &self.certainly_faulty
+    }
 }
 
 /// Caps for identification.
@@ -160,7 +166,7 @@ pub struct SearchLimit {
 /// let s = Syndrome::new(&g, bits).unwrap();
 /// let id = identify(&g, &s, 2, &IdentifySettings::default()).unwrap();
 /// assert_eq!(id.status, IdentStatus::Identified);
-/// assert_eq!(id.faulty.iter().map(|v| v.index()).collect::<Vec<_>>(), vec![1]);
+/// assert_eq!(id.faulty().iter().map(|v| v.index()).collect::<Vec<_>>(), vec![1]);
 /// // Under "at most 4 faults", {p0, p2, p3, p4} explains the same outcomes
 /// // (p1 fault-free and right, its testers all lying): p1 is undetermined.
 /// let id = identify(&g, &s, 4, &IdentifySettings::default()).unwrap();
@@ -184,7 +190,6 @@ pub fn identify(
     let mut id = Identification {
         detected: syndrome.any_failed(),
         status: IdentStatus::SearchLimit,
-        faulty: Vec::new(),
         certainly_faulty: Vec::new(),
         undetermined: Vec::new(),
         candidates: Vec::new(),
@@ -197,7 +202,6 @@ pub fn identify(
     id.search_nodes = searcher.visited();
     if outcome.is_err() {
         id.status = IdentStatus::SearchLimit;
-        id.faulty.clear();
         id.certainly_faulty.clear();
         id.undetermined.clear();
     }
@@ -228,7 +232,6 @@ fn settle(
         // they are equal: the minimum set is the only one.
         id.status = IdentStatus::Identified;
         id.certainly_faulty = first.clone();
-        id.faulty = first;
         return Ok(());
     }
     if first.len() >= searcher.bound() && !id.candidates_truncated {
@@ -250,10 +253,8 @@ fn settle(
             .collect();
         if all == 1 {
             id.status = IdentStatus::Identified;
-            id.faulty = first;
         } else {
             id.status = IdentStatus::Ambiguous;
-            id.faulty = id.certainly_faulty.clone();
         }
         return Ok(());
     }
@@ -302,10 +303,8 @@ fn settle(
         .collect();
     if id.undetermined.is_empty() {
         id.status = IdentStatus::Identified;
-        id.faulty = first;
     } else {
         id.status = IdentStatus::Ambiguous;
-        id.faulty = id.certainly_faulty.clone();
     }
     Ok(())
 }

@@ -85,5 +85,5 @@ mod sweeps;
 pub use error::{PlanError, SolverError, SolverStage};
 pub use model::{MilpStats, MilpStatus};
 pub use outcome::*;
-pub use planner::Planner;
+pub use planner::{Planner, LOST_TESTS_STEP, ROUND_STEP};
 pub use settings::{PlanSettings, SolverChoice};

@@ -92,9 +92,14 @@ impl Design {
     pub fn cost(&self) -> f64 {
         self.cost
     }
-    /// The design's kappa with its certificate (recomputed, never assumed):
-    /// over several windows, the least, with the worst window's pair.
-    pub fn kappa(&self) -> &Kappa {
+    /// The design's kappa (recomputed, never assumed): over several
+    /// windows, the least.
+    pub fn kappa(&self) -> usize {
+        self.kappa.kappa()
+    }
+    /// The design's kappa with its certificate: over several windows, the
+    /// least, with the worst window's pair.
+    pub fn certified(&self) -> &Kappa {
         &self.kappa
     }
     /// The window (an index into the planner's windows) whose graph the
@@ -182,22 +187,6 @@ pub struct LostTest {
     pub test: TestId,
     /// kappa of the allowed tests without it, with its witness pair.
     pub kappa: Kappa,
-}
-
-/// What a planning run reports while it works, for progress displays.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PlanProgress {
-    /// A MILP round starts.
-    Round(usize),
-    /// A robust planner checks a design against the loss of each of its
-    /// tests: `remaining` checks left in this pass (`round` 0 before the
-    /// first MILP).
-    LostTests {
-        /// The MILP round (0: before the first).
-        round: usize,
-        /// Checks left in this pass.
-        remaining: usize,
-    },
 }
 
 /// The result of planning for one target, with the run's statistics.
@@ -288,7 +277,7 @@ impl PlanOutcome {
     }
     /// The design's kappa, when there is a design.
     pub fn kappa(&self) -> Option<usize> {
-        self.design().map(|d| d.kappa().kappa())
+        self.design().map(|d| d.kappa())
     }
     /// The selected tests (empty when unreachable).
     pub fn selected(&self) -> &[TestId] {

@@ -12,14 +12,21 @@ use super::settings::PlanSettings;
 use crate::error::InputError;
 use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::{self, violated_sets, witness, Kappa};
+use crate::progress::{Progress, ProgressFn};
 use crate::spec::{Spec, TestId};
 use crate::unroll::UnrolledGraph;
+
+/// The progress step of a MILP round (`done`: the round).
+pub const ROUND_STEP: &str = "planning, MILP round";
+/// The progress step of a robust planner's lost-test checks (`done`: the
+/// checks left in this pass).
+pub const LOST_TESTS_STEP: &str = "planning: lost-test checks left";
 
 /// The deadline and progress display of one planning run.
 struct Run<'c> {
     /// `None`: a limit beyond what the clock can represent, so no limit.
     deadline: Option<Instant>,
-    progress: &'c dyn Fn(PlanProgress),
+    progress: ProgressFn<'c>,
     round: std::cell::Cell<usize>,
 }
 
@@ -246,9 +253,10 @@ impl<'a> Planner<'a> {
             if run.out_of_time() {
                 return Err(OutOfTime { checked: i });
             }
-            (run.progress)(PlanProgress::LostTests {
-                round: run.round.get(),
-                remaining: tests.len() - i,
+            (run.progress)(Progress {
+                step: LOST_TESTS_STEP,
+                done: (tests.len() - i) as u64,
+                total: 0,
             });
             without[k] = false;
             let keeps = self.diagnosable(&without, target);
@@ -389,15 +397,15 @@ impl<'a> Planner<'a> {
 
     /// The cheapest design reaching `target`.
     pub fn plan(&mut self, target: usize) -> Result<PlanOutcome, PlanError> {
-        self.plan_observed(target, &|_| {})
+        self.plan_observed(target, &crate::progress::no_progress)
     }
 
     /// [`Planner::plan`], reporting its progress (MILP rounds, and a robust
-    /// planner's lost-test checks) to `on_progress`.
+    /// planner's lost-test checks left) to `on_progress`.
     pub fn plan_observed(
         &mut self,
         target: usize,
-        on_progress: &dyn Fn(PlanProgress),
+        on_progress: ProgressFn<'_>,
     ) -> Result<PlanOutcome, PlanError> {
         let start = Instant::now();
         let run = Run {
@@ -528,7 +536,11 @@ impl<'a> Planner<'a> {
         loop {
             rounds += 1;
             run.round.set(rounds);
-            (run.progress)(PlanProgress::Round(rounds));
+            (run.progress)(Progress {
+                step: ROUND_STEP,
+                done: rounds as u64,
+                total: 0,
+            });
             let remaining = self.settings.time_limit_s - start.elapsed().as_secs_f64();
             if remaining <= 0.0 {
                 return Ok((Ended::NoPoint, rounds, last));
@@ -661,9 +673,10 @@ impl<'a> Planner<'a> {
             if run.out_of_time() {
                 return Err(OutOfTime { checked: i });
             }
-            (run.progress)(PlanProgress::LostTests {
-                round: run.round.get(),
-                remaining: tests.len() - i,
+            (run.progress)(Progress {
+                step: LOST_TESTS_STEP,
+                done: (tests.len() - i) as u64,
+                total: 0,
             });
             let mut without = sel.to_vec();
             without[t] = false;

@@ -4,6 +4,7 @@
 use super::error::PlanError;
 use super::outcome::{BudgetOutcome, PlanOutcome, PlanStatus};
 use super::planner::Planner;
+use crate::progress::{Progress, ProgressFn};
 
 impl<'a> Planner<'a> {
     /// The minimum cost for every target from 0 to the largest reachable.
@@ -11,12 +12,8 @@ impl<'a> Planner<'a> {
     /// with its own copy of the planner reusing its own cuts from target
     /// to target, on two threads when there are two: the chains do not
     /// depend on the thread count, so neither do the results. Their cuts
-    /// are kept for later plans. `progress(done, total)` is called after
-    /// each target.
-    pub fn pareto(
-        &mut self,
-        progress: &(dyn Fn(usize, usize) + Sync),
-    ) -> Result<Vec<PlanOutcome>, PlanError> {
+    /// are kept for later plans. `progress` is told after each target.
+    pub fn pareto(&mut self, progress: ProgressFn<'_>) -> Result<Vec<PlanOutcome>, PlanError> {
         let kmax = self.max_kappa()?.kappa();
         let total = kmax + 1;
         let done = std::sync::atomic::AtomicUsize::new(0);
@@ -26,7 +23,11 @@ impl<'a> Planner<'a> {
                 .map(|k| {
                     let out = p.plan(k)?;
                     let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                    progress(d, total);
+                    progress(Progress {
+                        step: "Pareto sweep",
+                        done: d as u64,
+                        total: total as u64,
+                    });
                     Ok(out)
                 })
                 .collect()
@@ -47,7 +48,7 @@ impl<'a> Planner<'a> {
     pub fn best_within_budget(
         &mut self,
         budget: f64,
-        progress: &dyn Fn(usize, usize),
+        progress: ProgressFn<'_>,
     ) -> Result<BudgetOutcome, PlanError> {
         const EPS: f64 = 1e-9;
         let required_cost = self.required_cost();
@@ -58,7 +59,11 @@ impl<'a> Planner<'a> {
         let mut best: Option<PlanOutcome> = None;
         for k in 0..=kmax {
             let out = self.plan(k)?;
-            progress(k + 1, kmax + 1);
+            progress(Progress {
+                step: "planning within budget",
+                done: (k + 1) as u64,
+                total: (kmax + 1) as u64,
+            });
             let fits = out.cost().is_some_and(|c| c <= budget + EPS);
             match (out.status(), fits) {
                 (PlanStatus::Optimal, true) => best = Some(out),

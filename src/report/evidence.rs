@@ -471,8 +471,8 @@ pub fn evidence_json(
         certificate: match (o.design(), &ev.design) {
             (Some(d), Some(de)) => Some(certificate(
                 &de.graph,
-                d.kappa().kappa(),
-                d.kappa().witness(),
+                d.kappa(),
+                d.certified().witness(),
                 test_names(spec, &de.separating),
                 &format!(
                     "The chosen design{}",
@@ -655,10 +655,10 @@ fn claims(
                 claim: format!(
                     "The chosen design ({} tests) has kappa = {}{over} (target {}).",
                     d.selected().len(),
-                    d.kappa().kappa(),
+                    d.kappa(),
                     o.target()
                 ),
-                established_by: two_sided(d.kappa().kappa(), de.lower.move_count()),
+                established_by: two_sided(d.kappa(), de.lower.move_count()),
                 checks: vec![
                     "both halves checked by persys-plan's certificate checker: valid".into(),
                     independent_check(independent, DESIGN_CERTIFICATE_FILE),

@@ -618,7 +618,7 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
                 "cost {}   LP lower bound {}   kappa of the design {}",
                 fmt_num(design.cost()),
                 o.lp_bound().map_or("-".into(), fmt_num),
-                design.kappa().kappa()
+                design.kappa()
             );
             let _ = writeln!(
                 s,
@@ -649,9 +649,9 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
                     fmt_num(x.cost())
                 );
             }
-            let k = design.kappa().kappa();
+            let k = design.kappa();
             let _ = writeln!(s, "\nwhy the design's kappa is {k}, not {}:", k + 1);
-            witness_lines(&mut s, g, design.kappa().witness(), "  ", 16);
+            witness_lines(&mut s, g, design.certified().witness(), "  ", 16);
         }
     }
     for e in o.solver_errors() {

@@ -591,7 +591,7 @@ pub fn write_evidence_report(
             spec,
             d.window.as_ref().map_or(u, |w| &w.1),
             &d.selection,
-            ev.plan.design().map(|x| x.kappa().witness()),
+            ev.plan.design().map(|x| x.certified().witness()),
         ),
         None => dot::unrolled_dot(spec, u),
     };

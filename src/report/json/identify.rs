@@ -92,7 +92,7 @@ pub fn identify_json(
         detected: id.detected,
         status: id.status,
         conclusion: conclusion(id.status, run.bound),
-        faulty: names(g, &id.faulty),
+        faulty: names(g, id.faulty()),
         certainly_faulty: names(g, &id.certainly_faulty),
         undetermined: names(g, &id.undetermined),
         candidates: id.candidates.iter().map(|c| names(g, c)).collect(),

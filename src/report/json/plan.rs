@@ -280,7 +280,7 @@ pub fn plan_json(
         }
         PlanResult::Optimal { design, .. }
         | PlanResult::TimeLimit { design, .. }
-        | PlanResult::SolverFailed { design, .. } => witness_json(g, design.kappa().witness()),
+        | PlanResult::SolverFailed { design, .. } => witness_json(g, design.certified().witness()),
     };
     PlanJson {
         schema: ids::PLAN,
