@@ -703,22 +703,51 @@ fn an_answer_resting_on_coinciding_executions_is_flagged() {
 /// answer (`tests/data/start-up/*.json`, written by that version).
 #[test]
 fn start_up_answers_are_unchanged_under_alignment_start() {
-    fn strip(v: &serde_json::Value) -> serde_json::Value {
+    let seen = documents_match_their_goldens(
+        "start-up",
+        &["--json", "--alignment", "start"],
+        &["timing", "windows"],
+    );
+    assert!(seen >= 5);
+}
+
+/// Every document the bundled specs give (check, kappa with its local and
+/// critical figures, unroll, windows, the main job with its robust, Pareto
+/// and budget variants, rates, delays, simulate, identify) matches the
+/// golden written by the version before the job API and document files
+/// were split, timings aside: the refactor changed no output byte.
+#[test]
+fn every_document_is_unchanged_by_the_job_api() {
+    let seen = documents_match_their_goldens("documents", &["--json"], &["timing"]);
+    assert!(seen >= 25);
+}
+
+/// Runs each golden's command with `extra` and compares its document,
+/// without the keys `skip`, and its exit code; returns how many ran.
+fn documents_match_their_goldens(dir: &str, extra: &[&str], skip: &[&str]) -> usize {
+    fn strip(v: &serde_json::Value, skip: &[&str]) -> serde_json::Value {
         match v {
             serde_json::Value::Object(m) => serde_json::Value::Object(
                 m.iter()
-                    .filter(|(k, _)| *k != "timing" && *k != "windows")
-                    .map(|(k, x)| (k.clone(), strip(x)))
+                    .filter(|(k, _)| !skip.contains(&k.as_str()))
+                    .map(|(k, x)| (k.clone(), strip(x, skip)))
                     .collect(),
             ),
-            serde_json::Value::Array(a) => serde_json::Value::Array(a.iter().map(strip).collect()),
+            serde_json::Value::Array(a) => {
+                serde_json::Value::Array(a.iter().map(|x| strip(x, skip)).collect())
+            }
             x => x.clone(),
         }
     }
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/start-up");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(dir);
     let mut seen = 0;
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "json") {
+            continue;
+        }
         let golden: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         let args: Vec<String> = golden["args"]
@@ -727,19 +756,15 @@ fn start_up_answers_are_unchanged_under_alignment_start() {
             .iter()
             .map(|a| a.as_str().unwrap().to_string())
             .collect();
-        let out = crate::cli::bin()
-            .args(&args)
-            .args(["--json", "--alignment", "start"])
-            .output()
-            .unwrap();
+        let out = crate::cli::bin().args(&args).args(extra).output().unwrap();
         assert_eq!(
             out.status.code().map(i64::from),
             golden["exit"].as_i64(),
             "{args:?}"
         );
         let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        assert_eq!(strip(&doc), golden["document"], "{args:?}");
+        assert_eq!(strip(&doc, skip), golden["document"], "{args:?}");
         seen += 1;
     }
-    assert!(seen >= 5);
+    seen
 }
