@@ -34,7 +34,46 @@ pub fn identify_matching(g: &DiagGraph, syndrome: &Syndrome, t: usize) -> Option
         return None;
     }
     let n = g.node_count();
-    let bits = syndrome.bits();
+    let (certain, implied) = implications(g, syndrome.bits(), t);
+    // Implied-fault graph on the uncertain nodes, as adjacency of the
+    // bipartite double cover (left u -> right x and left x -> right u).
+    let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for u in 0..n {
+        if certain[u] {
+            continue;
+        }
+        for &x in &implied[u] {
+            if !certain[x as usize] && x as usize != u {
+                adj[u].push(x);
+                adj[x as usize].push(u as u32);
+            }
+        }
+    }
+    for a in &mut adj {
+        a.sort_unstable();
+        a.dedup();
+    }
+    let (z_left, z_right) = konig_sides(&adj, n);
+    let mut faulty: Vec<NodeId> = (0..n)
+        .filter(|&v| {
+            certain[v] || {
+                let in_left_cover = !adj[v].is_empty() && !z_left[v];
+                let in_right_cover = z_right[v];
+                in_left_cover && in_right_cover
+            }
+        })
+        .map(|v| NodeId(v as u32))
+        .collect();
+    faulty.sort_unstable();
+    (faulty.len() <= t && is_consistent(g, syndrome, &faulty)).then_some(faulty)
+}
+
+/// For every node `u`, what assuming `u` fault-free implies: `certain[u]`
+/// when that leads to a contradiction or more than `t` faults (so `u` is
+/// faulty in every consistent set of at most `t`), else the faults it
+/// implies.
+fn implications(g: &DiagGraph, bits: &[bool], t: usize) -> (Vec<bool>, Vec<Vec<u32>>) {
+    let n = g.node_count();
     let mut certain = vec![false; n];
     let mut implied: Vec<Vec<u32>> = vec![Vec::new(); n];
     let mut status = vec![0u8; n];
@@ -109,27 +148,15 @@ pub fn identify_matching(g: &DiagGraph, syndrome: &Syndrome, t: usize) -> Option
             implied[u as usize] = faulty;
         }
     }
-    // Implied-fault graph on the uncertain nodes, as adjacency of the
-    // bipartite double cover (left u -> right x and left x -> right u).
-    let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for u in 0..n {
-        if certain[u] {
-            continue;
-        }
-        for &x in &implied[u] {
-            if !certain[x as usize] && x as usize != u {
-                adj[u].push(x);
-                adj[x as usize].push(u as u32);
-            }
-        }
-    }
-    for a in &mut adj {
-        a.sort_unstable();
-        a.dedup();
-    }
-    let (match_l, match_r) = hopcroft_karp(&adj, n);
-    // König: Z = vertices reachable from unmatched left vertices by
-    // alternating paths; cover = (left not in Z) ∪ (right in Z).
+    (certain, implied)
+}
+
+/// König's theorem on the bipartite double cover `adj`: the vertices
+/// reachable from unmatched left vertices by alternating paths, on the
+/// left and on the right (the cover is the left ones outside and the right
+/// ones inside).
+fn konig_sides(adj: &[Vec<u32>], n: usize) -> (Vec<bool>, Vec<bool>) {
+    let (match_l, match_r) = hopcroft_karp(adj, n);
     let mut z_left = vec![false; n];
     let mut z_right = vec![false; n];
     let mut q: VecDeque<u32> = VecDeque::new();
@@ -152,18 +179,7 @@ pub fn identify_matching(g: &DiagGraph, syndrome: &Syndrome, t: usize) -> Option
             }
         }
     }
-    let mut faulty: Vec<NodeId> = (0..n)
-        .filter(|&v| {
-            certain[v] || {
-                let in_left_cover = !adj[v].is_empty() && !z_left[v];
-                let in_right_cover = z_right[v];
-                in_left_cover && in_right_cover
-            }
-        })
-        .map(|v| NodeId(v as u32))
-        .collect();
-    faulty.sort_unstable();
-    (faulty.len() <= t && is_consistent(g, syndrome, &faulty)).then_some(faulty)
+    (z_left, z_right)
 }
 
 /// Maximum bipartite matching (left and right both `0..n`), Hopcroft–Karp.

@@ -457,53 +457,7 @@ pub fn evidence_json(
         Vec::new(),
         &format!("The full candidate set{}", in_window(ev.full_offset_s)),
     );
-    let o = &ev.plan;
-    let design = DesignJson {
-        status: o.status(),
-        target_kappa: o.target(),
-        cost: o.cost().map(round6),
-        lp_bound: o.lp_bound(),
-        milp: o.milp().map(super::json::milp_json),
-        kappa: o.kappa(),
-        selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
-        rounds: o.rounds(),
-        cuts: o.cuts(),
-        certificate: match (o.design(), &ev.design) {
-            (Some(d), Some(de)) => Some(certificate(
-                &de.graph,
-                d.kappa(),
-                d.certified().witness(),
-                test_names(spec, &de.separating),
-                &format!(
-                    "The chosen design{}",
-                    in_window(de.window.as_ref().map(|w| w.0))
-                ),
-            )),
-            _ => None,
-        },
-        lost_tests: ev.design.as_ref().map_or_else(Vec::new, |de| {
-            de.lost_tests
-                .iter()
-                .map(|&(t, k)| LostTestJson {
-                    name: spec.test(t).name().to_string(),
-                    kappa_without: k,
-                })
-                .collect()
-        }),
-        weak_spots: ev.design.as_ref().map_or_else(Vec::new, |de| {
-            de.weak_spots
-                .iter()
-                .map(|w| WeakSpotJson {
-                    module: w.module.clone(),
-                    kappa: w.kappa,
-                    limited_at: w.node.clone(),
-                    witness: w.witness.clone(),
-                    window_offset_s: w.offset_s.map(super::format::round9),
-                    lifting_tests: test_names(spec, &w.lifting),
-                })
-                .collect()
-        }),
-    };
+    let design = design_json(spec, ev, &in_window);
     let points = |rows: &[crate::plan::PlanOutcome]| -> Vec<ParetoPoint> {
         rows.iter()
             .filter(|p| p.status() == PlanStatus::Optimal)
@@ -568,37 +522,99 @@ pub fn evidence_json(
             .chain(LIMITATIONS.iter().map(|s| s.to_string()))
             .collect(),
         spec_text: String::from_utf8_lossy(loaded.source().bytes()).into_owned(),
-        reproducibility: Reproducibility {
-            tool_version: env!("CARGO_PKG_VERSION").to_string(),
-            spec_sha256: loaded.source().sha256().to_string(),
-            spec_path: loaded.source().origin().to_string(),
-            command_line: prov.command_line.clone(),
-            seed: prov.seed,
-            solver: prov.settings.solver_name().to_string(),
-            solver_versions: SOLVER_VERSIONS.to_string(),
-            git_commit: env!("PERSYS_PLAN_GIT_COMMIT").to_string(),
-            rustc: env!("PERSYS_PLAN_RUSTC").to_string(),
-            platform: format!("{}-{}", std::env::consts::ARCH, std::env::consts::OS),
-            timings: ev
-                .timings
-                .iter()
-                .map(|(step, seconds)| StepTime {
-                    step: step.clone(),
-                    seconds: *seconds,
-                })
-                .collect(),
-            identification_time: ev
-                .design
-                .iter()
-                .flat_map(|d| &d.identification_time)
-                .map(|t| TimePoint {
-                    steps: t.steps,
-                    nodes: t.nodes,
-                    faults: t.faults,
-                    median_us: t.median_us,
-                })
-                .collect(),
+        reproducibility: reproducibility(loaded, ev, prov),
+    }
+}
+
+/// The design block: its status, cost, certificate, lost tests and weak
+/// spots.
+fn design_json(
+    spec: &Spec,
+    ev: &Evidence,
+    in_window: &dyn Fn(Option<f64>) -> String,
+) -> DesignJson {
+    let o = &ev.plan;
+    DesignJson {
+        status: o.status(),
+        target_kappa: o.target(),
+        cost: o.cost().map(round6),
+        lp_bound: o.lp_bound(),
+        milp: o.milp().map(super::json::milp_json),
+        kappa: o.kappa(),
+        selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
+        rounds: o.rounds(),
+        cuts: o.cuts(),
+        certificate: match (o.design(), &ev.design) {
+            (Some(d), Some(de)) => Some(certificate(
+                &de.graph,
+                d.kappa(),
+                d.certified().witness(),
+                test_names(spec, &de.separating),
+                &format!(
+                    "The chosen design{}",
+                    in_window(de.window.as_ref().map(|w| w.0))
+                ),
+            )),
+            _ => None,
         },
+        lost_tests: ev.design.as_ref().map_or_else(Vec::new, |de| {
+            de.lost_tests
+                .iter()
+                .map(|&(t, k)| LostTestJson {
+                    name: spec.test(t).name().to_string(),
+                    kappa_without: k,
+                })
+                .collect()
+        }),
+        weak_spots: ev.design.as_ref().map_or_else(Vec::new, |de| {
+            de.weak_spots
+                .iter()
+                .map(|w| WeakSpotJson {
+                    module: w.module.clone(),
+                    kappa: w.kappa,
+                    limited_at: w.node.clone(),
+                    witness: w.witness.clone(),
+                    window_offset_s: w.offset_s.map(super::format::round9),
+                    lifting_tests: test_names(spec, &w.lifting),
+                })
+                .collect()
+        }),
+    }
+}
+
+/// What a reviewer needs to rerun the report: versions, the spec's hash,
+/// the command line, the seed and the steps' timings.
+fn reproducibility(loaded: &LoadedSpec, ev: &Evidence, prov: &Provenance<'_>) -> Reproducibility {
+    Reproducibility {
+        tool_version: env!("CARGO_PKG_VERSION").to_string(),
+        spec_sha256: loaded.source().sha256().to_string(),
+        spec_path: loaded.source().origin().to_string(),
+        command_line: prov.command_line.clone(),
+        seed: prov.seed,
+        solver: prov.settings.solver_name().to_string(),
+        solver_versions: SOLVER_VERSIONS.to_string(),
+        git_commit: env!("PERSYS_PLAN_GIT_COMMIT").to_string(),
+        rustc: env!("PERSYS_PLAN_RUSTC").to_string(),
+        platform: format!("{}-{}", std::env::consts::ARCH, std::env::consts::OS),
+        timings: ev
+            .timings
+            .iter()
+            .map(|(step, seconds)| StepTime {
+                step: step.clone(),
+                seconds: *seconds,
+            })
+            .collect(),
+        identification_time: ev
+            .design
+            .iter()
+            .flat_map(|d| &d.identification_time)
+            .map(|t| TimePoint {
+                steps: t.steps,
+                nodes: t.nodes,
+                faults: t.faults,
+                median_us: t.median_us,
+            })
+            .collect(),
     }
 }
 

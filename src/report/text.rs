@@ -518,73 +518,16 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
             lost,
             max_robust_kappa,
             too_few_nodes,
-        } => {
-            let k = max_kappa.kappa();
-            let _ = writeln!(s, "status: UNREACHABLE");
-            if *too_few_nodes {
-                // In u128 so that no target overflows the figure.
-                let _ = writeln!(
-                    s,
-                    "  kappa {} needs at least {} executions; the window has {} (lengthen it with --steps)",
-                    o.target(),
-                    2 * o.target() as u128 + 1,
-                    g.node_count()
-                );
-            }
-            let _ = writeln!(
-                s,
-                "  with every allowed candidate test the design reaches kappa {k}"
-            );
-            match lost {
-                Some(l) => {
-                    let j = l.kappa.kappa();
-                    let w = l.kappa.witness();
-                    let name = spec.test(l.test).name();
-                    let _ = writeln!(
-                        s,
-                        "  but losing test `{name}` leaves kappa {j}: no design keeps kappa {} after losing any one of its tests",
-                        o.target()
-                    );
-                    match max_robust_kappa {
-                        Some(r) => {
-                            let _ = writeln!(s, "  the largest robust target is kappa {r}");
-                        }
-                        None => {
-                            let _ = writeln!(
-                                s,
-                                "  the largest robust target is at most kappa {j} (the other losses were not all checked within the time limit)"
-                            );
-                        }
-                    }
-                    let _ = writeln!(
-                        s,
-                        "  without `{name}`, these fault sets share a syndrome under every other allowed candidate test, so kappa {} is impossible then:",
-                        j + 1
-                    );
-                    witness_lines(&mut s, g, w, "    ", 24);
-                    let _ = writeln!(
-                        s,
-                        "  add candidate tests into {} other than `{name}`, or require fewer faults",
-                        set_text(g, w.set(), 12)
-                    );
-                }
-                None => {
-                    let w = max_kappa.witness();
-                    let _ = writeln!(
-                        s,
-                        "  these fault sets share a syndrome under every allowed candidate test, so kappa {} is impossible:",
-                        k + 1
-                    );
-                    witness_lines(&mut s, g, w, "    ", 24);
-                    let _ = writeln!(
-                        s,
-                        "  executions {} are tested from outside only by {}; add candidate tests into them",
-                        set_text(g, w.set(), 12),
-                        set_text(g, w.boundary(), 12)
-                    );
-                }
-            }
-        }
+        } => unreachable_text(
+            &mut s,
+            spec,
+            g,
+            o,
+            max_kappa,
+            lost.as_ref(),
+            *max_robust_kappa,
+            *too_few_nodes,
+        ),
         PlanResult::Undecided {
             max_kappa,
             checked,
@@ -604,55 +547,7 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
         }
         PlanResult::Optimal { design, .. }
         | PlanResult::TimeLimit { design, .. }
-        | PlanResult::SolverFailed { design, .. } => {
-            let status = match o.result() {
-                PlanResult::Optimal { .. } => "optimal (proven)",
-                PlanResult::TimeLimit { .. } => {
-                    "TIME LIMIT: best design found, optimality not proven"
-                }
-                _ => "SOLVER ERROR: fallback design, optimality not proven",
-            };
-            let _ = writeln!(s, "status: {status}");
-            let _ = writeln!(
-                s,
-                "cost {}   LP lower bound {}   kappa of the design {}",
-                fmt_num(design.cost()),
-                o.lp_bound().map_or("-".into(), fmt_num),
-                design.kappa()
-            );
-            let _ = writeln!(
-                s,
-                "\nselected tests ({} of {}):",
-                design.selected().len(),
-                spec.tests().len()
-            );
-            let w = design
-                .selected()
-                .iter()
-                .map(|&t| spec.test(t).name().len())
-                .max()
-                .unwrap_or(4)
-                .max(4);
-            let _ = writeln!(s, "  {:<w$}  {:<19}  {:>8}", "test", "kind", "cost");
-            for &t in design.selected() {
-                let x = spec.test(t);
-                let req = if design.is_required(t) {
-                    "  (required)"
-                } else {
-                    ""
-                };
-                let _ = writeln!(
-                    s,
-                    "  {:<w$}  {:<19}  {:>8}{req}",
-                    x.name(),
-                    x.kind().map_or("-", |k| k.as_str()),
-                    fmt_num(x.cost())
-                );
-            }
-            let k = design.kappa();
-            let _ = writeln!(s, "\nwhy the design's kappa is {k}, not {}:", k + 1);
-            witness_lines(&mut s, g, design.certified().witness(), "  ", 16);
-        }
+        | PlanResult::SolverFailed { design, .. } => design_text(&mut s, spec, g, o, design),
     }
     for e in o.solver_errors() {
         let _ = writeln!(s, "\nsolver failure: {e}");
@@ -675,6 +570,141 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
         let _ = writeln!(s, "  last MILP (as HiGHS reports it): {}", m.words());
     }
     s
+}
+
+/// Why a target is unreachable: the executions it needs, the candidates'
+/// kappa and its witness, or (robust) the test whose loss breaks it.
+#[allow(clippy::too_many_arguments)]
+fn unreachable_text(
+    s: &mut String,
+    spec: &Spec,
+    g: &DiagGraph,
+    o: &PlanOutcome,
+    max_kappa: &crate::kappa::Kappa,
+    lost: Option<&crate::plan::LostTest>,
+    max_robust_kappa: Option<usize>,
+    too_few_nodes: bool,
+) {
+    let k = max_kappa.kappa();
+    let _ = writeln!(s, "status: UNREACHABLE");
+    if too_few_nodes {
+        // In u128 so that no target overflows the figure.
+        let _ = writeln!(
+            s,
+            "  kappa {} needs at least {} executions; the window has {} (lengthen it with --steps)",
+            o.target(),
+            2 * o.target() as u128 + 1,
+            g.node_count()
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  with every allowed candidate test the design reaches kappa {k}"
+    );
+    match lost {
+        Some(l) => {
+            let j = l.kappa.kappa();
+            let w = l.kappa.witness();
+            let name = spec.test(l.test).name();
+            let _ = writeln!(
+                s,
+                "  but losing test `{name}` leaves kappa {j}: no design keeps kappa {} after losing any one of its tests",
+                o.target()
+            );
+            match max_robust_kappa {
+                Some(r) => {
+                    let _ = writeln!(s, "  the largest robust target is kappa {r}");
+                }
+                None => {
+                    let _ = writeln!(
+                        s,
+                        "  the largest robust target is at most kappa {j} (the other losses were not all checked within the time limit)"
+                    );
+                }
+            }
+            let _ = writeln!(
+                s,
+                "  without `{name}`, these fault sets share a syndrome under every other allowed candidate test, so kappa {} is impossible then:",
+                j + 1
+            );
+            witness_lines(s, g, w, "    ", 24);
+            let _ = writeln!(
+                s,
+                "  add candidate tests into {} other than `{name}`, or require fewer faults",
+                set_text(g, w.set(), 12)
+            );
+        }
+        None => {
+            let w = max_kappa.witness();
+            let _ = writeln!(
+                s,
+                "  these fault sets share a syndrome under every allowed candidate test, so kappa {} is impossible:",
+                k + 1
+            );
+            witness_lines(s, g, w, "    ", 24);
+            let _ = writeln!(
+                s,
+                "  executions {} are tested from outside only by {}; add candidate tests into them",
+                set_text(g, w.set(), 12),
+                set_text(g, w.boundary(), 12)
+            );
+        }
+    }
+}
+
+/// A design's status, cost, tests and the witness that bounds its kappa.
+fn design_text(
+    s: &mut String,
+    spec: &Spec,
+    g: &DiagGraph,
+    o: &PlanOutcome,
+    design: &crate::plan::Design,
+) {
+    let status = match o.result() {
+        PlanResult::Optimal { .. } => "optimal (proven)",
+        PlanResult::TimeLimit { .. } => "TIME LIMIT: best design found, optimality not proven",
+        _ => "SOLVER ERROR: fallback design, optimality not proven",
+    };
+    let _ = writeln!(s, "status: {status}");
+    let _ = writeln!(
+        s,
+        "cost {}   LP lower bound {}   kappa of the design {}",
+        fmt_num(design.cost()),
+        o.lp_bound().map_or("-".into(), fmt_num),
+        design.kappa()
+    );
+    let _ = writeln!(
+        s,
+        "\nselected tests ({} of {}):",
+        design.selected().len(),
+        spec.tests().len()
+    );
+    let w = design
+        .selected()
+        .iter()
+        .map(|&t| spec.test(t).name().len())
+        .max()
+        .unwrap_or(4)
+        .max(4);
+    let _ = writeln!(s, "  {:<w$}  {:<19}  {:>8}", "test", "kind", "cost");
+    for &t in design.selected() {
+        let x = spec.test(t);
+        let req = if design.is_required(t) {
+            "  (required)"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            s,
+            "  {:<w$}  {:<19}  {:>8}{req}",
+            x.name(),
+            x.kind().map_or("-", |k| k.as_str()),
+            fmt_num(x.cost())
+        );
+    }
+    let k = design.kappa();
+    let _ = writeln!(s, "\nwhy the design's kappa is {k}, not {}:", k + 1);
+    witness_lines(s, g, design.certified().witness(), "  ", 16);
 }
 
 /// The first line of a `--budget` answer, in words.
