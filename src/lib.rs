@@ -56,6 +56,7 @@
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
 pub mod analysis;
+pub mod choice;
 pub mod error;
 pub mod gen;
 pub mod graph;

@@ -20,6 +20,7 @@ use persys_plan::analysis::{
     AnalysisError, EvidenceSettings, KappaJob, Loaded, LoadedSpec, ParetoJob, PlanGoal, PlanJob,
     RiskJob, SimulateJob, ValidationSettings, DEFAULT_MAX_FAULT_SETS,
 };
+use persys_plan::choice::Choice;
 use persys_plan::error::{InputError, InputErrorKind};
 use persys_plan::graph::DiagGraph;
 use persys_plan::identify::IdentifySettings;
@@ -32,7 +33,7 @@ use persys_plan::report::write::{
 };
 use persys_plan::report::{dot, json};
 use persys_plan::simulate::Adversary;
-use persys_plan::spec::{FaultKind, Window};
+use persys_plan::spec::{FaultKind, FaultModel, Window};
 use persys_plan::unroll::windows::{Alignment, WindowSettings};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
@@ -150,18 +151,28 @@ fn limits(max_nodes: Option<usize>, max_edges: Option<usize>) -> Limits {
     }
 }
 
+/// A setting chosen by name, with the library's message for a name that
+/// is not one of its choices.
+fn chosen<T: Choice>(py: Python<'_>, name: &str) -> PyResult<T> {
+    T::parse(name).map_err(|e| {
+        let hint = T::ALL
+            .iter()
+            .map(|c| format!("\"{}\": {}", c.spelling(), c.help()))
+            .collect::<Vec<_>>()
+            .join("; ");
+        bad_argument(py, e.setting, e.to_string(), &hint)
+    })
+}
+
 fn fault_kind(py: Python<'_>, model: Option<&str>) -> PyResult<Option<FaultKind>> {
-    match model {
-        None => Ok(None),
-        Some("execution") => Ok(Some(FaultKind::Intermittent)),
-        Some("module") => Ok(Some(FaultKind::Persistent)),
-        Some(other) => Err(bad_argument(
-            py,
-            "fault_model",
-            format!("unknown fault model `{other}`"),
-            "use \"execution\" (each execution fails on its own) or \"module\" (all of a module's executions together)",
-        )),
-    }
+    let Some(name) = model else {
+        return Ok(None);
+    };
+    Ok(Some(match chosen::<FaultModel>(py, name)? {
+        FaultModel::Execution => FaultKind::Intermittent,
+        // `mixed` is not a choice: an override sets every module.
+        FaultModel::Module | FaultModel::Mixed => FaultKind::Persistent,
+    }))
 }
 
 /// Reads, validates and unrolls a spec.
@@ -340,20 +351,7 @@ fn window_settings(
     alignment: Option<&str>,
     max_windows: Option<usize>,
 ) -> PyResult<WindowSettings> {
-    let alignment = match alignment {
-        None => None,
-        Some("start") => Some(Alignment::Start),
-        Some("every") => Some(Alignment::Every),
-        Some("monitor") => Some(Alignment::Monitor),
-        Some(other) => {
-            return Err(bad_argument(
-                py,
-                "alignment",
-                format!("unknown alignment `{other}`"),
-                "use \"every\" (every window a running monitor evaluates), \"monitor\" (the spec's monitor schedule), \"start\" (the start-up window alone), or None (monitor when the spec has a monitor block, every otherwise)",
-            ))
-        }
-    };
+    let alignment = alignment.map(|a| chosen::<Alignment>(py, a)).transpose()?;
     Ok(WindowSettings {
         alignment,
         max_windows: max_windows.unwrap_or(WindowSettings::DEFAULT_MAX_WINDOWS),
@@ -374,19 +372,7 @@ fn kappa_json(
     max_windows: Option<usize>,
     certificate: bool,
 ) -> PyResult<(String, Option<String>)> {
-    let method = match method {
-        "flow" => Method::Flow,
-        "hakimi" => Method::Hakimi,
-        "bounds" => Method::Bounds,
-        other => {
-            return Err(bad_argument(
-                py,
-                "method",
-                format!("unknown method `{other}`"),
-                "use \"flow\" (exact), \"hakimi\" (the exponential reference) or \"bounds\"",
-            ))
-        }
-    };
+    let method = chosen::<Method>(py, method)?;
     let job = KappaJob {
         method,
         windows: window_settings(py, alignment, max_windows)?,
@@ -499,18 +485,7 @@ fn plan_settings(py: Python<'_>, loaded: &LoadedSpec, o: &PlanOptions) -> PyResu
             .map(|n| spec.resolve_test(n, flag).map_err(|e| input_error(py, &e)))
             .collect()
     };
-    let solver = match o.solver.as_str() {
-        "highs" => SolverChoice::Highs,
-        "cbc" => SolverChoice::Cbc,
-        other => {
-            return Err(bad_argument(
-                py,
-                "solver",
-                format!("unknown solver `{other}`"),
-                "use \"highs\" (bundled) or \"cbc\" (needs the cbc feature)",
-            ))
-        }
-    };
+    let solver = chosen::<SolverChoice>(py, &o.solver)?;
     let time_limit = o.time_limit.unwrap_or(PlanSettings::DEFAULT_TIME_LIMIT_S);
     if !(time_limit.is_finite() && time_limit > 0.0) {
         return Err(bad_argument(
@@ -764,20 +739,7 @@ impl SimOptions {
 #[pyfunction]
 fn simulate_json(py: Python<'_>, input: &Input, options: &Bound<'_, PyDict>) -> PyResult<String> {
     let options = SimOptions::from_dict(options)?;
-    let adversary = match options.adversary.as_str() {
-        "random" => Adversary::Random,
-        "pass" => Adversary::Pass,
-        "fail" => Adversary::Fail,
-        "worst" => Adversary::Worst,
-        other => {
-            return Err(bad_argument(
-                py,
-                "adversary",
-                format!("unknown adversary `{other}`"),
-                "use \"random\", \"pass\", \"fail\" or \"worst\"",
-            ))
-        }
-    };
+    let adversary = chosen::<Adversary>(py, &options.adversary)?;
     let request = SimulateJob {
         faults: options.faults,
         trials: options.trials,
@@ -923,16 +885,7 @@ impl Identifier {
         max_search_nodes: Option<u64>,
         offset: Option<f64>,
     ) -> PyResult<Self> {
-        let algorithm = match algorithm {
-            "search" => Algorithm::Search,
-            "matching" => Algorithm::Matching,
-            other => return Err(bad_argument(
-                py,
-                "algorithm",
-                format!("unknown algorithm `{other}`"),
-                "use \"search\" (exact for any bound) or \"matching\" (polynomial, bound <= kappa)",
-            )),
-        };
+        let algorithm = chosen::<Algorithm>(py, algorithm)?;
         let graph = window_graph(py, input.loaded(), offset)?;
         let settings = IdentifySettings {
             max_search_nodes: max_search_nodes

@@ -9,9 +9,14 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use persys_plan::analysis::Algorithm;
+use persys_plan::choice::Choice;
 use persys_plan::identify::IdentifySettings;
+use persys_plan::kappa::Method;
 use persys_plan::limits::Limits;
-use persys_plan::plan::PlanSettings;
+use persys_plan::plan::{PlanSettings, SolverChoice};
+use persys_plan::simulate::Adversary;
+use persys_plan::spec::FaultModel;
 use persys_plan::unroll::windows::{Alignment, WindowSettings};
 
 /// The main command's examples.
@@ -115,8 +120,8 @@ pub(crate) struct PlanOptions {
     #[command(flatten)]
     pub limits: LimitArgs,
     /// MILP solver.
-    #[arg(long, value_enum, default_value_t = SolverArg::Highs)]
-    pub solver: SolverArg,
+    #[arg(long, value_parser = choice::<SolverChoice>(), default_value = "highs")]
+    pub solver: SolverChoice,
     /// Wall-clock limit for the whole planning loop, in seconds.
     #[arg(long, value_name = "S", default_value_t = PlanSettings::DEFAULT_TIME_LIMIT_S)]
     pub time_limit: f64,
@@ -145,14 +150,6 @@ pub(crate) struct PlanOptions {
     /// report of persys-plan (its files stay beside the report's).
     #[arg(long)]
     pub force: bool,
-}
-
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum SolverArg {
-    /// HiGHS (bundled).
-    Highs,
-    /// COIN-OR CBC (needs the `cbc` cargo feature).
-    Cbc,
 }
 
 #[derive(Subcommand, Debug)]
@@ -288,15 +285,6 @@ pub(crate) enum GenFamily {
     },
 }
 
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum AlgorithmArg {
-    /// Branch and propagate: exact for any bound (default).
-    Search,
-    /// The polynomial implied-fault / vertex-cover identifier (exact for at
-    /// most kappa faults).
-    Matching,
-}
-
 #[derive(Args, Debug)]
 pub(crate) struct IdentifyArgs {
     #[command(flatten)]
@@ -312,22 +300,14 @@ pub(crate) struct IdentifyArgs {
     #[arg(long, value_name = "T")]
     pub max_faults: Option<usize>,
     /// Identification engine.
-    #[arg(long, value_enum, default_value_t = AlgorithmArg::Search)]
-    pub algorithm: AlgorithmArg,
+    #[arg(long, value_parser = choice::<Algorithm>(), default_value = "search")]
+    pub algorithm: Algorithm,
     /// Search nodes before identification gives up.
     #[arg(long, value_name = "N", default_value_t = IdentifySettings::default().max_search_nodes)]
     pub max_search_nodes: u64,
     /// Print one JSON document instead of text.
     #[arg(long)]
     pub json: bool,
-}
-
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum AdversaryArg {
-    Random,
-    Pass,
-    Fail,
-    Worst,
 }
 
 #[derive(Args, Debug)]
@@ -348,8 +328,8 @@ pub(crate) struct SimulateArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// How faulty testers report.
-    #[arg(long, value_enum, default_value_t = AdversaryArg::Random)]
-    pub adversary: AdversaryArg,
+    #[arg(long, value_parser = choice::<Adversary>(), default_value = "random")]
+    pub adversary: Adversary,
     /// Identification bound T (default: the largest fault count, at least kappa).
     #[arg(long, value_name = "T")]
     pub max_faults: Option<usize>,
@@ -420,17 +400,8 @@ pub(crate) struct WindowArgs {
     /// Override every module's fault kind: `execution` (each execution
     /// fails on its own) or `module` (all of a module's executions fail
     /// together; kappa then counts faulty modules).
-    #[arg(long, value_enum, value_name = "MODEL")]
-    pub fault_model: Option<FaultModelArg>,
-}
-
-/// `--fault-model`.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum FaultModelArg {
-    /// Every module intermittent.
-    Execution,
-    /// Every module persistent.
-    Module,
+    #[arg(long, value_parser = choice::<FaultModel>(), value_name = "MODEL")]
+    pub fault_model: Option<FaultModel>,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -515,16 +486,6 @@ pub(crate) struct UnrollArgs {
     pub max_windows: usize,
 }
 
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum MethodArg {
-    /// Exact, polynomial (local augmenting flows).
-    Flow,
-    /// Exact, exponential reference (Hakimi-Amin conditions).
-    Hakimi,
-    /// Certified interval only.
-    Bounds,
-}
-
 /// `delays`.
 #[derive(Args, Debug)]
 pub(crate) struct DelaysArgs {
@@ -573,8 +534,8 @@ pub(crate) struct AlignmentArgs {
     /// window [0, W) alone, where every module starts at its phase (no
     /// running monitor sees it again). Default: `monitor` when the spec has
     /// a `monitor:` block, `every` otherwise.
-    #[arg(long, value_enum)]
-    pub alignment: Option<AlignmentArg>,
+    #[arg(long, value_parser = choice::<Alignment>())]
+    pub alignment: Option<Alignment>,
     /// Most windows (or monitor evaluations per cycle) enumerated.
     #[arg(long, value_name = "N", default_value_t = WindowSettings::DEFAULT_MAX_WINDOWS)]
     pub max_windows: usize,
@@ -583,25 +544,10 @@ pub(crate) struct AlignmentArgs {
 impl AlignmentArgs {
     pub fn settings(&self) -> WindowSettings {
         WindowSettings {
-            alignment: self.alignment.map(|a| match a {
-                AlignmentArg::Start => Alignment::Start,
-                AlignmentArg::Every => Alignment::Every,
-                AlignmentArg::Monitor => Alignment::Monitor,
-            }),
+            alignment: self.alignment,
             max_windows: self.max_windows,
         }
     }
-}
-
-/// `--alignment`.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum AlignmentArg {
-    /// The start-up window alone.
-    Start,
-    /// Every distinct window over one hyperperiod.
-    Every,
-    /// The windows of the spec's monitor schedule.
-    Monitor,
 }
 
 #[derive(Args, Debug)]
@@ -611,8 +557,8 @@ pub(crate) struct KappaArgs {
     #[command(flatten)]
     pub windows: AlignmentArgs,
     /// Engine.
-    #[arg(long, value_enum, default_value_t = MethodArg::Flow)]
-    pub method: MethodArg,
+    #[arg(long, value_parser = choice::<Method>(), default_value = "flow")]
+    pub method: Method,
     /// Print the common syndrome of the certificate pair.
     #[arg(long)]
     pub show_syndrome: bool,
@@ -634,4 +580,39 @@ pub(crate) struct KappaArgs {
     /// Print one JSON document instead of text.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The value parser of a setting chosen by name ([`Choice`]): its
+/// spellings and their help in `--help`, the library's own message for a
+/// name that is not a choice.
+#[derive(Clone)]
+pub(crate) struct ChoiceParser<T>(std::marker::PhantomData<T>);
+
+/// [`ChoiceParser`] for `T`.
+pub(crate) fn choice<T>() -> ChoiceParser<T> {
+    ChoiceParser(std::marker::PhantomData)
+}
+
+impl<T: Choice + Clone + Send + Sync> clap::builder::TypedValueParser for ChoiceParser<T> {
+    type Value = T;
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<T, clap::Error> {
+        let text = value.to_string_lossy();
+        T::parse(&text).map_err(|e| {
+            let flag = arg.map_or_else(String::new, |a| format!("{a}: "));
+            clap::Error::raw(clap::error::ErrorKind::InvalidValue, format!("{flag}{e}\n"))
+                .with_cmd(cmd)
+        })
+    }
+    fn possible_values(
+        &self,
+    ) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        Some(Box::new(T::ALL.iter().map(|c| {
+            clap::builder::PossibleValue::new(c.spelling()).help(c.help())
+        })))
+    }
 }

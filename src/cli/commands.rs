@@ -7,12 +7,11 @@ use persys_plan::analysis::{
     verify_certificate, window_sweep, KappaJob, Loaded, Model, SweepSettings, Verdict,
 };
 use persys_plan::error::InputError;
-use persys_plan::kappa::Method;
 use persys_plan::report::{dot, json, text};
 use persys_plan::spec::Spec;
 use persys_plan::unroll::windows::{Alignment, WindowSettings};
 
-use super::args::{CheckArgs, Format, KappaArgs, MethodArg, UnrollArgs, VerifyArgs};
+use super::args::{CheckArgs, Format, KappaArgs, UnrollArgs, VerifyArgs};
 use super::common::{
     load, load_silent, load_spec, out, parse_range, print_json, write_json_file, Bar, CliError,
     EXIT_NEGATIVE,
@@ -128,14 +127,6 @@ pub(crate) fn unroll(a: &UnrollArgs) -> Result<u8, CliError> {
     Ok(0)
 }
 
-fn method(m: MethodArg) -> Method {
-    match m {
-        MethodArg::Flow => Method::Flow,
-        MethodArg::Hakimi => Method::Hakimi,
-        MethodArg::Bounds => Method::Bounds,
-    }
-}
-
 fn sweep(a: &KappaArgs, range: &str) -> Result<u8, CliError> {
     let (lo, hi) = parse_range(range, "--sweep-steps", 1)?;
     let Some(path) = &a.input.spec else {
@@ -144,7 +135,7 @@ fn sweep(a: &KappaArgs, range: &str) -> Result<u8, CliError> {
     let origin = path.display().to_string();
     let spec = Spec::from_path(path)?;
     let options = SweepSettings {
-        method: method(a.method),
+        method: a.method,
         design: None,
         stop_above_nodes: None,
         windows: Some(a.windows.settings()),
@@ -182,7 +173,7 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
     let loaded = load(&a.input)?;
     let load_s = t0.elapsed().as_secs_f64();
     let job = KappaJob {
-        method: method(a.method),
+        method: a.method,
         windows: a.windows.settings(),
         local: a.local,
         critical: a.critical,

@@ -129,12 +129,12 @@ pub(crate) fn load_spec(
 
 /// Applies `--fault-model`, if given.
 fn with_fault_model(loaded: Loaded, w: &WindowArgs) -> Result<Loaded, CliError> {
-    use super::args::FaultModelArg;
-    use persys_plan::spec::FaultKind;
+    use persys_plan::spec::{FaultKind, FaultModel};
     Ok(match w.fault_model {
         None => loaded,
-        Some(FaultModelArg::Execution) => loaded.with_fault(FaultKind::Intermittent)?,
-        Some(FaultModelArg::Module) => loaded.with_fault(FaultKind::Persistent)?,
+        Some(FaultModel::Execution) => loaded.with_fault(FaultKind::Intermittent)?,
+        // The parser offers no `mixed`: an override sets every module.
+        Some(FaultModel::Module | FaultModel::Mixed) => loaded.with_fault(FaultKind::Persistent)?,
     })
 }
 

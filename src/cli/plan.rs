@@ -9,7 +9,7 @@ use persys_plan::analysis::{
     LoadedSpec, ParetoJob, PlanGoal, PlanJob, PlanRun, Validation, ValidationSettings,
 };
 use persys_plan::error::InputError;
-use persys_plan::plan::{PlanOutcome, PlanSettings, PlanStatus, SolverChoice};
+use persys_plan::plan::{PlanOutcome, PlanSettings, PlanStatus};
 use persys_plan::report::evidence::Provenance;
 use persys_plan::report::write::{
     check_report_dir, python_checker, write_evidence_report, ReportError,
@@ -18,7 +18,7 @@ use persys_plan::report::{json, text};
 use persys_plan::spec::{Spec, TestId};
 use persys_plan::unroll::windows::{Alignment, WindowSettings};
 
-use super::args::{PlanArgs, PlanOptions, ReportArgs, SolverArg};
+use super::args::{PlanArgs, PlanOptions, ReportArgs};
 use super::common::{
     load_spec, out, print_json, write_json_file, Bar, CliError, EXIT_INTERNAL, EXIT_NEGATIVE,
 };
@@ -32,10 +32,7 @@ fn plan_settings(o: &PlanOptions, spec: &Spec) -> Result<PlanSettings, CliError>
             .collect()
     };
     let s = PlanSettings::new()
-        .with_solver(match o.solver {
-            SolverArg::Highs => SolverChoice::Highs,
-            SolverArg::Cbc => SolverChoice::Cbc,
-        })
+        .with_solver(o.solver)
         .with_time_limit(o.time_limit)
         .with_exclude(resolve(&o.exclude, "--exclude")?)
         .with_require(resolve(&o.require, "--require")?)

@@ -1,8 +1,7 @@
 //! Runtime commands: identify, simulate, gen.
 
 use persys_plan::analysis::{
-    identify_syndrome, loaded_window_at, simulate_graph, window_of_execution, Algorithm, Loaded,
-    SimulateJob,
+    identify_syndrome, loaded_window_at, simulate_graph, window_of_execution, Loaded, SimulateJob,
 };
 use persys_plan::error::{InputError, Raise};
 use persys_plan::gen;
@@ -10,11 +9,8 @@ use persys_plan::graph::DiagGraph;
 use persys_plan::identify::{read_syndrome, IdentStatus, IdentifySettings};
 use persys_plan::limits::Limits;
 use persys_plan::report::{json, text};
-use persys_plan::simulate::Adversary;
 
-use super::args::{
-    AdversaryArg, AlgorithmArg, DelaysArgs, GenFamily, IdentifyArgs, RiskArgs, SimulateArgs,
-};
+use super::args::{DelaysArgs, GenFamily, IdentifyArgs, RiskArgs, SimulateArgs};
 use super::common::{load, out, parse_range, print_json, Bar, CliError, EXIT_NEGATIVE};
 
 /// The graph of the window `[offset, offset + W)` of a loaded spec, or the
@@ -54,10 +50,7 @@ pub(crate) fn identify(a: &IdentifyArgs) -> Result<u8, CliError> {
         max_search_nodes: a.max_search_nodes,
         ..IdentifySettings::default()
     };
-    let algorithm = match a.algorithm {
-        AlgorithmArg::Search => Algorithm::Search,
-        AlgorithmArg::Matching => Algorithm::Matching,
-    };
+    let algorithm = a.algorithm;
     let run = identify_syndrome(g, &syndrome, a.max_faults, algorithm, &settings)?;
     let mut doc = json::identify_json(g, &run, loaded.fault_model());
     doc.window_offset_s = a.offset;
@@ -70,15 +63,6 @@ pub(crate) fn identify(a: &IdentifyArgs) -> Result<u8, CliError> {
         IdentStatus::Identified => 0,
         _ => EXIT_NEGATIVE,
     })
-}
-
-fn adversary(a: AdversaryArg) -> Adversary {
-    match a {
-        AdversaryArg::Random => Adversary::Random,
-        AdversaryArg::Pass => Adversary::Pass,
-        AdversaryArg::Fail => Adversary::Fail,
-        AdversaryArg::Worst => Adversary::Worst,
-    }
 }
 
 pub(crate) fn simulate(a: &SimulateArgs) -> Result<u8, CliError> {
@@ -104,7 +88,7 @@ pub(crate) fn simulate(a: &SimulateArgs) -> Result<u8, CliError> {
         faults,
         trials: a.trials,
         seed: a.seed,
-        adversary: adversary(a.adversary),
+        adversary: a.adversary,
         bound: a.max_faults,
         identify: IdentifySettings {
             max_search_nodes: a.max_search_nodes,
