@@ -421,19 +421,28 @@ pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
     prev[b.len()]
 }
 
-/// The closest candidate to `name`, if it is close enough to be a typo.
+/// The closest candidate to `name`, if it is close enough to be a typo:
+/// the least edit distance, ties broken by the longest common prefix (a
+/// typo usually keeps the start of a name), then by name.
 pub(crate) fn did_you_mean<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(1) + 1;
+    let prefix = |c: &str| {
+        name.chars()
+            .zip(c.chars())
+            .take_while(|(a, b)| a == b)
+            .count()
+    };
     candidates
         .into_iter()
-        .map(|c| (edit_distance(name, c), c))
-        .filter(|&(d, _)| d <= limit)
+        .map(|c| (edit_distance(name, c), std::cmp::Reverse(prefix(c)), c))
+        .filter(|&(d, _, _)| d <= limit)
         .min()
-        .map(|(_, c)| c)
+        .map(|(_, _, c)| c)
 }
+
 
 /// The bytes as UTF-8, or an error at the line and column of the first
 /// invalid byte.
@@ -446,4 +455,22 @@ pub(crate) fn decode_utf8<'a>(bytes: &'a [u8], origin: &str) -> Result<&'a str, 
         InputError::at(origin, line, col, "the file is not valid UTF-8")
             .with_hint("save the file as UTF-8 text")
     })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_tie_goes_to_the_name_that_keeps_the_start() {
+        // Both are 3 edits away; the camera state keeps `road`.
+        let names = ["radarState", "roadCameraState", "carState"];
+        assert_eq!(
+            crate::error::did_you_mean("roadCamState", names),
+            Some("roadCameraState")
+        );
+        assert_eq!(
+            crate::error::did_you_mean("carStat", names),
+            Some("carState")
+        );
+        assert_eq!(crate::error::did_you_mean("zzzzzzzz", names), None);
+    }
 }

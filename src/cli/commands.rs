@@ -223,7 +223,7 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
             }
             None => String::new(),
         };
-        let mut s = text::kappa_text(g, r, a.show_syndrome, &windows);
+        let mut s = text::kappa_text(g, r, a.show_syndrome, &windows, loaded.fault_model());
         if loaded.fault_model() != persys_plan::spec::FaultModel::Execution {
             s += &text::fault_model_note(loaded.fault_model());
         }

@@ -52,3 +52,18 @@ pub fn share(x: usize, n: usize) -> String {
     let p = (1000.0 * x as f64 / n as f64).round().clamp(1.0, 999.0) / 10.0;
     format!("{p:.1}%")
 }
+
+/// What one fault is at a fault granularity, singular and plural: an
+/// execution, a module (persistent modules fail as one), or either.
+pub fn fault_unit(model: crate::spec::FaultModel) -> (&'static str, &'static str) {
+    match model {
+        crate::spec::FaultModel::Execution => ("execution", "executions"),
+        crate::spec::FaultModel::Module => ("module", "modules"),
+        crate::spec::FaultModel::Mixed => ("fault unit", "fault units"),
+    }
+}
+
+/// `n` and the word for it, singular or plural.
+pub fn counted(n: usize, (one, many): (&str, &str)) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}

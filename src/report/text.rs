@@ -18,23 +18,30 @@ use crate::unroll::UnrolledGraph;
 /// Human-readable kappa report.
 /// `kappa`'s answer; `windows` (what the windows say, from
 /// [`windows_text`]) follows the graph's size.
-pub fn kappa_text(g: &DiagGraph, r: &KappaAnswer, show_syndrome: bool, windows: &str) -> String {
+pub fn kappa_text(
+    g: &DiagGraph,
+    r: &KappaAnswer,
+    show_syndrome: bool,
+    windows: &str,
+    model: crate::spec::FaultModel,
+) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let b = r.bounds();
+    let (one, many) = super::format::fault_unit(model);
     match r.exact() {
         Some(k) => {
             let _ = writeln!(
                 s,
-                "kappa = {k}  (method {}; certified bounds [{}, {}])",
+                "kappa = {k}, exact (method {}); the quick bounds from degrees alone give {} to {}",
                 r.method().as_str(),
                 b.lower,
                 b.upper
             );
             let _ = writeln!(
                 s,
-                "any {k} simultaneous faulty execution{} can be detected and uniquely identified",
-                if k == 1 { "" } else { "s" }
+                "any {k} simultaneous faulty {} can be detected and uniquely identified",
+                if k == 1 { one } else { many }
             );
         }
         None => {
@@ -733,6 +740,8 @@ pub fn budget_text(b: &BudgetOutcome, budget: f64) -> String {
 /// The identification answer in words.
 pub fn identify_text(doc: &IdentifyJson, status: IdentStatus) -> String {
     let mut s = String::new();
+    let unit = super::format::fault_unit(doc.fault_model);
+    let (one, _) = unit;
     let list = |v: &[String]| {
         if v.is_empty() {
             "none".to_string()
@@ -760,20 +769,23 @@ pub fn identify_text(doc: &IdentifyJson, status: IdentStatus) -> String {
     }
     match status {
         IdentStatus::Identified => {
-            let _ = writeln!(s, "status: identified (exactly one fault set of at most T = {t} executions explains these outcomes; kappa = {k})");
+            let _ = writeln!(s, "status: identified (exactly one fault set of at most T = {} explains these outcomes; kappa = {k})", super::format::counted(t, unit));
             let _ = writeln!(s, "faulty: {}", list(&doc.faulty));
             let _ = writeln!(
                 s,
-                "  if at most {t} executions are faulty, these are exactly the faulty ones and every other execution is fault-free"
+                "  if at most {} {} faulty, these are exactly the faulty ones and every other {one} is fault-free",
+                super::format::counted(t, unit),
+                if t == 1 { "is" } else { "are" }
             );
             if t > k {
-                let _ = writeln!(s, "  (T is above kappa: this syndrome happens to be unambiguous; other syndromes with {t} faults may not be)");
+                let _ = writeln!(s, "  (T is above kappa: this syndrome happens to be unambiguous; other syndromes with {} faulty may not be)", super::format::counted(t, unit));
             }
         }
         IdentStatus::Ambiguous => {
             let _ = writeln!(
                 s,
-                "status: AMBIGUOUS: several fault sets of at most T = {t} executions explain these outcomes; not guessing (kappa = {k})"
+                "status: AMBIGUOUS: several fault sets of at most T = {} explain these outcomes; not guessing (kappa = {k})",
+                super::format::counted(t, unit)
             );
             let _ = writeln!(
                 s,
@@ -787,7 +799,9 @@ pub fn identify_text(doc: &IdentifyJson, status: IdentStatus) -> String {
             );
             let _ = writeln!(
                 s,
-                "  if at most {t} executions are faulty, the certainly faulty ones are faulty and every execution not listed above is fault-free"
+                "  if at most {} {} faulty, the certainly faulty ones are faulty and every {one} not listed above is fault-free",
+                super::format::counted(t, unit),
+                if t == 1 { "is" } else { "are" }
             );
             let _ = writeln!(
                 s,
@@ -801,10 +815,15 @@ pub fn identify_text(doc: &IdentifyJson, status: IdentStatus) -> String {
             }
         }
         IdentStatus::ExceedsBound => {
-            let _ = writeln!(s, "status: EXCEEDS BOUND: no fault set of at most {t} executions explains these outcomes");
             let _ = writeln!(
                 s,
-                "  more than {t} executions are faulty; raise --max-faults to search further"
+                "status: EXCEEDS BOUND: no fault set of at most {} explains these outcomes",
+                super::format::counted(t, unit)
+            );
+            let _ = writeln!(
+                s,
+                "  more than {} are faulty; raise --max-faults to search further",
+                super::format::counted(t, unit)
             );
         }
         IdentStatus::SearchLimit => {
@@ -911,7 +930,11 @@ pub fn validation_text(v: &Validation) -> String {
         v.policy.seed
     );
     for r in &v.beyond.rows {
-        let _ = writeln!(s, "  {} faults, exact worst-case adversary:", r.faults);
+        let _ = writeln!(
+            s,
+            "  {}, exact worst-case adversary:",
+            super::format::counted(r.faults, ("fault", "faults"))
+        );
         let _ = writeln!(
             s,
             "    with T = kappa = {k} (bound assumption violated): {} of {} flagged (exceeds bound {}, ambiguous {}), {} confidently wrong, {} exact; {} with an indistinguishable partner of at most {k}",
@@ -955,8 +978,8 @@ pub fn pareto_text(doc: &ParetoJson) -> String {
     );
     let _ = writeln!(
         s,
-        "{:>6}  {:>12}  {:>10}  {:>10}  {:>6}  {:>6}  tests",
-        "kappa", "status", "cost", "LP bound", "tests", "rounds"
+        "{:>6}  {:>12}  {:>10}  {:>10}  {:>6}  {:>6}  selected tests",
+        "kappa", "status", "cost", "LP bound", "count", "rounds"
     );
     for r in &doc.pareto {
         let _ = writeln!(
