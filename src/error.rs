@@ -187,6 +187,37 @@ impl Setting {
     }
 }
 
+/// The fields of a spec (docs/spec.md), as error messages name them.
+const SPEC_FIELDS: &[&str] = &[
+    "name",
+    "description",
+    "window",
+    "steps",
+    "seconds",
+    "monitor",
+    "rate_hz",
+    "phase_s",
+    "reaction_s",
+    "fault_probability",
+    "modules",
+    "fault",
+    "ftti_s",
+    "tests",
+    "tester",
+    "tested",
+    "between",
+    "lag",
+    "cost",
+    "required",
+    "kind",
+    "instances",
+    "window.steps",
+    "window.seconds",
+    "monitor.rate_hz",
+    "monitor.phase_s",
+    "monitor.reaction_s",
+];
+
 /// Who shows an error to the user, and so how settings are spelled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Front {
@@ -367,6 +398,29 @@ impl InputError {
         text
     }
 
+    /// The spec field or setting the error concerns, when the message
+    /// names one: a spec field written in backticks (`` `rate_hz` ``), or
+    /// the setting the error's origin is.
+    pub fn field(&self) -> Option<&'static str> {
+        let mut parts = self.message.split('`');
+        parts.next();
+        let named = parts
+            .step_by(2)
+            .find_map(|word| SPEC_FIELDS.iter().copied().find(|f| *f == word));
+        let limit = match self.kind {
+            InputErrorKind::Limit {
+                setting: Some(s), ..
+            } => Some(s.field()),
+            _ => None,
+        };
+        named.or(limit).or_else(|| {
+            Setting::ALL
+                .iter()
+                .find(|s| s.field() == self.origin)
+                .map(|s| s.field())
+        })
+    }
+
     /// Attaches a hint.
     pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
         self.0.hint = Some(hint.into());
@@ -442,7 +496,6 @@ pub(crate) fn did_you_mean<'a>(
         .min()
         .map(|(_, _, c)| c)
 }
-
 
 /// The bytes as UTF-8, or an error at the line and column of the first
 /// invalid byte.

@@ -249,3 +249,45 @@ fn wrong_types_name_the_field_and_writes_say_write() {
         "{err}"
     );
 }
+
+/// With `--json`, an error is a document on stdout naming the file, the
+/// line and column, the field and the exit code; the text stays on stderr.
+#[test]
+fn errors_with_json_are_documents() {
+    let out = bin()
+        .args(["kappa", "tests/data/bad/both-directions.yaml", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["schema"], "persys-plan/error/1");
+    assert_eq!(v["origin"], "tests/data/bad/both-directions.yaml");
+    assert_eq!(v["exit_code"], 2);
+    assert!(v["line"].as_u64().unwrap() > 0 && v["column"].as_u64().unwrap() > 0);
+    assert_eq!(v["field"], "between");
+    assert!(v["message"]
+        .as_str()
+        .unwrap()
+        .contains("`between` and `tester`"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("error:"));
+    // A limit names its flag as the field, and the hint raises it.
+    let out = bin()
+        .args([
+            "kappa",
+            "specs/av-stack.yaml",
+            "--max-nodes",
+            "10",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["field"], "--max-nodes");
+    assert!(v["hint"].as_str().unwrap().contains("--max-nodes "), "{v}");
+    // Without --json, stdout stays empty.
+    let out = bin()
+        .args(["kappa", "tests/data/bad/both-directions.yaml"])
+        .output()
+        .unwrap();
+    assert!(out.stdout.is_empty());
+}

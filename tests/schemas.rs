@@ -162,6 +162,31 @@ fn schemas_match_what_the_cli_prints() {
         "delays".into(),
         serde_json::from_slice(&delays.stdout).unwrap(),
     ));
+    // Errors with --json: a spec error, a usage error, a limit.
+    for args in [
+        vec!["kappa", "tests/data/bad/both-directions.yaml", "--json"],
+        vec![
+            "kappa",
+            "specs/av-stack.yaml",
+            "--method",
+            "fastest",
+            "--json",
+        ],
+        vec![
+            "kappa",
+            "specs/av-stack.yaml",
+            "--max-nodes",
+            "10",
+            "--json",
+        ],
+    ] {
+        let out = bin().args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        docs.push((
+            format!("{args:?}"),
+            serde_json::from_slice(&out.stdout).unwrap(),
+        ));
+    }
     // A start-up window's certificate is format 1.
     let one = dir.path().join("one.json");
     bin()

@@ -63,10 +63,20 @@ impl From<AnalysisError> for CliError {
 /// Set once stdout has been closed by the reader: nothing more is written.
 static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
 
+/// Set once anything has gone to stdout: an error document after it would
+/// make the output two documents, so the error goes to stderr then.
+static STDOUT_WRITTEN: AtomicBool = AtomicBool::new(false);
+
+/// Whether the command has written to stdout.
+pub(crate) fn wrote_stdout() -> bool {
+    STDOUT_WRITTEN.load(Ordering::Relaxed)
+}
+
 /// Writes `text` to stdout. A closed pipe (the reader exited, as `head`
 /// does) is not an error: output stops and the command finishes with the
 /// exit code it would have had. Any other write error is internal.
 pub(crate) fn out(text: &str) -> Result<(), CliError> {
+    STDOUT_WRITTEN.store(true, Ordering::Relaxed);
     if STDOUT_CLOSED.load(Ordering::Relaxed) {
         return Ok(());
     }

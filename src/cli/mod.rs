@@ -26,10 +26,27 @@ use common::{out, CliError, EXIT_INPUT, EXIT_INTERNAL};
 
 /// Parses the process arguments, runs the command, returns the exit code.
 pub fn run() -> ExitCode {
+    // With `--json` an error is a document on stdout too
+    // (`persys-plan/error/1`), so scripts need not parse stderr.
+    let json = std::env::args_os().any(|a| a == "--json");
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { EXIT_INPUT } else { 0 };
+            if json && e.use_stderr() {
+                let text = e.render().to_string();
+                let first = text
+                    .lines()
+                    .next()
+                    .unwrap_or("")
+                    .trim_start_matches("error: ");
+                let doc = persys_plan::report::json::plain_error_json(
+                    first,
+                    Some("see `persys-plan --help`"),
+                    code,
+                );
+                let _ = common::print_json(&doc);
+            }
             let _ = e.print();
             return ExitCode::from(code);
         }
@@ -59,10 +76,22 @@ pub fn run() -> ExitCode {
     match result {
         Ok(code) => ExitCode::from(code),
         Err(CliError::Input(e)) => {
+            if json && !common::wrote_stdout() {
+                let doc = persys_plan::report::json::input_error_json(
+                    &e,
+                    persys_plan::error::Front::Cli,
+                    EXIT_INPUT,
+                );
+                let _ = common::print_json(&doc);
+            }
             eprintln!("error: {}", e.render(persys_plan::error::Front::Cli));
             ExitCode::from(EXIT_INPUT)
         }
         Err(CliError::Internal(msg)) => {
+            if json && !common::wrote_stdout() {
+                let doc = persys_plan::report::json::plain_error_json(&msg, None, EXIT_INTERNAL);
+                let _ = common::print_json(&doc);
+            }
             eprintln!("internal error: {msg}");
             ExitCode::from(EXIT_INTERNAL)
         }

@@ -37,6 +37,7 @@ pub fn schemas() -> Vec<(&'static str, serde_json::Value)> {
         (stem(ids::GRAPH), one::<GraphJson>(ids::GRAPH)),
         (stem(ids::REPORT), one::<EvidenceJson>(ids::REPORT)),
         (stem(ids::VERIFY), one::<VerifyJson>(ids::VERIFY)),
+        (stem(ids::ERROR), one::<ErrorJson>(ids::ERROR)),
         (stem(ids::RISK), one::<super::risk::RiskJson>(ids::RISK)),
         (
             stem(ids::DELAYS),

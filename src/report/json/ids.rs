@@ -23,6 +23,8 @@ pub const SIMULATE: &str = "persys-plan/simulate/1";
 pub const GRAPH: &str = "persys-plan/graph/1";
 /// `report.json` of the evidence report.
 pub const REPORT: &str = "persys-plan/report/2";
+/// An error, with `--json`.
+pub const ERROR: &str = "persys-plan/error/1";
 /// `verify`.
 pub const VERIFY: &str = "persys-plan/verify/1";
 /// `risk --json`.

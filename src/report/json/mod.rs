@@ -16,6 +16,7 @@
 pub mod ids;
 
 mod check;
+mod error;
 mod graph;
 mod identify;
 mod kappa;
@@ -28,6 +29,7 @@ mod verify;
 mod windows;
 
 pub use check::*;
+pub use error::*;
 pub use graph::*;
 pub use identify::*;
 pub use kappa::*;
