@@ -65,7 +65,8 @@ fn reports_agree_with_kappa_and_plan_for_every_bundled_spec() {
             "graph.dot",
             "pareto.png",
             "pareto.svg",
-            "identification_rates.png",
+            "identification_within.png",
+            "identification_beyond_kappa.svg",
         ] {
             assert!(dir.path().join(f).exists(), "{spec}: {f}");
         }
@@ -221,4 +222,81 @@ fn optimality_claim_quotes_the_milps_own_figures() {
 fn persys_plan_fmt(v: f64) -> String {
     let s = format!("{v:.6}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// Every series of a chart is drawn, even where series coincide: bars at
+/// 0 % and 100 % in the same category, lines on top of each other. Read
+/// from the SVG's own elements: each series' colour fills a bar (or
+/// strokes a line) and has its legend entry, and each bar carries its
+/// value as text.
+#[test]
+fn charts_draw_every_series_even_when_they_coincide() {
+    use persys_plan::report::plots::{to_svg, Chart, Series};
+    let series = |label: &str, ys: &[f64]| Series {
+        label: label.into(),
+        points: ys.iter().enumerate().map(|(i, &y)| (i as f64, y)).collect(),
+        dashed: false,
+        markers_only: false,
+    };
+    let bars = Chart {
+        title: "coinciding bars".into(),
+        x_label: "faults".into(),
+        y_label: "%".into(),
+        series: vec![
+            series("exact", &[100.0, 0.0]),
+            series("flagged", &[100.0, 0.0]),
+            series("wrong", &[0.0, 0.0]),
+        ],
+        integer_x: true,
+        integer_y: false,
+        y_range: Some((0.0, 100.0)),
+        categories: Some(vec!["3".into(), "4".into()]),
+    };
+    // Text elements as plotters writes them: the content on its own line.
+    let text = |t: &str| format!(">\n{t}\n</text>");
+    let svg = to_svg(&bars).unwrap();
+    // plotters writes fills as `fill="#RRGGBB"`; the palette's first three.
+    for (label, color) in [
+        ("exact", "#1F77B4"),
+        ("flagged", "#D62728"),
+        ("wrong", "#2CA02C"),
+    ] {
+        let rects = svg
+            .match_indices("<rect")
+            .filter(|(i, _)| {
+                let end = svg[*i..].find("/>").map_or(svg.len(), |e| i + e);
+                svg[*i..end]
+                    .to_uppercase()
+                    .contains(&format!("FILL=\"{color}\""))
+            })
+            .count();
+        // Two bars and the legend's swatch.
+        assert!(rects >= 3, "{label}: {rects} rects of {color}\n{svg}");
+        assert!(
+            svg.contains(&text(label)),
+            "{label}: no legend entry\n{svg}"
+        );
+    }
+    assert!(
+        svg.matches(&text("100")).count() >= 3,
+        "both 100 % bars are labelled (and the axis tick)"
+    );
+    assert!(
+        svg.matches(&text("0")).count() >= 5,
+        "the four 0 % bars are labelled (and the axis tick)"
+    );
+    let lines = Chart {
+        categories: None,
+        title: "coinciding lines".into(),
+        series: vec![series("a", &[1.0, 2.0]), series("b", &[1.0, 2.0])],
+        ..bars
+    };
+    let svg = to_svg(&lines).unwrap();
+    for color in ["#1F77B4", "#D62728"] {
+        let strokes = svg
+            .to_uppercase()
+            .matches(&format!("STROKE=\"{color}\""))
+            .count();
+        assert!(strokes >= 2, "{color}: the line and its legend swatch");
+    }
 }

@@ -799,10 +799,10 @@ fn validation_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Se
             v.design_kappa,
             if v.passed { "every syndrome with at most kappa faults was identified exactly" } else { "FAILED: some syndrome within kappa was not identified exactly" }
         ))];
-    if has("identification_rates") {
-        b.push(Block::Plot("identification_rates".into()));
-    }
     b.push(Block::P("Within the bound (random adversary):".into()));
+    if has("identification_within") {
+        b.push(Block::Plot("identification_within".into()));
+    }
     b.push(Block::T(sim_table(&v.within)));
     if !v.beyond.is_empty() {
         b.push(Block::P(format!(
@@ -814,6 +814,9 @@ fn validation_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Se
                  wrong set. These rows measure, they do not pass or fail.",
                 k = v.design_kappa
             )));
+        if has("identification_beyond_kappa") {
+            b.push(Block::Plot("identification_beyond_kappa".into()));
+        }
         b.push(Block::T(sim_table(&v.beyond)));
     }
     if !v.beyond_at_fault_count.is_empty() {
@@ -824,6 +827,9 @@ fn validation_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Option<Se
              the monitor must decline to decide, which equals `partner found`."
                 .into(),
         ));
+        if has("identification_beyond_faults") {
+            b.push(Block::Plot("identification_beyond_faults".into()));
+        }
         b.push(Block::T(sim_table(&v.beyond_at_fault_count)));
     }
     if has("identification_time") {
@@ -900,6 +906,10 @@ pub fn markdown(j: &EvidenceJson, charts: &[(String, String)]) -> String {
                         .find(|(c, _)| *c == n)
                         .map_or(n.clone(), |(_, t)| t.clone());
                     let _ = writeln!(s, "![{title}]({n}.png)\n");
+                    let c = caption(&n);
+                    if !c.is_empty() {
+                        let _ = writeln!(s, "*{c}*\n");
+                    }
                 }
             }
         }
@@ -907,11 +917,31 @@ pub fn markdown(j: &EvidenceJson, charts: &[(String, String)]) -> String {
     s
 }
 
+/// What to read from each chart, one sentence under it.
+fn caption(chart: &str) -> &'static str {
+    match chart {
+        "kappa_per_window" => "Read the lowest step: it is the kappa a running monitor can rely on; a step below the design's start-up figure is a window the start-up analysis misses.",
+        "decision_delays" => "Each module's worst detection and identification delay beside its FTTI: a marker above its budget is a module that misses its deadline.",
+        "rates_per_hour" => "Pick the bound K where the curve falls below the target rate: planning for that kappa meets the rate under the stated independence assumption.",
+        "kappa_vs_window" => "kappa grows with the window until every module has enough executions tested; the flat end is what lengthening the window can no longer buy.",
+        "weak_spots" => "The leftmost bar holds the weakest modules: they set the design's kappa, and the table names the tests that would lift them.",
+        "pareto" => "Each step up in kappa costs the gap between neighbouring points; the LP bound below shows how far from it an optimal design can be.",
+        "identification_within" => "Within kappa every syndrome must be identified exactly and none wrongly: a bar below 100 % exact or above 0 % wrong is a bug in the tool.",
+        "identification_beyond_kappa" => "Beyond kappa with T = kappa the monitor's assumption is violated: the red bar is how often it then answers confidently and wrongly.",
+        "identification_beyond_faults" => "With T raised to the fault count the identifier is sound: the flagged bar is how often the monitor must decline to decide.",
+        "identification_time" => "The median time per identification against the graph's size: the cost a monitor pays per evaluated window.",
+        _ => "",
+    }
+}
+
 const CSS: &str = "body{font-family:-apple-system,'Segoe UI',Helvetica,Arial,sans-serif;max-width:1040px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\
 h1{border-bottom:3px solid #1f77b4;padding-bottom:.3em}h2{margin-top:2em;border-bottom:1px solid #ddd;padding-bottom:.2em}\
 .summary{background:#eef5fb;border-left:5px solid #1f77b4;padding:.8em 1em;font-size:1.05em}\
-table{border-collapse:collapse;margin:1em 0;font-size:.92em}th,td{border:1px solid #ccc;padding:.3em .6em;text-align:left;vertical-align:top}\
-th{background:#f3f3f3}tr:nth-child(even) td{background:#fafafa}.plot svg{max-width:100%;height:auto;border:1px solid #eee}";
+table{border-collapse:collapse;margin:1em 0;font-size:.92em;display:block;max-width:100%;overflow-x:auto}th,td{border:1px solid #ccc;padding:.3em .6em;text-align:left;vertical-align:top}\
+th{background:#f3f3f3}tr:nth-child(even) td{background:#fafafa}.plot{margin:1em 0}.plot svg{max-width:100%;height:auto;border:1px solid #eee}\
+figcaption{font-size:.9em;color:#444;margin-top:.3em}\
+pre{white-space:pre-wrap;overflow-wrap:anywhere;overflow-x:auto;background:#f7f7f7;border:1px solid #e3e3e3;padding:.6em;font-size:.88em}\
+@media print{body{max-width:none;margin:0;font-size:10pt}table{display:table;font-size:8.5pt}table,figure,pre,tr{break-inside:avoid;page-break-inside:avoid}h2{break-after:avoid;page-break-after:avoid}.plot svg{max-width:100%;height:auto}}";
 
 /// The report as one self-contained HTML page with inline CSS and SVG.
 pub fn html(j: &EvidenceJson, svgs: &[(String, String, String)]) -> String {
@@ -945,8 +975,9 @@ pub fn html(j: &EvidenceJson, svgs: &[(String, String, String)]) -> String {
                         let body = svg.find("<svg").map_or(svg.as_str(), |p| &svg[p..]);
                         let _ = writeln!(
                             s,
-                            "<figure class=\"plot\" aria-label=\"{}\">{body}</figure>",
-                            esc(title)
+                            "<figure class=\"plot\" aria-label=\"{}\">{body}<figcaption>{}</figcaption></figure>",
+                            esc(title),
+                            esc(caption(&n))
                         );
                     }
                 }

@@ -32,7 +32,7 @@ pub struct Chart {
     pub x_label: String,
     /// Y axis label, with units.
     pub y_label: String,
-    /// The lines.
+    /// The lines, or the bars' series.
     pub series: Vec<Series>,
     /// Label x ticks as integers.
     pub integer_x: bool,
@@ -40,19 +40,11 @@ pub struct Chart {
     pub integer_y: bool,
     /// Fixed y range, if any (else from the data).
     pub y_range: Option<(f64, f64)>,
-    /// Where the legend goes (away from the data).
-    pub legend: Legend,
-}
-
-/// Legend placement.
-#[derive(Clone, Copy, Debug)]
-pub enum Legend {
-    /// Upper left corner.
-    UpperLeft,
-    /// Lower right corner.
-    LowerRight,
-    /// Middle of the right edge.
-    MiddleRight,
+    /// Draw grouped bars, one group per category (a series' point `(i, y)`
+    /// is its bar in category `i`), each bar labelled with its value: for
+    /// categories, between which a line would mean nothing, and so that a
+    /// bar at 0 or at the top is still seen.
+    pub categories: Option<Vec<String>>,
 }
 
 const PALETTE: [RGBColor; 6] = [
@@ -122,6 +114,17 @@ fn ranges(chart: &Chart) -> ((f64, f64), (f64, f64)) {
     ((x0, x1), (y0, y1))
 }
 
+/// Height of one legend row under the plot, in pixels.
+const LEGEND_ROW: u32 = 28;
+
+/// Legend entries per row under the plot.
+const LEGEND_COLUMNS: usize = 2;
+
+/// The legend's rows: under the plot, never over the data.
+fn legend_rows(chart: &Chart) -> u32 {
+    chart.series.len().div_ceil(LEGEND_COLUMNS) as u32
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     chart: &Chart,
@@ -130,8 +133,73 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let legend_h = legend_rows(chart) * LEGEND_ROW + 12;
+    let (plot, legend) = root.split_vertically(SIZE.1 - legend_h);
+    match &chart.categories {
+        Some(cats) => draw_bars(&plot, chart, cats)?,
+        None => draw_lines(&plot, chart)?,
+    }
+    draw_legend(&legend, chart)?;
+    root.present().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// The legend: a swatch (a line, dashed for dashed series, or a block for
+/// bars) and the label of every series, in rows under the plot.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let (w, _) = area.dim_in_pixel();
+    let col_w = (w as i32 - 60) / LEGEND_COLUMNS as i32;
+    let font = ("sans-serif", 17).into_font();
+    for (i, s) in chart.series.iter().enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let x = 60 + (i % LEGEND_COLUMNS) as i32 * col_w;
+        let y = 6 + (i / LEGEND_COLUMNS) as i32 * LEGEND_ROW as i32 + LEGEND_ROW as i32 / 2;
+        if chart.categories.is_some() {
+            area.draw(&Rectangle::new(
+                [(x, y - 8), (x + 24, y + 8)],
+                color.filled(),
+            ))
+            .map_err(|e| e.to_string())?;
+        } else if s.dashed {
+            for k in 0..3 {
+                area.draw(&PathElement::new(
+                    vec![(x + k * 9, y), (x + k * 9 + 6, y)],
+                    color.stroke_width(3),
+                ))
+                .map_err(|e| e.to_string())?;
+            }
+        } else {
+            area.draw(&PathElement::new(
+                vec![(x, y), (x + 24, y)],
+                color.stroke_width(3),
+            ))
+            .map_err(|e| e.to_string())?;
+        }
+        area.draw(&Text::new(
+            s.label.clone(),
+            (x + 32, y - 9),
+            font.clone().color(&BLACK),
+        ))
+        .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+fn draw_lines<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
     let ((x0, x1), (y0, y1)) = ranges(chart);
-    let mut c = ChartBuilder::on(&root)
+    let mut c = ChartBuilder::on(root)
         .caption(
             &chart.title,
             ("sans-serif", 26).into_font().style(FontStyle::Bold),
@@ -154,22 +222,7 @@ where
     } else {
         8
     };
-    let integer_y = chart.integer_y;
-    let y_fmt = move |y: &f64| {
-        if integer_y || y.abs() >= 100.0 || y.fract() == 0.0 {
-            format!("{}", y.round() as i64)
-        } else {
-            // Enough decimals to tell neighbouring ticks apart (0.05, not
-            // 0.1 twice), without trailing zeros.
-            let t = format!("{y:.3}");
-            t.trim_end_matches('0').trim_end_matches('.').to_string()
-        }
-    };
-    let n_y = if integer_y {
-        ((y1 - y0).round() as usize + 1).clamp(2, 12)
-    } else {
-        10
-    };
+    let (y_fmt, n_y) = y_ticks(chart, y0, y1);
     c.configure_mesh()
         .x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
@@ -186,23 +239,20 @@ where
         let color = PALETTE[i % PALETTE.len()];
         let style = color.stroke_width(3);
         let points = s.points.clone();
-        let anno = if s.markers_only {
+        if s.markers_only {
             c.draw_series(
                 points
                     .iter()
                     .map(|&(x, y)| Circle::new((x, y), 7, color.filled())),
             )
-            .map_err(|e| e.to_string())?
+            .map_err(|e| e.to_string())?;
         } else if s.dashed {
             c.draw_series(DashedLineSeries::new(points.clone(), 10, 6, style))
-                .map_err(|e| e.to_string())?
+                .map_err(|e| e.to_string())?;
         } else {
             c.draw_series(LineSeries::new(points.clone(), style))
-                .map_err(|e| e.to_string())?
-        };
-        anno.label(s.label.clone()).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
-        });
+                .map_err(|e| e.to_string())?;
+        }
         c.draw_series(
             points
                 .iter()
@@ -210,18 +260,110 @@ where
         )
         .map_err(|e| e.to_string())?;
     }
-    c.configure_series_labels()
-        .label_font(("sans-serif", 17))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.4))
-        .position(match chart.legend {
-            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-            Legend::LowerRight => SeriesLabelPosition::LowerRight,
-            Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
-        })
+    Ok(())
+}
+
+/// The y tick formatter and count of a chart.
+fn y_ticks(chart: &Chart, y0: f64, y1: f64) -> (impl Fn(&f64) -> String, usize) {
+    let integer_y = chart.integer_y;
+    let y_fmt = move |y: &f64| {
+        if integer_y || y.abs() >= 100.0 || y.fract() == 0.0 {
+            format!("{}", y.round() as i64)
+        } else {
+            // Enough decimals to tell neighbouring ticks apart (0.05, not
+            // 0.1 twice), without trailing zeros.
+            let t = format!("{y:.3}");
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        }
+    };
+    let n_y = if integer_y {
+        ((y1 - y0).round() as usize + 1).clamp(2, 12)
+    } else {
+        10
+    };
+    (y_fmt, n_y)
+}
+
+/// Grouped bars: in category `i`, series `j`'s bar, labelled with its
+/// value; a bar of height 0 is drawn as a thin bar so that its colour and
+/// label still show.
+fn draw_bars<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart,
+    cats: &[String],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let n = cats.len().max(1) as f64;
+    let (_, (y0, y1)) = ranges(chart);
+    // Room above the tallest bar for its label.
+    let y1 = y0 + (y1 - y0).max(1e-9) * 1.12;
+    let mut c = ChartBuilder::on(root)
+        .caption(
+            &chart.title,
+            ("sans-serif", 26).into_font().style(FontStyle::Bold),
+        )
+        .margin(18)
+        .x_label_area_size(58)
+        .y_label_area_size(78)
+        .build_cartesian_2d(0.0..n, y0..y1)
+        .map_err(|e| e.to_string())?;
+    let labels: Vec<String> = cats.to_vec();
+    let x_fmt = move |x: &f64| {
+        let i = (x - 0.5).round();
+        if (x - 0.5 - i).abs() < 1e-6 && i >= 0.0 {
+            labels.get(i as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    let (y_fmt, n_y) = y_ticks(chart, y0, y1);
+    c.configure_mesh()
+        .x_desc(&chart.x_label)
+        .y_desc(&chart.y_label)
+        .axis_desc_style(("sans-serif", 20))
+        .label_style(("sans-serif", 17))
+        .x_labels(2 * cats.len() + 1)
+        .x_label_formatter(&x_fmt)
+        .disable_x_mesh()
+        .y_labels(n_y)
+        .y_label_formatter(&y_fmt)
+        .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|e| e.to_string())?;
-    root.present().map_err(|e| e.to_string())?;
+    let k = chart.series.len().max(1) as f64;
+    let width = 0.8 / k;
+    let thin = (y1 - y0) * 0.006;
+    for (j, s) in chart.series.iter().enumerate() {
+        let color = PALETTE[j % PALETTE.len()];
+        for &(i, y) in &s.points {
+            let left = i + 0.1 + j as f64 * width;
+            let right = left + width * 0.92;
+            let top = if y - y0 < thin { y0 + thin } else { y };
+            c.draw_series(std::iter::once(Rectangle::new(
+                [(left, y0), (right, top)],
+                color.filled(),
+            )))
+            .map_err(|e| e.to_string())?;
+            let label = if chart.integer_y {
+                format!("{}", y.round() as i64)
+            } else {
+                format!("{}", (y * 10.0).round() / 10.0)
+            };
+            c.draw_series(std::iter::once(Text::new(
+                label,
+                ((left + right) / 2.0, top + (y1 - y0) * 0.05),
+                ("sans-serif", 15).into_font().color(&BLACK).pos(
+                    plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Top,
+                    ),
+                ),
+            )))
+            .map_err(|e| e.to_string())?;
+        }
+    }
     Ok(())
 }
 

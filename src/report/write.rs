@@ -9,7 +9,7 @@ use super::evidence::{
     evidence_json, EvidenceJson, Provenance, DESIGN_CERTIFICATE_FILE, FULL_CERTIFICATE_FILE,
 };
 use super::json::SimRowJson;
-use super::plots::{self, Chart, Legend, Series};
+use super::plots::{self, Chart, Series};
 use crate::analysis::{Evidence, LoadedSpec};
 use crate::simulate::SimRow;
 
@@ -149,11 +149,11 @@ pub fn charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
         window_chart(j),
         pareto_chart(j),
         weak_spots_chart(j),
-        rates_chart(j),
-        time_chart(j),
     ]
     .into_iter()
     .flatten()
+    .chain(identification_charts(j))
+    .chain(time_chart(j))
     .collect()
 }
 
@@ -164,8 +164,10 @@ fn weak_spots_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
     let lo = w.iter().map(|x| x.kappa).min()?;
     let hi = w.iter().map(|x| x.kappa).max()?;
     let points = (lo..=hi)
-        .map(|k| (k as f64, w.iter().filter(|x| x.kappa == k).count() as f64))
+        .enumerate()
+        .map(|(i, k)| (i as f64, w.iter().filter(|x| x.kappa == k).count() as f64))
         .collect();
+    let categories = Some((lo..=hi).map(|k| k.to_string()).collect());
     Some((
         "weak_spots".into(),
         Chart {
@@ -188,7 +190,7 @@ fn weak_spots_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             integer_x: true,
             integer_y: true,
             y_range: None,
-            legend: Legend::UpperLeft,
+            categories,
         },
     ))
 }
@@ -245,7 +247,7 @@ fn windows_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             integer_x: false,
             integer_y: true,
             y_range: Some((0.0, kmax + 1.0)),
-            legend: Legend::LowerRight,
+            categories: None,
         },
     ))
 }
@@ -298,9 +300,8 @@ fn delays_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             series,
             integer_x: true,
             integer_y: false,
-            // Room above the points for the legend.
             y_range: Some((0.0, top * 1.45)),
-            legend: Legend::UpperLeft,
+            categories: None,
         },
     ))
 }
@@ -344,7 +345,7 @@ fn risk_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             integer_x: true,
             integer_y: false,
             y_range: None,
-            legend: Legend::UpperLeft,
+            categories: None,
         },
     ))
 }
@@ -392,7 +393,7 @@ fn window_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             integer_x: true,
             integer_y: true,
             y_range: Some((0.0, kmax + 1.0)),
-            legend: Legend::LowerRight,
+            categories: None,
         },
     ))
 }
@@ -437,76 +438,97 @@ fn pareto_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             integer_x: true,
             integer_y: false,
             y_range: None,
-            legend: Legend::UpperLeft,
+            categories: None,
         },
     ))
 }
 
-/// The chart of identification rates of the validation, if there is data for it.
-fn rates_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
+/// The identification charts of the validation, one per view, as grouped
+/// bars per fault count: within kappa (random adversary), beyond kappa with
+/// the bound T = kappa, beyond kappa with T = the fault count (worst-case
+/// adversary). Every outcome is a bar with its share written on it, so
+/// none hides under another at 0 % or 100 %.
+fn identification_charts(j: &EvidenceJson) -> Vec<(String, Chart)> {
     let Some(v) = &j.validation else {
-        return None;
+        return Vec::new();
     };
-    let pct = |rows: &[SimRowJson], f: fn(&SimRow) -> usize| -> Vec<(f64, f64)> {
-        rows.iter()
-            .map(|r| {
-                (
-                    r.row.faults as f64,
-                    100.0 * f(&r.row) as f64 / r.row.trials.max(1) as f64,
-                )
-            })
-            .collect()
+    type Pick = fn(&SimRow) -> usize;
+    let chart = |stem: &str, title: String, rows: &[SimRowJson], series: &[(&str, Pick)]| {
+        let pct = |f: Pick| -> Vec<(f64, f64)> {
+            rows.iter()
+                .enumerate()
+                .map(|(i, r)| {
+                    (
+                        i as f64,
+                        100.0 * f(&r.row) as f64 / r.row.trials.max(1) as f64,
+                    )
+                })
+                .collect()
+        };
+        (
+            stem.to_string(),
+            Chart {
+                title,
+                x_label: "faulty executions in the syndrome".into(),
+                y_label: "share of syndromes (%)".into(),
+                series: series
+                    .iter()
+                    .map(|&(label, f)| Series {
+                        label: label.into(),
+                        points: pct(f),
+                        dashed: false,
+                        markers_only: false,
+                    })
+                    .collect(),
+                integer_x: true,
+                integer_y: false,
+                y_range: Some((0.0, 100.0)),
+                categories: Some(rows.iter().map(|r| r.row.faults.to_string()).collect()),
+            },
+        )
     };
-    Some((
-        "identification_rates".into(),
-        Chart {
-            title: format!("{}: identification on synthetic syndromes", j.system.name),
-            x_label: "number of faulty executions".into(),
-            y_label: "share of syndromes (%)".into(),
-            series: vec![
-                Series {
-                    label: "exact, random adversary (within kappa)".into(),
-                    points: pct(&v.within, |r| r.exact),
-                    dashed: false,
-                    markers_only: false,
-                },
-                Series {
-                    label: "exact, worst-case adversary, T = kappa".into(),
-                    points: pct(&v.beyond, |r| r.exact),
-                    dashed: false,
-                    markers_only: false,
-                },
-                Series {
-                    label: "flagged (ambiguous or exceeds bound), worst-case".into(),
-                    points: pct(&v.beyond, |r| r.ambiguous + r.exceeds_bound),
-                    dashed: true,
-                    markers_only: false,
-                },
-                Series {
-                    label: "confidently wrong, worst-case".into(),
-                    points: pct(&v.beyond, |r| r.wrong),
-                    dashed: true,
-                    markers_only: false,
-                },
-                Series {
-                    label: "exact, worst-case adversary, T = faults".into(),
-                    points: pct(&v.beyond_at_fault_count, |r| r.exact),
-                    dashed: false,
-                    markers_only: false,
-                },
-                Series {
-                    label: "detected, random adversary".into(),
-                    points: pct(&v.within, |r| r.detected),
-                    dashed: true,
-                    markers_only: false,
-                },
-            ],
-            integer_x: true,
-            integer_y: false,
-            y_range: Some((0.0, 105.0)),
-            legend: Legend::MiddleRight,
-        },
-    ))
+    let k = v.design_kappa;
+    let mut out = vec![chart(
+        "identification_within",
+        format!("{}: within kappa = {k}, random adversary", j.system.name),
+        &v.within,
+        &[
+            ("identified exactly", |r| r.exact),
+            ("detected (some test failed)", |r| r.detected),
+            ("ambiguous (declined)", |r| r.ambiguous),
+            ("confidently wrong", |r| r.wrong),
+        ],
+    )];
+    let beyond: [(&str, Pick); 3] = [
+        ("identified exactly", |r| r.exact),
+        ("flagged (ambiguous or exceeds the bound)", |r| {
+            r.ambiguous + r.exceeds_bound
+        }),
+        ("confidently wrong", |r| r.wrong),
+    ];
+    if !v.beyond.is_empty() {
+        out.push(chart(
+            "identification_beyond_kappa",
+            format!(
+                "{}: beyond kappa, bound T = kappa = {k}, worst case",
+                j.system.name
+            ),
+            &v.beyond,
+            &beyond,
+        ));
+    }
+    if !v.beyond_at_fault_count.is_empty() {
+        out.push(chart(
+            "identification_beyond_faults",
+            format!(
+                "{}: beyond kappa, bound T = the fault count, worst case",
+                j.system.name
+            ),
+            &v.beyond_at_fault_count,
+            &beyond,
+        ));
+    }
+    out
 }
 
 /// The chart of identification time against graph size, if there is data for it.
@@ -534,7 +556,7 @@ fn time_chart(j: &EvidenceJson) -> Option<(String, Chart)> {
             integer_x: false,
             integer_y: false,
             y_range: None,
-            legend: Legend::LowerRight,
+            categories: None,
         },
     ))
 }
