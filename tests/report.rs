@@ -72,6 +72,22 @@ fn reports_agree_with_kappa_and_plan_for_every_bundled_spec() {
         }
         let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
         assert!(html.contains("<svg"), "plots are inline");
+        // The module drawing: every module's box, laid out without an
+        // external program, inline and beside the report.
+        let arch = std::fs::read_to_string(dir.path().join("architecture.svg")).unwrap();
+        for m in r["modules"].as_array().unwrap() {
+            let name = m["name"].as_str().unwrap();
+            assert!(
+                arch.contains(&format!(">{name}</tspan>")),
+                "{spec}: {name} not drawn"
+            );
+        }
+        assert!(html.contains("aria-label=\"") && html.contains("modules and candidate tests"));
+        assert!(html.contains("<th>phase (s)</th>") && html.contains("<th>fault kind</th>"));
+        assert!(
+            html.contains("<figcaption>"),
+            "{spec}: charts have captions"
+        );
         for fetch in [
             "src=\"http",
             "href=\"http",
@@ -299,4 +315,38 @@ fn charts_draw_every_series_even_when_they_coincide() {
             .count();
         assert!(strokes >= 2, "{color}: the line and its legend swatch");
     }
+}
+
+/// The module drawing never takes the report down: on generated specs of
+/// many shapes (with and without a design, with weak modules) it returns
+/// a drawing or, where layout-rs cannot lay the graph out, nothing; and
+/// every module it draws is named in it.
+#[test]
+fn the_module_drawing_never_panics_on_generated_specs() {
+    use persys_plan::report::architecture::module_svg;
+    use persys_plan::spec::Spec;
+    let mut drawn = 0;
+    for seed in 0..24u64 {
+        let modules = 3 + (seed as usize % 10);
+        let yaml =
+            persys_plan::gen::full_stack_yaml(modules, 2 * modules + seed as usize % 7, 2, seed);
+        let spec = Spec::from_yaml_str(&yaml, "gen.yaml").unwrap();
+        let n = spec.tests().len();
+        let sel: Vec<bool> = (0..n)
+            .map(|i| !(i as u64 + seed).is_multiple_of(3))
+            .collect();
+        let weak = [spec.modules()[0].name().to_string()];
+        for (s, w) in [(None, &[][..]), (Some(sel.as_slice()), &weak[..])] {
+            if let Some(svg) = module_svg(&spec, s, w) {
+                drawn += 1;
+                for m in spec.modules() {
+                    assert!(
+                        svg.contains(&format!(">{}</tspan>", m.name())),
+                        "seed {seed}"
+                    );
+                }
+            }
+        }
+    }
+    assert!(drawn >= 40, "only {drawn} of 48 drawings were laid out");
 }

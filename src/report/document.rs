@@ -144,7 +144,7 @@ fn sim_table(rows: &[SimRowJson]) -> Table {
 fn sections(j: &EvidenceJson, plot_names: &[String]) -> Vec<Section> {
     let has = |n: &str| plot_names.iter().any(|p| p == n);
     let mut out = vec![
-        system_section(j),
+        system_section(j, &has),
         graph_section(j, &has),
         certificates_section(j),
         design_section(j),
@@ -215,10 +215,17 @@ fn assumptions_section(j: &EvidenceJson) -> Section {
 }
 
 /// The system: modules and candidate tests.
-fn system_section(j: &EvidenceJson) -> Section {
+fn system_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
     let mut b = Vec::new();
     if let Some(d) = &j.description {
         b.push(Block::P(d.clone()));
+    }
+    if has("architecture") {
+        b.push(Block::Plot("architecture".into()));
+    } else {
+        b.push(Block::P(
+            "The module drawing could not be laid out for this spec; `modules.dot` beside this report holds the same view for Graphviz.".into(),
+        ));
     }
     b.push(Block::P(format!(
         "{} modules, {} candidate consistency tests, window {}.",
@@ -236,12 +243,23 @@ fn system_section(j: &EvidenceJson) -> Section {
     let mut t = vec![vec![
         "module".to_string(),
         "rate (Hz)".into(),
+        "phase (s)".into(),
+        "fault kind".into(),
         "executions in the window".into(),
     ]];
     for m in &j.system.modules {
         t.push(vec![
             m.name.clone(),
             m.rate_hz.map_or("static".into(), |r| r.to_string()),
+            fmt_num(m.phase_s),
+            match m.fault {
+                crate::spec::FaultKind::Intermittent => {
+                    "intermittent (each execution fails on its own)".into()
+                }
+                crate::spec::FaultKind::Persistent => {
+                    "persistent (its executions fail together)".into()
+                }
+            },
             m.executions.to_string(),
         ]);
     }
@@ -293,8 +311,17 @@ fn graph_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
             .into(),
     ));
     if has("kappa_vs_window") {
+        // A step is a period of the slowest module.
+        let step_s = j
+            .system
+            .modules
+            .iter()
+            .filter_map(|m| m.rate_hz)
+            .fold(f64::INFINITY, f64::min)
+            .recip();
         let mut t = vec![vec![
             "window (steps)".to_string(),
+            "window (s)".into(),
             "nodes".into(),
             "kappa, every candidate".into(),
             "kappa, chosen design".into(),
@@ -302,6 +329,7 @@ fn graph_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
         for p in &j.window_sweep {
             t.push(vec![
                 p.steps.to_string(),
+                fmt_num(p.steps as f64 * step_s),
                 p.nodes.to_string(),
                 p.kappa_full.to_string(),
                 p.kappa_design.map_or("-".into(), |k| k.to_string()),
@@ -905,7 +933,9 @@ pub fn markdown(j: &EvidenceJson, charts: &[(String, String)]) -> String {
                         .iter()
                         .find(|(c, _)| *c == n)
                         .map_or(n.clone(), |(_, t)| t.clone());
-                    let _ = writeln!(s, "![{title}]({n}.png)\n");
+                    // The module drawing has no PNG; every chart has one.
+                    let ext = if n == "architecture" { "svg" } else { "png" };
+                    let _ = writeln!(s, "![{title}]({n}.{ext})\n");
                     let c = caption(&n);
                     if !c.is_empty() {
                         let _ = writeln!(s, "*{c}*\n");
@@ -920,6 +950,7 @@ pub fn markdown(j: &EvidenceJson, charts: &[(String, String)]) -> String {
 /// What to read from each chart, one sentence under it.
 fn caption(chart: &str) -> &'static str {
     match chart {
+        "architecture" => "Boxes are modules with their rate and fault kind, arrows the candidate tests (both heads: a symmetric comparison); bold arrows are the design's tests, grey dashed ones are left out, and red boxes (when some module is stronger than others) are the weakest modules, which set the design's kappa. The drawing opens at full size from architecture.svg beside this report.",
         "kappa_per_window" => "Read the lowest step: it is the kappa a running monitor can rely on; a step below the design's start-up figure is a window the start-up analysis misses.",
         "decision_delays" => "Each module's worst detection and identification delay beside its FTTI: a marker above its budget is a module that misses its deadline.",
         "rates_per_hour" => "Pick the bound K where the curve falls below the target rate: planning for that kappa meets the rate under the stated independence assumption.",

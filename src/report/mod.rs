@@ -9,6 +9,8 @@
 //! * [`evidence`] and [`document`] — `report.json`, Markdown and HTML;
 //! * `plots` and `write` (feature `plots`) — charts and the report files.
 
+#[cfg(feature = "plots")]
+pub mod architecture;
 pub mod delays;
 pub mod document;
 pub mod dot;

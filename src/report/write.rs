@@ -617,7 +617,23 @@ pub fn write_evidence_report(
         ),
         None => dot::unrolled_dot(spec, u),
     };
-    let mut files = write_report(&doc, &graph_dot, dir)?;
+    // The weakest modules are marked only when some module is stronger:
+    // marking every module would mark none.
+    let kappas = doc.design.weak_spots.iter().map(|w| w.kappa);
+    let (least, most) = (kappas.clone().min(), kappas.max());
+    let weakest: Vec<String> = doc
+        .design
+        .weak_spots
+        .iter()
+        .filter(|w| least < most && Some(w.kappa) == least)
+        .map(|w| w.module.clone())
+        .collect();
+    let architecture = super::architecture::module_svg(
+        spec,
+        ev.design.as_ref().map(|d| d.selection.as_slice()),
+        &weakest,
+    );
+    let mut files = write_report(&doc, &graph_dot, architecture.as_deref(), dir)?;
     let modules = dot::module_dot(spec, ev.design.as_ref().map(|d| d.selection.as_slice()));
     let p = dir.join("modules.dot");
     std::fs::write(&p, modules).map_err(|e| io_err(&p, e))?;
@@ -665,16 +681,27 @@ pub fn python_checker(python: &str) -> impl Fn(&Path) -> Option<String> + '_ {
 pub const INDEPENDENT_CHECKER: &str = include_str!("../../tools/check_certificate.py");
 
 /// Writes `report.html`, `report.md`, `report.json`, the plots (SVG and
-/// PNG) and `graph.dot` into `dir` (created if needed). Returns the files.
+/// PNG), the module drawing (`architecture.svg`, when given) and
+/// `graph.dot` into `dir` (created if needed). Returns the files.
 pub fn write_report(
     doc: &EvidenceJson,
     dot: &str,
+    architecture: Option<&str>,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let charts = charts(doc);
     std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
     let mut files = Vec::new();
     let mut svgs = Vec::new();
+    let mut titles: Vec<(String, String)> = Vec::new();
+    if let Some(svg) = architecture {
+        let p = dir.join("architecture.svg");
+        std::fs::write(&p, svg).map_err(|e| io_err(&p, e))?;
+        files.push(p);
+        let title = format!("{}: modules and candidate tests", doc.system.name);
+        svgs.push(("architecture".to_string(), title.clone(), svg.to_string()));
+        titles.push(("architecture".to_string(), title));
+    }
     for (stem, chart) in &charts {
         let svg = plots::to_svg(chart)?;
         let p = dir.join(format!("{stem}.svg"));
@@ -686,10 +713,7 @@ pub fn write_report(
         svgs.push((stem.clone(), chart.title.clone(), svg));
     }
     let json = serde_json::to_string_pretty(doc).map_err(|e| io_err(dir, e))?;
-    let titles: Vec<(String, String)> = charts
-        .iter()
-        .map(|(n, c)| (n.clone(), c.title.clone()))
-        .collect();
+    titles.extend(charts.iter().map(|(n, c)| (n.clone(), c.title.clone())));
     for (name, text) in [
         ("report.json", json + "\n"),
         ("report.md", super::document::markdown(doc, &titles)),
