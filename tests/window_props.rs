@@ -715,10 +715,12 @@ fn start_up_answers_are_unchanged_under_alignment_start() {
 /// critical figures, unroll, windows, the main job with its robust, Pareto
 /// and budget variants, rates, delays, simulate, identify) matches the
 /// golden written by the version before the job API and document files
-/// were split, timings aside: the refactor changed no output byte.
+/// were split, timings aside: the refactor changed no output byte. Keys
+/// added since are skipped by name (`between_orders` of `check`).
 #[test]
 fn every_document_is_unchanged_by_the_job_api() {
-    let seen = documents_match_their_goldens("documents", &["--json"], &["timing"]);
+    let seen =
+        documents_match_their_goldens("documents", &["--json"], &["timing", "between_orders"]);
     assert!(seen >= 25);
 }
 
@@ -767,4 +769,55 @@ fn documents_match_their_goldens(dir: &str, extra: &[&str], skip: &[&str]) -> us
         seen += 1;
     }
     seen
+}
+
+/// A spec of rated modules and one symmetric comparison between two of
+/// them, written in both orders.
+fn between_pair() -> impl Strategy<Value = (String, String)> {
+    let rates = prop::sample::select(vec![5.0, 10.0, 20.0, 25.0, 30.0, 50.0]);
+    (
+        rates.clone(),
+        rates,
+        0u32..4,
+        0u32..4,
+        0u64..3,
+        any::<bool>(),
+        1u64..4,
+    )
+        .prop_map(|(ra, rb, pa, pb, lag, at_tester, steps)| {
+            let phase = |p: u32, r: f64| p as f64 / (4.0 * r);
+            let spec = |first: &str, second: &str| {
+                format!(
+                    "name: pair\nwindow: {{ steps: {steps} }}\nmodules:\n  - {{ name: a, rate_hz: {ra}, phase_s: {} }}\n  - {{ name: b, rate_hz: {rb}, phase_s: {} }}\ntests:\n  - {{ name: ab, between: [{first}, {second}], lag: {lag}{} }}\n",
+                    phase(pa, ra),
+                    phase(pb, rb),
+                    if at_tester { ", instances: tester" } else { "" }
+                )
+            };
+            (spec("a", "b"), spec("b", "a"))
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// `check`'s count of a comparison's instances for each order of
+    /// `between` is what unrolling each order gives: its edges, two per
+    /// instance.
+    #[test]
+    fn between_order_counts_match_the_unrolled_graphs((written, swapped) in between_pair()) {
+        let edges = |text: &str| {
+            let spec = Spec::from_yaml_str(text, "pair.yaml").unwrap();
+            let u = unroll(&spec, &Limits::default(), "pair.yaml").unwrap();
+            (0..u.graph().edge_count()).filter(|&e| !u.edge_tests(e).is_empty()).count()
+        };
+        let spec = Spec::from_yaml_str(&written, "pair.yaml").unwrap();
+        let orders = persys_plan::unroll::between_orders(&spec, &Limits::default(), "pair.yaml").unwrap();
+        let rates_differ = spec.modules()[0].rate_hz() != spec.modules()[1].rate_hz();
+        prop_assert_eq!(orders.len(), usize::from(rates_differ));
+        if let Some(o) = orders.first() {
+            prop_assert_eq!(2 * o.as_written, edges(&written), "{}", written);
+            prop_assert_eq!(2 * o.swapped, edges(&swapped), "{}", swapped);
+        }
+    }
 }

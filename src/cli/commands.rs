@@ -26,6 +26,12 @@ pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
             doc.windows = steady
                 .as_ref()
                 .map(|st| json::windows_json(st, st.alignment));
+            let orders = persys_plan::unroll::between_orders(
+                spec,
+                &loaded.limits(),
+                loaded.source().origin(),
+            )?;
+            doc.between_orders = json::between_orders_json(spec, &orders);
             if a.json {
                 print_json(&doc)?;
             } else {

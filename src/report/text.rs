@@ -146,10 +146,17 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
         .max()
         .unwrap_or(4)
         .max(4);
+    let mw = sys
+        .tests
+        .iter()
+        .map(|t| t.modules_text().chars().count())
+        .max()
+        .unwrap_or(7)
+        .max(7);
     let _ = writeln!(
         s,
-        "  {:<w$}  {:<19}  {:<28}  {:>3}  {:>8}  {:>9}",
-        "test", "kind", "modules", "lag", "cost", "instances"
+        "  {:<w$}  {:<19}  {:<mw$}  {:>3}  {:>8}  {:>5}",
+        "test", "kind", "modules", "lag", "cost", "edges"
     );
     for t in &sys.tests {
         let req = match (t.required, t.instances_at) {
@@ -160,7 +167,7 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
         };
         let _ = writeln!(
             s,
-            "  {:<w$}  {:<19}  {:<28}  {:>3}  {:>8}  {:>9}{req}",
+            "  {:<w$}  {:<19}  {:<mw$}  {:>3}  {:>8}  {:>5}{req}",
             t.name,
             t.kind.as_deref().unwrap_or("-"),
             t.modules_text(),
@@ -174,6 +181,38 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
         "\nunrolled graph: {} nodes, {} edges",
         sys.nodes, sys.edges
     );
+    if let Some(orders) = &doc.between_orders {
+        let _ = writeln!(
+            s,
+            "\nsymmetric comparisons between modules of different rates: instances sit on the second module's executions, so the order inside `between` can change them (start-up window):"
+        );
+        let w = orders
+            .iter()
+            .map(|o| o.test.len())
+            .max()
+            .unwrap_or(4)
+            .max(4);
+        let _ = writeln!(
+            s,
+            "  {:<w$}  {:<34}  {:>10}  {:>7}",
+            "test", "between", "as written", "swapped"
+        );
+        for o in orders {
+            let _ = writeln!(
+                s,
+                "  {:<w$}  {:<34}  {:>10}  {:>7}{}",
+                o.test,
+                format!("[{}, {}]", o.between[0], o.between[1]),
+                o.instances_as_written,
+                o.instances_swapped,
+                if o.instances_as_written == o.instances_swapped {
+                    ""
+                } else {
+                    "  <- the order changes the instances"
+                }
+            );
+        }
+    }
     if !doc.warnings.is_empty() {
         let _ = writeln!(s, "\nwarnings ({}):", doc.warnings.len());
         for w in &doc.warnings {

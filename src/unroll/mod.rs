@@ -393,6 +393,86 @@ fn executions(spec: &Spec, counts: &[u64]) -> (Vec<String>, Vec<NodeInfo>, Vec<u
     (names, nodes, first)
 }
 
+/// Latest execution of module `m` at or before time `t` (within the
+/// time tolerance), of the `counts` in the window.
+fn latest_at(spec: &Spec, counts: &[u64], m: ModuleId, t: f64) -> Option<u64> {
+    let module = spec.module(m);
+    let r = module.rate_hz()?;
+    let x = (t - module.phase_s()) * r;
+    if x < -TIME_EPS * r.max(1.0) {
+        return None;
+    }
+    let k = (x + TIME_EPS * r.max(1.0)).floor().max(0.0) as u64;
+    Some(k.min(counts[m.0 as usize].checked_sub(1)?))
+}
+
+/// Instances of a test between two distinct rated modules `p` (tester)
+/// and `q` (tested) in the start-up window: one per execution of the
+/// anchor (`q`, or `p` with `instances: tester`) whose partner exists.
+fn rated_instance_count(
+    spec: &Spec,
+    counts: &[u64],
+    p: ModuleId,
+    q: ModuleId,
+    lag: u64,
+    at_tester: bool,
+) -> usize {
+    let (anchor, other) = if at_tester { (p, q) } else { (q, p) };
+    let module = spec.module(anchor);
+    let Some(r) = module.rate_hz() else { return 0 };
+    (0..counts[anchor.0 as usize])
+        .filter(|&a| {
+            let ta = module.phase_s() + a as f64 / r;
+            latest_at(spec, counts, other, ta).is_some_and(|o| o >= lag)
+        })
+        .count()
+}
+
+/// A symmetric comparison between modules of different rates, and its
+/// instance count as written (`between: [a, b]`: instances on `b`'s
+/// executions) and with the two modules swapped.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BetweenOrder {
+    /// The test.
+    pub test: TestId,
+    /// Instances in the start-up window as written.
+    pub as_written: usize,
+    /// Instances with the two modules swapped.
+    pub swapped: usize,
+}
+
+/// For every symmetric comparison between two rated modules of different
+/// rates, the instances each order of `between` gives in the start-up
+/// window (the pairing rule anchors instances on one module's
+/// executions, so the order can change them; docs/spec.md).
+pub fn between_orders(
+    spec: &Spec,
+    limits: &Limits,
+    origin: &str,
+) -> Result<Vec<BetweenOrder>, InputError> {
+    let counts = execution_counts(spec, window_seconds(spec), limits, origin)?;
+    let mut out = Vec::new();
+    for (ti, t) in spec.tests().iter().enumerate() {
+        let Direction::Symmetric { a, b } = t.direction() else {
+            continue;
+        };
+        let (ra, rb) = (spec.module(a).rate_hz(), spec.module(b).rate_hz());
+        let (Some(ra), Some(rb)) = (ra, rb) else {
+            continue;
+        };
+        if a == b || ra == rb {
+            continue;
+        }
+        let at_tester = t.instances() == Instances::Tester;
+        out.push(BetweenOrder {
+            test: TestId(ti as u32),
+            as_written: rated_instance_count(spec, &counts, a, b, t.lag(), at_tester),
+            swapped: rated_instance_count(spec, &counts, b, a, t.lag(), at_tester),
+        });
+    }
+    Ok(out)
+}
+
 /// Every test instance as `(tester, tested, test)`, by the pairing rules
 /// (docs/theory.md §4).
 fn instances(
@@ -401,17 +481,7 @@ fn instances(
     first: &[u32],
     edge_bound: u128,
 ) -> Vec<(u32, u32, TestId)> {
-    // Latest execution of module `m` at or before time `t`.
-    let latest = |m: ModuleId, t: f64| -> Option<u64> {
-        let module = spec.module(m);
-        let r = module.rate_hz()?;
-        let x = (t - module.phase_s()) * r;
-        if x < -TIME_EPS * r.max(1.0) {
-            return None;
-        }
-        let k = (x + TIME_EPS * r.max(1.0)).floor().max(0.0) as u64;
-        Some(k.min(counts[m.0 as usize] - 1))
-    };
+    let latest = |m: ModuleId, t: f64| latest_at(spec, counts, m, t);
 
     let mut triples: Vec<(u32, u32, TestId)> = Vec::with_capacity(edge_bound as usize);
     for (ti, t) in spec.tests().iter().enumerate() {

@@ -103,6 +103,56 @@ pub struct CheckJson {
     /// compute).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub windows: Option<WindowsJson>,
+    /// Each symmetric comparison between modules of different rates, with
+    /// the instances each order of `between` gives (omitted when there is
+    /// none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub between_orders: Option<Vec<BetweenOrderJson>>,
+}
+
+/// A symmetric comparison whose instances depend on the order of its two
+/// modules: they sit on the second module's executions.
+#[derive(Serialize, Clone, Debug, JsonSchema)]
+pub struct BetweenOrderJson {
+    /// The test.
+    pub test: String,
+    /// `between` as written.
+    pub between: [String; 2],
+    /// Instances in the start-up window as written.
+    pub instances_as_written: usize,
+    /// Instances with the two modules swapped.
+    pub instances_swapped: usize,
+}
+
+/// The `between_orders` block of the `check` document (`None` without
+/// such comparisons).
+pub fn between_orders_json(
+    spec: &Spec,
+    orders: &[crate::unroll::BetweenOrder],
+) -> Option<Vec<BetweenOrderJson>> {
+    if orders.is_empty() {
+        return None;
+    }
+    let rows = orders
+        .iter()
+        .map(|o| {
+            let t = spec.test(o.test);
+            let (a, b) = match t.direction() {
+                crate::spec::Direction::Symmetric { a, b } => (a, b),
+                crate::spec::Direction::OneWay { tester, tested } => (tester, tested),
+            };
+            BetweenOrderJson {
+                test: t.name().to_string(),
+                between: [
+                    spec.module(a).name().to_string(),
+                    spec.module(b).name().to_string(),
+                ],
+                instances_as_written: o.as_written,
+                instances_swapped: o.swapped,
+            }
+        })
+        .collect();
+    Some(rows)
 }
 
 /// Builds the system description of an unrolled spec.
@@ -166,6 +216,7 @@ pub fn check_json(spec: &Spec, u: &UnrolledGraph, warnings: &[SpecWarning]) -> C
         system: system_json(spec, u),
         warnings: warnings.to_vec(),
         windows: None,
+        between_orders: None,
     }
 }
 
