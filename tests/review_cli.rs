@@ -163,6 +163,21 @@ fn local_and_critical_figures_match_recomputation() {
         doc["kappa_one_outcome_missing"].as_u64(),
         Some(one_edge as u64)
     );
+    // The critical outcomes are named: exactly the edges whose loss lowers
+    // kappa, as tester -> tested.
+    let names = g.names();
+    let mut want: Vec<[String; 2]> = (0..g.edge_count())
+        .filter(|&e| kappa(&g.edge_subgraph(|i| i != e)) < k)
+        .map(|e| {
+            let (a, b) = g.edges()[e];
+            [names[a as usize].clone(), names[b as usize].clone()]
+        })
+        .collect();
+    want.sort();
+    let named: Vec<[String; 2]> =
+        serde_json::from_value(doc["critical_outcome_pairs"].clone()).unwrap();
+    assert_eq!(named, want);
+    assert_eq!(doc["critical_outcomes"].as_u64(), Some(want.len() as u64));
 }
 
 #[test]

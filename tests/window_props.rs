@@ -700,13 +700,14 @@ fn an_answer_resting_on_coinciding_executions_is_flagged() {
 /// Without timings and the `windows` block (which says what every window
 /// gives beside), the start-up answers under `--alignment start` are the
 /// documents persys-plan printed when the start-up window was its only
-/// answer (`tests/data/start-up/*.json`, written by that version).
+/// answer (`tests/data/start-up/*.json`, written by that version); keys
+/// added since are skipped by name (`critical_outcome_pairs`).
 #[test]
 fn start_up_answers_are_unchanged_under_alignment_start() {
     let seen = documents_match_their_goldens(
         "start-up",
         &["--json", "--alignment", "start"],
-        &["timing", "windows"],
+        &["timing", "windows", "critical_outcome_pairs"],
     );
     assert!(seen >= 5);
 }
@@ -716,11 +717,15 @@ fn start_up_answers_are_unchanged_under_alignment_start() {
 /// and budget variants, rates, delays, simulate, identify) matches the
 /// golden written by the version before the job API and document files
 /// were split, timings aside: the refactor changed no output byte. Keys
-/// added since are skipped by name (`between_orders` of `check`).
+/// added since are skipped by name (`between_orders` of `check`,
+/// `critical_outcome_pairs` of `kappa --critical`).
 #[test]
 fn every_document_is_unchanged_by_the_job_api() {
-    let seen =
-        documents_match_their_goldens("documents", &["--json"], &["timing", "between_orders"]);
+    let seen = documents_match_their_goldens(
+        "documents",
+        &["--json"],
+        &["timing", "between_orders", "critical_outcome_pairs"],
+    );
     assert!(seen >= 25);
 }
 

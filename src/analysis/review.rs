@@ -120,6 +120,9 @@ pub struct Criticality {
     pub kappa_one_outcome_missing: Option<usize>,
     /// Edges whose loss lowers kappa (when computed).
     pub critical_outcomes: Option<usize>,
+    /// Those outcomes as `(tester, tested)` executions, sorted (when
+    /// computed).
+    pub critical_outcome_pairs: Option<Vec<(String, String)>>,
 }
 
 /// Test-level and instance-level criticality of the loaded graph.
@@ -139,11 +142,18 @@ pub fn criticality(loaded: &Loaded) -> Result<Criticality, AnalysisError> {
         }
         one_test = without.iter().copied().min();
     }
-    let (one_outcome, critical_outcomes) = if g.edge_count() <= CRITICAL_MAX_EDGES {
-        let critical = critical_edges(g, kappa).len();
+    let (one_outcome, pairs) = if g.edge_count() <= CRITICAL_MAX_EDGES {
+        let mut pairs: Vec<(String, String)> = critical_edges(g, kappa)
+            .into_iter()
+            .map(|e| {
+                let (a, b) = g.edges()[e];
+                (g.name(NodeId(a)).to_string(), g.name(NodeId(b)).to_string())
+            })
+            .collect();
+        pairs.sort();
         // One edge changes every |∂S| by at most one, so kappa drops by at
         // most one (docs/theory.md §12).
-        (Some(kappa - usize::from(critical > 0)), Some(critical))
+        (Some(kappa - usize::from(!pairs.is_empty())), Some(pairs))
     } else {
         (None, None)
     };
@@ -152,7 +162,8 @@ pub fn criticality(loaded: &Loaded) -> Result<Criticality, AnalysisError> {
         critical_tests,
         kappa_one_test_lost: one_test,
         kappa_one_outcome_missing: one_outcome,
-        critical_outcomes,
+        critical_outcomes: pairs.as_ref().map(Vec::len),
+        critical_outcome_pairs: pairs,
     })
 }
 
@@ -211,7 +222,7 @@ pub fn criticality_windows(
         .collect();
     let one_test = without.iter().copied().min();
     let total: usize = graphs.iter().map(|u| u.graph().edge_count()).sum();
-    let (one_outcome, critical_outcomes) = if total <= CRITICAL_MAX_EDGES {
+    let (one_outcome, pairs) = if total <= CRITICAL_MAX_EDGES {
         let mut critical: std::collections::BTreeSet<(String, String)> = Default::default();
         for u in &graphs {
             let g = u.graph();
@@ -223,7 +234,7 @@ pub fn criticality_windows(
         // One missing outcome lowers each window's kappa by at most one.
         (
             Some(kappa - usize::from(!critical.is_empty())),
-            Some(critical.len()),
+            Some(critical.into_iter().collect::<Vec<_>>()),
         )
     } else {
         (None, None)
@@ -233,7 +244,8 @@ pub fn criticality_windows(
         critical_tests,
         kappa_one_test_lost: one_test,
         kappa_one_outcome_missing: one_outcome,
-        critical_outcomes,
+        critical_outcomes: pairs.as_ref().map(Vec::len),
+        critical_outcome_pairs: pairs,
     })
 }
 

@@ -284,18 +284,27 @@ pub fn critical_text(c: &Criticality) -> String {
             let _ = writeln!(s, "  {name}  (kappa without it: {k})");
         }
     }
-    match (c.kappa_one_outcome_missing, c.critical_outcomes) {
-        (Some(k), Some(n)) => {
+    match (c.kappa_one_outcome_missing, &c.critical_outcome_pairs) {
+        (Some(k), Some(pairs)) => {
+            let n = pairs.len();
             let _ = writeln!(
                 s,
-                "kappa with any one outcome missing: {k} ({n} outcome{} whose loss lowers kappa)",
-                if n == 1 { "" } else { "s" }
+                "kappa with any one outcome missing: {k} ({n} outcome{} whose loss lowers kappa{})",
+                if n == 1 { "" } else { "s" },
+                if n > 0 { ", tester -> tested" } else { "" }
             );
+            const SHOWN: usize = 20;
+            for (a, b) in pairs.iter().take(SHOWN) {
+                let _ = writeln!(s, "  {a} -> {b}");
+            }
+            if n > SHOWN {
+                let _ = writeln!(s, "  ... and {} more (all of them in --json)", n - SHOWN);
+            }
         }
         _ => {
             let _ = writeln!(
                 s,
-                "kappa with any one outcome missing: not computed (more than {} edges)",
+                "kappa with any one outcome missing: not computed (more than {} edges; each outcome costs one kappa check)",
                 crate::analysis::CRITICAL_MAX_EDGES
             );
         }

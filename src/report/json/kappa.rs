@@ -102,6 +102,10 @@ pub struct KappaJson {
     /// Outcomes whose loss lowers kappa (with `--critical`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub critical_outcomes: Option<usize>,
+    /// Those outcomes, as `[tester, tested]` executions (with
+    /// `--critical`, when computed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub critical_outcome_pairs: Option<Vec<[String; 2]>>,
     /// The windows the figure covers (specs only): with `--alignment
     /// every` the top-level `kappa`, `nodes`, `edges` and `witness` are the
     /// worst window's; with `--alignment start` they are the start-up
@@ -142,6 +146,7 @@ pub fn kappa_json(
         kappa_one_test_lost: None,
         kappa_one_outcome_missing: None,
         critical_outcomes: None,
+        critical_outcome_pairs: None,
         windows: None,
         timing,
     }
@@ -214,6 +219,14 @@ pub fn add_criticality(doc: &mut KappaJson, c: &Criticality) {
     doc.kappa_one_test_lost = c.kappa_one_test_lost;
     doc.kappa_one_outcome_missing = c.kappa_one_outcome_missing;
     doc.critical_outcomes = c.critical_outcomes;
+    doc.critical_outcome_pairs = pairs_json(c);
+}
+
+/// The critical outcomes as `[tester, tested]` pairs.
+fn pairs_json(c: &Criticality) -> Option<Vec<[String; 2]>> {
+    c.critical_outcome_pairs
+        .as_ref()
+        .map(|p| p.iter().map(|(a, b)| [a.clone(), b.clone()]).collect())
 }
 
 /// The design's criticality in the plan document (`--critical`).
@@ -228,6 +241,9 @@ pub struct DesignCriticalJson {
     pub kappa_one_outcome_missing: Option<usize>,
     /// Outcomes whose loss lowers the design's kappa (when computed).
     pub critical_outcomes: Option<usize>,
+    /// Those outcomes as `[tester, tested]` executions (when computed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub critical_outcome_pairs: Option<Vec<[String; 2]>>,
 }
 
 /// The plan document's `design_critical` block.
@@ -244,5 +260,6 @@ pub fn design_critical_json(c: &Criticality) -> DesignCriticalJson {
         kappa_one_test_lost: c.kappa_one_test_lost,
         kappa_one_outcome_missing: c.kappa_one_outcome_missing,
         critical_outcomes: c.critical_outcomes,
+        critical_outcome_pairs: pairs_json(c),
     }
 }
