@@ -562,23 +562,35 @@ class Identifier:
         """Identifies from test outcomes: ``0`` passed, ``1`` failed,
         ``None`` (or ``-1``) did not run. Give a dict
         ``{(tester, tested): outcome}`` covering every edge, or a sequence
-        or NumPy array aligned with ``graph.edges``."""
-        return Identification.from_json(json.loads(self._raw(outcomes)))
+        or NumPy array aligned with ``graph.edges``. The result's
+        ``document`` (the ``identify --json`` document) is built only when
+        read."""
+        native = self._native_outcomes(outcomes)
+        fields = self._call(native, False)
+        return Identification.from_fields(
+            fields, lambda: json.loads(self._call(native, True)))
 
-    def _raw(self, outcomes: Outcomes) -> str:
+    def _call(self, native: Any, document: bool) -> Any:
+        if isinstance(native, dict):
+            return self._native.identify_pairs(native, document)
+        return self._native.identify_aligned(native, document)
+
+    def _native_outcomes(self, outcomes: Outcomes) -> Any:
+        """The outcomes as the native identifier reads them (a copy, so
+        the document built later is of these outcomes)."""
         if isinstance(outcomes, Mapping):
-            return self._native.identify_pairs(dict(outcomes))
+            return dict(outcomes)
         if isinstance(outcomes, (bytes, bytearray, memoryview)):
-            return self._native.identify_aligned(bytes(outcomes))
+            return bytes(outcomes)
         np = sys.modules.get("numpy")
         if np is not None and isinstance(outcomes, np.ndarray):
             a = outcomes.ravel()
             if a.dtype == np.bool_:
-                return self._native.identify_aligned(a.astype(np.uint8).tobytes())
+                return a.astype(np.uint8).tobytes()
             if a.dtype.kind in "iu" and (a.size == 0 or (a.min() >= -1 and a.max() <= 1)):
-                return self._native.identify_aligned(a.astype(np.int8).tobytes())
-            outcomes = [None if x is None else x for x in a.tolist()]
-        return self._native.identify_aligned(outcomes)
+                return a.astype(np.int8).tobytes()
+            return [None if x is None else x for x in a.tolist()]
+        return outcomes if isinstance(outcomes, tuple) else list(outcomes)
 
     def __repr__(self) -> str:
         return f"Identifier(graph={self._graph!r}, kappa={self.kappa}, bound={self.bound})"

@@ -536,7 +536,47 @@ class Identification:
     algorithm: str
     missing_outcomes: int
     search_nodes: int
-    document: Dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    #: Seconds the Rust identifier took for this call.
+    identify_s: float = field(default=0.0, compare=False)
+    #: The ``identify --json`` document, or how to build it: a monitor
+    #: loop that never asks for it never pays for it.
+    _document: Any = field(default=None, repr=False, compare=False)
+
+    @property
+    def document(self) -> Dict[str, Any]:
+        """The ``identify --json`` document (built on first use)."""
+        if callable(self._document):
+            object.__setattr__(self, "_document", self._document())
+        return self._document or {}
+
+    @classmethod
+    def from_fields(cls, fields: Tuple[Any, ...], document: Any) -> "Identification":
+        """From the native identifier's fields (``document``: the JSON
+        document, or a function that returns it). Fills the frozen fields
+        directly: this is the per-call path of a monitor loop, where the
+        dataclass ``__init__`` would cost as much as the identification."""
+        (status, detected, conclusion), sets, rest = fields
+        faulty, certain, undetermined, candidates, truncated = sets
+        bound, kappa, algorithm, missing, search_nodes, identify_s = rest
+        obj = cls.__new__(cls)
+        obj.__dict__.update(
+            status=_IDENT_STATUS[status],
+            detected=detected,
+            conclusion=conclusion,
+            faulty=tuple(faulty),
+            certainly_faulty=tuple(certain),
+            undetermined=tuple(undetermined),
+            candidates=tuple(map(tuple, candidates)),
+            candidates_truncated=truncated,
+            bound=bound,
+            kappa=kappa,
+            algorithm=algorithm,
+            missing_outcomes=missing,
+            search_nodes=search_nodes,
+            identify_s=identify_s,
+            _document=document,
+        )
+        return obj
 
     @classmethod
     def from_json(cls, d: Dict[str, Any]) -> "Identification":
@@ -554,7 +594,8 @@ class Identification:
             algorithm=d["algorithm"],
             missing_outcomes=d["missing_outcomes"],
             search_nodes=d["search_nodes"],
-            document=d,
+            identify_s=d["timing"]["identify_s"],
+            _document=d,
         )
 
     @property
@@ -677,3 +718,7 @@ class Report:
     @property
     def json(self) -> Path:
         return self.out_dir / "report.json"
+
+
+#: Identification statuses by their spelling, for the per-call path.
+_IDENT_STATUS: Dict[str, IdentStatus] = {s.value: s for s in IdentStatus}

@@ -15,10 +15,10 @@
 use std::path::Path;
 
 use persys_plan::analysis::{
-    answer_windows, build_evidence, every_window_beside, kappa_job, loaded_window_at, pareto_job,
-    plan_job, risk_job, simulate_graph, verify_certificate, witness_graph, Algorithm,
-    AnalysisError, EvidenceSettings, KappaJob, Loaded, LoadedSpec, ParetoJob, PlanGoal, PlanJob,
-    RiskJob, SimulateJob, ValidationSettings, DEFAULT_MAX_FAULT_SETS,
+    answer_windows, build_evidence, check_job, kappa_job, loaded_window_at, pareto_job, plan_job,
+    risk_job, simulate_graph, verify_certificate, witness_graph, Algorithm, AnalysisError,
+    EvidenceSettings, KappaJob, Loaded, LoadedSpec, ParetoJob, PlanGoal, PlanJob, RiskJob,
+    SimulateJob, ValidationSettings, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::choice::Choice;
 use persys_plan::error::{InputError, InputErrorKind};
@@ -37,7 +37,10 @@ use persys_plan::spec::{FaultKind, FaultModel, Window};
 use persys_plan::unroll::windows::{Alignment, WindowSettings};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict, PyList, PyString};
+
+/// Edges above which an identification releases the GIL while it runs.
+const DETACH_EDGES: usize = 4096;
 
 /// The Python exception for an error of the library, built from the
 /// classes in `persys_plan.errors` so that they carry the input's origin,
@@ -295,13 +298,13 @@ impl Input {
     fn check_json(&self, py: Python<'_>) -> PyResult<String> {
         match self.loaded().spec_and_graph() {
             Some((spec, u)) => {
-                let mut doc = json::check_json(spec, u, self.loaded().warnings());
-                let steady = py.detach(|| {
-                    every_window_beside(self.loaded(), WindowSettings::DEFAULT_MAX_WINDOWS, None)
-                });
-                doc.windows = steady
-                    .as_ref()
-                    .map(|st| json::windows_json(st, st.alignment));
+                let Held::Spec(loaded) = &self.held else {
+                    return to_json(py, &json::graph_check_json(self.loaded().graph()));
+                };
+                let run = py
+                    .detach(|| check_job(loaded))
+                    .map_err(|e| analysis_error(py, e))?;
+                let doc = json::check_run_json(spec, u, loaded.warnings(), &run);
                 to_json(py, &doc)
             }
             None => to_json(py, &json::graph_check_json(self.loaded().graph())),
@@ -932,11 +935,35 @@ impl Identifier {
     /// of `0`, `1`, `None` or `-1` (missing), or `bytes` of `0`, `1` and
     /// `255` (missing; a NumPy `int8` array's bytes). Returns the
     /// `identify --json` document.
-    fn identify_aligned(&self, py: Python<'_>, outcomes: &Bound<'_, PyAny>) -> PyResult<String> {
-        let values: Vec<Option<bool>> = if let Ok(b) = outcomes.extract::<&[u8]>() {
-            b.iter()
+    #[pyo3(signature = (outcomes, document=true))]
+    fn identify_aligned<'py>(
+        &self,
+        py: Python<'py>,
+        outcomes: &Bound<'py, PyAny>,
+        document: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        // Typed fast paths first (no Python exception on the way, which
+        // would cost more than the identification on a small graph).
+        let values: Vec<Option<bool>> = if let Ok(b) = outcomes.cast::<PyBytes>() {
+            b.as_bytes()
+                .iter()
                 .enumerate()
                 .map(|(i, &x)| outcome_byte(py, i, x))
+                .collect::<PyResult<_>>()?
+        } else if let Ok(list) = outcomes.cast::<PyList>() {
+            list.iter()
+                .enumerate()
+                .map(|(i, x)| {
+                    if x.is_none() {
+                        return Ok(None);
+                    }
+                    let v: i64 = x.extract().map_err(|_| {
+                        PyTypeError::new_err(format!(
+                            "outcome {i} must be 0, 1, None or -1, not {x}"
+                        ))
+                    })?;
+                    outcome_int(py, i, Some(v))
+                })
                 .collect::<PyResult<_>>()?
         } else {
             let raw: Vec<Option<i64>> = outcomes.extract().map_err(|_| {
@@ -949,13 +976,19 @@ impl Identifier {
                 .map(|(i, x)| outcome_int(py, i, x))
                 .collect::<PyResult<_>>()?
         };
-        self.run(py, &values)
+        self.run(py, &values, document)
     }
 
     /// Identifies from a dict `{(tester, tested): 0 | 1 | None}`; an edge
     /// of the graph the dict leaves out is an error (say `None` for a test
     /// that did not run), and so is a pair that is not an edge.
-    fn identify_pairs(&self, py: Python<'_>, outcomes: &Bound<'_, PyDict>) -> PyResult<String> {
+    #[pyo3(signature = (outcomes, document=true))]
+    fn identify_pairs<'py>(
+        &self,
+        py: Python<'py>,
+        outcomes: &Bound<'py, PyDict>,
+        document: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let mut values: Vec<Option<Option<bool>>> = vec![None; self.inner.graph().edge_count()];
         let index = self.edge_of.bind(py);
         for (k, v) in outcomes.iter() {
@@ -999,20 +1032,53 @@ impl Identifier {
             ));
         }
         let values: Vec<Option<bool>> = values.into_iter().map(Option::flatten).collect();
-        self.run(py, &values)
+        self.run(py, &values, document)
     }
 }
 
 impl Identifier {
-    fn run(&self, py: Python<'_>, outcomes: &[Option<bool>]) -> PyResult<String> {
-        let run = py
-            .detach(|| self.inner.identify(outcomes))
-            .map_err(|e| analysis_error(py, e))?;
-        to_json(py, &{
-            let mut doc = json::identify_json(self.inner.graph(), &run, self.fault_model);
-            doc.window_offset_s = self.offset;
-            doc
-        })
+    /// The identification: its fields as a tuple for the Python result
+    /// (the per-call path of a monitor loop), or with `document` the
+    /// `identify --json` document.
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        outcomes: &[Option<bool>],
+        document: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        // A small syndrome takes microseconds: releasing the GIL would
+        // cost more than it frees.
+        let run = if outcomes.len() > DETACH_EDGES {
+            py.detach(|| self.inner.identify(outcomes))
+        } else {
+            self.inner.identify(outcomes)
+        }
+        .map_err(|e| analysis_error(py, e))?;
+        let mut doc = json::identify_json(self.inner.graph(), &run, self.fault_model);
+        doc.window_offset_s = self.offset;
+        if document {
+            return Ok(PyString::new(py, &to_json(py, &doc)?).into_any());
+        }
+        // Three tuples: pyo3 converts tuples of at most twelve.
+        let fields = (
+            (doc.status.as_str(), doc.detected, doc.conclusion),
+            (
+                doc.faulty,
+                doc.certainly_faulty,
+                doc.undetermined,
+                doc.candidates,
+                doc.candidates_truncated,
+            ),
+            (
+                doc.bound,
+                doc.kappa,
+                doc.algorithm.as_str(),
+                doc.missing_outcomes,
+                doc.search_nodes,
+                run.identify_s,
+            ),
+        );
+        Ok(fields.into_pyobject(py)?.into_any())
     }
 }
 

@@ -173,6 +173,25 @@ def test_identifier_input_forms_agree():
     assert ident.identify(np.array([-1 if x is None else x for x in aligned])) == m
 
 
+def test_identification_document_is_of_the_outcomes_given():
+    # The document is built on first read, from a copy of the outcomes: a
+    # caller that reuses its buffer does not change a past result.
+    spec = pp.Spec.from_yaml(APOLLO)
+    ident = pp.Identifier(spec, bound=2)
+    rng = random.Random(5)
+    d = _syndrome(spec.graph, set(spec.graph.nodes[:2]), rng)
+    aligned = [d[e] for e in spec.graph.edges]
+    original = list(aligned)
+    r = ident.identify(aligned)
+    assert r.identify_s >= 0
+    aligned[:] = [0] * len(aligned)
+    doc = r.document
+    assert doc["faulty"] == list(r.faulty) and doc["status"] == r.status.value
+    want = ident.identify(original).document
+    assert {k: v for k, v in doc.items() if k != "timing"} == {
+        k: v for k, v in want.items() if k != "timing"}
+
+
 def test_identifier_beyond_kappa_never_overstates():
     """The witness pair's syndrome at T = kappa + 1: two explanations, so
     the answer is ambiguous and names what is certain."""

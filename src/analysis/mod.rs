@@ -86,8 +86,9 @@ pub use validate::{
 pub use verify::{verify_certificate, Verdict};
 pub use warnings::{spec_warnings, SpecWarning, LONG_WINDOW_S};
 pub use windows::{
-    answer_windows, best_phase, design_windows, design_windows_certificate, every_window_beside,
-    jitter_check, kappa_windows, loaded_window_at, loaded_windows, steady_state,
-    validate_in_windows, window_of_execution, windows_certificate, witness_graph, BestPhase,
-    JitterCheck, SteadyState, WindowKappa, BESIDE_MAX_WORK, BEST_PHASE_MAX_WORK, JITTER_SHIFT_S,
+    answer_windows, best_phase, check_job, design_windows, design_windows_certificate,
+    every_window_beside, jitter_check, kappa_windows, loaded_window_at, loaded_windows,
+    steady_state, validate_in_windows, window_of_execution, windows_certificate, witness_graph,
+    BestPhase, CheckRun, JitterCheck, SteadyState, WindowKappa, BESIDE_MAX_WORK,
+    BEST_PHASE_MAX_WORK, JITTER_SHIFT_S,
 };

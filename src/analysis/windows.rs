@@ -699,3 +699,29 @@ pub fn jitter_check(
         coinciding,
     })
 }
+
+/// What `check` reports about a spec beyond its own fields: every window's
+/// kappa beside the start-up figure (when cheap), and the instances each
+/// order of every symmetric comparison between rates gives.
+#[derive(Clone, Debug)]
+pub struct CheckRun {
+    /// The candidates over every window, when computed.
+    pub steady: Option<SteadyState>,
+    /// Symmetric comparisons between modules of different rates.
+    pub between_orders: Vec<crate::unroll::BetweenOrder>,
+}
+
+/// The `check` job on a spec.
+pub fn check_job(loaded: &super::load::LoadedSpec) -> Result<CheckRun, AnalysisError> {
+    let steady = every_window_beside(
+        loaded,
+        crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS,
+        None,
+    );
+    let between_orders =
+        crate::unroll::between_orders(loaded.spec(), &loaded.limits(), loaded.source().origin())?;
+    Ok(CheckRun {
+        steady,
+        between_orders,
+    })
+}

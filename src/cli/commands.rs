@@ -3,8 +3,8 @@
 use std::time::Instant;
 
 use persys_plan::analysis::{
-    every_window_beside, kappa_job, loaded_window_at, loaded_windows, steady_state,
-    verify_certificate, window_sweep, KappaJob, Loaded, Model, SweepSettings, Verdict,
+    check_job, kappa_job, loaded_window_at, loaded_windows, steady_state, verify_certificate,
+    window_sweep, KappaJob, Loaded, Model, SweepSettings, Verdict,
 };
 use persys_plan::error::InputError;
 use persys_plan::report::{dot, json, text};
@@ -19,40 +19,30 @@ use super::common::{
 
 pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
     let loaded = load_silent(&a.input)?;
-    match loaded.model() {
-        Model::Spec { spec, unrolled } => {
-            let mut doc = json::check_json(spec, unrolled, loaded.warnings());
-            let steady = every_window_beside(&loaded, WindowSettings::DEFAULT_MAX_WINDOWS, None);
-            doc.windows = steady
-                .as_ref()
-                .map(|st| json::windows_json(st, st.alignment));
-            let orders = persys_plan::unroll::between_orders(
-                spec,
-                &loaded.limits(),
-                loaded.source().origin(),
-            )?;
-            doc.between_orders = json::between_orders_json(spec, &orders);
-            if a.json {
-                print_json(&doc)?;
-            } else {
-                let mut s = text::check_text(&doc, spec);
-                if let Some(st) = &steady {
-                    s += &text::windows_text(st, "the candidates'", st.alignment);
-                }
-                out(&s)?;
-            }
+    if let Model::Graph(graph) = loaded.model() {
+        let doc = json::graph_check_json(graph);
+        if a.json {
+            print_json(&doc)?;
+        } else {
+            out(&format!(
+                "ok: edge list with {} nodes, {} edges ({} isolated, least in-degree {})\n",
+                doc.nodes, doc.edges, doc.isolated_nodes, doc.min_in_degree
+            ))?;
         }
-        Model::Graph(graph) => {
-            let doc = json::graph_check_json(graph);
-            if a.json {
-                print_json(&doc)?;
-            } else {
-                out(&format!(
-                    "ok: edge list with {} nodes, {} edges ({} isolated, least in-degree {})\n",
-                    doc.nodes, doc.edges, doc.isolated_nodes, doc.min_in_degree
-                ))?;
-            }
+        return Ok(0);
+    }
+    let loaded = loaded.into_spec("check")?;
+    let run = check_job(&loaded)?;
+    let (spec, unrolled) = loaded.spec_and_graph();
+    let doc = json::check_run_json(spec, unrolled, loaded.warnings(), &run);
+    if a.json {
+        print_json(&doc)?;
+    } else {
+        let mut s = text::check_text(&doc, spec);
+        if let Some(st) = &run.steady {
+            s += &text::windows_text(st, "the candidates'", st.alignment);
         }
+        out(&s)?;
     }
     Ok(0)
 }

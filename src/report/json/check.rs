@@ -220,6 +220,23 @@ pub fn check_json(spec: &Spec, u: &UnrolledGraph, warnings: &[SpecWarning]) -> C
     }
 }
 
+/// The `check` document of a spec with what the check job adds: every
+/// window's kappa and the orders of `between`.
+pub fn check_run_json(
+    spec: &Spec,
+    u: &UnrolledGraph,
+    warnings: &[SpecWarning],
+    run: &crate::analysis::CheckRun,
+) -> CheckJson {
+    let mut doc = check_json(spec, u, warnings);
+    doc.windows = run
+        .steady
+        .as_ref()
+        .map(|st| super::windows::windows_json(st, st.alignment));
+    doc.between_orders = between_orders_json(spec, &run.between_orders);
+    doc
+}
+
 /// Where a graph comes from.
 #[derive(Serialize, Clone, Copy, Debug, PartialEq, Eq, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
