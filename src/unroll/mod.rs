@@ -543,15 +543,40 @@ fn instances(
     triples
 }
 
+/// The instances in `(tester, tested, test)` order: a counting pass by
+/// tester (one bucket per execution), then each small bucket sorted. On a
+/// million-execution window this is a pass over the instances where a
+/// comparison sort was most of the unrolling; the order is the same.
+fn sort_by_tester(n: usize, triples: Vec<(u32, u32, TestId)>) -> Vec<(u32, u32, TestId)> {
+    let mut start = vec![0usize; n + 1];
+    for &(u, _, _) in &triples {
+        start[u as usize + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut next = start.clone();
+    let mut out = vec![(0u32, 0u32, TestId(0)); triples.len()];
+    for t in triples {
+        let slot = &mut next[t.0 as usize];
+        out[*slot] = t;
+        *slot += 1;
+    }
+    for u in 0..n {
+        out[start[u]..start[u + 1]].sort_unstable();
+    }
+    out
+}
+
 /// Merges instances into edges that remember their tests.
 fn assemble(
     spec: &Spec,
     w: Option<f64>,
     names: Vec<String>,
     nodes: Vec<NodeInfo>,
-    mut triples: Vec<(u32, u32, TestId)>,
+    triples: Vec<(u32, u32, TestId)>,
 ) -> UnrolledGraph {
-    triples.sort_unstable();
+    let mut triples = sort_by_tester(names.len(), triples);
     triples.dedup();
     let mut edges: Vec<(u32, u32)> = Vec::with_capacity(triples.len());
     let mut edge_test_start = Vec::with_capacity(triples.len() + 1);
