@@ -125,8 +125,22 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<RawSpec, InputError> {
         let field = err
             .location()
             .and_then(|loc| field_at(text, loc.line() as usize, loc.column() as usize));
-        let message = match field.as_deref() {
-            Some(f) if plain.contains("expected") || plain.contains("invalid") => {
+        let found = err
+            .location()
+            .and_then(|loc| found_at(text, loc.line() as usize, loc.column() as usize));
+        // A value of the wrong type (not a key the entry does not take).
+        let type_error = (plain.contains("expected") || plain.contains("invalid"))
+            && !plain.contains("unknown field")
+            && !plain.contains("missing field")
+            && !plain.contains("duplicate");
+        let message = match (field.as_deref(), found) {
+            (Some(f), Some(found)) if type_error => {
+                match expected_of(f) {
+                    Some(want) => format!("`{f}` must be {want}, found {found}"),
+                    None => format!("`{f}`: {message}"),
+                }
+            }
+            (Some(f), None) if type_error => {
                 match expected_of(f) {
                     Some(want) => format!("`{f}` must be {want} ({message})"),
                     None => format!("`{f}`: {message}"),
@@ -221,6 +235,44 @@ fn field_at(text: &str, line: usize, column: usize) -> Option<String> {
         .rev()
         .collect();
     (!key.is_empty()).then_some(key)
+}
+
+/// What kind of YAML value starts at `line`, `column` (1-based), in
+/// words, for type errors: a list, a mapping, text or a number.
+fn found_at(text: &str, line: usize, column: usize) -> Option<String> {
+    let l = text.lines().nth(line.checked_sub(1)?)?;
+    let rest: String = l.chars().skip(column.saturating_sub(1)).collect();
+    let value = rest.trim_start();
+    Some(match value.chars().next()? {
+        '[' => "a list".into(),
+        '{' => "a mapping".into(),
+        '"' | '\'' => {
+            let q = value.chars().next()?;
+            let inner: String = value
+                .chars()
+                .skip(1)
+                .take_while(|&c| c != q)
+                .take(40)
+                .collect();
+            format!("the text `{inner}`")
+        }
+        _ => {
+            let word: String = value
+                .chars()
+                .take_while(|c| !matches!(c, ',' | '}' | ']' | '#'))
+                .take(40)
+                .collect();
+            let word = word.trim();
+            if word.is_empty() {
+                return None;
+            }
+            match word.parse::<f64>() {
+                Ok(v) if v.is_finite() => format!("the number {word}"),
+                Ok(_) => format!("{word}, beyond the largest number (about 1.8e308)"),
+                Err(_) => format!("`{word}`"),
+            }
+        }
+    })
 }
 
 /// What a field takes, in words, for type errors.

@@ -1,4 +1,4 @@
-# expect: invalid floating point
+# expect: beyond the largest number
 name: x
 window: { steps: 1 }
 modules:
