@@ -350,3 +350,68 @@ fn the_module_drawing_never_panics_on_generated_specs() {
     }
     assert!(drawn >= 40, "only {drawn} of 48 drawings were laid out");
 }
+
+/// The report in a real headless browser, where one is installed: printed
+/// to PDF and drawn at 800 px wide. Skipped, with a message, on a machine
+/// without Chromium; `PERSYS_PLAN_REQUIRE_BROWSER=1` makes that a failure.
+#[test]
+fn the_report_prints_and_renders_in_a_headless_browser() {
+    let browser = ["chromium", "chromium-browser", "google-chrome"]
+        .into_iter()
+        .find(|b| {
+            std::process::Command::new(b)
+                .arg("--version")
+                .output()
+                .is_ok_and(|o| o.status.success())
+        });
+    let Some(browser) = browser else {
+        assert!(
+            std::env::var("PERSYS_PLAN_REQUIRE_BROWSER").as_deref() != Ok("1"),
+            "PERSYS_PLAN_REQUIRE_BROWSER=1 and no chromium runs"
+        );
+        eprintln!("skipped: no headless Chromium on this machine (set PERSYS_PLAN_REQUIRE_BROWSER=1 to require one)");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    report("specs/av-stack.yaml", "2", dir.path());
+    let html = dir.path().join("report.html");
+    let url = format!("file://{}", html.display());
+    let pdf = dir.path().join("report.pdf");
+    let png = dir.path().join("narrow.png");
+    for args in [
+        vec![
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            &format!("--print-to-pdf={}", pdf.display()),
+            &url,
+        ],
+        vec![
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--window-size=800,3000",
+            &format!("--screenshot={}", png.display()),
+            &url,
+        ],
+    ] {
+        let out = std::process::Command::new(browser)
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{browser} {args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let pdf = std::fs::read(pdf).unwrap();
+    assert!(
+        pdf.starts_with(b"%PDF") && pdf.len() > 10_000,
+        "the printed report"
+    );
+    assert!(
+        std::fs::metadata(png).unwrap().len() > 10_000,
+        "the narrow rendering"
+    );
+}

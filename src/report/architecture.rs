@@ -131,5 +131,68 @@ fn layout_svg(spec: &Spec, selection: Option<&[bool]>, weakest: &[String]) -> St
     // Without layout-rs's crossing optimisation, which asserts on some of
     // our graphs; the drawing is a little less tidy.
     vg.do_it(false, true, false, &mut svg);
-    svg.finalize()
+    cropped(&svg.finalize())
+}
+
+/// The drawing with its canvas cut to what is drawn (layout-rs leaves a
+/// wide empty margin below the graph), plus a small border.
+fn cropped(svg: &str) -> String {
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    let mut take = |x: f64, y: f64| {
+        x0 = x0.min(x);
+        y0 = y0.min(y);
+        x1 = x1.max(x);
+        y1 = y1.max(y);
+    };
+    let attr = |tag: &str, name: &str| -> Option<f64> {
+        let key = format!(" {name}=\"");
+        let at = tag.find(&key)? + key.len();
+        tag[at..].split('"').next()?.trim().parse().ok()
+    };
+    for tag in svg.split('<').skip(1) {
+        let tag = tag.split('>').next().unwrap_or("");
+        if tag.starts_with("rect") {
+            if let (Some(x), Some(y), Some(w), Some(h)) = (
+                attr(tag, "x"),
+                attr(tag, "y"),
+                attr(tag, "width"),
+                attr(tag, "height"),
+            ) {
+                take(x, y);
+                take(x + w, y + h);
+            }
+        } else if tag.starts_with("path") {
+            if let Some(at) = tag.find(" d=\"") {
+                let d = tag[at + 4..].split('"').next().unwrap_or("");
+                let nums: Vec<f64> = d
+                    .split(|c: char| c == ' ' || c == ',' || c.is_ascii_alphabetic())
+                    .filter_map(|t| t.parse().ok())
+                    .collect();
+                for p in nums.chunks_exact(2) {
+                    take(p[0], p[1]);
+                }
+            }
+        } else if tag.starts_with("text") {
+            if let (Some(x), Some(y)) = (attr(tag, "x"), attr(tag, "y")) {
+                take(x, y);
+            }
+        }
+    }
+    let Some(head_end) = svg.find("xmlns=") else {
+        return svg.to_string();
+    };
+    let Some(head_start) = svg.find("<svg ") else {
+        return svg.to_string();
+    };
+    if x0 > x1 || y0 > y1 || head_start > head_end {
+        return svg.to_string();
+    }
+    // Text below its anchor (tspans flow down) and a border.
+    let (left, top) = (x0 - 20.0, y0 - 20.0);
+    let (w, h) = (x1 - x0 + 40.0, y1 - y0 + 90.0);
+    format!(
+        "{}<svg width=\"{w:.0}\" height=\"{h:.0}\" viewBox=\"{left:.1} {top:.1} {w:.1} {h:.1}\" {}",
+        &svg[..head_start],
+        &svg[head_end..]
+    )
 }

@@ -970,9 +970,9 @@ h1{border-bottom:3px solid #1f77b4;padding-bottom:.3em}h2{margin-top:2em;border-
 .summary{background:#eef5fb;border-left:5px solid #1f77b4;padding:.8em 1em;font-size:1.05em}\
 table{border-collapse:collapse;margin:1em 0;font-size:.92em;display:block;max-width:100%;overflow-x:auto}th,td{border:1px solid #ccc;padding:.3em .6em;text-align:left;vertical-align:top}\
 th{background:#f3f3f3}tr:nth-child(even) td{background:#fafafa}.plot{margin:1em 0}.plot svg{max-width:100%;height:auto;border:1px solid #eee}\
-figcaption{font-size:.9em;color:#444;margin-top:.3em}\
+figcaption{font-size:.9em;color:#444;margin-top:.3em}.wide{overflow-x:auto}.wide svg{max-width:none}\
 pre{white-space:pre-wrap;overflow-wrap:anywhere;overflow-x:auto;background:#f7f7f7;border:1px solid #e3e3e3;padding:.6em;font-size:.88em}\
-@media print{body{max-width:none;margin:0;font-size:10pt}table{display:table;font-size:8.5pt}table,figure,pre,tr{break-inside:avoid;page-break-inside:avoid}h2{break-after:avoid;page-break-after:avoid}.plot svg{max-width:100%;height:auto}}";
+@media print{body{max-width:none;margin:0;font-size:10pt}table{display:table;font-size:8.5pt}table,figure,pre,tr{break-inside:avoid;page-break-inside:avoid}h2{break-after:avoid;page-break-after:avoid}.plot svg,.wide svg{max-width:100%;height:auto}}";
 
 /// The report as one self-contained HTML page with inline CSS and SVG.
 pub fn html(j: &EvidenceJson, svgs: &[(String, String, String)]) -> String {
@@ -1006,7 +1006,11 @@ pub fn html(j: &EvidenceJson, svgs: &[(String, String, String)]) -> String {
                         let body = svg.find("<svg").map_or(svg.as_str(), |p| &svg[p..]);
                         let _ = writeln!(
                             s,
-                            "<figure class=\"plot\" aria-label=\"{}\">{body}<figcaption>{}</figcaption></figure>",
+                            "<figure class=\"{}\" aria-label=\"{}\">{body}<figcaption>{}</figcaption></figure>",
+                            // The module drawing keeps its size (and
+                            // scrolls): shrunk to the page its labels
+                            // would be unreadable.
+                            if n == "architecture" { "plot wide" } else { "plot" },
                             esc(title),
                             esc(caption(&n))
                         );
