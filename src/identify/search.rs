@@ -168,9 +168,8 @@ pub struct Searcher<'a> {
     /// Scratch marks for the matching bound (`mark[v] == stamp`: used).
     mark: Vec<u32>,
     stamp: u32,
-    /// `hopeless[v]`: `v` is faulty in no set of size `<= T` (computed on
-    /// the first "faulty somewhere" query).
-    hopeless: Option<Vec<bool>>,
+    /// Scratch stack of [`Searcher::forced_exceeds`].
+    scratch: Vec<u32>,
 }
 
 impl<'a> Searcher<'a> {
@@ -235,7 +234,7 @@ impl<'a> Searcher<'a> {
             limit: settings.max_search_nodes,
             mark: vec![0; n],
             stamp: 0,
-            hopeless: None,
+            scratch: Vec::new(),
         }
     }
 
@@ -278,26 +277,9 @@ impl<'a> Searcher<'a> {
             return Ok(None);
         }
         if faulty && self.st.status[v.index()] == UNKNOWN {
-            if self.hopeless.is_none() {
-                self.tick(self.st.g.edge_count() as u64 / 64)?;
-                self.hopeless = Some(self.hopeless_nodes());
-            }
-            if self.hopeless.as_ref().is_some_and(|h| h[v.index()]) {
-                self.tick(1)?;
-                return Ok(None);
-            }
-            // Making `v` faulty makes every tester that passed it faulty:
-            // counting them first settles most nodes far from the failed
-            // tests without a propagation.
-            let st = &self.st;
-            let forced =
-                st.g.testers(v)
-                    .iter()
-                    .zip(st.g.in_edges(v))
-                    .filter(|&(&u, &e)| st.passed(e as usize) && st.status[u as usize] != FAULTY)
-                    .count();
-            if st.count + 1 + forced > st.bound {
-                self.tick(1)?;
+            let (exceeds, scanned) = self.forced_exceeds(v);
+            self.tick(1 + scanned / 64)?;
+            if exceeds {
                 return Ok(None);
             }
         }
@@ -316,104 +298,45 @@ impl<'a> Searcher<'a> {
         r.map(|()| found)
     }
 
-    /// The nodes that are faulty in no consistent set of size `<= T`, by
-    /// one linear pass: making `v` faulty makes every node that reaches `v`
-    /// along passed tests faulty (its ancestors in the graph of passed
-    /// tests among the nodes not yet faulty), so `v` is hopeless when its
-    /// strongly connected component there is larger than the room left, or
-    /// when a hopeless node reaches it.
-    fn hopeless_nodes(&self) -> Vec<bool> {
-        let st = &self.st;
-        let g = st.g;
-        let n = g.node_count();
-        let room = st.bound.saturating_sub(st.count);
-        let live = |x: usize| st.status[x] != FAULTY;
-        let succ = |_u: usize, e: usize| -> Option<usize> {
-            let w = g.edges()[e].1 as usize;
-            (st.passed(e) && live(w)).then_some(w)
-        };
-        // Iterative Tarjan over the passed-test graph of live nodes.
-        const NONE: u32 = u32::MAX;
-        let mut index = vec![NONE; n];
-        let mut low = vec![0u32; n];
-        let mut on_stack = vec![false; n];
-        let mut comp = vec![NONE; n];
-        let mut comp_size: Vec<usize> = Vec::new();
-        let mut stack: Vec<u32> = Vec::new();
-        let mut call: Vec<(u32, usize)> = Vec::new();
-        let mut next = 0u32;
-        for root in 0..n {
-            if !live(root) || index[root] != NONE {
-                continue;
-            }
-            call.push((root as u32, g.out_edges(NodeId(root as u32)).start));
-            index[root] = next;
-            low[root] = next;
-            next += 1;
-            stack.push(root as u32);
-            on_stack[root] = true;
-            while let Some(&mut (u, ref mut pos)) = call.last_mut() {
-                let u = u as usize;
-                let end = g.out_edges(NodeId(u as u32)).end;
-                let mut pushed = false;
-                while *pos < end {
-                    let e = *pos;
-                    *pos += 1;
-                    let Some(w) = succ(u, e) else { continue };
-                    if index[w] == NONE {
-                        index[w] = next;
-                        low[w] = next;
-                        next += 1;
-                        stack.push(w as u32);
-                        on_stack[w] = true;
-                        call.push((w as u32, g.out_edges(NodeId(w as u32)).start));
-                        pushed = true;
-                        break;
-                    } else if on_stack[w] {
-                        low[u] = low[u].min(index[w]);
+    /// Whether making `v` faulty forces more faults than the bound leaves
+    /// room for, and the edges looked at. Every tester that passed a
+    /// faulty node is faulty, so `v` drags in its ancestors along passed
+    /// tests among the nodes not yet faulty; the walk stops as soon as they
+    /// exceed the room, so a node far from the failed tests (whose
+    /// fault-free testers all passed it) is settled after about `T`
+    /// testers, with no propagation, no search and no allocation.
+    fn forced_exceeds(&mut self, v: NodeId) -> (bool, u64) {
+        let room = self.st.bound.saturating_sub(self.st.count);
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.mark.iter_mut().for_each(|m| *m = 0);
+            self.stamp = 1;
+        }
+        let (st, mark, stamp) = (&self.st, &mut self.mark, self.stamp);
+        let stack = &mut self.scratch;
+        stack.clear();
+        stack.push(v.0);
+        mark[v.index()] = stamp;
+        let (mut size, mut scanned) = (1usize, 0u64);
+        if size > room {
+            return (true, scanned);
+        }
+        while let Some(x) = stack.pop() {
+            let x = NodeId(x);
+            for (&u, &e) in st.g.testers(x).iter().zip(st.g.in_edges(x)) {
+                scanned += 1;
+                let ui = u as usize;
+                if st.passed(e as usize) && st.status[ui] != FAULTY && mark[ui] != stamp {
+                    mark[ui] = stamp;
+                    size += 1;
+                    if size > room {
+                        return (true, scanned);
                     }
-                }
-                if pushed {
-                    continue;
-                }
-                call.pop();
-                if let Some(&(p, _)) = call.last() {
-                    low[p as usize] = low[p as usize].min(low[u]);
-                }
-                if low[u] == index[u] {
-                    let id = comp_size.len() as u32;
-                    let mut size = 0;
-                    while let Some(x) = stack.pop() {
-                        on_stack[x as usize] = false;
-                        comp[x as usize] = id;
-                        size += 1;
-                        if x as usize == u {
-                            break;
-                        }
-                    }
-                    comp_size.push(size);
+                    stack.push(u);
                 }
             }
         }
-        let mut hopeless = vec![false; n];
-        let mut queue: Vec<usize> = Vec::new();
-        for v in 0..n {
-            if live(v) && comp_size[comp[v] as usize] > room {
-                hopeless[v] = true;
-                queue.push(v);
-            }
-        }
-        while let Some(u) = queue.pop() {
-            for e in g.out_edges(NodeId(u as u32)) {
-                if let Some(w) = succ(u, e) {
-                    if !hopeless[w] {
-                        hopeless[w] = true;
-                        queue.push(w);
-                    }
-                }
-            }
-        }
-        hopeless
+        (false, scanned)
     }
 
     fn tick(&mut self, work: u64) -> Result<(), SearchLimit> {
