@@ -296,18 +296,15 @@ impl Input {
     }
     /// The `check --json` document.
     fn check_json(&self, py: Python<'_>) -> PyResult<String> {
-        match self.loaded().spec_and_graph() {
-            Some((spec, u)) => {
-                let Held::Spec(loaded) = &self.held else {
-                    return to_json(py, &json::graph_check_json(self.loaded().graph()));
-                };
+        match &self.held {
+            Held::Spec(loaded) => {
                 let run = py
                     .detach(|| check_job(loaded))
                     .map_err(|e| analysis_error(py, e))?;
-                let doc = json::check_run_json(spec, u, loaded.warnings(), &run);
-                to_json(py, &doc)
+                let (spec, u) = loaded.spec_and_graph();
+                to_json(py, &json::check_run_json(spec, u, loaded.warnings(), &run))
             }
-            None => to_json(py, &json::graph_check_json(self.loaded().graph())),
+            Held::Graph(l) => to_json(py, &json::graph_check_json(l.graph())),
         }
     }
     /// The `unroll --json` document (specs only).

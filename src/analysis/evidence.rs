@@ -342,13 +342,7 @@ pub fn build_evidence(
     progress: ProgressFn<'_>,
 ) -> Result<Evidence, AnalysisError> {
     let (spec, u) = loaded.spec_and_graph();
-    let step = |s: &str| {
-        progress(Progress {
-            step: s,
-            done: 0,
-            total: 0,
-        })
-    };
+    let step = |s: &str| announce(progress, s);
     let mut timings: Vec<(String, f64)> = Vec::new();
     let timed = |timings: &mut Vec<(String, f64)>, name: &str, t: Instant| {
         timings.push((name.to_string(), t.elapsed().as_secs_f64()))
@@ -513,13 +507,7 @@ fn steady_evidence(
     timings: &mut Vec<(String, f64)>,
 ) -> Result<SteadyEvidence, AnalysisError> {
     let max_windows = crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS;
-    let step = |s: &str| {
-        progress(Progress {
-            step: s,
-            done: 0,
-            total: 0,
-        })
-    };
+    let step = |s: &str| announce(progress, s);
     Ok(match set {
         Some(set) => {
             step("certificates over every window");
@@ -577,13 +565,7 @@ fn rates_and_delays(
 > {
     let spec = loaded.spec();
     let max_windows = crate::unroll::windows::WindowSettings::DEFAULT_MAX_WINDOWS;
-    let step = |s: &str| {
-        progress(Progress {
-            step: s,
-            done: 0,
-            total: 0,
-        })
-    };
+    let step = |s: &str| announce(progress, s);
     let risk = if spec.has_fault_probabilities() {
         step("rates per hour");
         let t = Instant::now();
@@ -646,13 +628,7 @@ fn design_evidence(
     progress: ProgressFn<'_>,
 ) -> Result<(DesignEvidence, f64), AnalysisError> {
     let spec = loaded.spec();
-    let step = |s: &str| {
-        progress(Progress {
-            step: s,
-            done: 0,
-            total: 0,
-        })
-    };
+    let step = |s: &str| announce(progress, s);
     let at = set.map_or(0, |_| plan.witness_window());
     let (offset, du) = windows[at];
     let graph = du.design_graph(&selection);
@@ -710,6 +686,16 @@ fn design_evidence(
         },
         validation_s,
     ))
+}
+
+/// Tells `progress` that the report's step `s` starts (a step of unknown
+/// length).
+fn announce(progress: ProgressFn<'_>, s: &str) {
+    progress(Progress {
+        step: s,
+        done: 0,
+        total: 0,
+    })
 }
 
 /// The weak spots of a design over `windows`: per module, the least local

@@ -873,18 +873,24 @@ mod tests {
         (spec, u)
     }
 
+    /// The av-stack plan for kappa 2 on a backend failing as asked.
+    fn plan_failing(
+        spec: &Spec,
+        u: &crate::unroll::UnrolledGraph,
+        milp: bool,
+        lp: bool,
+    ) -> crate::plan::PlanOutcome {
+        crate::plan::planner::Planner::new(spec, u, &PlanSettings::new())
+            .unwrap()
+            .with_backend(Arc::new(Failing { milp, lp }))
+            .plan(2)
+            .unwrap()
+    }
+
     #[test]
     fn a_failed_milp_keeps_a_verified_fallback_design_and_says_so() {
         let (spec, u) = av_stack();
-        let failing = Arc::new(Failing {
-            milp: true,
-            lp: false,
-        });
-        let o = crate::plan::planner::Planner::new(&spec, &u, &PlanSettings::new())
-            .unwrap()
-            .with_backend(failing)
-            .plan(2)
-            .unwrap();
+        let o = plan_failing(&spec, &u, true, false);
         assert_eq!(o.status(), PlanStatus::SolverError);
         assert!(o.milp().is_none(), "no MILP report from a failed solver");
         assert!(o
@@ -900,15 +906,7 @@ mod tests {
     #[test]
     fn a_failed_lp_leaves_the_design_optimal_without_a_bound() {
         let (spec, u) = av_stack();
-        let failing = Arc::new(Failing {
-            milp: false,
-            lp: true,
-        });
-        let o = crate::plan::planner::Planner::new(&spec, &u, &PlanSettings::new())
-            .unwrap()
-            .with_backend(failing)
-            .plan(2)
-            .unwrap();
+        let o = plan_failing(&spec, &u, false, true);
         let ok = crate::plan::planner::Planner::new(&spec, &u, &PlanSettings::new())
             .unwrap()
             .plan(2)

@@ -191,6 +191,35 @@ where
     Ok(())
 }
 
+/// The chart's titled plotting area over `x` and `y`.
+fn plot_area<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<
+    ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    String,
+>
+where
+    DB::ErrorType: 'static,
+{
+    ChartBuilder::on(root)
+        .caption(
+            &chart.title,
+            ("sans-serif", 26).into_font().style(FontStyle::Bold),
+        )
+        .margin(18)
+        .x_label_area_size(58)
+        .y_label_area_size(78)
+        .build_cartesian_2d(x, y)
+        .map_err(|e| e.to_string())
+}
+
 fn draw_lines<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     chart: &Chart,
@@ -199,16 +228,7 @@ where
     DB::ErrorType: 'static,
 {
     let ((x0, x1), (y0, y1)) = ranges(chart);
-    let mut c = ChartBuilder::on(root)
-        .caption(
-            &chart.title,
-            ("sans-serif", 26).into_font().style(FontStyle::Bold),
-        )
-        .margin(18)
-        .x_label_area_size(58)
-        .y_label_area_size(78)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| e.to_string())?;
+    let mut c = plot_area(root, chart, x0..x1, y0..y1)?;
     let integer_x = chart.integer_x;
     let x_fmt = move |x: &f64| {
         if integer_x {
@@ -299,16 +319,7 @@ where
     let (_, (y0, y1)) = ranges(chart);
     // Room above the tallest bar for its label.
     let y1 = y0 + (y1 - y0).max(1e-9) * 1.12;
-    let mut c = ChartBuilder::on(root)
-        .caption(
-            &chart.title,
-            ("sans-serif", 26).into_font().style(FontStyle::Bold),
-        )
-        .margin(18)
-        .x_label_area_size(58)
-        .y_label_area_size(78)
-        .build_cartesian_2d(0.0..n, y0..y1)
-        .map_err(|e| e.to_string())?;
+    let mut c = plot_area(root, chart, 0.0..n, y0..y1)?;
     let labels: Vec<String> = cats.to_vec();
     let x_fmt = move |x: &f64| {
         let i = (x - 0.5).round();
