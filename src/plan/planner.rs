@@ -879,7 +879,7 @@ mod tests {
         u: &crate::unroll::UnrolledGraph,
         milp: bool,
         lp: bool,
-    ) -> crate::plan::PlanOutcome {
+    ) -> crate::plan::outcome::PlanOutcome {
         crate::plan::planner::Planner::new(spec, u, &PlanSettings::new())
             .unwrap()
             .with_backend(Arc::new(Failing { milp, lp }))
