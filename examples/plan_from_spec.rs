@@ -24,14 +24,21 @@ fn main() {
     let mut planner = planner(&loaded, &PlanSettings::new()).expect("valid settings");
     let out = planner.plan(target).expect("solver available");
     match out.result() {
-        PlanResult::Optimal { design, lp_bound } => {
+        PlanResult::Optimal {
+            design,
+            lp_bound,
+            ties,
+        } => {
             println!(
-                "{}: kappa {} reached with {} tests at cost {} (LP bound {:?})",
+                "{}: kappa {} reached with {} tests at cost {} (LP bound {:?}; {} design{} of this cost{})",
                 spec.name(),
                 design.kappa(),
                 design.selected().len(),
                 design.cost(),
-                lp_bound.value()
+                lp_bound.value(),
+                ties.designs(),
+                if ties.designs() == 1 { "" } else { "s" },
+                if ties.all() { "" } else { " at least" }
             );
             for &t in design.selected() {
                 let test = spec.test(t);

@@ -1,5 +1,6 @@
 //! Hostile inputs, on whichever build runs the tests (CI runs this module
-//! on the debug build and again with `--release`, where arithmetic wraps
+//! on the debug build and again with the package's overflow checks and
+//! debug assertions off, as in a release build, where arithmetic wraps
 //! instead of panicking):
 //!
 //! * a structure-aware differential fuzz of certificate files: the tool's

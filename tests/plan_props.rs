@@ -488,3 +488,86 @@ proptest! {
         }
     }
 }
+
+/// Whether design `a` comes before design `b` in test order (written apart
+/// from the planner's: the larger of the two binary numbers
+/// `sum_k 2^k x_k` has the last differing flag set).
+fn first_in_order(a: &[bool], b: &[bool]) -> bool {
+    for k in (0..a.len()).rev() {
+        if a[k] != b[k] {
+            return b[k];
+        }
+    }
+    false
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(150))]
+
+    /// Ties against every subset: the count of optimal designs (exact
+    /// below the limit), and the reported design is the first of them in
+    /// test order, the same from `--target-kappa`, a warm planner, the
+    /// Pareto sweep and the budget answer, plain and robust.
+    #[test]
+    fn ties_are_counted_and_broken_the_same_way_in_every_mode(yaml in random_spec(), target in 0usize..=2, robust in proptest::bool::weighted(0.25), limit in prop_oneof![Just(1usize), Just(2), Just(3), Just(persys_plan::plan::TIE_LIMIT)]) {
+        use persys_plan::plan::reference::optimal_designs_exhaustive;
+        let spec = Spec::from_yaml_str(&yaml, "random.yaml").unwrap();
+        let u = unroll(&spec, &Limits::default(), "random.yaml").unwrap();
+        let t = spec.tests().len();
+        let required: Vec<bool> = spec.tests().iter().map(|x| x.required()).collect();
+        let fresh = || {
+            let p = Planner::new(&spec, &u, &PlanSettings::new().with_tie_limit(limit)).unwrap();
+            if robust { p.robust() } else { p }
+        };
+        let single = fresh().plan(target).unwrap();
+        let Some(ties) = single.ties() else {
+            prop_assert_ne!(single.status(), PlanStatus::Optimal);
+            return Ok(());
+        };
+        let flags = |o: &persys_plan::plan::PlanOutcome| {
+            let mut sel = vec![false; t];
+            for s in o.selected() { sel[s.index()] = true; }
+            sel
+        };
+        if !robust {
+            let (cost, designs) = optimal_designs_exhaustive(&spec, &[&u], target, &required, &vec![false; t]).unwrap();
+            prop_assert!((single.cost().unwrap() - cost).abs() < 1e-6);
+            // Required tests alone have no ties to count.
+            let only_required = flags(&single) == required;
+            if designs.len() < limit || only_required {
+                prop_assert!(ties.all(), "{} designs, count stopped early\n{}", designs.len(), yaml);
+                prop_assert_eq!(ties.designs(), designs.len(), "{}", yaml);
+            } else {
+                prop_assert!(!ties.all());
+                prop_assert!(ties.designs() >= limit && ties.designs() <= designs.len());
+            }
+            prop_assert!(ties.first());
+            let mut first = designs[0].clone();
+            for d in &designs[1..] {
+                if first_in_order(d, &first) { first = d.clone(); }
+            }
+            prop_assert_eq!(flags(&single), first, "not the first tie in test order\n{}", yaml);
+        }
+        // The count's limit changes the search's path, not the design.
+        let other = if limit == 1 { persys_plan::plan::TIE_LIMIT } else { 1 };
+        let p = Planner::new(&spec, &u, &PlanSettings::new().with_tie_limit(other)).unwrap();
+        let mut p = if robust { p.robust() } else { p };
+        prop_assert_eq!(flags(&p.plan(target).unwrap()), flags(&single), "another limit, another design\n{}", yaml);
+        let mut warm = fresh();
+        warm.plan(target + 1).unwrap();
+        prop_assert_eq!(flags(&warm.plan(target).unwrap()), flags(&single));
+        let rows = fresh().pareto(&persys_plan::progress::no_progress).unwrap();
+        if let Some(row) = rows.get(target) {
+            prop_assert_eq!(flags(row), flags(&single), "Pareto picked another tie\n{}", yaml);
+            // Past the limit the count depends on the search's path.
+            if ties.all() {
+                prop_assert_eq!(row.ties(), Some(ties));
+            }
+        }
+        let budget = single.cost().unwrap();
+        let answer = fresh().best_within_budget(budget, &persys_plan::progress::no_progress).unwrap();
+        if let Some(p) = answer.plan().filter(|p| p.target() == target) {
+            prop_assert_eq!(flags(p), flags(&single));
+        }
+    }
+}

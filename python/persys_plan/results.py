@@ -315,6 +315,26 @@ class MilpReport:
         return cls(d["status"], d.get("objective"), d.get("best_bound"), d.get("gap"), d["nodes"])
 
 
+@dataclass(frozen=True)
+class Ties:
+    """The designs sharing an optimal design's cost (docs/guide.md, Ties)."""
+
+    #: Designs of this cost found, this one included.
+    designs: int
+    #: The count stopped at its limit (or the time limit): there may be more.
+    at_least: bool
+    #: The design is proven the first of its cost in test order: of two
+    #: designs of equal cost, the one that leaves out the last-listed test
+    #: where they differ.
+    first_in_test_order: bool
+
+    @classmethod
+    def from_json(cls, d: Optional[Dict[str, Any]]) -> Optional["Ties"]:
+        if d is None:
+            return None
+        return cls(d["designs"], d["at_least"], d["first_in_test_order"])
+
+
 @dataclass(frozen=True, repr=False)
 class Plan:
     """The cheapest test set reaching a target kappa."""
@@ -346,6 +366,8 @@ class Plan:
     validation: Optional[Validation]
     #: HiGHS's report on the last MILP (None when no MILP ran, e.g. target 0).
     milp: Optional[MilpReport]
+    #: For an optimal design: the other designs of its cost (None otherwise).
+    ties: Optional[Ties]
     #: The design's two-sided certificate file (``certificate=True``).
     certificate: Optional[Dict[str, Any]] = field(default=None, repr=False)
     #: The design as a spec (``export_design=True``); every function accepts it.
@@ -376,6 +398,7 @@ class Plan:
             solver_error=d.get("solver_error"),
             validation=Validation.from_json(d.get("validation")),
             milp=MilpReport.from_json(d.get("milp")),
+            ties=Ties.from_json(d.get("ties")),
             certificate=certificate,
             design_yaml=design_yaml,
             document=d,
@@ -429,6 +452,9 @@ class ParetoPoint:
     lp_bound: Optional[float]
     kappa: Optional[int]
     selected_tests: Tuple[SelectedTest, ...]
+    #: For an optimal row: the other designs of its cost (the design is the
+    #: one ``plan`` returns for this target).
+    ties: Optional[Ties] = None
 
     def __repr__(self) -> str:
         return (f"ParetoPoint(target_kappa={self.target_kappa}, status={self.status.value}, "
@@ -458,6 +484,7 @@ class Pareto:
                     r.get("lp_bound"),
                     r.get("kappa"),
                     _selected(r.get("selected_tests") or []),
+                    Ties.from_json(r.get("ties")),
                 )
             )
         return cls(d["name"], d["max_kappa"], d.get("robust", False), d["fault_model"], tuple(pts), d)

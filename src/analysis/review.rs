@@ -9,15 +9,15 @@ use super::certify::certified_kappa;
 use super::error::AnalysisError;
 use super::load::{Loaded, LoadedSpec};
 use crate::graph::NodeId;
-use crate::kappa::is_diagnosable;
+use crate::kappa::flow::kappa_after_loss;
 use crate::kappa::local::{local_kappas, LocalKappa};
 use crate::spec::Spec;
 use crate::unroll::UnrolledGraph;
 
-/// Most edges for which `kappa_one_outcome_missing` is computed (one
-/// diagnosability check per edge); above it the figure is left out and
-/// the output says so.
-pub const CRITICAL_MAX_EDGES: usize = 50_000;
+/// Most edges for which `kappa_one_outcome_missing` is computed (a bounded
+/// search per edge into an execution within one of the bound, docs/theory.md
+/// §12); above it the figure is left out and the output says so.
+pub const CRITICAL_MAX_EDGES: usize = 20_000_000;
 
 /// A module's local diagnosability: the least over its executions.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -83,25 +83,40 @@ pub(crate) fn module_minima(
 }
 
 /// kappa of the design `sel` of `u` without each test of `tests` in turn
-/// (in parallel; in the order of `tests`).
+/// (in parallel; in the order of `tests`). One kappa of the design, then
+/// per lost test a search from the executions it tests only
+/// ([`kappa_after_loss`]).
 pub(crate) fn kappa_without_each(u: &UnrolledGraph, sel: &[bool], tests: &[usize]) -> Vec<usize> {
+    let full = crate::kappa::kappa(&u.design_graph(sel)).map_or(0, |r| r.kappa());
+    let heads = tested_by(u);
     tests
         .par_iter()
         .map(|&k| {
             let mut without = sel.to_vec();
             without[k] = false;
-            crate::kappa::kappa(&u.design_graph(&without)).map_or(0, |r| r.kappa())
+            kappa_after_loss(&u.design_graph(&without), full, heads[k].clone())
+        })
+        .collect()
+}
+
+/// For each test, the executions it tests in `u`, ascending and distinct.
+pub(crate) fn tested_by(u: &UnrolledGraph) -> Vec<Vec<u32>> {
+    let edges = u.graph().edges();
+    u.test_edges()
+        .into_iter()
+        .map(|es| {
+            let mut heads: Vec<u32> = es.iter().map(|&e| edges[e as usize].1).collect();
+            heads.sort_unstable();
+            heads.dedup();
+            heads
         })
         .collect()
 }
 
 /// The edges of `g` whose loss leaves it not `kappa`-diagnosable, in edge
-/// order (one diagnosability check per edge, in parallel).
+/// order.
 fn critical_edges(g: &crate::graph::DiagGraph, kappa: usize) -> Vec<usize> {
-    (0..g.edge_count())
-        .into_par_iter()
-        .filter(|&e| kappa > 0 && !is_diagnosable(&g.edge_subgraph(|i| i != e), kappa))
-        .collect()
+    crate::kappa::flow::critical_edges(g, kappa)
 }
 
 /// What losing one test, or one outcome, costs.
@@ -202,6 +217,7 @@ pub fn criticality_windows(
     // Losing a test never raises kappa, so a test is critical exactly when
     // some window without it is not kappa-diagnosable (a cheap check with
     // an early exit); the exact figure is computed only for those windows.
+    let heads: Vec<Vec<Vec<u32>>> = graphs.iter().map(|u| tested_by(u)).collect();
     let without: Vec<usize> = (0..t)
         .into_par_iter()
         .map(|k| {
@@ -209,9 +225,9 @@ pub fn criticality_windows(
             sel[k] = false;
             graphs
                 .iter()
-                .map(|u| u.design_graph(&sel))
-                .filter(|g| !is_diagnosable(g, kappa))
-                .map(|g| crate::kappa::kappa(&g).map_or(0, |r| r.kappa()))
+                .zip(&heads)
+                .zip(&per_window)
+                .map(|((u, h), &kw)| kappa_after_loss(&u.design_graph(&sel), kw, h[k].clone()))
                 .min()
                 .unwrap_or(kappa)
         })

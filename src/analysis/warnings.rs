@@ -39,79 +39,110 @@ impl std::fmt::Display for SpecWarning {
 
 /// The warnings for `spec` unrolled as `u`, in spec order.
 pub fn spec_warnings(spec: &Spec, u: &UnrolledGraph, file: &str) -> Vec<SpecWarning> {
-    let mut out = Vec::new();
     let warn = |line: usize, message: String, hint: &str| SpecWarning {
         file: file.to_string(),
         line,
         message,
         hint: hint.to_string(),
     };
-    // An FTTI shorter than the module's own period cannot be met: the next
-    // execution, and with it the next test, comes later.
-    for m in spec.modules() {
-        if let (Some(f), Some(r)) = (m.ftti_s(), m.rate_hz()) {
-            if f < 1.0 / r {
-                out.push(warn(
-                    m.line(),
-                    format!(
-                        "module `{}`: `ftti_s` {f} s is shorter than its period {} s",
-                        m.name(),
-                        1.0 / r
-                    ),
-                    "no monitor can decide about an execution before the tests that follow it run; check the FTTI's unit, or run the module faster",
-                ));
-            }
-        }
-    }
-    // A window of many seconds usually means a period typed as a rate.
-    if let Some(w) = u.window_s() {
-        if w > LONG_WINDOW_S {
-            let slowest = spec
-                .modules()
-                .iter()
-                .filter(|m| m.rate_hz().is_some())
-                .min_by(|a, b| {
-                    a.rate_hz()
-                        .unwrap_or(0.0)
-                        .total_cmp(&b.rate_hz().unwrap_or(0.0))
-                });
-            if let Some(m) = slowest {
-                out.push(warn(
-                    m.line(),
-                    format!(
-                        "the window is {w} s long ({} executions): module `{}` runs at {} Hz",
-                        u.graph().node_count(),
-                        m.name(),
-                        m.rate_hz().unwrap_or(0.0)
-                    ),
-                    "`rate_hz` is a rate in Hz; was a period typed as a rate? (a 200 ms period is `rate_hz: 5`)",
-                ));
-            }
-        }
-    }
-    // Modules that nothing tests.
+    let mut out = Vec::new();
+    out.extend(ftti_warnings(spec).map(|(l, m, h)| warn(l, m, h)));
+    out.extend(long_window(spec, u).map(|(l, m, h)| warn(l, m, h)));
+    out.extend(untested_modules(spec, u).map(|(l, m, h)| warn(l, m, h)));
+    out.extend(test_warnings(spec, u).map(|(l, m, h)| warn(l, m, h)));
+    out
+}
+
+/// One warning before the file is named: line, message, hint.
+type Found = (usize, String, &'static str);
+
+/// An FTTI shorter than the module's own period cannot be met: the next
+/// execution, and with it the next test, comes later.
+fn ftti_warnings(spec: &Spec) -> impl Iterator<Item = Found> + '_ {
+    spec.modules().iter().filter_map(|m| {
+        let (f, r) = (m.ftti_s()?, m.rate_hz()?);
+        (f < 1.0 / r).then(|| {
+            (
+                m.line(),
+                format!(
+                    "module `{}`: `ftti_s` {f} s is shorter than its period {} s",
+                    m.name(),
+                    1.0 / r
+                ),
+                "no monitor can decide about an execution before the tests that follow it run; check the FTTI's unit, or run the module faster",
+            )
+        })
+    })
+}
+
+/// A window of many seconds usually means a period typed as a rate.
+fn long_window(spec: &Spec, u: &UnrolledGraph) -> Option<Found> {
+    let w = u.window_s().filter(|&w| w > LONG_WINDOW_S)?;
+    let m = spec
+        .modules()
+        .iter()
+        .filter(|m| m.rate_hz().is_some())
+        .min_by(|a, b| {
+            a.rate_hz()
+                .unwrap_or(0.0)
+                .total_cmp(&b.rate_hz().unwrap_or(0.0))
+        })?;
+    Some((
+        m.line(),
+        format!(
+            "the window is {w} s long ({} executions): module `{}` runs at {} Hz",
+            u.graph().node_count(),
+            m.name(),
+            m.rate_hz().unwrap_or(0.0)
+        ),
+        "`rate_hz` is a rate in Hz; was a period typed as a rate? (a 200 ms period is `rate_hz: 5`)",
+    ))
+}
+
+/// Modules that nothing tests.
+fn untested_modules<'s>(spec: &'s Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> + 's {
     let mut tested = vec![false; spec.modules().len()];
     for &(_, v) in u.graph().edges() {
         tested[u.nodes()[v as usize].module.index()] = true;
     }
-    for (m, seen) in spec.modules().iter().zip(&tested) {
-        if !seen {
-            out.push(warn(
+    spec.modules()
+        .iter()
+        .zip(tested)
+        .filter(|(_, seen)| !seen)
+        .map(|(m, _)| {
+            (
                 m.line(),
                 format!("module `{}` is tested by no candidate test", m.name()),
                 "its faults can never be detected; add a test with it as `tested` or in `between`",
-            ));
-        }
-    }
-    // Tests without instances, and one-way same-time tests whose tester
-    // always runs before the execution it checks.
+            )
+        })
+}
+
+/// Per test: `instances: tester` beside a static module (where it changes
+/// nothing), tests without instances, and one-way same-time tests whose
+/// tester always runs before the execution it checks.
+fn test_warnings(spec: &Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> {
+    let mut out = Vec::new();
     let test_edges = u.test_edges();
-    let nodes = u.nodes();
     for (k, t) in spec.tests().iter().enumerate() {
         let (p, q) = match t.direction() {
             Direction::OneWay { tester, tested } => (tester, tested),
             Direction::Symmetric { a, b } => (a, b),
         };
+        let fixed = [p, q]
+            .into_iter()
+            .find(|&m| spec.module(m).rate_hz().is_none());
+        if let (Instances::Tester, Some(m)) = (t.instances(), fixed) {
+            out.push((
+                t.line(),
+                format!(
+                    "test `{}`: `instances: tester` changes nothing, because module `{}` is static: a static module is one node, so the test has one instance per execution of the other module whichever side its instances sit on",
+                    t.name(),
+                    spec.module(m).name()
+                ),
+                "remove `instances: tester`, or give the static module a rate (docs/spec.md, Where instances sit)",
+            ));
+        }
         let persistent = |m| spec.module(m).fault() == FaultKind::Persistent;
         if persistent(p) || persistent(q) {
             // At module granularity a self-test vanishes by design (it
@@ -119,7 +150,7 @@ pub fn spec_warnings(spec: &Spec, u: &UnrolledGraph, file: &str) -> Vec<SpecWarn
             continue;
         }
         if test_edges[k].is_empty() {
-            out.push(warn(
+            out.push((
                 t.line(),
                 format!(
                     "test `{}` has no instance in the window{}",
@@ -134,33 +165,36 @@ pub fn spec_warnings(spec: &Spec, u: &UnrolledGraph, file: &str) -> Vec<SpecWarn
             ));
             continue;
         }
-        if !matches!(t.direction(), Direction::OneWay { .. }) || t.instances() != Instances::Tested
+        if matches!(t.direction(), Direction::OneWay { .. })
+            && t.instances() == Instances::Tested
+            && t.lag() == 0
+            && all_early(u, &test_edges[k])
         {
-            continue;
-        }
-        let early = test_edges[k]
-            .iter()
-            .filter(|&&e| {
-                let (a, b) = u.graph().edges()[e as usize];
-                match (nodes[a as usize].time_s, nodes[b as usize].time_s) {
-                    (Some(ta), Some(tb)) => ta + 1e-9 < tb,
-                    _ => false,
-                }
-            })
-            .count();
-        // Some early instances are what a slower tester checking a faster
-        // module means; all of them early is a phase that pairs every check
-        // with an output produced after the tester ran.
-        if early == test_edges[k].len() && t.lag() == 0 {
-            out.push(warn(
+            out.push((
                 t.line(),
                 format!(
-                    "test `{}`: in all {early} instances the tester runs before the execution it checks",
+                    "test `{}`: in all {} instances the tester runs before the execution it checks",
                     t.name(),
+                    test_edges[k].len()
                 ),
                 "if the tester checks the input it used, write `instances: tester`",
             ));
         }
     }
-    out
+    out.into_iter()
+}
+
+/// Whether the tester runs before the execution it checks in every one of
+/// `edges`. Some early instances are what a slower tester checking a
+/// faster module means; all of them early is a phase that pairs every
+/// check with an output produced after the tester ran.
+fn all_early(u: &UnrolledGraph, edges: &[u32]) -> bool {
+    let nodes = u.nodes();
+    edges.iter().all(|&e| {
+        let (a, b) = u.graph().edges()[e as usize];
+        match (nodes[a as usize].time_s, nodes[b as usize].time_s) {
+            (Some(ta), Some(tb)) => ta + 1e-9 < tb,
+            _ => false,
+        }
+    })
 }

@@ -45,6 +45,9 @@ pub(crate) struct Scratch {
     /// node's search, so saturated entries never need a second look.
     cursor: Vec<u32>,
     undo_cursor: Vec<u32>,
+    /// A network edge the searches leave out (`u32::MAX`: none): the
+    /// graph without one edge, searched without building it.
+    blocked: u32,
 }
 
 impl Scratch {
@@ -65,6 +68,7 @@ impl Scratch {
             queue: Vec::new(),
             cursor: vec![0; n],
             undo_cursor: Vec::new(),
+            blocked: u32::MAX,
         }
     }
 
@@ -179,7 +183,7 @@ fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
             } else {
                 (n + lo + c - 1, in_nbr[(lo + c - 1) as usize])
             };
-            if sc.sink[w as usize] < 2 {
+            if sc.sink[w as usize] < 2 && e != sc.blocked {
                 hit = Some((e, w));
                 break;
             }
@@ -212,7 +216,7 @@ fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
         // nodes w tests).
         for k in std::iter::once(u32::MAX).chain(lo..hi) {
             let (e, w) = closed(k);
-            if sc.seen_r[w as usize] == stamp {
+            if sc.seen_r[w as usize] == stamp || e == sc.blocked {
                 continue;
             }
             sc.seen_r[w as usize] = stamp;
@@ -516,17 +520,108 @@ pub fn local_minimum(g: &DiagGraph, v: NodeId) -> Option<(usize, Vec<NodeId>)> {
     Some((twice, set))
 }
 
+/// The edges of `g` (indices into `g.edges()`) whose loss leaves it not
+/// `kappa`-diagnosable, ascending; `g` must be `kappa`-diagnosable.
+///
+/// Removing edge `(u, w)` lowers `|∂S|` by at most one and only for sets
+/// holding `w`, so the smaller graph is violated iff `w` is (the heads
+/// argument of docs/theory.md §12), and only if `w`'s own minimum in `g`
+/// is within one of the bound: `2 m_w <= 2 kappa + 2`. Each such `w` is
+/// searched once in `g`; each of its in-edges is then searched without the
+/// edge (the network entry blocked, the graph never rebuilt), unless
+/// `w`'s flow of `2 kappa + 1` units does not use that edge, in which case
+/// the same flow exists without it.
+pub(crate) fn critical_edges(g: &DiagGraph, kappa: usize) -> Vec<usize> {
+    if kappa == 0 {
+        return Vec::new();
+    }
+    let n = g.node_count();
+    let in_start = g.csr().in_start;
+    let need = 2 * kappa + 1;
+    let per_node = filter_nodes(g, nodes(n), |sc, w| {
+        // Within one of the bound?
+        if !push_from(g, sc, w, need + 2).complete {
+            return None;
+        }
+        let (lo, hi) = (in_start[w as usize], in_start[w as usize + 1]);
+        // The flow of `need` units, read before the reset.
+        let mut pushed = 0;
+        while pushed < need && augment(g, sc, w) {
+            pushed += 1;
+        }
+        let used: Vec<u32> = (lo..hi).filter(|&p| sc.flow[n + p as usize] > 0).collect();
+        sc.reset(n);
+        if pushed < need {
+            // Already violated: cannot happen for a kappa-diagnosable g.
+            return None;
+        }
+        let edge_of = g.in_edges(NodeId(w));
+        let mut found = Vec::new();
+        for p in used {
+            sc.blocked = n as u32 + p;
+            let r = push_from(g, sc, w, need);
+            sc.blocked = u32::MAX;
+            if r.complete {
+                found.push(edge_of[(p - lo) as usize] as usize);
+            }
+        }
+        (!found.is_empty()).then_some(found)
+    });
+    let mut out: Vec<usize> = per_node.into_iter().flatten().collect();
+    out.sort_unstable();
+    out
+}
+
+/// kappa of `g` when `g` is a `kappa`-diagnosable graph less some edges
+/// whose heads are among `heads`: every set of value at most `kappa` holds
+/// a head, whose own minimum is then at most that value (docs/theory.md
+/// §12), so kappa is the least of `kappa` and the heads' own figures, each
+/// from a search bounded at `2 kappa + 1` units.
+pub fn kappa_after_loss(g: &DiagGraph, kappa: usize, heads: Vec<u32>) -> usize {
+    let limit = kappa.saturating_mul(2).saturating_add(1);
+    filter_nodes(g, heads, |sc, w| {
+        let r = push_from(g, sc, w, limit);
+        r.complete.then(|| candidate(r.pushed))
+    })
+    .into_iter()
+    .min()
+    .map_or(kappa, |k| k.min(kappa))
+}
+
+/// [`local_minimum`] of every node, in node order: one scratch per worker
+/// thread for all its nodes (a scratch costs `O(n + |E|)` to set up, so one
+/// per node would make the whole pass quadratic).
+pub fn local_minima(g: &DiagGraph) -> Vec<(usize, Vec<NodeId>)> {
+    filter_nodes(g, nodes(g.node_count()), |sc, v| {
+        let r = push_from(g, sc, v, usize::MAX);
+        Some((r.pushed, reachable_set(sc)))
+    })
+}
+
 /// Sets `S` that violate `target`-diagnosability (`ceil(|S|/2) + |∂S| <=
 /// target`), at most one per node and at most `max` in all, from the
 /// smallest nodes up. Used by the planner to generate cuts from every
 /// violated node at once. Deterministic.
 pub fn violated_sets(g: &DiagGraph, target: usize, max: usize) -> Vec<Vec<NodeId>> {
-    let n = g.node_count();
+    violated_sets_among(g, target, max, nodes(g.node_count()))
+}
+
+/// [`violated_sets`] searching only from `candidates` (ascending node
+/// indices): the violated sets of those nodes. When the graph is a
+/// `target`-diagnosable graph with some edges removed, every violated set
+/// holds the head of a removed edge, and that head is violated too
+/// (docs/theory.md §12), so the heads are candidates enough to decide.
+pub fn violated_sets_among(
+    g: &DiagGraph,
+    target: usize,
+    max: usize,
+    candidates: Vec<u32>,
+) -> Vec<Vec<NodeId>> {
     // p <= 2·target  <=>  ceil(m_v) - 1 < target.
     // Saturating: a push never reaches it, so every node is then violated.
     let limit = target.saturating_mul(2).saturating_add(1);
     let visit = |sc: &mut Scratch, v: u32| push_from(g, sc, v, limit).complete.then_some(v);
-    let violated: Vec<u32> = filter_nodes(g, nodes(n), visit);
+    let violated: Vec<u32> = filter_nodes(g, candidates, visit);
     let mut sets: Vec<Vec<NodeId>> =
         filter_nodes(g, violated.into_iter().take(max).collect(), |sc, v| {
             push_from(g, sc, v, limit);

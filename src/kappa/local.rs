@@ -3,9 +3,7 @@
 //! largest `t` such that any two fault sets of size at most `t` with a
 //! common syndrome agree on `v`. kappa is the least `kappa_v`.
 
-use rayon::prelude::*;
-
-use super::flow::local_minimum;
+use super::flow::local_minima;
 use crate::graph::{DiagGraph, NodeId};
 
 /// One node's local diagnosability with the set that limits it.
@@ -20,11 +18,9 @@ pub struct LocalKappa {
 /// `kappa_v` for every node, in node order (one flow per node, in
 /// parallel; the result does not depend on the thread count).
 pub fn local_kappas(g: &DiagGraph) -> Vec<LocalKappa> {
-    (0..g.node_count())
-        .into_par_iter()
-        .map(|i| {
-            let v = NodeId(i as u32);
-            let (twice, witness) = local_minimum(g, v).unwrap_or((0, vec![v]));
+    local_minima(g)
+        .into_iter()
+        .map(|(twice, witness)| {
             // twice = min (|S| + 2|∂S|); ceil of half of it, minus one.
             LocalKappa {
                 kappa: twice.div_ceil(2).saturating_sub(1),

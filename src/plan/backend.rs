@@ -5,14 +5,22 @@
 use std::sync::Arc;
 
 use super::error::{SolverError, SolverStage};
-use super::model::{self, MilpOutcome, Rows};
+use super::model::{self, MilpOutcome, Rows, TieQuery};
 use super::settings::SolverChoice;
 
 /// What the planner asks of a solver.
 pub(crate) trait Backend: Send + Sync {
-    /// The MILP over `rows` for `target`, within `time_limit_s` seconds
-    /// (the solver's log on stderr when `verbose`).
-    fn milp(&self, rows: &Rows, target: usize, time_limit_s: f64, verbose: bool) -> MilpOutcome;
+    /// The MILP over `rows` for `target`, with a tie query's rows and
+    /// objective when given, within `time_limit_s` seconds (the solver's
+    /// log on stderr when `verbose`).
+    fn milp(
+        &self,
+        rows: &Rows,
+        target: usize,
+        query: Option<&TieQuery>,
+        time_limit_s: f64,
+        verbose: bool,
+    ) -> MilpOutcome;
     /// The LP relaxation's optimum over the in-degree rows, as a sound
     /// lower bound (docs/theory.md §5).
     fn lp(&self, rows: &Rows, target: usize) -> Result<f64, SolverError>;
@@ -23,8 +31,15 @@ pub(crate) trait Backend: Send + Sync {
 struct GoodLp(SolverChoice);
 
 impl Backend for GoodLp {
-    fn milp(&self, rows: &Rows, target: usize, time_limit_s: f64, verbose: bool) -> MilpOutcome {
-        model::solve_milp(rows, target, self.0, time_limit_s, verbose)
+    fn milp(
+        &self,
+        rows: &Rows,
+        target: usize,
+        query: Option<&TieQuery>,
+        time_limit_s: f64,
+        verbose: bool,
+    ) -> MilpOutcome {
+        model::solve_milp(rows, target, self.0, time_limit_s, verbose, query)
     }
     fn lp(&self, rows: &Rows, target: usize) -> Result<f64, SolverError> {
         model::solve_lp(rows, target).map_err(|message| SolverError::Failed {
@@ -63,11 +78,18 @@ impl Failing {
 
 #[cfg(test)]
 impl Backend for Failing {
-    fn milp(&self, rows: &Rows, target: usize, limit: f64, verbose: bool) -> MilpOutcome {
+    fn milp(
+        &self,
+        rows: &Rows,
+        target: usize,
+        query: Option<&TieQuery>,
+        limit: f64,
+        verbose: bool,
+    ) -> MilpOutcome {
         if self.milp {
             return MilpOutcome::Failed(Self::error(SolverStage::Milp));
         }
-        backend_for(SolverChoice::Highs).milp(rows, target, limit, verbose)
+        backend_for(SolverChoice::Highs).milp(rows, target, query, limit, verbose)
     }
     fn lp(&self, rows: &Rows, target: usize) -> Result<f64, SolverError> {
         if self.lp {

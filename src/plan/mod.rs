@@ -44,6 +44,15 @@
 //! not recomputed, unlike the LP bound). HiGHS is run with relative gap 0
 //! and absolute gap 1e-9, so `optimal` means the gap is at most 1e-9.
 //!
+//! **Ties.** Several designs may share the optimal cost. The one reported
+//! is the first in test order: of two designs of equal cost, the one that
+//! leaves out the last-listed test on which they differ. It depends on the
+//! spec alone, so every mode reports the same design. Two more MILPs of the
+//! same loop, capped at the optimal cost, settle it: "a design not a
+//! superset of those found" (repeated, counting up to [`TIE_LIMIT`]
+//! designs) and, when the count stops at the limit, "a design before this
+//! one in test order" until none exists ([`Ties`]).
+//!
 //! **Outcomes are values**: `optimal`, `unreachable` (with the best kappa the
 //! candidates allow and its certificate), `time_limit` (with the best design
 //! found and its recomputed kappa). Errors are for bad settings and solver
@@ -81,9 +90,10 @@ mod planner;
 pub mod reference;
 pub mod settings;
 mod sweeps;
+mod ties;
 
 pub use error::{PlanError, SolverError, SolverStage};
 pub use model::{MilpStats, MilpStatus};
 pub use outcome::*;
 pub use planner::{Planner, LOST_TESTS_STEP, ROUND_STEP};
-pub use settings::{PlanSettings, SolverChoice};
+pub use settings::{PlanSettings, SolverChoice, TIE_LIMIT, TIE_NODES};

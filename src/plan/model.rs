@@ -36,6 +36,10 @@ pub(crate) struct Rows {
     /// target `K` is valid for every target `>= K`, not below.
     pub cuts: Vec<(Vec<u32>, usize)>,
     cut_index: HashMap<Vec<u32>, usize>,
+    /// Robust in-degree rows (`sum m_k x_k >= K + 1`): per node, each test
+    /// with the number of its edges into the node (docs/theory.md §12).
+    pub robust: Vec<Vec<(u32, u32)>>,
+    robust_index: HashMap<Vec<(u32, u32)>, ()>,
 }
 
 impl Rows {
@@ -89,6 +93,15 @@ impl Rows {
                 self.cuts.push((cut, target));
                 true
             }
+        }
+    }
+
+    /// Adds a robust in-degree row: `(test, edges into the node)` pairs.
+    /// Identical rows are stored once.
+    pub fn add_robust(&mut self, mut row: Vec<(u32, u32)>) {
+        row.sort_unstable();
+        if !row.is_empty() && self.robust_index.insert(row.clone(), ()).is_none() {
+            self.robust.push(row);
         }
     }
 
@@ -186,6 +199,24 @@ pub(crate) enum MilpOutcome {
     Failed(super::error::SolverError),
 }
 
+/// What a tie query adds to the MILP (docs/theory.md §5, ties): designs
+/// of cost at most `cap` that are not supersets of the designs in `avoid`,
+/// and, with `below`, come before that design in test order.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct TieQuery {
+    /// The cost no answer may exceed (the optimum, with the solver's
+    /// tolerance).
+    pub cap: f64,
+    /// Designs found so far: an answer leaves out a test of each (of its
+    /// tests that are not required).
+    pub avoid: Vec<Vec<bool>>,
+    /// A design the answer must precede in test order: at the last test
+    /// where the two differ, the answer leaves it out.
+    pub below: Option<Vec<bool>>,
+    /// Branch-and-bound nodes the solver may explore.
+    pub max_nodes: u64,
+}
+
 struct Built {
     vars: ProblemVariables,
     x: Vec<Option<Variable>>,
@@ -196,7 +227,13 @@ struct Built {
     objective: Expression,
 }
 
-fn build(rows: &Rows, target: usize, integer: bool, with_cuts: bool) -> Built {
+fn build(
+    rows: &Rows,
+    target: usize,
+    integer: bool,
+    with_cuts: bool,
+    query: Option<&TieQuery>,
+) -> Built {
     let mut vars = ProblemVariables::new();
     let n = rows.costs.len();
     let x: Vec<Option<Variable>> = (0..n)
@@ -257,11 +294,25 @@ fn build(rows: &Rows, target: usize, integer: bool, with_cuts: bool) -> Built {
             constraints.push(sum_of(cut).geq(1.0));
         }
     }
+    if with_cuts && target > 0 {
+        for row in &rows.robust {
+            let mut e = Expression::with_capacity(row.len());
+            for &(k, m) in row {
+                if let Some(v) = x[k as usize] {
+                    e.add_mul(f64::from(m), v);
+                }
+            }
+            constraints.push(e.geq(target as f64 + 1.0));
+        }
+    }
     let mut objective = Expression::with_capacity(n);
     for (v, &c) in x.iter().zip(&rows.costs) {
         if let Some(v) = v {
             objective.add_mul(c, *v);
         }
+    }
+    if let Some(q) = query {
+        objective = tie_rows(rows, &x, q, &mut vars, &mut constraints, objective);
     }
     Built {
         vars,
@@ -270,6 +321,92 @@ fn build(rows: &Rows, target: usize, integer: bool, with_cuts: bool) -> Built {
         constraints,
         objective,
     }
+}
+
+/// The rows of a tie query; returns the query's objective.
+///
+/// "Before `D` in test order" is a disjunction over the tests `p` of `D`
+/// that may be left out: `x_p = 0` and `x_j = D_j` for every `j > p`. A
+/// binary `z_p` picks the disjunct (`sum z_p = 1`); `a_j`, the sum of
+/// `z_p` over `p < j`, is 1 when test `j` lies after the chosen `p` and so
+/// must agree with `D`. The prefix sums are chained (each position's sum is
+/// its `z` plus the previous position's sum), so the rows stay linear in
+/// size.
+fn tie_rows(
+    rows: &Rows,
+    x: &[Option<Variable>],
+    q: &TieQuery,
+    vars: &mut ProblemVariables,
+    constraints: &mut Vec<good_lp::Constraint>,
+    cost: Expression,
+) -> Expression {
+    // Every query's objective is the test order's (any answer meeting the
+    // query is acceptable), so the answers come early in test order.
+    let free = |k: usize| x[k].filter(|_| !rows.fixed[k]);
+    constraints.push(cost.leq(q.cap));
+    for design in &q.avoid {
+        let mut e = Expression::default();
+        let mut count = 0.0;
+        for k in (0..x.len()).filter(|&k| design[k]) {
+            if let Some(v) = free(k) {
+                e.add_mul(1.0, v);
+                count += 1.0;
+            }
+        }
+        constraints.push(e.leq(count - 1.0));
+    }
+    let Some(d) = &q.below else {
+        return order_objective(x);
+    };
+    let n = x.len();
+    // before[j]: the expression a_j, the sum of z_p over the positions
+    // p < j (None while no position lies before j).
+    let mut before: Vec<Option<Expression>> = vec![None; n];
+    let mut z_of: Vec<Option<Variable>> = vec![None; n];
+    let mut pick = Expression::default();
+    let mut prefix: Option<Variable> = None;
+    for j in 0..n {
+        before[j] = prefix.map(Expression::from);
+        if d[j] && free(j).is_some() {
+            let z = vars.add(variable().binary());
+            pick.add_mul(1.0, z);
+            z_of[j] = Some(z);
+            let s = vars.add(variable().min(0.0).max(1.0));
+            let mut chain = Expression::from(s);
+            chain.add_mul(-1.0, z);
+            if let Some(prev) = prefix {
+                chain.add_mul(-1.0, prev);
+            }
+            constraints.push(chain.eq(0.0));
+            prefix = Some(s);
+        }
+    }
+    constraints.push(pick.eq(1.0));
+    for j in 0..n {
+        let Some(v) = free(j) else { continue };
+        if let Some(z) = z_of[j] {
+            // Left out when picked; kept when an earlier test is picked.
+            constraints.push((Expression::from(v) + z).leq(1.0));
+            if let Some(a) = before[j].clone() {
+                constraints.push((Expression::from(v) - a).geq(0.0));
+            }
+        } else if let Some(a) = before[j].clone() {
+            constraints.push((Expression::from(v) + a).leq(1.0));
+        }
+    }
+    order_objective(x)
+}
+
+/// `sum (k + 1) x_k`: earlier tests cost less, so that each answer tends
+/// to be far ahead in test order and few queries are needed.
+fn order_objective(x: &[Option<Variable>]) -> Expression {
+    let mut order = Expression::with_capacity(x.len());
+    for (k, v) in x.iter().enumerate() {
+        if let Some(v) = v {
+            order.add_mul((k + 1) as f64, *v);
+        }
+    }
+    order
 }
 
 #[cfg(feature = "cbc")]
@@ -286,8 +423,9 @@ pub(crate) fn solve_milp(
     solver: SolverChoice,
     time_limit_s: f64,
     verbose: bool,
+    query: Option<&TieQuery>,
 ) -> MilpOutcome {
-    let b = build(rows, target, true, true);
+    let b = build(rows, target, true, true, query);
     let failed = |message: String| {
         MilpOutcome::Failed(super::error::SolverError::Failed {
             solver: solver.as_str(),
@@ -296,10 +434,12 @@ pub(crate) fn solve_milp(
         })
     };
     match solver {
-        SolverChoice::Highs => match solve_highs(b, time_limit_s, verbose) {
-            Ok(out) => out,
-            Err(message) => failed(message),
-        },
+        SolverChoice::Highs => {
+            match solve_highs(b, time_limit_s, verbose, query.map(|q| q.max_nodes)) {
+                Ok(out) => out,
+                Err(message) => failed(message),
+            }
+        }
         SolverChoice::Cbc => {
             let problem = b.vars.minimise(b.objective);
             match solve_cbc(problem, b.constraints, &b.x, time_limit_s, verbose) {
@@ -320,7 +460,12 @@ pub(crate) fn solve_milp(
 /// HiGHS on the model good_lp builds, solved here rather than through
 /// good_lp's `solve` so that the MILP's best bound, gap and node count are
 /// read back before the model is dropped.
-fn solve_highs(b: Built, time_limit_s: f64, verbose: bool) -> Result<MilpOutcome, String> {
+fn solve_highs(
+    b: Built,
+    time_limit_s: f64,
+    verbose: bool,
+    tie_nodes: Option<u64>,
+) -> Result<MilpOutcome, String> {
     use highs::{HighsModelStatus, HighsSolutionStatus};
     let mut p = good_lp::solvers::highs::highs(b.vars.minimise(b.objective));
     for c in b.constraints {
@@ -345,6 +490,19 @@ fn solve_highs(b: Built, time_limit_s: f64, verbose: bool) -> Result<MilpOutcome
     opt(&mut m, "time_limit", time_limit_s.max(0.001))?;
     opt(&mut m, "mip_rel_gap", 0.0)?;
     opt(&mut m, "mip_abs_gap", 1e-9)?;
+    if let Some(nodes) = tie_nodes {
+        // A tie query takes any point that meets it: stop at the first,
+        // and within its node budget.
+        opt(&mut m, "mip_max_improving_sols", 1i32)?;
+        opt(
+            &mut m,
+            "mip_max_nodes",
+            i32::try_from(nodes).unwrap_or(i32::MAX),
+        )?;
+        // Measured: presolve costs a tie query more than it saves (its
+        // rows differ from the plan's by a cap and a disjunction).
+        opt(&mut m, "presolve", "off")?;
+    }
     let solved = m
         .try_solve()
         .map_err(|e| format!("HiGHS error while solving model: {e:?}"))?;
@@ -434,7 +592,7 @@ fn solve_cbc(
 /// only makes it tight.
 pub(crate) fn solve_lp(rows: &Rows, target: usize) -> Result<f64, String> {
     use good_lp::solvers::{DualValues, SolutionWithDual};
-    let b = build(rows, target, false, false);
+    let b = build(rows, target, false, false, None);
     let mut m = good_lp::solvers::highs::highs(b.vars.minimise(b.objective)).set_threads(1);
     let refs: Vec<good_lp::constraint::ConstraintReference> = b
         .constraints
@@ -485,7 +643,7 @@ pub(crate) fn solve_lp(rows: &Rows, target: usize) -> Result<f64, String> {
 /// The same LP solved by Clarabel (an interior-point method, independent of
 /// HiGHS): the reference the property tests compare [`solve_lp`] with.
 pub(crate) fn solve_lp_clarabel(rows: &Rows, target: usize) -> Result<f64, String> {
-    let b = build(rows, target, false, false);
+    let b = build(rows, target, false, false, None);
     let objective = b.objective.clone();
     let mut m = good_lp::solvers::clarabel::clarabel(b.vars.minimise(b.objective));
     for c in b.constraints {

@@ -45,6 +45,47 @@ pub struct PlanTiming {
     pub lp_s: f64,
     /// The kappa oracle (violated sets, final kappa, fallback design).
     pub kappa_s: f64,
+    /// Settling ties between optimal designs (its MILP and kappa time is
+    /// also in `milp_s` and `kappa_s`).
+    pub ties_s: f64,
+}
+
+/// The designs that share an optimal design's cost (see
+/// [`crate::plan`]'s documentation on ties): designs of that cost from
+/// which no zero-cost test can be dropped, counted up to
+/// [`crate::plan::TIE_LIMIT`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Ties {
+    pub(super) designs: usize,
+    pub(super) all: bool,
+    pub(super) first: bool,
+}
+
+impl Ties {
+    /// A design no other design of its cost ties with.
+    pub(super) fn unique() -> Ties {
+        Ties {
+            designs: 1,
+            all: true,
+            first: true,
+        }
+    }
+    /// Designs of the cost found, the reported one included.
+    pub fn designs(&self) -> usize {
+        self.designs
+    }
+    /// Whether [`Ties::designs`] counts every design of the cost (else
+    /// the count stopped at the limit or the time limit, and there may be
+    /// more).
+    pub fn all(&self) -> bool {
+        self.all
+    }
+    /// Whether the reported design is proven the first of every design of
+    /// its cost in test order (false only when the time limit or a solver
+    /// failure stopped the search; it is then the first of those found).
+    pub fn first(&self) -> bool {
+        self.first
+    }
 }
 
 /// The LP lower bound on the cost of any design reaching the target (see
@@ -129,6 +170,8 @@ pub enum PlanResult {
         design: Design,
         /// The LP lower bound.
         lp_bound: LpBound,
+        /// The other designs of the same cost.
+        ties: Ties,
     },
     /// The time limit struck: the best design found (it reaches the target;
     /// optimality not proven).
@@ -270,6 +313,13 @@ impl PlanOutcome {
             PlanResult::Unreachable { .. } | PlanResult::Undecided { .. } => {}
         }
         out
+    }
+    /// The ties of an optimal design.
+    pub fn ties(&self) -> Option<&Ties> {
+        match &self.result {
+            PlanResult::Optimal { ties, .. } => Some(ties),
+            _ => None,
+        }
     }
     /// The design's cost, when there is a design.
     pub fn cost(&self) -> Option<f64> {

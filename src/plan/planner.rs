@@ -23,7 +23,7 @@ pub const ROUND_STEP: &str = "planning, MILP round";
 pub const LOST_TESTS_STEP: &str = "planning: lost-test checks left";
 
 /// The deadline and progress display of one planning run.
-struct Run<'c> {
+pub(super) struct Run<'c> {
     /// `None`: a limit beyond what the clock can represent, so no limit.
     deadline: Option<Instant>,
     progress: ProgressFn<'c>,
@@ -33,6 +33,12 @@ struct Run<'c> {
 impl Run<'_> {
     fn out_of_time(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+    /// Seconds left before the deadline (infinite without one).
+    fn remaining_s(&self) -> f64 {
+        self.deadline.map_or(f64::INFINITY, |d| {
+            d.saturating_duration_since(Instant::now()).as_secs_f64()
+        })
     }
 }
 
@@ -62,7 +68,7 @@ pub struct Planner<'a> {
     windows: Vec<&'a UnrolledGraph>,
     settings: PlanSettings,
     allowed: Vec<bool>,
-    fixed: Vec<bool>,
+    pub(super) fixed: Vec<bool>,
     pub(super) rows: Rows,
     /// Each window's graph with every allowed test.
     full: Vec<DiagGraph>,
@@ -78,6 +84,10 @@ pub struct Planner<'a> {
     local_only: bool,
     /// The solver.
     backend: std::sync::Arc<dyn backend::Backend>,
+    /// Per window and test, the executions the test tests, ascending
+    /// (robust planners: the only executions a lost test can leave
+    /// violated).
+    heads: std::sync::Arc<Vec<Vec<Vec<u32>>>>,
 }
 
 /// Rounds an LP optimum down so that solver accuracy and decimal rounding
@@ -147,6 +157,7 @@ impl<'a> Planner<'a> {
             local: Vec::new(),
             local_only: false,
             backend: backend::backend_for(settings.solver),
+            heads: std::sync::Arc::default(),
         })
     }
 
@@ -233,6 +244,15 @@ impl<'a> Planner<'a> {
         // never reach plain plans.
         let mut p = self.clone();
         p.robust = true;
+        if p.heads.is_empty() {
+            p.heads =
+                std::sync::Arc::new(self.windows.iter().map(|u| tested_per_test(u)).collect());
+        }
+        for u in &self.windows {
+            for row in robust_rows(u, &self.allowed) {
+                p.rows.add_robust(row);
+            }
+        }
         p
     }
 
@@ -259,13 +279,49 @@ impl<'a> Planner<'a> {
                 total: 0,
             });
             without[k] = false;
-            let keeps = self.diagnosable(&without, target);
+            let keeps = self.still_diagnosable(&without, k, target);
             without[k] = true;
             if !keeps {
                 return Ok(Reach::NotAfterLosing(k));
             }
         }
         Ok(Reach::Yes)
+    }
+
+    /// Whether `without`, a `target`-diagnosable selection less test
+    /// `lost`, is still `target`-diagnosable in every window (and meets
+    /// the local requirements). Only the executions `lost` tests can be in
+    /// a violated set of the smaller design (docs/theory.md §12), so only
+    /// they are searched.
+    fn still_diagnosable(&self, without: &[bool], lost: usize, target: usize) -> bool {
+        if !self.local.is_empty() {
+            return self.diagnosable(without, target);
+        }
+        (0..self.windows.len()).all(|w| {
+            self.violated_without(without, lost, w, target, 1)
+                .1
+                .is_empty()
+        })
+    }
+
+    /// The violated sets (at most `max`) in window `w` of `without`, a
+    /// `target`-diagnosable selection less test `lost`, searched from the
+    /// executions `lost` tests; with the design's graph.
+    fn violated_without(
+        &self,
+        without: &[bool],
+        lost: usize,
+        w: usize,
+        target: usize,
+        max: usize,
+    ) -> (DiagGraph, Vec<Vec<NodeId>>) {
+        let design = self.windows[w].design_graph(without);
+        let heads = match self.heads.get(w).and_then(|h| h.get(lost)) {
+            Some(h) => h.clone(),
+            None => (0..design.node_count() as u32).collect(),
+        };
+        let sets = kappa::violated_sets_among(&design, target, max, heads);
+        (design, sets)
     }
 
     /// Whether selection `sel` is `target`-diagnosable in every window and
@@ -330,7 +386,7 @@ impl<'a> Planner<'a> {
         Ok(x)
     }
 
-    fn selection_cost(&self, sel: &[bool]) -> f64 {
+    pub(super) fn selection_cost(&self, sel: &[bool]) -> f64 {
         // An empty float sum is -0.0; adding 0.0 makes it print as 0.
         sel.iter()
             .enumerate()
@@ -480,31 +536,50 @@ impl<'a> Planner<'a> {
             // are optimal: no solver is needed (and none can fail).
             (Ended::Proven(self.fixed.clone()), 0, None)
         } else {
-            self.row_generation(target, start, &mut timing, &run)?
+            self.row_generation(target, None, &mut timing, &run)?
         };
         let tk = Instant::now();
+        let ties_before = timing.ties_s;
+        let mut ties = None;
         let chosen = match &ended {
-            Ended::Proven(sel) | Ended::Unproven(sel) => {
-                let sel = match &ended {
-                    Ended::Unproven(_) => self.better_of(sel.clone(), target, &run),
-                    _ => sel.clone(),
-                };
+            Ended::Proven(sel) => {
+                let sel = self.prune_free_tests(sel.clone(), target, &run);
+                let (sel, t) = self.settle_ties(sel, target, &mut timing, &run)?;
+                ties = Some(t);
+                sel
+            }
+            Ended::Unproven(sel) => {
+                let sel = self.better_of(sel.clone(), target, &run);
                 self.prune_free_tests(sel, target, &run)
             }
-            Ended::NoPoint | Ended::Failed(_) => self.greedy(target, &run),
+            // The main query is never infeasible (row_generation reports
+            // that as an error); a fallback keeps this total.
+            Ended::NoPoint | Ended::Failed(_) | Ended::Infeasible => self.greedy(target, &run),
         };
         let design = self.design(&chosen)?;
-        timing.kappa_s += tk.elapsed().as_secs_f64();
+        // The tie queries counted their own MILP and kappa time.
+        timing.kappa_s += tk.elapsed().as_secs_f64() - (timing.ties_s - ties_before);
         let tl = Instant::now();
         let lp_bound = self.lp_bound(target, design.cost());
         timing.lp_s = tl.elapsed().as_secs_f64();
         let witness_window = design.window;
         let result = match ended {
-            Ended::Proven(_) => PlanResult::Optimal { design, lp_bound },
+            Ended::Proven(_) => PlanResult::Optimal {
+                design,
+                lp_bound,
+                ties: ties.unwrap_or_else(Ties::unique),
+            },
             Ended::Unproven(_) | Ended::NoPoint => PlanResult::TimeLimit { design, lp_bound },
             Ended::Failed(error) => PlanResult::SolverFailed {
                 design,
                 error,
+                lp_bound,
+            },
+            Ended::Infeasible => PlanResult::SolverFailed {
+                design,
+                error: SolverError::InfeasibleModel {
+                    solver: self.settings.solver.as_str(),
+                },
                 lp_bound,
             },
         };
@@ -522,11 +597,12 @@ impl<'a> Planner<'a> {
     }
 
     /// The row-generation loop: solve, check the design with the flow
-    /// engine, add the cuts of its violated sets, repeat.
-    fn row_generation(
+    /// engine, add the cuts of its violated sets, repeat. With a tie query,
+    /// the MILP carries its rows, and having no answer is an answer.
+    pub(super) fn row_generation(
         &mut self,
         target: usize,
-        start: Instant,
+        query: Option<&model::TieQuery>,
         timing: &mut PlanTiming,
         run: &Run<'_>,
     ) -> Result<(Ended, usize, Option<MilpStats>), PlanError> {
@@ -541,14 +617,14 @@ impl<'a> Planner<'a> {
                 done: rounds as u64,
                 total: 0,
             });
-            let remaining = self.settings.time_limit_s - start.elapsed().as_secs_f64();
+            let remaining = run.remaining_s();
             if remaining <= 0.0 {
                 return Ok((Ended::NoPoint, rounds, last));
             }
             let tm = Instant::now();
-            let out = self
-                .backend
-                .milp(&self.rows, target, remaining, self.settings.verbose);
+            let out =
+                self.backend
+                    .milp(&self.rows, target, query, remaining, self.settings.verbose);
             timing.milp_s += tm.elapsed().as_secs_f64();
             let (sel, proven) = match out {
                 MilpOutcome::Optimal(sel, stats) => {
@@ -561,6 +637,9 @@ impl<'a> Planner<'a> {
                 }
                 MilpOutcome::TimeLimit(None, stats) => {
                     return Ok((Ended::NoPoint, rounds, stats.or(last)))
+                }
+                MilpOutcome::Infeasible if query.is_some() => {
+                    return Ok((Ended::Infeasible, rounds, last))
                 }
                 MilpOutcome::Infeasible => {
                     return Err(SolverError::InfeasibleModel { solver }.into())
@@ -680,9 +759,10 @@ impl<'a> Planner<'a> {
             });
             let mut without = sel.to_vec();
             without[t] = false;
-            for (w, u) in self.windows.iter().enumerate() {
-                let design = u.design_graph(&without);
-                for s in violated_sets(&design, target, self.settings.max_cuts_per_round) {
+            for w in 0..self.windows.len() {
+                let (design, sets) =
+                    self.violated_without(&without, t, w, target, self.settings.max_cuts_per_round);
+                for s in sets {
                     if let Some(mut cut) = self.cut_for(w, &design, &s) {
                         cut.retain(|&k| k as usize != t);
                         if !cut.is_empty() && self.rows.add_cut(cut, target) {
@@ -776,7 +856,12 @@ impl<'a> Planner<'a> {
     /// Drops selected zero-cost tests that the target does not need (the
     /// solver may switch them on for free), in id order. The cost, and so
     /// optimality, is unchanged; the design gets smaller.
-    fn prune_free_tests(&self, mut sel: Vec<bool>, target: usize, run: &Run<'_>) -> Vec<bool> {
+    pub(super) fn prune_free_tests(
+        &self,
+        mut sel: Vec<bool>,
+        target: usize,
+        run: &Run<'_>,
+    ) -> Vec<bool> {
         for k in 0..sel.len() {
             if sel[k] && !self.fixed[k] && self.spec.tests()[k].cost() == 0.0 {
                 sel[k] = false;
@@ -832,7 +917,7 @@ impl<'a> Planner<'a> {
 }
 
 /// How the row-generation loop ended.
-enum Ended {
+pub(super) enum Ended {
     /// A proven-optimal, `K`-diagnosable selection.
     Proven(Vec<bool>),
     /// A `K`-diagnosable selection without an optimality proof.
@@ -841,6 +926,47 @@ enum Ended {
     NoPoint,
     /// The MILP solver failed.
     Failed(SolverError),
+    /// A tie query has no answer: no other design of the cost (or none
+    /// before the given one in test order).
+    Infeasible,
+}
+
+/// The robust in-degree rows of `u` (docs/theory.md §12): per execution,
+/// each allowed test with the number of its edges into it. A robust
+/// `K`-diagnosable design (`K >= 1`) gives every execution a tester, and
+/// losing that tester's test leaves `K` testers at most the sum less one,
+/// so the sum is at least `K + 1`.
+fn robust_rows(u: &UnrolledGraph, allowed: &[bool]) -> Vec<Vec<(u32, u32)>> {
+    let g = u.graph();
+    let mut rows: Vec<Vec<(u32, u32)>> = vec![Vec::new(); g.node_count()];
+    for (e, &(_, v)) in g.edges().iter().enumerate() {
+        for t in u.edge_tests(e) {
+            if !allowed[t.index()] {
+                continue;
+            }
+            let row = &mut rows[v as usize];
+            match row.iter_mut().find(|(k, _)| *k == t.0) {
+                Some((_, m)) => *m += 1,
+                None => row.push((t.0, 1)),
+            }
+        }
+    }
+    rows
+}
+
+/// For each test, the executions it tests in `u` (the heads of its edges),
+/// ascending and distinct.
+fn tested_per_test(u: &UnrolledGraph) -> Vec<Vec<u32>> {
+    let edges = u.graph().edges();
+    u.test_edges()
+        .into_iter()
+        .map(|es| {
+            let mut heads: Vec<u32> = es.iter().map(|&e| edges[e as usize].1).collect();
+            heads.sort_unstable();
+            heads.dedup();
+            heads
+        })
+        .collect()
 }
 
 /// kappa of a graph the planner built (same nodes as the unrolled graph,

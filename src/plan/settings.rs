@@ -3,6 +3,15 @@
 use crate::error::InputError;
 use crate::spec::{Spec, TestId};
 
+/// Branch-and-bound nodes each tie query may explore by default
+/// ([`PlanSettings::with_tie_nodes`]): a limit in work, not time, so
+/// the answer does not depend on the machine or its load.
+pub const TIE_NODES: u64 = 1000;
+
+/// Ties are counted up to this many designs by default (the design itself
+/// included); [`PlanSettings::with_tie_limit`] changes it.
+pub const TIE_LIMIT: usize = 3;
+
 /// Which MILP solver to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
@@ -34,6 +43,8 @@ pub struct PlanSettings {
     pub(crate) require: Vec<TestId>,
     pub(crate) max_cuts_per_round: usize,
     pub(crate) verbose: bool,
+    pub(crate) tie_limit: usize,
+    pub(crate) tie_nodes: u64,
 }
 
 impl Default for PlanSettings {
@@ -45,6 +56,8 @@ impl Default for PlanSettings {
             require: Vec::new(),
             max_cuts_per_round: 4096,
             verbose: false,
+            tie_limit: TIE_LIMIT,
+            tie_nodes: TIE_NODES,
         }
     }
 }
@@ -60,6 +73,20 @@ impl PlanSettings {
     /// Chooses the MILP solver.
     pub fn with_solver(mut self, s: SolverChoice) -> Self {
         self.solver = s;
+        self
+    }
+    /// Counts tied optimal designs up to `designs` (at least 1; default
+    /// [`TIE_LIMIT`]). Past the count the design is still the first
+    /// in test order, found by another query (docs/theory.md §5).
+    pub fn with_tie_limit(mut self, designs: usize) -> Self {
+        self.tie_limit = designs.max(1);
+        self
+    }
+    /// Branch-and-bound nodes each tie query may explore (default
+    /// [`TIE_NODES`]; at least 1). When a query stops at it, the
+    /// design stays optimal and its ties say what was not settled.
+    pub fn with_tie_nodes(mut self, nodes: u64) -> Self {
+        self.tie_nodes = nodes.max(1);
         self
     }
     /// Wall-clock limit in seconds for the whole loop.

@@ -271,6 +271,7 @@ fn system_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
         "lag".into(),
         "cost".into(),
         "instances".into(),
+        "instances sit on".into(),
         "in design".into(),
         "spec line".into(),
     ]];
@@ -282,6 +283,7 @@ fn system_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
             x.lag.to_string(),
             fmt_num(x.cost),
             x.instances.to_string(),
+            j.system.instances_sit_on(x),
             match j.design.selected_tests.iter().find(|s| s.name == x.name) {
                 Some(s) if s.required => "yes (required)".into(),
                 Some(_) => "yes".into(),

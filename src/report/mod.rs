@@ -16,6 +16,8 @@ pub mod document;
 pub mod dot;
 pub mod evidence;
 mod format;
+#[cfg(feature = "plots")]
+pub mod glyphs;
 pub mod json;
 #[cfg(feature = "plots")]
 pub mod plots;

@@ -398,8 +398,12 @@ pub fn to_svg(chart: &Chart) -> Result<String, PlotError> {
 /// Renders the chart as a PNG file.
 pub fn to_png(chart: &Chart, path: &Path) -> Result<(), PlotError> {
     register_font();
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    draw(root, chart).map_err(|message| PlotError {
+    let backend =
+        super::glyphs::Glyphs::new(BitMapBackend::new(path, SIZE)).ok_or_else(|| PlotError {
+            title: chart.title.clone(),
+            message: "the bundled font does not parse".into(),
+        })?;
+    draw(backend.into_drawing_area(), chart).map_err(|message| PlotError {
         title: chart.title.clone(),
         message,
     })

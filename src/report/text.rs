@@ -304,7 +304,7 @@ pub fn critical_text(c: &Criticality) -> String {
         _ => {
             let _ = writeln!(
                 s,
-                "kappa with any one outcome missing: not computed (more than {} edges; each outcome costs one kappa check)",
+                "kappa with any one outcome missing: not computed (more than {} edges; each outcome costs a search)",
                 crate::analysis::CRITICAL_MAX_EDGES
             );
         }
@@ -728,6 +728,9 @@ fn design_text(
         o.lp_bound().map_or("-".into(), fmt_num),
         design.kappa()
     );
+    if let Some(t) = o.ties().map(super::json::ties_json) {
+        let _ = writeln!(s, "ties: {}", t.words());
+    }
     let _ = writeln!(
         s,
         "\nselected tests ({} of {}):",
@@ -1060,6 +1063,28 @@ pub fn pareto_text(doc: &ParetoJson) -> String {
                 let _ = writeln!(s, "{:>6}  {x:.3e}", r.target_kappa);
             }
         }
+    }
+    let tied: Vec<String> = doc
+        .pareto
+        .iter()
+        .filter_map(|r| {
+            let t = r.ties.as_ref()?;
+            (t.designs > 1 || t.at_least).then(|| {
+                format!(
+                    "{}{} at kappa {}",
+                    if t.at_least { "at least " } else { "" },
+                    t.designs,
+                    r.target_kappa
+                )
+            })
+        })
+        .collect();
+    if !tied.is_empty() {
+        let _ = writeln!(
+            s,
+            "tied designs of the minimum cost: {}; each row is the first in test order (ties go to the tests listed first), as --target-kappa reports it",
+            tied.join(", ")
+        );
     }
     if let Some(e) = &doc.solver_error {
         let _ = writeln!(s, "solver failure: {e}");

@@ -88,6 +88,30 @@ pub struct SystemJson {
     pub edges: usize,
 }
 
+impl SystemJson {
+    /// The module on whose executions test `t`'s instances sit, in words:
+    /// the tested module's by default (the second of `between`), the
+    /// tester's with `instances: tester` (the first of `between`); beside
+    /// a static module, the rated one's, whatever `instances` says.
+    pub fn instances_sit_on(&self, t: &TestJson) -> String {
+        let rated = |name: &str| {
+            self.modules
+                .iter()
+                .find(|m| m.name == name)
+                .is_some_and(|m| m.rate_hz.is_some())
+        };
+        let [first, second] = &t.modules;
+        let on = match (rated(first), rated(second)) {
+            (false, false) => return "one instance (both static)".into(),
+            (true, false) => first,
+            (false, true) => second,
+            (true, true) if t.instances_at == crate::spec::Instances::Tester => first,
+            (true, true) => second,
+        };
+        format!("{on}'s executions")
+    }
+}
+
 /// The `check` document for a spec.
 #[derive(Serialize, Clone, Debug, JsonSchema)]
 pub struct CheckJson {

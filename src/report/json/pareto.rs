@@ -26,6 +26,9 @@ pub struct ParetoRow {
     pub kappa: Option<usize>,
     /// The selected tests.
     pub selected_tests: Vec<SelectedTestJson>,
+    /// For `optimal`: the other designs of the same cost (the design is
+    /// the one `--target-kappa` reports).
+    pub ties: Option<TiesJson>,
     /// Rounds for this target.
     pub rounds: usize,
     /// Cuts added for this target.
@@ -97,6 +100,7 @@ pub fn pareto_json(
                 lp_bound: o.lp_bound(),
                 kappa: o.kappa(),
                 selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
+                ties: o.ties().map(ties_json),
                 rounds: o.rounds(),
                 cuts: o.cuts(),
                 milp: o.milp().map(milp_json),

@@ -93,6 +93,64 @@ impl MilpJson {
     }
 }
 
+/// The designs that share an optimal design's cost (see
+/// [`Ties`](crate::plan::Ties)).
+#[derive(Serialize, Debug, JsonSchema, Clone, PartialEq)]
+pub struct TiesJson {
+    /// Designs of this cost found, this one included (designs from which
+    /// no zero-cost test can be dropped).
+    pub designs: usize,
+    /// The count stopped (at `persys_plan::plan::TIE_LIMIT`, its node
+    /// budget or the time limit): there may be more.
+    pub at_least: bool,
+    /// The design is proven the first of every design of its cost in test
+    /// order: of two designs of equal cost, the one that leaves out the
+    /// last-listed test where they differ. False when the search stopped
+    /// (its node budget, the time limit or a solver failure); the design
+    /// is then the first of those found, and another mode may report
+    /// another.
+    pub first_in_test_order: bool,
+}
+
+impl TiesJson {
+    /// The ties in words, as every front end prints them.
+    pub fn words(&self) -> String {
+        let order = "ties go to the tests listed first";
+        if self.designs == 1 {
+            return if self.at_least {
+                "no other design of this cost was found, but the search stopped before it could rule one out \
+                 (its node budget or the time limit), so another mode may report another design of this cost"
+                    .into()
+            } else {
+                "no other design has this cost".into()
+            };
+        }
+        let count = if self.at_least {
+            format!("at least {} designs have this cost", self.designs)
+        } else {
+            format!("{} designs have this cost", self.designs)
+        };
+        if self.first_in_test_order {
+            format!("{count}; this one is the first in test order ({order})")
+        } else {
+            format!(
+                "{count}; this one is the first in test order of those found, not proven the first of all \
+                 (the search for an earlier one stopped at its node budget, the time limit or a solver failure, \
+                 so another mode may report another of them)"
+            )
+        }
+    }
+}
+
+/// The JSON form of an optimal design's ties.
+pub fn ties_json(t: &crate::plan::Ties) -> TiesJson {
+    TiesJson {
+        designs: t.designs(),
+        at_least: !t.all(),
+        first_in_test_order: t.first(),
+    }
+}
+
 /// The JSON form of the MILP's report.
 pub fn milp_json(m: &crate::plan::MilpStats) -> MilpJson {
     let finite = |v: f64| v.is_finite().then_some(v);
@@ -151,6 +209,9 @@ pub struct PlanJson {
     pub kappa: Option<usize>,
     /// The selected tests.
     pub selected_tests: Vec<SelectedTestJson>,
+    /// For `optimal`: the other designs of the same cost, and which one
+    /// this is (`null` otherwise).
+    pub ties: Option<TiesJson>,
     /// Solve rounds.
     pub rounds: usize,
     /// Cuts added.
@@ -295,6 +356,7 @@ pub fn plan_json(
         lp_bound: o.lp_bound(),
         kappa: o.kappa(),
         selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
+        ties: o.ties().map(ties_json),
         rounds: o.rounds(),
         cuts: o.cuts(),
         witness,

@@ -1,0 +1,159 @@
+//! Ties between optimal designs (docs/theory.md §5): how many designs share
+//! the optimal cost, and which of them every mode reports.
+//!
+//! The reported design is the **first in test order**: of two designs of
+//! equal cost, the one that leaves out the last-listed test on which they
+//! differ (the least `sum_k 2^k x_k`). The order depends on the spec alone,
+//! not on the cuts a mode happened to generate, so `--target-kappa`,
+//! `--pareto`, `--budget` and the report pick the same design.
+//!
+//! Both questions are MILPs of the planner's row-generation loop with a
+//! cost cap at the optimum ([`TieQuery`]): "another design, not a superset
+//! of those found" counts the ties (up to [`super::settings::TIE_LIMIT`]), and "a design
+//! before this one in test order" moves to an earlier design until none
+//! exists. With every tie enumerated the first is known without the second
+//! question. Each query explores at most [`super::settings::TIE_NODES`] branch-and-bound
+//! nodes (a limit in work, so the answer is reproducible); when a query
+//! stops at it, the design stays optimal and [`Ties`] says what was not
+//! settled.
+
+use std::time::Instant;
+
+use super::error::PlanError;
+use super::model::TieQuery;
+use super::outcome::{PlanTiming, Ties};
+use super::planner::{Ended, Planner, Run};
+
+/// Steps towards an earlier design at most (each query's answer is
+/// strictly earlier in test order; this bounds the search's length).
+const MAX_STEPS: usize = 16;
+
+/// Whether design `a` comes before design `b` in test order: at the last
+/// test where they differ, `a` leaves it out.
+pub(super) fn before(a: &[bool], b: &[bool]) -> bool {
+    a.iter()
+        .zip(b)
+        .rev()
+        .find(|(x, y)| x != y)
+        .is_some_and(|(&x, _)| !x)
+}
+
+/// Whether design `a` holds every test of design `b`.
+fn superset(a: &[bool], b: &[bool]) -> bool {
+    a.iter().zip(b).all(|(&x, &y)| x || !y)
+}
+
+/// One tie query's answer.
+enum Answer {
+    /// A verified design of the optimal cost meeting the query.
+    Design(Vec<bool>),
+    /// None exists.
+    None,
+    /// The time limit or a solver failure stopped the query.
+    Stopped,
+}
+
+impl Planner<'_> {
+    /// The ties of optimal design `sel` for `target`: the first design of
+    /// its cost in test order, with how many designs share the cost.
+    pub(super) fn settle_ties(
+        &mut self,
+        sel: Vec<bool>,
+        target: usize,
+        timing: &mut PlanTiming,
+        run: &Run<'_>,
+    ) -> Result<(Vec<bool>, Ties), PlanError> {
+        let t0 = Instant::now();
+        if !sel.iter().zip(&self.fixed).any(|(&on, &f)| on && !f) {
+            // Only required tests: every other design is a superset.
+            return Ok((sel, Ties::unique()));
+        }
+        let cost = self.selection_cost(&sel);
+        let cap = cost + 1e-9 * cost.abs().max(1.0);
+        let mut found = vec![sel];
+        let mut all = false;
+        while found.len() < self.settings().tie_limit {
+            let query = TieQuery {
+                cap,
+                avoid: found.clone(),
+                below: None,
+                max_nodes: self.settings().tie_nodes,
+            };
+            match self.ask(&query, target, timing, run)? {
+                Answer::Design(d) if !found.iter().any(|f| superset(&d, f)) => found.push(d),
+                Answer::Design(_) => break,
+                Answer::None => {
+                    all = true;
+                    break;
+                }
+                Answer::Stopped => break,
+            }
+        }
+        let mut best = found[0].clone();
+        for d in &found[1..] {
+            if before(d, &best) {
+                best = d.clone();
+            }
+        }
+        let mut first = all;
+        let mut count = found.len();
+        for _ in 0..MAX_STEPS {
+            if first {
+                break;
+            }
+            let query = TieQuery {
+                cap,
+                avoid: Vec::new(),
+                below: Some(best.clone()),
+                max_nodes: self.settings().tie_nodes,
+            };
+            match self.ask(&query, target, timing, run)? {
+                Answer::Design(d) if before(&d, &best) => {
+                    if !found.contains(&d) {
+                        count += 1;
+                        found.push(d.clone());
+                    }
+                    best = d;
+                }
+                Answer::None => first = true,
+                Answer::Design(_) | Answer::Stopped => break,
+            }
+        }
+        timing.ties_s += t0.elapsed().as_secs_f64();
+        let ties = Ties {
+            designs: count,
+            all,
+            first,
+        };
+        Ok((best, ties))
+    }
+
+    /// One tie query through the row-generation loop. Its answers are
+    /// verified designs (the loop checks them as it checks any design), so
+    /// an answer found before the time limit counts even unproven. An
+    /// answer's unneeded zero-cost tests are dropped, so no design counted
+    /// is another with free tests added; the caller checks that the answer
+    /// meets the query (an answer that does not, within the solver's
+    /// tolerances, ends the search rather than looping on it).
+    fn ask(
+        &mut self,
+        query: &TieQuery,
+        target: usize,
+        timing: &mut PlanTiming,
+        run: &Run<'_>,
+    ) -> Result<Answer, PlanError> {
+        let (ended, _, _) = self.row_generation(target, Some(query), timing, run)?;
+        Ok(match ended {
+            Ended::Proven(d) | Ended::Unproven(d) => {
+                let d = self.prune_free_tests(d, target, run);
+                if self.selection_cost(&d) <= query.cap {
+                    Answer::Design(d)
+                } else {
+                    Answer::Stopped
+                }
+            }
+            Ended::Infeasible => Answer::None,
+            Ended::NoPoint | Ended::Failed(_) => Answer::Stopped,
+        })
+    }
+}
