@@ -88,6 +88,12 @@ def test_plan_statuses_and_design_export():
     assert p.milp.status == "optimal" and p.milp.gap == pytest.approx(0.0, abs=1e-9)
     assert p.milp.best_bound <= p.cost + 1e-9 and p.milp.objective == pytest.approx(p.cost)
     assert pp.plan(spec, target_kappa=0, validate=False).milp is None
+    # Ties: the design is the first of its cost in test order, and the
+    # Pareto row for the same target reports the same design.
+    assert p.ties is not None and p.ties.first_in_test_order and p.ties.designs >= 1
+    row = pp.pareto(spec)[2]
+    assert [t.name for t in row.selected_tests] == p.test_names
+    assert row.ties is not None and row.ties.first_in_test_order
     assert sum(t.cost for t in p.selected_tests) == pytest.approx(p.cost)
     assert pp.verify(p.certificate).kappa == p.kappa
     design = pp.Spec.from_yaml(p.design_yaml)

@@ -88,27 +88,13 @@ pub(crate) fn module_minima(
 /// ([`kappa_after_loss`]).
 pub(crate) fn kappa_without_each(u: &UnrolledGraph, sel: &[bool], tests: &[usize]) -> Vec<usize> {
     let full = crate::kappa::kappa(&u.design_graph(sel)).map_or(0, |r| r.kappa());
-    let heads = tested_by(u);
+    let heads = u.tested_by_test();
     tests
         .par_iter()
         .map(|&k| {
             let mut without = sel.to_vec();
             without[k] = false;
             kappa_after_loss(&u.design_graph(&without), full, heads[k].clone())
-        })
-        .collect()
-}
-
-/// For each test, the executions it tests in `u`, ascending and distinct.
-pub(crate) fn tested_by(u: &UnrolledGraph) -> Vec<Vec<u32>> {
-    let edges = u.graph().edges();
-    u.test_edges()
-        .into_iter()
-        .map(|es| {
-            let mut heads: Vec<u32> = es.iter().map(|&e| edges[e as usize].1).collect();
-            heads.sort_unstable();
-            heads.dedup();
-            heads
         })
         .collect()
 }
@@ -217,7 +203,7 @@ pub fn criticality_windows(
     // Losing a test never raises kappa, so a test is critical exactly when
     // some window without it is not kappa-diagnosable (a cheap check with
     // an early exit); the exact figure is computed only for those windows.
-    let heads: Vec<Vec<Vec<u32>>> = graphs.iter().map(|u| tested_by(u)).collect();
+    let heads: Vec<Vec<Vec<u32>>> = graphs.iter().map(|u| u.tested_by_test()).collect();
     let without: Vec<usize> = (0..t)
         .into_par_iter()
         .map(|k| {

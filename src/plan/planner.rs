@@ -246,7 +246,7 @@ impl<'a> Planner<'a> {
         p.robust = true;
         if p.heads.is_empty() {
             p.heads =
-                std::sync::Arc::new(self.windows.iter().map(|u| tested_per_test(u)).collect());
+                std::sync::Arc::new(self.windows.iter().map(|u| u.tested_by_test()).collect());
         }
         for u in &self.windows {
             for row in robust_rows(u, &self.allowed) {
@@ -952,21 +952,6 @@ fn robust_rows(u: &UnrolledGraph, allowed: &[bool]) -> Vec<Vec<(u32, u32)>> {
         }
     }
     rows
-}
-
-/// For each test, the executions it tests in `u` (the heads of its edges),
-/// ascending and distinct.
-fn tested_per_test(u: &UnrolledGraph) -> Vec<Vec<u32>> {
-    let edges = u.graph().edges();
-    u.test_edges()
-        .into_iter()
-        .map(|es| {
-            let mut heads: Vec<u32> = es.iter().map(|&e| edges[e as usize].1).collect();
-            heads.sort_unstable();
-            heads.dedup();
-            heads
-        })
-        .collect()
 }
 
 /// kappa of a graph the planner built (same nodes as the unrolled graph,

@@ -91,7 +91,10 @@ fn summary(j: &EvidenceJson) -> String {
             },
             d.lp_bound.map_or("-".into(), fmt_num),
             j.full.kappa
-        ),
+        ) + &d
+            .ties
+            .as_ref()
+            .map_or(String::new(), |t| format!(" Ties: {}.", t.words())),
         _ => String::new(),
     }
 }

@@ -68,6 +68,9 @@ pub struct DesignJson {
     /// What HiGHS reported about the last MILP: status, objective, best
     /// bound, gap, nodes (`null` when no MILP ran).
     pub milp: Option<super::json::MilpJson>,
+    /// For an optimal design: the other designs of its cost, and whether
+    /// this one is proven the first in test order (`null` otherwise).
+    pub ties: Option<super::json::TiesJson>,
     /// kappa of the design.
     pub kappa: Option<usize>,
     /// The selected tests (with their `required` flags).
@@ -540,6 +543,7 @@ fn design_json(
         cost: o.cost().map(round6),
         lp_bound: o.lp_bound(),
         milp: o.milp().map(super::json::milp_json),
+        ties: o.ties().map(super::json::ties_json),
         kappa: o.kappa(),
         selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
         rounds: o.rounds(),

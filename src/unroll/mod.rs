@@ -98,6 +98,21 @@ impl UnrolledGraph {
         }
         out
     }
+    /// For each test, the executions it tests (the heads of its edges),
+    /// ascending and distinct: the only executions whose own figure the
+    /// test's loss can change (docs/theory.md §12).
+    pub fn tested_by_test(&self) -> Vec<Vec<u32>> {
+        let edges = self.graph.edges();
+        self.test_edges()
+            .into_iter()
+            .map(|es| {
+                let mut heads: Vec<u32> = es.iter().map(|&e| edges[e as usize].1).collect();
+                heads.sort_unstable();
+                heads.dedup();
+                heads
+            })
+            .collect()
+    }
     /// The graph of a design: the edges produced by at least one selected
     /// test (`selected[t]` for test `t`).
     pub fn design_graph(&self, selected: &[bool]) -> DiagGraph {
