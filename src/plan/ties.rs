@@ -9,13 +9,13 @@
 //!
 //! Both questions are MILPs of the planner's row-generation loop with a
 //! cost cap at the optimum ([`TieQuery`]): "another design, not a superset
-//! of those found" counts the ties (up to [`super::settings::TIE_LIMIT`]), and "a design
-//! before this one in test order" moves to an earlier design until none
-//! exists. With every tie enumerated the first is known without the second
-//! question. Each query explores at most [`super::settings::TIE_NODES`] branch-and-bound
-//! nodes (a limit in work, so the answer is reproducible); when a query
-//! stops at it, the design stays optimal and [`Ties`] says what was not
-//! settled.
+//! of those found" counts the ties (up to [`super::settings::TIE_LIMIT`]),
+//! and "a design before this one in test order" moves to an earlier design
+//! until none exists. With every tie enumerated the first is known without
+//! the second question. Each query explores at most
+//! [`super::settings::TIE_NODES`] branch-and-bound nodes (a limit in work,
+//! so the answer is reproducible); when a query stops at it, the design
+//! stays optimal and [`Ties`] says what was not settled.
 
 use std::time::Instant;
 
@@ -49,7 +49,9 @@ enum Answer {
     Design(Vec<bool>),
     /// None exists.
     None,
-    /// The time limit or a solver failure stopped the query.
+    /// Its node budget, the time limit or a solver failure stopped the
+    /// query (or its answer did not meet it within the solver's
+    /// tolerances).
     Stopped,
 }
 
