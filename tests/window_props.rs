@@ -701,9 +701,9 @@ fn an_answer_resting_on_coinciding_executions_is_flagged() {
 /// gives beside), the start-up answers under `--alignment start` are the
 /// documents persys-plan printed when the start-up window was its only
 /// answer (`tests/data/start-up/*.json`, written by that version); keys
-/// added since are skipped by name (`critical_outcome_pairs`). The plans
-/// were rewritten once, when ties between optimal designs got their rule
-/// (the first in test order, docs/theory.md §5).
+/// added since are skipped by name (`critical_outcome_pairs`). The plans'
+/// designs follow the tie rule (the first in test order, docs/theory.md
+/// §5).
 #[test]
 fn start_up_answers_are_unchanged_under_alignment_start() {
     let seen = documents_match_their_goldens(
@@ -720,9 +720,8 @@ fn start_up_answers_are_unchanged_under_alignment_start() {
 /// golden written by the version before the job API and document files
 /// were split, timings aside: the refactor changed no output byte. Keys
 /// added since are skipped by name (`between_orders` of `check`,
-/// `critical_outcome_pairs` of `kappa --critical`). The plans were
-/// rewritten once, when ties between optimal designs got their rule (the
-/// first in test order, docs/theory.md §5).
+/// `critical_outcome_pairs` of `kappa --critical`). The plans' designs
+/// follow the tie rule (the first in test order, docs/theory.md §5).
 #[test]
 fn every_document_is_unchanged_by_the_job_api() {
     let seen = documents_match_their_goldens(
