@@ -539,20 +539,25 @@ pub(crate) fn critical_edges(g: &DiagGraph, kappa: usize) -> Vec<usize> {
     let in_start = g.csr().in_start;
     let need = 2 * kappa + 1;
     let per_node = filter_nodes(g, nodes(n), |sc, w| {
-        // Within one of the bound?
-        if !push_from(g, sc, w, need + 2).complete {
-            return None;
-        }
+        // One search: the flow of `need` units is read on the way, and
+        // the search goes on to tell whether `w` is within one of the
+        // bound (`2 m_w <= need + 1`).
         let (lo, hi) = (in_start[w as usize], in_start[w as usize + 1]);
-        // The flow of `need` units, read before the reset.
         let mut pushed = 0;
         while pushed < need && augment(g, sc, w) {
             pushed += 1;
         }
-        let used: Vec<u32> = (lo..hi).filter(|&p| sc.flow[n + p as usize] > 0).collect();
-        sc.reset(n);
         if pushed < need {
             // Already violated: cannot happen for a kappa-diagnosable g.
+            sc.reset(n);
+            return None;
+        }
+        let used: Vec<u32> = (lo..hi).filter(|&p| sc.flow[n + p as usize] > 0).collect();
+        while pushed < need + 2 && augment(g, sc, w) {
+            pushed += 1;
+        }
+        sc.reset(n);
+        if pushed == need + 2 {
             return None;
         }
         let edge_of = g.in_edges(NodeId(w));

@@ -77,6 +77,25 @@ pub fn rasterize(
     }
 }
 
+impl<B> Glyphs<B> {
+    /// The font, size and box of `text` in `style`: the advances wide and
+    /// `size / 1.24` high, the box plotters' own layout gives, so that
+    /// text placed from plotters' measurements lines up.
+    fn layout<S: BackendTextStyle>(
+        &self,
+        style: &S,
+        text: &str,
+    ) -> (&FontRef<'static>, f32, f32, f32) {
+        let font = match style.style() {
+            FontStyle::Bold => &self.bold,
+            _ => &self.regular,
+        };
+        let size = style.size() as f32;
+        let (_, width) = pens(font, size, text);
+        (font, size, width, size / 1.24)
+    }
+}
+
 impl<B: DrawingBackend> DrawingBackend for Glyphs<B> {
     type ErrorType = B::ErrorType;
 
@@ -154,15 +173,8 @@ impl<B: DrawingBackend> DrawingBackend for Glyphs<B> {
         if color.alpha == 0.0 {
             return Ok(());
         }
-        let font = match style.style() {
-            FontStyle::Bold => &self.bold,
-            _ => &self.regular,
-        };
-        let size = style.size() as f32;
-        let (_, width) = pens(font, size, text);
-        // The box plotters' layout gives: the advances wide, size / 1.24
-        // high.
-        let (width, height) = (width as i32, (size / 1.24) as i32);
+        let (font, size, width, height) = self.layout(style, text);
+        let (width, height) = (width as i32, height as i32);
         let dx = match style.anchor().h_pos {
             HPos::Left => 0,
             HPos::Right => -width,
@@ -197,13 +209,8 @@ impl<B: DrawingBackend> DrawingBackend for Glyphs<B> {
         text: &str,
         style: &S,
     ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
-        let font = match style.style() {
-            FontStyle::Bold => &self.bold,
-            _ => &self.regular,
-        };
-        let size = style.size() as f32;
-        let (_, width) = pens(font, size, text);
-        Ok((width.max(0.0) as u32, (size / 1.24) as u32))
+        let (_, _, width, height) = self.layout(style, text);
+        Ok((width.max(0.0) as u32, height as u32))
     }
 }
 
