@@ -233,6 +233,10 @@ proptest! {
         prop_assert_eq!(told.status, id.status);
         prop_assert_eq!(&told.faulty(), &id.faulty());
         prop_assert_eq!(&told.undetermined, &id.undetermined);
+        let mut told_cands = told.candidates.clone();
+        told_cands.sort();
+        prop_assert_eq!(told_cands, minimum_sets_brute(&g, &s, t).unwrap());
+        prop_assert_eq!(told.candidates_truncated, id.candidates_truncated);
     }
 
     /// The exact worst-case partner exists iff brute force over every set

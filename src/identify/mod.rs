@@ -216,6 +216,21 @@ fn settle(
     settings: &IdentifySettings,
     id: &mut Identification,
 ) -> Result<(), SearchLimit> {
+    if id.missing == 0 && settings.kappa.is_some_and(|k| searcher.bound() <= k) {
+        // Two consistent sets of size <= T <= kappa would share the
+        // syndrome, so at most one exists: the first one the search meets
+        // is the unique (and minimum) set, and the rest of the tree need
+        // not be explored.
+        match searcher.any()? {
+            Some(set) => {
+                id.status = IdentStatus::Identified;
+                id.certainly_faulty = set.clone();
+                id.candidates = vec![set];
+            }
+            None => id.status = IdentStatus::ExceedsBound,
+        }
+        return Ok(());
+    }
     let min = searcher.minimum(settings.max_candidates)?;
     id.candidates = min.sets;
     id.candidates_truncated = min.truncated;
@@ -223,17 +238,6 @@ fn settle(
         id.status = IdentStatus::ExceedsBound;
         return Ok(());
     };
-    if id.missing == 0
-        && settings.kappa.is_some_and(|k| searcher.bound() <= k)
-        && id.candidates.len() == 1
-        && !id.candidates_truncated
-    {
-        // Two consistent sets of size <= T <= kappa share the syndrome, so
-        // they are equal: the minimum set is the only one.
-        id.status = IdentStatus::Identified;
-        id.certainly_faulty = first.clone();
-        return Ok(());
-    }
     if first.len() >= searcher.bound() && !id.candidates_truncated {
         // The minimum sets have size T, so every consistent set of size
         // <= T is one of them, and the list is complete: a node is

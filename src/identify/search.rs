@@ -266,6 +266,21 @@ impl<'a> Searcher<'a> {
         r.map(|()| out)
     }
 
+    /// Some consistent set of size at most `T`, if one exists: the first
+    /// leaf of the search, without the branch and bound that proves it
+    /// minimum. Where at most one such set can exist (`T <= kappa`, no
+    /// missing outcome) it is the answer, found without exploring the
+    /// rest of the tree.
+    pub fn any(&mut self) -> Result<Option<Vec<NodeId>>, SearchLimit> {
+        if self.infeasible {
+            return Ok(None);
+        }
+        let mut found = None;
+        let r = self.run(Goal::First(&mut found));
+        self.st.undo(self.base);
+        r.map(|()| found)
+    }
+
     /// Some consistent set of size at most `T` in which `v` is faulty
     /// (`faulty = true`) or fault-free, if one exists.
     pub fn with_status(
