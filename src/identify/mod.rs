@@ -281,8 +281,9 @@ fn settle(
     for c in &id.candidates {
         mark(c, &mut in_some, &mut out_some);
     }
+    let beyond = searcher.forced_beyond_bound(&in_some)?;
     for v in g.node_ids() {
-        if !in_some[v.index()] {
+        if !in_some[v.index()] && !beyond[v.index()] {
             if let Some(w) = searcher.with_status(v, true)? {
                 mark(&w, &mut in_some, &mut out_some);
             }

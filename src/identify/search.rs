@@ -292,7 +292,7 @@ impl<'a> Searcher<'a> {
             return Ok(None);
         }
         if faulty && self.st.status[v.index()] == UNKNOWN {
-            let (exceeds, scanned) = self.forced_exceeds(v);
+            let (exceeds, scanned) = self.forced_exceeds(v, &[]);
             self.tick(1 + scanned / 64)?;
             if exceeds {
                 return Ok(None);
@@ -313,14 +313,42 @@ impl<'a> Searcher<'a> {
         r.map(|()| found)
     }
 
+    /// For every node, whether making it faulty forces more faults than the
+    /// bound leaves room for (so it is fault-free in every consistent set
+    /// of size at most `T`), relative to the search's base state (the
+    /// nodes forced by the syndrome alone). A tester `u` that passed `v` is
+    /// in the set that making `v` faulty forces, and so is everything `u`
+    /// forces; so a walk up from `v` ([`Searcher::forced_exceeds`]) stops
+    /// as soon as it meets a node already known to force too many. Nodes in
+    /// `known` (faulty in some consistent set found by the caller) are not
+    /// walked: they cannot force too many.
+    pub fn forced_beyond_bound(&mut self, known: &[bool]) -> Result<Vec<bool>, SearchLimit> {
+        let n = self.st.g.node_count();
+        let mut beyond = vec![false; n];
+        if self.infeasible {
+            return Ok(beyond);
+        }
+        for v in 0..n {
+            if known[v] || self.st.status[v] != UNKNOWN {
+                continue;
+            }
+            let (exceeds, scanned) = self.forced_exceeds(NodeId(v as u32), &beyond);
+            self.tick(1 + scanned / 64)?;
+            beyond[v] = exceeds;
+        }
+        Ok(beyond)
+    }
+
     /// Whether making `v` faulty forces more faults than the bound leaves
     /// room for, and the edges looked at. Every tester that passed a
     /// faulty node is faulty, so `v` drags in its ancestors along passed
     /// tests among the nodes not yet faulty; the walk stops as soon as they
     /// exceed the room, so a node far from the failed tests (whose
     /// fault-free testers all passed it) is settled after about `T`
-    /// testers, with no propagation, no search and no allocation.
-    fn forced_exceeds(&mut self, v: NodeId) -> (bool, u64) {
+    /// testers, with no propagation, no search and no allocation. Meeting
+    /// a node marked in `beyond` (known to force too many itself) settles
+    /// it at once.
+    fn forced_exceeds(&mut self, v: NodeId, beyond: &[bool]) -> (bool, u64) {
         let room = self.st.bound.saturating_sub(self.st.count);
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -342,6 +370,9 @@ impl<'a> Searcher<'a> {
                 scanned += 1;
                 let ui = u as usize;
                 if st.passed(e as usize) && st.status[ui] != FAULTY && mark[ui] != stamp {
+                    if beyond.get(ui).copied().unwrap_or(false) {
+                        return (true, scanned);
+                    }
                     mark[ui] = stamp;
                     size += 1;
                     if size > room {
