@@ -566,18 +566,22 @@ class Identifier:
         ``document`` (the ``identify --json`` document) is built only when
         read."""
         native = self._native_outcomes(outcomes)
-        fields = self._call(native, False)
+        call = (self._native.identify_pairs if type(native) is dict
+                else self._native.identify_aligned)
         return Identification.from_fields(
-            fields, lambda: json.loads(self._call(native, True)))
-
-    def _call(self, native: Any, document: bool) -> Any:
-        if isinstance(native, dict):
-            return self._native.identify_pairs(native, document)
-        return self._native.identify_aligned(native, document)
+            call(native, False), lambda: json.loads(call(native, True)))
 
     def _native_outcomes(self, outcomes: Outcomes) -> Any:
         """The outcomes as the native identifier reads them (a copy, so
         the document built later is of these outcomes)."""
+        # Exact types first: a list is the common case, and the
+        # abstract-class checks below cost more than the copy (a tuple,
+        # which the native side reads fastest).
+        kind = type(outcomes)
+        if kind is list:
+            return tuple(outcomes)
+        if kind is tuple:
+            return outcomes
         if isinstance(outcomes, Mapping):
             return dict(outcomes)
         if isinstance(outcomes, (bytes, bytearray, memoryview)):
@@ -590,7 +594,7 @@ class Identifier:
             if a.dtype.kind in "iu" and (a.size == 0 or (a.min() >= -1 and a.max() <= 1)):
                 return a.astype(np.int8).tobytes()
             return [None if x is None else x for x in a.tolist()]
-        return outcomes if isinstance(outcomes, tuple) else list(outcomes)
+        return outcomes if isinstance(outcomes, tuple) else tuple(outcomes)
 
     def __repr__(self) -> str:
         return f"Identifier(graph={self._graph!r}, kappa={self.kappa}, bound={self.bound})"

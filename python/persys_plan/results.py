@@ -579,9 +579,10 @@ class Identification:
     @classmethod
     def from_fields(cls, fields: Tuple[Any, ...], document: Any) -> "Identification":
         """From the native identifier's fields (``document``: the JSON
-        document, or a function that returns it). Fills the frozen fields
-        directly: this is the per-call path of a monitor loop, where the
-        dataclass ``__init__`` would cost as much as the identification."""
+        document, or a function that returns it); the name sets come as
+        tuples. Fills the frozen fields directly: this is the per-call path
+        of a monitor loop, where the dataclass ``__init__`` would cost as
+        much as the identification."""
         (status, detected, conclusion), sets, rest = fields
         faulty, certain, undetermined, candidates, truncated = sets
         bound, kappa, algorithm, missing, search_nodes, identify_s = rest
@@ -590,10 +591,10 @@ class Identification:
             status=_IDENT_STATUS[status],
             detected=detected,
             conclusion=conclusion,
-            faulty=tuple(faulty),
-            certainly_faulty=tuple(certain),
-            undetermined=tuple(undetermined),
-            candidates=tuple(map(tuple, candidates)),
+            faulty=faulty,
+            certainly_faulty=certain,
+            undetermined=undetermined,
+            candidates=candidates,
             candidates_truncated=truncated,
             bound=bound,
             kappa=kappa,

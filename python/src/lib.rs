@@ -22,8 +22,8 @@ use persys_plan::analysis::{
 };
 use persys_plan::choice::Choice;
 use persys_plan::error::{InputError, InputErrorKind};
-use persys_plan::graph::DiagGraph;
-use persys_plan::identify::IdentifySettings;
+use persys_plan::graph::{DiagGraph, NodeId};
+use persys_plan::identify::{IdentStatus, IdentifySettings};
 use persys_plan::kappa::Method;
 use persys_plan::limits::Limits;
 use persys_plan::plan::{PlanError, PlanSettings, SolverChoice};
@@ -37,7 +37,7 @@ use persys_plan::spec::{FaultKind, FaultModel, Window};
 use persys_plan::unroll::windows::{Alignment, WindowSettings};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyList, PyString};
+use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
 
 /// Edges above which an identification releases the GIL while it runs.
 const DETACH_EDGES: usize = 4096;
@@ -871,6 +871,12 @@ struct Identifier {
     /// `(tester, tested)` name tuples to edge index, a Python dict so that
     /// a lookup uses the key strings' cached hashes and allocates nothing.
     edge_of: Py<PyDict>,
+    /// Every node's name as a Python string, made once: a result shares
+    /// them instead of building a string per name per call.
+    names: Vec<Py<PyString>>,
+    /// The conclusion for each status under this identifier's bound, in
+    /// the order of [`status_slot`].
+    conclusions: [Py<PyString>; 4],
 }
 
 #[pymethods]
@@ -902,11 +908,24 @@ impl Identifier {
             edge_of.set_item((&names[a as usize], &names[b as usize]), e)?;
         }
         let edge_of = edge_of.unbind();
+        let py_names = names
+            .iter()
+            .map(|n| PyString::intern(py, n).unbind())
+            .collect();
+        let conclusions = [
+            IdentStatus::Identified,
+            IdentStatus::Ambiguous,
+            IdentStatus::ExceedsBound,
+            IdentStatus::SearchLimit,
+        ]
+        .map(|st| PyString::new(py, &json::conclusion(st, inner.bound())).unbind());
         Ok(Identifier {
             inner,
             fault_model: input.loaded().fault_model(),
             offset,
             edge_of,
+            names: py_names,
+            conclusions,
         })
     }
 
@@ -948,20 +967,11 @@ impl Identifier {
                 .map(|(i, &x)| outcome_byte(py, i, x))
                 .collect::<PyResult<_>>()?
         } else if let Ok(list) = outcomes.cast::<PyList>() {
-            list.iter()
-                .enumerate()
-                .map(|(i, x)| {
-                    if x.is_none() {
-                        return Ok(None);
-                    }
-                    let v: i64 = x.extract().map_err(|_| {
-                        PyTypeError::new_err(format!(
-                            "outcome {i} must be 0, 1, None or -1, not {x}"
-                        ))
-                    })?;
-                    outcome_int(py, i, Some(v))
-                })
-                .collect::<PyResult<_>>()?
+            // A tuple copy (one C call) iterates several times faster than
+            // the list itself under the stable ABI.
+            sequence_outcomes(py, list.to_tuple().iter())?
+        } else if let Ok(tuple) = outcomes.cast::<PyTuple>() {
+            sequence_outcomes(py, tuple.iter())?
         } else {
             let raw: Vec<Option<i64>> = outcomes.extract().map_err(|_| {
                 PyTypeError::new_err(
@@ -1051,31 +1061,86 @@ impl Identifier {
             self.inner.identify(outcomes)
         }
         .map_err(|e| analysis_error(py, e))?;
-        let mut doc = json::identify_json(self.inner.graph(), &run, self.fault_model);
-        doc.window_offset_s = self.offset;
         if document {
+            let mut doc = json::identify_json(self.inner.graph(), &run, self.fault_model);
+            doc.window_offset_s = self.offset;
             return Ok(PyString::new(py, &to_json(py, &doc)?).into_any());
         }
-        // Three tuples: pyo3 converts tuples of at most twelve.
+        // The document's fields, built straight from the identification
+        // with the names made at construction (the per-call path of a
+        // monitor loop). Three tuples: pyo3 converts tuples of at most
+        // twelve.
+        let id = &run.identification;
+        let names =
+            |set: &[NodeId]| PyTuple::new(py, set.iter().map(|v| self.names[v.index()].bind(py)));
+        let faulty = names(id.faulty())?;
+        let candidates = id
+            .candidates
+            .iter()
+            .map(|c| names(c))
+            .collect::<PyResult<Vec<_>>>()?;
         let fields = (
-            (doc.status.as_str(), doc.detected, doc.conclusion),
             (
-                doc.faulty,
-                doc.certainly_faulty,
-                doc.undetermined,
-                doc.candidates,
-                doc.candidates_truncated,
+                id.status.as_str(),
+                id.detected,
+                self.conclusions[status_slot(id.status)].bind(py),
             ),
             (
-                doc.bound,
-                doc.kappa,
-                doc.algorithm.as_str(),
-                doc.missing_outcomes,
-                doc.search_nodes,
+                faulty.clone(),
+                faulty,
+                names(&id.undetermined)?,
+                PyTuple::new(py, candidates)?,
+                id.candidates_truncated,
+            ),
+            (
+                run.bound,
+                run.kappa,
+                run.algorithm.as_str(),
+                id.missing,
+                id.search_nodes,
                 run.identify_s,
             ),
         );
         Ok(fields.into_pyobject(py)?.into_any())
+    }
+}
+
+/// The outcomes of a list or tuple of `0`, `1`, `None` or `-1`. The
+/// interpreter's 0 and 1 are shared objects in CPython: a pointer
+/// comparison settles almost every outcome; anything else (other int
+/// objects, bools, bad values) takes the general path.
+fn sequence_outcomes<'py>(
+    py: Python<'py>,
+    items: impl Iterator<Item = Bound<'py, PyAny>>,
+) -> PyResult<Vec<Option<bool>>> {
+    let (zero, one) = (0i64.into_pyobject(py)?, 1i64.into_pyobject(py)?);
+    items
+        .enumerate()
+        .map(|(i, x)| {
+            if x.as_ptr() == zero.as_ptr() {
+                return Ok(Some(false));
+            }
+            if x.as_ptr() == one.as_ptr() {
+                return Ok(Some(true));
+            }
+            if x.is_none() {
+                return Ok(None);
+            }
+            let v: i64 = x.extract().map_err(|_| {
+                PyTypeError::new_err(format!("outcome {i} must be 0, 1, None or -1, not {x}"))
+            })?;
+            outcome_int(py, i, Some(v))
+        })
+        .collect()
+}
+
+/// Where a status's conclusion sits in [`Identifier::conclusions`].
+fn status_slot(status: IdentStatus) -> usize {
+    match status {
+        IdentStatus::Identified => 0,
+        IdentStatus::Ambiguous => 1,
+        IdentStatus::ExceedsBound => 2,
+        IdentStatus::SearchLimit => 3,
     }
 }
 

@@ -167,8 +167,9 @@ def test_identifier_input_forms_agree():
     d = _syndrome(spec.graph, set(spec.graph.nodes[:2]), rng)
     aligned = [d[e] for e in spec.graph.edges]
     a = ident.identify(d)
-    for form in (aligned, tuple(aligned), bytes(aligned), np.array(aligned),
-                 np.array(aligned, dtype=np.int8), np.array(aligned, dtype=bool)):
+    for form in (aligned, tuple(aligned), bytes(aligned), [bool(x) for x in aligned],
+                 np.array(aligned), np.array(aligned, dtype=np.int8),
+                 np.array(aligned, dtype=bool)):
         assert ident.identify(form) == a
     # Missing outcomes: None in a dict or list, -1 in an array.
     aligned[0] = None
@@ -177,6 +178,27 @@ def test_identifier_input_forms_agree():
     assert m.missing_outcomes == 1
     assert ident.identify(aligned) == m
     assert ident.identify(np.array([-1 if x is None else x for x in aligned])) == m
+
+
+def test_identification_fields_are_the_documents():
+    # The per-call fields are built apart from the JSON document: every
+    # status, beyond kappa too (ambiguous, exceeds bound), must agree.
+    spec = pp.Spec.from_yaml(APOLLO)
+    rng = random.Random(7)
+    seen = set()
+    k = pp.Identifier(spec).kappa
+    for bound in (None, k + 1, k + 2, k + 3):
+        ident = pp.Identifier(spec, bound=bound)
+        for trial in range(12):
+            faulty = set(rng.sample(spec.graph.nodes, rng.randint(0, k + 3)))
+            d = _syndrome(spec.graph, faulty, rng)
+            aligned = [d[e] for e in spec.graph.edges]
+            for _ in range(trial % 4 * 3):
+                aligned[rng.randrange(len(aligned))] = -1
+            r = ident.identify(aligned)
+            assert pp.Identification.from_json(r.document) == r
+            seen.add(r.status)
+    assert len(seen) >= 3, seen
 
 
 def test_identification_document_is_of_the_outcomes_given():
