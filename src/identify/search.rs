@@ -318,7 +318,7 @@ impl<'a> Searcher<'a> {
     /// of size at most `T`), relative to the search's base state (the
     /// nodes forced by the syndrome alone). A tester `u` that passed `v` is
     /// in the set that making `v` faulty forces, and so is everything `u`
-    /// forces; so a walk up from `v` ([`Searcher::forced_exceeds`]) stops
+    /// forces; so a walk up from `v` (`forced_exceeds`) stops
     /// as soon as it meets a node already known to force too many. Nodes in
     /// `known` (faulty in some consistent set found by the caller) are not
     /// walked: they cannot force too many.
