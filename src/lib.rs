@@ -50,7 +50,10 @@
 //! assert!(result.witness().verify(unrolled.graph())); // and not two
 //! ```
 
-#![forbid(unsafe_code)]
+// One audited call into HiGHS's C API (the branch-and-bound node count,
+// which the `highs` crate reads with the wrong integer type) is the only
+// unsafe code: `plan::model::mip_node_count`.
+#![deny(unsafe_code)]
 #![deny(missing_docs)]
 // Nothing a user passes may panic the library: no unwrap/expect outside tests.
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]

@@ -457,6 +457,26 @@ pub(crate) fn solve_milp(
     }
 }
 
+/// The branch-and-bound nodes HiGHS explored (the root counts as one).
+/// HiGHS keeps this info as a 64-bit integer; the `highs` crate's
+/// `int_info_value` asks for a `HighsInt`, which HiGHS refuses, so the
+/// count is read with the 64-bit getter.
+#[allow(unsafe_code)]
+fn mip_node_count(solved: &highs::SolvedModel) -> u64 {
+    let mut nodes: i64 = 0;
+    // SAFETY: `solved` owns a live HiGHS instance for the whole call, the
+    // name is a NUL-terminated string, and `nodes` is a valid `i64` that
+    // HiGHS writes at most once; nothing is retained after the call.
+    let status = unsafe {
+        highs_sys::Highs_getInt64InfoValue(solved.as_ptr(), c"mip_node_count".as_ptr(), &mut nodes)
+    };
+    if status == highs_sys::STATUS_OK {
+        u64::try_from(nodes).unwrap_or(0)
+    } else {
+        0
+    }
+}
+
 /// HiGHS on the model good_lp builds, solved here rather than through
 /// good_lp's `solve` so that the MILP's best bound, gap and node count are
 /// read back before the model is dropped.
@@ -513,9 +533,7 @@ fn solve_highs(
             .double_info_value(c"mip_dual_bound")
             .unwrap_or(f64::NAN),
         gap: solved.mip_gap(),
-        nodes: solved
-            .int_info_value(c"mip_node_count")
-            .map_or(0, |n| n.max(0) as u64),
+        nodes: mip_node_count(&solved),
     };
     let status = match solved.status() {
         HighsModelStatus::Optimal => MilpStatus::Optimal,
