@@ -591,7 +591,13 @@ fn assemble(
     nodes: Vec<NodeInfo>,
     triples: Vec<(u32, u32, TestId)>,
 ) -> UnrolledGraph {
-    let mut triples = sort_by_tester(names.len(), triples);
+    // A window cut from a sorted long unrolling arrives sorted (its nodes
+    // keep their order when renumbered): one pass instead of a sort.
+    let mut triples = if triples.is_sorted() {
+        triples
+    } else {
+        sort_by_tester(names.len(), triples)
+    };
     triples.dedup();
     let mut edges: Vec<(u32, u32)> = Vec::with_capacity(triples.len());
     let mut edge_test_start = Vec::with_capacity(triples.len() + 1);

@@ -542,7 +542,11 @@ fn long_unrolling(
     let span = spec
         .with_window(crate::spec::Window::Seconds(h + w))
         .map_err(|e| InputError::whole(origin, e.to_string()))?;
-    executions_over(&span, Some(h + w), limits, origin)
+    let mut all = executions_over(&span, Some(h + w), limits, origin)?;
+    // Sorted once here, so that every window cut from it is already in
+    // edge order (`cut_window` keeps the order of what it keeps).
+    all.triples = super::sort_by_tester(all.nodes.len(), std::mem::take(&mut all.triples));
+    Ok(all)
 }
 
 /// The window `[s, s + W)` of the long unrolling.
