@@ -69,12 +69,7 @@ pub fn bounds(g: &DiagGraph) -> KappaBounds {
         .max()
         .unwrap_or(0) as u128;
     let mu = (0..n as u32)
-        .map(|v| {
-            g.tested_by(NodeId(v))
-                .iter()
-                .filter(|&&w| g.has_edge(NodeId(w), NodeId(v)))
-                .count()
-        })
+        .map(|v| mutual(g, NodeId(v)))
         .max()
         .unwrap_or(0) as u128;
     let mut best = (n as u128).div_ceil(2);
@@ -92,4 +87,48 @@ pub fn bounds(g: &DiagGraph) -> KappaBounds {
     }
     let lower = (best as usize).saturating_sub(1).min(upper);
     KappaBounds { lower, upper }
+}
+
+/// The nodes `v` tests that also test `v`: one merge of its two sorted
+/// neighbour lists (out-neighbours by tested node, testers by tester), with
+/// no edge lookup (this runs for every node of every window).
+fn mutual(g: &DiagGraph, v: NodeId) -> usize {
+    let (out, inn) = (g.tested_by(v), g.testers(v));
+    let (mut i, mut j, mut both) = (0, 0, 0);
+    while i < out.len() && j < inn.len() {
+        match out[i].cmp(&inn[j]) {
+            std::cmp::Ordering::Less => i += 1,
+            std::cmp::Ordering::Greater => j += 1,
+            std::cmp::Ordering::Equal => {
+                both += 1;
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    both
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The merge counts what an edge lookup per out-neighbour counts.
+    #[test]
+    fn mutual_counts_two_way_pairs() {
+        let mut seen = 0;
+        for seed in 0..20 {
+            let g = crate::gen::random_with_kappa(12 + seed as usize % 7, 3, seed).unwrap();
+            for v in g.node_ids() {
+                let by_lookup = g
+                    .tested_by(v)
+                    .iter()
+                    .filter(|&&w| g.has_edge(NodeId(w), v))
+                    .count();
+                assert_eq!(mutual(&g, v), by_lookup);
+                seen += by_lookup;
+            }
+        }
+        assert!(seen > 0, "no two-way pair in the sample");
+    }
 }

@@ -510,6 +510,11 @@ fn solve_highs(
     opt(&mut m, "time_limit", time_limit_s.max(0.001))?;
     opt(&mut m, "mip_rel_gap", 0.0)?;
     opt(&mut m, "mip_abs_gap", 1e-9)?;
+    // Measured: HiGHS's feasibility-jump heuristic, run at the start of
+    // every MILP, costs these covering models more than the incumbent it
+    // finds saves (the 40-module robust plan: 0.78x the wall without it,
+    // the same design; the plain 100-module plan no slower).
+    opt(&mut m, "mip_heuristic_run_feasibility_jump", false)?;
     if let Some(nodes) = tie_nodes {
         // A tie query takes any point that meets it: stop at the first,
         // and within its node budget.
