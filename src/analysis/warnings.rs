@@ -123,7 +123,7 @@ fn untested_modules<'s>(spec: &'s Spec, u: &UnrolledGraph) -> impl Iterator<Item
 /// tester always runs before the execution it checks.
 fn test_warnings(spec: &Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> {
     let mut out = Vec::new();
-    let test_edges = u.test_edges();
+    let (instances, early) = instances_and_early(u);
     for (k, t) in spec.tests().iter().enumerate() {
         let (p, q) = match t.direction() {
             Direction::OneWay { tester, tested } => (tester, tested),
@@ -149,7 +149,7 @@ fn test_warnings(spec: &Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> 
             // catches intermittent faults only) and times are per module.
             continue;
         }
-        if test_edges[k].is_empty() {
+        if instances[k] == 0 {
             out.push((
                 t.line(),
                 format!(
@@ -168,14 +168,14 @@ fn test_warnings(spec: &Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> 
         if matches!(t.direction(), Direction::OneWay { .. })
             && t.instances() == Instances::Tested
             && t.lag() == 0
-            && all_early(u, &test_edges[k])
+            && early[k]
         {
             out.push((
                 t.line(),
                 format!(
                     "test `{}`: in all {} instances the tester runs before the execution it checks",
                     t.name(),
-                    test_edges[k].len()
+                    instances[k]
                 ),
                 "if the tester checks the input it used, write `instances: tester`",
             ));
@@ -184,17 +184,25 @@ fn test_warnings(spec: &Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> 
     out.into_iter()
 }
 
-/// Whether the tester runs before the execution it checks in every one of
-/// `edges`. Some early instances are what a slower tester checking a
-/// faster module means; all of them early is a phase that pairs every
-/// check with an output produced after the tester ran.
-fn all_early(u: &UnrolledGraph, edges: &[u32]) -> bool {
+/// Per test, its edges in the window, and whether the tester runs before
+/// the execution it checks in every one of them. Some early instances are
+/// what a slower tester checking a faster module means; all of them early
+/// is a phase that pairs every check with an output produced after the
+/// tester ran. One pass over the edges, without a list per test (a
+/// million-execution window has millions).
+fn instances_and_early(u: &UnrolledGraph) -> (Vec<usize>, Vec<bool>) {
     let nodes = u.nodes();
-    edges.iter().all(|&e| {
-        let (a, b) = u.graph().edges()[e as usize];
-        match (nodes[a as usize].time_s, nodes[b as usize].time_s) {
+    let mut count = vec![0usize; u.test_count()];
+    let mut early = vec![true; u.test_count()];
+    for (e, &(a, b)) in u.graph().edges().iter().enumerate() {
+        let before = match (nodes[a as usize].time_s, nodes[b as usize].time_s) {
             (Some(ta), Some(tb)) => ta + 1e-9 < tb,
             _ => false,
+        };
+        for t in u.edge_tests(e) {
+            count[t.index()] += 1;
+            early[t.index()] &= before;
         }
-    })
+    }
+    (count, early)
 }

@@ -84,18 +84,22 @@ pub(crate) struct Csr<'a> {
 }
 
 /// A directed diagnostic graph with named nodes and sorted, unique edges.
+///
+/// The arrays are shared, never changed after construction: a clone (a
+/// job that hands the graph of its worst window to its caller) costs a few
+/// reference counts, not a copy of a million-execution graph.
 #[derive(Clone)]
 pub struct DiagGraph {
     names: Arc<Vec<String>>,
-    edges: Vec<(u32, u32)>,
-    in_start: Vec<u32>,
-    in_nbr: Vec<u32>,
-    out_start: Vec<u32>,
-    out_nbr: Vec<u32>,
-    out_pos: Vec<u32>,
+    edges: Arc<Vec<(u32, u32)>>,
+    in_start: Arc<Vec<u32>>,
+    in_nbr: Arc<Vec<u32>>,
+    out_start: Arc<Vec<u32>>,
+    out_nbr: Arc<Vec<u32>>,
+    out_pos: Arc<Vec<u32>>,
     /// Edge index of each in-list position (so syndromes can be read from
     /// the tested side).
-    in_edge: Vec<u32>,
+    in_edge: Arc<Vec<u32>>,
 }
 
 impl fmt::Debug for DiagGraph {
@@ -214,13 +218,13 @@ impl DiagGraph {
         }
         DiagGraph {
             names,
-            edges,
-            in_start,
-            in_nbr,
-            out_start,
-            out_nbr,
-            out_pos,
-            in_edge,
+            edges: Arc::new(edges),
+            in_start: Arc::new(in_start),
+            in_nbr: Arc::new(in_nbr),
+            out_start: Arc::new(out_start),
+            out_nbr: Arc::new(out_nbr),
+            out_pos: Arc::new(out_pos),
+            in_edge: Arc::new(in_edge),
         }
     }
 

@@ -111,14 +111,30 @@ fn mutual(g: &DiagGraph, v: NodeId) -> usize {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use crate::graph::{DiagGraph, NodeId};
+    use crate::kappa::bounds::mutual;
 
     /// The merge counts what an edge lookup per out-neighbour counts.
     #[test]
     fn mutual_counts_two_way_pairs() {
         let mut seen = 0;
-        for seed in 0..20 {
-            let g = crate::gen::random_with_kappa(12 + seed as usize % 7, 3, seed).unwrap();
+        for seed in 0..20u64 {
+            // Random digraphs from a small linear congruential generator.
+            let n = 12 + seed as u32 % 7;
+            let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            let mut edges = Vec::new();
+            for u in 0..n {
+                for v in 0..n {
+                    x = x
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    if u != v && (x >> 33) % 3 == 0 {
+                        edges.push((u, v));
+                    }
+                }
+            }
+            let names = (0..n).map(|i| format!("p{i}")).collect();
+            let g = DiagGraph::from_edges(names, edges).unwrap();
             for v in g.node_ids() {
                 let by_lookup = g
                     .tested_by(v)

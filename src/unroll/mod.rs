@@ -393,8 +393,17 @@ fn executions(spec: &Spec, counts: &[u64]) -> (Vec<String>, Vec<NodeInfo>, Vec<u
                 });
             }
             Some(r) => {
+                // A million names: written directly, without the
+                // formatting machinery (which was an eighth of a
+                // million-execution unrolling).
+                let mut digits = itoa::Buffer::new();
                 for k in 0..counts[mi] {
-                    names.push(format!("{}@{k}", m.name()));
+                    let index = digits.format(k);
+                    let mut name = String::with_capacity(m.name().len() + 1 + index.len());
+                    name.push_str(m.name());
+                    name.push('@');
+                    name.push_str(index);
+                    names.push(name);
                     nodes.push(NodeInfo {
                         module: ModuleId(mi as u32),
                         index: k,
