@@ -1,5 +1,6 @@
 //! kappa engines: flow against the Hakimi-Amin reference in the same run,
-//! and flow on large graphs.
+//! flow on large graphs, and unrolling a million-execution window beside
+//! kappa on it.
 
 mod common;
 
@@ -153,5 +154,40 @@ fn review(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, flow_vs_hakimi, flow_large, certificate, review);
+/// Unrolling a million-execution window beside kappa on the graph it
+/// gives, in the same run: the bundled av-stack over 28,000 steps
+/// (1,008,000 executions, 7.3M edges), as `kappa specs/av-stack.yaml
+/// --steps 28000 --alignment start` runs it.
+fn unroll_beside_kappa(c: &mut Criterion) {
+    use persys_plan::limits::Limits;
+    use persys_plan::spec::{Spec, Window};
+    use persys_plan::unroll::unroll;
+    let mut group = c.benchmark_group("unroll_beside_kappa");
+    group.sample_size(10);
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/specs/av-stack.yaml");
+    let text = std::fs::read_to_string(path).unwrap();
+    let spec = Spec::from_yaml_str(&text, "av-stack.yaml")
+        .unwrap()
+        .with_window(Window::Steps(28_000))
+        .unwrap();
+    let limits = Limits::default();
+    let u = unroll(&spec, &limits, "av-stack.yaml").unwrap();
+    assert_eq!(u.graph().node_count(), 1_008_000);
+    group.bench_function("unroll_av_stack_28000_steps", |b| {
+        b.iter(|| unroll(black_box(&spec), &limits, "av-stack.yaml").unwrap())
+    });
+    group.bench_function("kappa_av_stack_28000_steps", |b| {
+        b.iter(|| kappa(black_box(u.graph())).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    flow_vs_hakimi,
+    flow_large,
+    certificate,
+    review,
+    unroll_beside_kappa
+);
 criterion_main!(benches);
