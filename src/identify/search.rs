@@ -275,6 +275,12 @@ impl<'a> Searcher<'a> {
         if self.infeasible {
             return Ok(None);
         }
+        self.first_leaf()
+    }
+
+    /// The first consistent leaf below the current state, then back to
+    /// the base state.
+    fn first_leaf(&mut self) -> Result<Option<Vec<NodeId>>, SearchLimit> {
         let mut found = None;
         let r = self.run(Goal::First(&mut found));
         self.st.undo(self.base);
@@ -303,14 +309,11 @@ impl<'a> Searcher<'a> {
         } else {
             self.st.exclude(v.0)
         };
-        let mut found = None;
-        let r = if ok {
-            self.run(Goal::First(&mut found))
-        } else {
-            self.tick(1)
-        };
+        if ok {
+            return self.first_leaf();
+        }
         self.st.undo(self.base);
-        r.map(|()| found)
+        self.tick(1).map(|()| None)
     }
 
     /// For every node, whether making it faulty forces more faults than the
