@@ -651,7 +651,8 @@ pub fn jitter_check(
     selection: Option<&[bool]>,
 ) -> Option<JitterCheck> {
     let spec = loaded.spec()?;
-    if set.alignment == Alignment::Start || !spec.has_rated_modules() {
+    // kappa 0 is the least there is: no shift can lower it.
+    if set.alignment == Alignment::Start || !spec.has_rated_modules() || steady.kappa() == 0 {
         return None;
     }
     let nodes: usize = set
