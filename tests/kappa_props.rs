@@ -177,3 +177,30 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The losses searched on the whole graph with their edges left out
+    /// (the robust planner's check of every lost test) agree with the
+    /// definition on each smaller graph built explicitly; several losses
+    /// share one scratch, so a mask left behind by one would show in the
+    /// next.
+    #[test]
+    fn losses_searched_in_place_match_the_smaller_graphs(
+        g in digraph(9),
+        picks in proptest::collection::vec(proptest::collection::vec(any::<bool>(), 81), 1..5),
+    ) {
+        let t = kappa_brute(&g).unwrap().0;
+        prop_assume!(t > 0);
+        let losses: Vec<Vec<u32>> = picks
+            .iter()
+            .map(|bits| (0..g.edge_count() as u32).filter(|&e| bits[e as usize % bits.len()]).collect())
+            .collect();
+        let found = persys_plan::kappa::violated_after_losses(&g, t, &losses);
+        for (lost, got) in losses.iter().zip(found) {
+            let h = g.edge_subgraph(|e| !lost.contains(&(e as u32)));
+            prop_assert_eq!(got, kappa_brute(&h).unwrap().0 < t, "lost edges {:?}", lost);
+        }
+    }
+}

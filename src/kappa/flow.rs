@@ -48,6 +48,9 @@ pub(crate) struct Scratch {
     /// A network edge the searches leave out (`u32::MAX`: none): the
     /// graph without one edge, searched without building it.
     blocked: u32,
+    /// Network edges the masked searches leave out (empty until one runs):
+    /// the graph without a set of edges, searched without building it.
+    mask: Vec<bool>,
 }
 
 impl Scratch {
@@ -69,6 +72,7 @@ impl Scratch {
             cursor: vec![0; n],
             undo_cursor: Vec::new(),
             blocked: u32::MAX,
+            mask: Vec::new(),
         }
     }
 
@@ -113,6 +117,17 @@ pub(crate) struct NodeFlow {
 /// search completes, the left copies reachable in the last search are a
 /// minimising set `S` and are left marked with the current stamp.
 pub(crate) fn push_from(g: &DiagGraph, sc: &mut Scratch, v: u32, limit: usize) -> NodeFlow {
+    push_from_in::<false>(g, sc, v, limit)
+}
+
+/// [`push_from`], leaving out the network edges of `sc.mask` when
+/// `MASKED` (monomorphised, so the plain search never reads the mask).
+fn push_from_in<const MASKED: bool>(
+    g: &DiagGraph,
+    sc: &mut Scratch,
+    v: u32,
+    limit: usize,
+) -> NodeFlow {
     let mut pushed = 0;
     loop {
         if pushed >= limit {
@@ -122,7 +137,7 @@ pub(crate) fn push_from(g: &DiagGraph, sc: &mut Scratch, v: u32, limit: usize) -
                 complete: false,
             };
         }
-        if !augment(g, sc, v) {
+        if !augment_in::<MASKED>(g, sc, v) {
             sc.reset(g.node_count());
             return NodeFlow {
                 pushed,
@@ -144,6 +159,11 @@ pub(crate) fn reachable_set(sc: &Scratch) -> Vec<NodeId> {
 /// One breadth-first augmenting-path search from `L_v`; true if a unit
 /// was pushed.
 fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
+    augment_in::<false>(g, sc, v)
+}
+
+/// [`augment`], leaving out the network edges of `sc.mask` when `MASKED`.
+fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
     let n = g.node_count() as u32;
     let crate::graph::Csr {
         in_start,
@@ -183,7 +203,7 @@ fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
             } else {
                 (n + lo + c - 1, in_nbr[(lo + c - 1) as usize])
             };
-            if sc.sink[w as usize] < 2 && e != sc.blocked {
+            if sc.sink[w as usize] < 2 && e != sc.blocked && !(MASKED && sc.mask[e as usize]) {
                 hit = Some((e, w));
                 break;
             }
@@ -216,7 +236,8 @@ fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
         // nodes w tests).
         for k in std::iter::once(u32::MAX).chain(lo..hi) {
             let (e, w) = closed(k);
-            if sc.seen_r[w as usize] == stamp || e == sc.blocked {
+            if sc.seen_r[w as usize] == stamp || e == sc.blocked || (MASKED && sc.mask[e as usize])
+            {
                 continue;
             }
             sc.seen_r[w as usize] = stamp;
@@ -591,6 +612,52 @@ pub fn kappa_after_loss(g: &DiagGraph, kappa: usize, heads: Vec<u32>) -> usize {
     .into_iter()
     .min()
     .map_or(kappa, |k| k.min(kappa))
+}
+
+/// For each edge set of `losses` (edge indices of `g`), whether `g` less
+/// those edges has a set violating `target`-diagnosability, for a `g`
+/// that has none. Every such set holds the head of a lost edge, whose own
+/// minimum is then violated too (docs/theory.md §12), so only the lost
+/// edges' heads are searched, on `g` itself with those edges left out:
+/// no smaller graph is built. One scratch per worker thread serves every
+/// loss it takes; the answer does not depend on the thread count.
+pub fn violated_after_losses(g: &DiagGraph, target: usize, losses: &[Vec<u32>]) -> Vec<bool> {
+    let limit = target.saturating_mul(2).saturating_add(1);
+    let n = g.node_count();
+    let edges = g.edges();
+    let out_pos = g.csr().out_pos;
+    let one = |sc: &mut Scratch, lost: &Vec<u32>| -> bool {
+        if lost.is_empty() {
+            return false;
+        }
+        if sc.mask.is_empty() {
+            sc.mask = vec![false; n + g.edge_count()];
+        }
+        // An edge is the network entry of its in-list position; edges
+        // are sorted by tester, so an edge's index is its out-list one.
+        for &e in lost {
+            sc.mask[n + out_pos[e as usize] as usize] = true;
+        }
+        let mut heads: Vec<u32> = lost.iter().map(|&e| edges[e as usize].1).collect();
+        heads.sort_unstable();
+        heads.dedup();
+        let violated = heads
+            .iter()
+            .any(|&v| push_from_in::<true>(g, sc, v, limit).complete);
+        for &e in lost {
+            sc.mask[n + out_pos[e as usize] as usize] = false;
+        }
+        violated
+    };
+    if losses.len() < 2 || g.node_count() < PARALLEL_MIN_NODES {
+        let mut sc = Scratch::new(g);
+        losses.iter().map(|l| one(&mut sc, l)).collect()
+    } else {
+        losses
+            .par_iter()
+            .map_init(|| Scratch::new(g), one)
+            .collect()
+    }
 }
 
 /// [`local_minimum`] of every node, in node order: one scratch per worker

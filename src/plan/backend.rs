@@ -24,6 +24,9 @@ pub(crate) trait Backend: Send + Sync {
     /// The LP relaxation's optimum over the in-degree rows, as a sound
     /// lower bound (docs/theory.md §5).
     fn lp(&self, rows: &Rows, target: usize) -> Result<f64, SolverError>;
+    /// The LP relaxation over every row, cuts included: each test's value
+    /// at an optimum.
+    fn lp_point(&self, rows: &Rows, target: usize) -> Result<Vec<f64>, SolverError>;
 }
 
 /// The MILP by the chosen good_lp solver, the LP (and its dual bound) by
@@ -43,6 +46,13 @@ impl Backend for GoodLp {
     }
     fn lp(&self, rows: &Rows, target: usize) -> Result<f64, SolverError> {
         model::solve_lp(rows, target).map_err(|message| SolverError::Failed {
+            solver: SolverChoice::Highs.as_str(),
+            stage: SolverStage::Lp,
+            message,
+        })
+    }
+    fn lp_point(&self, rows: &Rows, target: usize) -> Result<Vec<f64>, SolverError> {
+        model::solve_lp_point(rows, target).map_err(|message| SolverError::Failed {
             solver: SolverChoice::Highs.as_str(),
             stage: SolverStage::Lp,
             message,
@@ -96,5 +106,11 @@ impl Backend for Failing {
             return Err(Self::error(SolverStage::Lp));
         }
         backend_for(SolverChoice::Highs).lp(rows, target)
+    }
+    fn lp_point(&self, rows: &Rows, target: usize) -> Result<Vec<f64>, SolverError> {
+        if self.lp {
+            return Err(Self::error(SolverStage::Lp));
+        }
+        backend_for(SolverChoice::Highs).lp_point(rows, target)
     }
 }

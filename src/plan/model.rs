@@ -105,6 +105,84 @@ impl Rows {
         }
     }
 
+    /// Selection `sel` with tests added until it meets every cut valid
+    /// for `target`, greedily: each time the allowed test that meets the
+    /// most missed cuts per unit of cost (a free one first; the first in
+    /// id order among equals). A point of the MILP for `target` when `sel`
+    /// met every other row; `None` when an in-degree row is still unmet
+    /// or a missed cut has no allowed test.
+    pub fn mended(&self, mut sel: Vec<bool>, target: usize) -> Option<Vec<bool>> {
+        if sel.len() != self.costs.len() {
+            return None;
+        }
+        for (k, on) in sel.iter_mut().enumerate() {
+            *on = self.allowed[k] && (*on || self.fixed[k]);
+        }
+        let mut missed: Vec<&Vec<u32>> = self
+            .cuts
+            .iter()
+            .filter(|(cut, valid_from)| {
+                *valid_from <= target && !cut.iter().any(|&k| sel[k as usize])
+            })
+            .map(|(cut, _)| cut)
+            .collect();
+        let mut meets = vec![0u32; sel.len()];
+        while !missed.is_empty() {
+            meets.fill(0);
+            for cut in &missed {
+                for &k in cut.iter() {
+                    if self.allowed[k as usize] {
+                        meets[k as usize] += 1;
+                    }
+                }
+            }
+            // The best ratio meets / cost, compared as products so that a
+            // free test wins without a division by zero.
+            let mut best: Option<usize> = None;
+            for k in (0..sel.len()).filter(|&k| meets[k] > 0) {
+                let better = match best {
+                    None => true,
+                    Some(b) => {
+                        f64::from(meets[k]) * self.costs[b] > f64::from(meets[b]) * self.costs[k]
+                    }
+                };
+                if better {
+                    best = Some(k);
+                }
+            }
+            let k = best?;
+            sel[k] = true;
+            missed.retain(|cut| !cut.contains(&(k as u32)));
+        }
+        let on = |k: u32| sel[k as usize];
+        let groups: Vec<bool> = self
+            .groups
+            .iter()
+            .map(|g| g.iter().any(|&k| on(k)))
+            .collect();
+        let indeg_met = target == 0
+            || self.indeg.iter().all(|row| {
+                let have = row
+                    .iter()
+                    .filter(|t| match **t {
+                        Term::Test(k) => on(k),
+                        Term::Group(g) => groups[g as usize],
+                    })
+                    .count();
+                have >= target
+            });
+        let robust_met = target == 0
+            || self.robust.iter().all(|row| {
+                let have: u64 = row
+                    .iter()
+                    .filter(|&&(k, _)| on(k))
+                    .map(|&(_, m)| u64::from(m))
+                    .sum();
+                have > target as u64
+            });
+        (indeg_met && robust_met).then_some(sel)
+    }
+
     /// Number of cuts valid for `target`.
     pub fn cuts_for(&self, target: usize) -> usize {
         self.cuts.iter().filter(|(_, t)| *t <= target).count()
@@ -299,7 +377,9 @@ fn build(
             let mut e = Expression::with_capacity(row.len());
             for &(k, m) in row {
                 if let Some(v) = x[k as usize] {
-                    e.add_mul(f64::from(m), v);
+                    // A test alone meeting the row needs no larger
+                    // coefficient: the same integer points, a tighter LP.
+                    e.add_mul(f64::from(m).min(target as f64 + 1.0), v);
                 }
             }
             constraints.push(e.geq(target as f64 + 1.0));
@@ -340,9 +420,11 @@ fn tie_rows(
     constraints: &mut Vec<good_lp::Constraint>,
     cost: Expression,
 ) -> Expression {
-    // Every query's objective is the test order's (any answer meeting the
-    // query is acceptable), so the answers come early in test order.
+    // Any answer meeting a query is acceptable. A query for a design
+    // before another takes the test order's objective, so that its answers
+    // come early in test order and few steps are needed.
     let free = |k: usize| x[k].filter(|_| !rows.fixed[k]);
+    let cost_obj = cost.clone();
     constraints.push(cost.leq(q.cap));
     for design in &q.avoid {
         let mut e = Expression::default();
@@ -356,7 +438,11 @@ fn tie_rows(
         constraints.push(e.leq(count - 1.0));
     }
     let Some(d) = &q.below else {
-        return order_objective(x);
+        // Measured: with the cost as objective, HiGHS's bound meets the
+        // cap and settles "no other design" at the root (the 40-module
+        // robust plan's query: 0.2 s, against 1 to 3 s with the order's
+        // objective, whose bound says nothing about the cap).
+        return cost_obj;
     };
     let n = x.len();
     // before[j]: the expression a_j, the sum of z_p over the positions
@@ -528,6 +614,10 @@ fn solve_highs(
         // rows differ from the plan's by a cap and a disjunction).
         opt(&mut m, "presolve", "off")?;
     }
+    // No MIP start is passed: measured on av-stack's kappa-1 plan, HiGHS
+    // returned a start as optimal with the objective it had in the
+    // presolved space (12), below the point's own cost (12.5), which would
+    // let a bound too low stand as a proof.
     let solved = m
         .try_solve()
         .map_err(|e| format!("HiGHS error while solving model: {e:?}"))?;
@@ -665,6 +755,21 @@ pub(crate) fn solve_lp(rows: &Rows, target: usize) -> Result<f64, String> {
 
 /// The same LP solved by Clarabel (an interior-point method, independent of
 /// HiGHS): the reference the property tests compare [`solve_lp`] with.
+/// The LP relaxation over every row for `target`, cuts included: each
+/// test's value at HiGHS's optimum (0 for a test not allowed).
+pub(crate) fn solve_lp_point(rows: &Rows, target: usize) -> Result<Vec<f64>, String> {
+    let b = build(rows, target, false, true, None);
+    let mut m = good_lp::solvers::highs::highs(b.vars.minimise(b.objective)).set_threads(1);
+    for c in b.constraints {
+        m.add_constraint(c);
+    }
+    let s = m.solve().map_err(|e| e.to_string())?;
+    Ok(b.x
+        .iter()
+        .map(|v| v.map_or(0.0, |v| good_lp::Solution::value(&s, v)))
+        .collect())
+}
+
 pub(crate) fn solve_lp_clarabel(rows: &Rows, target: usize) -> Result<f64, String> {
     let b = build(rows, target, false, false, None);
     let objective = b.objective.clone();
@@ -681,5 +786,43 @@ pub(crate) fn solve_lp_clarabel(rows: &Rows, target: usize) -> Result<f64, Strin
 impl std::fmt::Display for MilpStatus {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.as_str())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::plan::model::Rows;
+
+    /// Every cut met, the point's tests kept, only allowed tests added, a
+    /// free test preferred, then the most cuts met per cost.
+    #[test]
+    fn a_mended_point_meets_every_cut() {
+        let costs = vec![1.0, 3.0, 1.0, 0.0, 2.0];
+        let allowed = vec![true, true, true, true, false];
+        let mut rows = Rows::new(costs, allowed, vec![false; 5]);
+        rows.add_cut(vec![1, 2], 1);
+        rows.add_cut(vec![1, 4], 1);
+        rows.add_cut(vec![3, 0], 1);
+        rows.add_cut(vec![0], 1);
+        // Valid from target 2 only: left alone at target 1.
+        rows.add_cut(vec![4, 2], 2);
+        let got = rows
+            .mended(vec![true, false, false, false, false], 1)
+            .unwrap();
+        // Test 2 meets one missed cut per unit of cost, test 1 two for 3:
+        // 2 first, then 1 for the cut only it can meet (greedy, not least).
+        assert_eq!(got, vec![true, true, true, false, false]);
+        for (cut, from) in &rows.cuts {
+            if *from <= 1 {
+                assert!(cut.iter().any(|&k| got[k as usize]), "cut {cut:?} missed");
+            }
+        }
+        // A free test meets its cut first.
+        let got = rows.mended(vec![false; 5], 1).unwrap();
+        assert!(got[3] && got[0] && got[1] && !got[4]);
+        // A cut whose only test is not allowed cannot be met.
+        let mut rows = Rows::new(vec![1.0; 2], vec![true, false], vec![false; 2]);
+        rows.add_cut(vec![1], 1);
+        assert_eq!(rows.mended(vec![false; 2], 1), None);
     }
 }

@@ -39,7 +39,7 @@ impl PlanStatus {
 pub struct PlanTiming {
     /// The whole run.
     pub total_s: f64,
-    /// MILP solves.
+    /// MILP solves, and the LP relaxations solved for cuts before them.
     pub milp_s: f64,
     /// The LP relaxation for the bound.
     pub lp_s: f64,

@@ -48,6 +48,29 @@ struct OutOfTime {
     checked: usize,
 }
 
+/// Mending rounds of one MILP point at most ([`Planner::mend`]).
+const MEND_ROUNDS: usize = 12;
+
+/// LP relaxations solved for cuts before the first MILP at most.
+const LP_ROUNDS: usize = 30;
+
+/// The thresholds at which an LP point is read as a design.
+const LP_THRESHOLDS: [f64; 6] = [1.0, 0.75, 0.5, 0.35, 0.2, 0.1];
+
+/// Lost tests checked between two looks at the deadline.
+const LOSS_CHUNK: usize = 64;
+
+/// A design and what the loss of each of its tests removes
+/// ([`Planner::losses`]).
+struct Losses {
+    sel: Vec<bool>,
+    /// The selected tests, ascending.
+    tests: Vec<usize>,
+    /// Per window: the design's graph, and per selected test (in `tests`
+    /// order) the edges of that graph only the test produces.
+    windows: Vec<(DiagGraph, Vec<Vec<u32>>)>,
+}
+
 /// Whether a selection reaches a target.
 enum Reach {
     Yes,
@@ -267,25 +290,101 @@ impl<'a> Planner<'a> {
         if !self.robust {
             return Ok(Reach::Yes);
         }
-        let tests: Vec<usize> = (0..sel.len()).filter(|&k| sel[k]).collect();
-        let mut without = sel.to_vec();
-        for (i, &k) in tests.iter().enumerate() {
+        let losses = self.losses(sel);
+        let mut checked = 0;
+        for chunk in losses.tests.chunks(LOSS_CHUNK) {
             if run.out_of_time() {
-                return Err(OutOfTime { checked: i });
+                return Err(OutOfTime { checked });
             }
             (run.progress)(Progress {
                 step: LOST_TESTS_STEP,
-                done: (tests.len() - i) as u64,
+                done: (losses.tests.len() - checked) as u64,
                 total: 0,
             });
-            without[k] = false;
-            let keeps = self.still_diagnosable(&without, k, target);
-            without[k] = true;
-            if !keeps {
-                return Ok(Reach::NotAfterLosing(k));
+            let range = checked..checked + chunk.len();
+            let broken = self.breaking_losses(&losses, range, target);
+            if let Some(j) = broken.iter().position(|&b| b) {
+                return Ok(Reach::NotAfterLosing(chunk[j]));
             }
+            checked += chunk.len();
         }
         Ok(Reach::Yes)
+    }
+
+    /// The selected tests of `sel` and, in every window, the design's
+    /// graph with the edges each test's loss removes (those no other
+    /// selected test produces). Without local requirements only; with
+    /// them, the graphs are left empty.
+    fn losses(&self, sel: &[bool]) -> Losses {
+        let tests: Vec<usize> = (0..sel.len()).filter(|&k| sel[k]).collect();
+        if !self.local.is_empty() {
+            return Losses {
+                sel: sel.to_vec(),
+                tests,
+                windows: Vec::new(),
+            };
+        }
+        let mut position = vec![usize::MAX; sel.len()];
+        for (i, &k) in tests.iter().enumerate() {
+            position[k] = i;
+        }
+        let windows = self
+            .windows
+            .iter()
+            .map(|u| {
+                let design = u.design_graph(sel);
+                let mut removed = vec![Vec::new(); tests.len()];
+                // The design keeps the window's edges with a selected test,
+                // in order, so `d` counts its edge indices.
+                let mut d = 0u32;
+                for e in 0..u.graph().edge_count() {
+                    let mut on = u.edge_tests(e).iter().filter(|k| sel[k.index()]);
+                    let Some(first) = on.next() else { continue };
+                    if on.next().is_none() {
+                        removed[position[first.index()]].push(d);
+                    }
+                    d += 1;
+                }
+                debug_assert_eq!(d as usize, design.edge_count());
+                (design, removed)
+            })
+            .collect();
+        Losses {
+            sel: sel.to_vec(),
+            tests,
+            windows,
+        }
+    }
+
+    /// For the selected tests `losses.tests[range]`: whether losing the
+    /// test leaves the design below `target` in some window (or, with
+    /// local requirements, fails one). The design must reach `target`.
+    fn breaking_losses(
+        &self,
+        losses: &Losses,
+        range: std::ops::Range<usize>,
+        target: usize,
+    ) -> Vec<bool> {
+        if !self.local.is_empty() {
+            let mut without = losses.sel.clone();
+            return losses.tests[range]
+                .iter()
+                .map(|&k| {
+                    without[k] = false;
+                    let keeps = self.still_diagnosable(&without, k, target);
+                    without[k] = true;
+                    !keeps
+                })
+                .collect();
+        }
+        let mut broken = vec![false; range.len()];
+        for (design, removed) in &losses.windows {
+            let found = kappa::violated_after_losses(design, target, &removed[range.clone()]);
+            for (b, f) in broken.iter_mut().zip(found) {
+                *b |= f;
+            }
+        }
+        broken
     }
 
     /// Whether `without`, a `target`-diagnosable selection less test
@@ -609,6 +708,14 @@ impl<'a> Planner<'a> {
         let solver = self.settings.solver.as_str();
         let mut rounds = 0;
         let mut last: Option<MilpStats> = None;
+        if query.is_none() {
+            self.lp_cuts(target, timing, run);
+        }
+        // The cheapest verified design (mended from a MILP point): the
+        // answer a time limit falls back on.
+        let mut verified: Option<Vec<bool>> = None;
+        let fallback =
+            |verified: Option<Vec<bool>>| verified.map_or(Ended::NoPoint, Ended::Unproven);
         loop {
             rounds += 1;
             run.round.set(rounds);
@@ -619,7 +726,7 @@ impl<'a> Planner<'a> {
             });
             let remaining = run.remaining_s();
             if remaining <= 0.0 {
-                return Ok((Ended::NoPoint, rounds, last));
+                return Ok((fallback(verified), rounds, last));
             }
             let tm = Instant::now();
             let out =
@@ -636,7 +743,7 @@ impl<'a> Planner<'a> {
                     (sel, false)
                 }
                 MilpOutcome::TimeLimit(None, stats) => {
-                    return Ok((Ended::NoPoint, rounds, stats.or(last)))
+                    return Ok((fallback(verified), rounds, stats.or(last)))
                 }
                 MilpOutcome::Infeasible if query.is_some() => {
                     return Ok((Ended::Infeasible, rounds, last))
@@ -688,13 +795,16 @@ impl<'a> Planner<'a> {
                     Ok(added) => added,
                     Err(_) => {
                         timing.kappa_s += tk.elapsed().as_secs_f64();
-                        return Ok((Ended::NoPoint, rounds, last));
+                        return Ok((fallback(verified), rounds, last));
                     }
                 }
             } else {
                 0
             };
             if robust_added > 0 {
+                if query.is_none() {
+                    verified = self.mend(sel.clone(), verified, target, run);
+                }
                 timing.kappa_s += tk.elapsed().as_secs_f64();
                 continue;
             }
@@ -706,7 +816,7 @@ impl<'a> Planner<'a> {
                     Ok(false) => return Err(SolverError::NoNewCut.into()),
                     Err(_) => {
                         timing.kappa_s += tk.elapsed().as_secs_f64();
-                        return Ok((Ended::NoPoint, rounds, last));
+                        return Ok((fallback(verified), rounds, last));
                     }
                 }
             }
@@ -715,7 +825,12 @@ impl<'a> Planner<'a> {
                 let ended = if proven {
                     Ended::Proven(sel)
                 } else {
-                    Ended::Unproven(sel)
+                    match verified {
+                        Some(v) if self.selection_cost(&v) < self.selection_cost(&sel) => {
+                            Ended::Unproven(v)
+                        }
+                        _ => Ended::Unproven(sel),
+                    }
                 };
                 return Ok((ended, rounds, last));
             }
@@ -732,7 +847,132 @@ impl<'a> Planner<'a> {
             if added == 0 {
                 return Err(SolverError::NoNewCut.into());
             }
+            if query.is_none() {
+                let tk = Instant::now();
+                verified = self.mend(sel.clone(), verified, target, run);
+                timing.kappa_s += tk.elapsed().as_secs_f64();
+            }
         }
+    }
+
+    /// A MILP point that missed the target, mended until it reaches it:
+    /// each round adds, for every cut the point misses, the cut's cheapest
+    /// test, then checks the result and adds the cuts of what it still
+    /// misses. The cuts found are ones later MILP rounds would need; the
+    /// mended design, once it reaches the target, is a verified design:
+    /// the next rounds' first incumbent and the answer a time limit falls
+    /// back on. Returns the cheaper of it and `verified`. Without local
+    /// requirements only.
+    fn mend(
+        &mut self,
+        mut sel: Vec<bool>,
+        verified: Option<Vec<bool>>,
+        target: usize,
+        run: &Run<'_>,
+    ) -> Option<Vec<bool>> {
+        if !self.local.is_empty() {
+            return verified;
+        }
+        for _ in 0..MEND_ROUNDS {
+            if run.out_of_time() {
+                return verified;
+            }
+            let Some(mended) = self.rows.mended(sel, target) else {
+                return verified;
+            };
+            sel = mended;
+            if verified
+                .as_ref()
+                .is_some_and(|v| self.selection_cost(v) <= self.selection_cost(&sel))
+            {
+                return verified;
+            }
+            let mut cuts = self.plain_cut_list(&sel, target);
+            if cuts.is_empty() && self.robust {
+                match self.robust_cut_list(&sel, target, run) {
+                    Ok(c) => cuts = c,
+                    Err(_) => return verified,
+                }
+            }
+            if cuts.is_empty() {
+                return match self.reaches(&sel, target, run) {
+                    Ok(true) => Some(sel),
+                    _ => verified,
+                };
+            }
+            let mut added = 0;
+            for cut in cuts {
+                if self.rows.add_cut(cut, target) {
+                    added += 1;
+                }
+            }
+            if added == 0 {
+                return verified;
+            }
+        }
+        verified
+    }
+
+    /// Cuts found from LP relaxations before the first MILP: the tests at
+    /// or above a threshold of the LP's optimum form a design, and each
+    /// cut of that design's violated sets (or, once it reaches the target,
+    /// of its lost tests) that the LP point violates is added; until a
+    /// round adds none. Every cut is one the MILP rounds could find, so
+    /// the MILP's answer is unchanged; they only come fewer rounds later.
+    /// A failing LP or the deadline ends the phase early (the MILP rounds
+    /// then find the cuts themselves).
+    fn lp_cuts(&mut self, target: usize, timing: &mut PlanTiming, run: &Run<'_>) {
+        if target == 0 || !self.local.is_empty() {
+            return;
+        }
+        for _ in 0..LP_ROUNDS {
+            if run.out_of_time() {
+                return;
+            }
+            let tl = Instant::now();
+            let x = self.backend.lp_point(&self.rows, target);
+            timing.milp_s += tl.elapsed().as_secs_f64();
+            let Ok(x) = x else { return };
+            let tk = Instant::now();
+            let mut added = 0;
+            for theta in LP_THRESHOLDS {
+                let sel: Vec<bool> = (0..x.len())
+                    .map(|k| self.allowed[k] && (self.fixed[k] || x[k] >= theta - 1e-9))
+                    .collect();
+                let mut cuts = self.plain_cut_list(&sel, target);
+                if cuts.is_empty() && self.robust {
+                    match self.robust_cut_list(&sel, target, run) {
+                        Ok(c) => cuts = c,
+                        Err(_) => break,
+                    }
+                }
+                for mut cut in cuts {
+                    cut.sort_unstable();
+                    cut.dedup();
+                    let covered: f64 = cut.iter().map(|&k| x[k as usize]).sum();
+                    if covered < 1.0 - 1e-6 && self.rows.add_cut(cut, target) {
+                        added += 1;
+                    }
+                }
+            }
+            timing.kappa_s += tk.elapsed().as_secs_f64();
+            if added == 0 {
+                return;
+            }
+        }
+    }
+
+    /// The cuts of the violated sets of `sel` in every window (at most the
+    /// settings' number per window), not yet added.
+    fn plain_cut_list(&self, sel: &[bool], target: usize) -> Vec<Vec<u32>> {
+        let mut cuts = Vec::new();
+        for (w, u) in self.windows.iter().enumerate() {
+            let design = u.design_graph(sel);
+            for s in violated_sets(&design, target, self.settings.max_cuts_per_round) {
+                cuts.extend(self.cut_for(w, &design, &s));
+            }
+        }
+        cuts
     }
 
     /// The cuts of docs/theory.md §12 for a K-diagnosable selection: for
@@ -747,32 +987,60 @@ impl<'a> Planner<'a> {
         run: &Run<'_>,
     ) -> Result<usize, OutOfTime> {
         let mut added = 0;
-        let tests: Vec<usize> = (0..sel.len()).filter(|&k| sel[k]).collect();
-        for (i, &t) in tests.iter().enumerate() {
+        for cut in self.robust_cut_list(sel, target, run)? {
+            if self.rows.add_cut(cut, target) {
+                added += 1;
+            }
+        }
+        Ok(added)
+    }
+
+    /// The cuts of [`Planner::robust_cuts`] for `sel`, not yet added.
+    fn robust_cut_list(
+        &self,
+        sel: &[bool],
+        target: usize,
+        run: &Run<'_>,
+    ) -> Result<Vec<Vec<u32>>, OutOfTime> {
+        let mut cuts = Vec::new();
+        let losses = self.losses(sel);
+        let mut checked = 0;
+        for chunk in losses.tests.chunks(LOSS_CHUNK) {
             if run.out_of_time() {
-                return Err(OutOfTime { checked: i });
+                return Err(OutOfTime { checked });
             }
             (run.progress)(Progress {
                 step: LOST_TESTS_STEP,
-                done: (tests.len() - i) as u64,
+                done: (losses.tests.len() - checked) as u64,
                 total: 0,
             });
-            let mut without = sel.to_vec();
-            without[t] = false;
-            for w in 0..self.windows.len() {
-                let (design, sets) =
-                    self.violated_without(&without, t, w, target, self.settings.max_cuts_per_round);
-                for s in sets {
-                    if let Some(mut cut) = self.cut_for(w, &design, &s) {
-                        cut.retain(|&k| k as usize != t);
-                        if !cut.is_empty() && self.rows.add_cut(cut, target) {
-                            added += 1;
+            let range = checked..checked + chunk.len();
+            let broken = self.breaking_losses(&losses, range, target);
+            checked += chunk.len();
+            // Only a loss that breaks the design has violated sets to cut.
+            for (&t, _) in chunk.iter().zip(broken).filter(|(_, b)| *b) {
+                let mut without = sel.to_vec();
+                without[t] = false;
+                for w in 0..self.windows.len() {
+                    let (design, sets) = self.violated_without(
+                        &without,
+                        t,
+                        w,
+                        target,
+                        self.settings.max_cuts_per_round,
+                    );
+                    for s in sets {
+                        if let Some(mut cut) = self.cut_for(w, &design, &s) {
+                            cut.retain(|&k| k as usize != t);
+                            if !cut.is_empty() {
+                                cuts.push(cut);
+                            }
                         }
                     }
                 }
             }
         }
-        Ok(added)
+        Ok(cuts)
     }
 
     /// The evidence that a robust target is unreachable although every
