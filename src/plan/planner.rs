@@ -708,7 +708,11 @@ impl<'a> Planner<'a> {
         let solver = self.settings.solver.as_str();
         let mut rounds = 0;
         let mut last: Option<MilpStats> = None;
-        if query.is_none() {
+        // Measured: the 40-module robust plan takes 0.47x the wall with
+        // the LP rounds and the mending, the 100-module plain plan 1.17x
+        // (its MILP rounds are few and cheap), so plain plans go without.
+        let primed = query.is_none() && self.robust;
+        if primed {
             self.lp_cuts(target, timing, run);
         }
         // The cheapest verified design (mended from a MILP point): the
@@ -802,7 +806,7 @@ impl<'a> Planner<'a> {
                 0
             };
             if robust_added > 0 {
-                if query.is_none() {
+                if primed {
                     verified = self.mend(sel.clone(), verified, target, run);
                 }
                 timing.kappa_s += tk.elapsed().as_secs_f64();
@@ -847,7 +851,7 @@ impl<'a> Planner<'a> {
             if added == 0 {
                 return Err(SolverError::NoNewCut.into());
             }
-            if query.is_none() {
+            if primed {
                 let tk = Instant::now();
                 verified = self.mend(sel.clone(), verified, target, run);
                 timing.kappa_s += tk.elapsed().as_secs_f64();
