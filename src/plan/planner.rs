@@ -860,13 +860,13 @@ impl<'a> Planner<'a> {
     }
 
     /// A MILP point that missed the target, mended until it reaches it:
-    /// each round adds, for every cut the point misses, the cut's cheapest
-    /// test, then checks the result and adds the cuts of what it still
-    /// misses. The cuts found are ones later MILP rounds would need; the
-    /// mended design, once it reaches the target, is a verified design:
-    /// the next rounds' first incumbent and the answer a time limit falls
-    /// back on. Returns the cheaper of it and `verified`. Without local
-    /// requirements only.
+    /// each round adds tests until every cut is met ([`Rows::mended`]),
+    /// then checks the result and adds the cuts of what it still misses.
+    /// The cuts found hold for every design reaching the target; the mended
+    /// design, once it reaches the target, is verified like any design and
+    /// is the answer a time limit falls back on. Returns the cheaper of it
+    /// and `verified` (`verified` when mending stops first, or costs more).
+    /// Without local requirements only.
     fn mend(
         &mut self,
         mut sel: Vec<bool>,
@@ -921,8 +921,9 @@ impl<'a> Planner<'a> {
     /// or above a threshold of the LP's optimum form a design, and each
     /// cut of that design's violated sets (or, once it reaches the target,
     /// of its lost tests) that the LP point violates is added; until a
-    /// round adds none. Every cut is one the MILP rounds could find, so
-    /// the MILP's answer is unchanged; they only come fewer rounds later.
+    /// round adds none. Every cut holds for every design that reaches the
+    /// target (docs/theory.md §12), so the optimum is unchanged; the
+    /// rounds that reach it are fewer.
     /// A failing LP or the deadline ends the phase early (the MILP rounds
     /// then find the cuts themselves).
     fn lp_cuts(&mut self, target: usize, timing: &mut PlanTiming, run: &Run<'_>) {
