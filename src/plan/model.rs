@@ -601,6 +601,11 @@ fn solve_highs(
     // finds saves (the 40-module robust plan: 0.78x the wall without it,
     // the same design; the plain 100-module plan no slower).
     opt(&mut m, "mip_heuristic_run_feasibility_jump", false)?;
+    // Measured: so is the RINS sub-MIP, on the robust planner's rounds
+    // (the 40-module kappa-2 plan: 4 MILP rounds instead of 5, 0.70x the
+    // wall in 6 paired runs, the same design; the 100-module plain plan
+    // 0.99x).
+    opt(&mut m, "mip_heuristic_run_rins", false)?;
     if let Some(nodes) = tie_nodes {
         // A tie query takes any point that meets it: stop at the first,
         // and within its node budget.
