@@ -758,8 +758,6 @@ pub(crate) fn solve_lp(rows: &Rows, target: usize) -> Result<f64, String> {
     Ok(bound)
 }
 
-/// The same LP solved by Clarabel (an interior-point method, independent of
-/// HiGHS): the reference the property tests compare [`solve_lp`] with.
 /// The LP relaxation over every row for `target`, cuts included: each
 /// test's value at HiGHS's optimum (0 for a test not allowed).
 pub(crate) fn solve_lp_point(rows: &Rows, target: usize) -> Result<Vec<f64>, String> {
@@ -775,6 +773,8 @@ pub(crate) fn solve_lp_point(rows: &Rows, target: usize) -> Result<Vec<f64>, Str
         .collect())
 }
 
+/// The same LP solved by Clarabel (an interior-point method, independent of
+/// HiGHS): the reference the property tests compare [`solve_lp`] with.
 pub(crate) fn solve_lp_clarabel(rows: &Rows, target: usize) -> Result<f64, String> {
     let b = build(rows, target, false, false, None);
     let objective = b.objective.clone();
