@@ -760,21 +760,16 @@ impl<'a> Planner<'a> {
                 MilpOutcome::Failed(e) => return Ok((Ended::Failed(e), rounds, None)),
             };
             let tk = Instant::now();
-            // Violated sets of every window, each with its window.
-            let mut violated: Vec<(usize, DiagGraph, Vec<Vec<NodeId>>)> = Vec::new();
-            for (w, u) in self.windows.iter().enumerate() {
-                if self.local_only {
-                    break;
-                }
-                let design = u.design_graph(&sel);
-                let found = violated_sets(&design, target, self.settings.max_cuts_per_round);
-                if !found.is_empty() {
-                    violated.push((w, design, found));
-                }
-            }
+            // The cuts of every window's violated sets; `None` when no
+            // window has one.
+            let mut violated = if self.local_only {
+                None
+            } else {
+                self.plain_cut_list(&sel, target)
+            };
             // Executions that must be settled in a given window: a
             // violated local set gives the same kind of cut.
-            if violated.is_empty() {
+            if violated.is_none() {
                 let mut local: BTreeMap<usize, (DiagGraph, Vec<Vec<NodeId>>)> = BTreeMap::new();
                 for &(w, v) in &self.local {
                     let entry = local
@@ -786,14 +781,17 @@ impl<'a> Planner<'a> {
                         }
                     }
                 }
-                violated.extend(
-                    local
-                        .into_iter()
-                        .filter(|(_, (_, sets))| !sets.is_empty())
-                        .map(|(w, (g, sets))| (w, g, sets)),
-                );
+                let mut cuts = Vec::new();
+                let mut any = false;
+                for (w, (g, sets)) in &local {
+                    for s in sets {
+                        any = true;
+                        cuts.extend(self.cut_for(*w, g, s));
+                    }
+                }
+                violated = any.then_some(cuts);
             }
-            let sets_empty = violated.is_empty();
+            let sets_empty = violated.is_none();
             let robust_added = if sets_empty && self.robust {
                 match self.robust_cuts(&sel, target, run) {
                     Ok(added) => added,
@@ -839,13 +837,9 @@ impl<'a> Planner<'a> {
                 return Ok((ended, rounds, last));
             }
             let mut added = 0;
-            for (w, design, sets) in &violated {
-                for s in sets {
-                    if let Some(cut) = self.cut_for(*w, design, s) {
-                        if self.rows.add_cut(cut, target) {
-                            added += 1;
-                        }
-                    }
+            for cut in violated.unwrap_or_default() {
+                if self.rows.add_cut(cut, target) {
+                    added += 1;
                 }
             }
             if added == 0 {
@@ -891,13 +885,14 @@ impl<'a> Planner<'a> {
             {
                 return verified;
             }
-            let mut cuts = self.plain_cut_list(&sel, target);
-            if cuts.is_empty() && self.robust {
-                match self.robust_cut_list(&sel, target, run) {
-                    Ok(c) => cuts = c,
+            let cuts = match self.plain_cut_list(&sel, target) {
+                Some(cuts) => cuts,
+                None if self.robust => match self.robust_cut_list(&sel, target, run) {
+                    Ok(c) => c,
                     Err(_) => return verified,
-                }
-            }
+                },
+                None => Vec::new(),
+            };
             if cuts.is_empty() {
                 return match self.reaches(&sel, target, run) {
                     Ok(true) => Some(sel),
@@ -944,13 +939,14 @@ impl<'a> Planner<'a> {
                 let sel: Vec<bool> = (0..x.len())
                     .map(|k| self.allowed[k] && (self.fixed[k] || x[k] >= theta - 1e-9))
                     .collect();
-                let mut cuts = self.plain_cut_list(&sel, target);
-                if cuts.is_empty() && self.robust {
-                    match self.robust_cut_list(&sel, target, run) {
-                        Ok(c) => cuts = c,
+                let cuts = match self.plain_cut_list(&sel, target) {
+                    Some(cuts) => cuts,
+                    None if self.robust => match self.robust_cut_list(&sel, target, run) {
+                        Ok(c) => c,
                         Err(_) => break,
-                    }
-                }
+                    },
+                    None => Vec::new(),
+                };
                 for mut cut in cuts {
                     cut.sort_unstable();
                     cut.dedup();
@@ -968,16 +964,19 @@ impl<'a> Planner<'a> {
     }
 
     /// The cuts of the violated sets of `sel` in every window (at most the
-    /// settings' number per window), not yet added.
-    fn plain_cut_list(&self, sel: &[bool], target: usize) -> Vec<Vec<u32>> {
+    /// settings' number per window), not yet added; `None` when no window
+    /// has a violated set (`sel` reaches `target` in every window).
+    fn plain_cut_list(&self, sel: &[bool], target: usize) -> Option<Vec<Vec<u32>>> {
         let mut cuts = Vec::new();
+        let mut any = false;
         for (w, u) in self.windows.iter().enumerate() {
             let design = u.design_graph(sel);
             for s in violated_sets(&design, target, self.settings.max_cuts_per_round) {
+                any = true;
                 cuts.extend(self.cut_for(w, &design, &s));
             }
         }
-        cuts
+        any.then_some(cuts)
     }
 
     /// The cuts of docs/theory.md §12 for a K-diagnosable selection: for
