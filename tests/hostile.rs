@@ -795,6 +795,9 @@ fn tame(args: &[&str]) -> (i32, String) {
 #[test]
 fn counts_at_the_type_limits_are_refused_or_answered() {
     let spec = "specs/apollo-obstacles.yaml";
+    // One directory for every report run here, removed when the test ends.
+    let out = tempfile::tempdir().unwrap();
+    let out = out.path().display().to_string();
     for x in COUNTS {
         let flag = |f: &str| format!("--{f}={x}");
         for args in [
@@ -816,7 +819,7 @@ fn counts_at_the_type_limits_are_refused_or_answered() {
                 spec.into(),
                 flag("target-kappa"),
                 "--out".into(),
-                tempdir(),
+                out.clone(),
             ],
             vec![
                 "gen".into(),
@@ -909,15 +912,6 @@ fn counts_at_the_type_limits_are_refused_or_answered() {
         ]);
         tame(&["kappa", spec, &format!("--window-s={t}")]);
     }
-}
-
-fn tempdir() -> String {
-    let d = std::env::temp_dir().join(format!(
-        "pp-hostile-{}-{:x}",
-        std::process::id(),
-        fxhash(format!("{:?}", Instant::now()).as_bytes())
-    ));
-    d.display().to_string()
 }
 
 /// The forgery of the report: kappa 2^63 - 1, no units, the pair "all" /

@@ -4,12 +4,10 @@
 use serde_json::Value;
 
 use crate::cli::bin;
-use crate::sound_cli::json;
+use crate::sound_cli::{json, tmp};
 
-fn spec_file(name: &str, yaml: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("pp-review-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
+fn spec_file(name: &str, yaml: &str) -> tempfile::TempPath {
+    let p = tmp(name);
     std::fs::write(&p, yaml).unwrap();
     p
 }
@@ -182,9 +180,7 @@ fn local_and_critical_figures_match_recomputation() {
 
 #[test]
 fn robust_plans_survive_the_loss_of_any_test() {
-    let dir = std::env::temp_dir().join(format!("pp-robust-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let design = dir.join("robust.yaml");
+    let design = tmp("robust.yaml");
     let out = bin()
         .args([
             "specs/apollo-localization.yaml",
@@ -225,9 +221,9 @@ fn robust_plans_survive_the_loss_of_any_test() {
 
 #[test]
 fn the_report_names_weak_spots_that_match_kappa_local_on_the_design() {
-    let dir = std::env::temp_dir().join(format!("pp-weak-{}", std::process::id()));
+    let dir = tempfile::tempdir().unwrap();
+    let dir = dir.path();
     let design = dir.join("design.yaml");
-    std::fs::create_dir_all(&dir).unwrap();
     let spec = "specs/apollo-localization.yaml";
     let out = bin()
         .args([
@@ -356,7 +352,8 @@ fn module_view_has_one_node_per_module_and_one_arc_per_test() {
 
 #[test]
 fn report_includes_the_module_view_of_the_design() {
-    let dir = std::env::temp_dir().join(format!("pp-review-report-{}", std::process::id()));
+    let dir = tempfile::tempdir().unwrap();
+    let dir = dir.path();
     let out = bin()
         .args([
             "report",
@@ -367,7 +364,7 @@ fn report_includes_the_module_view_of_the_design() {
             "50",
             "--out",
         ])
-        .arg(&dir)
+        .arg(dir)
         .output()
         .unwrap();
     assert!(
@@ -396,7 +393,6 @@ fn report_includes_the_module_view_of_the_design() {
         assert_eq!(line.contains("penwidth=2"), chosen, "{line}");
         assert_eq!(line.contains("dashed"), !chosen, "{line}");
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// `--critical` on the main job reports the design's criticality: the same

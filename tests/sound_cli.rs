@@ -17,10 +17,14 @@ pub fn json(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
-fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("pp-sound-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+/// A fresh file path ending in `name`, removed when the value drops.
+pub(crate) fn tmp(name: &str) -> tempfile::TempPath {
+    tempfile::Builder::new()
+        .prefix("pp-")
+        .suffix(name)
+        .tempfile()
+        .unwrap()
+        .into_temp_path()
 }
 
 /// The window a kappa answer's pair lies in, as `identify` arguments.
@@ -44,7 +48,7 @@ fn identify(spec: &str, k: &Value, args: &[&str]) -> Value {
 }
 
 /// The certificate's common syndrome, as a syndrome file.
-fn certificate_syndrome(spec: &str) -> (Value, std::path::PathBuf) {
+fn certificate_syndrome(spec: &str) -> (Value, tempfile::TempPath) {
     let k = json(&["kappa", spec, "--json"]);
     let out = bin()
         .args(["kappa", spec, "--show-syndrome"])
