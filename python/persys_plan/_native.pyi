@@ -22,6 +22,7 @@ class Identifier:
     def __init__(
         self,
         input: Input,
+        result: Tuple[Any, Dict[str, Any]],
         bound: Optional[int] = None,
         algorithm: str = "search",
         max_search_nodes: Optional[int] = None,
@@ -33,8 +34,8 @@ class Identifier:
     def bound(self) -> int: ...
     @property
     def edge_count(self) -> int: ...
-    def identify_aligned(self, outcomes: Union[bytes, Sequence[Optional[int]]], document: bool = ...) -> Any: ...
-    def identify_pairs(self, outcomes: Dict[Tuple[str, str], Optional[int]], document: bool = ...) -> Any: ...
+    # A list, tuple or bytes aligned with the edges, or a dict by edge.
+    def identify(self, outcomes: Any) -> Any: ...
 
 def load_spec(
     data: bytes,

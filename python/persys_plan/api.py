@@ -27,6 +27,7 @@ from .results import (
     Report,
     Risk,
     Verification,
+    _IDENT_STATUS,
 )
 
 __all__ = [
@@ -47,6 +48,9 @@ __all__ = [
 PathLike = Union[str, "os.PathLike[str]"]
 _FAULT_MODELS = ("execution", "module")
 _U64_MAX = 2**64 - 1
+#: What the native identifier fills on each call: the result type, and
+#: each status's value by its name.
+_IDENT_RESULT = (Identification, _IDENT_STATUS)
 
 
 def _count(value: Any, name: str) -> int:
@@ -541,7 +545,8 @@ class Identifier:
                  algorithm: str = "search", max_search_nodes: Optional[int] = None,
                  offset: Optional[float] = None) -> None:
         self._graph = _graph(graph)
-        self._native = _native.Identifier(self._graph._input, _opt_count(bound, "bound"),
+        self._native = _native.Identifier(self._graph._input, _IDENT_RESULT,
+                                          _opt_count(bound, "bound"),
                                           algorithm,
                                           _opt_count(max_search_nodes, "max_search_nodes"),
                                           None if offset is None else _number(offset, "offset"))
@@ -562,39 +567,46 @@ class Identifier:
         """Identifies from test outcomes: ``0`` passed, ``1`` failed,
         ``None`` (or ``-1``) did not run. Give a dict
         ``{(tester, tested): outcome}`` covering every edge, or a sequence
-        or NumPy array aligned with ``graph.edges``. The result's
+        or NumPy array aligned with ``graph.edges`` (of integers or
+        booleans, or floats with ``NaN`` for a missing outcome). The result's
         ``document`` (the ``identify --json`` document) is built only when
         read."""
-        native = self._native_outcomes(outcomes)
-        call = (self._native.identify_pairs if type(native) is dict
-                else self._native.identify_aligned)
-        return Identification.from_fields(
-            call(native, False), lambda: json.loads(call(native, True)))
-
-    def _native_outcomes(self, outcomes: Outcomes) -> Any:
-        """The outcomes as the native identifier reads them (a copy, so
-        the document built later is of these outcomes)."""
-        # Exact types first: a list is the common case, and the
-        # abstract-class checks below cost more than the copy (a tuple,
-        # which the native side reads fastest).
+        # A list, tuple or dict goes to the native side as it is: it reads
+        # the outcomes into its own array (so the document built later is
+        # of these outcomes) and fills the result's fields itself.
         kind = type(outcomes)
-        if kind is list:
-            return tuple(outcomes)
-        if kind is tuple:
-            return outcomes
+        if kind is not list and kind is not tuple and kind is not dict:
+            outcomes = self._native_outcomes(outcomes)
+        return self._native.identify(outcomes)
+
+    @staticmethod
+    def _native_outcomes(outcomes: Outcomes) -> Any:
+        """The outcomes of any other form as the native identifier reads
+        them: a dict, bytes or a tuple."""
         if isinstance(outcomes, Mapping):
             return dict(outcomes)
         if isinstance(outcomes, (bytes, bytearray, memoryview)):
             return bytes(outcomes)
         np = sys.modules.get("numpy")
         if np is not None and isinstance(outcomes, np.ndarray):
+            if outcomes.dtype.itemsize == 1 and outcomes.dtype.kind in "biu":
+                # One byte per outcome as it is (an int8 -1 is the byte 255,
+                # the missing outcome): the native side checks each byte.
+                return outcomes.tobytes()
             a = outcomes.ravel()
-            if a.dtype == np.bool_:
-                return a.astype(np.uint8).tobytes()
-            if a.dtype.kind in "iu" and (a.size == 0 or (a.min() >= -1 and a.max() <= 1)):
+            if a.dtype.kind == "f":
+                # NaN is a missing outcome; 0.0, 1.0 and -1.0 are read as
+                # integers, and any other value is named below.
+                a = np.where(np.isnan(a), -1.0, a)
+                ok = (a == 0) | (a == 1) | (a == -1)
+                if not np.all(ok):
+                    i = int(np.flatnonzero(~ok)[0])
+                    raise TypeError(f"outcome {i} must be 0, 1, NaN or -1, not {a[i]}")
                 return a.astype(np.int8).tobytes()
-            return [None if x is None else x for x in a.tolist()]
-        return outcomes if isinstance(outcomes, tuple) else tuple(outcomes)
+            elif a.dtype.kind in "iu" and (a.size == 0 or (a.min() >= -1 and a.max() <= 1)):
+                return a.astype(np.int8).tobytes()
+            return tuple(a.tolist())
+        return tuple(outcomes)
 
     def __repr__(self) -> str:
         return f"Identifier(graph={self._graph!r}, kappa={self.kappa}, bound={self.bound})"

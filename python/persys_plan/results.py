@@ -577,36 +577,6 @@ class Identification:
         return self._document or {}
 
     @classmethod
-    def from_fields(cls, fields: Tuple[Any, ...], document: Any) -> "Identification":
-        """From the native identifier's fields (``document``: the JSON
-        document, or a function that returns it); the name sets come as
-        tuples. Fills the frozen fields directly: this is the per-call path
-        of a monitor loop, where the dataclass ``__init__`` would cost as
-        much as the identification."""
-        (status, detected, conclusion), sets, rest = fields
-        faulty, certain, undetermined, candidates, truncated = sets
-        bound, kappa, algorithm, missing, search_nodes, identify_s = rest
-        obj = cls.__new__(cls)
-        obj.__dict__.update(
-            status=_IDENT_STATUS[status],
-            detected=detected,
-            conclusion=conclusion,
-            faulty=faulty,
-            certainly_faulty=certain,
-            undetermined=undetermined,
-            candidates=candidates,
-            candidates_truncated=truncated,
-            bound=bound,
-            kappa=kappa,
-            algorithm=algorithm,
-            missing_outcomes=missing,
-            search_nodes=search_nodes,
-            identify_s=identify_s,
-            _document=document,
-        )
-        return obj
-
-    @classmethod
     def from_json(cls, d: Dict[str, Any]) -> "Identification":
         return cls(
             status=IdentStatus(d["status"]),

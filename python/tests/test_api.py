@@ -178,6 +178,7 @@ def test_identifier_input_forms_agree():
     assert m.missing_outcomes == 1
     assert ident.identify(aligned) == m
     assert ident.identify(np.array([-1 if x is None else x for x in aligned])) == m
+    assert ident.identify(np.array([-1 if x is None else x for x in aligned], dtype=np.int8)) == m
 
 
 def test_identification_fields_are_the_documents():
@@ -247,6 +248,37 @@ def test_identifier_bad_outcomes():
         ident.identify({("x", "y"): 0})
     with pytest.raises(TypeError):
         ident.identify(["a"] * n)
+    # Every edge and one more key: the extra key is named.
+    full = {e: 0 for e in spec.graph.edges}
+    with pytest.raises(pp.InputError, match="not an edge"):
+        ident.identify({**full, ("x", "y"): 0})
+    with pytest.raises(TypeError, match="must be 0, 1 or None"):
+        ident.identify({**full, spec.graph.edges[1]: "x"})
+
+
+def test_identifier_bad_array_values_are_named():
+    np = pytest.importorskip("numpy")
+    spec = pp.Spec.from_yaml(APOLLO)
+    ident = pp.Identifier(spec)
+    n = spec.graph.edge_count
+    a = np.zeros(n, dtype=np.int8)
+    a[3] = -5
+    with pytest.raises(pp.InputError, match="int8 -5"):
+        ident.identify(a)
+    c = np.zeros(n, dtype=np.int64)
+    c[1] = 3
+    with pytest.raises(pp.InputError, match="outcome 3 of edge 1"):
+        ident.identify(c)
+    b = np.zeros(n)
+    b[2] = 0.5
+    with pytest.raises(TypeError, match="outcome 2 must be"):
+        ident.identify(b)
+    # Floats: 0.0, 1.0, and NaN or -1.0 for a missing outcome.
+    b[2], b[4] = np.nan, -1.0
+    r = ident.identify(b)
+    assert r.missing_outcomes == 2
+    assert r == ident.identify([None if i in (2, 4) else 0 for i in range(n)])
+    assert ident.identify(np.zeros(n, dtype=np.uint8)) == ident.identify([0] * n)
 
 
 def test_simulate_forms():
