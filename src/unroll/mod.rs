@@ -180,6 +180,30 @@ fn execution_count(rate: f64, phase: f64, w: f64) -> f64 {
 /// ```
 pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGraph, InputError> {
     let w = window_seconds(spec);
+    let persistent = spec
+        .modules()
+        .iter()
+        .any(|m| m.fault() == FaultKind::Persistent);
+    if !persistent {
+        // The edges straight from the pairing rules, in edge order, beside
+        // the execution names (the two halves of a large unrolling).
+        let counts = execution_counts(spec, w, limits, origin)?;
+        let edge_bound = check_edge_bound(spec, &counts, limits, origin)?;
+        let first = first_nodes(spec, &counts);
+        let (names, nodes) = executions(spec, &counts);
+        let merged = merged_edges(spec, &counts, &first, edge_bound);
+        if let Some((edges, edge_test_start, edge_tests)) = merged {
+            let graph = DiagGraph::from_sorted_unique(std::sync::Arc::new(names), edges);
+            return Ok(UnrolledGraph {
+                graph,
+                nodes,
+                edge_test_start,
+                edge_tests,
+                window_s: w,
+                test_count: spec.tests().len(),
+            });
+        }
+    }
     let raw = executions_over(spec, w, limits, origin)?;
     let (names, nodes, triples) = blocks(spec, raw.names, raw.nodes, raw.triples);
     Ok(assemble(spec, w, names, nodes, triples))
@@ -204,8 +228,8 @@ pub(crate) fn executions_over(
 ) -> Result<Executions, InputError> {
     let counts = execution_counts(spec, span, limits, origin)?;
     let edge_bound = check_edge_bound(spec, &counts, limits, origin)?;
-    let (names, nodes, first) = executions(spec, &counts);
-    let triples = instances(spec, &counts, &first, edge_bound);
+    let (names, nodes) = executions(spec, &counts);
+    let triples = instances(spec, &counts, &first_nodes(spec, &counts), edge_bound);
     Ok(Executions {
         names,
         nodes,
@@ -375,14 +399,28 @@ fn check_edge_bound(
     Ok(edge_bound)
 }
 
-/// One node per execution: names, node info, and each module's first node.
-fn executions(spec: &Spec, counts: &[u64]) -> (Vec<String>, Vec<NodeInfo>, Vec<u32>) {
+/// Each module's first node: modules' executions are numbered in module
+/// order, a static module's single node included.
+fn first_nodes(spec: &Spec, counts: &[u64]) -> Vec<u32> {
+    let mut next = 0u32;
+    spec.modules()
+        .iter()
+        .zip(counts)
+        .map(|(m, &c)| {
+            let f = next;
+            next += if m.rate_hz().is_some() { c as u32 } else { 1 };
+            f
+        })
+        .collect()
+}
+
+/// One node per execution, in the numbering of [`first_nodes`]: names and
+/// node info.
+fn executions(spec: &Spec, counts: &[u64]) -> (Vec<String>, Vec<NodeInfo>) {
     let total: u64 = counts.iter().sum();
     let mut names = Vec::with_capacity(total as usize);
     let mut nodes = Vec::with_capacity(total as usize);
-    let mut first = Vec::with_capacity(counts.len());
     for (mi, m) in spec.modules().iter().enumerate() {
-        first.push(nodes.len() as u32);
         match m.rate_hz() {
             None => {
                 names.push(m.name().to_string());
@@ -414,20 +452,47 @@ fn executions(spec: &Spec, counts: &[u64]) -> (Vec<String>, Vec<NodeInfo>, Vec<u
         }
     }
 
-    (names, nodes, first)
+    (names, nodes)
 }
 
 /// Latest execution of module `m` at or before time `t` (within the
 /// time tolerance), of the `counts` in the window.
 fn latest_at(spec: &Spec, counts: &[u64], m: ModuleId, t: f64) -> Option<u64> {
     let module = spec.module(m);
-    let r = module.rate_hz()?;
-    let x = (t - module.phase_s()) * r;
-    if x < -TIME_EPS * r.max(1.0) {
-        return None;
+    Clock::new(module.rate_hz()?, module.phase_s(), counts[m.0 as usize])?.latest(t)
+}
+
+/// A rated module's executions in the window, for [`Clock::latest`].
+#[derive(Clone, Copy)]
+struct Clock {
+    rate: f64,
+    phase: f64,
+    /// The tolerance in periods: [`TIME_EPS`] times the rate, at least
+    /// [`TIME_EPS`].
+    eps: f64,
+    last: u64,
+}
+
+impl Clock {
+    /// `None` when the module has no execution in the window.
+    fn new(rate: f64, phase: f64, count: u64) -> Option<Clock> {
+        Some(Clock {
+            rate,
+            phase,
+            eps: TIME_EPS * rate.max(1.0),
+            last: count.checked_sub(1)?,
+        })
     }
-    let k = (x + TIME_EPS * r.max(1.0)).floor().max(0.0) as u64;
-    Some(k.min(counts[m.0 as usize].checked_sub(1)?))
+
+    /// The latest execution at or before `t`, within the tolerance.
+    fn latest(&self, t: f64) -> Option<u64> {
+        let x = (t - self.phase) * self.rate;
+        if x < -self.eps {
+            return None;
+        }
+        let k = (x + self.eps).floor().max(0.0) as u64;
+        Some(k.min(self.last))
+    }
 }
 
 /// Instances of a test between two distinct rated modules `p` (tester)
@@ -497,74 +562,236 @@ pub fn between_orders(
     Ok(out)
 }
 
+/// How one test pairs executions (docs/theory.md §4): its instances sit on
+/// the executions of an anchor module, and anchor execution `a` gives the
+/// edge [`Pairing::at`] (and its reverse, for a symmetric test), or none.
+struct Pairing {
+    test: TestId,
+    symmetric: bool,
+    /// The module whose executions test (the forward edges' tails).
+    tester: ModuleId,
+    /// The module whose executions are tested.
+    tested: ModuleId,
+    anchors: u64,
+    rule: Rule,
+}
+
+/// Where anchor execution `a` of a [`Pairing`] leads.
+enum Rule {
+    /// A static tested module (lag 0, validated): every execution of the
+    /// tester checks it.
+    StaticTested { u0: u32, v: u32 },
+    /// A static tester: it checks every execution of the tested module.
+    StaticTester { u: u32, v0: u32 },
+    /// Two rated modules: the anchor's execution `a` pairs with the other
+    /// module's latest execution at or before it, minus the lag (the
+    /// anchor is the tested module by default, the tester with
+    /// `instances: tester`).
+    Rated {
+        at_tester: bool,
+        phase: f64,
+        rate: f64,
+        /// The other module's executions; `None` when it has none.
+        other: Option<Clock>,
+        lag: u64,
+        u0: u32,
+        v0: u32,
+    },
+}
+
+impl Pairing {
+    fn new(spec: &Spec, counts: &[u64], first: &[u32], ti: usize) -> Pairing {
+        let t = &spec.tests()[ti];
+        let (p, q, symmetric) = match t.direction() {
+            Direction::OneWay { tester, tested } => (tester, tested, false),
+            Direction::Symmetric { a, b } => (a, b, true),
+        };
+        let (u0, v0) = (first[p.0 as usize], first[q.0 as usize]);
+        let (anchors, rule) = match (spec.module(p).rate_hz(), spec.module(q).rate_hz()) {
+            (_, None) => (counts[p.0 as usize], Rule::StaticTested { u0, v: v0 }),
+            (None, Some(_)) => (counts[q.0 as usize], Rule::StaticTester { u: u0, v0 }),
+            (Some(rp), Some(rq)) => {
+                let at_tester = t.instances() == Instances::Tester;
+                let (anchor, other, rate) = if at_tester { (p, q, rp) } else { (q, p, rq) };
+                (
+                    counts[anchor.0 as usize],
+                    Rule::Rated {
+                        at_tester,
+                        phase: spec.module(anchor).phase_s(),
+                        rate,
+                        other: spec.module(other).rate_hz().and_then(|r| {
+                            Clock::new(r, spec.module(other).phase_s(), counts[other.0 as usize])
+                        }),
+                        lag: t.lag(),
+                        u0,
+                        v0,
+                    },
+                )
+            }
+        };
+        Pairing {
+            test: TestId(ti as u32),
+            symmetric,
+            tester: p,
+            tested: q,
+            anchors,
+            rule,
+        }
+    }
+
+    /// The forward edge `(tester, tested)` of anchor execution `a`, if it
+    /// has one. Along `a` both ends are nondecreasing, so a pairing's
+    /// forward edges, and its reverse edges, each come sorted.
+    fn at(&self, a: u64) -> Option<(u32, u32)> {
+        let (u, v) = match self.rule {
+            Rule::StaticTested { u0, v } => (u0 + a as u32, v),
+            Rule::StaticTester { u, v0 } => (u, v0 + a as u32),
+            Rule::Rated {
+                at_tester,
+                phase,
+                rate,
+                other,
+                lag,
+                u0,
+                v0,
+            } => {
+                let o = other?.latest(phase + a as f64 / rate)?;
+                let o = o.checked_sub(lag)?;
+                let (i, j) = if at_tester { (a, o) } else { (o, a) };
+                (u0 + i as u32, v0 + j as u32)
+            }
+        };
+        // Same module with lag 0 is rejected by validation; a lagged
+        // self-test never pairs an execution with itself.
+        (u != v).then_some((u, v))
+    }
+}
+
 /// Every test instance as `(tester, tested, test)`, by the pairing rules
-/// (docs/theory.md §4).
+/// (docs/theory.md §4), test by test.
 fn instances(
     spec: &Spec,
     counts: &[u64],
     first: &[u32],
     edge_bound: u128,
 ) -> Vec<(u32, u32, TestId)> {
-    let latest = |m: ModuleId, t: f64| latest_at(spec, counts, m, t);
-
     let mut triples: Vec<(u32, u32, TestId)> = Vec::with_capacity(edge_bound as usize);
-    for (ti, t) in spec.tests().iter().enumerate() {
-        let tid = TestId(ti as u32);
-        let (p, q, sym) = match t.direction() {
-            Direction::OneWay { tester, tested } => (tester, tested, false),
-            Direction::Symmetric { a, b } => (a, b, true),
-        };
-        let mut push = |u: u32, v: u32| {
-            triples.push((u, v, tid));
-            if sym {
-                triples.push((v, u, tid));
-            }
-        };
-        let (mp, mq) = (spec.module(p), spec.module(q));
-        match (mp.rate_hz(), mq.rate_hz()) {
-            (_, None) => {
-                // Static tested module (lag is 0, validated): every
-                // execution of the tester checks it.
-                for i in 0..counts[p.0 as usize] {
-                    let u = first[p.0 as usize] + i as u32;
-                    let v = first[q.0 as usize];
-                    if u != v {
-                        push(u, v);
-                    }
-                }
-            }
-            (None, Some(_)) => {
-                for j in 0..counts[q.0 as usize] {
-                    push(first[p.0 as usize], first[q.0 as usize] + j as u32);
-                }
-            }
-            (Some(rp), Some(rq)) => {
-                // Instances sit on the anchor's executions and pair with
-                // the other module's latest execution at or before them,
-                // minus the lag: the tested module by default, the tester
-                // with `instances: tester`.
-                let at_tester = t.instances() == Instances::Tester;
-                let (anchor, other, r) = if at_tester { (p, q, rp) } else { (q, p, rq) };
-                let phase = spec.module(anchor).phase_s();
-                for a in 0..counts[anchor.0 as usize] {
-                    let ta = phase + a as f64 / r;
-                    let Some(o) = latest(other, ta) else { continue };
-                    let Some(o) = o.checked_sub(t.lag()) else {
-                        continue;
-                    };
-                    let (i, j) = if at_tester { (a, o) } else { (o, a) };
-                    let u = first[p.0 as usize] + i as u32;
-                    let v = first[q.0 as usize] + j as u32;
-                    // Same module with lag 0 is rejected by validation; a
-                    // lagged self-test never pairs an execution with itself.
-                    if u != v {
-                        push(u, v);
-                    }
+    for ti in 0..spec.tests().len() {
+        let pairing = Pairing::new(spec, counts, first, ti);
+        for a in 0..pairing.anchors {
+            if let Some((u, v)) = pairing.at(a) {
+                triples.push((u, v, pairing.test));
+                if pairing.symmetric {
+                    triples.push((v, u, pairing.test));
                 }
             }
         }
     }
     triples
+}
+
+/// One sorted run of a pairing's edges, forward or reversed, read in order.
+struct Run<'a> {
+    pairing: &'a Pairing,
+    reverse: bool,
+    next: u64,
+    /// The run's current edge, `None` when done.
+    head: Option<(u32, u32)>,
+}
+
+impl Run<'_> {
+    fn new(pairing: &Pairing, reverse: bool) -> Run<'_> {
+        let mut r = Run {
+            pairing,
+            reverse,
+            next: 0,
+            head: None,
+        };
+        r.advance();
+        r
+    }
+
+    fn advance(&mut self) {
+        self.head = None;
+        while self.next < self.pairing.anchors {
+            let a = self.next;
+            self.next += 1;
+            if let Some((u, v)) = self.pairing.at(a) {
+                self.head = Some(if self.reverse { (v, u) } else { (u, v) });
+                return;
+            }
+        }
+    }
+}
+
+/// The edges of a spec with no persistent module, straight from the
+/// pairing rules in edge order. Each pairing's forward and reverse edges
+/// are sorted runs ([`Pairing::at`]); for each execution in turn, the runs
+/// whose tails are its module's executions give up their edges from it,
+/// which are sorted (a handful) and merged into edges. Nothing is buffered
+/// but the edges themselves. `None` if a run comes out of order (which the
+/// pairing rules rule out): the caller then sorts.
+#[allow(clippy::type_complexity)]
+fn merged_edges(
+    spec: &Spec,
+    counts: &[u64],
+    first: &[u32],
+    edge_bound: u128,
+) -> Option<(Vec<(u32, u32)>, Vec<u32>, Vec<TestId>)> {
+    let pairings: Vec<Pairing> = (0..spec.tests().len())
+        .map(|ti| Pairing::new(spec, counts, first, ti))
+        .collect();
+    let bound = edge_bound as usize;
+    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(bound);
+    let mut edge_test_start: Vec<u32> = Vec::with_capacity(bound + 1);
+    let mut edge_tests: Vec<TestId> = Vec::with_capacity(bound);
+    let mut from_u: Vec<(u32, TestId)> = Vec::new();
+    for (mi, m) in spec.modules().iter().enumerate() {
+        let module = ModuleId(mi as u32);
+        let mut runs: Vec<Run<'_>> = Vec::new();
+        for p in &pairings {
+            if p.tester == module {
+                runs.push(Run::new(p, false));
+            }
+            if p.symmetric && p.tested == module {
+                runs.push(Run::new(p, true));
+            }
+        }
+        let executions = if m.rate_hz().is_some() {
+            counts[mi] as u32
+        } else {
+            1
+        };
+        for u in first[mi]..first[mi] + executions {
+            from_u.clear();
+            for r in &mut runs {
+                while let Some((x, v)) = r.head {
+                    if x != u {
+                        if x < u {
+                            return None;
+                        }
+                        break;
+                    }
+                    from_u.push((v, r.pairing.test));
+                    r.advance();
+                }
+            }
+            from_u.sort_unstable();
+            from_u.dedup();
+            for (i, &(v, t)) in from_u.iter().enumerate() {
+                if i == 0 || from_u[i - 1].0 != v {
+                    edges.push((u, v));
+                    edge_test_start.push(edge_tests.len() as u32);
+                }
+                edge_tests.push(t);
+            }
+        }
+        if runs.iter().any(|r| r.head.is_some()) {
+            return None;
+        }
+    }
+    edge_test_start.push(edge_tests.len() as u32);
+    Some((edges, edge_test_start, edge_tests))
 }
 
 /// The instances in `(tester, tested, test)` order: a counting pass by
@@ -653,6 +880,87 @@ mod tests {
 
     fn pair(a: &str, b: &str) -> (String, String) {
         (a.to_string(), b.to_string())
+    }
+
+    /// A random valid spec: modules with rates of 5 to 30 Hz or static,
+    /// phases, and tests of every form (one-way or symmetric, lags,
+    /// instances at the tester). A test on a static module has lag 0, a
+    /// test of a rated module on itself a lag of at least 1, and a static
+    /// module never tests itself.
+    fn random_spec(
+        modules: &[(u8, u8)],
+        steps: u8,
+        tests: &[(usize, usize, bool, u8, bool)],
+    ) -> Spec {
+        let mut y = format!("name: r\nwindow: {{ steps: {steps} }}\nmodules:\n");
+        let hz = [5.0, 10.0, 20.0, 30.0];
+        for (i, &(r, ph)) in modules.iter().enumerate() {
+            y += &match r {
+                4 => format!("  - {{ name: m{i} }}\n"),
+                _ => {
+                    let rate = hz[r as usize];
+                    let phase = f64::from(ph) / 4.0 / rate;
+                    format!("  - {{ name: m{i}, rate_hz: {rate}, phase_s: {phase} }}\n")
+                }
+            };
+        }
+        y += "tests:\n";
+        for (k, &(a, b, sym, lag, at_tester)) in tests.iter().enumerate() {
+            let (a, b) = (a % modules.len(), b % modules.len());
+            let is_static = |m: usize| modules[m].0 == 4;
+            if a == b && is_static(a) {
+                continue;
+            }
+            let lag = match (is_static(a) || is_static(b), a == b) {
+                (true, _) => 0,
+                (false, true) => lag.max(1),
+                (false, false) => lag,
+            };
+            let dir = if sym {
+                format!("between: [m{a}, m{b}]")
+            } else {
+                format!("tester: m{a}, tested: m{b}")
+            };
+            let at = if at_tester { ", instances: tester" } else { "" };
+            y += &format!("  - {{ name: t{k}, {dir}, lag: {lag}{at} }}\n");
+        }
+        Spec::from_yaml_str(&y, "r.yaml").unwrap()
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(400))]
+
+        /// The edges merged straight from the pairing rules are the
+        /// instances generated test by test, sorted by tester and merged
+        /// (the path windows and persistent modules take): the same edges,
+        /// the same tests on each, the same nodes.
+        #[test]
+        fn merged_edges_are_the_sorted_instances(
+            modules in proptest::collection::vec((0u8..5, 0u8..4), 1..5),
+            steps in 1u8..5,
+            tests in proptest::collection::vec(
+                (0usize..5, 0usize..5, proptest::bool::ANY, 0u8..3, proptest::bool::ANY),
+                0..9,
+            ),
+        ) {
+            let s = random_spec(&modules, steps, &tests);
+            let limits = Limits::default();
+            let fast = unroll(&s, &limits, "r.yaml").unwrap();
+            let w = window_seconds(&s);
+            let raw = executions_over(&s, w, &limits, "r.yaml").unwrap();
+            let slow = assemble(&s, w, raw.names, raw.nodes, raw.triples);
+            proptest::prop_assert_eq!(edges(&fast), edges(&slow));
+            proptest::prop_assert_eq!(fast.graph().names(), slow.graph().names());
+            proptest::prop_assert_eq!(fast.nodes(), slow.nodes());
+            for e in 0..fast.graph().edge_count() {
+                proptest::prop_assert_eq!(fast.edge_tests(e), slow.edge_tests(e));
+            }
+            // The fast path took its own route: no run came out of order.
+            let counts = execution_counts(&s, w, &limits, "r.yaml").unwrap();
+            let bound = check_edge_bound(&s, &counts, &limits, "r.yaml").unwrap();
+            let first = first_nodes(&s, &counts);
+            proptest::prop_assert!(merged_edges(&s, &counts, &first, bound).is_some());
+        }
     }
 
     #[test]
