@@ -191,7 +191,7 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
         let edge_bound = check_edge_bound(spec, &counts, limits, origin)?;
         let first = first_nodes(spec, &counts);
         let (names, nodes) = executions(spec, &counts);
-        let merged = merged_edges(spec, &counts, &first, edge_bound);
+        let merged = merged_edges(spec, &counts, &first, &nodes, edge_bound);
         if let Some((edges, edge_test_start, edge_tests)) = merged {
             let graph = DiagGraph::from_sorted_unique(std::sync::Arc::new(names), edges);
             return Ok(UnrolledGraph {
@@ -229,7 +229,13 @@ pub(crate) fn executions_over(
     let counts = execution_counts(spec, span, limits, origin)?;
     let edge_bound = check_edge_bound(spec, &counts, limits, origin)?;
     let (names, nodes) = executions(spec, &counts);
-    let triples = instances(spec, &counts, &first_nodes(spec, &counts), edge_bound);
+    let triples = instances(
+        spec,
+        &counts,
+        &first_nodes(spec, &counts),
+        &nodes,
+        edge_bound,
+    );
     Ok(Executions {
         names,
         nodes,
@@ -490,7 +496,9 @@ impl Clock {
         if x < -self.eps {
             return None;
         }
-        let k = (x + self.eps).floor().max(0.0) as u64;
+        // `x + eps >= 0` here, where truncation is the floor (and a NaN
+        // reads 0 either way): no call into libm per instance.
+        let k = (x + self.eps) as u64;
         Some(k.min(self.last))
     }
 }
@@ -565,7 +573,7 @@ pub fn between_orders(
 /// How one test pairs executions (docs/theory.md §4): its instances sit on
 /// the executions of an anchor module, and anchor execution `a` gives the
 /// edge [`Pairing::at`] (and its reverse, for a symmetric test), or none.
-struct Pairing {
+struct Pairing<'a> {
     test: TestId,
     symmetric: bool,
     /// The module whose executions test (the forward edges' tails).
@@ -574,6 +582,8 @@ struct Pairing {
     tested: ModuleId,
     anchors: u64,
     rule: Rule,
+    /// Every execution: the anchor's times are read from here.
+    nodes: &'a [NodeInfo],
 }
 
 /// Where anchor execution `a` of a [`Pairing`] leads.
@@ -589,6 +599,8 @@ enum Rule {
     /// `instances: tester`).
     Rated {
         at_tester: bool,
+        /// The anchor's first node.
+        anchor0: u32,
         phase: f64,
         rate: f64,
         /// The other module's executions; `None` when it has none.
@@ -599,8 +611,14 @@ enum Rule {
     },
 }
 
-impl Pairing {
-    fn new(spec: &Spec, counts: &[u64], first: &[u32], ti: usize) -> Pairing {
+impl<'a> Pairing<'a> {
+    fn new(
+        spec: &Spec,
+        counts: &[u64],
+        first: &[u32],
+        nodes: &'a [NodeInfo],
+        ti: usize,
+    ) -> Pairing<'a> {
         let t = &spec.tests()[ti];
         let (p, q, symmetric) = match t.direction() {
             Direction::OneWay { tester, tested } => (tester, tested, false),
@@ -617,6 +635,7 @@ impl Pairing {
                     counts[anchor.0 as usize],
                     Rule::Rated {
                         at_tester,
+                        anchor0: first[anchor.0 as usize],
                         phase: spec.module(anchor).phase_s(),
                         rate,
                         other: spec.module(other).rate_hz().and_then(|r| {
@@ -636,6 +655,7 @@ impl Pairing {
             tested: q,
             anchors,
             rule,
+            nodes,
         }
     }
 
@@ -648,6 +668,7 @@ impl Pairing {
             Rule::StaticTester { u, v0 } => (u, v0 + a as u32),
             Rule::Rated {
                 at_tester,
+                anchor0,
                 phase,
                 rate,
                 other,
@@ -655,7 +676,14 @@ impl Pairing {
                 u0,
                 v0,
             } => {
-                let o = other?.latest(phase + a as f64 / rate)?;
+                // The anchor execution's time as its node records it (the
+                // same expression, so the same bits).
+                let ta = self
+                    .nodes
+                    .get(anchor0 as usize + a as usize)
+                    .and_then(|n| n.time_s)
+                    .unwrap_or_else(|| phase + a as f64 / rate);
+                let o = other?.latest(ta)?;
                 let o = o.checked_sub(lag)?;
                 let (i, j) = if at_tester { (a, o) } else { (o, a) };
                 (u0 + i as u32, v0 + j as u32)
@@ -673,11 +701,12 @@ fn instances(
     spec: &Spec,
     counts: &[u64],
     first: &[u32],
+    nodes: &[NodeInfo],
     edge_bound: u128,
 ) -> Vec<(u32, u32, TestId)> {
     let mut triples: Vec<(u32, u32, TestId)> = Vec::with_capacity(edge_bound as usize);
     for ti in 0..spec.tests().len() {
-        let pairing = Pairing::new(spec, counts, first, ti);
+        let pairing = Pairing::new(spec, counts, first, nodes, ti);
         for a in 0..pairing.anchors {
             if let Some((u, v)) = pairing.at(a) {
                 triples.push((u, v, pairing.test));
@@ -692,15 +721,15 @@ fn instances(
 
 /// One sorted run of a pairing's edges, forward or reversed, read in order.
 struct Run<'a> {
-    pairing: &'a Pairing,
+    pairing: &'a Pairing<'a>,
     reverse: bool,
     next: u64,
     /// The run's current edge, `None` when done.
     head: Option<(u32, u32)>,
 }
 
-impl Run<'_> {
-    fn new(pairing: &Pairing, reverse: bool) -> Run<'_> {
+impl<'a> Run<'a> {
+    fn new(pairing: &'a Pairing<'a>, reverse: bool) -> Run<'a> {
         let mut r = Run {
             pairing,
             reverse,
@@ -736,10 +765,11 @@ fn merged_edges(
     spec: &Spec,
     counts: &[u64],
     first: &[u32],
+    nodes: &[NodeInfo],
     edge_bound: u128,
 ) -> Option<(Vec<(u32, u32)>, Vec<u32>, Vec<TestId>)> {
-    let pairings: Vec<Pairing> = (0..spec.tests().len())
-        .map(|ti| Pairing::new(spec, counts, first, ti))
+    let pairings: Vec<Pairing<'_>> = (0..spec.tests().len())
+        .map(|ti| Pairing::new(spec, counts, first, nodes, ti))
         .collect();
     let bound = edge_bound as usize;
     let mut edges: Vec<(u32, u32)> = Vec::with_capacity(bound);
@@ -959,7 +989,8 @@ mod tests {
             let counts = execution_counts(&s, w, &limits, "r.yaml").unwrap();
             let bound = check_edge_bound(&s, &counts, &limits, "r.yaml").unwrap();
             let first = first_nodes(&s, &counts);
-            proptest::prop_assert!(merged_edges(&s, &counts, &first, bound).is_some());
+            let nodes = fast.nodes();
+            proptest::prop_assert!(merged_edges(&s, &counts, &first, nodes, bound).is_some());
         }
     }
 
