@@ -215,6 +215,7 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
 pub(crate) struct Executions {
     pub(crate) names: Vec<String>,
     pub(crate) nodes: Vec<NodeInfo>,
+    /// `(tester, tested, test)`, sorted and distinct.
     pub(crate) triples: Vec<(u32, u32, TestId)>,
 }
 
@@ -229,13 +230,17 @@ pub(crate) fn executions_over(
     let counts = execution_counts(spec, span, limits, origin)?;
     let edge_bound = check_edge_bound(spec, &counts, limits, origin)?;
     let (names, nodes) = executions(spec, &counts);
-    let triples = instances(
-        spec,
-        &counts,
-        &first_nodes(spec, &counts),
-        &nodes,
-        edge_bound,
-    );
+    let first = first_nodes(spec, &counts);
+    let mut triples = Vec::with_capacity(edge_bound as usize);
+    if !merge_instances(spec, &counts, &first, &nodes, |u, v, t| {
+        triples.push((u, v, t))
+    }) {
+        triples = sort_by_tester(
+            names.len(),
+            instances(spec, &counts, &first, &nodes, edge_bound),
+        );
+        triples.dedup();
+    }
     Ok(Executions {
         names,
         nodes,
@@ -753,28 +758,23 @@ impl<'a> Run<'a> {
     }
 }
 
-/// The edges of a spec with no persistent module, straight from the
-/// pairing rules in edge order. Each pairing's forward and reverse edges
-/// are sorted runs ([`Pairing::at`]); for each execution in turn, the runs
-/// whose tails are its module's executions give up their edges from it,
-/// which are sorted (a handful) and merged into edges. Nothing is buffered
-/// but the edges themselves. `None` if a run comes out of order (which the
-/// pairing rules rule out): the caller then sorts.
-#[allow(clippy::type_complexity)]
-fn merged_edges(
+/// Every test instance straight from the pairing rules, in `(tester,
+/// tested, test)` order and distinct, to `emit`. Each pairing's forward
+/// and reverse edges are sorted runs ([`Pairing::at`]); for each execution
+/// in turn, the runs whose tails are its module's executions give up their
+/// edges from it, which are sorted (a handful) and emitted. Nothing is
+/// buffered. `false` if a run comes out of order (which the pairing rules
+/// rule out): the caller then sorts.
+fn merge_instances(
     spec: &Spec,
     counts: &[u64],
     first: &[u32],
     nodes: &[NodeInfo],
-    edge_bound: u128,
-) -> Option<(Vec<(u32, u32)>, Vec<u32>, Vec<TestId>)> {
+    mut emit: impl FnMut(u32, u32, TestId),
+) -> bool {
     let pairings: Vec<Pairing<'_>> = (0..spec.tests().len())
         .map(|ti| Pairing::new(spec, counts, first, nodes, ti))
         .collect();
-    let bound = edge_bound as usize;
-    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(bound);
-    let mut edge_test_start: Vec<u32> = Vec::with_capacity(bound + 1);
-    let mut edge_tests: Vec<TestId> = Vec::with_capacity(bound);
     let mut from_u: Vec<(u32, TestId)> = Vec::new();
     for (mi, m) in spec.modules().iter().enumerate() {
         let module = ModuleId(mi as u32);
@@ -798,7 +798,7 @@ fn merged_edges(
                 while let Some((x, v)) = r.head {
                     if x != u {
                         if x < u {
-                            return None;
+                            return false;
                         }
                         break;
                     }
@@ -808,20 +808,41 @@ fn merged_edges(
             }
             from_u.sort_unstable();
             from_u.dedup();
-            for (i, &(v, t)) in from_u.iter().enumerate() {
-                if i == 0 || from_u[i - 1].0 != v {
-                    edges.push((u, v));
-                    edge_test_start.push(edge_tests.len() as u32);
-                }
-                edge_tests.push(t);
+            for &(v, t) in &from_u {
+                emit(u, v, t);
             }
         }
         if runs.iter().any(|r| r.head.is_some()) {
-            return None;
+            return false;
         }
     }
+    true
+}
+
+/// The edges of a spec with no persistent module, built as
+/// [`merge_instances`] emits them: only the edges are stored. `None` if a
+/// run came out of order.
+#[allow(clippy::type_complexity)]
+fn merged_edges(
+    spec: &Spec,
+    counts: &[u64],
+    first: &[u32],
+    nodes: &[NodeInfo],
+    edge_bound: u128,
+) -> Option<(Vec<(u32, u32)>, Vec<u32>, Vec<TestId>)> {
+    let bound = edge_bound as usize;
+    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(bound);
+    let mut edge_test_start: Vec<u32> = Vec::with_capacity(bound + 1);
+    let mut edge_tests: Vec<TestId> = Vec::with_capacity(bound);
+    let sorted = merge_instances(spec, counts, first, nodes, |u, v, t| {
+        if edges.last() != Some(&(u, v)) {
+            edges.push((u, v));
+            edge_test_start.push(edge_tests.len() as u32);
+        }
+        edge_tests.push(t);
+    });
     edge_test_start.push(edge_tests.len() as u32);
-    Some((edges, edge_test_start, edge_tests))
+    sorted.then_some((edges, edge_test_start, edge_tests))
 }
 
 /// The instances in `(tester, tested, test)` order: a counting pass by
@@ -960,10 +981,10 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(400))]
 
-        /// The edges merged straight from the pairing rules are the
-        /// instances generated test by test, sorted by tester and merged
-        /// (the path windows and persistent modules take): the same edges,
-        /// the same tests on each, the same nodes.
+        /// The instances merged straight from the pairing rules are the
+        /// instances generated test by test, sorted by tester: as a list
+        /// (what windows are cut from) and as edges (the same edges, the
+        /// same tests on each, the same nodes).
         #[test]
         fn merged_edges_are_the_sorted_instances(
             modules in proptest::collection::vec((0u8..5, 0u8..4), 1..5),
@@ -977,8 +998,16 @@ mod tests {
             let limits = Limits::default();
             let fast = unroll(&s, &limits, "r.yaml").unwrap();
             let w = window_seconds(&s);
+            let counts = execution_counts(&s, w, &limits, "r.yaml").unwrap();
+            let bound = check_edge_bound(&s, &counts, &limits, "r.yaml").unwrap();
+            let first = first_nodes(&s, &counts);
             let raw = executions_over(&s, w, &limits, "r.yaml").unwrap();
-            let slow = assemble(&s, w, raw.names, raw.nodes, raw.triples);
+            // The instances test by test, unsorted: `assemble` sorts them.
+            let unsorted = instances(&s, &counts, &first, &raw.nodes, bound);
+            let mut sorted = sort_by_tester(raw.nodes.len(), unsorted.clone());
+            sorted.dedup();
+            proptest::prop_assert_eq!(&raw.triples, &sorted);
+            let slow = assemble(&s, w, raw.names, raw.nodes, unsorted);
             proptest::prop_assert_eq!(edges(&fast), edges(&slow));
             proptest::prop_assert_eq!(fast.graph().names(), slow.graph().names());
             proptest::prop_assert_eq!(fast.nodes(), slow.nodes());
@@ -986,9 +1015,6 @@ mod tests {
                 proptest::prop_assert_eq!(fast.edge_tests(e), slow.edge_tests(e));
             }
             // The fast path took its own route: no run came out of order.
-            let counts = execution_counts(&s, w, &limits, "r.yaml").unwrap();
-            let bound = check_edge_bound(&s, &counts, &limits, "r.yaml").unwrap();
-            let first = first_nodes(&s, &counts);
             let nodes = fast.nodes();
             proptest::prop_assert!(merged_edges(&s, &counts, &first, nodes, bound).is_some());
         }

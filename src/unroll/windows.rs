@@ -542,11 +542,9 @@ fn long_unrolling(
     let span = spec
         .with_window(crate::spec::Window::Seconds(h + w))
         .map_err(|e| InputError::whole(origin, e.to_string()))?;
-    let mut all = executions_over(&span, Some(h + w), limits, origin)?;
-    // Sorted once here, so that every window cut from it is already in
+    // Its instances come sorted, so every window cut from it is already in
     // edge order (`cut_window` keeps the order of what it keeps).
-    all.triples = super::sort_by_tester(all.nodes.len(), std::mem::take(&mut all.triples));
-    Ok(all)
+    executions_over(&span, Some(h + w), limits, origin)
 }
 
 /// The window `[s, s + W)` of the long unrolling.
