@@ -345,3 +345,106 @@ proptest! {
         prop_assert_eq!(calls, want_calls);
     }
 }
+
+/// `identify` with kappa known, `T <= kappa` and every outcome present, as
+/// a monitor calls it: on graphs of at most 64 nodes it runs over bit sets.
+/// Small graphs against brute force (at most one consistent set of size at
+/// most `T`, and it is the answer); every size up to 64 against the general
+/// search (kappa not given), on syndromes of up to kappa + 2 faults.
+fn told(k: usize) -> IdentifySettings {
+    IdentifySettings {
+        kappa: Some(k),
+        ..IdentifySettings::default()
+    }
+}
+
+fn fault_syndrome(
+    g: &DiagGraph,
+    rng: &mut rand_chacha::ChaCha8Rng,
+    faults: usize,
+    lies: u8,
+) -> Syndrome {
+    use rand::{seq::SliceRandom, Rng};
+    let mut nodes: Vec<u32> = (0..g.node_count() as u32).collect();
+    nodes.shuffle(rng);
+    let mut f: Vec<NodeId> = nodes[..faults.min(nodes.len())]
+        .iter()
+        .filter_map(|&v| g.node(v as usize))
+        .collect();
+    f.sort();
+    syndrome_of(g, &f, |_, _, _| match lies {
+        0 => rng.random_bool(0.5),
+        1 => false,
+        _ => true,
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    #[test]
+    fn known_kappa_on_small_graphs_matches_brute_force(g in digraph(12), seed in any::<u64>(), lies in 0u8..4) {
+        use rand::{Rng, SeedableRng};
+        let k = kappa(&g).unwrap().kappa();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let s = if lies == 3 {
+            Syndrome::new(&g, (0..g.edge_count()).map(|_| rng.random_bool(0.3)).collect()).unwrap()
+        } else {
+            let faults = rng.random_range(0..=k + 2);
+            fault_syndrome(&g, &mut rng, faults, lies)
+        };
+        for t in 0..=k {
+            let want = minimum_sets_brute(&g, &s, t).unwrap();
+            prop_assert!(want.len() <= 1, "{} sets at T = {t} <= kappa = {k}", want.len());
+            let id = identify(&g, &s, t, &told(k)).unwrap();
+            match want.first() {
+                Some(f) => {
+                    prop_assert_eq!(id.status, IdentStatus::Identified);
+                    prop_assert_eq!(&id.faulty(), f);
+                    prop_assert_eq!(&id.candidates, &want);
+                }
+                None => prop_assert_eq!(id.status, IdentStatus::ExceedsBound),
+            }
+            prop_assert_eq!(id.detected, s.bits().iter().any(|&b| b));
+            prop_assert_eq!(id.bound, t);
+        }
+    }
+
+    #[test]
+    fn known_kappa_matches_the_general_search_up_to_64_nodes(n in 13usize..=64, k in 1usize..=5, seed in any::<u64>(), lies in 0u8..3, extra in 0usize..3) {
+        use rand::{Rng, SeedableRng};
+        let n = n.max(2 * k + 1);
+        let g = persys_plan::gen::random_with_kappa(n, k, seed).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+        let faults = rng.random_range(0..=k + extra);
+        let s = fault_syndrome(&g, &mut rng, faults, lies);
+        for t in [k.saturating_sub(1), k] {
+            let fast = identify(&g, &s, t, &told(k)).unwrap();
+            let general = identify(&g, &s, t, &IdentifySettings::default()).unwrap();
+            prop_assert_eq!(fast.status, general.status);
+            prop_assert_eq!(&fast.faulty(), &general.faulty());
+            prop_assert_eq!(&fast.candidates, &general.candidates);
+            prop_assert_eq!(fast.detected, general.detected);
+        }
+    }
+}
+
+#[test]
+fn known_kappa_at_64_nodes_and_beyond_identifies_the_faults() {
+    use rand::SeedableRng;
+    // 64 nodes: every bit of the word is a node; 65: the general search.
+    for n in [64, 65] {
+        let g = persys_plan::gen::random_with_kappa(n, 4, 3).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for faults in 0..=4 {
+            let s = fault_syndrome(&g, &mut rng, faults, (faults % 3) as u8);
+            let id = identify(&g, &s, 4, &told(4)).unwrap();
+            assert_eq!(
+                id.status,
+                IdentStatus::Identified,
+                "{n} nodes, {faults} faults"
+            );
+            assert_eq!(id.faulty().len(), faults);
+        }
+    }
+}

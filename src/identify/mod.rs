@@ -25,6 +25,9 @@
 //! and propagate, depth at most `T`, work local to the failed tests), then
 //! asks, node by node, whether some consistent set of size at most `T` has
 //! that node faulty (or fault-free) where no set found so far settles it.
+//! A monitor's usual question (kappa known, `T <= kappa`, every outcome
+//! present, at most 64 nodes) goes to the same search over bit sets, with
+//! no allocation but the answer.
 //! With `T <= kappa` and no missing outcome the answer is always
 //! `identified` or `exceeds_bound` (a theorem; property tests check it);
 //! beyond kappa, sets larger than the minimum matter, because a superset of
@@ -36,6 +39,7 @@
 pub mod brute;
 pub mod matching;
 pub mod search;
+mod small;
 mod syndrome;
 
 use serde::Serialize;
@@ -186,6 +190,13 @@ pub fn identify(
         }
         .into());
     }
+    let unique = settings.kappa.is_some_and(|k| t.min(g.node_count()) <= k);
+    if let Some((found, visited)) = unique
+        .then(|| small::unique_set(g, syndrome, t, settings.max_search_nodes))
+        .flatten()
+    {
+        return Ok(unique_answer(syndrome, t, found, visited));
+    }
     let mut searcher = search::Searcher::new(g, syndrome, t, settings);
     let mut id = Identification {
         detected: syndrome.any_failed(),
@@ -206,6 +217,38 @@ pub fn identify(
         id.undetermined.clear();
     }
     Ok(id)
+}
+
+/// The answer when at most one consistent set of size at most `t` can
+/// exist (`t <= kappa`, no missing outcome): `found`, the set or none, or
+/// the cap that stopped the search, after `visited` search nodes.
+fn unique_answer(
+    syndrome: &Syndrome,
+    t: usize,
+    found: small::Found,
+    visited: u64,
+) -> Identification {
+    let mut id = Identification {
+        detected: syndrome.any_failed(),
+        status: IdentStatus::SearchLimit,
+        certainly_faulty: Vec::new(),
+        undetermined: Vec::new(),
+        candidates: Vec::new(),
+        candidates_truncated: false,
+        bound: t,
+        missing: 0,
+        search_nodes: visited,
+    };
+    match found {
+        Ok(Some(set)) => {
+            id.status = IdentStatus::Identified;
+            id.certainly_faulty = set.clone();
+            id.candidates = vec![set];
+        }
+        Ok(None) => id.status = IdentStatus::ExceedsBound,
+        Err(_) => {}
+    }
+    id
 }
 
 /// Fills `id` with the minimum sets and every node's status under the

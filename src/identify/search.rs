@@ -188,7 +188,9 @@ impl<'a> Searcher<'a> {
         // this scan runs once per identification over every edge: blocks
         // without a failure are skipped with a branch-free OR.
         let edges = g.edges();
-        let mut failed: Vec<(u32, u32)> = Vec::new();
+        // Room for a typical syndrome's failed tests at once: growing from
+        // empty took several reallocations per call on small graphs.
+        let mut failed: Vec<(u32, u32)> = Vec::with_capacity(64);
         for (i, block) in bits.chunks(64).enumerate() {
             if block.iter().fold(false, |a, &b| a | b) {
                 for (j, &b) in block.iter().enumerate() {
@@ -203,10 +205,12 @@ impl<'a> Searcher<'a> {
             bits,
             missing: syndrome.missing(),
             status: vec![UNKNOWN; n],
-            trail: Vec::new(),
+            // A node enters the trail at most once per state: `n` bounds it
+            // (reserved, not written).
+            trail: Vec::with_capacity(n),
             count: 0,
             bound: t,
-            stack: Vec::new(),
+            stack: Vec::with_capacity(n.min(64)),
         };
         // Nodes that fail, or are failed by, more than T others are faulty
         // in every set of size at most T.
@@ -403,7 +407,8 @@ impl<'a> Searcher<'a> {
     /// restores the state afterwards.
     fn run(&mut self, mut goal: Goal<'_>) -> Result<(), SearchLimit> {
         let root = self.st.trail.len();
-        let mut frames: Vec<Frame> = Vec::new();
+        // Each frame adds a faulty node, so the depth is at most `T + 1`.
+        let mut frames: Vec<Frame> = Vec::with_capacity(self.t + 1);
         // `descend` is true when the current state is new and must be examined.
         let mut descend = true;
         loop {
