@@ -815,6 +815,18 @@ fn counts_at_the_type_limits_are_refused_or_answered() {
                 "--no-validate".into(),
             ],
             vec![
+                spec.into(),
+                "--target-kappa=1".into(),
+                flag("tie-limit"),
+                "--no-validate".into(),
+            ],
+            vec![
+                spec.into(),
+                "--target-kappa=1".into(),
+                flag("tie-nodes"),
+                "--no-validate".into(),
+            ],
+            vec![
                 "report".into(),
                 spec.into(),
                 flag("target-kappa"),

@@ -431,3 +431,31 @@ fn main_job_critical_matches_kappa_critical_on_the_exported_design() {
     ]);
     assert!(plain.get("design_critical").is_none());
 }
+
+#[test]
+fn the_tie_flags_count_further_and_keep_the_design() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "specs/av-stack.yaml",
+            "--target-kappa",
+            "2",
+            "--no-validate",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        json(&args)
+    };
+    let base = run(&[]);
+    let designs = |v: &Value| v["ties"]["designs"].as_u64().unwrap();
+    for (extra, at_least) in [
+        (&["--tie-limit", "6"][..], 6),
+        (&["--tie-limit", "1"][..], 1),
+        (&["--tie-limit", "6", "--tie-nodes", "1"][..], 1),
+    ] {
+        let other = run(extra);
+        assert_eq!(other["selected_tests"], base["selected_tests"], "{extra:?}");
+        assert_eq!(other["cost"], base["cost"], "{extra:?}");
+        assert!(designs(&other) >= at_least, "{extra:?}: {}", other["ties"]);
+    }
+    assert!(designs(&run(&["--tie-limit", "6"])) > designs(&base));
+}

@@ -457,13 +457,23 @@ def _plan_options(exclude: Sequence[str], require: Sequence[str], solver: str,
     return opts
 
 
+def _tie_options(opts: Dict[str, Any], tie_limit: Optional[int],
+                 tie_nodes: Optional[int]) -> None:
+    """How far ties are counted: designs of the optimal cost up to
+    ``tie_limit`` (the design included), each query within ``tie_nodes``
+    branch-and-bound nodes; unset, the library's defaults (3 and 1000)."""
+    opts["tie_limit"] = _opt_count(tie_limit, "tie_limit")
+    opts["tie_nodes"] = _opt_count(tie_nodes, "tie_nodes")
+
+
 def plan(spec: GraphOrSpec, target_kappa: Optional[int] = None, *, exclude: Sequence[str] = (),
          require: Sequence[str] = (), robust: bool = False, fault_model: Optional[str] = None,
          solver: str = "highs", time_limit: Optional[float] = None, validate: bool = True,
          trials: Optional[int] = None, seed: Optional[int] = None, certificate: bool = False,
          export_design: bool = False, critical: bool = False,
          alignment: Optional[str] = None, max_windows: Optional[int] = None,
-         target_rate: Optional[float] = None, max_delay: bool = False) -> Plan:
+         target_rate: Optional[float] = None, max_delay: bool = False,
+         tie_limit: Optional[int] = None, tie_nodes: Optional[int] = None) -> Plan:
     """The cheapest set of candidate tests whose monitor identifies any
     ``target_kappa`` simultaneous faults, proven optimal (the main job).
 
@@ -483,6 +493,7 @@ def plan(spec: GraphOrSpec, target_kappa: Optional[int] = None, *, exclude: Sequ
     opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
     opts["alignment"] = alignment
     opts["max_windows"] = _opt_count(max_windows, "max_windows")
+    _tie_options(opts, tie_limit, tie_nodes)
     if (target_kappa is None) == (target_rate is None):
         raise TypeError("give exactly one of target_kappa and target_rate")
     if target_rate is not None:
@@ -498,13 +509,15 @@ def plan(spec: GraphOrSpec, target_kappa: Optional[int] = None, *, exclude: Sequ
 def pareto(spec: GraphOrSpec, *, exclude: Sequence[str] = (), require: Sequence[str] = (),
            robust: bool = False, fault_model: Optional[str] = None, solver: str = "highs",
            time_limit: Optional[float] = None, alignment: Optional[str] = None,
-           max_windows: Optional[int] = None) -> Pareto:
+           max_windows: Optional[int] = None, tie_limit: Optional[int] = None,
+           tie_nodes: Optional[int] = None) -> Pareto:
     """The minimum cost for every kappa from 0 to the largest reachable
     (``alignment`` as in :func:`plan`)."""
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, robust, False, None, None)
     opts["alignment"] = alignment
     opts["max_windows"] = _opt_count(max_windows, "max_windows")
+    _tie_options(opts, tie_limit, tie_nodes)
     return Pareto.from_json(json.loads(_native.pareto_json(g._input, opts)))
 
 
@@ -514,13 +527,15 @@ def budget(spec: GraphOrSpec, cost: float, *, exclude: Sequence[str] = (),
            time_limit: Optional[float] = None, validate: bool = True,
            trials: Optional[int] = None, seed: Optional[int] = None,
            alignment: Optional[str] = None,
-           max_windows: Optional[int] = None) -> BudgetResult:
+           max_windows: Optional[int] = None, tie_limit: Optional[int] = None,
+           tie_nodes: Optional[int] = None) -> BudgetResult:
     """The largest kappa reachable with tests costing at most ``cost`` in
     all, with its cheapest design (``alignment`` as in :func:`plan`)."""
     g = _spec_graph(spec, fault_model)
     opts = _plan_options(exclude, require, solver, time_limit, robust, validate, trials, seed)
     opts["alignment"] = alignment
     opts["max_windows"] = _opt_count(max_windows, "max_windows")
+    _tie_options(opts, tie_limit, tie_nodes)
     cost = _number(cost, "cost")
     return BudgetResult.from_json(json.loads(_native.budget_json(g._input, cost, opts)))
 
@@ -689,7 +704,8 @@ def report(spec: GraphOrSpec, target_kappa: int, out_dir: PathLike, *,
            fault_model: Optional[str] = None, solver: str = "highs",
            time_limit: Optional[float] = None, trials: Optional[int] = None, seed: Optional[int] = None,
            force: bool = False, alignment: Optional[str] = None,
-           max_windows: Optional[int] = None) -> Report:
+           max_windows: Optional[int] = None, tie_limit: Optional[int] = None,
+           tie_nodes: Optional[int] = None) -> Report:
     """Writes the evidence report (HTML, Markdown, JSON, plots, DOT and both
     certificate files) for ``target_kappa`` into ``out_dir``: a new or empty
     folder, or one an earlier report was written into (its files are
@@ -701,6 +717,7 @@ def report(spec: GraphOrSpec, target_kappa: int, out_dir: PathLike, *,
     opts["force"] = _flag(force, "force")
     opts["alignment"] = alignment
     opts["max_windows"] = _opt_count(max_windows, "max_windows")
+    _tie_options(opts, tie_limit, tie_nodes)
     target = _count(target_kappa, "target_kappa")
     command_line = [
         "python:persys_plan.report",

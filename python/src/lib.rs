@@ -453,6 +453,10 @@ struct PlanOptions {
     target_rate: Option<f64>,
     /// Plan for delays within every FTTI.
     max_delay: bool,
+    /// Count ties up to this many designs (`None`: the library's default).
+    tie_limit: Option<u64>,
+    /// Branch-and-bound nodes per tie query (`None`: the default).
+    tie_nodes: Option<u64>,
 }
 
 impl PlanOptions {
@@ -473,6 +477,8 @@ impl PlanOptions {
             max_windows: get("max_windows")?.map_or(Ok(None), |v| v.extract())?,
             target_rate: get("target_rate")?.map_or(Ok(None), |v| v.extract())?,
             max_delay: get("max_delay")?.map_or(Ok(false), |v| v.extract())?,
+            tie_limit: get("tie_limit")?.map_or(Ok(None), |v| v.extract())?,
+            tie_nodes: get("tie_nodes")?.map_or(Ok(None), |v| v.extract())?,
         })
     }
 }
@@ -495,11 +501,37 @@ fn plan_settings(py: Python<'_>, loaded: &LoadedSpec, o: &PlanOptions) -> PyResu
             "give the MILP's time limit in seconds, e.g. time_limit=60",
         ));
     }
-    Ok(PlanSettings::new()
+    let mut settings = PlanSettings::new()
         .with_solver(solver)
         .with_time_limit(time_limit)
         .with_exclude(resolve(&o.exclude, "exclude")?)
-        .with_require(resolve(&o.require, "require")?))
+        .with_require(resolve(&o.require, "require")?);
+    let at_least_one = |value: Option<u64>, name: &str, hint: &str| match value {
+        Some(0) => Err(bad_argument(
+            py,
+            name,
+            "0 is not at least 1".to_string(),
+            hint,
+        )),
+        v => Ok(v),
+    };
+    if let Some(n) = at_least_one(
+        o.tie_limit,
+        "tie_limit",
+        "the count includes the design itself: give at least 1",
+    )? {
+        // A count beyond the address space is more than any spec has
+        // tests to combine: the largest count stands for it.
+        settings = settings.with_tie_limit(usize::try_from(n).unwrap_or(usize::MAX));
+    }
+    if let Some(n) = at_least_one(
+        o.tie_nodes,
+        "tie_nodes",
+        "each tie query needs at least one branch-and-bound node",
+    )? {
+        settings = settings.with_tie_nodes(n);
+    }
+    Ok(settings)
 }
 
 fn policy(o: &PlanOptions) -> ValidationSettings {

@@ -512,3 +512,18 @@ def test_plan_for_delays():
     assert "last evaluated window" in p.document["max_delay_policy"]
     assert p.document["delays"]["passes"]
     assert p.cost < pp.plan(spec, 2, validate=False).cost
+
+
+def test_tie_options_count_further_and_keep_the_design():
+    spec = pp.Spec.from_yaml(AV)
+    base = pp.plan(spec, 2, validate=False)
+    more = pp.plan(spec, 2, validate=False, tie_limit=6)
+    assert more.selected_tests == base.selected_tests and more.cost == base.cost
+    assert more.ties.designs >= 6 > base.ties.designs
+    assert pp.plan(spec, 2, validate=False, tie_limit=1, tie_nodes=5).cost == base.cost
+    with pytest.raises(pp.InputError, match="tie_limit"):
+        pp.plan(spec, 2, validate=False, tie_limit=0)
+    with pytest.raises(pp.InputError, match="tie_nodes"):
+        pp.pareto(spec, tie_nodes=0)
+    with pytest.raises(TypeError):
+        pp.budget(spec, 20.0, validate=False, tie_limit=1.5)

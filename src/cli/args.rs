@@ -125,6 +125,14 @@ pub(crate) struct PlanOptions {
     /// Wall-clock limit for the whole planning loop, in seconds.
     #[arg(long, value_name = "S", default_value_t = PlanSettings::DEFAULT_TIME_LIMIT_S)]
     pub time_limit: f64,
+    /// Count the designs of the optimal cost up to N, the design included
+    /// (each count is one more MILP).
+    #[arg(long, value_name = "N", default_value_t = persys_plan::plan::TIE_LIMIT as u64, value_parser = clap::value_parser!(u64).range(1..))]
+    pub tie_limit: u64,
+    /// Branch-and-bound nodes each tie query may explore (a limit in work,
+    /// so the answer does not depend on the machine's load).
+    #[arg(long, value_name = "N", default_value_t = persys_plan::plan::TIE_NODES, value_parser = clap::value_parser!(u64).range(1..))]
+    pub tie_nodes: u64,
     /// Remove a candidate test (repeatable).
     #[arg(long, value_name = "TEST")]
     pub exclude: Vec<String>,
