@@ -239,16 +239,25 @@ fn unique_answer(
         missing: 0,
         search_nodes: visited,
     };
-    match found {
-        Ok(Some(set)) => {
-            id.status = IdentStatus::Identified;
-            id.certainly_faulty = set.clone();
-            id.candidates = vec![set];
-        }
-        Ok(None) => id.status = IdentStatus::ExceedsBound,
-        Err(_) => {}
+    if let Ok(set) = found {
+        id.settle_unique(set);
     }
     id
+}
+
+impl Identification {
+    /// The answer where at most one consistent set of size at most the
+    /// bound can exist: identified as `set`, or none (exceeds the bound).
+    fn settle_unique(&mut self, set: Option<Vec<NodeId>>) {
+        match set {
+            Some(set) => {
+                self.status = IdentStatus::Identified;
+                self.certainly_faulty = set.clone();
+                self.candidates = vec![set];
+            }
+            None => self.status = IdentStatus::ExceedsBound,
+        }
+    }
 }
 
 /// Fills `id` with the minimum sets and every node's status under the
@@ -264,14 +273,7 @@ fn settle(
         // syndrome, so at most one exists: the first one the search meets
         // is the unique (and minimum) set, and the rest of the tree need
         // not be explored.
-        match searcher.any()? {
-            Some(set) => {
-                id.status = IdentStatus::Identified;
-                id.certainly_faulty = set.clone();
-                id.candidates = vec![set];
-            }
-            None => id.status = IdentStatus::ExceedsBound,
-        }
+        id.settle_unique(searcher.any()?);
         return Ok(());
     }
     let min = searcher.minimum(settings.max_candidates)?;
