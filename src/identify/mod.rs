@@ -198,17 +198,7 @@ pub fn identify(
         return Ok(unique_answer(syndrome, t, found, visited));
     }
     let mut searcher = search::Searcher::new(g, syndrome, t, settings);
-    let mut id = Identification {
-        detected: syndrome.any_failed(),
-        status: IdentStatus::SearchLimit,
-        certainly_faulty: Vec::new(),
-        undetermined: Vec::new(),
-        candidates: Vec::new(),
-        candidates_truncated: false,
-        bound: t,
-        missing: syndrome.missing_count(),
-        search_nodes: 0,
-    };
+    let mut id = Identification::unsettled(syndrome, t);
     let outcome = settle(g, &mut searcher, settings, &mut id);
     id.search_nodes = searcher.visited();
     if outcome.is_err() {
@@ -228,17 +218,8 @@ fn unique_answer(
     found: small::Found,
     visited: u64,
 ) -> Identification {
-    let mut id = Identification {
-        detected: syndrome.any_failed(),
-        status: IdentStatus::SearchLimit,
-        certainly_faulty: Vec::new(),
-        undetermined: Vec::new(),
-        candidates: Vec::new(),
-        candidates_truncated: false,
-        bound: t,
-        missing: 0,
-        search_nodes: visited,
-    };
+    let mut id = Identification::unsettled(syndrome, t);
+    id.search_nodes = visited;
     if let Ok(set) = found {
         id.settle_unique(set);
     }
@@ -246,6 +227,22 @@ fn unique_answer(
 }
 
 impl Identification {
+    /// Nothing settled yet about `syndrome` under the bound `t` (the
+    /// status a stopped search leaves).
+    fn unsettled(syndrome: &Syndrome, t: usize) -> Identification {
+        Identification {
+            detected: syndrome.any_failed(),
+            status: IdentStatus::SearchLimit,
+            certainly_faulty: Vec::new(),
+            undetermined: Vec::new(),
+            candidates: Vec::new(),
+            candidates_truncated: false,
+            bound: t,
+            missing: syndrome.missing_count(),
+            search_nodes: 0,
+        }
+    }
+
     /// The answer where at most one consistent set of size at most the
     /// bound can exist: identified as `set`, or none (exceeds the bound).
     fn settle_unique(&mut self, set: Option<Vec<NodeId>>) {

@@ -192,16 +192,8 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
         let first = first_nodes(spec, &counts);
         let (names, nodes) = executions(spec, &counts);
         let merged = merged_edges(spec, &counts, &first, &nodes, edge_bound);
-        if let Some((edges, edge_test_start, edge_tests)) = merged {
-            let graph = DiagGraph::from_sorted_unique(std::sync::Arc::new(names), edges);
-            return Ok(UnrolledGraph {
-                graph,
-                nodes,
-                edge_test_start,
-                edge_tests,
-                window_s: w,
-                test_count: spec.tests().len(),
-            });
+        if let Some(edges) = merged {
+            return Ok(unrolled(spec, w, names, nodes, edges));
         }
     }
     let raw = executions_over(spec, w, limits, origin)?;
@@ -819,30 +811,23 @@ fn merge_instances(
     true
 }
 
+/// Sorted distinct edges, and the tests of each as a CSR: edge `e`'s tests
+/// are `tests[start[e]..start[e + 1]]`.
+type EdgeTests = (Vec<(u32, u32)>, Vec<u32>, Vec<TestId>);
+
 /// The edges of a spec with no persistent module, built as
 /// [`merge_instances`] emits them: only the edges are stored. `None` if a
 /// run came out of order.
-#[allow(clippy::type_complexity)]
 fn merged_edges(
     spec: &Spec,
     counts: &[u64],
     first: &[u32],
     nodes: &[NodeInfo],
     edge_bound: u128,
-) -> Option<(Vec<(u32, u32)>, Vec<u32>, Vec<TestId>)> {
-    let bound = edge_bound as usize;
-    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(bound);
-    let mut edge_test_start: Vec<u32> = Vec::with_capacity(bound + 1);
-    let mut edge_tests: Vec<TestId> = Vec::with_capacity(bound);
-    let sorted = merge_instances(spec, counts, first, nodes, |u, v, t| {
-        if edges.last() != Some(&(u, v)) {
-            edges.push((u, v));
-            edge_test_start.push(edge_tests.len() as u32);
-        }
-        edge_tests.push(t);
-    });
-    edge_test_start.push(edge_tests.len() as u32);
-    sorted.then_some((edges, edge_test_start, edge_tests))
+) -> Option<EdgeTests> {
+    let mut edges = EdgeBuilder::with_capacity(edge_bound as usize);
+    let sorted = merge_instances(spec, counts, first, nodes, |u, v, t| edges.push(u, v, t));
+    sorted.then(|| edges.finish())
 }
 
 /// The instances in `(tester, tested, test)` order: a counting pass by
@@ -886,20 +871,56 @@ fn assemble(
         sort_by_tester(names.len(), triples)
     };
     triples.dedup();
-    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(triples.len());
-    let mut edge_test_start = Vec::with_capacity(triples.len() + 1);
-    let mut edge_tests = Vec::with_capacity(triples.len());
+    let mut edges = EdgeBuilder::with_capacity(triples.len());
     for &(u, v, t) in &triples {
-        if edges.last() != Some(&(u, v)) {
-            edges.push((u, v));
-            edge_test_start.push(edge_tests.len() as u32);
-        }
-        edge_tests.push(t);
+        edges.push(u, v, t);
     }
-    edge_test_start.push(edge_tests.len() as u32);
-    let graph = DiagGraph::from_sorted_unique(std::sync::Arc::new(names), edges);
+    unrolled(spec, w, names, nodes, edges.finish())
+}
+
+/// [`EdgeTests`] from instances in `(tester, tested, test)` order,
+/// distinct: an instance on the last edge adds its test to it.
+struct EdgeBuilder {
+    edges: Vec<(u32, u32)>,
+    start: Vec<u32>,
+    tests: Vec<TestId>,
+}
+
+impl EdgeBuilder {
+    /// Room for `n` instances (reserved, not written).
+    fn with_capacity(n: usize) -> EdgeBuilder {
+        EdgeBuilder {
+            edges: Vec::with_capacity(n),
+            start: Vec::with_capacity(n + 1),
+            tests: Vec::with_capacity(n),
+        }
+    }
+
+    fn push(&mut self, u: u32, v: u32, t: TestId) {
+        if self.edges.last() != Some(&(u, v)) {
+            self.edges.push((u, v));
+            self.start.push(self.tests.len() as u32);
+        }
+        self.tests.push(t);
+    }
+
+    fn finish(mut self) -> EdgeTests {
+        self.start.push(self.tests.len() as u32);
+        (self.edges, self.start, self.tests)
+    }
+}
+
+/// The unrolled graph of sorted, distinct edges with their tests (in the
+/// layout of [`UnrolledGraph::edge_tests`]).
+fn unrolled(
+    spec: &Spec,
+    w: Option<f64>,
+    names: Vec<String>,
+    nodes: Vec<NodeInfo>,
+    (edges, edge_test_start, edge_tests): EdgeTests,
+) -> UnrolledGraph {
     UnrolledGraph {
-        graph,
+        graph: DiagGraph::from_sorted_unique(std::sync::Arc::new(names), edges),
         nodes,
         edge_test_start,
         edge_tests,
