@@ -721,7 +721,9 @@ fn start_up_answers_are_unchanged_under_alignment_start() {
 /// were split, timings aside: the refactor changed no output byte. Keys
 /// added since are skipped by name (`between_orders` of `check`,
 /// `critical_outcome_pairs` of `kappa --critical`). The plans' designs
-/// follow the tie rule (the first in test order, docs/theory.md §5).
+/// follow the tie rule (the first in test order, docs/theory.md §5). The
+/// robust plan's rounds, cuts and tie count are those of the robust rows
+/// of docs/theory.md §12 (its design and cost are the golden's).
 #[test]
 fn every_document_is_unchanged_by_the_job_api() {
     let seen = documents_match_their_goldens(

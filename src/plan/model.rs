@@ -20,6 +20,17 @@ pub(crate) enum Term {
     Group(u32),
 }
 
+/// A row the planner found for its MILP.
+#[derive(Clone, Debug)]
+pub(crate) enum Found {
+    /// A cut: tests of which every design selects [`Rows::cover`].
+    Cut(Vec<u32>),
+    /// A lost-test in-degree row: a node's testers, each as its allowed
+    /// tests but the lost one; every robust design keeps the target's
+    /// number of them.
+    Lost(Vec<Vec<u32>>),
+}
+
 /// The row set of the planning MILP, independent of the solver.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Rows {
@@ -31,11 +42,21 @@ pub(crate) struct Rows {
     /// Distinct in-degree rows (`sum terms >= K`).
     pub indeg: Vec<Vec<Term>>,
     indeg_index: HashMap<Vec<Term>, ()>,
-    /// Distinguishability cuts (`sum_{k in cut} x_k >= 1`), each with the
-    /// smallest target it was derived for: a cut from a violated set of
+    /// Distinguishability cuts (`sum_{k in cut} x_k >= cover`), each with
+    /// the smallest target it was derived for: a cut from a violated set of
     /// target `K` is valid for every target `>= K`, not below.
     pub cuts: Vec<(Vec<u32>, usize)>,
+    /// How many tests of every cut a design selects: 1 for K-diagnosable
+    /// designs, 2 for K-robust ones (docs/theory.md §12). Each cut is the
+    /// tests entering a set `S` from outside `S ∪ B` for some `B` too small
+    /// for `S`, and both counts hold for every such cut.
+    pub cover: u32,
     cut_index: HashMap<Vec<u32>, usize>,
+    /// Lost-test in-degree rows (`sum terms >= K`, robust planners only):
+    /// per node and test `t`, the node's testers with `t` left out of
+    /// each tester's tests (docs/theory.md §12).
+    pub lost_indeg: Vec<Vec<Term>>,
+    lost_indeg_index: HashMap<Vec<Term>, ()>,
     /// Robust in-degree rows (`sum m_k x_k >= K + 1`): per node, each test
     /// with the number of its edges into the node (docs/theory.md §12).
     pub robust: Vec<Vec<(u32, u32)>>,
@@ -48,6 +69,7 @@ impl Rows {
             costs,
             allowed,
             fixed,
+            cover: 1,
             ..Default::default()
         }
     }
@@ -56,6 +78,26 @@ impl Rows {
     /// its incoming edges. Identical rows (common in unrolled graphs) are
     /// stored once.
     pub fn add_indeg(&mut self, edge_sets: Vec<Vec<u32>>) {
+        let row = self.terms(edge_sets);
+        if self.indeg_index.insert(row.clone(), ()).is_none() {
+            self.indeg.push(row);
+        }
+    }
+
+    /// Adds a lost-test in-degree row, given the allowed test sets of a
+    /// node's incoming edges with the lost test left out. Identical rows
+    /// are stored once.
+    pub fn add_lost_indeg(&mut self, edge_sets: Vec<Vec<u32>>) -> bool {
+        let row = self.terms(edge_sets);
+        let new = self.lost_indeg_index.insert(row.clone(), ()).is_none();
+        if new {
+            self.lost_indeg.push(row);
+        }
+        new
+    }
+
+    /// The sorted terms of an in-degree row, each group given its variable.
+    fn terms(&mut self, edge_sets: Vec<Vec<u32>>) -> Vec<Term> {
         let mut row: Vec<Term> = Vec::with_capacity(edge_sets.len());
         for set in edge_sets {
             match set.len() {
@@ -72,9 +114,7 @@ impl Rows {
             }
         }
         row.sort_unstable();
-        if self.indeg_index.insert(row.clone(), ()).is_none() {
-            self.indeg.push(row);
-        }
+        row
     }
 
     /// Adds a cut valid for targets `>= target`; false if it was already
@@ -92,6 +132,37 @@ impl Rows {
                 self.cut_index.insert(cut.clone(), self.cuts.len());
                 self.cuts.push((cut, target));
                 true
+            }
+        }
+    }
+
+    /// Adds a found row (a cut valid for targets `>= target`, or a
+    /// lost-test row, valid for every target); false if it was present.
+    pub fn add_found(&mut self, row: Found, target: usize) -> bool {
+        match row {
+            Found::Cut(cut) => self.add_cut(cut, target),
+            Found::Lost(sets) => self.add_lost_indeg(sets),
+        }
+    }
+
+    /// By how much the LP point `x` falls short of a found row for
+    /// `target` (positive when it violates it). A group's term is valued
+    /// at its best, the sum of its tests capped at 1.
+    pub fn shortfall(&self, row: &Found, x: &[f64], target: usize) -> f64 {
+        let value = |k: &u32| x.get(*k as usize).copied().unwrap_or(0.0);
+        match row {
+            Found::Cut(cut) => {
+                let mut cut = cut.clone();
+                cut.sort_unstable();
+                cut.dedup();
+                f64::from(self.cover) - cut.iter().map(value).sum::<f64>()
+            }
+            Found::Lost(sets) => {
+                let have: f64 = sets
+                    .iter()
+                    .map(|set| set.iter().map(value).sum::<f64>().min(1.0))
+                    .sum();
+                target as f64 - have
             }
         }
     }
@@ -118,20 +189,23 @@ impl Rows {
         for (k, on) in sel.iter_mut().enumerate() {
             *on = self.allowed[k] && (*on || self.fixed[k]);
         }
-        let mut missed: Vec<&Vec<u32>> = self
+        // Each missed cut with how many more of its tests it needs.
+        let cover = self.cover as usize;
+        let mut missed: Vec<(&Vec<u32>, usize)> = self
             .cuts
             .iter()
-            .filter(|(cut, valid_from)| {
-                *valid_from <= target && !cut.iter().any(|&k| sel[k as usize])
+            .filter(|(_, valid_from)| *valid_from <= target)
+            .filter_map(|(cut, _)| {
+                let have = cut.iter().filter(|&&k| sel[k as usize]).count();
+                (have < cover).then(|| (cut, cover - have))
             })
-            .map(|(cut, _)| cut)
             .collect();
         let mut meets = vec![0u32; sel.len()];
         while !missed.is_empty() {
             meets.fill(0);
-            for cut in &missed {
+            for (cut, _) in &missed {
                 for &k in cut.iter() {
-                    if self.allowed[k as usize] {
+                    if self.allowed[k as usize] && !sel[k as usize] {
                         meets[k as usize] += 1;
                     }
                 }
@@ -152,7 +226,12 @@ impl Rows {
             }
             let k = best?;
             sel[k] = true;
-            missed.retain(|cut| !cut.contains(&(k as u32)));
+            for (cut, short) in missed.iter_mut() {
+                if cut.contains(&(k as u32)) {
+                    *short -= 1;
+                }
+            }
+            missed.retain(|&(_, short)| short > 0);
         }
         let on = |k: u32| sel[k as usize];
         let groups: Vec<bool> = self
@@ -161,7 +240,7 @@ impl Rows {
             .map(|g| g.iter().any(|&k| on(k)))
             .collect();
         let indeg_met = target == 0
-            || self.indeg.iter().all(|row| {
+            || self.indeg.iter().chain(&self.lost_indeg).all(|row| {
                 let have = row
                     .iter()
                     .filter(|t| match **t {
@@ -183,9 +262,10 @@ impl Rows {
         (indeg_met && robust_met).then_some(sel)
     }
 
-    /// Number of cuts valid for `target`.
+    /// Number of found rows valid for `target`: the cuts and the
+    /// lost-test in-degree rows.
     pub fn cuts_for(&self, target: usize) -> usize {
-        self.cuts.iter().filter(|(_, t)| *t <= target).count()
+        self.cuts.iter().filter(|(_, t)| *t <= target).count() + self.lost_indeg.len()
     }
 }
 
@@ -293,6 +373,9 @@ pub(crate) struct TieQuery {
     pub below: Option<Vec<bool>>,
     /// Branch-and-bound nodes the solver may explore.
     pub max_nodes: u64,
+    /// The objective of a query with `below`: the test order (answers
+    /// early in test order, so few steps follow) when true, else the cost.
+    pub by_order: bool,
 }
 
 struct Built {
@@ -369,10 +452,24 @@ fn build(
     }
     for (cut, valid_from) in &rows.cuts {
         if with_cuts && *valid_from <= target {
-            constraints.push(sum_of(cut).geq(1.0));
+            constraints.push(sum_of(cut).geq(f64::from(rows.cover)));
         }
     }
     if with_cuts && target > 0 {
+        for row in &rows.lost_indeg {
+            let mut e = Expression::with_capacity(row.len());
+            for t in row {
+                match *t {
+                    Term::Test(k) => {
+                        if let Some(v) = x[k as usize] {
+                            e.add_mul(1.0, v);
+                        }
+                    }
+                    Term::Group(g) => e.add_mul(1.0, y[g as usize]),
+                }
+            }
+            constraints.push(e.geq(target as f64));
+        }
         for row in &rows.robust {
             let mut e = Expression::with_capacity(row.len());
             for &(k, m) in row {
@@ -480,7 +577,11 @@ fn tie_rows(
             constraints.push((Expression::from(v) + a).leq(1.0));
         }
     }
-    order_objective(x)
+    if q.by_order {
+        order_objective(x)
+    } else {
+        cost_obj
+    }
 }
 
 /// `sum (k + 1) x_k`: earlier tests cost less, so that each answer tends
@@ -512,6 +613,7 @@ pub(crate) fn solve_milp(
     query: Option<&TieQuery>,
 ) -> MilpOutcome {
     let b = build(rows, target, true, true, query);
+    let robust = rows.cover > 1;
     let failed = |message: String| {
         MilpOutcome::Failed(super::error::SolverError::Failed {
             solver: solver.as_str(),
@@ -521,7 +623,7 @@ pub(crate) fn solve_milp(
     };
     match solver {
         SolverChoice::Highs => {
-            match solve_highs(b, time_limit_s, verbose, query.map(|q| q.max_nodes)) {
+            match solve_highs(b, time_limit_s, verbose, query.map(|q| q.max_nodes), robust) {
                 Ok(out) => out,
                 Err(message) => failed(message),
             }
@@ -565,12 +667,14 @@ fn mip_node_count(solved: &highs::SolvedModel) -> u64 {
 
 /// HiGHS on the model good_lp builds, solved here rather than through
 /// good_lp's `solve` so that the MILP's best bound, gap and node count are
-/// read back before the model is dropped.
+/// read back before the model is dropped. `robust`: the MILP is a robust
+/// planner's.
 fn solve_highs(
     b: Built,
     time_limit_s: f64,
     verbose: bool,
     tie_nodes: Option<u64>,
+    robust: bool,
 ) -> Result<MilpOutcome, String> {
     use highs::{HighsModelStatus, HighsSolutionStatus};
     let mut p = good_lp::solvers::highs::highs(b.vars.minimise(b.objective));
@@ -606,6 +710,12 @@ fn solve_highs(
     // wall in 6 paired runs, the same design; the 100-module plain plan
     // 0.99x).
     opt(&mut m, "mip_heuristic_run_rins", false)?;
+    // Measured: so is the root reduced-cost sub-MIP on a robust planner's
+    // MILPs (the 100-module kappa-5 robust plan: 0.82x the wall, most of
+    // a round's root time). Plain plans keep it: no faster without it.
+    if robust {
+        opt(&mut m, "mip_heuristic_run_root_reduced_cost", false)?;
+    }
     if let Some(nodes) = tie_nodes {
         // A tie query takes any point that meets it: stop at the first,
         // and within its node budget.
@@ -796,7 +906,7 @@ impl std::fmt::Display for MilpStatus {
 
 #[cfg(test)]
 mod tests {
-    use crate::plan::model::Rows;
+    use crate::plan::model::{Found, Rows};
 
     /// Every cut met, the point's tests kept, only allowed tests added, a
     /// free test preferred, then the most cuts met per cost.
@@ -829,5 +939,41 @@ mod tests {
         let mut rows = Rows::new(vec![1.0; 2], vec![true, false], vec![false; 2]);
         rows.add_cut(vec![1], 1);
         assert_eq!(rows.mended(vec![false; 2], 1), None);
+    }
+
+    /// With robust cover, every cut gets two of its tests, the point's
+    /// test counting as one; a cut with one allowed test cannot be met.
+    #[test]
+    fn a_robust_mended_point_meets_every_cut_twice() {
+        let costs = vec![1.0, 3.0, 1.0, 2.0];
+        let mut rows = Rows::new(costs, vec![true; 4], vec![false; 4]);
+        rows.cover = 2;
+        rows.add_cut(vec![0, 1, 2], 1);
+        rows.add_cut(vec![2, 3], 1);
+        let got = rows.mended(vec![true, false, false, false], 1).unwrap();
+        // Test 2 meets both cuts; then the second needs test 3 as well.
+        assert_eq!(got, vec![true, false, true, true]);
+        for (cut, _) in &rows.cuts {
+            assert!(cut.iter().filter(|&&k| got[k as usize]).count() >= 2);
+        }
+        rows.add_cut(vec![1], 1);
+        assert_eq!(rows.mended(got, 1), None);
+    }
+
+    /// The shortfall of a found row at an LP point: a cut's sum against
+    /// the cover, a lost-test row's testers each capped at 1 against the
+    /// target.
+    #[test]
+    fn shortfalls_value_groups_at_most_one() {
+        let mut rows = Rows::new(vec![1.0; 3], vec![true; 3], vec![false; 3]);
+        rows.cover = 2;
+        let x = [0.5, 0.75, 1.0];
+        let cut = Found::Cut(vec![0, 1, 1]);
+        assert!((rows.shortfall(&cut, &x, 3) - 0.75).abs() < 1e-12);
+        let lost = Found::Lost(vec![vec![0, 1], vec![2], vec![1]]);
+        assert!((rows.shortfall(&lost, &x, 3) - 0.25).abs() < 1e-12);
+        assert!(rows.add_found(lost.clone(), 3));
+        assert!(!rows.add_found(lost, 1));
+        assert_eq!(rows.cuts_for(1), 1);
     }
 }

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use super::backend;
 use super::error::{PlanError, SolverError};
-use super::model::{self, MilpOutcome, MilpStats, Rows};
+use super::model::{self, Found, MilpOutcome, MilpStats, Rows};
 use super::outcome::*;
 use super::settings::PlanSettings;
 use crate::error::InputError;
@@ -118,6 +118,12 @@ pub struct Planner<'a> {
 fn sound_lp_bound(v: f64) -> f64 {
     let margin = 1e-7 * v.abs().max(1.0);
     (((v - margin) * 1e6).floor() / 1e6).max(0.0)
+}
+
+/// The costs counted equal to `cost`: at most a relative `1e-9` above
+/// it, for the solver's tolerance (docs/theory.md §5).
+pub(super) fn cost_cap(cost: f64) -> f64 {
+    cost + 1e-9 * cost.abs().max(1.0)
 }
 
 impl<'a> Planner<'a> {
@@ -262,11 +268,12 @@ impl<'a> Planner<'a> {
     /// §12). Its lost-test cuts are its own (they are not valid for plain
     /// plans).
     pub fn robust(&self) -> Planner<'a> {
-        // The plain cuts hold for robust designs too (they are
-        // K-diagnosable); the robust cuts stay in this copy's rows, so they
-        // never reach plain plans.
+        // The plain cuts hold for robust designs twice over (§12); the
+        // doubled cuts and the lost-test cuts stay in this copy's rows, so
+        // they never reach plain plans.
         let mut p = self.clone();
         p.robust = true;
+        p.rows.cover = 2;
         if p.heads.is_empty() {
             p.heads =
                 std::sync::Arc::new(self.windows.iter().map(|u| u.tested_by_test()).collect());
@@ -458,6 +465,11 @@ impl<'a> Planner<'a> {
             }
         }
         best.ok_or_else(|| PlanError::Input(InputError::whole("planner", "no window to plan for")))
+    }
+
+    /// Whether the planner plans robust designs.
+    pub(super) fn is_robust(&self) -> bool {
+        self.robust
     }
 
     /// The windows the planner's designs must hold in.
@@ -885,23 +897,23 @@ impl<'a> Planner<'a> {
             {
                 return verified;
             }
-            let cuts = match self.plain_cut_list(&sel, target) {
-                Some(cuts) => cuts,
+            let found = match self.plain_cut_list(&sel, target) {
+                Some(cuts) => cuts.into_iter().map(Found::Cut).collect(),
                 None if self.robust => match self.robust_cut_list(&sel, target, run) {
                     Ok(c) => c,
                     Err(_) => return verified,
                 },
                 None => Vec::new(),
             };
-            if cuts.is_empty() {
+            if found.is_empty() {
                 return match self.reaches(&sel, target, run) {
                     Ok(true) => Some(sel),
                     _ => verified,
                 };
             }
             let mut added = 0;
-            for cut in cuts {
-                if self.rows.add_cut(cut, target) {
+            for row in found {
+                if self.rows.add_found(row, target) {
                     added += 1;
                 }
             }
@@ -939,19 +951,18 @@ impl<'a> Planner<'a> {
                 let sel: Vec<bool> = (0..x.len())
                     .map(|k| self.allowed[k] && (self.fixed[k] || x[k] >= theta - 1e-9))
                     .collect();
-                let cuts = match self.plain_cut_list(&sel, target) {
-                    Some(cuts) => cuts,
+                let found = match self.plain_cut_list(&sel, target) {
+                    Some(cuts) => cuts.into_iter().map(Found::Cut).collect(),
                     None if self.robust => match self.robust_cut_list(&sel, target, run) {
                         Ok(c) => c,
                         Err(_) => break,
                     },
                     None => Vec::new(),
                 };
-                for mut cut in cuts {
-                    cut.sort_unstable();
-                    cut.dedup();
-                    let covered: f64 = cut.iter().map(|&k| x[k as usize]).sum();
-                    if covered < 1.0 - 1e-6 && self.rows.add_cut(cut, target) {
+                for row in found {
+                    if self.rows.shortfall(&row, &x, target) > 1e-6
+                        && self.rows.add_found(row, target)
+                    {
                         added += 1;
                     }
                 }
@@ -981,9 +992,9 @@ impl<'a> Planner<'a> {
 
     /// The cuts of docs/theory.md §12 for a K-diagnosable selection: for
     /// each selected test `t` whose loss leaves a violated set `S`, every
-    /// robust design selects some allowed test other than `t` with an edge
-    /// into `S` from outside `S ∪ ∂S` (the boundary without `t`). Returns
-    /// how many new cuts were added.
+    /// robust design selects two of the allowed tests with an edge into `S`
+    /// from outside `S ∪ ∂S` (the boundary without `t`), `t` among them.
+    /// Returns how many new cuts were added.
     fn robust_cuts(
         &mut self,
         sel: &[bool],
@@ -991,8 +1002,8 @@ impl<'a> Planner<'a> {
         run: &Run<'_>,
     ) -> Result<usize, OutOfTime> {
         let mut added = 0;
-        for cut in self.robust_cut_list(sel, target, run)? {
-            if self.rows.add_cut(cut, target) {
+        for row in self.robust_cut_list(sel, target, run)? {
+            if self.rows.add_found(row, target) {
                 added += 1;
             }
         }
@@ -1005,7 +1016,7 @@ impl<'a> Planner<'a> {
         sel: &[bool],
         target: usize,
         run: &Run<'_>,
-    ) -> Result<Vec<Vec<u32>>, OutOfTime> {
+    ) -> Result<Vec<Found>, OutOfTime> {
         let mut cuts = Vec::new();
         let losses = self.losses(sel);
         let mut checked = 0;
@@ -1033,13 +1044,19 @@ impl<'a> Planner<'a> {
                         target,
                         self.settings.max_cuts_per_round,
                     );
-                    for s in sets {
-                        if let Some(mut cut) = self.cut_for(w, &design, &s) {
-                            cut.retain(|&k| k as usize != t);
-                            if !cut.is_empty() {
-                                cuts.push(cut);
-                            }
+                    // `t` stays in the cut: a robust design selects two
+                    // of its tests (docs/theory.md §12).
+                    for s in &sets {
+                        if let [v] = s[..] {
+                            // The node's testers without `t` (§12) in
+                            // place of the set's cut: it too excludes this
+                            // design, and holds whatever boundary the loss
+                            // leaves. Measured on the 100-module kappa-5
+                            // robust plan: 0.77x the wall of adding both.
+                            cuts.push(Found::Lost(self.lost_testers(w, v, t)));
+                            continue;
                         }
+                        cuts.extend(self.cut_for(w, &design, s).map(Found::Cut));
                     }
                 }
             }
@@ -1143,6 +1160,17 @@ impl<'a> Planner<'a> {
             }
         }
         sel
+    }
+
+    /// The terms of the lost-test in-degree row of execution `v` in window
+    /// `w` for test `t`: `v`'s testers, each as its allowed tests but `t`.
+    fn lost_testers(&self, w: usize, v: NodeId, t: usize) -> Vec<Vec<u32>> {
+        let mut sets = Self::testers_of(self.windows[w], v, &self.rows);
+        for set in &mut sets {
+            set.retain(|&k| k as usize != t);
+        }
+        sets.retain(|set| !set.is_empty());
+        sets
     }
 
     /// The cut of a violated set `S` of `design`: the allowed tests with an

@@ -71,7 +71,7 @@ impl Planner<'_> {
             return Ok((sel, Ties::unique()));
         }
         let cost = self.selection_cost(&sel);
-        let cap = cost + 1e-9 * cost.abs().max(1.0);
+        let cap = super::planner::cost_cap(cost);
         let mut found = vec![sel];
         let mut all = false;
         while found.len() < self.settings().tie_limit {
@@ -80,6 +80,7 @@ impl Planner<'_> {
                 avoid: found.clone(),
                 below: None,
                 max_nodes: self.settings().tie_nodes,
+                by_order: false,
             };
             match self.ask(&query, target, timing, run)? {
                 Answer::Design(d) if !found.iter().any(|f| superset(&d, f)) => found.push(d),
@@ -108,6 +109,11 @@ impl Planner<'_> {
                 avoid: Vec::new(),
                 below: Some(best.clone()),
                 max_nodes: self.settings().tie_nodes,
+                // Measured: a robust planner's query that has no answer
+                // ends sooner with the cost as objective (the 100-module
+                // kappa-5 robust plan: 2 s against 17 s); on plain plans
+                // the order's objective needs fewer steps.
+                by_order: !self.is_robust(),
             };
             match self.ask(&query, target, timing, run)? {
                 Answer::Design(d) if before(&d, &best) => {
