@@ -198,9 +198,32 @@ proptest! {
             .map(|bits| (0..g.edge_count() as u32).filter(|&e| bits[e as usize % bits.len()]).collect())
             .collect();
         let found = persys_plan::kappa::violated_after_losses(&g, t, &losses);
-        for (lost, got) in losses.iter().zip(found) {
+        let max = 3;
+        let sets = persys_plan::kappa::violated_sets_after_losses(&g, t, &losses, max);
+        for ((lost, got), sets) in losses.iter().zip(found).zip(sets) {
             let h = g.edge_subgraph(|e| !lost.contains(&(e as u32)));
-            prop_assert_eq!(got, kappa_brute(&h).unwrap().0 < t, "lost edges {:?}", lost);
+            let violated = kappa_brute(&h).unwrap().0 < t;
+            prop_assert_eq!(got, violated, "lost edges {:?}", lost);
+            // The sets: one at least exactly when the loss breaks the
+            // graph, each violated in the smaller graph by the definition
+            // and holding the head of a lost edge.
+            prop_assert_eq!(!sets.is_empty(), violated, "lost edges {:?}", lost);
+            prop_assert!(sets.len() <= max);
+            let heads: Vec<u32> = lost.iter().map(|&e| g.edges()[e as usize].1).collect();
+            for s in &sets {
+                let inside = |v: u32| s.iter().any(|x| x.index() == v as usize);
+                let mut boundary: Vec<u32> = h
+                    .edges()
+                    .iter()
+                    .filter(|&&(u, w)| inside(w) && !inside(u))
+                    .map(|&(u, _)| u)
+                    .collect();
+                boundary.sort_unstable();
+                boundary.dedup();
+                prop_assert!(!s.is_empty());
+                prop_assert!(s.len().div_ceil(2) + boundary.len() <= t, "set {:?} after {:?}", s, lost);
+                prop_assert!(heads.iter().any(|&v| inside(v)), "set {:?} holds no head", s);
+            }
         }
     }
 }

@@ -623,13 +623,53 @@ pub fn kappa_after_loss(g: &DiagGraph, kappa: usize, heads: Vec<u32>) -> usize {
 /// loss it takes; the answer does not depend on the thread count.
 pub fn violated_after_losses(g: &DiagGraph, target: usize, losses: &[Vec<u32>]) -> Vec<bool> {
     let limit = target.saturating_mul(2).saturating_add(1);
+    over_losses(g, losses, |sc, heads| {
+        heads
+            .iter()
+            .any(|&v| push_from_in::<true>(g, sc, v, limit).complete)
+    })
+}
+
+/// For each edge set of `losses`, as [`violated_after_losses`], the sets
+/// violating `target`-diagnosability in `g` less those edges: a minimising
+/// set of each violated head (at most `max` per loss), sorted, without
+/// repeats. Empty for a loss that leaves `g` `target`-diagnosable.
+pub fn violated_sets_after_losses(
+    g: &DiagGraph,
+    target: usize,
+    losses: &[Vec<u32>],
+    max: usize,
+) -> Vec<Vec<Vec<NodeId>>> {
+    let limit = target.saturating_mul(2).saturating_add(1);
+    over_losses(g, losses, |sc, heads| {
+        let mut sets = Vec::new();
+        for &v in heads {
+            if sets.len() >= max {
+                break;
+            }
+            if push_from_in::<true>(g, sc, v, limit).complete {
+                sets.push(reachable_set(sc));
+            }
+        }
+        sets.sort();
+        sets.dedup();
+        sets
+    })
+}
+
+/// `each(scratch, heads)` for every edge set of `losses`, with those edges
+/// left out of the network and `heads` their distinct heads, ascending.
+/// One scratch per worker thread; the results are in the order of
+/// `losses`, whatever the thread count.
+fn over_losses<R: Send>(
+    g: &DiagGraph,
+    losses: &[Vec<u32>],
+    each: impl Fn(&mut Scratch, &[u32]) -> R + Sync,
+) -> Vec<R> {
     let n = g.node_count();
     let edges = g.edges();
     let out_pos = g.csr().out_pos;
-    let one = |sc: &mut Scratch, lost: &Vec<u32>| -> bool {
-        if lost.is_empty() {
-            return false;
-        }
+    let one = |sc: &mut Scratch, lost: &Vec<u32>| -> R {
         if sc.mask.is_empty() {
             sc.mask = vec![false; n + g.edge_count()];
         }
@@ -641,13 +681,11 @@ pub fn violated_after_losses(g: &DiagGraph, target: usize, losses: &[Vec<u32>]) 
         let mut heads: Vec<u32> = lost.iter().map(|&e| edges[e as usize].1).collect();
         heads.sort_unstable();
         heads.dedup();
-        let violated = heads
-            .iter()
-            .any(|&v| push_from_in::<true>(g, sc, v, limit).complete);
+        let r = each(sc, &heads);
         for &e in lost {
             sc.mask[n + out_pos[e as usize] as usize] = false;
         }
-        violated
+        r
     };
     if losses.len() < 2 || g.node_count() < PARALLEL_MIN_NODES {
         let mut sc = Scratch::new(g);

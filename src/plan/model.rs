@@ -710,11 +710,13 @@ fn solve_highs(
     // wall in 6 paired runs, the same design; the 100-module plain plan
     // 0.99x).
     opt(&mut m, "mip_heuristic_run_rins", false)?;
-    // Measured: so is the root reduced-cost sub-MIP on a robust planner's
-    // MILPs (the 100-module kappa-5 robust plan: 0.82x the wall, most of
-    // a round's root time). Plain plans keep it: no faster without it.
+    // Measured: so are the root reduced-cost sub-MIP and presolve on a
+    // robust planner's MILPs (the 100-module kappa-5 robust plan: 0.82x
+    // the wall without the sub-MIP, most of a round's root time, then
+    // 0.87x without presolve). Plain plans keep both: no faster without.
     if robust {
         opt(&mut m, "mip_heuristic_run_root_reduced_cost", false)?;
+        opt(&mut m, "presolve", "off")?;
     }
     if let Some(nodes) = tie_nodes {
         // A tie query takes any point that meets it: stop at the first,

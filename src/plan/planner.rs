@@ -1019,6 +1019,7 @@ impl<'a> Planner<'a> {
     ) -> Result<Vec<Found>, OutOfTime> {
         let mut cuts = Vec::new();
         let losses = self.losses(sel);
+        let max = self.settings.max_cuts_per_round;
         let mut checked = 0;
         for chunk in losses.tests.chunks(LOSS_CHUNK) {
             if run.out_of_time() {
@@ -1030,38 +1031,69 @@ impl<'a> Planner<'a> {
                 total: 0,
             });
             let range = checked..checked + chunk.len();
-            let broken = self.breaking_losses(&losses, range, target);
             checked += chunk.len();
-            // Only a loss that breaks the design has violated sets to cut.
-            for (&t, _) in chunk.iter().zip(broken).filter(|(_, b)| *b) {
-                let mut without = sel.to_vec();
-                without[t] = false;
-                for w in 0..self.windows.len() {
-                    let (design, sets) = self.violated_without(
-                        &without,
-                        t,
-                        w,
-                        target,
-                        self.settings.max_cuts_per_round,
-                    );
-                    // `t` stays in the cut: a robust design selects two
-                    // of its tests (docs/theory.md §12).
-                    for s in &sets {
-                        if let [v] = s[..] {
-                            // The node's testers without `t` (§12) in
-                            // place of the set's cut: it too excludes this
-                            // design, and holds whatever boundary the loss
-                            // leaves. Measured on the 100-module kappa-5
-                            // robust plan: 0.77x the wall of adding both.
-                            cuts.push(Found::Lost(self.lost_testers(w, v, t)));
-                            continue;
-                        }
-                        cuts.extend(self.cut_for(w, &design, s).map(Found::Cut));
+            if !self.local.is_empty() {
+                let broken = self.breaking_losses(&losses, range, target);
+                for (&t, _) in chunk.iter().zip(broken).filter(|(_, b)| *b) {
+                    let mut without = sel.to_vec();
+                    without[t] = false;
+                    for w in 0..self.windows.len() {
+                        let (design, sets) = self.violated_without(&without, t, w, target, max);
+                        self.lost_test_rows(w, t, &sets, move || design, &mut cuts);
                     }
+                }
+                continue;
+            }
+            // The violated sets of each loss, searched on the design with
+            // the loss's edges left out (docs/theory.md §12).
+            for (w, (design, removed)) in losses.windows.iter().enumerate() {
+                let found =
+                    kappa::violated_sets_after_losses(design, target, &removed[range.clone()], max);
+                for (&t, sets) in chunk.iter().zip(&found) {
+                    let smaller = || {
+                        let mut without = sel.to_vec();
+                        without[t] = false;
+                        self.windows[w].design_graph(&without)
+                    };
+                    self.lost_test_rows(w, t, sets, smaller, &mut cuts);
                 }
             }
         }
         Ok(cuts)
+    }
+
+    /// The rows of the violated sets `sets` that losing test `t` leaves in
+    /// window `w`, onto `rows`: a single execution's lost-test in-degree
+    /// row, and for a larger set its cut, with `t` kept in it (a robust
+    /// design selects two of its tests, docs/theory.md §12). `smaller`
+    /// gives the design's graph without `t`, built only for a larger set.
+    fn lost_test_rows(
+        &self,
+        w: usize,
+        t: usize,
+        sets: &[Vec<NodeId>],
+        smaller: impl FnOnce() -> DiagGraph,
+        rows: &mut Vec<Found>,
+    ) {
+        let mut smaller = Some(smaller);
+        let mut design: Option<DiagGraph> = None;
+        for s in sets {
+            if let [v] = s[..] {
+                // The execution's testers without `t` (§12) in place of
+                // the set's cut: it too excludes this design, and holds
+                // whatever boundary the loss leaves. Measured on the
+                // 100-module kappa-5 robust plan: 0.77x the wall of
+                // adding both.
+                rows.push(Found::Lost(self.lost_testers(w, v, t)));
+                continue;
+            }
+            if design.is_none() {
+                design = smaller.take().map(|f| f());
+            }
+            if let Some(d) = &design {
+                rows.extend(self.cut_for(w, d, s).map(Found::Cut));
+            }
+        }
     }
 
     /// The evidence that a robust target is unreachable although every
