@@ -970,8 +970,9 @@ fn a_certificate_claiming_an_enormous_kappa_is_invalid() {
 }
 
 /// A robust plan keeps its time limit: on a spec whose robust plan takes
-/// tens of seconds it stops with `time_limit`, and any design it reports
-/// is robust, checked by recomputation (one kappa per lost test).
+/// seconds in a release build (40 modules, kappa 4: 1.75 s) it stops at
+/// half a second with `time_limit`, and any design it reports is robust,
+/// checked by recomputation (one kappa per lost test).
 #[test]
 fn robust_planning_keeps_its_time_limit() {
     use persys_plan::limits::Limits;
@@ -984,7 +985,7 @@ fn robust_planning_keeps_its_time_limit() {
     let mut planner = Planner::new(&spec, &u, &settings).unwrap().robust();
     let seen = std::sync::atomic::AtomicUsize::new(0);
     let out = planner
-        .plan_observed(2, &|p| {
+        .plan_observed(4, &|p| {
             if p.step == LOST_TESTS_STEP {
                 assert!(p.done > 0);
                 seen.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
@@ -1000,7 +1001,7 @@ fn robust_planning_keeps_its_time_limit() {
         PlanResult::Undecided { checked, total, .. } => assert!(checked < total),
         _ => {
             let sel = out.design().unwrap().selection(spec.tests().len());
-            let diag = |s: &[bool]| persys_plan::kappa::is_diagnosable(&u.design_graph(s), 2);
+            let diag = |s: &[bool]| persys_plan::kappa::is_diagnosable(&u.design_graph(s), 4);
             assert!(diag(&sel));
             for k in (0..sel.len()).filter(|&k| sel[k]) {
                 let mut w = sel.clone();

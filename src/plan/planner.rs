@@ -1115,21 +1115,36 @@ impl<'a> Planner<'a> {
             sel
         };
         let (w0, k0) = self.least_kappa(&without(first))?;
+        let first_kappa = k0.kappa();
         let mut worst = (first, w0, k0);
         let mut complete = true;
-        for k in (0..self.allowed.len()).filter(|&k| self.allowed[k] && k != first) {
+        // Which losses leave less than the first one's kappa, searched in
+        // place (docs/theory.md §12): the others cannot lower the worst,
+        // which only falls from there, so only these are computed.
+        let losses = self.losses(&self.allowed);
+        let mut checked = 0;
+        'chunks: for chunk in losses.tests.chunks(LOSS_CHUNK) {
             if run.out_of_time() {
                 complete = false;
                 break;
             }
-            let sel = without(k);
-            // Only a loss that leaves less than the worst so far matters.
-            if self.diagnosable(&sel, worst.2.kappa()) {
-                continue;
-            }
-            let (wk, kk) = self.least_kappa(&sel)?;
-            if kk.kappa() < worst.2.kappa() || (kk.kappa() == worst.2.kappa() && k < worst.0) {
-                worst = (k, wk, kk);
+            let range = checked..checked + chunk.len();
+            checked += chunk.len();
+            let below = self.breaking_losses(&losses, range, first_kappa);
+            for (&k, _) in chunk.iter().zip(below).filter(|&(&k, b)| b && k != first) {
+                if run.out_of_time() {
+                    complete = false;
+                    break 'chunks;
+                }
+                let sel = without(k);
+                // Only a loss that leaves less than the worst so far matters.
+                if self.diagnosable(&sel, worst.2.kappa()) {
+                    continue;
+                }
+                let (wk, kk) = self.least_kappa(&sel)?;
+                if kk.kappa() < worst.2.kappa() || (kk.kappa() == worst.2.kappa() && k < worst.0) {
+                    worst = (k, wk, kk);
+                }
             }
         }
         let (test, window, kk) = worst;
