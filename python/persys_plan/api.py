@@ -586,11 +586,11 @@ class Identifier:
         booleans, or floats with ``NaN`` for a missing outcome). The result's
         ``document`` (the ``identify --json`` document) is built only when
         read."""
-        # A list, tuple or dict goes to the native side as it is: it reads
-        # the outcomes into its own array (so the document built later is
-        # of these outcomes) and fills the result's fields itself.
+        # A list, tuple, dict or bytes goes to the native side as it is:
+        # it reads the outcomes into its own array (so the document built
+        # later is of these outcomes) and fills the result's fields itself.
         kind = type(outcomes)
-        if kind is not list and kind is not tuple and kind is not dict:
+        if kind is not list and kind is not tuple and kind is not dict and kind is not bytes:
             outcomes = self._native_outcomes(outcomes)
         return self._native.identify(outcomes)
 
