@@ -434,20 +434,24 @@ fn build(
         constraints.push(lhs.geq(0.0));
         y.push(yv);
     }
+    // An in-degree row's testers: a test's variable or a group's.
+    let testers = |row: &[Term]| -> Expression {
+        let mut e = Expression::with_capacity(row.len());
+        for t in row {
+            match *t {
+                Term::Test(k) => {
+                    if let Some(v) = x[k as usize] {
+                        e.add_mul(1.0, v);
+                    }
+                }
+                Term::Group(g) => e.add_mul(1.0, y[g as usize]),
+            }
+        }
+        e
+    };
     if target > 0 {
         for row in &rows.indeg {
-            let mut e = Expression::with_capacity(row.len());
-            for t in row {
-                match *t {
-                    Term::Test(k) => {
-                        if let Some(v) = x[k as usize] {
-                            e.add_mul(1.0, v);
-                        }
-                    }
-                    Term::Group(g) => e.add_mul(1.0, y[g as usize]),
-                }
-            }
-            constraints.push(e.geq(target as f64));
+            constraints.push(testers(row).geq(target as f64));
         }
     }
     for (cut, valid_from) in &rows.cuts {
@@ -457,18 +461,7 @@ fn build(
     }
     if with_cuts && target > 0 {
         for row in &rows.lost_indeg {
-            let mut e = Expression::with_capacity(row.len());
-            for t in row {
-                match *t {
-                    Term::Test(k) => {
-                        if let Some(v) = x[k as usize] {
-                            e.add_mul(1.0, v);
-                        }
-                    }
-                    Term::Group(g) => e.add_mul(1.0, y[g as usize]),
-                }
-            }
-            constraints.push(e.geq(target as f64));
+            constraints.push(testers(row).geq(target as f64));
         }
         for row in &rows.robust {
             let mut e = Expression::with_capacity(row.len());
