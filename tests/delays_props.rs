@@ -264,5 +264,41 @@ proptest! {
         let loaded = Loaded::spec_bytes(text.clone().into_bytes(), "d.yaml", None, limits).unwrap();
         let run = delays_job(&loaded, &DelaysJob { bound: Some(bound), selection: Some(sel), ..DelaysJob::default() }).unwrap();
         prop_assert!(run.modules[0].budget.unwrap().passes, "{:?}\n{}", run.modules[0], text);
+        // Robust, as the main job builds it (`--robust --max-delay`): the
+        // cheapest design that still settles every requirement after
+        // losing any one of its tests.
+        let meets = |sel: &[bool]| reqs.iter().all(|&(w, v)| {
+            let g = set.windows[w].unrolled.design_graph(sel);
+            persys_plan::kappa::local::local_kappa_brute(&g, v).unwrap() >= bound
+        });
+        let mut robust_best: Option<f64> = None;
+        for mask in 0u32..(1 << t) {
+            let sel: Vec<bool> = (0..t).map(|k| mask & (1 << k) != 0).collect();
+            let cost: f64 = (0..t).filter(|&k| sel[k]).map(|k| spec.tests()[k].cost()).sum();
+            if robust_best.is_some_and(|b| cost >= b - 1e-9) || !meets(&sel) {
+                continue;
+            }
+            let keeps = (0..t).filter(|&k| sel[k]).all(|k| {
+                let mut w = sel.clone();
+                w[k] = false;
+                meets(&w)
+            });
+            if keeps {
+                robust_best = Some(cost);
+            }
+        }
+        let graphs: Vec<&persys_plan::unroll::UnrolledGraph> = set.windows.iter().map(|w| &w.unrolled).collect();
+        let mut robust = persys_plan::plan::Planner::over_windows(&spec, graphs, &persys_plan::plan::PlanSettings::new())
+            .unwrap()
+            .robust()
+            .only_local_requirements(reqs.clone());
+        let out = robust.plan(bound).unwrap();
+        match robust_best {
+            Some(b) => {
+                let cost = out.cost().unwrap_or(f64::NAN);
+                prop_assert!((cost - b).abs() < 1e-6, "robust planner {:?} vs exhaustive {}\n{}", out.status(), b, text);
+            }
+            None => prop_assert_eq!(out.status(), persys_plan::plan::PlanStatus::Unreachable, "{}", text),
+        }
     }
 }

@@ -214,6 +214,9 @@ impl<'a> Planner<'a> {
     pub fn only_local_requirements(mut self, local: Vec<(usize, NodeId)>) -> Planner<'a> {
         let costs = self.spec.tests().iter().map(|x| x.cost()).collect();
         let mut rows = Rows::new(costs, self.allowed.clone(), self.fixed.clone());
+        // A robust planner's cuts stay doubled: each is of a set holding a
+        // required execution (docs/theory.md §12).
+        rows.cover = self.rows.cover;
         for &(w, v) in &local {
             let sets = Self::testers_of(self.windows[w], v, &rows);
             rows.add_indeg(sets);
@@ -427,6 +430,41 @@ impl<'a> Planner<'a> {
             None => (0..design.node_count() as u32).collect(),
         };
         let sets = kappa::violated_sets_among(&design, target, max, heads);
+        (design, sets)
+    }
+
+    /// The sets in window `w` of `without`, a selection less test `lost`,
+    /// that its requirements rule out, with the design's graph: its
+    /// violated sets among the executions `lost` tests (unless only local
+    /// requirements hold), and a minimising set of each local requirement
+    /// of the window left below `target`. Only these give rows every
+    /// design meeting the requirements meets: a set violated elsewhere
+    /// binds no design when the window need not be `target`-diagnosable.
+    fn violated_required(
+        &self,
+        without: &[bool],
+        lost: usize,
+        w: usize,
+        target: usize,
+        max: usize,
+    ) -> (DiagGraph, Vec<Vec<NodeId>>) {
+        let (design, mut sets) = if self.local_only {
+            (self.windows[w].design_graph(without), Vec::new())
+        } else {
+            self.violated_without(without, lost, w, target, max)
+        };
+        for &(lw, v) in &self.local {
+            if lw != w {
+                continue;
+            }
+            if let Some((twice, set)) = crate::kappa::flow::local_minimum(&design, v) {
+                if twice.div_ceil(2).saturating_sub(1) < target {
+                    sets.push(set);
+                }
+            }
+        }
+        sets.sort();
+        sets.dedup();
         (design, sets)
     }
 
@@ -1038,7 +1076,7 @@ impl<'a> Planner<'a> {
                     let mut without = sel.to_vec();
                     without[t] = false;
                     for w in 0..self.windows.len() {
-                        let (design, sets) = self.violated_without(&without, t, w, target, max);
+                        let (design, sets) = self.violated_required(&without, t, w, target, max);
                         self.lost_test_rows(w, t, &sets, move || design, &mut cuts);
                     }
                 }
