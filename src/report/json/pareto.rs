@@ -31,7 +31,8 @@ pub struct ParetoRow {
     pub ties: Option<TiesJson>,
     /// Rounds for this target.
     pub rounds: usize,
-    /// Cuts added for this target.
+    /// Rows added for this target: cuts, and for robust plans lost-test
+    /// in-degree rows.
     pub cuts: usize,
     /// What HiGHS reported about this target's last MILP (cuts carry over
     /// between targets, so it may differ from `--target-kappa`'s).

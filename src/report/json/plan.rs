@@ -214,7 +214,8 @@ pub struct PlanJson {
     pub ties: Option<TiesJson>,
     /// Solve rounds.
     pub rounds: usize,
-    /// Cuts added.
+    /// Rows added while planning: cuts, and for robust plans lost-test
+    /// in-degree rows.
     pub cuts: usize,
     /// With a design: why its kappa is not higher; unreachable: why the
     /// target cannot be reached.
