@@ -381,7 +381,7 @@ impl<'a> Planner<'a> {
                 .iter()
                 .map(|&k| {
                     without[k] = false;
-                    let keeps = self.still_diagnosable(&without, k, target);
+                    let keeps = self.diagnosable(&without, target);
                     without[k] = true;
                     !keeps
                 })
@@ -395,42 +395,6 @@ impl<'a> Planner<'a> {
             }
         }
         broken
-    }
-
-    /// Whether `without`, a `target`-diagnosable selection less test
-    /// `lost`, is still `target`-diagnosable in every window (and meets
-    /// the local requirements). Only the executions `lost` tests can be in
-    /// a violated set of the smaller design (docs/theory.md §12), so only
-    /// they are searched.
-    fn still_diagnosable(&self, without: &[bool], lost: usize, target: usize) -> bool {
-        if !self.local.is_empty() {
-            return self.diagnosable(without, target);
-        }
-        (0..self.windows.len()).all(|w| {
-            self.violated_without(without, lost, w, target, 1)
-                .1
-                .is_empty()
-        })
-    }
-
-    /// The violated sets (at most `max`) in window `w` of `without`, a
-    /// `target`-diagnosable selection less test `lost`, searched from the
-    /// executions `lost` tests; with the design's graph.
-    fn violated_without(
-        &self,
-        without: &[bool],
-        lost: usize,
-        w: usize,
-        target: usize,
-        max: usize,
-    ) -> (DiagGraph, Vec<Vec<NodeId>>) {
-        let design = self.windows[w].design_graph(without);
-        let heads = match self.heads.get(w).and_then(|h| h.get(lost)) {
-            Some(h) => h.clone(),
-            None => (0..design.node_count() as u32).collect(),
-        };
-        let sets = kappa::violated_sets_among(&design, target, max, heads);
-        (design, sets)
     }
 
     /// The sets in window `w` of `without`, a selection less test `lost`,
@@ -448,10 +412,17 @@ impl<'a> Planner<'a> {
         target: usize,
         max: usize,
     ) -> (DiagGraph, Vec<Vec<NodeId>>) {
-        let (design, mut sets) = if self.local_only {
-            (self.windows[w].design_graph(without), Vec::new())
+        let design = self.windows[w].design_graph(without);
+        let mut sets = if self.local_only {
+            Vec::new()
         } else {
-            self.violated_without(without, lost, w, target, max)
+            // Only the executions `lost` tests can be in a violated set of
+            // the smaller design (docs/theory.md §12).
+            let heads = match self.heads.get(w).and_then(|h| h.get(lost)) {
+                Some(h) => h.clone(),
+                None => (0..design.node_count() as u32).collect(),
+            };
+            kappa::violated_sets_among(&design, target, max, heads)
         };
         for &(lw, v) in &self.local {
             if lw != w {
