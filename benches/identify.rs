@@ -4,7 +4,7 @@
 //! runs at T = kappa and at T = kappa + 1 and kappa + 2 in the same run
 //! (beyond kappa it must also rule out larger explanations).
 
-mod common;
+use persys_plan_benches as common;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use persys_plan::graph::{DiagGraph, NodeId};

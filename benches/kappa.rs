@@ -2,7 +2,7 @@
 //! flow on large graphs, and unrolling a million-execution window beside
 //! kappa on it.
 
-mod common;
+use persys_plan_benches as common;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use persys_plan::kappa::{bounds, kappa, kappa_hakimi};

@@ -1,6 +1,6 @@
 //! The planner on the bundled specs and on a generated 60-test spec.
 
-mod common;
+use persys_plan_benches as common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use persys_plan::limits::Limits;

@@ -131,7 +131,7 @@ pub(crate) fn python() -> Option<&'static str> {
 /// `verify` and the independent checker; a tampered one fails both.
 #[test]
 fn bundled_certificates_pass_both_checkers() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let checker = concat!(env!("CARGO_MANIFEST_DIR"), "/tools/check_certificate.py");
     let specs = [
         "specs/apollo-obstacles.yaml",
@@ -370,7 +370,7 @@ proptest! {
 /// and the independent checker both accept and report.
 #[test]
 fn local_certificate_files_pass_both_checkers() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let cert = dir.path().join("local.json");
     bin()
         .args([

@@ -157,7 +157,7 @@ fn show_syndrome_lists_every_edge() {
 
 #[test]
 fn graph_input_works_for_check_and_kappa() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let p = dir.path().join("ring.txt");
     std::fs::write(&p, "# ring\na b\nb c\nc a\na b\n").unwrap();
     let ps = p.to_str().unwrap();
@@ -335,7 +335,7 @@ fn pareto_and_budget_agree() {
 
 #[test]
 fn identify_reads_syndromes_and_rejects_bad_ones() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     // K_5 with p1 faulty and lying "pass" everywhere.
     let g = dir.path().join("k5.txt");
     let mut edges = String::new();
@@ -469,7 +469,7 @@ fn gen_produces_graphs_of_the_requested_kappa() {
         .output()
         .unwrap();
     assert!(out.status.success());
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let p = dir.path().join("g.txt");
     std::fs::write(&p, &out.stdout).unwrap();
     let v = json(&["kappa", "--graph", p.to_str().unwrap(), "--json"]);
@@ -596,7 +596,7 @@ fn required_tests_are_recorded_everywhere() {
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&pareto.stdout).contains(&format!("{forced} (required)")));
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     bin()
         .args([
             "report",

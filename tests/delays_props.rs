@@ -161,7 +161,7 @@ proptest! {
 /// than the module's period.
 #[test]
 fn budgets_pass_just_above_and_miss_just_below() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let base = std::fs::read_to_string("specs/av-stack.yaml").unwrap();
     let run = |ftti: f64| {
         let text = format!(

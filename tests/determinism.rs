@@ -119,7 +119,7 @@ fn gen_is_deterministic() {
 #[test]
 fn report_json_is_identical_across_thread_counts() {
     let read = |threads: &str| {
-        let dir = tempfile::tempdir().unwrap();
+        let dir = crate::common::tempdir().unwrap();
         let out = bin()
             .env("RAYON_NUM_THREADS", threads)
             .args([

@@ -796,7 +796,7 @@ fn tame(args: &[&str]) -> (i32, String) {
 fn counts_at_the_type_limits_are_refused_or_answered() {
     let spec = "specs/apollo-obstacles.yaml";
     // One directory for every report run here, removed when the test ends.
-    let out = tempfile::tempdir().unwrap();
+    let out = crate::common::tempdir().unwrap();
     let out = out.path().display().to_string();
     for x in COUNTS {
         let flag = |f: &str| format!("--{f}={x}");
@@ -930,7 +930,7 @@ fn counts_at_the_type_limits_are_refused_or_answered() {
 /// "all but one", against a design's own spec. INVALID with the reason.
 #[test]
 fn a_certificate_claiming_an_enormous_kappa_is_invalid() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let cert = dir.path().join("c.json");
     let spec = "specs/apollo-obstacles.yaml";
     let out = bin()
@@ -1018,7 +1018,7 @@ fn robust_planning_keeps_its_time_limit() {
 /// `--force`.
 #[test]
 fn one_run_per_report_folder() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let out = dir.path().join("r");
     let report_into = |folder: &std::path::Path, k: &str, extra: &[&str]| {
         bin()

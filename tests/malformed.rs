@@ -94,7 +94,7 @@ fn the_good_syndrome_of_the_corpus_is_accepted() {
 /// and graphs beyond the limits given on the command line.
 #[test]
 fn huge_generated_inputs_are_refused_cleanly() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let long = "x".repeat(50 * 1024 * 1024);
     let nul = "\0\0\0";
     let cases: Vec<(&str, String, Vec<&str>, &str)> = vec![
@@ -190,7 +190,7 @@ fn huge_generated_inputs_are_refused_cleanly() {
 /// every lag, a window of one execution. They must simply work.
 #[test]
 fn hostile_but_valid_specs_work() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let specs = [
         "name: cycle\nwindow: { steps: 4 }\nmodules:\n  - { name: a, rate_hz: 10 }\n  - { name: b, rate_hz: 10 }\n  - { name: c, rate_hz: 10 }\ntests:\n  - { name: ab, tester: a, tested: b, lag: 1 }\n  - { name: bc, tester: b, tested: c, lag: 1 }\n  - { name: ca, tester: c, tested: a, lag: 1 }\n",
         "name: lags\nwindow: { steps: 6 }\nmodules:\n  - { name: a, rate_hz: 10 }\ntests:\n  - { name: l1, between: [a, a], lag: 1 }\n  - { name: l2, between: [a, a], lag: 2 }\n  - { name: l9, between: [a, a], lag: 9 }\n",
@@ -214,7 +214,7 @@ fn hostile_but_valid_specs_work() {
 /// failure says it could not write.
 #[test]
 fn wrong_types_name_the_field_and_writes_say_write() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     for (body, needle) in [
         ("modules:\n  - { name: a, rate_hz: \"four\" }\n", "`rate_hz` must be a number"),
         (

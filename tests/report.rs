@@ -37,7 +37,7 @@ fn reports_agree_with_kappa_and_plan_for_every_bundled_spec() {
         ("specs/d13-seven-units.yaml", "3"),
         ("specs/av-stack.yaml", "2"),
     ] {
-        let dir = tempfile::tempdir().unwrap();
+        let dir = crate::common::tempdir().unwrap();
         let r = report(spec, k, dir.path());
         let kap = json(&["kappa", spec, "--json"]);
         assert_eq!(r["full"]["kappa"], kap["kappa"], "{spec}");
@@ -114,7 +114,10 @@ fn reports_agree_with_kappa_and_plan_for_every_bundled_spec() {
 
 #[test]
 fn two_runs_differ_only_in_reproducibility() {
-    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let (a, b) = (
+        crate::common::tempdir().unwrap(),
+        crate::common::tempdir().unwrap(),
+    );
     let mut ra = report("specs/apollo-obstacles.yaml", "2", a.path());
     let mut rb = report("specs/apollo-obstacles.yaml", "2", b.path());
     assert_eq!(
@@ -160,7 +163,7 @@ fn report_claims_carry_the_independent_checkers_verdict() {
             .arg("--version")
             .output()
             .is_ok_and(|o| o.status.success());
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let doc = report("specs/av-stack.yaml", "2", dir.path());
     let claims = doc["claims"].as_array().unwrap();
     for (i, file) in [(0, "certificate-full.json"), (1, "certificate.json")] {
@@ -196,7 +199,7 @@ fn report_claims_carry_the_independent_checkers_verdict() {
 /// neighbourhood, closed gap.
 #[test]
 fn optimality_claim_quotes_the_milps_own_figures() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let doc = report("specs/av-stack.yaml", "2", dir.path());
     let d = &doc["design"];
     let cost = d["cost"].as_f64().unwrap();
@@ -372,7 +375,7 @@ fn the_report_prints_and_renders_in_a_headless_browser() {
         eprintln!("skipped: no headless Chromium on this machine (set PERSYS_PLAN_REQUIRE_BROWSER=1 to require one)");
         return;
     };
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     report("specs/av-stack.yaml", "2", dir.path());
     let html = dir.path().join("report.html");
     let url = format!("file://{}", html.display());

@@ -6,7 +6,7 @@ use serde_json::Value;
 use crate::cli::bin;
 use crate::sound_cli::{json, tmp};
 
-fn spec_file(name: &str, yaml: &str) -> tempfile::TempPath {
+fn spec_file(name: &str, yaml: &str) -> crate::common::TempPath {
     let p = tmp(name);
     std::fs::write(&p, yaml).unwrap();
     p
@@ -221,7 +221,7 @@ fn robust_plans_survive_the_loss_of_any_test() {
 
 #[test]
 fn the_report_names_weak_spots_that_match_kappa_local_on_the_design() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let dir = dir.path();
     let design = dir.join("design.yaml");
     let spec = "specs/apollo-localization.yaml";
@@ -352,7 +352,7 @@ fn module_view_has_one_node_per_module_and_one_arc_per_test() {
 
 #[test]
 fn report_includes_the_module_view_of_the_design() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let dir = dir.path();
     let out = bin()
         .args([
@@ -399,7 +399,7 @@ fn report_includes_the_module_view_of_the_design() {
 /// figures as `kappa --critical` on the exported design.
 #[test]
 fn main_job_critical_matches_kappa_critical_on_the_exported_design() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let design = dir.path().join("design.yaml");
     let plan = json(&[
         "specs/av-stack.yaml",

@@ -227,7 +227,7 @@ fn risk_command_answers_and_refuses() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("fault_probability"), "{err}");
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let bad = dir.path().join("bad.yaml");
     std::fs::write(
         &bad,

@@ -113,7 +113,7 @@ fn schemas_match_what_the_cli_prints() {
         vec!["verify", "examples/data/k5.cert.json", "--json"],
     ];
     let mut seen = std::collections::BTreeSet::new();
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let out_dir = dir.path().display().to_string();
     let mut docs: Vec<(String, serde_json::Value)> = Vec::new();
     for args in &cases {

@@ -18,13 +18,8 @@ pub fn json(args: &[&str]) -> Value {
 }
 
 /// A fresh file path ending in `name`, removed when the value drops.
-pub(crate) fn tmp(name: &str) -> tempfile::TempPath {
-    tempfile::Builder::new()
-        .prefix("pp-")
-        .suffix(name)
-        .tempfile()
-        .unwrap()
-        .into_temp_path()
+pub(crate) fn tmp(name: &str) -> crate::common::TempPath {
+    crate::common::temp_path(name)
 }
 
 /// The window a kappa answer's pair lies in, as `identify` arguments.
@@ -48,7 +43,7 @@ fn identify(spec: &str, k: &Value, args: &[&str]) -> Value {
 }
 
 /// The certificate's common syndrome, as a syndrome file.
-fn certificate_syndrome(spec: &str) -> (Value, tempfile::TempPath) {
+fn certificate_syndrome(spec: &str) -> (Value, crate::common::TempPath) {
     let k = json(&["kappa", spec, "--json"]);
     let out = bin()
         .args(["kappa", spec, "--show-syndrome"])

@@ -353,7 +353,7 @@ fn identify_and_simulate_take_a_window_offset() {
             )
         })
         .collect();
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let file = dir.path().join("w.syn");
     std::fs::write(&file, syndrome).unwrap();
     let file = file.to_str().unwrap();
@@ -665,7 +665,7 @@ fn an_answer_resting_on_coinciding_executions_is_flagged() {
     let spec = |pb: f64, pc: f64| {
         format!("name: co\nwindow: {{ steps: 3 }}\nmodules:\n  - {{ name: a, rate_hz: 10 }}\n  - {{ name: b, rate_hz: 10, phase_s: {pb} }}\n  - {{ name: c, rate_hz: 10, phase_s: {pc} }}\n{tests}")
     };
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let exact = dir.path().join("exact.yaml");
     std::fs::write(&exact, spec(0.0, 0.0)).unwrap();
     let apart = dir.path().join("apart.yaml");
