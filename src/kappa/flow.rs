@@ -104,6 +104,56 @@ impl Scratch {
     }
 }
 
+/// Scratches for the parallel searches over one graph. Rayon's
+/// `map_init` calls its init once per split of the work, not once per
+/// thread, and a scratch costs `O(n + |E|)` to set up (33 MB on a
+/// million-execution window), so each split leases one from here and
+/// gives it back when done. Every search leaves its scratch as it found
+/// it (the sequential paths reuse one for every node), so any lease serves
+/// any search.
+struct Pool<'g> {
+    g: &'g DiagGraph,
+    free: std::sync::Mutex<Vec<Scratch>>,
+}
+
+impl<'g> Pool<'g> {
+    fn new(g: &'g DiagGraph) -> Self {
+        Pool {
+            g,
+            free: std::sync::Mutex::new(Vec::new()),
+        }
+    }
+
+    fn lease(&self) -> Lease<'_, 'g> {
+        let reused = self.free.lock().ok().and_then(|mut free| free.pop());
+        Lease {
+            pool: self,
+            sc: Some(reused.unwrap_or_else(|| Scratch::new(self.g))),
+        }
+    }
+}
+
+/// A scratch taken from a [`Pool`], returned to it on drop.
+struct Lease<'p, 'g> {
+    pool: &'p Pool<'g>,
+    sc: Option<Scratch>,
+}
+
+impl Lease<'_, '_> {
+    fn get(&mut self) -> &mut Scratch {
+        // Present from `lease` until `drop`.
+        self.sc.get_or_insert_with(|| Scratch::new(self.pool.g))
+    }
+}
+
+impl Drop for Lease<'_, '_> {
+    fn drop(&mut self) {
+        if let (Some(sc), Ok(mut free)) = (self.sc.take(), self.pool.free.lock()) {
+            free.push(sc);
+        }
+    }
+}
+
 /// Outcome of the search from one node.
 pub(crate) struct NodeFlow {
     /// Units of extra flow pushed out of `L_v`.
@@ -287,10 +337,11 @@ fn filter_nodes<T: Send>(
             .filter_map(|v| visit(&mut sc, v))
             .collect()
     } else {
+        let pool = Pool::new(g);
         nodes
             .into_par_iter()
             .with_min_len(64)
-            .map_init(|| Scratch::new(g), visit)
+            .map_init(|| pool.lease(), |l, v| visit(l.get(), v))
             .flatten()
             .collect()
     }
@@ -364,10 +415,11 @@ pub(crate) fn limiting_node(g: &DiagGraph, kappa: usize) -> Option<u32> {
         let mut sc = Scratch::new(g);
         (0..n as u32).find(|&v| attains(&mut sc, v))
     } else {
+        let pool = Pool::new(g);
         (0..n as u32)
             .into_par_iter()
             .with_min_len(64)
-            .map_init(|| Scratch::new(g), |sc, v| attains(sc, v).then_some(v))
+            .map_init(|| pool.lease(), |l, v| attains(l.get(), v).then_some(v))
             .find_first(Option::is_some)
             .flatten()
     }
@@ -691,9 +743,10 @@ fn over_losses<R: Send>(
         let mut sc = Scratch::new(g);
         losses.iter().map(|l| one(&mut sc, l)).collect()
     } else {
+        let pool = Pool::new(g);
         losses
             .par_iter()
-            .map_init(|| Scratch::new(g), one)
+            .map_init(|| pool.lease(), |l, loss| one(l.get(), loss))
             .collect()
     }
 }
