@@ -345,4 +345,25 @@ fn the_library_identifier_matches_identify() {
     );
     assert!(run.identification.faulty().is_empty());
     assert!(ident.identify(&clean[1..]).is_err());
+    // A syndrome built from the two arrays answers as the outcomes do, a
+    // missing outcome included; a wrong length is refused the same way.
+    let n = ident.graph().edge_count();
+    let mut outcomes = clean.clone();
+    let mut failed = vec![false; n];
+    for e in (0..n).step_by(3) {
+        outcomes[e] = Some(true);
+        failed[e] = true;
+    }
+    let missing = [1, n - 1];
+    for &e in &missing {
+        outcomes[e] = None;
+        failed[e] = false;
+    }
+    let by_outcomes = ident.identify(&outcomes).unwrap();
+    let syndrome = ident.syndrome(failed.clone(), &missing).unwrap();
+    let by_syndrome = ident.identify_syndrome(&syndrome).unwrap();
+    assert_eq!(syndrome.missing_count(), 2);
+    assert_eq!(by_outcomes.identification, by_syndrome.identification);
+    assert_eq!(by_outcomes.identification.missing, 2);
+    assert!(ident.syndrome(failed[1..].to_vec(), &[]).is_err());
 }

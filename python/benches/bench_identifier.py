@@ -2,9 +2,9 @@
 
 Each identification document carries `timing.identify_s`, the time the Rust
 identifier itself took; the difference from the wall time of
-`Identifier.identify` is the Python layer's overhead (outcome conversion,
-and the dataclass; the JSON document is built only when read), measured
-in the same run.
+`Identifier.identify` is the Python layer's overhead (the call, reading
+the outcomes and the result object; the JSON document is built only when
+read), measured in the same run.
 
     python python/benches/bench_identifier.py [--calls N] [--seed S]
 """
@@ -70,6 +70,7 @@ def main():
               f"{graph.edge_count} edges, kappa {ident.kappa}, {ident.kappa} faults")
         bench("dict", ident, dicts)
         bench("list", ident, lists)
+        bench("bytes", ident, [bytes(255 if x is None else x for x in o) for o in lists])
         try:
             import numpy as np
 

@@ -1,7 +1,9 @@
 # Type stubs of the compiled extension (python/src/lib.rs). The public API
 # is the pure-Python layer in persys_plan/__init__.py; these functions
 # return the command line's JSON documents as strings.
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+
+from .results import IdentStatus
 
 class Input:
     def is_spec(self) -> bool: ...
@@ -18,11 +20,66 @@ class Input:
     def dot(self, modules: bool = False) -> str: ...
     def warnings(self) -> List[str]: ...
 
+class Identification:
+    def __init__(
+        self,
+        status: IdentStatus,
+        detected: bool,
+        conclusion: str,
+        faulty: Tuple[str, ...],
+        certainly_faulty: Tuple[str, ...],
+        undetermined: Tuple[str, ...],
+        candidates: Tuple[Tuple[str, ...], ...],
+        candidates_truncated: bool,
+        bound: int,
+        kappa: int,
+        algorithm: str,
+        missing_outcomes: int,
+        search_nodes: int,
+        identify_s: float = 0.0,
+    ) -> None: ...
+    @classmethod
+    def from_json(cls, document: Dict[str, Any]) -> Identification: ...
+    @property
+    def status(self) -> IdentStatus: ...
+    @property
+    def detected(self) -> bool: ...
+    @property
+    def conclusion(self) -> str: ...
+    @property
+    def faulty(self) -> Tuple[str, ...]: ...
+    @property
+    def certainly_faulty(self) -> Tuple[str, ...]: ...
+    @property
+    def undetermined(self) -> Tuple[str, ...]: ...
+    @property
+    def candidates(self) -> Tuple[Tuple[str, ...], ...]: ...
+    @property
+    def candidates_truncated(self) -> bool: ...
+    @property
+    def bound(self) -> int: ...
+    @property
+    def kappa(self) -> int: ...
+    @property
+    def algorithm(self) -> str: ...
+    @property
+    def missing_outcomes(self) -> int: ...
+    @property
+    def search_nodes(self) -> int: ...
+    @property
+    def identify_s(self) -> float: ...
+    @property
+    def identified(self) -> bool: ...
+    @property
+    def document(self) -> Dict[str, Any]: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+
 class Identifier:
     def __init__(
         self,
         input: Input,
-        result: Tuple[Any, Dict[str, Any]],
+        statuses: Dict[str, IdentStatus],
+        convert: Callable[[Any], Any],
         bound: Optional[int] = None,
         algorithm: str = "search",
         max_search_nodes: Optional[int] = None,
@@ -35,7 +92,7 @@ class Identifier:
     @property
     def edge_count(self) -> int: ...
     # A list, tuple or bytes aligned with the edges, or a dict by edge.
-    def identify(self, outcomes: Any) -> Any: ...
+    def identify(self, outcomes: Any) -> Identification: ...
 
 def load_spec(
     data: bytes,

@@ -48,9 +48,6 @@ __all__ = [
 PathLike = Union[str, "os.PathLike[str]"]
 _FAULT_MODELS = ("execution", "module")
 _U64_MAX = 2**64 - 1
-#: What the native identifier fills on each call: the result type, and
-#: each status's value by its name.
-_IDENT_RESULT = (Identification, _IDENT_STATUS)
 
 
 def _count(value: Any, name: str) -> int:
@@ -560,11 +557,16 @@ class Identifier:
                  algorithm: str = "search", max_search_nodes: Optional[int] = None,
                  offset: Optional[float] = None) -> None:
         self._graph = _graph(graph)
-        self._native = _native.Identifier(self._graph._input, _IDENT_RESULT,
+        self._native = _native.Identifier(self._graph._input, _IDENT_STATUS,
+                                          Identifier._native_outcomes,
                                           _opt_count(bound, "bound"),
                                           algorithm,
                                           _opt_count(max_search_nodes, "max_search_nodes"),
                                           None if offset is None else _number(offset, "offset"))
+        # A monitor loop calls `identify` once per syndrome: the instance's
+        # `identify` is the native method itself, so a call runs no Python
+        # frame. The method below documents it and behaves the same.
+        self.__dict__["identify"] = self._native.identify
 
     @property
     def graph(self) -> Graph:
@@ -586,25 +588,22 @@ class Identifier:
         booleans, or floats with ``NaN`` for a missing outcome). The result's
         ``document`` (the ``identify --json`` document) is built only when
         read."""
-        # A list, tuple, dict or bytes goes to the native side as it is:
-        # it reads the outcomes into its own array (so the document built
-        # later is of these outcomes) and fills the result's fields itself.
-        kind = type(outcomes)
-        if kind is not list and kind is not tuple and kind is not dict and kind is not bytes:
-            outcomes = self._native_outcomes(outcomes)
+        # The native side reads a list, tuple, dict or bytes into its own
+        # array (so the document built later is of these outcomes), and
+        # hands any other form to `_native_outcomes` first.
         return self._native.identify(outcomes)
 
     @staticmethod
     def _native_outcomes(outcomes: Outcomes) -> Any:
         """The outcomes of any other form as the native identifier reads
         them: a dict, bytes or a tuple."""
-        if isinstance(outcomes, Mapping):
-            return dict(outcomes)
-        if isinstance(outcomes, (bytes, bytearray, memoryview)):
-            return bytes(outcomes)
+        # NumPy first: a monitor passing arrays calls this per syndrome, and
+        # an `isinstance` against the `Mapping` ABC costs more than the
+        # rest of this path.
         np = sys.modules.get("numpy")
         if np is not None and isinstance(outcomes, np.ndarray):
-            if outcomes.dtype.itemsize == 1 and outcomes.dtype.kind in "biu":
+            dtype = outcomes.dtype
+            if dtype.itemsize == 1 and dtype.kind in "biu":
                 # One byte per outcome as it is (an int8 -1 is the byte 255,
                 # the missing outcome): the native side checks each byte.
                 return outcomes.tobytes()
@@ -621,6 +620,10 @@ class Identifier:
             elif a.dtype.kind in "iu" and (a.size == 0 or (a.min() >= -1 and a.max() <= 1)):
                 return a.astype(np.int8).tobytes()
             return tuple(a.tolist())
+        if isinstance(outcomes, Mapping):
+            return dict(outcomes)
+        if isinstance(outcomes, (bytes, bytearray, memoryview)):
+            return bytes(outcomes)
         return tuple(outcomes)
 
     def __repr__(self) -> str:

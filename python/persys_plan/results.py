@@ -1,4 +1,5 @@
-"""Result types: frozen dataclasses over the command line's JSON documents.
+"""Result types: frozen dataclasses over the command line's JSON documents
+(and :class:`Identification`, a native frozen class for the per-call path).
 
 Each result keeps the document it was built from (``result.document``, the
 same dict ``persys-plan ... --json`` prints, timing included) and reads its
@@ -13,6 +14,8 @@ import enum
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
+
+from . import _native
 
 __all__ = [
     "PlanStatus",
@@ -540,70 +543,38 @@ class BudgetResult:
         return self.document
 
 
-@dataclass(frozen=True)
-class Identification:
-    """Which executions are faulty, under the bound T (at most T faulty)."""
+#: Which executions are faulty, under the bound T (at most T faulty): the
+#: result of :meth:`persys_plan.Identifier.identify`. A native class, so
+#: that a monitor loop's call builds one object: its fields (``status``,
+#: ``detected``, ``conclusion``, ``faulty``, ``certainly_faulty``,
+#: ``undetermined``, ``candidates``, ``candidates_truncated``, ``bound``,
+#: ``kappa``, ``algorithm``, ``missing_outcomes``, ``search_nodes``,
+#: ``identify_s``) become Python objects when read, and ``document`` (the
+#: ``identify --json`` document) is built on first use. It is frozen,
+#: compares and hashes by its fields but ``identify_s``, pickles as its
+#: document, and :meth:`Identification.from_json` reads it back from one.
+Identification = _native.Identification
 
-    status: IdentStatus
-    #: Some test failed.
-    detected: bool
-    #: What the user may conclude, in words.
-    conclusion: str
-    #: The executions to treat as faulty: the unique explanation
-    #: (identified) or the certainly faulty ones (ambiguous).
-    faulty: Tuple[str, ...]
-    certainly_faulty: Tuple[str, ...]
-    undetermined: Tuple[str, ...]
-    #: The minimum consistent fault sets: the most parsimonious
-    #: explanations, not necessarily the truth.
-    candidates: Tuple[Tuple[str, ...], ...]
-    candidates_truncated: bool
-    bound: int
-    kappa: int
-    algorithm: str
-    missing_outcomes: int
-    search_nodes: int
-    #: Seconds the Rust identifier took for this call.
-    identify_s: float = field(default=0.0, compare=False)
-    #: The ``identify --json`` document, or how to build it: a monitor
-    #: loop that never asks for it never pays for it.
-    _document: Any = field(default=None, repr=False, compare=False)
 
-    @property
-    def document(self) -> Dict[str, Any]:
-        """The ``identify --json`` document (built on first use)."""
-        if callable(self._document):
-            object.__setattr__(self, "_document", self._document())
-        return self._document or {}
-
-    @classmethod
-    def from_json(cls, d: Dict[str, Any]) -> "Identification":
-        return cls(
-            status=IdentStatus(d["status"]),
-            detected=d["detected"],
-            conclusion=d["conclusion"],
-            faulty=tuple(d["faulty"]),
-            certainly_faulty=tuple(d["certainly_faulty"]),
-            undetermined=tuple(d["undetermined"]),
-            candidates=tuple(tuple(c) for c in d["candidates"]),
-            candidates_truncated=d["candidates_truncated"],
-            bound=d["bound"],
-            kappa=d["kappa"],
-            algorithm=d["algorithm"],
-            missing_outcomes=d["missing_outcomes"],
-            search_nodes=d["search_nodes"],
-            identify_s=d["timing"]["identify_s"],
-            _document=d,
-        )
-
-    @property
-    def identified(self) -> bool:
-        """The faulty executions are known exactly (under the bound)."""
-        return self.status is IdentStatus.IDENTIFIED
-
-    def to_dict(self) -> Dict[str, Any]:
-        """The ``identify --json`` document."""
-        return self.document
+def _identification_fields(d: Dict[str, Any]) -> Tuple[Any, ...]:
+    """The fields of an :class:`Identification` read from its
+    ``identify --json`` document, in the native class's order."""
+    return (
+        IdentStatus(d["status"]),
+        d["detected"],
+        d["conclusion"],
+        tuple(d["faulty"]),
+        tuple(d["certainly_faulty"]),
+        tuple(d["undetermined"]),
+        tuple(tuple(c) for c in d["candidates"]),
+        d["candidates_truncated"],
+        d["bound"],
+        d["kappa"],
+        d["algorithm"],
+        d["missing_outcomes"],
+        d["search_nodes"],
+        d["timing"]["identify_s"],
+    )
 
 
 @dataclass(frozen=True)

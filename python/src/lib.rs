@@ -5,25 +5,30 @@
 //! line uses (`persys_plan::report::json`), so a Python result and the
 //! CLI's `--json` document for the same inputs are the same document. The
 //! Python half (`persys_plan/*.py`) turns those documents into dataclasses
-//! and enums; it implements no step of the pipeline itself.
+//! and enums; it implements no step of the pipeline itself. The runtime
+//! identifier (`identifier`) is the exception to documents: a monitor
+//! calls it per syndrome, so its result is a native object read field by
+//! field, with the document built only when asked for.
 //!
 //! The GIL is released around every engine call, so a monitor thread that
 //! identifies syndromes does not block the rest of the interpreter.
 
 #![forbid(unsafe_code)]
 
+mod identifier;
+
 use std::path::Path;
 
 use persys_plan::analysis::{
     answer_windows, build_evidence, check_job, kappa_job, loaded_window_at, pareto_job, plan_job,
-    risk_job, simulate_graph, verify_certificate, witness_graph, Algorithm, AnalysisError,
-    EvidenceSettings, IdentifyRun, KappaJob, Loaded, LoadedSpec, ParetoJob, PlanGoal, PlanJob,
-    RiskJob, SimulateJob, ValidationSettings, DEFAULT_MAX_FAULT_SETS,
+    risk_job, simulate_graph, verify_certificate, witness_graph, AnalysisError, EvidenceSettings,
+    KappaJob, Loaded, LoadedSpec, ParetoJob, PlanGoal, PlanJob, RiskJob, SimulateJob,
+    ValidationSettings, DEFAULT_MAX_FAULT_SETS,
 };
 use persys_plan::choice::Choice;
 use persys_plan::error::{InputError, InputErrorKind};
-use persys_plan::graph::{DiagGraph, NodeId};
-use persys_plan::identify::{IdentStatus, IdentifySettings};
+use persys_plan::graph::DiagGraph;
+use persys_plan::identify::IdentifySettings;
 use persys_plan::kappa::Method;
 use persys_plan::limits::Limits;
 use persys_plan::plan::{PlanError, PlanSettings, SolverChoice};
@@ -35,12 +40,8 @@ use persys_plan::report::{dot, json};
 use persys_plan::simulate::Adversary;
 use persys_plan::spec::{FaultKind, FaultModel, Window};
 use persys_plan::unroll::windows::{Alignment, WindowSettings};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
-
-/// Edges above which an identification releases the GIL while it runs.
-const DETACH_EDGES: usize = 4096;
+use pyo3::types::PyDict;
 
 /// The Python exception for an error of the library, built from the
 /// classes in `persys_plan.errors` so that they carry the input's origin,
@@ -890,460 +891,6 @@ fn write_report(
     ))
 }
 
-/// A runtime identifier bound to one graph: kappa, the name index and the
-/// edge index are computed once, so each call only reads the outcomes and
-/// runs the identifier.
-#[pyclass(frozen, module = "persys_plan._native")]
-struct Identifier {
-    /// The library's identifier: the graph and its certified kappa.
-    inner: persys_plan::analysis::Identifier,
-    fault_model: persys_plan::spec::FaultModel,
-    /// The window's offset, when not the start-up window.
-    offset: Option<f64>,
-    /// `(tester, tested)` name tuples to edge index, a Python dict so that
-    /// a lookup uses the key strings' cached hashes and allocates nothing.
-    edge_of: Py<PyDict>,
-    /// The `(tester, tested)` key of each edge, in edge order: the keys of
-    /// [`Identifier::edge_of`].
-    edge_keys: Vec<Py<PyTuple>>,
-    /// The result type each call fills.
-    result: ResultType,
-    /// Every node's name as a Python string, made once: a result shares
-    /// them instead of building a string per name per call.
-    names: Vec<Py<PyString>>,
-    /// The conclusion for each status under this identifier's bound, in
-    /// the order of [`status_slot`].
-    conclusions: [Py<PyString>; 4],
-}
-
-#[pymethods]
-impl Identifier {
-    #[new]
-    /// `result` is the result type and a dict from each status's name to
-    /// its value (see [`ResultType::new`]).
-    #[pyo3(signature = (input, result, bound=None, algorithm="search", max_search_nodes=None, offset=None))]
-    fn new(
-        py: Python<'_>,
-        input: &Input,
-        result: (Bound<'_, PyAny>, Bound<'_, PyDict>),
-        bound: Option<usize>,
-        algorithm: &str,
-        max_search_nodes: Option<u64>,
-        offset: Option<f64>,
-    ) -> PyResult<Self> {
-        let algorithm = chosen::<Algorithm>(py, algorithm)?;
-        let graph = window_graph(py, input.loaded(), offset)?;
-        let settings = IdentifySettings {
-            max_search_nodes: max_search_nodes
-                .unwrap_or(IdentifySettings::default().max_search_nodes),
-            ..IdentifySettings::default()
-        };
-        let inner = py
-            .detach(|| persys_plan::analysis::Identifier::new(graph, bound, algorithm, settings))
-            .map_err(|e| analysis_error(py, e))?;
-        let graph = inner.graph();
-        let names = graph.names();
-        let py_names: Vec<Py<PyString>> = names
-            .iter()
-            .map(|n| PyString::intern(py, n).unbind())
-            .collect();
-        let edge_of = PyDict::new(py);
-        let mut edge_keys = Vec::with_capacity(graph.edge_count());
-        for (e, &(a, b)) in graph.edges().iter().enumerate() {
-            let key = PyTuple::new(py, [&py_names[a as usize], &py_names[b as usize]])?;
-            edge_of.set_item(&key, e)?;
-            edge_keys.push(key.unbind());
-        }
-        let edge_of = edge_of.unbind();
-        let conclusions = [
-            IdentStatus::Identified,
-            IdentStatus::Ambiguous,
-            IdentStatus::ExceedsBound,
-            IdentStatus::SearchLimit,
-        ]
-        .map(|st| PyString::new(py, &json::conclusion(st, inner.bound())).unbind());
-        Ok(Identifier {
-            inner,
-            fault_model: input.loaded().fault_model(),
-            offset,
-            edge_of,
-            edge_keys,
-            result: ResultType::new(py, &result.0, &result.1)?,
-            names: py_names,
-            conclusions,
-        })
-    }
-
-    /// kappa of the graph.
-    #[getter]
-    fn kappa(&self) -> usize {
-        self.inner.kappa()
-    }
-
-    /// The bound T (kappa unless given).
-    #[getter]
-    fn bound(&self) -> usize {
-        self.inner.bound()
-    }
-
-    /// Number of edges (the length of an outcome array).
-    #[getter]
-    fn edge_count(&self) -> usize {
-        self.inner.graph().edge_count()
-    }
-
-    /// Identifies from test outcomes and returns the `Identification`
-    /// (the result type given at construction): a list, tuple or `bytes`
-    /// aligned with the graph's edges (`0`, `1`, `None` or `-1` missing;
-    /// bytes `0`, `1`, `255`), or a dict `{(tester, tested): 0 | 1 | None}`
-    /// covering every edge. The outcomes are read into the identifier's
-    /// own array, so a caller may reuse its buffer.
-    fn identify<'py>(
-        slf: &Bound<'py, Self>,
-        outcomes: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let py = slf.py();
-        let this = slf.get();
-        let values = this.read_outcomes(py, outcomes)?;
-        // A small syndrome takes microseconds: releasing the GIL would
-        // cost more than it frees.
-        let run = if values.len() > DETACH_EDGES {
-            py.detach(|| this.inner.identify(&values))
-        } else {
-            this.inner.identify(&values)
-        }
-        .map_err(|e| analysis_error(py, e))?;
-        this.result(py, slf, run)
-    }
-}
-
-/// The names of [`ResultType`]'s fields, in the order it fills them.
-const RESULT_FIELDS: [&str; 15] = [
-    "status",
-    "detected",
-    "conclusion",
-    "faulty",
-    "certainly_faulty",
-    "undetermined",
-    "candidates",
-    "candidates_truncated",
-    "bound",
-    "kappa",
-    "algorithm",
-    "missing_outcomes",
-    "search_nodes",
-    "identify_s",
-    "_document",
-];
-
-/// The Python result type an [`Identifier`] fills on each call, and what
-/// filling it takes, looked up once: a monitor loop calls per syndrome,
-/// where a dataclass `__init__` would cost as much as the identification.
-struct ResultType {
-    /// `cls.__new__`, called with `cls`: an instance with no field set.
-    new: Py<PyAny>,
-    cls: Py<PyAny>,
-    /// The status values, in the order of [`status_slot`].
-    statuses: [Py<PyAny>; 4],
-    /// [`RESULT_FIELDS`] as interned strings.
-    fields: [Py<PyString>; 15],
-    /// `json.loads`, for the document built on request.
-    loads: Py<PyAny>,
-}
-
-impl ResultType {
-    /// `cls` (a frozen dataclass with [`RESULT_FIELDS`]) and `statuses`,
-    /// a dict from each status's name to its Python value.
-    fn new(py: Python<'_>, cls: &Bound<'_, PyAny>, statuses: &Bound<'_, PyDict>) -> PyResult<Self> {
-        let status = |st: IdentStatus| -> PyResult<Py<PyAny>> {
-            statuses
-                .get_item(st.as_str())?
-                .map(Bound::unbind)
-                .ok_or_else(|| PyTypeError::new_err(format!("no status value `{}`", st.as_str())))
-        };
-        Ok(ResultType {
-            new: cls.getattr("__new__")?.unbind(),
-            cls: cls.clone().unbind(),
-            statuses: [
-                status(IdentStatus::Identified)?,
-                status(IdentStatus::Ambiguous)?,
-                status(IdentStatus::ExceedsBound)?,
-                status(IdentStatus::SearchLimit)?,
-            ],
-            fields: RESULT_FIELDS.map(|f| PyString::intern(py, f).unbind()),
-            loads: py.import("json")?.getattr("loads")?.unbind(),
-        })
-    }
-}
-
-/// The `identify --json` document of one identification, built when the
-/// result's `document` is first read (a monitor loop that never reads it
-/// never pays for it).
-#[pyclass(frozen, module = "persys_plan._native")]
-struct IdentifyDocument {
-    identifier: Py<Identifier>,
-    run: IdentifyRun,
-}
-
-#[pymethods]
-impl IdentifyDocument {
-    /// The document, as a dict.
-    fn __call__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let ident = self.identifier.get();
-        let mut doc = json::identify_json(ident.inner.graph(), &self.run, ident.fault_model);
-        doc.window_offset_s = ident.offset;
-        ident.result.loads.bind(py).call1((to_json(py, &doc)?,))
-    }
-}
-
-impl Identifier {
-    /// The outcomes of a list, tuple, `bytes` or dict (see
-    /// [`Identifier::identify`]), checked.
-    fn read_outcomes(
-        &self,
-        py: Python<'_>,
-        outcomes: &Bound<'_, PyAny>,
-    ) -> PyResult<Vec<Option<bool>>> {
-        // Typed fast paths first (no Python exception on the way, which
-        // would cost more than the identification on a small graph).
-        if let Ok(b) = outcomes.cast::<PyBytes>() {
-            b.as_bytes()
-                .iter()
-                .enumerate()
-                .map(|(i, &x)| outcome_byte(py, i, x))
-                .collect()
-        } else if let Ok(list) = outcomes.cast::<PyList>() {
-            // A tuple copy (one C call) iterates several times faster than
-            // the list itself under the stable ABI.
-            sequence_outcomes(py, &list.to_tuple())
-        } else if let Ok(tuple) = outcomes.cast::<PyTuple>() {
-            sequence_outcomes(py, tuple)
-        } else if let Ok(dict) = outcomes.cast::<PyDict>() {
-            self.pair_outcomes(py, dict)
-        } else {
-            Err(PyTypeError::new_err(
-                "outcomes must be a sequence of 0, 1, None or -1, bytes, or a dict {(tester, tested): 0 | 1 | None}",
-            ))
-        }
-    }
-
-    /// The outcomes of a dict keyed by `(tester, tested)` names: looked up
-    /// edge by edge with the key tuples made at construction (the graph's
-    /// edges are distinct, so a dict as long as the edge list that holds
-    /// every edge has no other key).
-    fn pair_outcomes(&self, py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Vec<Option<bool>>> {
-        let (zero, one) = small_ints(py)?;
-        let mut values = Vec::with_capacity(self.edge_keys.len());
-        for (e, key) in self.edge_keys.iter().enumerate() {
-            let Some(x) = d.get_item(key.bind(py))? else {
-                return Err(self.pair_error(py, d));
-            };
-            values.push(outcome_object(py, e, x.as_borrowed(), &zero, &one, |_| {
-                let (a, b) = self.inner.graph().edges()[e];
-                let names = self.inner.graph().names();
-                format!(
-                    "the outcome of {} -> {} must be 0, 1 or None",
-                    names[a as usize], names[b as usize]
-                )
-            })?);
-        }
-        if d.len() != values.len() {
-            return Err(self.pair_error(py, d));
-        }
-        Ok(values)
-    }
-
-    /// Why a dict of outcomes does not cover the edges exactly: a key that
-    /// is not an edge, else the edges it leaves out.
-    fn pair_error(&self, py: Python<'_>, d: &Bound<'_, PyDict>) -> PyErr {
-        let index = self.edge_of.bind(py);
-        for k in d.keys() {
-            if !index.contains(&k).unwrap_or(false) {
-                let shown = match k.extract::<(String, String)>() {
-                    Ok((a, b)) => format!("`{a} -> {b}` is not an edge of the graph"),
-                    Err(_) => format!("the key {k} is not a (tester, tested) pair of names"),
-                };
-                return bad_argument(
-                    py,
-                    "outcomes",
-                    shown,
-                    "keys are (tester, tested) names as in Graph.edges",
-                );
-            }
-        }
-        let mut left_out = self
-            .edge_keys
-            .iter()
-            .enumerate()
-            .filter(|(_, k)| !d.contains(k.bind(py)).unwrap_or(false));
-        let Some((e, _)) = left_out.next() else {
-            return PyTypeError::new_err("the outcomes changed while they were read");
-        };
-        let (a, b) = self.inner.graph().edges()[e];
-        let names = self.inner.graph().names();
-        bad_argument(
-            py,
-            "outcomes",
-            format!(
-                "no outcome for the edge {} -> {} ({} edge(s) left out)",
-                names[a as usize],
-                names[b as usize],
-                1 + left_out.count()
-            ),
-            "give every edge an outcome; None marks a test that did not run",
-        )
-    }
-
-    /// The result object of `run`, its fields set directly (the per-call
-    /// path of a monitor loop), the names shared from construction.
-    fn result<'py>(
-        &self,
-        py: Python<'py>,
-        slf: &Bound<'py, Self>,
-        run: IdentifyRun,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let ty = &self.result;
-        let obj = ty.new.bind(py).call1((ty.cls.bind(py),))?;
-        let dict = obj.getattr(pyo3::intern!(py, "__dict__"))?;
-        let dict = dict.cast::<PyDict>()?;
-        let id = &run.identification;
-        let names =
-            |set: &[NodeId]| PyTuple::new(py, set.iter().map(|v| self.names[v.index()].bind(py)));
-        let faulty = names(id.faulty())?;
-        let candidates = id
-            .candidates
-            .iter()
-            .map(|c| names(c))
-            .collect::<PyResult<Vec<_>>>()?;
-        let slot = status_slot(id.status);
-        let values: [Bound<'py, PyAny>; 14] = [
-            ty.statuses[slot].bind(py).clone(),
-            id.detected.into_pyobject(py)?.to_owned().into_any(),
-            self.conclusions[slot].bind(py).clone().into_any(),
-            faulty.clone().into_any(),
-            faulty.into_any(),
-            names(&id.undetermined)?.into_any(),
-            PyTuple::new(py, candidates)?.into_any(),
-            id.candidates_truncated
-                .into_pyobject(py)?
-                .to_owned()
-                .into_any(),
-            run.bound.into_pyobject(py)?.into_any(),
-            run.kappa.into_pyobject(py)?.into_any(),
-            PyString::intern(py, run.algorithm.as_str()).into_any(),
-            id.missing.into_pyobject(py)?.into_any(),
-            id.search_nodes.into_pyobject(py)?.into_any(),
-            run.identify_s.into_pyobject(py)?.into_any(),
-        ];
-        for (key, value) in ty.fields.iter().zip(values) {
-            dict.set_item(key.bind(py), value)?;
-        }
-        let document = IdentifyDocument {
-            identifier: slf.clone().unbind(),
-            run,
-        };
-        dict.set_item(ty.fields[14].bind(py), Bound::new(py, document)?)?;
-        Ok(obj)
-    }
-}
-
-/// The interpreter's `0` and `1`: shared objects in CPython, so a pointer
-/// comparison settles almost every outcome.
-fn small_ints(py: Python<'_>) -> PyResult<(Bound<'_, PyAny>, Bound<'_, PyAny>)> {
-    Ok((
-        0i64.into_pyobject(py)?.into_any(),
-        1i64.into_pyobject(py)?.into_any(),
-    ))
-}
-
-/// One outcome object: `0`, `1`, `None` or `-1`; anything else (other int
-/// objects, bools, bad values) takes the general path, and a value that is
-/// no integer is a `TypeError` with `what`'s message.
-fn outcome_object(
-    py: Python<'_>,
-    i: usize,
-    x: pyo3::Borrowed<'_, '_, PyAny>,
-    zero: &Bound<'_, PyAny>,
-    one: &Bound<'_, PyAny>,
-    what: impl FnOnce(&pyo3::Borrowed<'_, '_, PyAny>) -> String,
-) -> PyResult<Option<bool>> {
-    if x.as_ptr() == zero.as_ptr() {
-        return Ok(Some(false));
-    }
-    if x.as_ptr() == one.as_ptr() {
-        return Ok(Some(true));
-    }
-    if x.is_none() {
-        return Ok(None);
-    }
-    let v: i64 = x.extract().map_err(|_| PyTypeError::new_err(what(&x)))?;
-    outcome_int(py, i, Some(v))
-}
-
-/// The outcomes of a tuple of `0`, `1`, `None` or `-1`, read without a
-/// reference count per item.
-fn sequence_outcomes(py: Python<'_>, items: &Bound<'_, PyTuple>) -> PyResult<Vec<Option<bool>>> {
-    let (zero, one) = small_ints(py)?;
-    items
-        .iter_borrowed()
-        .enumerate()
-        .map(|(i, x)| {
-            outcome_object(py, i, x, &zero, &one, |x| {
-                format!(
-                    "outcome {i} must be 0, 1, None or -1, not {}",
-                    pyo3::Borrowed::to_owned(*x)
-                )
-            })
-        })
-        .collect()
-}
-
-/// Where a status's conclusion sits in [`Identifier::conclusions`].
-fn status_slot(status: IdentStatus) -> usize {
-    match status {
-        IdentStatus::Identified => 0,
-        IdentStatus::Ambiguous => 1,
-        IdentStatus::ExceedsBound => 2,
-        IdentStatus::SearchLimit => 3,
-    }
-}
-
-fn outcome_int(py: Python<'_>, e: usize, x: Option<i64>) -> PyResult<Option<bool>> {
-    match x {
-        None | Some(-1) => Ok(None),
-        Some(0) => Ok(Some(false)),
-        Some(1) => Ok(Some(true)),
-        Some(other) => Err(bad_argument(
-            py,
-            "outcomes",
-            format!(
-                "outcome {other} of edge {e} is not 0 (passed), 1 (failed), None or -1 (missing)"
-            ),
-            "a test outcome is 0 when the test passed and 1 when it failed",
-        )),
-    }
-}
-
-/// One byte of a `bytes` outcome array (a NumPy array of one-byte
-/// integers gives its bytes as they are, so a bad byte is named both as a
-/// byte and as an `int8`).
-fn outcome_byte(py: Python<'_>, e: usize, x: u8) -> PyResult<Option<bool>> {
-    match x {
-        0 => Ok(Some(false)),
-        1 => Ok(Some(true)),
-        255 => Ok(None),
-        other => Err(bad_argument(
-            py,
-            "outcomes",
-            format!(
-                "outcome byte {other} (int8 {}) of edge {e} is not 0 (passed), 1 (failed) or 255, -1 as int8 (missing)",
-                other as i8
-            ),
-            "a test outcome is 0 when the test passed and 1 when it failed",
-        )),
-    }
-}
-
 /// The library's version.
 #[pyfunction]
 fn version() -> &'static str {
@@ -1353,7 +900,8 @@ fn version() -> &'static str {
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Input>()?;
-    m.add_class::<Identifier>()?;
+    m.add_class::<identifier::Identifier>()?;
+    m.add_class::<identifier::Identification>()?;
     m.add_function(wrap_pyfunction!(load_spec, m)?)?;
     m.add_function(wrap_pyfunction!(load_edge_list, m)?)?;
     m.add_function(wrap_pyfunction!(kappa_json, m)?)?;

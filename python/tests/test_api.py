@@ -221,6 +221,40 @@ def test_identification_document_is_of_the_outcomes_given():
         k: v for k, v in want.items() if k != "timing"}
 
 
+def test_identification_behaves_as_a_frozen_value():
+    """The native result compares, hashes, shows and pickles by its fields
+    (the time taken left out), and cannot be changed."""
+    import pickle
+
+    spec = pp.Spec.from_yaml(APOLLO)
+    ident = pp.Identifier(spec, bound=2)
+    rng = random.Random(11)
+    d = _syndrome(spec.graph, set(spec.graph.nodes[:2]), rng)
+    aligned = [d[e] for e in spec.graph.edges]
+    a, b = ident.identify(aligned), ident.identify(tuple(aligned))
+    assert a == b and hash(a) == hash(b) and a is not b
+    assert isinstance(a, pp.Identification) and a.faulty == tuple(a.faulty)
+    assert a != ident.identify([0] * len(aligned)) and a != "identified" and a != None  # noqa: E711
+    again = pickle.loads(pickle.dumps(a))
+    assert again == a and again.document == a.document
+    assert again.identify_s == a.identify_s
+    shown = repr(a)
+    assert shown.startswith("Identification(status=<IdentStatus.") and "identify_s=" in shown
+    assert f"faulty={a.faulty!r}" in shown
+    with pytest.raises(AttributeError):
+        a.faulty = ()  # type: ignore[misc]
+    assert {a, b, again} == {a}
+    made = pp.Identification(a.status, a.detected, a.conclusion, a.faulty, a.certainly_faulty,
+                             a.undetermined, a.candidates, a.candidates_truncated, a.bound,
+                             a.kappa, a.algorithm, a.missing_outcomes, a.search_nodes)
+    assert made == a and made.identify_s == 0.0 and made.document == {}
+    assert made.identified == a.identified == (a.status is pp.IdentStatus.IDENTIFIED)
+    # The instance's `identify` is the native call; the class keeps the
+    # documented method, and both answer the same.
+    assert pp.Identifier.identify(ident, aligned) == a
+    assert "outcomes" in (pp.Identifier.identify.__doc__ or "")
+
+
 def test_identifier_beyond_kappa_never_overstates():
     """The witness pair's syndrome at T = kappa + 1: two explanations, so
     the answer is ambiguous and names what is certain."""

@@ -393,19 +393,38 @@ impl Identifier {
     /// Identifies from outcomes aligned with the graph's edges (`None`: the
     /// test did not run).
     pub fn identify(&self, outcomes: &[Option<bool>]) -> Result<IdentifyRun, AnalysisError> {
-        let syndrome = Syndrome::from_outcomes(&self.graph, outcomes).map_err(|e| {
-            AnalysisError::Input(
-                InputError::whole("outcomes", e.to_string())
-                    .with_hint("give one outcome per edge, in the graph's edge order"),
-            )
-        })?;
+        let syndrome = Syndrome::from_outcomes(&self.graph, outcomes).map_err(outcomes_error)?;
+        self.identify_syndrome(&syndrome)
+    }
+    /// The syndrome of this graph with failed tests `failed` (aligned with
+    /// the edges) and the outcomes of the edges `missing` absent: for a
+    /// caller that reads outcomes straight into these two arrays.
+    pub fn syndrome(
+        &self,
+        failed: Vec<bool>,
+        missing: &[usize],
+    ) -> Result<Syndrome, AnalysisError> {
+        let mut syndrome = Syndrome::new(&self.graph, failed).map_err(outcomes_error)?;
+        syndrome.drop_edges(missing.iter().copied());
+        Ok(syndrome)
+    }
+    /// Identifies from a syndrome of this graph (see [`Self::syndrome`]).
+    pub fn identify_syndrome(&self, syndrome: &Syndrome) -> Result<IdentifyRun, AnalysisError> {
         identify_with_kappa(
             &self.graph,
             self.kappa,
-            &syndrome,
+            syndrome,
             self.bound,
             self.algorithm,
             &self.settings,
         )
     }
+}
+
+/// Outcomes of the wrong length, as the user's input.
+fn outcomes_error(e: crate::identify::SyndromeLengthError) -> AnalysisError {
+    AnalysisError::Input(
+        InputError::whole("outcomes", e.to_string())
+            .with_hint("give one outcome per edge, in the graph's edge order"),
+    )
 }
