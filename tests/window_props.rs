@@ -703,7 +703,10 @@ fn an_answer_resting_on_coinciding_executions_is_flagged() {
 /// answer (`tests/data/start-up/*.json`, written by that version); keys
 /// added since are skipped by name (`critical_outcome_pairs`). The plans'
 /// designs follow the tie rule (the first in test order, docs/theory.md
-/// §5).
+/// §5). Two counts follow the path the tie queries take, not the answer: a
+/// plan's `cuts` and its `ties.designs` (a lower bound under `at_least`);
+/// the goldens hold those of the tie queries' objective in
+/// `src/plan/model.rs`, the cost with the test order as a tie-break.
 #[test]
 fn start_up_answers_are_unchanged_under_alignment_start() {
     let seen = documents_match_their_goldens(
@@ -722,8 +725,8 @@ fn start_up_answers_are_unchanged_under_alignment_start() {
 /// added since are skipped by name (`between_orders` of `check`,
 /// `critical_outcome_pairs` of `kappa --critical`). The plans' designs
 /// follow the tie rule (the first in test order, docs/theory.md §5). The
-/// robust plan's rounds, cuts and tie count are those of the robust rows
-/// of docs/theory.md §12 (its design and cost are the golden's).
+/// plans' `cuts` and `ties.designs` follow the tie queries' path, as in
+/// the test above.
 #[test]
 fn every_document_is_unchanged_by_the_job_api() {
     let seen = documents_match_their_goldens(

@@ -493,6 +493,12 @@ fn build(
     }
 }
 
+/// The weight of the last test in a tie query's order tie-break (test `k`
+/// of `n` weighs `TIE_BREAK * (k + 1) / n`). A tie query's answer only
+/// has to meet the query, so the objective steers the search and decides
+/// nothing.
+const TIE_BREAK: f64 = 1e-3;
+
 /// The rows of a tie query; returns the query's objective.
 ///
 /// "Before `D` in test order" is a disjunction over the tests `p` of `D`
@@ -514,7 +520,19 @@ fn tie_rows(
     // before another takes the test order's objective, so that its answers
     // come early in test order and few steps are needed.
     let free = |k: usize| x[k].filter(|_| !rows.fixed[k]);
-    let cost_obj = cost.clone();
+    // The cost leads the objective (its bound meets the cap, see below),
+    // with the test order as a tie-break weighing at most 1e-3 per test:
+    // among the points the search reaches first, early ones are preferred,
+    // so the designs found are early in test order and fewer steps towards
+    // the first are needed. Measured on the 100-module kappa-5 robust plan
+    // (seed 3): see docs/performance.md.
+    let mut cost_obj = cost.clone();
+    let n = x.len().max(1) as f64;
+    for (k, v) in x.iter().enumerate() {
+        if let Some(v) = v {
+            cost_obj.add_mul(TIE_BREAK * (k + 1) as f64 / n, *v);
+        }
+    }
     constraints.push(cost.leq(q.cap));
     for design in &q.avoid {
         let mut e = Expression::default();
