@@ -3,6 +3,7 @@
 
 use serde::Serialize;
 
+use crate::graph::NodeId;
 use crate::spec::{Direction, FaultKind, Instances, Spec};
 use crate::unroll::UnrolledGraph;
 
@@ -101,9 +102,13 @@ fn long_window(spec: &Spec, u: &UnrolledGraph) -> Option<Found> {
 
 /// Modules that nothing tests.
 fn untested_modules<'s>(spec: &'s Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> + 's {
+    // By node, not by edge: a million-execution window has millions of
+    // edges, and the tested end of each is a lookup elsewhere in memory.
     let mut tested = vec![false; spec.modules().len()];
-    for &(_, v) in u.graph().edges() {
-        tested[u.nodes()[v as usize].module.index()] = true;
+    for (v, node) in u.nodes().iter().enumerate() {
+        if !u.graph().testers(NodeId(v as u32)).is_empty() {
+            tested[node.module.index()] = true;
+        }
     }
     spec.modules()
         .iter()
@@ -123,7 +128,23 @@ fn untested_modules<'s>(spec: &'s Spec, u: &UnrolledGraph) -> impl Iterator<Item
 /// tester always runs before the execution it checks.
 fn test_warnings(spec: &Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> {
     let mut out = Vec::new();
-    let (instances, early) = instances_and_early(u);
+    let persistent = |m| spec.module(m).fault() == FaultKind::Persistent;
+    // The tests the "tester runs first" warning applies to.
+    let watched: Vec<bool> = spec
+        .tests()
+        .iter()
+        .map(|t| match t.direction() {
+            Direction::OneWay { tester, tested } => {
+                t.instances() == Instances::Tested
+                    && t.lag() == 0
+                    && !persistent(tester)
+                    && !persistent(tested)
+            }
+            Direction::Symmetric { .. } => false,
+        })
+        .collect();
+    let instances = u.edges_per_test();
+    let early = all_early(u, &watched);
     for (k, t) in spec.tests().iter().enumerate() {
         let (p, q) = match t.direction() {
             Direction::OneWay { tester, tested } => (tester, tested),
@@ -143,7 +164,6 @@ fn test_warnings(spec: &Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> 
                 "remove `instances: tester`, or give the static module a rate (docs/spec.md, Where instances sit)",
             ));
         }
-        let persistent = |m| spec.module(m).fault() == FaultKind::Persistent;
         if persistent(p) || persistent(q) {
             // At module granularity a self-test vanishes by design (it
             // catches intermittent faults only) and times are per module.
@@ -165,11 +185,7 @@ fn test_warnings(spec: &Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> 
             ));
             continue;
         }
-        if matches!(t.direction(), Direction::OneWay { .. })
-            && t.instances() == Instances::Tested
-            && t.lag() == 0
-            && early[k]
-        {
+        if watched[k] && early[k] {
             out.push((
                 t.line(),
                 format!(
@@ -184,25 +200,101 @@ fn test_warnings(spec: &Spec, u: &UnrolledGraph) -> impl Iterator<Item = Found> 
     out.into_iter()
 }
 
-/// Per test, its edges in the window, and whether the tester runs before
-/// the execution it checks in every one of them. Some early instances are
-/// what a slower tester checking a faster module means; all of them early
-/// is a phase that pairs every check with an output produced after the
-/// tester ran. One pass over the edges, without a list per test (a
-/// million-execution window has millions).
-fn instances_and_early(u: &UnrolledGraph) -> (Vec<usize>, Vec<bool>) {
+/// For each watched test, whether the tester runs before the execution it
+/// checks in every one of its edges (`false` for a test not watched). Some
+/// early instances are what a slower tester checking a faster module
+/// means; all of them early is a phase that pairs every check with an
+/// output produced after the tester ran. An edge's times are read only
+/// while one of its tests is still early in every edge seen: a
+/// million-execution window has millions of edges, and a lookup of the
+/// tested execution's time each is a cache miss.
+fn all_early(u: &UnrolledGraph, watched: &[bool]) -> Vec<bool> {
     let nodes = u.nodes();
-    let mut count = vec![0usize; u.test_count()];
-    let mut early = vec![true; u.test_count()];
+    let mut early = watched.to_vec();
+    let mut open = early.iter().filter(|&&e| e).count();
     for (e, &(a, b)) in u.graph().edges().iter().enumerate() {
+        if open == 0 {
+            break;
+        }
+        let tests = u.edge_tests(e);
+        if !tests.iter().any(|t| early[t.index()]) {
+            continue;
+        }
         let before = match (nodes[a as usize].time_s, nodes[b as usize].time_s) {
             (Some(ta), Some(tb)) => ta + 1e-9 < tb,
             _ => false,
         };
-        for t in u.edge_tests(e) {
-            count[t.index()] += 1;
-            early[t.index()] &= before;
+        if !before {
+            for t in tests {
+                if std::mem::replace(&mut early[t.index()], false) {
+                    open -= 1;
+                }
+            }
         }
     }
-    (count, early)
+    early
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::limits::Limits;
+    use crate::unroll::unroll;
+
+    /// A spec of rated modules (5 to 30 Hz, phases) and one-way or
+    /// symmetric tests with lags, as YAML.
+    fn spec(modules: &[(u8, u8)], steps: u8, tests: &[(usize, usize, bool, u8)]) -> Spec {
+        let hz = [5.0, 10.0, 20.0, 30.0];
+        let mut y = format!("name: w\nwindow: {{ steps: {steps} }}\nmodules:\n");
+        for (i, &(r, ph)) in modules.iter().enumerate() {
+            let rate = hz[r as usize];
+            let phase = f64::from(ph) / 4.0 / rate;
+            y += &format!("  - {{ name: m{i}, rate_hz: {rate}, phase_s: {phase} }}\n");
+        }
+        y += "tests:\n";
+        for (k, &(a, b, sym, lag)) in tests.iter().enumerate() {
+            let (a, b) = (a % modules.len(), b % modules.len());
+            let lag = if a == b { lag.max(1) } else { lag };
+            let dir = if sym {
+                format!("between: [m{a}, m{b}]")
+            } else {
+                format!("tester: m{a}, tested: m{b}")
+            };
+            y += &format!("  - {{ name: t{k}, {dir}, lag: {lag} }}\n");
+        }
+        Spec::from_yaml_str(&y, "w.yaml").unwrap()
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+
+        /// The early check that skips settled tests' edges answers as the
+        /// definition does, edge by edge over each test's edges.
+        #[test]
+        fn early_tests_are_those_whose_every_edge_is_early(
+            modules in proptest::collection::vec((0u8..4, 0u8..4), 1..5),
+            steps in 1u8..5,
+            tests in proptest::collection::vec(
+                (0usize..5, 0usize..5, proptest::bool::ANY, 0u8..3),
+                0..9,
+            ),
+            watch in proptest::collection::vec(proptest::bool::ANY, 9),
+        ) {
+            let s = spec(&modules, steps, &tests);
+            let u = unroll(&s, &Limits::default(), "w.yaml").unwrap();
+            let watched = &watch[..u.test_count()];
+            let fast = all_early(&u, watched);
+            let nodes = u.nodes();
+            let edges = u.graph().edges();
+            for (k, es) in u.test_edges().iter().enumerate() {
+                let every = es.iter().all(|&e| {
+                    let (a, b) = edges[e as usize];
+                    let (ta, tb) = (nodes[a as usize].time_s, nodes[b as usize].time_s);
+                    ta.zip(tb).is_some_and(|(ta, tb)| ta + 1e-9 < tb)
+                });
+                proptest::prop_assert_eq!(fast[k], watched[k] && every, "test {}", k);
+                proptest::prop_assert_eq!(u.edges_per_test()[k], es.len());
+            }
+        }
+    }
 }

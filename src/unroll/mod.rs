@@ -88,6 +88,15 @@ impl UnrolledGraph {
     pub fn test_count(&self) -> usize {
         self.test_count
     }
+    /// For each test, how many edges it produces: one pass over the edges'
+    /// test lists, in memory order.
+    pub fn edges_per_test(&self) -> Vec<usize> {
+        let mut count = vec![0usize; self.test_count];
+        for t in &self.edge_tests {
+            count[t.index()] += 1;
+        }
+        count
+    }
     /// For each test, the edges it produces (indices into `graph().edges()`).
     pub fn test_edges(&self) -> Vec<Vec<u32>> {
         let mut out = vec![Vec::new(); self.test_count];
