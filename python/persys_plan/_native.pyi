@@ -23,7 +23,7 @@ class Input:
 class Identification:
     def __init__(
         self,
-        status: IdentStatus,
+        status: Union[IdentStatus, str],
         detected: bool,
         conclusion: str,
         faulty: Tuple[str, ...],

@@ -102,12 +102,8 @@ impl Identifier {
                 .map(Bound::unbind)
                 .ok_or_else(|| PyTypeError::new_err(format!("no status value `{}`", st.as_str())))
         };
-        let statuses = [
-            status(IdentStatus::Identified)?,
-            status(IdentStatus::Ambiguous)?,
-            status(IdentStatus::ExceedsBound)?,
-            status(IdentStatus::SearchLimit)?,
-        ];
+        let [a, b, c, d] = STATUS_ORDER;
+        let statuses = [status(a)?, status(b)?, status(c)?, status(d)?];
         let conclusions =
             STATUS_ORDER.map(|st| PyString::new(py, &json::conclusion(st, inner.bound())).unbind());
         Ok(Identifier {
@@ -304,7 +300,7 @@ const STATUS_ORDER: [IdentStatus; 4] = [
 
 /// Where a status sits in [`Identifier::statuses`] and
 /// [`Identifier::conclusions`].
-fn status_slot(status: IdentStatus) -> usize {
+const fn status_slot(status: IdentStatus) -> usize {
     match status {
         IdentStatus::Identified => 0,
         IdentStatus::Ambiguous => 1,
@@ -312,6 +308,15 @@ fn status_slot(status: IdentStatus) -> usize {
         IdentStatus::SearchLimit => 3,
     }
 }
+
+// The two orders agree, checked when the crate compiles.
+const _: () = {
+    let mut i = 0;
+    while i < STATUS_ORDER.len() {
+        assert!(status_slot(STATUS_ORDER[i]) == i);
+        i += 1;
+    }
+};
 
 /// The fields of an [`Identification`], in the order `repr` shows them.
 const FIELDS: [&str; 14] = [
@@ -385,6 +390,14 @@ impl Identification {
         search_nodes: Py<PyAny>,
         identify_s: Option<Py<PyAny>>,
     ) -> PyResult<Identification> {
+        // A status given as its string value becomes the member, so that
+        // the fields read as they do in an identification made by
+        // `Identifier.identify` (a value that is no status is refused).
+        let status = py
+            .import("persys_plan.results")?
+            .getattr("IdentStatus")?
+            .call1((status,))?
+            .unbind();
         let identify_s = match identify_s {
             Some(t) => t,
             None => 0.0f64.into_pyobject(py)?.into_any().unbind(),

@@ -249,6 +249,15 @@ def test_identification_behaves_as_a_frozen_value():
                              a.kappa, a.algorithm, a.missing_outcomes, a.search_nodes)
     assert made == a and made.identify_s == 0.0 and made.document == {}
     assert made.identified == a.identified == (a.status is pp.IdentStatus.IDENTIFIED)
+    # A status given as its value reads back as the member; anything else
+    # is refused when the identification is made.
+    rest = (a.detected, a.conclusion, a.faulty, a.certainly_faulty, a.undetermined,
+            a.candidates, a.candidates_truncated, a.bound, a.kappa, a.algorithm,
+            a.missing_outcomes, a.search_nodes)
+    by_value = pp.Identification(a.status.value, *rest)
+    assert by_value.status is a.status and by_value == a and by_value.identified == a.identified
+    with pytest.raises(ValueError):
+        pp.Identification("maybe", *rest)
     # The instance's `identify` is the native call; the class keeps the
     # documented method, and both answer the same.
     assert pp.Identifier.identify(ident, aligned) == a
