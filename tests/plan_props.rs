@@ -64,13 +64,25 @@ fn raw_test() -> impl Strategy<Value = RawTest> {
 }
 
 fn random_spec() -> impl Strategy<Value = String> {
+    ring_spec(14, false)
+}
+
+/// [`random_spec`] with costs of 1 and 2 only, so that designs of equal
+/// cost, and equal-cost swaps between them, are common.
+fn tie_heavy_spec() -> impl Strategy<Value = String> {
+    ring_spec(12, true)
+}
+
+/// Random specs of 3 to 5 modules and 6 to `max_tests` tests; with
+/// `ties`, every test costs 1 or 2.
+fn ring_spec(max_tests: usize, ties: bool) -> impl Strategy<Value = String> {
     (
         3usize..=5,
         proptest::collection::vec(1u8..=2, 5),
         1u8..=3,
-        proptest::collection::vec(raw_test(), 6..=14),
+        proptest::collection::vec(raw_test(), 6..=max_tests),
     )
-        .prop_map(|(m, rates, steps, mut tests)| {
+        .prop_map(move |(m, rates, steps, mut tests)| {
             // A ring of comparisons first, so that every module is tested
             // and most targets are reachable; the random extras make the
             // trade-offs.
@@ -78,6 +90,12 @@ fn random_spec() -> impl Strategy<Value = String> {
                 t.a = i;
                 t.b = (i + 1) % m;
                 t.symmetric = true;
+            }
+            if ties {
+                for t in &mut tests {
+                    t.cost = 1 + t.cost % 2;
+                    t.half = false;
+                }
             }
             spec_yaml(m, &rates, steps, &tests)
         })
@@ -486,6 +504,54 @@ proptest! {
                 prop_assert!(robust(&sel));
             }
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Robust ties against every robust subset: the count (exact below the
+    /// limit), and the reported design is the first robust design of the
+    /// optimal cost in test order, whether a tie was found by a swap of
+    /// equal-cost tests or by the MILP.
+    #[test]
+    fn robust_ties_are_counted_against_every_robust_subset(yaml in prop_oneof![1 => random_spec(), 3 => tie_heavy_spec()], target in 1usize..=2, limit in prop_oneof![Just(1usize), Just(2), Just(3), Just(persys_plan::plan::TIE_LIMIT)]) {
+        use persys_plan::plan::reference::optimal_designs_by;
+        let spec = Spec::from_yaml_str(&yaml, "random.yaml").unwrap();
+        let u = unroll(&spec, &Limits::default(), "random.yaml").unwrap();
+        let t = spec.tests().len();
+        prop_assume!(t <= 12);
+        let required: Vec<bool> = spec.tests().iter().map(|x| x.required()).collect();
+        let diag = |sel: &[bool]| persys_plan::kappa::is_diagnosable(&u.design_graph(sel), target);
+        let robust = |sel: &[bool]| {
+            diag(sel) && (0..t).filter(|&k| sel[k]).all(|k| {
+                let mut w = sel.to_vec();
+                w[k] = false;
+                diag(&w)
+            })
+        };
+        let out = Planner::new(&spec, &u, &PlanSettings::new().with_tie_limit(limit)).unwrap().robust().plan(target).unwrap();
+        let Some((cost, designs)) = optimal_designs_by(&spec, &required, &vec![false; t], robust) else {
+            prop_assert_eq!(out.status(), PlanStatus::Unreachable, "{}", yaml);
+            return Ok(());
+        };
+        prop_assert_eq!(out.status(), PlanStatus::Optimal, "{}", yaml);
+        prop_assert!((out.cost().unwrap() - cost).abs() < 1e-6, "{}", yaml);
+        let ties = out.ties().expect("an optimal plan counts its ties");
+        let sel = out.design().unwrap().selection(t);
+        if designs.len() < limit || sel == required {
+            prop_assert!(ties.all(), "{} designs, count stopped early\n{}", designs.len(), yaml);
+            prop_assert_eq!(ties.designs(), designs.len(), "{}", yaml);
+        } else {
+            prop_assert!(!ties.all());
+            prop_assert!(ties.designs() >= limit && ties.designs() <= designs.len(), "{}", yaml);
+        }
+        prop_assert!(ties.first());
+        let mut first = designs[0].clone();
+        for d in &designs[1..] {
+            if first_in_order(d, &first) { first = d.clone(); }
+        }
+        prop_assert_eq!(sel, first, "not the first robust tie in test order\n{}", yaml);
     }
 }
 

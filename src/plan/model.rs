@@ -262,10 +262,131 @@ impl Rows {
         (indeg_met && robust_met).then_some(sel)
     }
 
+    /// The equal-cost swaps of design `base` (which meets every row) that
+    /// still meet every row valid for `target`: pairs `(a, b)` of a
+    /// selected test `a` that is not required and an unselected allowed
+    /// test `b` of the same, nonzero cost, with `base` less `a` plus `b`
+    /// meeting every row. In order of `a` from the last test, then `b`
+    /// from the first (so that a swap with `b < a` comes before `base` in
+    /// test order); the first `limit` pairs that `keep` accepts.
+    ///
+    /// Only the rows holding `a` can fail when `a` is left out, and only
+    /// those that do fail need `b`: the rest hold with `b` added.
+    pub fn swaps(
+        &self,
+        base: &[bool],
+        target: usize,
+        mut keep: impl FnMut(usize, usize) -> bool,
+        limit: usize,
+    ) -> Vec<(usize, usize)> {
+        let n = self.costs.len();
+        let mut out = Vec::new();
+        if base.len() != n || limit == 0 {
+            return out;
+        }
+        let flat = self.flat(target);
+        let mut rows_with: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for (r, row) in flat.iter().enumerate() {
+            for (tests, _) in &row.terms {
+                for &k in tests {
+                    let list = &mut rows_with[k as usize];
+                    if list.last() != Some(&r) {
+                        list.push(r);
+                    }
+                }
+            }
+        }
+        let mut sel = base.to_vec();
+        for a in (0..n).rev() {
+            if !sel[a] || self.fixed[a] || !self.allowed[a] || self.costs[a] == 0.0 {
+                continue;
+            }
+            sel[a] = false;
+            let broken: Vec<&FlatRow> = rows_with[a]
+                .iter()
+                .map(|&r| &flat[r])
+                .filter(|row| row.have(&sel) < row.need)
+                .collect();
+            for b in 0..n {
+                if sel[b] || b == a || !self.allowed[b] || self.costs[b] != self.costs[a] {
+                    continue;
+                }
+                sel[b] = true;
+                let holds = broken.iter().all(|row| row.have(&sel) >= row.need);
+                sel[b] = false;
+                if holds && keep(a, b) {
+                    out.push((a, b));
+                    if out.len() == limit {
+                        return out;
+                    }
+                }
+            }
+            sel[a] = true;
+        }
+        out
+    }
+
+    /// Every row valid for `target` in one form (see [`FlatRow`]).
+    fn flat(&self, target: usize) -> Vec<FlatRow> {
+        let mut out = Vec::new();
+        let cover = u64::from(self.cover);
+        for (cut, valid_from) in &self.cuts {
+            if *valid_from <= target {
+                out.push(FlatRow {
+                    terms: cut.iter().map(|&k| (vec![k], 1)).collect(),
+                    need: cover,
+                });
+            }
+        }
+        if target == 0 {
+            return out;
+        }
+        for row in self.indeg.iter().chain(&self.lost_indeg) {
+            let terms = row
+                .iter()
+                .map(|t| match *t {
+                    Term::Test(k) => (vec![k], 1),
+                    Term::Group(g) => (self.groups[g as usize].clone(), 1),
+                })
+                .collect();
+            out.push(FlatRow {
+                terms,
+                need: target as u64,
+            });
+        }
+        for row in &self.robust {
+            out.push(FlatRow {
+                terms: row.iter().map(|&(k, m)| (vec![k], u64::from(m))).collect(),
+                need: target as u64 + 1,
+            });
+        }
+        out
+    }
+
     /// Number of found rows valid for `target`: the cuts and the
     /// lost-test in-degree rows.
     pub fn cuts_for(&self, target: usize) -> usize {
         self.cuts.iter().filter(|(_, t)| *t <= target).count() + self.lost_indeg.len()
+    }
+}
+
+/// A row of the planning MILP as weighted terms: a term counts its weight
+/// when a design selects any of its tests, and the row holds when the
+/// counted weights reach `need` (a cut's tests weigh 1 each against the
+/// cover; an in-degree row's testers 1 each against the target; a robust
+/// row's tests their edges into the node against the target plus one).
+struct FlatRow {
+    terms: Vec<(Vec<u32>, u64)>,
+    need: u64,
+}
+
+impl FlatRow {
+    fn have(&self, sel: &[bool]) -> u64 {
+        self.terms
+            .iter()
+            .filter(|(tests, _)| tests.iter().any(|&k| sel[k as usize]))
+            .map(|&(_, w)| w)
+            .sum()
     }
 }
 
@@ -920,6 +1041,65 @@ impl std::fmt::Display for MilpStatus {
 #[cfg(test)]
 mod tests {
     use crate::plan::model::{Found, Rows};
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(500))]
+
+        /// The swaps are exactly the equal-cost, nonzero-cost exchanges of
+        /// a selected free test for an unselected allowed one after which
+        /// every row still holds (checked by mending: a selection that
+        /// meets every row comes back unchanged), in their order.
+        #[test]
+        fn swaps_are_the_exchanges_that_keep_every_row(
+            tests in proptest::collection::vec((0u8..3, proptest::bool::weighted(0.85), proptest::bool::weighted(0.1), proptest::bool::ANY), 2..8),
+            cuts in proptest::collection::vec((proptest::collection::vec(0u32..8, 1..4), 1usize..3), 0..6),
+            indeg in proptest::collection::vec(proptest::collection::vec(proptest::collection::vec(0u32..8, 1..3), 1..4), 0..4),
+            robust in proptest::collection::vec(proptest::collection::vec((0u32..8, 1u32..4), 1..4), 0..2),
+            cover in 1u32..3,
+            target in 1usize..3,
+        ) {
+            let n = tests.len() as u32;
+            let costs: Vec<f64> = tests.iter().map(|t| f64::from(t.0)).collect();
+            let allowed: Vec<bool> = tests.iter().map(|t| t.1 || t.2).collect();
+            let fixed: Vec<bool> = tests.iter().map(|t| t.2).collect();
+            let picked: Vec<bool> = tests.iter().map(|t| t.2 || (t.1 && t.3)).collect();
+            let mut rows = Rows::new(costs.clone(), allowed.clone(), fixed.clone());
+            rows.cover = cover;
+            for (cut, from) in cuts {
+                rows.add_cut(cut.into_iter().map(|k| k % n).collect(), from);
+            }
+            for sets in indeg {
+                rows.add_indeg(sets.into_iter().map(|s| s.into_iter().map(|k| k % n).collect()).collect());
+            }
+            for row in robust {
+                rows.add_robust(row.into_iter().map(|(k, m)| (k % n, m)).collect());
+            }
+            let meets = |sel: &Vec<bool>| rows.mended(sel.clone(), target).as_ref() == Some(sel);
+            // A selection that meets every row: the picked tests, mended.
+            let base = rows.mended(picked, target);
+            proptest::prop_assume!(base.is_some());
+            let base = base.unwrap_or_default();
+            proptest::prop_assert!(meets(&base));
+            let mut every = Vec::new();
+            for a in (0..base.len()).rev() {
+                for b in 0..base.len() {
+                    if !base[a] || fixed[a] || base[b] || !allowed[b] || costs[a] != costs[b] || costs[a] == 0.0 {
+                        continue;
+                    }
+                    let mut d = base.clone();
+                    d[a] = false;
+                    d[b] = true;
+                    if meets(&d) {
+                        every.push((a, b));
+                    }
+                }
+            }
+            proptest::prop_assert_eq!(rows.swaps(&base, target, |_, _| true, usize::MAX), every.clone());
+            // `keep` and `limit` take a prefix of what they accept.
+            let odd: Vec<(usize, usize)> = every.iter().copied().filter(|&(a, _)| a % 2 == 1).take(2).collect();
+            proptest::prop_assert_eq!(rows.swaps(&base, target, |a, _| a % 2 == 1, 2), odd);
+        }
+    }
 
     /// Every cut met, the point's tests kept, only allowed tests added, a
     /// free test preferred, then the most cuts met per cost.

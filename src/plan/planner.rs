@@ -44,7 +44,7 @@ impl Run<'_> {
 
 /// The time limit struck in the middle of a check; `checked` of its
 /// lost-test checks were done.
-struct OutOfTime {
+pub(super) struct OutOfTime {
     checked: usize,
 }
 
@@ -487,7 +487,12 @@ impl<'a> Planner<'a> {
     }
 
     /// [`Planner::reach`] as a yes or no.
-    fn reaches(&self, sel: &[bool], target: usize, run: &Run<'_>) -> Result<bool, OutOfTime> {
+    pub(super) fn reaches(
+        &self,
+        sel: &[bool],
+        target: usize,
+        run: &Run<'_>,
+    ) -> Result<bool, OutOfTime> {
         Ok(matches!(self.reach(sel, target, run)?, Reach::Yes))
     }
 

@@ -78,16 +78,28 @@ pub fn optimal_designs_exhaustive(
     required: &[bool],
     excluded: &[bool],
 ) -> Option<(f64, Vec<Vec<bool>>)> {
-    let t = spec.tests().len();
-    let free: Vec<usize> = (0..t).filter(|&k| !required[k] && !excluded[k]).collect();
-    if free.len() > EXHAUSTIVE_MAX_FREE {
-        return None;
-    }
     let reaches = |sel: &[bool]| {
         windows
             .iter()
             .all(|u| is_diagnosable(&u.design_graph(sel), target))
     };
+    optimal_designs_by(spec, required, excluded, reaches)
+}
+
+/// [`optimal_designs_exhaustive`] for any requirement on designs:
+/// `reaches` says whether a design (flags per test) meets it, for example
+/// robustness (docs/theory.md §12).
+pub fn optimal_designs_by(
+    spec: &Spec,
+    required: &[bool],
+    excluded: &[bool],
+    reaches: impl Fn(&[bool]) -> bool,
+) -> Option<(f64, Vec<Vec<bool>>)> {
+    let t = spec.tests().len();
+    let free: Vec<usize> = (0..t).filter(|&k| !required[k] && !excluded[k]).collect();
+    if free.len() > EXHAUSTIVE_MAX_FREE {
+        return None;
+    }
     let mut all: Vec<(f64, Vec<bool>)> = Vec::new();
     for mask in 0u64..(1u64 << free.len()) {
         let mut sel: Vec<bool> = (0..t).map(|k| required[k] && !excluded[k]).collect();

@@ -28,6 +28,10 @@ use super::planner::{Ended, Planner, Run};
 /// strictly earlier in test order; this bounds the search's length).
 const MAX_STEPS: usize = 16;
 
+/// Equal-cost swaps a robust planner checks for each tie query before it
+/// asks the MILP (each check is one verification of a design).
+const SWAP_CHECKS: usize = 4;
+
 /// Whether design `a` comes before design `b` in test order: at the last
 /// test where they differ, `a` leaves it out.
 pub(super) fn before(a: &[bool], b: &[bool]) -> bool {
@@ -82,7 +86,11 @@ impl Planner<'_> {
                 max_nodes: self.settings().tie_nodes,
                 by_order: false,
             };
-            match self.ask(&query, target, timing, run)? {
+            let answer = match self.swap_answer(&query, &found, target, timing, run) {
+                Some(d) => Answer::Design(d),
+                None => self.ask(&query, target, timing, run)?,
+            };
+            match answer {
                 Answer::Design(d) if !found.iter().any(|f| superset(&d, f)) => found.push(d),
                 Answer::Design(_) => break,
                 Answer::None => {
@@ -115,7 +123,11 @@ impl Planner<'_> {
                 // the order's objective needs fewer steps.
                 by_order: !self.is_robust(),
             };
-            match self.ask(&query, target, timing, run)? {
+            let answer = match self.swap_answer(&query, &[best.clone()], target, timing, run) {
+                Some(d) => Answer::Design(d),
+                None => self.ask(&query, target, timing, run)?,
+            };
+            match answer {
                 Answer::Design(d) if before(&d, &best) => {
                     if !found.contains(&d) {
                         count += 1;
@@ -134,6 +146,62 @@ impl Planner<'_> {
             first,
         };
         Ok((best, ties))
+    }
+
+    /// An answer to a tie query from the designs in `bases` by one swap of
+    /// equal-cost tests, for a robust planner: its tie MILPs spend seconds
+    /// at the root (the 100-module kappa-5 plan: 8 to 10 s each), where
+    /// checking a design is one verification. The swaps that keep every
+    /// row of the MILP and meet the query ([`super::model::Rows::swaps`])
+    /// are verified in turn, at most [`SWAP_CHECKS`] of them; an answer is
+    /// a verified design like the MILP's, its unneeded zero-cost tests
+    /// dropped. `None` sends the query to the MILP.
+    fn swap_answer(
+        &self,
+        query: &TieQuery,
+        bases: &[Vec<bool>],
+        target: usize,
+        timing: &mut PlanTiming,
+        run: &Run<'_>,
+    ) -> Option<Vec<bool>> {
+        if !self.is_robust() {
+            return None;
+        }
+        let t0 = Instant::now();
+        let meets = |d: &[bool]| {
+            self.selection_cost(d) <= query.cap
+                && !query.avoid.iter().any(|f| superset(d, f))
+                && query.below.as_ref().is_none_or(|b| before(d, b))
+        };
+        let swapped = |base: &[bool], a: usize, b: usize| {
+            let mut d = base.to_vec();
+            d[a] = false;
+            d[b] = true;
+            d
+        };
+        let mut checks = 0;
+        let mut answer = None;
+        'bases: for base in bases {
+            let keep = |a: usize, b: usize| meets(&swapped(base, a, b));
+            for (a, b) in self.rows.swaps(base, target, keep, SWAP_CHECKS - checks) {
+                checks += 1;
+                let d = swapped(base, a, b);
+                match self.reaches(&d, target, run) {
+                    Ok(true) => {
+                        let d = self.prune_free_tests(d, target, run);
+                        answer = meets(&d).then_some(d);
+                        break 'bases;
+                    }
+                    Ok(false) => {}
+                    Err(_) => break 'bases,
+                }
+            }
+            if checks >= SWAP_CHECKS {
+                break;
+            }
+        }
+        timing.kappa_s += t0.elapsed().as_secs_f64();
+        answer
     }
 
     /// One tie query through the row-generation loop. Its answers are
