@@ -237,8 +237,9 @@ fn all_early(u: &UnrolledGraph, watched: &[bool]) -> Vec<bool> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use crate::analysis::warnings::all_early;
     use crate::limits::Limits;
+    use crate::spec::Spec;
     use crate::unroll::unroll;
 
     /// A spec of rated modules (5 to 30 Hz, phases) and one-way or
