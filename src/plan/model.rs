@@ -1043,7 +1043,7 @@ mod tests {
     use crate::plan::model::{Found, Rows};
 
     proptest::proptest! {
-        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(500))]
+        #![proptest_config(proptest::prelude::ProptestConfig { cases: 500, max_global_rejects: 20_000, ..Default::default() })]
 
         /// The swaps are exactly the equal-cost, nonzero-cost exchanges of
         /// a selected free test for an unselected allowed one after which
@@ -1075,8 +1075,10 @@ mod tests {
                 rows.add_robust(row.into_iter().map(|(k, m)| (k % n, m)).collect());
             }
             let meets = |sel: &Vec<bool>| rows.mended(sel.clone(), target).as_ref() == Some(sel);
-            // A selection that meets every row: the picked tests, mended.
-            let base = rows.mended(picked, target);
+            // A selection that meets every row: the picked tests, mended,
+            // or else every allowed test, mended (no such selection only
+            // when some row cannot be met at all).
+            let base = rows.mended(picked, target).or_else(|| rows.mended(allowed.clone(), target));
             proptest::prop_assume!(base.is_some());
             let base = base.unwrap_or_default();
             proptest::prop_assert!(meets(&base));
