@@ -7,6 +7,11 @@
 
 mod cli;
 
+// Large windows allocate hundreds of MB of fresh arrays; mimalloc backs
+// them with huge pages where the kernel allows (Cargo.toml).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> std::process::ExitCode {
     cli::run()
 }
