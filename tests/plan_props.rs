@@ -64,23 +64,29 @@ fn raw_test() -> impl Strategy<Value = RawTest> {
 }
 
 fn random_spec() -> impl Strategy<Value = String> {
-    ring_spec(14, false)
+    ring_spec(3..=5, 6..=14, false)
 }
 
-/// [`random_spec`] with costs of 1 and 2 only, so that designs of equal
-/// cost, and equal-cost swaps between them, are common.
+/// Specs where robust designs of equal cost, and equal-cost swaps between
+/// them, are common: 3 or 4 modules, 8 to 12 comparisons both ways (so
+/// that a robust target is often reachable), every test costing 1 or 2.
 fn tie_heavy_spec() -> impl Strategy<Value = String> {
-    ring_spec(12, true)
+    ring_spec(3..=4, 8..=12, true)
 }
 
-/// Random specs of 3 to 5 modules and 6 to `max_tests` tests; with
-/// `ties`, every test costs 1 or 2.
-fn ring_spec(max_tests: usize, ties: bool) -> impl Strategy<Value = String> {
+/// Random specs of `modules` modules and `tests` tests, the first of them
+/// a ring of comparisons; with `ties`, every test a comparison both ways
+/// of cost 1 or 2.
+fn ring_spec(
+    modules: std::ops::RangeInclusive<usize>,
+    tests: std::ops::RangeInclusive<usize>,
+    ties: bool,
+) -> impl Strategy<Value = String> {
     (
-        3usize..=5,
+        modules,
         proptest::collection::vec(1u8..=2, 5),
         1u8..=3,
-        proptest::collection::vec(raw_test(), 6..=max_tests),
+        proptest::collection::vec(raw_test(), tests),
     )
         .prop_map(move |(m, rates, steps, mut tests)| {
             // A ring of comparisons first, so that every module is tested
@@ -93,7 +99,8 @@ fn ring_spec(max_tests: usize, ties: bool) -> impl Strategy<Value = String> {
             }
             if ties {
                 for t in &mut tests {
-                    t.cost = 1 + t.cost % 2;
+                    t.symmetric = true;
+                    t.cost = if t.cost < 4 { 1 } else { 2 };
                     t.half = false;
                 }
             }
