@@ -108,6 +108,23 @@ fn ring_spec(
         })
 }
 
+/// Whether design `sel` is `target`-diagnosable after losing any one of
+/// its tests, by the definition: one check of the design and one of each
+/// design less a selected test.
+fn robust_by_definition(
+    u: &persys_plan::unroll::UnrolledGraph,
+    sel: &[bool],
+    target: usize,
+) -> bool {
+    let diag = |sel: &[bool]| persys_plan::kappa::is_diagnosable(&u.design_graph(sel), target);
+    diag(sel)
+        && (0..sel.len()).filter(|&k| sel[k]).all(|k| {
+            let mut w = sel.to_vec();
+            w[k] = false;
+            diag(&w)
+        })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
@@ -449,13 +466,7 @@ proptest! {
         prop_assume!(t <= 12);
         let required: Vec<bool> = spec.tests().iter().map(|x| x.required()).collect();
         let diag = |sel: &[bool]| persys_plan::kappa::is_diagnosable(&u.design_graph(sel), target);
-        let robust = |sel: &[bool]| {
-            diag(sel) && (0..t).filter(|&k| sel[k]).all(|k| {
-                let mut w = sel.to_vec();
-                w[k] = false;
-                diag(&w)
-            })
-        };
+        let robust = |sel: &[bool]| robust_by_definition(&u, sel, target);
         let mut best: Option<f64> = None;
         for mask in 0u32..(1 << t) {
             let sel: Vec<bool> = (0..t).map(|k| required[k] || mask & (1 << k) != 0).collect();
@@ -529,14 +540,7 @@ proptest! {
         let t = spec.tests().len();
         prop_assume!(t <= 12);
         let required: Vec<bool> = spec.tests().iter().map(|x| x.required()).collect();
-        let diag = |sel: &[bool]| persys_plan::kappa::is_diagnosable(&u.design_graph(sel), target);
-        let robust = |sel: &[bool]| {
-            diag(sel) && (0..t).filter(|&k| sel[k]).all(|k| {
-                let mut w = sel.to_vec();
-                w[k] = false;
-                diag(&w)
-            })
-        };
+        let robust = |sel: &[bool]| robust_by_definition(&u, sel, target);
         let out = Planner::new(&spec, &u, &PlanSettings::new().with_tie_limit(limit)).unwrap().robust().plan(target).unwrap();
         let Some((cost, designs)) = optimal_designs_by(&spec, &required, &vec![false; t], robust) else {
             prop_assert_eq!(out.status(), PlanStatus::Unreachable, "{}", yaml);
