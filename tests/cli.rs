@@ -552,6 +552,44 @@ fn closed_stdout_ends_quietly() {
     }
 }
 
+/// `--verbose` sends every MILP's HiGHS log to stderr, beside `--json` on
+/// stdout, and keeps what stderr held before when it is a file: HiGHS
+/// truncates the file it logs to, so naming stderr itself would leave the
+/// last MILP's log alone.
+#[test]
+fn verbose_logs_every_milp_to_a_redirected_stderr() {
+    let exe = assert_cmd::cargo::cargo_bin("persys-plan");
+    let err = crate::common::temp_path(".log");
+    let out = std::process::Command::new(&exe)
+        .args([
+            "specs/av-stack.yaml",
+            "--target-kappa",
+            "2",
+            "--verbose",
+            "--json",
+        ])
+        .stderr(std::fs::File::create(&err).unwrap())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let log = std::fs::read_to_string(&err).unwrap();
+    // The spec's warning comes before any MILP.
+    assert!(log.starts_with("warning: specs/av-stack.yaml"), "{log}");
+    // One log per MILP: the plan's rounds, then its tie queries (the
+    // count stopped at 3 designs, so at least 2 more and one that found
+    // none earlier).
+    let reports = log.matches("Solving report").count();
+    let rounds = v["rounds"].as_u64().unwrap() as usize;
+    assert_eq!(v["ties"]["designs"], 3, "{v}");
+    assert!(
+        reports >= rounds + 3,
+        "{reports} logs for {rounds} rounds: {log}"
+    );
+    // Each log whole: its model's size, then its report.
+    assert_eq!(log.matches("MIP has").count(), reports, "{log}");
+}
+
 /// A test forced with `--require` is recorded as required in JSON, in the
 /// text table, in the Pareto table and in the report.
 #[test]

@@ -36,7 +36,7 @@ fn plan_settings(o: &PlanOptions, spec: &Spec) -> Result<PlanSettings, CliError>
         .with_time_limit(o.time_limit)
         .with_exclude(resolve(&o.exclude, "--exclude")?)
         .with_require(resolve(&o.require, "--require")?)
-        .with_verbose(o.verbose && !o.json)
+        .with_verbose(o.verbose)
         // A count beyond the address space is more than any spec has tests
         // to combine: the largest count stands for it.
         .with_tie_limit(usize::try_from(o.tie_limit).unwrap_or(usize::MAX))

@@ -809,6 +809,13 @@ fn solve_highs(
     robust: bool,
 ) -> Result<MilpOutcome, String> {
     use highs::{HighsModelStatus, HighsSolutionStatus};
+    // Declared before the model, so dropped after it: HiGHS has closed
+    // the file when the log is copied.
+    let log = if verbose {
+        Some(HighsLog::create()?)
+    } else {
+        None
+    };
     let mut p = good_lp::solvers::highs::highs(b.vars.minimise(b.objective));
     for c in b.constraints {
         p.add_constraint(c);
@@ -823,10 +830,10 @@ fn solve_highs(
             .map_err(|e| format!("HiGHS rejected option `{name}`: {e:?}"))
     }
     opt(&mut m, "output_flag", verbose)?;
-    if verbose {
+    if let Some(log) = &log {
         // HiGHS logs to stdout; keep stdout for results.
         opt(&mut m, "log_to_console", false)?;
-        opt(&mut m, "log_file", "/dev/stderr")?;
+        opt(&mut m, "log_file", log.path.to_string_lossy().as_ref())?;
     }
     opt(&mut m, "threads", 1i32)?;
     opt(&mut m, "time_limit", time_limit_s.max(0.001))?;
@@ -907,6 +914,58 @@ fn solve_highs(
         (true, None) => return Err("HiGHS reports optimal but returned no solution".into()),
         (false, sel) => MilpOutcome::TimeLimit(sel, st),
     })
+}
+
+/// HiGHS's log of one MILP under `verbose`, copied to stderr when dropped.
+/// HiGHS opens its log file for writing, truncating it, so naming
+/// `/dev/stderr` would truncate a log redirected to a file at every MILP
+/// (and whatever else was written there); each MILP logs to a file of its
+/// own in the temporary directory instead, created here so that it is
+/// this process's.
+struct HighsLog {
+    path: std::path::PathBuf,
+}
+
+impl HighsLog {
+    fn create() -> Result<Self, String> {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static NEXT: AtomicU64 = AtomicU64::new(0);
+        let dir = std::env::temp_dir();
+        let mut last = None;
+        for _ in 0..16 {
+            let n = NEXT.fetch_add(1, Ordering::Relaxed);
+            let path = dir.join(format!("persys-plan-highs-{}-{n}.log", std::process::id()));
+            match std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&path)
+            {
+                Ok(_) => return Ok(HighsLog { path }),
+                Err(e) => last = Some(e),
+            }
+        }
+        Err(format!(
+            "no file for HiGHS's log (--verbose) in {}: {}",
+            dir.display(),
+            last.map_or_else(String::new, |e| e.to_string())
+        ))
+    }
+}
+
+impl Drop for HighsLog {
+    fn drop(&mut self) {
+        use std::io::Write;
+        match std::fs::read(&self.path) {
+            Ok(text) => {
+                let _ = std::io::stderr().lock().write_all(&text);
+            }
+            Err(e) => eprintln!(
+                "HiGHS's log at {} could not be read: {e}",
+                self.path.display()
+            ),
+        }
+        let _ = std::fs::remove_file(&self.path);
+    }
 }
 
 #[cfg(feature = "cbc")]
