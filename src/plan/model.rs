@@ -811,11 +811,11 @@ fn solve_highs(
     use highs::{HighsModelStatus, HighsSolutionStatus};
     // Declared before the model, so dropped after it: HiGHS has closed
     // the file when the log is copied.
-    let log = if verbose {
-        Some(HighsLog::create()?)
-    } else {
-        None
-    };
+    // A log that cannot be kept costs the log, not the plan: said once
+    // per MILP on stderr, where the log would have gone.
+    let log = verbose
+        .then(|| HighsLog::create().map_err(|e| eprintln!("{e}; this MILP runs without its log")))
+        .and_then(Result::ok);
     let mut p = good_lp::solvers::highs::highs(b.vars.minimise(b.objective));
     for c in b.constraints {
         p.add_constraint(c);
@@ -829,7 +829,7 @@ fn solve_highs(
         m.try_set_option(name, v)
             .map_err(|e| format!("HiGHS rejected option `{name}`: {e:?}"))
     }
-    opt(&mut m, "output_flag", verbose)?;
+    opt(&mut m, "output_flag", log.is_some())?;
     if let Some(log) = &log {
         // HiGHS logs to stdout; keep stdout for results.
         opt(&mut m, "log_to_console", false)?;
