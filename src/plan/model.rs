@@ -647,13 +647,8 @@ fn tie_rows(
     // so the designs found are early in test order and fewer steps towards
     // the first are needed. Measured on the 100-module kappa-5 robust plan
     // (seed 3): see docs/performance.md.
-    let mut cost_obj = cost.clone();
     let n = x.len().max(1) as f64;
-    for (k, v) in x.iter().enumerate() {
-        if let Some(v) = v {
-            cost_obj.add_mul(TIE_BREAK * (k + 1) as f64 / n, *v);
-        }
-    }
+    let cost_obj = cost.clone() + order_objective(x, |k| TIE_BREAK * (k + 1) as f64 / n);
     constraints.push(cost.leq(q.cap));
     for design in &q.avoid {
         let mut e = Expression::default();
@@ -710,19 +705,20 @@ fn tie_rows(
         }
     }
     if q.by_order {
-        order_objective(x)
+        order_objective(x, |k| (k + 1) as f64)
     } else {
         cost_obj
     }
 }
 
-/// `sum (k + 1) x_k`: earlier tests cost less, so that each answer tends
-/// to be far ahead in test order and few queries are needed.
-fn order_objective(x: &[Option<Variable>]) -> Expression {
+/// `sum weight(k) x_k` with a weight growing with `k`: earlier tests cost
+/// less, so that each answer tends to be far ahead in test order and few
+/// queries are needed (as the objective, or as the cost's tie-break).
+fn order_objective(x: &[Option<Variable>], weight: impl Fn(usize) -> f64) -> Expression {
     let mut order = Expression::with_capacity(x.len());
     for (k, v) in x.iter().enumerate() {
         if let Some(v) = v {
-            order.add_mul((k + 1) as f64, *v);
+            order.add_mul(weight(k), *v);
         }
     }
     order
