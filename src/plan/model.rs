@@ -262,23 +262,30 @@ impl Rows {
         (indeg_met && robust_met).then_some(sel)
     }
 
-    /// The equal-cost swaps of design `base` (which meets every row) that
-    /// still meet every row valid for `target`: pairs `(a, b)` of a
-    /// selected test `a` that is not required and an unselected allowed
-    /// test `b` of the same, nonzero cost, with `base` less `a` plus `b`
-    /// meeting every row. In order of `a` from the last test, then `b`
-    /// from the first (so that a swap with `b < a` comes before `base` in
-    /// test order); the first `limit` pairs that `keep` accepts.
+    /// The exchanges of design `base` (which meets every row) that still
+    /// meet every row valid for `target`: a selected test `a` that is not
+    /// required and has a nonzero cost, left out for a set `S` of at most
+    /// [`EXCHANGE_SIZE`] unselected allowed tests costing at most `a`'s
+    /// cost plus `slack`, with `base` less `a` plus `S` meeting every row
+    /// and no smaller part of `S` doing so. With `earlier`, every test of
+    /// `S` comes before `a` (so the exchange comes before `base` in test
+    /// order). In order of `a` from the last test, then of `S` by size,
+    /// then by its tests from the first; the first `limit` that `keep`
+    /// accepts.
     ///
     /// Only the rows holding `a` can fail when `a` is left out, and only
-    /// those that do fail need `b`: the rest hold with `b` added.
-    pub fn swaps(
+    /// those that do fail need `S`: each step adds a test of the first
+    /// failing row, so every minimal `S` is reached (one of its tests lies
+    /// in that row, or the row would still fail).
+    pub fn exchanges(
         &self,
         base: &[bool],
         target: usize,
-        mut keep: impl FnMut(usize, usize) -> bool,
+        slack: f64,
+        earlier: bool,
+        mut keep: impl FnMut(usize, &[usize]) -> bool,
         limit: usize,
-    ) -> Vec<(usize, usize)> {
+    ) -> Vec<(usize, Vec<usize>)> {
         let n = self.costs.len();
         let mut out = Vec::new();
         if base.len() != n || limit == 0 {
@@ -307,15 +314,20 @@ impl Rows {
                 .map(|&r| &flat[r])
                 .filter(|row| row.have(&sel) < row.need)
                 .collect();
-            for b in 0..n {
-                if sel[b] || b == a || !self.allowed[b] || self.costs[b] != self.costs[a] {
-                    continue;
-                }
-                sel[b] = true;
-                let holds = broken.iter().all(|row| row.have(&sel) >= row.need);
-                sel[b] = false;
-                if holds && keep(a, b) {
-                    out.push((a, b));
+            let search = Exchange {
+                allowed: &self.allowed,
+                costs: &self.costs,
+                broken: &broken,
+                below: if earlier { a } else { n },
+                skip: a,
+            };
+            let mut found = Vec::new();
+            search.extend(&mut sel, &mut Vec::new(), self.costs[a] + slack, &mut found);
+            found.sort_by(|x: &Vec<usize>, y| x.len().cmp(&y.len()).then_with(|| x.cmp(y)));
+            found.dedup();
+            for set in found {
+                if keep(a, &set) {
+                    out.push((a, set));
                     if out.len() == limit {
                         return out;
                     }
@@ -378,6 +390,78 @@ impl Rows {
 struct FlatRow {
     terms: Vec<(Vec<u32>, u64)>,
     need: u64,
+}
+
+/// Tests an exchange adds at most ([`Rows::exchanges`]): the answers the
+/// 100-module kappa-5 robust plans' tie MILPs found were one test for one,
+/// two or three of the same total cost, and larger ones (three for four,
+/// five for four), which a search this size would not reach.
+pub const EXCHANGE_SIZE: usize = 3;
+
+/// The search of [`Rows::exchanges`] for one left-out test.
+struct Exchange<'r> {
+    allowed: &'r [bool],
+    costs: &'r [f64],
+    /// The rows the left-out test held that fail without it.
+    broken: &'r [&'r FlatRow],
+    /// Tests at or after this index are not added.
+    below: usize,
+    /// The left-out test.
+    skip: usize,
+}
+
+impl Exchange<'_> {
+    /// Adds tests of the first failing row to `sel` (recorded in `set`)
+    /// within `budget`; each set after which no row fails, and that no
+    /// test of it can leave, goes to `found`, sorted.
+    fn extend(
+        &self,
+        sel: &mut [bool],
+        set: &mut Vec<usize>,
+        budget: f64,
+        found: &mut Vec<Vec<usize>>,
+    ) {
+        let Some(row) = self.broken.iter().find(|row| row.have(sel) < row.need) else {
+            if !set.is_empty() && self.minimal(sel, set) {
+                let mut s = set.clone();
+                s.sort_unstable();
+                found.push(s);
+            }
+            return;
+        };
+        if set.len() == EXCHANGE_SIZE {
+            return;
+        }
+        for (tests, _) in &row.terms {
+            for &k in tests {
+                let k = k as usize;
+                if sel[k]
+                    || k == self.skip
+                    || k >= self.below
+                    || !self.allowed[k]
+                    || self.costs[k] > budget
+                {
+                    continue;
+                }
+                sel[k] = true;
+                set.push(k);
+                self.extend(sel, set, budget - self.costs[k], found);
+                set.pop();
+                sel[k] = false;
+            }
+        }
+    }
+
+    /// Whether every test of `set` is needed: without any one of them, a
+    /// row fails.
+    fn minimal(&self, sel: &mut [bool], set: &[usize]) -> bool {
+        set.iter().all(|&k| {
+            sel[k] = false;
+            let fails = self.broken.iter().any(|row| row.have(sel) < row.need);
+            sel[k] = true;
+            fails
+        })
+    }
 }
 
 impl FlatRow {
@@ -1098,26 +1182,33 @@ mod tests {
     use crate::plan::model::{Found, Rows};
 
     proptest::proptest! {
-        #![proptest_config(proptest::prelude::ProptestConfig { cases: 500, max_global_rejects: 20_000, ..Default::default() })]
+        #![proptest_config(proptest::prelude::ProptestConfig { cases: 4000, max_global_rejects: 100_000, ..Default::default() })]
 
-        /// The swaps are exactly the equal-cost, nonzero-cost exchanges of
-        /// a selected free test for an unselected allowed one after which
-        /// every row still holds (checked by mending: a selection that
-        /// meets every row comes back unchanged), in their order.
+        /// The exchanges are exactly the minimal ones: a selected free
+        /// test of nonzero cost left out for at most `EXCHANGE_SIZE`
+        /// unselected allowed tests within its cost plus the slack (before
+        /// it, when asked), after which every row holds and no smaller part
+        /// of the added tests would do (checked by mending: a selection
+        /// that meets every row comes back unchanged), in their order.
         #[test]
-        fn swaps_are_the_exchanges_that_keep_every_row(
-            tests in proptest::collection::vec((0u8..3, proptest::bool::weighted(0.85), proptest::bool::weighted(0.1), proptest::bool::ANY), 2..8),
-            cuts in proptest::collection::vec((proptest::collection::vec(0u32..8, 1..4), 1usize..3), 0..6),
+        fn exchanges_are_the_minimal_ones_that_keep_every_row(
+            tests in proptest::collection::vec((0usize..6, proptest::bool::weighted(0.9), proptest::bool::weighted(0.05), proptest::bool::ANY), 3..9),
+            cuts in proptest::collection::vec((proptest::collection::vec(0u32..8, 1..6), 1usize..3), 0..10),
             indeg in proptest::collection::vec(proptest::collection::vec(proptest::collection::vec(0u32..8, 1..3), 1..4), 0..4),
             robust in proptest::collection::vec(proptest::collection::vec((0u32..8, 1u32..4), 1..4), 0..2),
             cover in 1u32..3,
             target in 1usize..3,
+            slack in 0u8..3,
+            earlier in proptest::bool::ANY,
         ) {
             let n = tests.len() as u32;
-            let costs: Vec<f64> = tests.iter().map(|t| f64::from(t.0)).collect();
+            // Halves, so that sums of costs are exact: mostly cheap tests,
+            // so that a dear one can be exchanged for two or three of them.
+            let costs: Vec<f64> = tests.iter().map(|t| [0.5, 0.5, 0.5, 1.5, 2.0, 0.0][t.0]).collect();
             let allowed: Vec<bool> = tests.iter().map(|t| t.1 || t.2).collect();
             let fixed: Vec<bool> = tests.iter().map(|t| t.2).collect();
             let picked: Vec<bool> = tests.iter().map(|t| t.2 || (t.1 && t.3)).collect();
+            let slack = f64::from(slack) / 2.0;
             let mut rows = Rows::new(costs.clone(), allowed.clone(), fixed.clone());
             rows.cover = cover;
             for (cut, from) in cuts {
@@ -1135,26 +1226,57 @@ mod tests {
             // when some row cannot be met at all).
             let base = rows.mended(picked, target).or_else(|| rows.mended(allowed.clone(), target));
             proptest::prop_assume!(base.is_some());
-            let base = base.unwrap_or_default();
+            let mut base = base.unwrap_or_default();
             proptest::prop_assert!(meets(&base));
-            let mut every = Vec::new();
-            for a in (0..base.len()).rev() {
-                for b in 0..base.len() {
-                    if !base[a] || fixed[a] || base[b] || !allowed[b] || costs[a] != costs[b] || costs[a] == 0.0 {
-                        continue;
-                    }
-                    let mut d = base.clone();
-                    d[a] = false;
-                    d[b] = true;
-                    if meets(&d) {
-                        every.push((a, b));
+            // Every test of the base needed (the planner's designs have
+            // their unneeded tests dropped), so that leaving one out breaks
+            // rows that an exchange has to repair.
+            for k in (0..base.len()).rev() {
+                if base[k] && !fixed[k] {
+                    base[k] = false;
+                    if !meets(&base) {
+                        base[k] = true;
                     }
                 }
             }
-            proptest::prop_assert_eq!(rows.swaps(&base, target, |_, _| true, usize::MAX), every.clone());
+            let len = base.len();
+            let with = |a: usize, set: &[usize]| {
+                let mut d = base.clone();
+                d[a] = false;
+                for &b in set {
+                    d[b] = true;
+                }
+                d
+            };
+            let mut every = Vec::new();
+            for a in (0..len).rev() {
+                if !base[a] || fixed[a] || costs[a] == 0.0 {
+                    continue;
+                }
+                // Every set of unselected allowed tests (other than `a`),
+                // as a bit mask, by size and then in order.
+                let mut sets: Vec<Vec<usize>> = (1u32..1 << len)
+                    .map(|m| (0..len).filter(|&k| m & (1 << k) != 0).collect::<Vec<usize>>())
+                    .filter(|set| set.len() <= crate::plan::model::EXCHANGE_SIZE)
+                    .filter(|set| set.iter().all(|&b| !base[b] && b != a && allowed[b] && (!earlier || b < a)))
+                    .filter(|set| set.iter().map(|&b| costs[b]).sum::<f64>() <= costs[a] + slack)
+                    .collect();
+                sets.sort_by(|x, y| x.len().cmp(&y.len()).then_with(|| x.cmp(y)));
+                for set in sets {
+                    let smaller = (0..set.len()).any(|i| {
+                        let mut part = set.clone();
+                        part.remove(i);
+                        meets(&with(a, &part))
+                    });
+                    if meets(&with(a, &set)) && !smaller {
+                        every.push((a, set));
+                    }
+                }
+            }
+            proptest::prop_assert_eq!(rows.exchanges(&base, target, slack, earlier, |_, _| true, usize::MAX), every.clone());
             // `keep` and `limit` take a prefix of what they accept.
-            let odd: Vec<(usize, usize)> = every.iter().copied().filter(|&(a, _)| a % 2 == 1).take(2).collect();
-            proptest::prop_assert_eq!(rows.swaps(&base, target, |a, _| a % 2 == 1, 2), odd);
+            let odd: Vec<(usize, Vec<usize>)> = every.iter().filter(|(a, _)| a % 2 == 1).take(2).cloned().collect();
+            proptest::prop_assert_eq!(rows.exchanges(&base, target, slack, earlier, |a, _| a % 2 == 1, 2), odd);
         }
     }
 

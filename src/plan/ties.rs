@@ -28,8 +28,8 @@ use super::planner::{Ended, Planner, Run};
 /// strictly earlier in test order; this bounds the search's length).
 const MAX_STEPS: usize = 16;
 
-/// Equal-cost swaps a robust planner checks for each tie query before it
-/// asks the MILP (each check is one verification of a design).
+/// Exchanges a robust planner checks for each tie query before it asks
+/// the MILP (each check is one verification of a design).
 const SWAP_CHECKS: usize = 4;
 
 /// Whether design `a` comes before design `b` in test order: at the last
@@ -148,14 +148,16 @@ impl Planner<'_> {
         Ok((best, ties))
     }
 
-    /// An answer to a tie query from the designs in `bases` by one swap of
-    /// equal-cost tests, for a robust planner: its tie MILPs spend seconds
-    /// at the root (the 100-module kappa-5 plan: 8 to 10 s each), where
-    /// checking a design is one verification. The swaps that keep every
-    /// row of the MILP and meet the query ([`super::model::Rows::swaps`])
-    /// are verified in turn, at most [`SWAP_CHECKS`] of them; an answer is
-    /// a verified design like the MILP's, its unneeded zero-cost tests
-    /// dropped. `None` sends the query to the MILP.
+    /// An answer to a tie query from the designs in `bases` by one
+    /// exchange, for a robust planner: its tie MILPs spend seconds at the
+    /// root (the 100-module kappa-5 plan: 2 to 7 s each), where checking a
+    /// design is one verification. The exchanges of one test for at most
+    /// [`super::model::EXCHANGE_SIZE`] others within the cost cap that keep
+    /// every row of the MILP and meet the query
+    /// ([`super::model::Rows::exchanges`]) are verified in turn, at most
+    /// [`SWAP_CHECKS`] of them; an answer is a verified design like the
+    /// MILP's, its unneeded zero-cost tests dropped. `None` sends the query
+    /// to the MILP.
     fn swap_answer(
         &self,
         query: &TieQuery,
@@ -173,19 +175,26 @@ impl Planner<'_> {
                 && !query.avoid.iter().any(|f| superset(d, f))
                 && query.below.as_ref().is_none_or(|b| before(d, b))
         };
-        let swapped = |base: &[bool], a: usize, b: usize| {
+        let exchanged = |base: &[bool], a: usize, set: &[usize]| {
             let mut d = base.to_vec();
             d[a] = false;
-            d[b] = true;
+            for &b in set {
+                d[b] = true;
+            }
             d
         };
         let mut checks = 0;
         let mut answer = None;
         'bases: for base in bases {
-            let keep = |a: usize, b: usize| meets(&swapped(base, a, b));
-            for (a, b) in self.rows.swaps(base, target, keep, SWAP_CHECKS - checks) {
+            let slack = (query.cap - self.selection_cost(base)).max(0.0);
+            let keep = |a: usize, set: &[usize]| meets(&exchanged(base, a, set));
+            let earlier = query.below.is_some();
+            for (a, set) in
+                self.rows
+                    .exchanges(base, target, slack, earlier, keep, SWAP_CHECKS - checks)
+            {
                 checks += 1;
-                let d = swapped(base, a, b);
+                let d = exchanged(base, a, &set);
                 match self.reaches(&d, target, run) {
                     Ok(true) => {
                         let d = self.prune_free_tests(d, target, run);
