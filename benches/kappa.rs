@@ -65,7 +65,7 @@ fn certificate(c: &mut Criterion) {
             .clone(),
     )];
     for spec in ["specs/av-stack.yaml", "specs/apollo-obstacles.yaml"] {
-        let s = persys_plan::spec::Spec::from_path(std::path::Path::new(spec)).unwrap();
+        let s = persys_plan::spec::Spec::from_path(&common::repo_file(spec)).unwrap();
         let u = persys_plan::unroll::unroll(&s, &Default::default(), spec).unwrap();
         cases.push((s.name().to_string(), u.graph().clone()));
     }
@@ -125,7 +125,7 @@ fn review(c: &mut Criterion) {
     let cases = [
         (
             "av_stack",
-            std::fs::read("specs/av-stack.yaml").expect("run from the repository root"),
+            std::fs::read(common::repo_file("specs/av-stack.yaml")).unwrap(),
         ),
         (
             "stack_100k_nodes",
@@ -164,8 +164,7 @@ fn unroll_beside_kappa(c: &mut Criterion) {
     use persys_plan::unroll::unroll;
     let mut group = c.benchmark_group("unroll_beside_kappa");
     group.sample_size(10);
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/specs/av-stack.yaml");
-    let text = std::fs::read_to_string(path).unwrap();
+    let text = std::fs::read_to_string(common::repo_file("specs/av-stack.yaml")).unwrap();
     let spec = Spec::from_yaml_str(&text, "av-stack.yaml")
         .unwrap()
         .with_window(Window::Steps(28_000))

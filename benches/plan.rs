@@ -1,4 +1,5 @@
-//! The planner on the bundled specs and on a generated 60-test spec.
+//! The planner on the bundled specs, on generated specs up to full-stack
+//! scale, and robust plans beside plain ones.
 
 use persys_plan_benches as common;
 
@@ -9,7 +10,7 @@ use persys_plan::spec::Spec;
 use persys_plan::unroll::unroll;
 
 fn load(path: &str) -> (Spec, persys_plan::unroll::UnrolledGraph) {
-    let spec = Spec::from_path(std::path::Path::new(path)).unwrap();
+    let spec = Spec::from_path(&common::repo_file(path)).unwrap();
     let u = unroll(&spec, &Limits::default(), path).unwrap();
     (spec, u)
 }
@@ -167,6 +168,47 @@ fn full_stack(c: &mut Criterion) {
     group.finish();
 }
 
+/// Robust plans beside the plain plan on the same spec (the ratio the
+/// review questions are judged by): the generated 40-module, 400-test spec
+/// at kappa 2 and the 100-module, 1500-test one at kappa 5, start-up
+/// window (`gen spec ... --seed 1`, then `--target-kappa K --robust
+/// --alignment start`).
+fn robust(c: &mut Criterion) {
+    let mut group = c.benchmark_group("plan_robust");
+    group.sample_size(10);
+    for (modules, tests, k) in [(40usize, 400usize, 2usize), (100, 1500, 5)] {
+        let yaml = persys_plan::gen::full_stack_yaml(modules, tests, 10, 1);
+        let (spec, u) = common::unrolled(&yaml);
+        let plain = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
+        let out = plain.robust().plan(k).unwrap();
+        assert_eq!(out.status(), PlanStatus::Optimal);
+        split(&format!("{modules}m/{tests}t K={k} robust"), &out);
+        eprintln!(
+            "{modules}m/{tests}t K={k} robust: ties {:.3} s of the planner's {:.3} s",
+            out.timing().ties_s,
+            out.timing().total_s
+        );
+        group.bench_function(format!("{modules}m_{tests}t_k{k}_plain"), |b| {
+            b.iter(|| {
+                Planner::new(&spec, &u, &PlanSettings::new())
+                    .unwrap()
+                    .plan(k)
+                    .unwrap()
+            })
+        });
+        group.bench_function(format!("{modules}m_{tests}t_k{k}_robust"), |b| {
+            b.iter(|| {
+                Planner::new(&spec, &u, &PlanSettings::new())
+                    .unwrap()
+                    .robust()
+                    .plan(k)
+                    .unwrap()
+            })
+        });
+    }
+    group.finish();
+}
+
 /// The generator at its node limit (3000 nodes, kappa 20) beside one
 /// kappa run on the graph it returns.
 fn generator(c: &mut Criterion) {
@@ -230,5 +272,5 @@ fn windows(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bundled, generated, full_stack, generator, windows);
+criterion_group!(benches, bundled, generated, full_stack, robust, generator, windows);
 criterion_main!(benches);

@@ -9,6 +9,14 @@ use persys_plan::unroll::{unroll, UnrolledGraph};
 #[allow(unused_imports)]
 pub use persys_plan::gen::{hypercube, random_digraph as random_graph, stack_yaml};
 
+/// A file of the repository by its path from the repository root (a
+/// bench runs in this crate's folder, one below).
+pub fn repo_file(path: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(path)
+}
+
 /// Parses and unrolls a generated spec.
 pub fn unrolled(yaml: &str) -> (Spec, UnrolledGraph) {
     let spec = Spec::from_yaml_str(yaml, "generated.yaml").unwrap();
