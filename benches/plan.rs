@@ -188,23 +188,14 @@ fn robust(c: &mut Criterion) {
             out.timing().ties_s,
             out.timing().total_s
         );
-        group.bench_function(format!("{modules}m_{tests}t_k{k}_plain"), |b| {
-            b.iter(|| {
-                Planner::new(&spec, &u, &PlanSettings::new())
-                    .unwrap()
-                    .plan(k)
-                    .unwrap()
-            })
-        });
-        group.bench_function(format!("{modules}m_{tests}t_k{k}_robust"), |b| {
-            b.iter(|| {
-                Planner::new(&spec, &u, &PlanSettings::new())
-                    .unwrap()
-                    .robust()
-                    .plan(k)
-                    .unwrap()
-            })
-        });
+        for (label, robust) in [("plain", false), ("robust", true)] {
+            group.bench_function(format!("{modules}m_{tests}t_k{k}_{label}"), |b| {
+                b.iter(|| {
+                    let p = Planner::new(&spec, &u, &PlanSettings::new()).unwrap();
+                    if robust { p.robust() } else { p }.plan(k).unwrap()
+                })
+            });
+        }
     }
     group.finish();
 }
