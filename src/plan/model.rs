@@ -1184,6 +1184,82 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig { cases: 4000, max_global_rejects: 100_000, ..Default::default() })]
 
+        /// A mended selection keeps the given tests (and the required
+        /// ones), adds only allowed tests and meets every row valid for
+        /// the target, by a count over the rows' edge sets; there is one
+        /// whenever the selection meets every row but the cuts and the
+        /// allowed tests together meet the cuts.
+        #[test]
+        fn a_mended_selection_meets_every_row(
+            tests in proptest::collection::vec((0usize..4, proptest::bool::weighted(0.85), proptest::bool::weighted(0.1), proptest::bool::ANY), 2..9),
+            cuts in proptest::collection::vec((proptest::collection::vec(0u32..8, 1..5), 1usize..4), 0..8),
+            indeg in proptest::collection::vec(proptest::collection::vec(proptest::collection::vec(0u32..8, 1..3), 1..5), 0..4),
+            lost in proptest::collection::vec(proptest::collection::vec(proptest::collection::vec(0u32..8, 1..3), 1..5), 0..3),
+            robust in proptest::collection::vec(proptest::collection::vec((0u32..8, 0u32..4), 1..5), 0..3),
+            cover in 1u32..3,
+            target in 0usize..4,
+        ) {
+            let n = tests.len() as u32;
+            let costs: Vec<f64> = tests.iter().map(|t| [0.5, 1.0, 2.5, 0.0][t.0]).collect();
+            let allowed: Vec<bool> = tests.iter().map(|t| t.1 || t.2).collect();
+            let fixed: Vec<bool> = tests.iter().map(|t| t.2).collect();
+            let sel: Vec<bool> = tests.iter().map(|t| t.3).collect();
+            let wrap = |sets: Vec<Vec<Vec<u32>>>| -> Vec<Vec<Vec<u32>>> {
+                sets.into_iter().map(|r| r.into_iter().map(|s| s.into_iter().map(|k| k % n).collect()).collect()).collect()
+            };
+            let (indeg, lost) = (wrap(indeg), wrap(lost));
+            let cuts: Vec<(Vec<u32>, usize)> = cuts.into_iter().map(|(c, f)| (c.into_iter().map(|k| k % n).collect(), f)).collect();
+            let robust: Vec<Vec<(u32, u32)>> = robust.into_iter().map(|r| r.into_iter().map(|(k, m)| (k % n, m)).collect()).collect();
+            let mut rows = Rows::new(costs, allowed.clone(), fixed.clone());
+            rows.cover = cover;
+            for (cut, from) in &cuts {
+                rows.add_cut(cut.clone(), *from);
+            }
+            for sets in &indeg {
+                rows.add_indeg(sets.clone());
+            }
+            for sets in &lost {
+                rows.add_lost_indeg(sets.clone());
+            }
+            for row in &robust {
+                rows.add_robust(row.clone());
+            }
+            // The rows read off the inputs, not off `Rows`: a cut needs
+            // `cover` of its distinct tests, an in-degree row `target` edges
+            // with a selected test, a robust row a weight above `target`
+            // (each pair weighing in, as in the MILP's row). Mending adds
+            // tests for the cuts only.
+            let cuts_met = |x: &[bool]| {
+                cuts.iter().filter(|(_, f)| *f <= target).all(|(c, _)| {
+                    let mut c = c.clone();
+                    c.sort_unstable();
+                    c.dedup();
+                    c.iter().filter(|&&k| x[k as usize]).count() >= cover as usize
+                })
+            };
+            let others_met = |x: &[bool]| {
+                let on = |k: &u32| x[*k as usize];
+                target == 0
+                    || (indeg.iter().chain(&lost).all(|r| r.iter().filter(|s| s.iter().any(on)).count() >= target)
+                        && robust.iter().all(|r| r.iter().filter(|(k, _)| on(k)).map(|&(_, m)| u64::from(m)).sum::<u64>() > target as u64))
+            };
+            let start: Vec<bool> = (0..sel.len()).map(|k| allowed[k] && (sel[k] || fixed[k])).collect();
+            let got = rows.mended(sel.clone(), target);
+            if others_met(&start) && cuts_met(&allowed) {
+                proptest::prop_assert!(got.is_some(), "no mended selection");
+            }
+            if let Some(m) = got {
+                proptest::prop_assert!(cuts_met(&m) && others_met(&m));
+                for k in 0..m.len() {
+                    proptest::prop_assert!(!m[k] || allowed[k], "test {} is not allowed", k);
+                    proptest::prop_assert!(m[k] || !start[k], "test {} dropped", k);
+                }
+                if cuts_met(&start) {
+                    proptest::prop_assert_eq!(&m, &start, "a selection meeting every row is kept as it is");
+                }
+            }
+        }
+
         /// The exchanges are exactly the minimal ones: a selected free
         /// test of nonzero cost left out for at most `EXCHANGE_SIZE`
         /// unselected allowed tests within its cost plus the slack (before
