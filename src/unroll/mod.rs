@@ -57,10 +57,8 @@ pub struct NodeInfo {
 pub struct UnrolledGraph {
     graph: DiagGraph,
     nodes: Vec<NodeInfo>,
-    /// CSR over edges: the tests producing edge `e` are
-    /// `edge_tests[edge_test_start[e]..edge_test_start[e + 1]]`, sorted.
-    edge_test_start: Vec<u32>,
-    edge_tests: Vec<TestId>,
+    /// The tests producing each edge, sorted.
+    tests: EdgeTestTable,
     window_s: Option<f64>,
     test_count: usize,
 }
@@ -76,9 +74,7 @@ impl UnrolledGraph {
     }
     /// The tests that produce edge `e` (an index into `graph().edges()`).
     pub fn edge_tests(&self, e: usize) -> &[TestId] {
-        let lo = self.edge_test_start[e] as usize;
-        let hi = self.edge_test_start[e + 1] as usize;
-        &self.edge_tests[lo..hi]
+        self.tests.of(e)
     }
     /// Window length in seconds (`None` when every module is static).
     pub fn window_s(&self) -> Option<f64> {
@@ -92,8 +88,10 @@ impl UnrolledGraph {
     /// test lists, in memory order.
     pub fn edges_per_test(&self) -> Vec<usize> {
         let mut count = vec![0usize; self.test_count];
-        for t in &self.edge_tests {
-            count[t.index()] += 1;
+        for e in 0..self.graph.edge_count() {
+            for t in self.edge_tests(e) {
+                count[t.index()] += 1;
+            }
         }
         count
     }
@@ -820,9 +818,68 @@ fn merge_instances(
     true
 }
 
-/// Sorted distinct edges, and the tests of each as a CSR: edge `e`'s tests
-/// are `tests[start[e]..start[e + 1]]`.
-type EdgeTests = (Vec<(u32, u32)>, Vec<u32>, Vec<TestId>);
+/// Sorted distinct edges, and the tests of each.
+type EdgeTests = (Vec<(u32, u32)>, EdgeTestTable);
+
+/// The tests of each edge, sorted. Most edges come from one test, so an
+/// edge holds its test's id inline, and only an edge of several tests (or
+/// a test id with [`EdgeTestTable::SHARED`] set) holds `SHARED | i` for
+/// the `i`-th list of `shared`: 4 bytes per edge where a CSR over every
+/// edge takes 8 and the instances' ids.
+#[derive(Clone, Debug, Default)]
+struct EdgeTestTable {
+    head: Vec<TestId>,
+    /// List `i` is `shared[shared_start[i]..shared_start[i + 1]]`.
+    shared_start: Vec<u32>,
+    shared: Vec<TestId>,
+}
+
+impl EdgeTestTable {
+    /// The bit that marks a shared list's index in `head`.
+    const SHARED: u32 = 1 << 31;
+
+    /// Edge `e`'s tests.
+    fn of(&self, e: usize) -> &[TestId] {
+        let h = &self.head[e];
+        if h.0 & Self::SHARED == 0 {
+            return std::slice::from_ref(h);
+        }
+        let i = (h.0 & !Self::SHARED) as usize;
+        &self.shared[self.shared_start[i] as usize..self.shared_start[i + 1] as usize]
+    }
+
+    /// A new edge, produced by `t`.
+    fn push_edge(&mut self, t: TestId) {
+        if t.0 & Self::SHARED == 0 {
+            self.head.push(t);
+        } else {
+            self.head.push(TestId(Self::SHARED | self.shared_start.len() as u32));
+            self.shared_start.push(self.shared.len() as u32);
+            self.shared.push(t);
+        }
+    }
+
+    /// Test `t` producing the last edge too (tests arrive sorted, so the
+    /// last edge's list is the last of `shared` once it has two).
+    fn push_test(&mut self, t: TestId) {
+        let Some(h) = self.head.last_mut() else {
+            return;
+        };
+        if h.0 & Self::SHARED == 0 {
+            let first = *h;
+            *h = TestId(Self::SHARED | self.shared_start.len() as u32);
+            self.shared_start.push(self.shared.len() as u32);
+            self.shared.push(first);
+        }
+        self.shared.push(t);
+    }
+
+    fn finish(mut self) -> EdgeTestTable {
+        self.shared_start.push(self.shared.len() as u32);
+        self.head.shrink_to_fit();
+        self
+    }
+}
 
 /// The edges of a spec with no persistent module, built as
 /// [`merge_instances`] emits them: only the edges are stored. `None` if a
@@ -891,8 +948,7 @@ fn assemble(
 /// distinct: an instance on the last edge adds its test to it.
 struct EdgeBuilder {
     edges: Vec<(u32, u32)>,
-    start: Vec<u32>,
-    tests: Vec<TestId>,
+    tests: EdgeTestTable,
 }
 
 impl EdgeBuilder {
@@ -900,22 +956,26 @@ impl EdgeBuilder {
     fn with_capacity(n: usize) -> EdgeBuilder {
         EdgeBuilder {
             edges: Vec::with_capacity(n),
-            start: Vec::with_capacity(n + 1),
-            tests: Vec::with_capacity(n),
+            tests: EdgeTestTable {
+                head: Vec::with_capacity(n),
+                ..EdgeTestTable::default()
+            },
         }
     }
 
     fn push(&mut self, u: u32, v: u32, t: TestId) {
-        if self.edges.last() != Some(&(u, v)) {
+        if self.edges.last() == Some(&(u, v)) {
+            self.tests.push_test(t);
+        } else {
             self.edges.push((u, v));
-            self.start.push(self.tests.len() as u32);
+            self.tests.push_edge(t);
         }
-        self.tests.push(t);
     }
 
     fn finish(mut self) -> EdgeTests {
-        self.start.push(self.tests.len() as u32);
-        (self.edges, self.start, self.tests)
+        // Reserved for every instance; several tests share some edges.
+        self.edges.shrink_to_fit();
+        (self.edges, self.tests.finish())
     }
 }
 
@@ -926,13 +986,12 @@ fn unrolled(
     w: Option<f64>,
     names: Vec<String>,
     nodes: Vec<NodeInfo>,
-    (edges, edge_test_start, edge_tests): EdgeTests,
+    (edges, tests): EdgeTests,
 ) -> UnrolledGraph {
     UnrolledGraph {
         graph: DiagGraph::from_sorted_unique(std::sync::Arc::new(names), edges),
         nodes,
-        edge_test_start,
-        edge_tests,
+        tests,
         window_s: w,
         test_count: spec.tests().len(),
     }
@@ -1010,6 +1069,27 @@ mod tests {
 
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(400))]
+
+        /// The table gives every edge the tests pushed for it, in order,
+        /// ids with the shared bit set included (against a list per edge).
+        #[test]
+        fn the_edge_test_table_keeps_every_edge_s_tests(
+            edges in proptest::collection::vec(proptest::collection::vec(proptest::prop_oneof![0u32..6, (EdgeTestTable::SHARED - 2)..u32::MAX], 1..4), 0..30),
+        ) {
+            let mut table = EdgeTestTable::default();
+            for tests in &edges {
+                table.push_edge(TestId(tests[0]));
+                for &t in &tests[1..] {
+                    table.push_test(TestId(t));
+                }
+            }
+            let table = table.finish();
+            proptest::prop_assert_eq!(table.head.len(), edges.len());
+            for (e, tests) in edges.iter().enumerate() {
+                let got: Vec<u32> = table.of(e).iter().map(|t| t.0).collect();
+                proptest::prop_assert_eq!(&got, tests);
+            }
+        }
 
         /// The instances merged straight from the pairing rules are the
         /// instances generated test by test, sorted by tester: as a list
