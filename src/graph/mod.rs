@@ -79,7 +79,8 @@ pub(crate) struct Csr<'a> {
     pub in_start: &'a [u32],
     pub in_nbr: &'a [u32],
     pub out_start: &'a [u32],
-    pub out_nbr: &'a [u32],
+    /// Each edge `(tester, tested)`; an out-list is a run of it.
+    pub edges: &'a [(u32, u32)],
     pub out_pos: &'a [u32],
 }
 
@@ -95,7 +96,6 @@ pub struct DiagGraph {
     in_start: Arc<Vec<u32>>,
     in_nbr: Arc<Vec<u32>>,
     out_start: Arc<Vec<u32>>,
-    out_nbr: Arc<Vec<u32>>,
     out_pos: Arc<Vec<u32>>,
     /// Edge index of each in-list position (so syndromes can be read from
     /// the tested side).
@@ -205,7 +205,6 @@ impl DiagGraph {
         let mut in_fill = in_start.clone();
         // Edges are sorted by tester, so each tested node's list comes out
         // sorted by tester too; out lists are contiguous runs of `edges`.
-        let mut out_nbr = vec![0u32; m];
         let mut out_pos = vec![0u32; m];
         let mut in_edge = vec![0u32; m];
         for (e, &(u, v)) in edges.iter().enumerate() {
@@ -213,7 +212,6 @@ impl DiagGraph {
             in_nbr[p as usize] = u;
             in_edge[p as usize] = e as u32;
             in_fill[v as usize] += 1;
-            out_nbr[e] = v;
             out_pos[e] = p;
         }
         DiagGraph {
@@ -222,7 +220,6 @@ impl DiagGraph {
             in_start: Arc::new(in_start),
             in_nbr: Arc::new(in_nbr),
             out_start: Arc::new(out_start),
-            out_nbr: Arc::new(out_nbr),
             out_pos: Arc::new(out_pos),
             in_edge: Arc::new(in_edge),
         }
@@ -247,8 +244,8 @@ impl DiagGraph {
     pub fn edge_index(&self, u: NodeId, v: NodeId) -> Option<usize> {
         let lo = self.out_start[u.index()] as usize;
         let hi = self.out_start[u.index() + 1] as usize;
-        self.out_nbr[lo..hi]
-            .binary_search(&v.0)
+        self.edges[lo..hi]
+            .binary_search_by_key(&v.0, |&(_, w)| w)
             .ok()
             .map(|i| lo + i)
     }
@@ -283,11 +280,11 @@ impl DiagGraph {
         &self.in_nbr[lo..hi]
     }
 
-    /// Nodes that `u` tests (its out-neighbours), sorted.
-    pub fn tested_by(&self, u: NodeId) -> &[u32] {
-        let lo = self.out_start[u.index()] as usize;
-        let hi = self.out_start[u.index() + 1] as usize;
-        &self.out_nbr[lo..hi]
+    /// Nodes that `u` tests (its out-neighbours), sorted: the tested
+    /// side of `u`'s run of [`Self::edges`] (kept once, not as a list of
+    /// its own).
+    pub fn tested_by(&self, u: NodeId) -> impl ExactSizeIterator<Item = u32> + Clone + '_ {
+        self.edges[self.out_edges(u)].iter().map(|&(_, w)| w)
     }
 
     /// In-degree of `v`.
@@ -314,14 +311,14 @@ impl DiagGraph {
     }
 
     /// Raw CSR views for the flow engine: (in_start, in_nbr, out_start,
-    /// out_nbr, out_pos), where `out_pos[e]` is the position of edge `e`'s
+    /// edges, out_pos), where `out_pos[e]` is the position of edge `e`'s
     /// tester in the tested node's in-list.
     pub(crate) fn csr(&self) -> Csr<'_> {
         Csr {
             in_start: &self.in_start,
             in_nbr: &self.in_nbr,
             out_start: &self.out_start,
-            out_nbr: &self.out_nbr,
+            edges: &self.edges,
             out_pos: &self.out_pos,
         }
     }

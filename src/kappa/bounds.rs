@@ -93,10 +93,10 @@ pub fn bounds(g: &DiagGraph) -> KappaBounds {
 /// neighbour lists (out-neighbours by tested node, testers by tester), with
 /// no edge lookup (this runs for every node of every window).
 fn mutual(g: &DiagGraph, v: NodeId) -> usize {
-    let (out, inn) = (g.tested_by(v), g.testers(v));
+    let (out, inn) = (&g.edges()[g.out_edges(v)], g.testers(v));
     let (mut i, mut j, mut both) = (0, 0, 0);
     while i < out.len() && j < inn.len() {
-        match out[i].cmp(&inn[j]) {
+        match out[i].1.cmp(&inn[j]) {
             std::cmp::Ordering::Less => i += 1,
             std::cmp::Ordering::Greater => j += 1,
             std::cmp::Ordering::Equal => {
@@ -136,11 +136,7 @@ mod tests {
             let names = (0..n).map(|i| format!("p{i}")).collect();
             let g = DiagGraph::from_edges(names, edges).unwrap();
             for v in g.node_ids() {
-                let by_lookup = g
-                    .tested_by(v)
-                    .iter()
-                    .filter(|&&w| g.has_edge(NodeId(w), v))
-                    .count();
+                let by_lookup = g.tested_by(v).filter(|&w| g.has_edge(NodeId(w), v)).count();
                 assert_eq!(mutual(&g, v), by_lookup);
                 seen += by_lookup;
             }

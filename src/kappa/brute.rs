@@ -19,11 +19,7 @@ pub fn kappa_brute(g: &DiagGraph) -> Option<(usize, Vec<NodeId>, Vec<NodeId>)> {
     }
     let full: u32 = (1u32 << n) - 1;
     let out: Vec<u32> = (0..n as u32)
-        .map(|u| {
-            g.tested_by(NodeId(u))
-                .iter()
-                .fold(0u32, |m, &w| m | (1u32 << w))
-        })
+        .map(|u| g.tested_by(NodeId(u)).fold(0u32, |m, w| m | (1u32 << w)))
         .collect();
     // exposed[U] = nodes tested by someone outside U.
     let exposed: Vec<u32> = (0..=full)

@@ -219,7 +219,7 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
         in_start,
         in_nbr,
         out_start,
-        out_nbr,
+        edges,
         out_pos,
     } = g.csr();
     let stamp = sc.next_stamp();
@@ -297,7 +297,7 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
                 sc.queue.push(w);
             }
             for j in out_start[w as usize]..out_start[w as usize + 1] {
-                let t = out_nbr[j as usize];
+                let t = edges[j as usize].1;
                 let eb = n + out_pos[j as usize];
                 if sc.flow[eb as usize] > 0 && sc.seen_l[t as usize] != stamp {
                     sc.seen_l[t as usize] = stamp;

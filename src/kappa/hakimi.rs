@@ -93,11 +93,7 @@ pub fn kappa_hakimi(g: &DiagGraph) -> Result<usize, HakimiError> {
         });
     }
     let out: Vec<u64> = (0..n as u32)
-        .map(|u| {
-            g.tested_by(NodeId(u))
-                .iter()
-                .fold(0u64, |m, &w| m | (1u64 << w))
-        })
+        .map(|u| g.tested_by(NodeId(u)).fold(0u64, |m, w| m | (1u64 << w)))
         .collect();
     let mut kappa = 0;
     for t in 1..=upper {

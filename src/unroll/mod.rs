@@ -853,7 +853,8 @@ impl EdgeTestTable {
         if t.0 & Self::SHARED == 0 {
             self.head.push(t);
         } else {
-            self.head.push(TestId(Self::SHARED | self.shared_start.len() as u32));
+            self.head
+                .push(TestId(Self::SHARED | self.shared_start.len() as u32));
             self.shared_start.push(self.shared.len() as u32);
             self.shared.push(t);
         }
