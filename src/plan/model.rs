@@ -176,12 +176,13 @@ impl Rows {
         }
     }
 
-    /// Selection `sel` with tests added until it meets every cut valid
-    /// for `target`, greedily: each time the allowed test that meets the
-    /// most missed cuts per unit of cost (a free one first; the first in
-    /// id order among equals). A point of the MILP for `target` when `sel`
-    /// met every other row; `None` when an in-degree row is still unmet
-    /// or a missed cut has no allowed test.
+    /// Selection `sel` with tests added until it meets every row valid
+    /// for `target` (cuts, in-degree rows, a robust planner's lost-test
+    /// rows), greedily: each time the allowed test that helps the most
+    /// unmet rows per unit of cost (a free one first; the first in id
+    /// order among equals). Every row is monotone in the tests, so this is
+    /// a point of the MILP for `target`; `None` when an unmet row has no
+    /// allowed test left that helps it (then no selection meets it).
     pub fn mended(&self, mut sel: Vec<bool>, target: usize) -> Option<Vec<bool>> {
         if sel.len() != self.costs.len() {
             return None;
@@ -189,77 +190,86 @@ impl Rows {
         for (k, on) in sel.iter_mut().enumerate() {
             *on = self.allowed[k] && (*on || self.fixed[k]);
         }
-        // Each missed cut with how many more of its tests it needs.
         let cover = self.cover as usize;
-        let mut missed: Vec<(&Vec<u32>, usize)> = self
-            .cuts
-            .iter()
-            .filter(|(_, valid_from)| *valid_from <= target)
-            .filter_map(|(cut, _)| {
-                let have = cut.iter().filter(|&&k| sel[k as usize]).count();
-                (have < cover).then(|| (cut, cover - have))
-            })
-            .collect();
-        let mut meets = vec![0u32; sel.len()];
-        while !missed.is_empty() {
-            meets.fill(0);
-            for (cut, _) in &missed {
-                for &k in cut.iter() {
-                    if self.allowed[k as usize] && !sel[k as usize] {
-                        meets[k as usize] += 1;
+        let mut helps = vec![0u32; sel.len()];
+        let mut group_on = vec![false; self.groups.len()];
+        loop {
+            helps.fill(0);
+            let mut unmet = false;
+            let open = |k: u32, sel: &[bool]| self.allowed[k as usize] && !sel[k as usize];
+            for (cut, _) in self.cuts.iter().filter(|(_, from)| *from <= target) {
+                if cut.iter().filter(|&&k| sel[k as usize]).count() < cover {
+                    unmet = true;
+                    for &k in cut.iter().filter(|&&k| open(k, &sel)) {
+                        helps[k as usize] += 1;
                     }
                 }
             }
-            // The best ratio meets / cost, compared as products so that a
+            if target > 0 {
+                for (on, g) in group_on.iter_mut().zip(&self.groups) {
+                    *on = g.iter().any(|&k| sel[k as usize]);
+                }
+                for row in self.indeg.iter().chain(&self.lost_indeg) {
+                    let have = row
+                        .iter()
+                        .filter(|t| match **t {
+                            Term::Test(k) => sel[k as usize],
+                            Term::Group(g) => group_on[g as usize],
+                        })
+                        .count();
+                    if have >= target {
+                        continue;
+                    }
+                    unmet = true;
+                    for t in row {
+                        match *t {
+                            Term::Test(k) if open(k, &sel) => helps[k as usize] += 1,
+                            Term::Group(g) if !group_on[g as usize] => {
+                                for &k in self.groups[g as usize].iter().filter(|&&k| open(k, &sel))
+                                {
+                                    helps[k as usize] += 1;
+                                }
+                            }
+                            _ => {}
+                        }
+                    }
+                }
+                for row in &self.robust {
+                    let have: u64 = row
+                        .iter()
+                        .filter(|&&(k, _)| sel[k as usize])
+                        .map(|&(_, m)| u64::from(m))
+                        .sum();
+                    if have > target as u64 {
+                        continue;
+                    }
+                    unmet = true;
+                    for &(k, m) in row {
+                        if m > 0 && open(k, &sel) {
+                            helps[k as usize] += 1;
+                        }
+                    }
+                }
+            }
+            if !unmet {
+                return Some(sel);
+            }
+            // The best ratio helps / cost, compared as products so that a
             // free test wins without a division by zero.
             let mut best: Option<usize> = None;
-            for k in (0..sel.len()).filter(|&k| meets[k] > 0) {
+            for k in (0..sel.len()).filter(|&k| helps[k] > 0) {
                 let better = match best {
                     None => true,
                     Some(b) => {
-                        f64::from(meets[k]) * self.costs[b] > f64::from(meets[b]) * self.costs[k]
+                        f64::from(helps[k]) * self.costs[b] > f64::from(helps[b]) * self.costs[k]
                     }
                 };
                 if better {
                     best = Some(k);
                 }
             }
-            let k = best?;
-            sel[k] = true;
-            for (cut, short) in missed.iter_mut() {
-                if cut.contains(&(k as u32)) {
-                    *short -= 1;
-                }
-            }
-            missed.retain(|&(_, short)| short > 0);
+            sel[best?] = true;
         }
-        let on = |k: u32| sel[k as usize];
-        let groups: Vec<bool> = self
-            .groups
-            .iter()
-            .map(|g| g.iter().any(|&k| on(k)))
-            .collect();
-        let indeg_met = target == 0
-            || self.indeg.iter().chain(&self.lost_indeg).all(|row| {
-                let have = row
-                    .iter()
-                    .filter(|t| match **t {
-                        Term::Test(k) => on(k),
-                        Term::Group(g) => groups[g as usize],
-                    })
-                    .count();
-                have >= target
-            });
-        let robust_met = target == 0
-            || self.robust.iter().all(|row| {
-                let have: u64 = row
-                    .iter()
-                    .filter(|&&(k, _)| on(k))
-                    .map(|&(_, m)| u64::from(m))
-                    .sum();
-                have > target as u64
-            });
-        (indeg_met && robust_met).then_some(sel)
     }
 
     /// The exchanges of design `base` (which meets every row) that still
@@ -1186,9 +1196,8 @@ mod tests {
 
         /// A mended selection keeps the given tests (and the required
         /// ones), adds only allowed tests and meets every row valid for
-        /// the target, by a count over the rows' edge sets; there is one
-        /// whenever the selection meets every row but the cuts and the
-        /// allowed tests together meet the cuts.
+        /// the target, by a count over the rows' edge sets; there is none
+        /// exactly when every allowed test together misses some row.
         #[test]
         fn a_mended_selection_meets_every_row(
             tests in proptest::collection::vec((0usize..4, proptest::bool::weighted(0.85), proptest::bool::weighted(0.1), proptest::bool::ANY), 2..9),
@@ -1227,8 +1236,7 @@ mod tests {
             // The rows read off the inputs, not off `Rows`: a cut needs
             // `cover` of its distinct tests, an in-degree row `target` edges
             // with a selected test, a robust row a weight above `target`
-            // (each pair weighing in, as in the MILP's row). Mending adds
-            // tests for the cuts only.
+            // (each pair weighing in, as in the MILP's row).
             let cuts_met = |x: &[bool]| {
                 cuts.iter().filter(|(_, f)| *f <= target).all(|(c, _)| {
                     let mut c = c.clone();
@@ -1244,17 +1252,16 @@ mod tests {
                         && robust.iter().all(|r| r.iter().filter(|(k, _)| on(k)).map(|&(_, m)| u64::from(m)).sum::<u64>() > target as u64))
             };
             let start: Vec<bool> = (0..sel.len()).map(|k| allowed[k] && (sel[k] || fixed[k])).collect();
+            let meets_all = |x: &[bool]| cuts_met(x) && others_met(x);
             let got = rows.mended(sel.clone(), target);
-            if others_met(&start) && cuts_met(&allowed) {
-                proptest::prop_assert!(got.is_some(), "no mended selection");
-            }
+            proptest::prop_assert_eq!(got.is_some(), meets_all(&allowed));
             if let Some(m) = got {
-                proptest::prop_assert!(cuts_met(&m) && others_met(&m));
+                proptest::prop_assert!(meets_all(&m));
                 for k in 0..m.len() {
                     proptest::prop_assert!(!m[k] || allowed[k], "test {} is not allowed", k);
                     proptest::prop_assert!(m[k] || !start[k], "test {} dropped", k);
                 }
-                if cuts_met(&start) {
+                if meets_all(&start) {
                     proptest::prop_assert_eq!(&m, &start, "a selection meeting every row is kept as it is");
                 }
             }

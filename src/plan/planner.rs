@@ -880,15 +880,18 @@ impl<'a> Planner<'a> {
     }
 
     /// A MILP point that missed the target, mended until it reaches it:
-    /// each round adds tests until every cut is met ([`Rows::mended`]),
-    /// then checks the result and adds the cuts of what it still misses.
-    /// The cuts found hold for every design reaching the target; the mended
+    /// each round adds tests until every row is met ([`Rows::mended`]),
+    /// then checks the result and adds the rows of what it still misses.
+    /// The rows found hold for every design reaching the target, but they
+    /// go to a copy of the MILP's rows: measured, adding them to the MILP
+    /// made the 100-module kappa-5 robust plans 1.05x-1.5x slower (its
+    /// rounds find their own rows; these change HiGHS's root). The mended
     /// design, once it reaches the target, is verified like any design and
     /// is the answer a time limit falls back on. Returns the cheaper of it
     /// and `verified` (`verified` when mending stops first, or costs more).
     /// Without local requirements only.
     fn mend(
-        &mut self,
+        &self,
         mut sel: Vec<bool>,
         verified: Option<Vec<bool>>,
         target: usize,
@@ -897,11 +900,12 @@ impl<'a> Planner<'a> {
         if !self.local.is_empty() {
             return verified;
         }
+        let mut rows = self.rows.clone();
         for _ in 0..MEND_ROUNDS {
             if run.out_of_time() {
                 return verified;
             }
-            let Some(mended) = self.rows.mended(sel, target) else {
+            let Some(mended) = rows.mended(sel, target) else {
                 return verified;
             };
             sel = mended;
@@ -927,7 +931,7 @@ impl<'a> Planner<'a> {
             }
             let mut added = 0;
             for row in found {
-                if self.rows.add_found(row, target) {
+                if rows.add_found(row, target) {
                     added += 1;
                 }
             }
