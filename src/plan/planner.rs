@@ -1379,6 +1379,33 @@ mod tests {
         assert!(crate::kappa::is_diagnosable(&g, 2));
     }
 
+    /// Mending a robust point that meets no lost-test row yet gives a
+    /// design that stays 2-diagnosable after losing any one of its tests
+    /// (checked by recomputation, one kappa per lost test).
+    #[test]
+    fn a_mended_robust_point_is_a_verified_design() {
+        let (spec, u) = av_stack();
+        let settings = PlanSettings::new();
+        let planner = crate::plan::planner::Planner::new(&spec, &u, &settings)
+            .unwrap()
+            .robust();
+        let run = crate::plan::planner::Run {
+            deadline: None,
+            progress: &crate::progress::no_progress,
+            round: std::cell::Cell::new(0),
+        };
+        let mended = planner
+            .mend(planner.fixed.clone(), None, 2, &run)
+            .expect("a verified design from the required tests");
+        let diag = |s: &[bool]| crate::kappa::is_diagnosable(&u.design_graph(s), 2);
+        assert!(diag(&mended));
+        for k in (0..mended.len()).filter(|&k| mended[k]) {
+            let mut lost = mended.clone();
+            lost[k] = false;
+            assert!(diag(&lost), "losing test {k} breaks the mended design");
+        }
+    }
+
     #[test]
     fn a_failed_lp_leaves_the_design_optimal_without_a_bound() {
         let (spec, u) = av_stack();
