@@ -971,8 +971,9 @@ fn a_certificate_claiming_an_enormous_kappa_is_invalid() {
 
 /// A robust plan keeps its time limit: on a spec whose robust plan takes
 /// seconds in a release build (40 modules, kappa 4: 1.75 s) it stops at
-/// half a second with `time_limit`, and any design it reports is robust,
-/// checked by recomputation (one kappa per lost test).
+/// half a second with `time_limit`, any design it reports is robust,
+/// checked by recomputation (one kappa per lost test), and the lower bound
+/// it reports is at most the optimum.
 #[test]
 fn robust_planning_keeps_its_time_limit() {
     use persys_plan::limits::Limits;
@@ -997,9 +998,30 @@ fn robust_planning_keeps_its_time_limit() {
         seen.load(std::sync::atomic::Ordering::Relaxed) > 0,
         "no lost-test progress was reported"
     );
+    // The bound it proves holds: at most the optimum, which the same plan
+    // without a limit finds.
+    let optimum = Planner::new(&spec, &u, &PlanSettings::new())
+        .unwrap()
+        .robust()
+        .plan(4)
+        .unwrap();
+    assert_eq!(optimum.status(), PlanStatus::Optimal);
+    let best = optimum.cost().unwrap();
+    assert!((optimum.lower_bound().unwrap() - best).abs() < 1e-3 * best.max(1.0));
     match out.result() {
-        PlanResult::Undecided { checked, total, .. } => assert!(checked < total),
+        PlanResult::Undecided { checked, total, .. } => {
+            assert!(checked < total);
+            assert_eq!(out.lower_bound(), None, "no design, no bound");
+        }
         _ => {
+            let lower = out
+                .lower_bound()
+                .expect("a lower bound from the LP at least");
+            assert!(
+                lower <= best + 1e-9,
+                "lower bound {lower} above the optimum {best}"
+            );
+            assert!(lower <= out.cost().unwrap());
             let sel = out.design().unwrap().selection(spec.tests().len());
             let diag = |s: &[bool]| persys_plan::kappa::is_diagnosable(&u.design_graph(s), 4);
             assert!(diag(&sel));

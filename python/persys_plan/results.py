@@ -371,6 +371,10 @@ class Plan:
     milp: Optional[MilpReport]
     #: For an optimal design: the other designs of its cost (None otherwise).
     ties: Optional[Ties]
+    #: The largest proven lower bound on any design's cost: ``lp_bound`` and
+    #: the best bound of each MILP round (at most ``cost``). Under a time
+    #: limit, how far above the optimum the design can be.
+    lower_bound: Optional[float] = None
     #: The design's two-sided certificate file (``certificate=True``).
     certificate: Optional[Dict[str, Any]] = field(default=None, repr=False)
     #: The design as a spec (``export_design=True``); every function accepts it.
@@ -389,6 +393,7 @@ class Plan:
             target_kappa=d["target_kappa"],
             cost=d.get("cost"),
             lp_bound=d.get("lp_bound"),
+            lower_bound=d.get("lower_bound"),
             kappa=d.get("kappa"),
             selected_tests=_selected(d.get("selected_tests") or []),
             robust=d.get("robust", False),

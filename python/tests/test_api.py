@@ -84,6 +84,8 @@ def test_plan_statuses_and_design_export():
     p = pp.plan(spec, target_kappa=2, certificate=True, export_design=True)
     assert p.status is pp.PlanStatus.OPTIMAL and p.optimal
     assert p.kappa >= 2 and p.lp_bound <= p.cost + 1e-9
+    # Optimal: the bound the run proved meets the cost.
+    assert p.lp_bound <= p.lower_bound <= p.cost and p.lower_bound == pytest.approx(p.cost, abs=1e-4)
     assert p.validation.passed and p.validation.design_kappa == p.kappa
     assert p.milp.status == "optimal" and p.milp.gap == pytest.approx(0.0, abs=1e-9)
     assert p.milp.best_bound <= p.cost + 1e-9 and p.milp.objective == pytest.approx(p.cost)

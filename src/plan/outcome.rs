@@ -244,6 +244,8 @@ pub struct PlanOutcome {
     pub(super) cuts: usize,
     pub(super) timing: PlanTiming,
     pub(super) robust: bool,
+    /// The largest best bound of the MILP rounds, rounded down.
+    pub(super) milp_bound: Option<f64>,
 }
 
 impl PlanOutcome {
@@ -292,6 +294,22 @@ impl PlanOutcome {
             | PlanResult::SolverFailed { lp_bound, .. } => lp_bound.value(),
             PlanResult::Unreachable { .. } | PlanResult::Undecided { .. } => None,
         }
+    }
+    /// The largest lower bound on the cost of any design reaching the
+    /// target that the run proved: the LP bound and the best bound of each
+    /// MILP round of the plan (its rows hold for every such design, so a
+    /// bound of it is one of the optimum), rounded down and at most the
+    /// design's cost. `None` without a design or any bound. For an optimal
+    /// design it is the cost within the solver's tolerance; for one a time
+    /// limit or a solver failure left, it says how far above the optimum
+    /// the design can be.
+    pub fn lower_bound(&self) -> Option<f64> {
+        let cost = self.design()?.cost();
+        let bound = match (self.lp_bound(), self.milp_bound) {
+            (Some(a), Some(b)) => a.max(b),
+            (a, b) => a.or(b)?,
+        };
+        Some(bound.min(cost))
     }
     /// Every solver failure of the run (MILP and LP).
     pub fn solver_errors(&self) -> Vec<&SolverError> {

@@ -28,6 +28,10 @@ pub(super) struct Run<'c> {
     deadline: Option<Instant>,
     progress: ProgressFn<'c>,
     round: std::cell::Cell<usize>,
+    /// The largest best bound of the plan's own MILP rounds (tie queries
+    /// excluded), rounded down: each round's rows hold for every design
+    /// reaching the target, so each bound is one on the optimum.
+    bound: std::cell::Cell<f64>,
 }
 
 impl Run<'_> {
@@ -596,6 +600,7 @@ impl<'a> Planner<'a> {
                 .and_then(|d| start.checked_add(d)),
             progress: on_progress,
             round: std::cell::Cell::new(0),
+            bound: std::cell::Cell::new(f64::NEG_INFINITY),
         };
         let mut timing = PlanTiming::default();
         let tk = Instant::now();
@@ -626,6 +631,7 @@ impl<'a> Planner<'a> {
                         cuts: 0,
                         timing,
                         robust: self.robust,
+                        milp_bound: None,
                     });
                 }
             }
@@ -652,6 +658,7 @@ impl<'a> Planner<'a> {
                 cuts: 0,
                 timing,
                 robust: self.robust,
+                milp_bound: None,
             });
         }
         timing.kappa_s += tk.elapsed().as_secs_f64();
@@ -718,6 +725,7 @@ impl<'a> Planner<'a> {
             cuts: self.rows.cuts_for(target) - cuts_before,
             timing,
             robust: self.robust,
+            milp_bound: Some(run.bound.get()).filter(|b| b.is_finite()),
         })
     }
 
@@ -763,6 +771,15 @@ impl<'a> Planner<'a> {
                 self.backend
                     .milp(&self.rows, target, query, remaining, self.settings.verbose);
             timing.milp_s += tm.elapsed().as_secs_f64();
+            if query.is_none() {
+                let stats = match &out {
+                    MilpOutcome::Optimal(_, stats) | MilpOutcome::TimeLimit(_, stats) => *stats,
+                    _ => None,
+                };
+                if let Some(b) = stats.map(|s| s.best_bound).filter(|b| b.is_finite()) {
+                    run.bound.set(run.bound.get().max(sound_lp_bound(b)));
+                }
+            }
             let (sel, proven) = match out {
                 MilpOutcome::Optimal(sel, stats) => {
                     last = stats;
@@ -1393,6 +1410,7 @@ mod tests {
             deadline: None,
             progress: &crate::progress::no_progress,
             round: std::cell::Cell::new(0),
+            bound: std::cell::Cell::new(f64::NEG_INFINITY),
         };
         let mended = planner
             .mend(planner.fixed.clone(), None, 2, &run)

@@ -728,6 +728,21 @@ fn design_text(
         o.lp_bound().map_or("-".into(), fmt_num),
         design.kappa()
     );
+    if !matches!(o.result(), PlanResult::Optimal { .. }) {
+        if let Some(lower) = o.lower_bound() {
+            let cost = design.cost();
+            let lower = super::json::floor6(lower);
+            let above = (cost - lower).max(0.0);
+            let share = if cost > 0.0 { above / cost } else { 0.0 };
+            let _ = writeln!(
+                s,
+                "proven lower bound {} (the best bound of the MILP rounds, whose rows every design reaching the target meets): the design costs at most {} more than the optimum ({:.2} % of its cost)",
+                fmt_num(lower),
+                fmt_num(above),
+                100.0 * share
+            );
+        }
+    }
     if let Some(t) = o.ties().map(super::json::ties_json) {
         let _ = writeln!(s, "ties: {}", t.words());
     }

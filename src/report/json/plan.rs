@@ -205,6 +205,13 @@ pub struct PlanJson {
     /// relaxation of the in-degree rows, rounded down (`null` if
     /// unreachable or the LP failed).
     pub lp_bound: Option<f64>,
+    /// The largest lower bound on the cost of any design reaching the
+    /// target that the run proved: `lp_bound` and the best bound of each
+    /// of the plan's MILP rounds (their rows hold for every such design),
+    /// rounded down and at most `cost`. For `time_limit` and
+    /// `solver_error`, how far above the optimum the design can be
+    /// (`null` if unreachable, or no bound was found).
+    pub lower_bound: Option<f64>,
     /// kappa of the selected design, recomputed (`null` if unreachable).
     pub kappa: Option<usize>,
     /// The selected tests.
@@ -355,6 +362,7 @@ pub fn plan_json(
         target_kappa: o.target(),
         cost: o.cost().map(round6),
         lp_bound: o.lp_bound(),
+        lower_bound: o.lower_bound().map(floor6),
         kappa: o.kappa(),
         selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
         ties: o.ties().map(ties_json),
