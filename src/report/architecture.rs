@@ -16,6 +16,59 @@ use crate::spec::{Direction, FaultKind, Spec};
 /// Characters per line of a module's box before its self-checks wrap.
 const BOX_CHARS: usize = 40;
 
+/// The arrows the module view draws at most. layout-rs's layering time
+/// grows steeply with them (measured on generated specs: 200 arrows
+/// among 30 modules 0.15-0.5 s, among 40 modules 1.5 s; 300 among 30
+/// modules 2.2 s; 400 among 40 modules 83 s), so a larger view is drawn
+/// with the design's tests only, or not at all (a rule on counts, so the
+/// report is the same on every machine).
+pub const MAX_ARROWS: usize = 200;
+
+/// Which tests the module view draws as arrows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Arrows {
+    /// Every candidate test.
+    All,
+    /// Only the design's tests: the candidates are more than [`MAX_ARROWS`].
+    DesignOnly,
+    /// No drawing: the design's own tests (or, without a design, the
+    /// candidates) are more than [`MAX_ARROWS`].
+    None,
+}
+
+/// The arrows drawn for `candidates` tests of which `selected` are the
+/// design's (`None`: no design). Tests count whether or not they are
+/// self-checks (listed in a box, not drawn), so that a reader of the
+/// report's counts gets the same answer.
+pub fn arrows_for(candidates: usize, selected: Option<usize>) -> Arrows {
+    if candidates <= MAX_ARROWS {
+        Arrows::All
+    } else if selected.is_some_and(|k| k <= MAX_ARROWS) {
+        Arrows::DesignOnly
+    } else {
+        Arrows::None
+    }
+}
+
+/// A sentence on what the module view leaves out (`None` when it draws
+/// every candidate).
+pub fn arrows_note(candidates: usize, selected: Option<usize>) -> Option<String> {
+    match arrows_for(candidates, selected) {
+        Arrows::All => None,
+        Arrows::DesignOnly => Some(format!(
+            "The drawing shows the design's {} tests only: the {candidates} candidate tests are more than the {MAX_ARROWS} arrows it lays out (its layout time grows steeply with them); `modules.dot` beside this report holds every candidate for Graphviz.",
+            selected.unwrap_or(0)
+        )),
+        Arrows::None => Some(format!(
+            "The module drawing is left out: {} are more than the {MAX_ARROWS} arrows it lays out (its layout time grows steeply with them); `modules.dot` beside this report holds the view for Graphviz.",
+            match selected {
+                Some(k) => format!("the design's {k} tests"),
+                None => format!("the {candidates} candidate tests"),
+            }
+        )),
+    }
+}
+
 /// The module view of `spec`: one box per module (name, rate, fault kind,
 /// and the self-checks a box cannot draw as arrows), one arrow per
 /// candidate test between two modules (both heads for a symmetric
@@ -26,8 +79,15 @@ const BOX_CHARS: usize = 40;
 ///
 /// `None` when layout-rs cannot lay the graph out: it asserts on some
 /// graphs, so the layout runs under `catch_unwind` with its panic message
-/// silenced, and the report then points at `modules.dot` instead.
+/// silenced, and the report then points at `modules.dot` instead. `None`
+/// too when [`arrows_for`] leaves the drawing out; with more candidates
+/// than [`MAX_ARROWS`] only the design's tests are drawn.
 pub fn module_svg(spec: &Spec, selection: Option<&[bool]>, weakest: &[String]) -> Option<String> {
+    let selected = selection.map(|s| s.iter().filter(|&&on| on).count());
+    let arrows = arrows_for(spec.tests().len(), selected);
+    if arrows == Arrows::None {
+        return None;
+    }
     // The panic hook is process-wide: one layout at a time swaps it.
     static HOOK: std::sync::Mutex<()> = std::sync::Mutex::new(());
     let _one = HOOK
@@ -36,13 +96,18 @@ pub fn module_svg(spec: &Spec, selection: Option<&[bool]>, weakest: &[String]) -
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(|_| {}));
     let svg = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        layout_svg(spec, selection, weakest)
+        layout_svg(spec, selection, weakest, arrows)
     }));
     std::panic::set_hook(previous);
     svg.ok()
 }
 
-fn layout_svg(spec: &Spec, selection: Option<&[bool]>, weakest: &[String]) -> String {
+fn layout_svg(
+    spec: &Spec,
+    selection: Option<&[bool]>,
+    weakest: &[String],
+    arrows: Arrows,
+) -> String {
     let mut vg = VisualGraph::new(Orientation::TopToBottom);
     let chosen = |i: usize| selection.is_none_or(|s| s.get(i).copied().unwrap_or(false));
     let mut handles = Vec::with_capacity(spec.modules().len());
@@ -101,6 +166,9 @@ fn layout_svg(spec: &Spec, selection: Option<&[bool]>, weakest: &[String]) -> St
             continue;
         }
         let on = chosen(i);
+        if !on && arrows == Arrows::DesignOnly {
+            continue;
+        }
         let look = StyleAttr::new(
             Color::new(if on { 0x1f4e79ff } else { 0xaaaaaaff }),
             if on && selection.is_some() { 3 } else { 1 },
@@ -195,4 +263,68 @@ fn cropped(svg: &str) -> String {
         &svg[..head_start],
         &svg[head_end..]
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every candidate up to the limit, then the design's tests while
+    /// they fit, then nothing; the note says so exactly when something is
+    /// left out.
+    #[test]
+    fn the_drawing_leaves_out_what_is_over_the_limit() {
+        let m = MAX_ARROWS;
+        for (candidates, selected, want) in [
+            (m, None, Arrows::All),
+            (m, Some(m), Arrows::All),
+            (m + 1, Some(m), Arrows::DesignOnly),
+            (m + 1, Some(0), Arrows::DesignOnly),
+            (m + 1, Some(m + 1), Arrows::None),
+            (m + 1, None, Arrows::None),
+        ] {
+            assert_eq!(
+                arrows_for(candidates, selected),
+                want,
+                "{candidates} {selected:?}"
+            );
+            assert_eq!(
+                arrows_note(candidates, selected).is_none(),
+                want == Arrows::All
+            );
+        }
+    }
+
+    /// Over the limit the design's tests alone are drawn, named; a design
+    /// over the limit too leaves no drawing.
+    #[test]
+    fn a_large_view_draws_the_design_alone() {
+        let yaml = crate::gen::full_stack_yaml(30, 300, 10, 1);
+        let spec = Spec::from_yaml_str(&yaml, "g.yaml").unwrap();
+        let n = spec.tests().len();
+        assert!(n > MAX_ARROWS);
+        let drawn: Vec<usize> = (0..n)
+            .filter(|&i| {
+                let (a, b) = match spec.tests()[i].direction() {
+                    Direction::OneWay { tester, tested } => (tester, tested),
+                    Direction::Symmetric { a, b } => (a, b),
+                };
+                a != b
+            })
+            .step_by(7)
+            .collect();
+        let sel: Vec<bool> = (0..n).map(|i| drawn.contains(&i)).collect();
+        let svg = module_svg(&spec, Some(&sel), &[]).expect("the design's tests drawn");
+        // One path per arrow: the design's, and no other candidate.
+        assert_eq!(svg.matches("<path").count(), drawn.len());
+        for &i in &drawn {
+            assert!(
+                svg.contains(&format!(">{}<", spec.tests()[i].name())),
+                "{} not drawn",
+                spec.tests()[i].name()
+            );
+        }
+        let all = vec![true; n];
+        assert_eq!(module_svg(&spec, Some(&all), &[]), None);
+    }
 }

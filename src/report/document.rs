@@ -223,12 +223,16 @@ fn system_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
     if let Some(d) = &j.description {
         b.push(Block::P(d.clone()));
     }
+    // The drawing's own rule for what it leaves out, from the same counts.
+    let selected = j.design.kappa.map(|_| j.design.selected_tests.len());
+    let note = super::architecture::arrows_note(j.system.tests.len(), selected);
     if has("architecture") {
+        b.extend(note.map(Block::P));
         b.push(Block::Plot("architecture".into()));
     } else {
-        b.push(Block::P(
-            "The module drawing could not be laid out for this spec; `modules.dot` beside this report holds the same view for Graphviz.".into(),
-        ));
+        b.push(Block::P(note.unwrap_or_else(|| {
+            "The module drawing could not be laid out for this spec; `modules.dot` beside this report holds the same view for Graphviz.".into()
+        })));
     }
     b.push(Block::P(format!(
         "{} modules, {} candidate consistency tests, window {}.",

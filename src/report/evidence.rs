@@ -65,6 +65,9 @@ pub struct DesignJson {
     pub cost: Option<f64>,
     /// LP lower bound.
     pub lp_bound: Option<f64>,
+    /// The largest proven lower bound: `lp_bound` and the best bound of
+    /// each of the plan's MILP rounds, rounded down, at most `cost`.
+    pub lower_bound: Option<f64>,
     /// What HiGHS reported about the last MILP: status, objective, best
     /// bound, gap, nodes (`null` when no MILP ran).
     pub milp: Option<super::json::MilpJson>,
@@ -542,6 +545,7 @@ fn design_json(
         target_kappa: o.target(),
         cost: o.cost().map(round6),
         lp_bound: o.lp_bound(),
+        lower_bound: o.lower_bound().map(super::json::floor6),
         milp: o.milp().map(super::json::milp_json),
         ties: o.ties().map(super::json::ties_json),
         kappa: o.kappa(),
@@ -747,6 +751,26 @@ fn claims(
                     checks: vec![format!(
                         "LP bound <= design cost: {}",
                         if lp <= d.cost() + 1e-9 { "holds" } else { "FAILS" }
+                    )],
+                    evidence_file: None,
+                });
+            }
+            // Without an optimality proof, the MILP rounds' best bound is
+            // the figure that says how far the design can be from optimal.
+            let lower = o.lower_bound().map(super::json::floor6);
+            let above_lp = lower.filter(|&l| o.lp_bound().is_none_or(|lp| l > lp));
+            if let (false, Some(lower)) = (o.status() == PlanStatus::Optimal, above_lp) {
+                out.push(ClaimJson {
+                    claim: format!(
+                        "Every design reaching kappa {} costs at least {} (the MILP rounds' best bound; the design costs at most {} more).",
+                        o.target(),
+                        super::format::fmt_num(lower),
+                        super::format::fmt_num(round6((d.cost() - lower).max(0.0)))
+                    ),
+                    established_by: "the best (dual) bound HiGHS reported for a MILP round of the plan, whose rows every design reaching the target meets, so the bound holds for every such design; lowered by a relative 1e-7 and rounded down".into(),
+                    checks: vec![format!(
+                        "lower bound <= design cost: {}",
+                        if lower <= d.cost() + 1e-9 { "holds" } else { "FAILS" }
                     )],
                     evidence_file: None,
                 });
