@@ -739,41 +739,40 @@ fn claims(
                 checks,
                 evidence_file: None,
             });
+            // A lower bound on every design's cost, from `source`.
+            let bound_claim = |bound: f64, source: &str, by: &str, name: &str| ClaimJson {
+                claim: format!(
+                    "Every design reaching kappa {} costs at least {} ({source}; the design costs at most {} more).",
+                    o.target(),
+                    super::format::fmt_num(bound),
+                    super::format::fmt_num(round6((d.cost() - bound).max(0.0)))
+                ),
+                established_by: by.into(),
+                checks: vec![format!(
+                    "{name} <= design cost: {}",
+                    if bound <= d.cost() + 1e-9 { "holds" } else { "FAILS" }
+                )],
+                evidence_file: None,
+            };
             if let Some(lp) = o.lp_bound() {
-                out.push(ClaimJson {
-                    claim: format!(
-                        "Every design reaching kappa {} costs at least {} (LP bound; gap to the design {}).",
-                        o.target(),
-                        super::format::fmt_num(lp),
-                        super::format::fmt_num(round6((d.cost() - lp).max(0.0)))
-                    ),
-                    established_by: "the LP relaxation of the in-degree rows, solved by HiGHS and recomputed from its dual values by weak duality (valid for any dual values), lowered by a relative 1e-7 and rounded down, so never above the true LP value".into(),
-                    checks: vec![format!(
-                        "LP bound <= design cost: {}",
-                        if lp <= d.cost() + 1e-9 { "holds" } else { "FAILS" }
-                    )],
-                    evidence_file: None,
-                });
+                out.push(bound_claim(
+                    lp,
+                    "LP bound",
+                    "the LP relaxation of the in-degree rows, solved by HiGHS and recomputed from its dual values by weak duality (valid for any dual values), lowered by a relative 1e-7 and rounded down, so never above the true LP value",
+                    "LP bound",
+                ));
             }
             // Without an optimality proof, the MILP rounds' best bound is
             // the figure that says how far the design can be from optimal.
             let lower = o.lower_bound().map(super::json::floor6);
             let above_lp = lower.filter(|&l| o.lp_bound().is_none_or(|lp| l > lp));
             if let (false, Some(lower)) = (o.status() == PlanStatus::Optimal, above_lp) {
-                out.push(ClaimJson {
-                    claim: format!(
-                        "Every design reaching kappa {} costs at least {} (the MILP rounds' best bound; the design costs at most {} more).",
-                        o.target(),
-                        super::format::fmt_num(lower),
-                        super::format::fmt_num(round6((d.cost() - lower).max(0.0)))
-                    ),
-                    established_by: "the best (dual) bound HiGHS reported for a MILP round of the plan, whose rows every design reaching the target meets, so the bound holds for every such design; lowered by a relative 1e-7 and rounded down".into(),
-                    checks: vec![format!(
-                        "lower bound <= design cost: {}",
-                        if lower <= d.cost() + 1e-9 { "holds" } else { "FAILS" }
-                    )],
-                    evidence_file: None,
-                });
+                out.push(bound_claim(
+                    lower,
+                    "the MILP rounds' best bound",
+                    "the best (dual) bound HiGHS reported for a MILP round of the plan, whose rows every design reaching the target meets, so the bound holds for every such design; lowered by a relative 1e-7 and rounded down",
+                    "lower bound",
+                ));
             }
         }
         _ => out.push(ClaimJson {
