@@ -393,7 +393,7 @@ class Plan:
             target_kappa=d["target_kappa"],
             cost=d.get("cost"),
             lp_bound=d.get("lp_bound"),
-            lower_bound=d.get("lower_bound"),
+            lower_bound=d.get("cost_lower_bound"),
             kappa=d.get("kappa"),
             selected_tests=_selected(d.get("selected_tests") or []),
             robust=d.get("robust", False),

@@ -67,7 +67,7 @@ pub struct DesignJson {
     pub lp_bound: Option<f64>,
     /// The largest proven lower bound: `lp_bound` and the best bound of
     /// each of the plan's MILP rounds, rounded down, at most `cost`.
-    pub lower_bound: Option<f64>,
+    pub cost_lower_bound: Option<f64>,
     /// What HiGHS reported about the last MILP: status, objective, best
     /// bound, gap, nodes (`null` when no MILP ran).
     pub milp: Option<super::json::MilpJson>,
@@ -545,7 +545,7 @@ fn design_json(
         target_kappa: o.target(),
         cost: o.cost().map(round6),
         lp_bound: o.lp_bound(),
-        lower_bound: o.lower_bound().map(super::json::floor6),
+        cost_lower_bound: o.lower_bound().map(super::json::floor6),
         milp: o.milp().map(super::json::milp_json),
         ties: o.ties().map(super::json::ties_json),
         kappa: o.kappa(),

@@ -211,7 +211,7 @@ pub struct PlanJson {
     /// rounded down and at most `cost`. For `time_limit` and
     /// `solver_error`, how far above the optimum the design can be
     /// (`null` if unreachable, or no bound was found).
-    pub lower_bound: Option<f64>,
+    pub cost_lower_bound: Option<f64>,
     /// kappa of the selected design, recomputed (`null` if unreachable).
     pub kappa: Option<usize>,
     /// The selected tests.
@@ -362,7 +362,7 @@ pub fn plan_json(
         target_kappa: o.target(),
         cost: o.cost().map(round6),
         lp_bound: o.lp_bound(),
-        lower_bound: o.lower_bound().map(floor6),
+        cost_lower_bound: o.lower_bound().map(floor6),
         kappa: o.kappa(),
         selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
         ties: o.ties().map(ties_json),
