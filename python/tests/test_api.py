@@ -53,6 +53,8 @@ def test_kappa_certificate_and_local():
     spec = pp.Spec.from_yaml(AV)
     r = pp.kappa(spec, local=True, critical=True, certificate=True, alignment="start")
     assert r.kappa == 3 == r.upper_bound
+    # The cheap bounds read from the document, each on its own side.
+    assert r.lower_bound == r.document["lower_bound"] and r.lower_bound <= r.kappa
     assert len(r.witness.f1) <= r.kappa + 1 and set(r.witness.f1) != set(r.witness.f2)
     assert r.certificate["format"] == "persys-plan-certificate/1"
     assert r.certificate["kappa"] == r.kappa
