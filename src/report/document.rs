@@ -225,7 +225,7 @@ fn system_section(j: &EvidenceJson, has: &dyn Fn(&str) -> bool) -> Section {
     }
     // The drawing's own rule for what it leaves out, from the same counts.
     let selected = j.design.kappa.map(|_| j.design.selected_tests.len());
-    let note = super::architecture::arrows_note(j.system.tests.len(), selected);
+    let note = super::module_view::arrows_note(j.system.tests.len(), selected);
     if has("architecture") {
         b.extend(note.map(Block::P));
         b.push(Block::Plot("architecture".into()));

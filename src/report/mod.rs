@@ -19,6 +19,7 @@ mod format;
 #[cfg(feature = "plots")]
 pub mod glyphs;
 pub mod json;
+pub mod module_view;
 #[cfg(feature = "plots")]
 pub mod plots;
 pub mod risk;
