@@ -24,6 +24,37 @@ impl Limits {
     pub const DEFAULT_MAX_EDGES: usize = 20_000_000;
     /// Largest input file the readers accept, in bytes.
     pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
+    /// The largest value either limit can be raised to. Nodes, edges and
+    /// test instances are indexed by `u32`, and the unroller's table of
+    /// each edge's tests marks a shared list by the top bit of such an
+    /// index, so every count stays below 2^31.
+    pub const MAX_LIMIT: usize = (1 << 31) - 1;
+
+    /// The node limit in force: [`Limits::max_nodes`], at most
+    /// [`Limits::MAX_LIMIT`] (a larger value set directly in the fields
+    /// is held to it).
+    pub fn nodes(&self) -> usize {
+        self.max_nodes.min(Self::MAX_LIMIT)
+    }
+
+    /// The edge limit in force: [`Limits::max_edges`], at most
+    /// [`Limits::MAX_LIMIT`].
+    pub fn edges(&self) -> usize {
+        self.max_edges.min(Self::MAX_LIMIT)
+    }
+}
+
+/// A count as the `u32` index the graphs store, for counts the limits
+/// hold below [`Limits::MAX_LIMIT`]: reaching the `expect` would mean a
+/// limit check was skipped, and a wrapped index would be a wrong graph.
+pub(crate) fn index32(n: u64) -> u32 {
+    match u32::try_from(n) {
+        Ok(i) if n <= Limits::MAX_LIMIT as u64 => i,
+        _ => panic!(
+            "count {n} is past the limit of {} that every graph is held to",
+            Limits::MAX_LIMIT
+        ),
+    }
 }
 
 impl Default for Limits {
@@ -71,4 +102,33 @@ fn read_limited(path: &std::path::Path) -> Result<Vec<u8>, ReadError> {
 enum ReadError {
     Io(String),
     TooBig { limit: u64 },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limits_in_force_stop_at_what_the_indices_hold() {
+        let wide = Limits {
+            max_nodes: usize::MAX,
+            max_edges: Limits::MAX_LIMIT + 1,
+        };
+        assert_eq!(
+            (wide.nodes(), wide.edges()),
+            (Limits::MAX_LIMIT, Limits::MAX_LIMIT)
+        );
+        let d = Limits::default();
+        assert_eq!((d.nodes(), d.edges()), (d.max_nodes, d.max_edges));
+        // The largest count leaves the top bit free for the edge-test
+        // table's shared-list flag.
+        assert_eq!(index32(Limits::MAX_LIMIT as u64), (1 << 31) - 1);
+        assert_eq!(index32(Limits::MAX_LIMIT as u64) & (1 << 31), 0);
+    }
+
+    #[test]
+    #[should_panic(expected = "past the limit")]
+    fn a_count_past_the_limit_is_never_a_wrapped_index() {
+        index32(1 << 31);
+    }
 }

@@ -849,6 +849,7 @@ fn counts_at_the_type_limits_are_refused_or_answered() {
             vec!["kappa".into(), spec.into(), flag("steps")],
             vec!["kappa".into(), spec.into(), format!("--sweep-steps=1..{x}")],
             vec!["kappa".into(), spec.into(), flag("max-nodes")],
+            vec!["kappa".into(), spec.into(), flag("max-edges")],
             vec![
                 "risk".into(),
                 "examples/data/av-stack-rates.yaml".into(),
@@ -923,6 +924,23 @@ fn counts_at_the_type_limits_are_refused_or_answered() {
             "--quiet",
         ]);
         tame(&["kappa", spec, &format!("--window-s={t}")]);
+    }
+}
+
+/// A size limit past what the graphs' `u32` indices hold is refused at
+/// the flag (exit 2, naming the largest value), not held as a limit the
+/// indices would wrap under; the largest value itself is taken.
+#[test]
+fn size_limits_past_the_index_width_are_refused() {
+    let spec = "specs/apollo-obstacles.yaml";
+    for flag in ["--max-nodes", "--max-edges"] {
+        for x in ["2147483648", "4294967296", "18446744073709551615"] {
+            let (code, text) = tame(&["kappa", spec, &format!("{flag}={x}")]);
+            assert_eq!(code, 2, "{flag}={x}: {text}");
+            assert!(text.contains("2147483647"), "{flag}={x}: {text}");
+        }
+        let (code, text) = tame(&["kappa", spec, &format!("{flag}=2147483647")]);
+        assert_eq!(code, 0, "{flag} at the largest value: {text}");
     }
 }
 

@@ -147,12 +147,26 @@ impl Input {
     }
 }
 
-fn limits(max_nodes: Option<usize>, max_edges: Option<usize>) -> Limits {
+/// The size limits given, the defaults for the others; a limit past
+/// [`Limits::MAX_LIMIT`] is refused, naming the argument.
+fn limits(py: Python<'_>, max_nodes: Option<usize>, max_edges: Option<usize>) -> PyResult<Limits> {
     let d = Limits::default();
-    Limits {
-        max_nodes: max_nodes.unwrap_or(d.max_nodes),
-        max_edges: max_edges.unwrap_or(d.max_edges),
-    }
+    let checked = |name: &str, v: Option<usize>, default: usize| match v {
+        Some(v) if v > Limits::MAX_LIMIT => Err(bad_argument(
+            py,
+            name,
+            format!(
+                "{name} = {v} is more than the largest graph the tool indexes ({})",
+                Limits::MAX_LIMIT
+            ),
+            "give at most 2147483647",
+        )),
+        v => Ok(v.unwrap_or(default)),
+    };
+    Ok(Limits {
+        max_nodes: checked("max_nodes", max_nodes, d.max_nodes)?,
+        max_edges: checked("max_edges", max_edges, d.max_edges)?,
+    })
 }
 
 /// A setting chosen by name, with the library's message for a name that
@@ -207,7 +221,7 @@ fn load_spec(
         (None, None) => None,
     };
     let fault = fault_kind(py, fault_model)?;
-    let lim = limits(max_nodes, max_edges);
+    let lim = limits(py, max_nodes, max_edges)?;
     let loaded = py
         .detach(|| {
             let l = Loaded::spec_bytes(data, origin, window, lim)?;
@@ -232,7 +246,7 @@ fn load_edge_list(
     max_nodes: Option<usize>,
     max_edges: Option<usize>,
 ) -> PyResult<Input> {
-    let lim = limits(max_nodes, max_edges);
+    let lim = limits(py, max_nodes, max_edges)?;
     let loaded = py
         .detach(|| Loaded::edge_list_bytes(data, origin, lim))
         .map_err(|e| input_error(py, &e))?;

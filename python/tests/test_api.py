@@ -382,6 +382,10 @@ def test_bad_specs_carry_location():
     with pytest.raises(pp.LimitError) as e:
         pp.Spec.from_yaml(AV, max_nodes=10)
     assert e.value.kind == "limit" and e.value.hint
+    for name in ("max_nodes", "max_edges"):
+        # Past what the graphs' u32 indices hold: refused, not wrapped.
+        with pytest.raises(pp.InputError, match="2147483647"):
+            pp.Spec.from_yaml(AV, **{name: 2**31})
     with pytest.raises(pp.InputError, match="fault model"):
         pp.kappa(pp.Spec.from_yaml(AV), fault_model="bogus")
     with pytest.raises(TypeError):

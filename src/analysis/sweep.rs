@@ -89,7 +89,7 @@ fn check_sweep(
         .into());
     }
     let largest = unroll(&spec.with_window(Window::Steps(hi))?, limits, origin)?;
-    let budget = 10 * limits.max_nodes as u128;
+    let budget = 10 * limits.nodes() as u128;
     let estimate = largest.graph().node_count() as u128 * count as u128 / 2;
     if estimate > budget {
         return Err(InputError::limit(

@@ -414,19 +414,23 @@ pub(crate) struct WindowArgs {
 
 #[derive(Args, Debug, Clone)]
 pub(crate) struct LimitArgs {
-    /// Largest unrolled or read graph, in nodes.
-    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT_MAX_NODES)]
-    pub max_nodes: usize,
-    /// Largest unrolled or read graph, in edges.
-    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT_MAX_EDGES)]
-    pub max_edges: usize,
+    /// Largest unrolled or read graph, in nodes (at most 2147483647).
+    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT_MAX_NODES as u64,
+          value_parser = clap::value_parser!(u64).range(0..=Limits::MAX_LIMIT as u64))]
+    pub max_nodes: u64,
+    /// Largest unrolled or read graph, in edges (at most 2147483647).
+    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT_MAX_EDGES as u64,
+          value_parser = clap::value_parser!(u64).range(0..=Limits::MAX_LIMIT as u64))]
+    pub max_edges: u64,
 }
 
 impl LimitArgs {
     pub fn limits(&self) -> Limits {
+        // The parser holds both to `Limits::MAX_LIMIT`, which a `usize`
+        // holds on every target the graphs' arrays fit.
         Limits {
-            max_nodes: self.max_nodes,
-            max_edges: self.max_edges,
+            max_nodes: usize::try_from(self.max_nodes).unwrap_or(Limits::MAX_LIMIT),
+            max_edges: usize::try_from(self.max_edges).unwrap_or(Limits::MAX_LIMIT),
         }
     }
 }

@@ -84,12 +84,12 @@ pub fn parse_edge_list(
                         )
                         .with_hint(crate::naming::NAME_HINT));
                     }
-                    if names.len() >= limits.max_nodes {
+                    if names.len() >= limits.nodes() {
                         return Err(InputError::limit(
                             origin,
                             "nodes",
                             (names.len() + 1) as u128,
-                            limits.max_nodes as u128,
+                            limits.nodes() as u128,
                             Raise::By(Setting::MaxNodes),
                         ));
                     }
@@ -110,12 +110,12 @@ pub fn parse_edge_list(
                 )
                 .with_hint("a PMC test compares two different units; remove this line"));
             }
-            if edges.len() >= limits.max_edges {
+            if edges.len() >= limits.edges() {
                 return Err(InputError::limit(
                     origin,
                     "edges",
                     (edges.len() + 1) as u128,
-                    limits.max_edges as u128,
+                    limits.edges() as u128,
                     Raise::By(Setting::MaxEdges),
                 ));
             }

@@ -72,6 +72,14 @@ pub enum GraphError {
         /// Largest supported number.
         max: usize,
     },
+    /// More edges than the graph's `u32` edge indices hold.
+    #[error("{m} edges exceed the supported maximum of {max}")]
+    TooManyEdges {
+        /// Requested number of edges.
+        m: usize,
+        /// Largest supported number.
+        max: usize,
+    },
 }
 
 /// Borrowed CSR arrays for the flow engine's inner loop.
@@ -131,12 +139,7 @@ impl DiagGraph {
         edges: impl IntoIterator<Item = (u32, u32)>,
     ) -> Result<Self, GraphError> {
         let n = names.len();
-        if n >= u32::MAX as usize {
-            return Err(GraphError::TooLarge {
-                n,
-                max: u32::MAX as usize - 1,
-            });
-        }
+        check_size(n, 0)?;
         {
             let mut seen: HashMap<&str, ()> = HashMap::with_capacity(n);
             for name in &names {
@@ -157,12 +160,7 @@ impl DiagGraph {
         mut list: Vec<(u32, u32)>,
     ) -> Result<Self, GraphError> {
         let n = names.len();
-        if n >= u32::MAX as usize {
-            return Err(GraphError::TooLarge {
-                n,
-                max: u32::MAX as usize - 1,
-            });
-        }
+        check_size(n, list.len())?;
         let mut sorted_unique = true;
         for (i, &(u, v)) in list.iter().enumerate() {
             if u as usize >= n || v as usize >= n {
@@ -377,5 +375,35 @@ impl DiagGraph {
             .iter()
             .position(|s| s == name)
             .map(|i| NodeId(i as u32))
+    }
+}
+
+/// Node and edge counts within what the graph's `u32` indices hold
+/// ([`Limits::MAX_LIMIT`](crate::limits::Limits::MAX_LIMIT) each).
+fn check_size(n: usize, m: usize) -> Result<(), GraphError> {
+    let max = crate::limits::Limits::MAX_LIMIT;
+    if n > max {
+        return Err(GraphError::TooLarge { n, max });
+    }
+    if m > max {
+        return Err(GraphError::TooManyEdges { m, max });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_past_the_u32_indices_are_errors() {
+        let max = crate::limits::Limits::MAX_LIMIT;
+        assert!(check_size(max, max).is_ok());
+        assert!(
+            matches!(check_size(max + 1, 0), Err(GraphError::TooLarge { n, .. }) if n == max + 1)
+        );
+        assert!(
+            matches!(check_size(0, max + 1), Err(GraphError::TooManyEdges { m, .. }) if m == max + 1)
+        );
     }
 }

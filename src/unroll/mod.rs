@@ -30,7 +30,7 @@ use serde::Serialize;
 
 use crate::error::{InputError, Raise, Setting};
 use crate::graph::DiagGraph;
-use crate::limits::Limits;
+use crate::limits::{index32, Limits};
 use crate::spec::{Direction, FaultKind, Instances, ModuleId, Spec, TestId, Window};
 
 pub mod windows;
@@ -100,7 +100,7 @@ impl UnrolledGraph {
         let mut out = vec![Vec::new(); self.test_count];
         for e in 0..self.graph.edge_count() {
             for t in self.edge_tests(e) {
-                out[t.index()].push(e as u32);
+                out[t.index()].push(index32(e as u64));
             }
         }
         out
@@ -262,7 +262,7 @@ pub(crate) fn cut_window(
     let mut nodes = Vec::new();
     for (i, k) in keep.iter().enumerate() {
         if *k {
-            local[i] = nodes.len() as u32;
+            local[i] = index32(nodes.len() as u64);
             names.push(all.names[i].clone());
             nodes.push(all.nodes[i].clone());
         }
@@ -307,10 +307,10 @@ fn blocks(
                     index: 0,
                     time_s: n.time_s,
                 });
-                (new_nodes.len() - 1) as u32
+                index32(new_nodes.len() as u64 - 1)
             });
         } else {
-            block[i] = new_nodes.len() as u32;
+            block[i] = index32(new_nodes.len() as u64);
             new_names.push(names[i].clone());
             new_nodes.push(n.clone());
         }
@@ -351,13 +351,13 @@ fn execution_counts(
             .with_hint("lengthen the window or reduce the module's phase"));
         }
         total += c;
-        if total > limits.max_nodes as f64 {
+        if total > limits.nodes() as f64 {
             let requested = total.min(u128::MAX as f64) as u128;
             return Err(InputError::limit(
                 origin,
                 "nodes",
                 requested,
-                limits.max_nodes as u128,
+                limits.nodes() as u128,
                 Raise::By(Setting::MaxNodes),
             )
             .with_hint(format!(
@@ -393,12 +393,12 @@ fn check_edge_bound(
         };
         edge_bound += per * target as u128;
     }
-    if edge_bound > limits.max_edges as u128 {
+    if edge_bound > limits.edges() as u128 {
         return Err(InputError::limit(
             origin,
             "edges",
             edge_bound,
-            limits.max_edges as u128,
+            limits.edges() as u128,
             Raise::By(Setting::MaxEdges),
         )
         .with_hint(format!(
@@ -418,7 +418,7 @@ fn first_nodes(spec: &Spec, counts: &[u64]) -> Vec<u32> {
         .zip(counts)
         .map(|(m, &c)| {
             let f = next;
-            next += if m.rate_hz().is_some() { c as u32 } else { 1 };
+            next += if m.rate_hz().is_some() { index32(c) } else { 1 };
             f
         })
         .collect()
@@ -787,7 +787,7 @@ fn merge_instances(
             }
         }
         let executions = if m.rate_hz().is_some() {
-            counts[mi] as u32
+            index32(counts[mi])
         } else {
             1
         };
@@ -853,9 +853,10 @@ impl EdgeTestTable {
         if t.0 & Self::SHARED == 0 {
             self.head.push(t);
         } else {
-            self.head
-                .push(TestId(Self::SHARED | self.shared_start.len() as u32));
-            self.shared_start.push(self.shared.len() as u32);
+            self.head.push(TestId(
+                Self::SHARED | index32(self.shared_start.len() as u64),
+            ));
+            self.shared_start.push(index32(self.shared.len() as u64));
             self.shared.push(t);
         }
     }
@@ -868,15 +869,15 @@ impl EdgeTestTable {
         };
         if h.0 & Self::SHARED == 0 {
             let first = *h;
-            *h = TestId(Self::SHARED | self.shared_start.len() as u32);
-            self.shared_start.push(self.shared.len() as u32);
+            *h = TestId(Self::SHARED | index32(self.shared_start.len() as u64));
+            self.shared_start.push(index32(self.shared.len() as u64));
             self.shared.push(first);
         }
         self.shared.push(t);
     }
 
     fn finish(mut self) -> EdgeTestTable {
-        self.shared_start.push(self.shared.len() as u32);
+        self.shared_start.push(index32(self.shared.len() as u64));
         self.head.shrink_to_fit();
         self
     }

@@ -397,13 +397,13 @@ fn check_edges_over_windows(
 ) -> Result<(), InputError> {
     let per_window = all.triples.len() as f64 * (w / (h + w));
     let total = (per_window * count as f64).ceil();
-    if total > limits.max_edges as f64 {
+    if total > limits.edges() as f64 {
         let requested = total.min(u128::MAX as f64) as u128;
         return Err(InputError::limit(
             origin,
             "edges over every window",
             requested,
-            limits.max_edges as u128,
+            limits.edges() as u128,
             Raise::By(Setting::MaxEdges),
         )
         .with_hint(format!(
