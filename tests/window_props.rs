@@ -701,8 +701,8 @@ fn an_answer_resting_on_coinciding_executions_is_flagged() {
 /// gives beside), the start-up answers under `--alignment start` are the
 /// documents persys-plan printed when the start-up window was its only
 /// answer (`tests/data/start-up/*.json`, written by that version); keys
-/// added since are skipped by name (`critical_outcome_pairs`, a plan's
-/// `cost_lower_bound`). The plans'
+/// added since are skipped by name (`critical_outcome_pairs`, the
+/// `cost_lower_bound` of a plan and of a Pareto row). The plans'
 /// designs follow the tie rule (the first in test order, docs/theory.md
 /// §5). Two counts follow the path the tie queries take, not the answer: a
 /// plan's `cuts` and its `ties.designs` (a lower bound under `at_least`);
@@ -729,8 +729,8 @@ fn start_up_answers_are_unchanged_under_alignment_start() {
 /// golden written by the version before the job API and document files
 /// were split, timings aside: the refactor changed no output byte. Keys
 /// added since are skipped by name (`between_orders` of `check`,
-/// `critical_outcome_pairs` of `kappa --critical`, a plan's
-/// `cost_lower_bound`). The plans' designs
+/// `critical_outcome_pairs` of `kappa --critical`, the `cost_lower_bound`
+/// of a plan and of a Pareto row). The plans' designs
 /// follow the tie rule (the first in test order, docs/theory.md §5). The
 /// plans' `cuts` and `ties.designs` follow the tie queries' path, as in
 /// the test above.

@@ -463,6 +463,9 @@ class ParetoPoint:
     #: For an optimal row: the other designs of its cost (the design is the
     #: one ``plan`` returns for this target).
     ties: Optional[Ties] = None
+    #: The largest proven lower bound on this target's cost (at most
+    #: ``cost``; the same number as ``Plan.lower_bound``).
+    lower_bound: Optional[float] = None
 
     def __repr__(self) -> str:
         return (f"ParetoPoint(target_kappa={self.target_kappa}, status={self.status.value}, "
@@ -493,6 +496,7 @@ class Pareto:
                     r.get("kappa"),
                     _selected(r.get("selected_tests") or []),
                     Ties.from_json(r.get("ties")),
+                    r.get("cost_lower_bound"),
                 )
             )
         return cls(d["name"], d["max_kappa"], d.get("robust", False), d["fault_model"], tuple(pts), d)

@@ -127,6 +127,12 @@ def test_pareto_is_monotone():
     assert [p.target_kappa for p in par] == list(range(len(par)))
     assert costs == sorted(costs) and par.max_kappa == len(par) - 1
     assert all(p.status is pp.PlanStatus.OPTIMAL for p in par)
+    # Each row's proven lower bound is the document's and, for an optimal
+    # row, its cost within the rounding.
+    rows = par.document["pareto"]
+    assert [p.lower_bound for p in par] == [r["cost_lower_bound"] for r in rows]
+    assert all(p.lp_bound <= p.lower_bound <= p.cost + 1e-9 for p in par)
+    assert all(p.lower_bound == pytest.approx(p.cost, abs=1e-4) for p in par)
 
 
 def test_budget():

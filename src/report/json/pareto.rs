@@ -22,6 +22,10 @@ pub struct ParetoRow {
     pub cost: Option<f64>,
     /// LP bound (the same number `--target-kappa` reports).
     pub lp_bound: Option<f64>,
+    /// The largest proven lower bound on this target's cost (the same
+    /// number as `--target-kappa`'s `cost_lower_bound`): for `time_limit`
+    /// and `solver_error`, how far above the optimum the design can be.
+    pub cost_lower_bound: Option<f64>,
     /// kappa of the design (may exceed the target).
     pub kappa: Option<usize>,
     /// The selected tests.
@@ -99,6 +103,7 @@ pub fn pareto_json(
                 status: o.status(),
                 cost: o.cost().map(round6),
                 lp_bound: o.lp_bound(),
+                cost_lower_bound: o.lower_bound().map(floor6),
                 kappa: o.kappa(),
                 selected_tests: o.design().map_or_else(Vec::new, |d| selected_json(spec, d)),
                 ties: o.ties().map(ties_json),
