@@ -418,3 +418,42 @@ fn the_report_prints_and_renders_in_a_headless_browser() {
         "the narrow rendering"
     );
 }
+
+/// A report for an unreachable target has no design: the module drawing's
+/// caption says every candidate is drawn alike, and speaks of no design's
+/// tests or kappa (the drawing of a reachable target does).
+#[test]
+fn an_unreachable_report_draws_no_design() {
+    let dir = crate::common::tempdir().unwrap();
+    let out = bin()
+        .args([
+            "report",
+            "specs/apollo-obstacles.yaml",
+            "--target-kappa",
+            "9",
+            "--out",
+        ])
+        .arg(dir.path())
+        .args(["--quiet"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for file in ["report.md", "report.html"] {
+        let text = std::fs::read_to_string(dir.path().join(file)).unwrap();
+        assert!(
+            text.contains("every one drawn alike: no design reaches the target"),
+            "{file}"
+        );
+        assert!(!text.contains("bold arrows are the design"), "{file}");
+    }
+    let reached = crate::common::tempdir().unwrap();
+    report("specs/apollo-obstacles.yaml", "1", reached.path());
+    let text = std::fs::read_to_string(reached.path().join("report.md")).unwrap();
+    assert!(text.contains("bold arrows are the design's tests"));
+    assert!(!text.contains("no design reaches the target"));
+}

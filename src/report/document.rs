@@ -945,7 +945,7 @@ pub fn markdown(j: &EvidenceJson, charts: &[(String, String)]) -> String {
                     // The module drawing has no PNG; every chart has one.
                     let ext = if n == "architecture" { "svg" } else { "png" };
                     let _ = writeln!(s, "![{title}]({n}.{ext})\n");
-                    let c = caption(&n);
+                    let c = caption(&n, j.design.kappa.is_some());
                     if !c.is_empty() {
                         let _ = writeln!(s, "*{c}*\n");
                     }
@@ -956,9 +956,12 @@ pub fn markdown(j: &EvidenceJson, charts: &[(String, String)]) -> String {
     s
 }
 
-/// What to read from each chart, one sentence under it.
-fn caption(chart: &str) -> &'static str {
+/// What to read from each chart, one sentence under it; `has_design`
+/// says whether a design reached the target (the module drawing then
+/// tells its tests from the others).
+fn caption(chart: &str, has_design: bool) -> &'static str {
     match chart {
+        "architecture" if !has_design => "Boxes are modules with their rate and fault kind, arrows the candidate tests (both heads: a symmetric comparison), every one drawn alike: no design reaches the target. The drawing opens at full size from architecture.svg beside this report.",
         "architecture" => "Boxes are modules with their rate and fault kind, arrows the candidate tests (both heads: a symmetric comparison); bold arrows are the design's tests, grey dashed ones are left out, and red boxes (when some module is stronger than others) are the weakest modules, which set the design's kappa. The drawing opens at full size from architecture.svg beside this report.",
         "kappa_per_window" => "Read the lowest step: it is the kappa a running monitor can rely on; a step below the design's start-up figure is a window the start-up analysis misses.",
         "decision_delays" => "Each module's worst detection and identification delay beside its FTTI: a marker above its budget is a module that misses its deadline.",
@@ -1021,7 +1024,7 @@ pub fn html(j: &EvidenceJson, svgs: &[(String, String, String)]) -> String {
                             // would be unreadable.
                             if n == "architecture" { "plot wide" } else { "plot" },
                             esc(title),
-                            esc(caption(&n))
+                            esc(caption(&n, j.design.kappa.is_some()))
                         );
                     }
                 }
