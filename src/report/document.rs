@@ -7,6 +7,7 @@ use super::evidence::{CertificateJson, EvidenceJson};
 use super::format::fmt_num;
 use super::json::SimRowJson;
 use crate::plan::PlanStatus;
+use crate::unroll::windows::Alignment;
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -74,13 +75,24 @@ fn summary(j: &EvidenceJson) -> String {
             d.target_kappa, j.full.kappa
         ),
         (status, Some(k), Some(c)) => format!(
-            "The chosen design (target kappa {}) identifies any {k} simultaneously faulty execution{} of {} \
+            "The chosen design (target kappa {}) identifies any {k} simultaneously faulty execution{} of {}{} \
              with {} of {} candidate tests at cost {}{}; no design reaching the target costs less than the LP bound {} \
              (the LP relaxation of the in-degree rows). \
              With every candidate test, kappa would be {}.",
             d.target_kappa,
             if k == 1 { "" } else { "s" },
             j.system.name,
+            match (j.windows.alignment, &j.windows.design) {
+                (Alignment::Every, _) => " in every window a running monitor evaluates,".to_string(),
+                (Alignment::Monitor, _) => {
+                    " in every window the monitor's schedule evaluates,".to_string()
+                }
+                (Alignment::Start, Some(w)) if w.worst.kappa < k => format!(
+                    " in the start-up window [0, W) alone (kappa {} in the worst window a running monitor evaluates),",
+                    w.worst.kappa
+                ),
+                (Alignment::Start, _) => " in the start-up window [0, W) alone,".to_string(),
+            },
             d.selected_tests.len(),
             j.system.tests.len(),
             fmt_num(c),
@@ -94,7 +106,22 @@ fn summary(j: &EvidenceJson) -> String {
         ) + &d
             .ties
             .as_ref()
-            .map_or(String::new(), |t| format!(" Ties: {}.", t.words())),
+            .map_or(String::new(), |t| format!(" Ties: {}.", t.words()))
+            // The headline carries the caveat the Windows section
+            // details: a kappa that phase jitter lowers is not one a
+            // running schedule can count on.
+            + &j
+                .windows
+                .design
+                .as_ref()
+                .and_then(|w| w.jitter.as_ref())
+                .map_or(String::new(), |jt| {
+                    format!(
+                        " Caveat: that kappa rests on executions of different modules running at exactly the same instant; shifting the module phases by at most {} s gives kappa {} (see Windows).",
+                        fmt_num(jt.shift_s),
+                        jt.kappa
+                    )
+                }),
         _ => String::new(),
     }
 }

@@ -293,7 +293,7 @@ pub fn window_assumption(ev: &Evidence) -> String {
             "At most {k} faulty executions in the start-up window [0, W), where every module starts at its phase; no running monitor evaluates that window again."
         ),
         Alignment::Every => format!(
-            "At most {k} faulty executions in any window [s, s + W) the monitor evaluates, whenever it evaluates: every figure is the least over the {n} distinct windows of one hyperperiod, so it holds for a monitor evaluating at any instant, with any timing jitter."
+            "At most {k} faulty executions in any window [s, s + W) the monitor evaluates, whenever it evaluates: every figure is the least over the {n} distinct windows of one hyperperiod, so it holds for a monitor evaluating at any instant, however its evaluation instants jitter; the modules themselves run at the spec's phases and rates (see the Windows section for what shifting the phases gives)."
         ),
         Alignment::Monitor => {
             let m = ev.windows_full.as_ref().and_then(|s| s.monitor);
