@@ -45,7 +45,7 @@ fn built(names: Vec<String>, edges: Vec<(u32, u32)>) -> DiagGraph {
     let mut edges = edges;
     edges.sort_unstable();
     edges.dedup();
-    DiagGraph::from_sorted_unique(std::sync::Arc::new(names), edges)
+    DiagGraph::from_sorted_unique(std::sync::Arc::new(names.into()), edges)
 }
 
 /// A random digraph with exactly kappa `k`: all ordered pairs in a seeded
@@ -179,7 +179,7 @@ pub fn edge_list(g: &DiagGraph, comment: &str) -> String {
         let _ = writeln!(s, "{v}");
     }
     for &(u, v) in g.edges() {
-        let _ = writeln!(s, "{} {}", g.names()[u as usize], g.names()[v as usize]);
+        let _ = writeln!(s, "{} {}", &g.names()[u as usize], &g.names()[v as usize]);
     }
     s
 }

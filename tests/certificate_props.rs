@@ -438,7 +438,7 @@ fn read_then_checked(bytes: &[u8]) -> Outcome {
 /// file can take (a list element dropped, repeated or renamed, entries
 /// swapped, a field removed, kappa or the format changed) and harmless
 /// changes (keys reordered, an unknown field added, `local: null`).
-fn mutate(doc: &mut serde_json::Value, pick: u64, names: &[String]) {
+fn mutate(doc: &mut serde_json::Value, pick: u64, names: &persys_plan::graph::Names) {
     use serde_json::{json, Value};
     let r = |k: u64, m: usize| ((pick >> k) as usize) % m.max(1);
     let lists: [&[&str]; 8] = [
@@ -489,7 +489,7 @@ fn mutate(doc: &mut serde_json::Value, pick: u64, names: &[String]) {
                         let name = if r(40, 3) == 0 {
                             "no-such-node".to_string()
                         } else {
-                            names[r(44, names.len())].clone()
+                            names[r(44, names.len())].to_string()
                         };
                         match &mut a[i] {
                             Value::String(s) => *s = name,

@@ -634,8 +634,8 @@ fn syndrome_text(g: &DiagGraph, rng: &mut ChaCha8Rng, faulty: &[bool]) -> String
             };
             format!(
                 "{} {} {outcome}",
-                g.names()[u as usize],
-                g.names()[w as usize]
+                &g.names()[u as usize],
+                &g.names()[w as usize]
             )
         })
         .collect();

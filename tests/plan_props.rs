@@ -442,9 +442,9 @@ proptest! {
             prop_assert_eq!(ds.tests().len(), d.selected().len());
             let du = unroll(&ds, &Limits::default(), "design.yaml").unwrap();
             let mut want: Vec<(String, String)> = u.design_graph(&keep).edges().iter()
-                .map(|&(a, b)| (u.graph().names()[a as usize].clone(), u.graph().names()[b as usize].clone())).collect();
+                .map(|&(a, b)| (u.graph().names()[a as usize].to_string(), u.graph().names()[b as usize].to_string())).collect();
             let mut got: Vec<(String, String)> = du.graph().edges().iter()
-                .map(|&(a, b)| (du.graph().names()[a as usize].clone(), du.graph().names()[b as usize].clone())).collect();
+                .map(|&(a, b)| (du.graph().names()[a as usize].to_string(), du.graph().names()[b as usize].to_string())).collect();
             want.sort();
             got.sort();
             prop_assert_eq!(got, want);

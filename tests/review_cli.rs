@@ -168,7 +168,7 @@ fn local_and_critical_figures_match_recomputation() {
         .filter(|&e| kappa(&g.edge_subgraph(|i| i != e)) < k)
         .map(|e| {
             let (a, b) = g.edges()[e];
-            [names[a as usize].clone(), names[b as usize].clone()]
+            [names[a as usize].to_string(), names[b as usize].to_string()]
         })
         .collect();
     want.sort();

@@ -446,7 +446,7 @@ proptest! {
         for w in &set.windows {
             let g = w.unrolled.graph();
             for &(a, b) in g.edges() {
-                names.insert((g.names()[a as usize].clone(), g.names()[b as usize].clone()));
+                names.insert((g.names()[a as usize].to_string(), g.names()[b as usize].to_string()));
             }
         }
         let critical = names
@@ -488,13 +488,13 @@ proptest! {
             let wg = w.unrolled.graph();
             least = least.min(kappa(wg).unwrap().kappa());
             for (i, l) in local_kappas(wg).iter().enumerate() {
-                let e = want.entry(wg.names()[i].clone()).or_insert(usize::MAX);
+                let e = want.entry(wg.names()[i].to_string()).or_insert(usize::MAX);
                 *e = (*e).min(l.kappa);
             }
         }
         prop_assert_eq!(g.node_count(), want.len());
         for (i, l) in report.nodes.iter().enumerate() {
-            prop_assert_eq!(Some(&l.kappa), want.get(&g.names()[i]), "{}", g.names()[i]);
+            prop_assert_eq!(Some(&l.kappa), want.get(&g.names()[i]), "{}", &g.names()[i]);
         }
         prop_assert_eq!(report.nodes.iter().map(|l| l.kappa).min(), Some(least));
         prop_assert_eq!(report.modules.first().map(|m| m.kappa), Some(least));

@@ -232,7 +232,7 @@ impl Identifier {
                     let names = self.inner.graph().names();
                     format!(
                         "the outcome of {} -> {} must be 0, 1 or None",
-                        names[a as usize], names[b as usize]
+                        &names[a as usize], &names[b as usize]
                     )
                 })?,
             );
@@ -276,8 +276,8 @@ impl Identifier {
             "outcomes",
             format!(
                 "no outcome for the edge {} -> {} ({} edge(s) left out)",
-                names[a as usize],
-                names[b as usize],
+                &names[a as usize],
+                &names[b as usize],
                 1 + left_out.count()
             ),
             "give every edge an outcome; None marks a test that did not run",

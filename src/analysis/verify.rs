@@ -253,8 +253,8 @@ fn edge_names(g: &DiagGraph) -> BTreeSet<(&str, &str)> {
 /// The first difference between the certified graph and the input's, in
 /// words; `None` when they are the same graph.
 fn graph_difference(cert: &DiagGraph, input: &DiagGraph, origin: &str) -> Option<String> {
-    let a: BTreeSet<&str> = cert.names().iter().map(String::as_str).collect();
-    let b: BTreeSet<&str> = input.names().iter().map(String::as_str).collect();
+    let a: BTreeSet<&str> = cert.names().iter().collect();
+    let b: BTreeSet<&str> = input.names().iter().collect();
     if let Some(x) = b.difference(&a).next() {
         return Some(format!(
             "node `{x}` of {origin} is missing from the certificate's graph"

@@ -11,6 +11,9 @@
 //! nodes in the same inner loop; memory is linear in `n + |E|`.
 
 pub mod edgelist;
+pub mod names;
+
+pub use names::Names;
 
 use std::collections::HashMap;
 use std::fmt;
@@ -99,7 +102,7 @@ pub(crate) struct Csr<'a> {
 /// reference counts, not a copy of a million-execution graph.
 #[derive(Clone)]
 pub struct DiagGraph {
-    names: Arc<Vec<String>>,
+    names: Arc<Names>,
     edges: Arc<Vec<(u32, u32)>>,
     in_start: Arc<Vec<u32>>,
     in_nbr: Arc<Vec<u32>>,
@@ -148,7 +151,7 @@ impl DiagGraph {
                 }
             }
         }
-        Self::from_distinct_names(names, edges.into_iter().collect())
+        Self::from_distinct_names(Names::from(names), edges.into_iter().collect())
     }
 
     /// [`DiagGraph::from_edges`] for names already known to be distinct
@@ -156,7 +159,7 @@ impl DiagGraph {
     /// and sorted only when they are not sorted already, as they are in
     /// every file the tool writes.
     pub(crate) fn from_distinct_names(
-        names: Vec<String>,
+        names: Names,
         mut list: Vec<(u32, u32)>,
     ) -> Result<Self, GraphError> {
         let n = names.len();
@@ -172,7 +175,7 @@ impl DiagGraph {
             }
             if u == v {
                 return Err(GraphError::SelfLoop {
-                    name: names[u as usize].clone(),
+                    name: names[u as usize].to_string(),
                 });
             }
             sorted_unique &= i == 0 || list[i - 1] < (u, v);
@@ -186,7 +189,7 @@ impl DiagGraph {
 
     /// Builds from edges already sorted, unique, in range and loop-free.
     /// Used for subgraphs, whose edges come from a valid graph.
-    pub(crate) fn from_sorted_unique(names: Arc<Vec<String>>, edges: Vec<(u32, u32)>) -> Self {
+    pub(crate) fn from_sorted_unique(names: Arc<Names>, edges: Vec<(u32, u32)>) -> Self {
         let n = names.len();
         let m = edges.len();
         let mut in_start = vec![0u32; n + 1];
@@ -254,11 +257,11 @@ impl DiagGraph {
     }
 
     /// All node names, indexed by node.
-    pub fn names(&self) -> &[String] {
+    pub fn names(&self) -> &Names {
         &self.names
     }
 
-    pub(crate) fn shared_names(&self) -> Arc<Vec<String>> {
+    pub(crate) fn shared_names(&self) -> Arc<Names> {
         Arc::clone(&self.names)
     }
 
@@ -267,7 +270,7 @@ impl DiagGraph {
         self.names
             .iter()
             .enumerate()
-            .map(|(i, s)| (s.as_str(), NodeId(i as u32)))
+            .map(|(i, s)| (s, NodeId(i as u32)))
             .collect()
     }
 

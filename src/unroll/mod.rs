@@ -29,7 +29,7 @@
 use serde::Serialize;
 
 use crate::error::{InputError, Raise, Setting};
-use crate::graph::DiagGraph;
+use crate::graph::{DiagGraph, Names};
 use crate::limits::{index32, Limits};
 use crate::spec::{Direction, FaultKind, Instances, ModuleId, Spec, TestId, Window};
 
@@ -212,7 +212,7 @@ pub fn unroll(spec: &Spec, limits: &Limits, origin: &str) -> Result<UnrolledGrap
 /// between them, before persistent modules are merged: what windows are
 /// cut from.
 pub(crate) struct Executions {
-    pub(crate) names: Vec<String>,
+    pub(crate) names: Names,
     pub(crate) nodes: Vec<NodeInfo>,
     /// `(tester, tested, test)`, sorted and distinct.
     pub(crate) triples: Vec<(u32, u32, TestId)>,
@@ -258,12 +258,19 @@ pub(crate) fn cut_window(
     keep: &[bool],
 ) -> UnrolledGraph {
     let mut local = vec![u32::MAX; all.nodes.len()];
-    let mut names = Vec::new();
-    let mut nodes = Vec::new();
+    // Sized ahead: every window of a hyperperiod keeps its names, so
+    // room left by doubling would stay for the run.
+    let (count, bytes) = keep
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| **k)
+        .fold((0, 0), |(n, b), (i, _)| (n + 1, b + all.names[i].len()));
+    let mut names = Names::with_capacity(count, bytes);
+    let mut nodes = Vec::with_capacity(count);
     for (i, k) in keep.iter().enumerate() {
         if *k {
             local[i] = index32(nodes.len() as u64);
-            names.push(all.names[i].clone());
+            names.push(&all.names[i]);
             nodes.push(all.nodes[i].clone());
         }
     }
@@ -285,23 +292,23 @@ pub(crate) fn cut_window(
 #[allow(clippy::type_complexity)]
 fn blocks(
     spec: &Spec,
-    names: Vec<String>,
+    names: Names,
     nodes: Vec<NodeInfo>,
     triples: Vec<(u32, u32, TestId)>,
-) -> (Vec<String>, Vec<NodeInfo>, Vec<(u32, u32, TestId)>) {
+) -> (Names, Vec<NodeInfo>, Vec<(u32, u32, TestId)>) {
     let persistent = |m: ModuleId| spec.module(m).fault() == FaultKind::Persistent;
     if !nodes.iter().any(|n| persistent(n.module)) {
         return (names, nodes, triples);
     }
     let mut block = vec![0u32; nodes.len()];
-    let mut new_names = Vec::new();
+    let mut new_names = Names::with_capacity(nodes.len(), names.text_len());
     let mut new_nodes = Vec::new();
     let mut module_block: Vec<Option<u32>> = vec![None; spec.modules().len()];
     for (i, n) in nodes.iter().enumerate() {
         if persistent(n.module) {
             let slot = &mut module_block[n.module.index()];
             block[i] = *slot.get_or_insert_with(|| {
-                new_names.push(spec.module(n.module).name().to_string());
+                new_names.push(spec.module(n.module).name());
                 new_nodes.push(NodeInfo {
                     module: n.module,
                     index: 0,
@@ -311,7 +318,7 @@ fn blocks(
             });
         } else {
             block[i] = index32(new_nodes.len() as u64);
-            new_names.push(names[i].clone());
+            new_names.push(&names[i]);
             new_nodes.push(n.clone());
         }
     }
@@ -320,6 +327,7 @@ fn blocks(
         .map(|(u, v, t)| (block[u as usize], block[v as usize], t))
         .filter(|(u, v, _)| u != v)
         .collect();
+    new_names.shrink_to_fit();
     (new_names, new_nodes, triples)
 }
 
@@ -426,14 +434,22 @@ fn first_nodes(spec: &Spec, counts: &[u64]) -> Vec<u32> {
 
 /// One node per execution, in the numbering of [`first_nodes`]: names and
 /// node info.
-fn executions(spec: &Spec, counts: &[u64]) -> (Vec<String>, Vec<NodeInfo>) {
+fn executions(spec: &Spec, counts: &[u64]) -> (Names, Vec<NodeInfo>) {
     let total: u64 = counts.iter().sum();
-    let mut names = Vec::with_capacity(total as usize);
+    // Each name is the module's, `@` and up to 20 digits: about 8 bytes
+    // past the module's name at most sizes.
+    let bytes: u64 = spec
+        .modules()
+        .iter()
+        .zip(counts)
+        .map(|(m, &c)| c * (m.name().len() as u64 + 8))
+        .sum();
+    let mut names = Names::with_capacity(total as usize, bytes as usize);
     let mut nodes = Vec::with_capacity(total as usize);
     for (mi, m) in spec.modules().iter().enumerate() {
         match m.rate_hz() {
             None => {
-                names.push(m.name().to_string());
+                names.push(m.name());
                 nodes.push(NodeInfo {
                     module: ModuleId(mi as u32),
                     index: 0,
@@ -446,12 +462,7 @@ fn executions(spec: &Spec, counts: &[u64]) -> (Vec<String>, Vec<NodeInfo>) {
                 // million-execution unrolling).
                 let mut digits = itoa::Buffer::new();
                 for k in 0..counts[mi] {
-                    let index = digits.format(k);
-                    let mut name = String::with_capacity(m.name().len() + 1 + index.len());
-                    name.push_str(m.name());
-                    name.push('@');
-                    name.push_str(index);
-                    names.push(name);
+                    names.push_parts(&[m.name(), "@", digits.format(k)]);
                     nodes.push(NodeInfo {
                         module: ModuleId(mi as u32),
                         index: k,
@@ -462,6 +473,7 @@ fn executions(spec: &Spec, counts: &[u64]) -> (Vec<String>, Vec<NodeInfo>) {
         }
     }
 
+    names.shrink_to_fit();
     (names, nodes)
 }
 
@@ -927,7 +939,7 @@ fn sort_by_tester(n: usize, triples: Vec<(u32, u32, TestId)>) -> Vec<(u32, u32, 
 fn assemble(
     spec: &Spec,
     w: Option<f64>,
-    names: Vec<String>,
+    names: Names,
     nodes: Vec<NodeInfo>,
     triples: Vec<(u32, u32, TestId)>,
 ) -> UnrolledGraph {
@@ -986,7 +998,7 @@ impl EdgeBuilder {
 fn unrolled(
     spec: &Spec,
     w: Option<f64>,
-    names: Vec<String>,
+    names: Names,
     nodes: Vec<NodeInfo>,
     (edges, tests): EdgeTests,
 ) -> UnrolledGraph {

@@ -30,7 +30,7 @@ pub fn graph_json(g: &DiagGraph, comment: &str) -> GraphJson {
         edges: g
             .edges()
             .iter()
-            .map(|&(u, v)| [n[u as usize].clone(), n[v as usize].clone()])
+            .map(|&(u, v)| [n[u as usize].to_string(), n[v as usize].to_string()])
             .collect(),
     }
 }
