@@ -354,6 +354,17 @@ impl InputError {
         raise: Raise,
     ) -> Self {
         let (setting, hint) = match raise {
+            Raise::By(s @ (Setting::MaxNodes | Setting::MaxEdges))
+                if requested > crate::limits::Limits::MAX_LIMIT as u128 =>
+            {
+                (
+                    Some(s),
+                    format!(
+                        "make the input smaller{}",
+                        crate::limits::raise_clause(s.field(), requested)
+                    ),
+                )
+            }
             Raise::By(s) => (
                 Some(s),
                 format!(
@@ -363,6 +374,12 @@ impl InputError {
             ),
             Raise::Advice(a) => (None, a.to_string()),
         };
+        // A count saturated from a floating-point estimate is not a count.
+        let needs = if requested == u128::MAX {
+            "more than 10^38".to_string()
+        } else {
+            requested.to_string()
+        };
         Self::new(
             origin,
             InputErrorKind::Limit {
@@ -371,7 +388,7 @@ impl InputError {
                 limit,
                 setting,
             },
-            format!("the input needs {requested} {what}, more than the limit of {limit}"),
+            format!("the input needs {needs} {what}, more than the limit of {limit}"),
         )
         .with_hint(hint)
     }

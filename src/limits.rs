@@ -44,6 +44,21 @@ impl Limits {
     }
 }
 
+/// How a hint ends (from its first punctuation) for a count over the node or edge limit set by
+/// `field`: raising it to the count, or, for a count past
+/// [`Limits::MAX_LIMIT`], that no value of it reaches the count (so the
+/// hint never suggests a value the setting refuses).
+pub(crate) fn raise_clause(field: &str, requested: u128) -> String {
+    if requested > Limits::MAX_LIMIT as u128 {
+        format!(
+            "; no `{field}` reaches that (graphs hold at most {} nodes and edges)",
+            Limits::MAX_LIMIT
+        )
+    } else {
+        format!(", or raise the limit with `{field}` = {requested}")
+    }
+}
+
 /// A count as the `u32` index the graphs store, for counts the limits
 /// hold below [`Limits::MAX_LIMIT`]: reaching the `expect` would mean a
 /// limit check was skipped, and a wrapped index would be a wrong graph.

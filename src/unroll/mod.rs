@@ -30,7 +30,7 @@ use serde::Serialize;
 
 use crate::error::{InputError, Raise, Setting};
 use crate::graph::{DiagGraph, Names};
-use crate::limits::{index32, Limits};
+use crate::limits::{index32, raise_clause, Limits};
 use crate::spec::{Direction, FaultKind, Instances, ModuleId, Spec, TestId, Window};
 
 pub mod windows;
@@ -369,7 +369,8 @@ fn execution_counts(
                 Raise::By(Setting::MaxNodes),
             )
             .with_hint(format!(
-                "shorten the window (--steps) or lower the rates, or raise the limit with `max_nodes` = {requested}"
+                "shorten the window (--steps) or lower the rates{}",
+                raise_clause("max_nodes", requested)
             )));
         }
         counts.push(c as u64);
@@ -410,7 +411,8 @@ fn check_edge_bound(
             Raise::By(Setting::MaxEdges),
         )
         .with_hint(format!(
-            "shorten the window (--steps), or raise the limit with `max_edges` = {edge_bound}"
+            "shorten the window (--steps){}",
+            raise_clause("max_edges", edge_bound)
         )));
     }
 
@@ -1269,6 +1271,27 @@ mod tests {
         assert!(e.to_string().contains("`max_edges` = "), "{e}");
         let cli = e.render(crate::error::Front::Cli);
         assert!(cli.contains("--max-edges "), "{cli}");
+    }
+
+    /// A window past what any graph holds names no limit value the
+    /// setting would refuse, and a count saturated from its estimate is
+    /// not printed as a count.
+    #[test]
+    fn a_count_no_limit_reaches_is_said_so() {
+        for (window, needs) in [
+            ("{ steps: 10000000000 }", "10000000000"),
+            ("{ seconds: 1e300 }", "more than 10^38"),
+        ] {
+            let s = spec(&format!(
+                "name: huge\nwindow: {window}\nmodules:\n  - {{ name: a, rate_hz: 1 }}\n"
+            ));
+            let e = unroll(&s, &Limits::default(), "huge.yaml").unwrap_err();
+            let text = e.to_string();
+            assert!(text.contains(&format!("needs {needs} nodes")), "{text}");
+            assert!(text.contains("no `max_nodes` reaches that"), "{text}");
+            assert!(!text.contains("`max_nodes` = "), "{text}");
+            assert!(!text.contains(&u128::MAX.to_string()), "{text}");
+        }
     }
 
     #[test]

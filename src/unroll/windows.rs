@@ -407,8 +407,9 @@ fn check_edges_over_windows(
             Raise::By(Setting::MaxEdges),
         )
         .with_hint(format!(
-            "{count} windows of about {} edges each; raise the limit with `max_edges` = {requested}, shorten the window, or use `alignment` = start for the start-up window alone",
-            per_window.round()
+            "{count} windows of about {} edges each: shorten the window or use `alignment` = start for the start-up window alone{}",
+            per_window.round(),
+            crate::limits::raise_clause("max_edges", requested)
         )));
     }
     Ok(())
