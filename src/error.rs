@@ -354,17 +354,6 @@ impl InputError {
         raise: Raise,
     ) -> Self {
         let (setting, hint) = match raise {
-            Raise::By(s @ (Setting::MaxNodes | Setting::MaxEdges))
-                if requested > crate::limits::Limits::MAX_LIMIT as u128 =>
-            {
-                (
-                    Some(s),
-                    format!(
-                        "make the input smaller{}",
-                        crate::limits::raise_clause(s.field(), requested)
-                    ),
-                )
-            }
             Raise::By(s) => (
                 Some(s),
                 format!(
