@@ -121,7 +121,7 @@ proptest! {
             for (i, n) in win.unrolled.nodes().iter().enumerate() {
                 let m = n.module.index();
                 let count = (spec.modules()[m].rate_hz().unwrap() * h).round() as u64;
-                let key = (m, n.index % count);
+                let key = (m, u64::from(n.index) % count);
                 let delay = win.offset_s + w - n.time_s.unwrap();
                 let d = det.entry(key).or_insert(None);
                 if !undetectable(g, i, bound) && d.is_none_or(|x| delay < x) {

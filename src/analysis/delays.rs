@@ -190,7 +190,13 @@ pub fn delays_job(loaded: &LoadedSpec, job: &DelaysJob) -> Result<DelaysRun, Ana
                     let m = n.module.index();
                     let count = per_h[m]?;
                     let delay = (win.offset_s + w - t).max(0.0);
-                    Some((m, n.index % count, delay, detected[i], local[i].kappa))
+                    Some((
+                        m,
+                        u64::from(n.index) % count,
+                        delay,
+                        detected[i],
+                        local[i].kappa,
+                    ))
                 })
                 .collect()
         })
@@ -363,9 +369,9 @@ pub fn deadline_requirements(
             let key = match hyperperiod_s {
                 Some(h) => (
                     n.module.index(),
-                    n.index % ((r * h).round().max(1.0) as u64),
+                    u64::from(n.index) % ((r * h).round().max(1.0) as u64),
                 ),
-                None => (n.module.index(), n.index),
+                None => (n.module.index(), u64::from(n.index)),
             };
             seen.insert(key);
             let delay = offset + window_s - t;

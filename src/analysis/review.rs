@@ -300,7 +300,7 @@ pub fn local_diagnosability_windows(
         .collect();
     // Every execution once, by (module, index): its best (least) figure
     // and the window's witness, by name.
-    let mut best: BTreeMap<(usize, u64), (String, usize, Vec<String>)> = BTreeMap::new();
+    let mut best: BTreeMap<(usize, u32), (String, usize, Vec<String>)> = BTreeMap::new();
     for (w, locals) in set.windows.iter().zip(&per_window) {
         let g = w.unrolled.graph();
         for (i, (info, l)) in w.unrolled.nodes().iter().zip(locals).enumerate() {

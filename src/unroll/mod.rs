@@ -45,8 +45,11 @@ pub struct NodeInfo {
     pub module: ModuleId,
     /// Execution index `k`: the execution at `phase + k / rate`, counted
     /// from time 0, so an execution has the same index (and name) in every
-    /// window that holds it.
-    pub index: u64,
+    /// window that holds it. Every window lies within one hyperperiod and
+    /// a window of the start, an unrolling held to the node limit, so `k`
+    /// is below [`Limits::MAX_LIMIT`] (a `u32` keeps the record at 24
+    /// bytes, a million of them 8 MB smaller).
+    pub index: u32,
     /// Time of the execution in seconds; `None` for a static module.
     pub time_s: Option<f64>,
 }
@@ -467,7 +470,7 @@ fn executions(spec: &Spec, counts: &[u64]) -> (Names, Vec<NodeInfo>) {
                     names.push_parts(&[m.name(), "@", digits.format(k)]);
                     nodes.push(NodeInfo {
                         module: ModuleId(mi as u32),
-                        index: k,
+                        index: index32(k),
                         time_s: Some(m.phase_s() + k as f64 / r),
                     });
                 }
@@ -1271,6 +1274,13 @@ mod tests {
         assert!(e.to_string().contains("`max_edges` = "), "{e}");
         let cli = e.render(crate::error::Front::Cli);
         assert!(cli.contains("--max-edges "), "{cli}");
+    }
+
+    /// A node record stays 24 bytes: a million-execution window holds a
+    /// million of them for the whole run.
+    #[test]
+    fn a_node_record_is_24_bytes() {
+        assert_eq!(std::mem::size_of::<NodeInfo>(), 24);
     }
 
     /// A window past what any graph holds names no limit value the

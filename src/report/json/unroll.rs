@@ -57,7 +57,7 @@ pub fn unroll_json(spec: &Spec, u: &UnrolledGraph) -> UnrollJson {
             .map(|(n, v)| NodeJson {
                 name: g.name(v).to_string(),
                 module: spec.module(n.module).name().to_string(),
-                index: n.index,
+                index: u64::from(n.index),
                 time_s: n.time_s.map(round9),
             })
             .collect(),
