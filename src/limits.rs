@@ -44,10 +44,10 @@ impl Limits {
     }
 }
 
-/// How a hint ends (from its first punctuation) for a count over the node or edge limit set by
-/// `field`: raising it to the count, or, for a count past
-/// [`Limits::MAX_LIMIT`], that no value of it reaches the count (so the
-/// hint never suggests a value the setting refuses).
+/// How a hint ends (from its first punctuation) for a count over the
+/// node or edge limit set by `field`: raising it to the count, or, for a
+/// count past [`Limits::MAX_LIMIT`], that no value of it reaches the count
+/// (so the hint never suggests a value the setting refuses).
 pub(crate) fn raise_clause(field: &str, requested: u128) -> String {
     if requested > Limits::MAX_LIMIT as u128 {
         format!(
@@ -60,8 +60,9 @@ pub(crate) fn raise_clause(field: &str, requested: u128) -> String {
 }
 
 /// A count as the `u32` index the graphs store, for counts the limits
-/// hold below [`Limits::MAX_LIMIT`]: reaching the `expect` would mean a
-/// limit check was skipped, and a wrapped index would be a wrong graph.
+/// hold below [`Limits::MAX_LIMIT`]. It panics past that rather than
+/// wrap: reaching the panic would mean a limit check was skipped, and a
+/// wrapped index would be a wrong graph.
 pub(crate) fn index32(n: u64) -> u32 {
     match u32::try_from(n) {
         Ok(i) if n <= Limits::MAX_LIMIT as u64 => i,

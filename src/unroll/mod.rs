@@ -45,10 +45,10 @@ pub struct NodeInfo {
     pub module: ModuleId,
     /// Execution index `k`: the execution at `phase + k / rate`, counted
     /// from time 0, so an execution has the same index (and name) in every
-    /// window that holds it. Every window lies within one hyperperiod and
-    /// a window of the start, an unrolling held to the node limit, so `k`
-    /// is below [`Limits::MAX_LIMIT`] (a `u32` keeps the record at 24
-    /// bytes, a million of them 8 MB smaller).
+    /// window that holds it. Every window the tool cuts lies within the
+    /// first hyperperiod and one window, an unrolling held to the node
+    /// limit, so `k` is below [`Limits::MAX_LIMIT`] (as a `u32` it keeps
+    /// the record at 24 bytes: a million records take 8 MB less).
     pub index: u32,
     /// Time of the execution in seconds; `None` for a static module.
     pub time_s: Option<f64>,
