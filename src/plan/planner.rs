@@ -746,12 +746,13 @@ impl<'a> Planner<'a> {
         // the LP rounds and the mending, the 100-module plain plan 1.17x
         // (its MILP rounds are few and cheap), so plain plans go without.
         let primed = query.is_none() && self.robust;
-        if primed {
-            self.lp_cuts(target, timing, run);
-        }
-        // The cheapest verified design (mended from a MILP point): the
-        // answer a time limit falls back on.
+        // The cheapest verified design (an LP round's reading that met
+        // every requirement, or a MILP point mended): the answer a time
+        // limit falls back on.
         let mut verified: Option<Vec<bool>> = None;
+        if primed {
+            verified = self.lp_cuts(target, timing, run);
+        }
         let fallback =
             |verified: Option<Vec<bool>>| verified.map_or(Ended::NoPoint, Ended::Unproven);
         loop {
@@ -967,19 +968,30 @@ impl<'a> Planner<'a> {
     /// target (docs/theory.md §12), so the optimum is unchanged; the
     /// rounds that reach it are fewer.
     /// A failing LP or the deadline ends the phase early (the MILP rounds
-    /// then find the cuts themselves).
-    fn lp_cuts(&mut self, target: usize, timing: &mut PlanTiming, run: &Run<'_>) {
+    /// then find the cuts themselves). Returns the cheapest reading that
+    /// is a robust design, verified by recomputation, if any.
+    fn lp_cuts(
+        &mut self,
+        target: usize,
+        timing: &mut PlanTiming,
+        run: &Run<'_>,
+    ) -> Option<Vec<bool>> {
         if target == 0 || !self.local.is_empty() {
-            return;
+            return None;
         }
+        // A reading with no violated set and no loss that breaks it is a
+        // robust design already: verified, the cheapest is what a time
+        // limit striking before the first MILP ends falls back on (the
+        // greedy design otherwise keeps every allowed test).
+        let mut verified: Option<Vec<bool>> = None;
         for _ in 0..LP_ROUNDS {
             if run.out_of_time() {
-                return;
+                return verified;
             }
             let tl = Instant::now();
             let x = self.backend.lp_point(&self.rows, target);
             timing.milp_s += tl.elapsed().as_secs_f64();
-            let Ok(x) = x else { return };
+            let Ok(x) = x else { return verified };
             let tk = Instant::now();
             let mut added = 0;
             for theta in LP_THRESHOLDS {
@@ -994,6 +1006,16 @@ impl<'a> Planner<'a> {
                     },
                     None => Vec::new(),
                 };
+                let cheaper = verified
+                    .as_ref()
+                    .is_none_or(|v| self.selection_cost(&sel) < self.selection_cost(v));
+                if found.is_empty() && self.robust && cheaper {
+                    if let Ok(true) = self.reaches(&sel, target, run) {
+                        verified = Some(sel);
+                    }
+                    // Lower thresholds read supersets: none is cheaper.
+                    break;
+                }
                 for row in found {
                     if self.rows.shortfall(&row, &x, target) > 1e-6
                         && self.rows.add_found(row, target)
@@ -1004,9 +1026,10 @@ impl<'a> Planner<'a> {
             }
             timing.kappa_s += tk.elapsed().as_secs_f64();
             if added == 0 {
-                return;
+                return verified;
             }
         }
+        verified
     }
 
     /// The cuts of the violated sets of `sel` in every window (at most the
@@ -1422,6 +1445,39 @@ mod tests {
             lost[k] = false;
             assert!(diag(&lost), "losing test {k} breaks the mended design");
         }
+    }
+
+    /// The LP rounds of a robust plan hand back a reading that is a robust
+    /// design (the answer a time limit striking before the first MILP
+    /// ends falls back on): robust by recomputation, and cheaper than
+    /// every allowed test together, which the greedy fallback keeps when
+    /// it has no time.
+    #[test]
+    fn the_lp_rounds_give_a_verified_robust_design() {
+        let (spec, u) = av_stack();
+        let settings = PlanSettings::new();
+        let mut planner = crate::plan::planner::Planner::new(&spec, &u, &settings)
+            .unwrap()
+            .robust();
+        let run = crate::plan::planner::Run {
+            deadline: None,
+            progress: &crate::progress::no_progress,
+            round: std::cell::Cell::new(0),
+            bound: std::cell::Cell::new(f64::NEG_INFINITY),
+        };
+        let mut timing = crate::plan::PlanTiming::default();
+        let design = planner
+            .lp_cuts(2, &mut timing, &run)
+            .expect("a robust reading of an LP point");
+        let diag = |s: &[bool]| crate::kappa::is_diagnosable(&u.design_graph(s), 2);
+        assert!(diag(&design));
+        for k in (0..design.len()).filter(|&k| design[k]) {
+            let mut lost = design.clone();
+            lost[k] = false;
+            assert!(diag(&lost), "losing test {k} breaks the LP reading");
+        }
+        let everything = planner.selection_cost(&planner.allowed.clone());
+        assert!(planner.selection_cost(&design) < everything);
     }
 
     #[test]
