@@ -667,3 +667,62 @@ fn required_tests_are_recorded_everywhere() {
         .unwrap();
     assert_eq!(t["required"], true);
 }
+
+/// A Pareto row the time limit stopped says, under the table, how far its
+/// design can be from the optimum (its proven lower bound); a row proven
+/// optimal gets no such line. Read off one run's text (which rows the
+/// limit stops depends on the machine; a 0.1 s limit stops some).
+#[test]
+fn pareto_rows_stopped_by_the_limit_give_their_bound() {
+    let dir = crate::common::tempdir().unwrap();
+    let spec = dir.path().join("g40.yaml");
+    std::fs::write(&spec, persys_plan::gen::full_stack_yaml(40, 400, 10, 1)).unwrap();
+    let out = bin()
+        .arg(&spec)
+        .args([
+            "--pareto",
+            "--robust",
+            "--alignment",
+            "start",
+            "--time-limit",
+            "0.05",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut stopped = 0;
+    for line in text.lines() {
+        let cols: Vec<&str> = line.split_whitespace().collect();
+        let (Some(k), Some(status)) = (cols.first(), cols.get(1)) else {
+            continue;
+        };
+        if k.parse::<usize>().is_err() {
+            continue;
+        }
+        let said = format!("kappa {k} ({status}): proven lower bound ");
+        match *status {
+            // Stopped before it could decide: no design, so no gap to bound.
+            "time_limit" if cols[2] == "-" => {
+                assert!(!text.contains(&said), "kappa {k} has no design:\n{text}")
+            }
+            "time_limit" => {
+                stopped += 1;
+                let bound = text
+                    .lines()
+                    .find_map(|l| l.strip_prefix(&said))
+                    .unwrap_or_else(|| panic!("no bound for kappa {k}:\n{text}"));
+                let lower: f64 = bound.split(':').next().unwrap().parse().unwrap();
+                let cost: f64 = cols[2].parse().unwrap();
+                assert!(
+                    lower <= cost + 1e-9,
+                    "kappa {k}: bound {lower} over cost {cost}"
+                );
+            }
+            _ => assert!(!text.contains(&said), "kappa {k} is {status}:\n{text}"),
+        }
+    }
+    assert!(
+        stopped > 0,
+        "no row stopped at 0.1 s with a design:\n{text}"
+    );
+}

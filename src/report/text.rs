@@ -9,7 +9,7 @@ use crate::analysis::{Criticality, LocalReport, SimulationRun, SteadyState, Vali
 use crate::graph::{DiagGraph, NodeId};
 use crate::identify::IdentStatus;
 use crate::kappa::{KappaAnswer, Witness};
-use crate::plan::{BudgetOutcome, PlanOutcome, PlanResult, SolverChoice};
+use crate::plan::{BudgetOutcome, PlanOutcome, PlanResult, PlanStatus, SolverChoice};
 use crate::simulate::SimReport;
 use crate::spec::Spec;
 use crate::unroll::windows::Alignment;
@@ -1100,6 +1100,21 @@ pub fn pareto_text(doc: &ParetoJson) -> String {
             "tied designs of the minimum cost: {}; each row is the first in test order (ties go to the tests listed first), as --target-kappa reports it",
             tied.join(", ")
         );
+    }
+    // A row the limit or the solver stopped: how far from its optimum the
+    // design can be, from the bound the run proved.
+    for r in &doc.pareto {
+        let stopped = matches!(r.status, PlanStatus::TimeLimit | PlanStatus::SolverError);
+        if let (true, Some(cost), Some(lower)) = (stopped, r.cost, r.cost_lower_bound) {
+            let _ = writeln!(
+                s,
+                "kappa {} ({}): proven lower bound {}: the design costs at most {} more than the optimum",
+                r.target_kappa,
+                r.status,
+                fmt_num(lower),
+                fmt_num((cost - lower).max(0.0))
+            );
+        }
     }
     if let Some(e) = &doc.solver_error {
         let _ = writeln!(s, "solver failure: {e}");
