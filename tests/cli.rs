@@ -685,7 +685,7 @@ fn pareto_rows_stopped_by_the_limit_give_their_bound() {
             "--alignment",
             "start",
             "--time-limit",
-            "0.05",
+            "0.1",
         ])
         .output()
         .unwrap();
