@@ -85,13 +85,18 @@ pub fn parse_edge_list(
                         .with_hint(crate::naming::NAME_HINT));
                     }
                     if names.len() >= limits.nodes() {
+                        let requested = (names.len() + 1) as u128;
                         return Err(InputError::limit(
                             origin,
                             "nodes",
-                            (names.len() + 1) as u128,
+                            requested,
                             limits.nodes() as u128,
                             Raise::By(Setting::MaxNodes),
-                        ));
+                        )
+                        .with_hint(format!(
+                            "make the input smaller{}",
+                            crate::limits::raise_clause("max_nodes", requested)
+                        )));
                     }
                     let id = names.len() as u32;
                     names.push(tok.to_string());
@@ -111,13 +116,18 @@ pub fn parse_edge_list(
                 .with_hint("a PMC test compares two different units; remove this line"));
             }
             if edges.len() >= limits.edges() {
+                let requested = (edges.len() + 1) as u128;
                 return Err(InputError::limit(
                     origin,
                     "edges",
-                    (edges.len() + 1) as u128,
+                    requested,
                     limits.edges() as u128,
                     Raise::By(Setting::MaxEdges),
-                ));
+                )
+                .with_hint(format!(
+                    "make the input smaller{}",
+                    crate::limits::raise_clause("max_edges", requested)
+                )));
             }
             edges.push((ids[0], ids[1]));
         }
