@@ -1465,7 +1465,7 @@ mod tests {
             round: std::cell::Cell::new(0),
             bound: std::cell::Cell::new(f64::NEG_INFINITY),
         };
-        let mut timing = crate::plan::PlanTiming::default();
+        let mut timing = crate::plan::outcome::PlanTiming::default();
         let design = planner
             .lp_cuts(2, &mut timing, &run)
             .expect("a robust reading of an LP point");
