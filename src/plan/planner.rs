@@ -1419,6 +1419,32 @@ mod tests {
         assert!(crate::kappa::is_diagnosable(&g, 2));
     }
 
+    /// A run with no deadline.
+    fn unlimited_run() -> crate::plan::planner::Run<'static> {
+        crate::plan::planner::Run {
+            deadline: None,
+            progress: &crate::progress::no_progress,
+            round: std::cell::Cell::new(0),
+            bound: std::cell::Cell::new(f64::NEG_INFINITY),
+        }
+    }
+
+    /// Asserts, one kappa per lost test, that `design` is `target`-
+    /// diagnosable and stays so after losing any one of its tests.
+    fn assert_robust_by_recomputation(
+        u: &crate::unroll::UnrolledGraph,
+        design: &[bool],
+        target: usize,
+    ) {
+        let diag = |s: &[bool]| crate::kappa::is_diagnosable(&u.design_graph(s), target);
+        assert!(diag(design));
+        for k in (0..design.len()).filter(|&k| design[k]) {
+            let mut lost = design.to_vec();
+            lost[k] = false;
+            assert!(diag(&lost), "losing test {k} breaks the design");
+        }
+    }
+
     /// Mending a robust point that meets no lost-test row yet gives a
     /// design that stays 2-diagnosable after losing any one of its tests
     /// (checked by recomputation, one kappa per lost test).
@@ -1429,22 +1455,11 @@ mod tests {
         let planner = crate::plan::planner::Planner::new(&spec, &u, &settings)
             .unwrap()
             .robust();
-        let run = crate::plan::planner::Run {
-            deadline: None,
-            progress: &crate::progress::no_progress,
-            round: std::cell::Cell::new(0),
-            bound: std::cell::Cell::new(f64::NEG_INFINITY),
-        };
+        let run = unlimited_run();
         let mended = planner
             .mend(planner.fixed.clone(), None, 2, &run)
             .expect("a verified design from the required tests");
-        let diag = |s: &[bool]| crate::kappa::is_diagnosable(&u.design_graph(s), 2);
-        assert!(diag(&mended));
-        for k in (0..mended.len()).filter(|&k| mended[k]) {
-            let mut lost = mended.clone();
-            lost[k] = false;
-            assert!(diag(&lost), "losing test {k} breaks the mended design");
-        }
+        assert_robust_by_recomputation(&u, &mended, 2);
     }
 
     /// The LP rounds of a robust plan hand back a reading that is a robust
@@ -1459,23 +1474,12 @@ mod tests {
         let mut planner = crate::plan::planner::Planner::new(&spec, &u, &settings)
             .unwrap()
             .robust();
-        let run = crate::plan::planner::Run {
-            deadline: None,
-            progress: &crate::progress::no_progress,
-            round: std::cell::Cell::new(0),
-            bound: std::cell::Cell::new(f64::NEG_INFINITY),
-        };
+        let run = unlimited_run();
         let mut timing = crate::plan::outcome::PlanTiming::default();
         let design = planner
             .lp_cuts(2, &mut timing, &run)
             .expect("a robust reading of an LP point");
-        let diag = |s: &[bool]| crate::kappa::is_diagnosable(&u.design_graph(s), 2);
-        assert!(diag(&design));
-        for k in (0..design.len()).filter(|&k| design[k]) {
-            let mut lost = design.clone();
-            lost[k] = false;
-            assert!(diag(&lost), "losing test {k} breaks the LP reading");
-        }
+        assert_robust_by_recomputation(&u, &design, 2);
         let everything = planner.selection_cost(&planner.allowed.clone());
         assert!(planner.selection_cost(&design) < everything);
     }
