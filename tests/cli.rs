@@ -726,3 +726,43 @@ fn pareto_rows_stopped_by_the_limit_give_their_bound() {
         "no row stopped at 0.1 s with a design:\n{text}"
     );
 }
+
+/// A plan the time limit stopped names where its proven lower bound comes
+/// from, and the name fits the number: the LP bound itself, or a MILP
+/// round's best bound above it. Read off each run's own text, at two
+/// limits (which source a run ends with depends on the machine).
+#[test]
+fn a_stopped_plan_names_its_bound_s_source() {
+    let dir = crate::common::tempdir().unwrap();
+    let spec = dir.path().join("g40.yaml");
+    std::fs::write(&spec, persys_plan::gen::full_stack_yaml(40, 400, 10, 1)).unwrap();
+    let mut seen = 0;
+    for limit in ["0.1", "0.6"] {
+        let out = bin()
+            .arg(&spec)
+            .args(["--target-kappa", "4", "--robust", "--alignment", "start"])
+            .args(["--no-validate", "--time-limit", limit])
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        let number = |after: &str| -> Option<f64> {
+            let rest = text.split(after).nth(1)?;
+            rest.split_whitespace().next()?.parse().ok()
+        };
+        let (Some(lp), Some(lower)) = (number("LP lower bound "), number("proven lower bound "))
+        else {
+            continue;
+        };
+        seen += 1;
+        if text.contains("(the LP bound: no MILP round ended with a higher one)") {
+            assert_eq!(lower, lp, "{text}");
+        } else {
+            assert!(
+                text.contains("(the best bound of the MILP rounds,"),
+                "{text}"
+            );
+            assert!(lower > lp, "{text}");
+        }
+    }
+    assert!(seen > 0, "no run stopped with a bound");
+}

@@ -311,6 +311,15 @@ impl PlanOutcome {
         };
         Some(bound.min(cost))
     }
+    /// Whether [`PlanOutcome::lower_bound`] comes from a MILP round's best
+    /// bound (above the LP bound), not from the LP bound alone.
+    pub fn lower_bound_from_milp(&self) -> bool {
+        match (self.milp_bound, self.lp_bound()) {
+            (Some(m), Some(lp)) => m > lp,
+            (Some(_), None) => true,
+            (None, _) => false,
+        }
+    }
     /// Every solver failure of the run (MILP and LP).
     pub fn solver_errors(&self) -> Vec<&SolverError> {
         let mut out = Vec::new();

@@ -734,9 +734,14 @@ fn design_text(
             let lower = super::json::floor6(lower);
             let above = (cost - lower).max(0.0);
             let share = if cost > 0.0 { above / cost } else { 0.0 };
+            let source = if o.lower_bound_from_milp() {
+                "the best bound of the MILP rounds, whose rows every design reaching the target meets"
+            } else {
+                "the LP bound: no MILP round ended with a higher one"
+            };
             let _ = writeln!(
                 s,
-                "proven lower bound {} (the best bound of the MILP rounds, whose rows every design reaching the target meets): the design costs at most {} more than the optimum ({:.2} % of its cost)",
+                "proven lower bound {} ({source}): the design costs at most {} more than the optimum ({:.2} % of its cost)",
                 fmt_num(lower),
                 fmt_num(above),
                 100.0 * share
