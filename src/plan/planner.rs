@@ -1006,10 +1006,12 @@ impl<'a> Planner<'a> {
                     },
                     None => Vec::new(),
                 };
-                let cheaper = verified
-                    .as_ref()
-                    .is_none_or(|v| self.selection_cost(&sel) < self.selection_cost(v));
-                if found.is_empty() && self.robust && cheaper {
+                let cheaper = || {
+                    verified
+                        .as_ref()
+                        .is_none_or(|v| self.selection_cost(&sel) < self.selection_cost(v))
+                };
+                if found.is_empty() && self.robust && cheaper() {
                     if let Ok(true) = self.reaches(&sel, target, run) {
                         verified = Some(sel);
                     }
