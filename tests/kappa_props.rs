@@ -182,8 +182,9 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
     /// The losses searched on the whole graph with their edges left out
-    /// (the robust planner's check of every lost test) agree with the
-    /// definition on each smaller graph built explicitly; several losses
+    /// (the robust planner's check of every lost test, and kappa after
+    /// each loss for `--critical`) agree with the definition on each
+    /// smaller graph built explicitly; several losses
     /// share one scratch, so a mask left behind by one would show in the
     /// next.
     #[test]
@@ -200,10 +201,13 @@ proptest! {
         let found = persys_plan::kappa::violated_after_losses(&g, t, &losses);
         let max = 3;
         let sets = persys_plan::kappa::violated_sets_after_losses(&g, t, &losses, max);
-        for ((lost, got), sets) in losses.iter().zip(found).zip(sets) {
+        let after = persys_plan::kappa::kappa_after_losses(&g, t, &losses);
+        for (((lost, got), sets), after) in losses.iter().zip(found).zip(sets).zip(after) {
             let h = g.edge_subgraph(|e| !lost.contains(&(e as u32)));
-            let violated = kappa_brute(&h).unwrap().0 < t;
+            let brute = kappa_brute(&h).unwrap().0;
+            let violated = brute < t;
             prop_assert_eq!(got, violated, "lost edges {:?}", lost);
+            prop_assert_eq!(after, brute, "kappa after losing {:?}", lost);
             // The sets: one at least exactly when the loss breaks the
             // graph, each violated in the smaller graph by the definition
             // and holding the head of a lost edge.

@@ -80,3 +80,55 @@ proptest! {
         prop_assert_eq!(got, want, "{}", text);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// A design's loss edges against the definition: the design's graph is
+    /// `design_graph`, and its graph less the edges a test's loss removes
+    /// has exactly the edges of the design without that test (by name,
+    /// since the smaller graph numbers its edges anew); a test not selected
+    /// removes none.
+    #[test]
+    fn design_losses_match_the_smaller_designs(
+        rates in proptest::collection::vec((0u8..4, 0u8..4), 1..5),
+        steps in 1u8..4,
+        tests in proptest::collection::vec((0usize..5, 0usize..5, any::<bool>(), 0u8..3), 0..8),
+        bits in proptest::collection::vec(any::<bool>(), 8),
+        dup in 0usize..8,
+    ) {
+        // A repeated test (the same pairs twice) gives edges of two tests.
+        let mut tests = tests;
+        if let Some(&t) = tests.get(dup) {
+            tests.push(t);
+        }
+        let text = yaml(&rates, steps, &tests);
+        let spec = Spec::from_yaml_str(&text, "r.yaml").unwrap();
+        let u = unroll(&spec, &Limits::default(), "r.yaml").unwrap();
+        let t = spec.tests().len();
+        let sel: Vec<bool> = (0..t).map(|k| bits[k % bits.len()]).collect();
+        let (design, removed) = u.design_losses(&sel);
+        let named = |g: &persys_plan::graph::DiagGraph, keep: &dyn Fn(usize) -> bool| -> BTreeSet<(String, String)> {
+            g.edges()
+                .iter()
+                .enumerate()
+                .filter(|&(e, _)| keep(e))
+                .map(|(_, &(a, b))| (g.names()[a as usize].to_string(), g.names()[b as usize].to_string()))
+                .collect()
+        };
+        let full = u.design_graph(&sel);
+        prop_assert_eq!(named(&design, &|_| true), named(&full, &|_| true));
+        prop_assert_eq!(design.edge_count(), full.edge_count());
+        prop_assert_eq!(removed.len(), t);
+        for k in 0..t {
+            let mut without = sel.clone();
+            without[k] = false;
+            let want = named(&u.design_graph(&without), &|_| true);
+            let got = named(&design, &|e| !removed[k].contains(&(e as u32)));
+            prop_assert_eq!(got, want, "test {}\n{}", k, text);
+            if !sel[k] {
+                prop_assert!(removed[k].is_empty());
+            }
+        }
+    }
+}

@@ -9,7 +9,7 @@ use super::certify::certified_kappa;
 use super::error::AnalysisError;
 use super::load::{Loaded, LoadedSpec};
 use crate::graph::NodeId;
-use crate::kappa::flow::kappa_after_loss;
+use crate::kappa::kappa_after_losses;
 use crate::kappa::local::{local_kappas, LocalKappa};
 use crate::spec::Spec;
 use crate::unroll::UnrolledGraph;
@@ -83,20 +83,25 @@ pub(crate) fn module_minima(
 }
 
 /// kappa of the design `sel` of `u` without each test of `tests` in turn
-/// (in parallel; in the order of `tests`). One kappa of the design, then
-/// per lost test a search from the executions it tests only
-/// ([`kappa_after_loss`]).
+/// (in the order of `tests`). One kappa of the design, then per lost test
+/// a search from the heads of the edges it alone produces, on the design's
+/// graph with those edges left out ([`kappa_after_losses`]).
 pub(crate) fn kappa_without_each(u: &UnrolledGraph, sel: &[bool], tests: &[usize]) -> Vec<usize> {
-    let full = crate::kappa::kappa(&u.design_graph(sel)).map_or(0, |r| r.kappa());
-    let heads = u.tested_by_test();
-    tests
-        .par_iter()
-        .map(|&k| {
-            let mut without = sel.to_vec();
-            without[k] = false;
-            kappa_after_loss(&u.design_graph(&without), full, heads[k].clone())
-        })
-        .collect()
+    let (design, removed) = u.design_losses(sel);
+    let full = crate::kappa::kappa(&design).map_or(0, |r| r.kappa());
+    without_each(&design, removed, tests, full)
+}
+
+/// kappa of `kappa`-diagnosable `design` without each test of `tests`,
+/// `removed[k]` the edges losing test `k` removes.
+fn without_each(
+    design: &crate::graph::DiagGraph,
+    removed: Vec<Vec<u32>>,
+    tests: &[usize],
+    kappa: usize,
+) -> Vec<usize> {
+    let losses: Vec<Vec<u32>> = tests.iter().map(|&k| removed[k].clone()).collect();
+    kappa_after_losses(design, kappa, &losses)
 }
 
 /// The edges of `g` whose loss leaves it not `kappa`-diagnosable, in edge
@@ -200,24 +205,19 @@ pub fn criticality_windows(
         .collect::<Result<_, _>>()?;
     let kappa = per_window.iter().copied().min().unwrap_or(0);
     let t = spec.tests().len();
-    // Losing a test never raises kappa, so a test is critical exactly when
-    // some window without it is not kappa-diagnosable (a cheap check with
-    // an early exit); the exact figure is computed only for those windows.
-    let heads: Vec<Vec<Vec<u32>>> = graphs.iter().map(|u| u.tested_by_test()).collect();
-    let without: Vec<usize> = (0..t)
-        .into_par_iter()
-        .map(|k| {
-            let mut sel = vec![true; t];
-            sel[k] = false;
-            graphs
-                .iter()
-                .zip(&heads)
-                .zip(&per_window)
-                .map(|((u, h), &kw)| kappa_after_loss(&u.design_graph(&sel), kw, h[k].clone()))
-                .min()
-                .unwrap_or(kappa)
-        })
-        .collect();
+    // Each window's graph holds every test, so a loss is searched on it
+    // in place, from the heads of the edges the test alone produces.
+    let all: Vec<usize> = (0..t).collect();
+    let mut without = vec![kappa; t];
+    for (u, &kw) in graphs.iter().zip(&per_window) {
+        let (design, removed) = u.design_losses(&vec![true; t]);
+        for (m, k) in without
+            .iter_mut()
+            .zip(without_each(&design, removed, &all, kw))
+        {
+            *m = (*m).min(k);
+        }
+    }
     let critical_tests = (0..t)
         .filter(|&k| without[k] < kappa)
         .map(|k| (spec.tests()[k].name().to_string(), without[k]))

@@ -666,6 +666,25 @@ pub fn kappa_after_loss(g: &DiagGraph, kappa: usize, heads: Vec<u32>) -> usize {
     .map_or(kappa, |k| k.min(kappa))
 }
 
+/// For each edge set of `losses` (edge indices of `g`), kappa of `g` less
+/// those edges, for a `kappa`-diagnosable `g`: [`kappa_after_loss`] of
+/// each, searched on `g` itself with the lost edges left out, so that no
+/// smaller graph is built (one loss per test of a 2-million-edge window
+/// would otherwise copy the window once per test).
+pub fn kappa_after_losses(g: &DiagGraph, kappa: usize, losses: &[Vec<u32>]) -> Vec<usize> {
+    let limit = kappa.saturating_mul(2).saturating_add(1);
+    over_losses(g, losses, |sc, heads| {
+        heads
+            .iter()
+            .filter_map(|&v| {
+                let r = push_from_in::<true>(g, sc, v, limit);
+                r.complete.then(|| candidate(r.pushed))
+            })
+            .min()
+            .map_or(kappa, |k| k.min(kappa))
+    })
+}
+
 /// For each edge set of `losses` (edge indices of `g`), whether `g` less
 /// those edges has a set violating `target`-diagnosability, for a `g`
 /// that has none. Every such set holds the head of a lost edge, whose own

@@ -33,7 +33,8 @@ use serde::Serialize;
 use crate::graph::{DiagGraph, NodeId};
 pub use bounds::{bounds, KappaBounds};
 pub use flow::{
-    violated_after_losses, violated_sets, violated_sets_after_losses, violated_sets_among,
+    kappa_after_losses, violated_after_losses, violated_sets, violated_sets_after_losses,
+    violated_sets_among,
 };
 pub use hakimi::{kappa_hakimi, HakimiError};
 pub use witness::Witness;

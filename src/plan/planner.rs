@@ -338,29 +338,16 @@ impl<'a> Planner<'a> {
                 windows: Vec::new(),
             };
         }
-        let mut position = vec![usize::MAX; sel.len()];
-        for (i, &k) in tests.iter().enumerate() {
-            position[k] = i;
-        }
         let windows = self
             .windows
             .iter()
             .map(|u| {
-                let design = u.design_graph(sel);
-                let mut removed = vec![Vec::new(); tests.len()];
-                // The design keeps the window's edges with a selected test,
-                // in order, so `d` counts its edge indices.
-                let mut d = 0u32;
-                for e in 0..u.graph().edge_count() {
-                    let mut on = u.edge_tests(e).iter().filter(|k| sel[k.index()]);
-                    let Some(first) = on.next() else { continue };
-                    if on.next().is_none() {
-                        removed[position[first.index()]].push(d);
-                    }
-                    d += 1;
-                }
-                debug_assert_eq!(d as usize, design.edge_count());
-                (design, removed)
+                let (design, mut removed) = u.design_losses(sel);
+                let removed = tests
+                    .iter()
+                    .map(|&k| std::mem::take(&mut removed[k]))
+                    .collect();
+                (design.into_owned(), removed)
             })
             .collect();
         Losses {

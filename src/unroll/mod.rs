@@ -26,6 +26,8 @@
 //! are the same instant. Sizes are checked against [`Limits`] before any
 //! node or edge is allocated.
 
+use std::borrow::Cow;
+
 use serde::Serialize;
 
 use crate::error::{InputError, Raise, Setting};
@@ -128,6 +130,31 @@ impl UnrolledGraph {
     pub fn design_graph(&self, selected: &[bool]) -> DiagGraph {
         self.graph
             .edge_subgraph(|e| self.edge_tests(e).iter().any(|t| selected[t.index()]))
+    }
+    /// The graph of design `selected` and, for each test, the edges of
+    /// that graph (its edge indices) that losing the test removes: those
+    /// no other selected test produces (none for a test not selected). The
+    /// graph is this one, borrowed, when the design keeps every edge.
+    pub fn design_losses(&self, selected: &[bool]) -> (Cow<'_, DiagGraph>, Vec<Vec<u32>>) {
+        let mut removed = vec![Vec::new(); self.test_count];
+        // The design keeps the edges with a selected test, in order, so
+        // `d` counts its edge indices.
+        let mut d = 0u32;
+        for e in 0..self.graph.edge_count() {
+            let mut on = self.edge_tests(e).iter().filter(|k| selected[k.index()]);
+            let Some(first) = on.next() else { continue };
+            if on.next().is_none() {
+                removed[first.index()].push(d);
+            }
+            d += 1;
+        }
+        let design = if d as usize == self.graph.edge_count() {
+            Cow::Borrowed(&self.graph)
+        } else {
+            Cow::Owned(self.design_graph(selected))
+        };
+        debug_assert_eq!(d as usize, design.edge_count());
+        (design, removed)
     }
     /// Number of executions of each module (indexed by module).
     pub fn executions_per_module(&self, module_count: usize) -> Vec<u64> {
