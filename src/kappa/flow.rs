@@ -12,7 +12,11 @@
 //! a node that cannot lower kappa costs a handful of short augmenting paths.
 //! Each augmenting path is a breadth-first search that walks backwards over
 //! testers; it usually ends within a few hops, so the work per node depends
-//! on local degrees, not on `n`.
+//! on local degrees, not on `n`. Stepping back from a right copy `R_w` to
+//! the left copies that send it flow visits only the edges of `w` that have
+//! carried flow in this node's search (a list kept per right copy), not
+//! every edge out of `w`: on a window where executions have twenty-odd
+//! testers, that scan was most of the search.
 //!
 //! Complexity: `O(n · (2U + 2) · b)` where `b` is the size of the explored
 //! neighbourhood per path (at worst `O(n + |E|)`), which is within the
@@ -51,6 +55,17 @@ pub(crate) struct Scratch {
     /// Network edges the masked searches leave out (empty until one runs):
     /// the graph without a set of edges, searched without building it.
     mask: Vec<bool>,
+    /// Per right copy `R_w`, the first of the left→right edges into it
+    /// that have carried flow in this node's search (`u32::MAX`: none),
+    /// chained through `feeds`: a search expanding `R_w` visits these
+    /// instead of every edge out of `w`, nearly all of which carry none.
+    feed_head: Vec<u32>,
+    /// `(next, edge index, tested node, in-list position)` of each edge
+    /// that has carried flow, chained per right copy.
+    feeds: Vec<(u32, u32, u32, u32)>,
+    undo_feed: Vec<u32>,
+    /// The feeding edges of one expansion, in edge order.
+    fed: Vec<(u32, u32, u32)>,
 }
 
 impl Scratch {
@@ -73,7 +88,22 @@ impl Scratch {
             undo_cursor: Vec::new(),
             blocked: u32::MAX,
             mask: Vec::new(),
+            feed_head: vec![u32::MAX; n],
+            feeds: Vec::new(),
+            undo_feed: Vec::new(),
+            fed: Vec::new(),
         }
+    }
+
+    /// Notes that the edge at in-list position `p` (edge `j`, from tester
+    /// `w` to `t`) carries flow now.
+    fn feed(&mut self, w: u32, t: u32, j: u32, p: u32) {
+        let head = self.feed_head[w as usize];
+        if head == u32::MAX {
+            self.undo_feed.push(w);
+        }
+        self.feed_head[w as usize] = self.feeds.len() as u32;
+        self.feeds.push((head, j, t, p));
     }
 
     fn next_stamp(&mut self) -> u32 {
@@ -98,9 +128,14 @@ impl Scratch {
         for &s in &self.undo_cursor {
             self.cursor[s as usize] = 0;
         }
+        for &w in &self.undo_feed {
+            self.feed_head[w as usize] = u32::MAX;
+        }
         self.undo_flow.clear();
         self.undo_sink.clear();
         self.undo_cursor.clear();
+        self.undo_feed.clear();
+        self.feeds.clear();
     }
 }
 
@@ -218,9 +253,8 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
     let crate::graph::Csr {
         in_start,
         in_nbr,
-        out_start,
-        edges,
-        out_pos,
+        in_edge,
+        ..
     } = g.csr();
     let stamp = sc.next_stamp();
     sc.queue.clear();
@@ -270,6 +304,9 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
             sc.undo_sink.push(w);
             sc.flow[e as usize] += 1;
             sc.undo_flow.push(e);
+            if e >= n {
+                sc.feed(w, s, in_edge[(e - n) as usize], e - n);
+            }
             let mut cur = s;
             while cur != v {
                 let (prev, ef, eb) = sc.parent[cur as usize];
@@ -277,6 +314,10 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
                 sc.flow[ef as usize] += 1;
                 sc.undo_flow.push(eb);
                 sc.undo_flow.push(ef);
+                if ef >= n {
+                    let p = ef - n;
+                    sc.feed(in_nbr[p as usize], prev, in_edge[p as usize], p);
+                }
                 cur = prev;
             }
             return true;
@@ -296,10 +337,25 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
                 sc.parent[w as usize] = (s, e, w);
                 sc.queue.push(w);
             }
-            for j in out_start[w as usize]..out_start[w as usize + 1] {
-                let t = edges[j as usize].1;
-                let eb = n + out_pos[j as usize];
-                if sc.flow[eb as usize] > 0 && sc.seen_l[t as usize] != stamp {
+            // The left copies sending `R_w` flow over an edge of `w`, in
+            // edge order (the order of `w`'s out-list, so the paths found,
+            // and every flow, are those of a scan of the whole list).
+            sc.fed.clear();
+            let mut f = sc.feed_head[w as usize];
+            while f != u32::MAX {
+                let (next, j, t, p) = sc.feeds[f as usize];
+                if sc.flow[(n + p) as usize] > 0 {
+                    sc.fed.push((j, t, n + p));
+                }
+                f = next;
+            }
+            if sc.fed.len() > 1 {
+                sc.fed.sort_unstable();
+                sc.fed.dedup();
+            }
+            for i in 0..sc.fed.len() {
+                let (_, t, eb) = sc.fed[i];
+                if sc.seen_l[t as usize] != stamp {
                     sc.seen_l[t as usize] = stamp;
                     sc.parent[t as usize] = (s, e, eb);
                     sc.queue.push(t);
