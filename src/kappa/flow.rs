@@ -251,10 +251,7 @@ fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
 fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
     let n = g.node_count() as u32;
     let crate::graph::Csr {
-        in_start,
-        in_nbr,
-        in_edge,
-        ..
+        in_start, in_nbr, ..
     } = g.csr();
     let stamp = sc.next_stamp();
     sc.queue.clear();
@@ -273,55 +270,17 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
                 (n + k, in_nbr[k as usize])
             }
         };
-        // First pass: a right copy with sink capacity left ends the path
-        // here. Checking all of them before expanding any keeps the common
-        // case (a direct hop) from touching the saturated copies' sources;
-        // the cursor skips the copies already found saturated.
-        let len = hi - lo + 1;
-        let start = sc.cursor[s as usize];
-        let mut c = start;
-        let mut hit = None;
-        while c < len {
-            let (e, w) = if c == 0 {
-                (s, s)
-            } else {
-                (n + lo + c - 1, in_nbr[(lo + c - 1) as usize])
-            };
-            if sc.sink[w as usize] < 2 && e != sc.blocked && !(MASKED && sc.mask[e as usize]) {
-                hit = Some((e, w));
-                break;
-            }
-            c += 1;
-        }
-        if c != start {
-            if start == 0 {
-                sc.undo_cursor.push(s);
-            }
-            sc.cursor[s as usize] = c;
-        }
-        if let Some((e, w)) = hit {
-            sc.sink[w as usize] += 1;
-            sc.undo_sink.push(w);
-            sc.flow[e as usize] += 1;
-            sc.undo_flow.push(e);
-            if e >= n {
-                sc.feed(w, s, in_edge[(e - n) as usize], e - n);
-            }
-            let mut cur = s;
-            while cur != v {
-                let (prev, ef, eb) = sc.parent[cur as usize];
-                sc.flow[eb as usize] -= 1;
-                sc.flow[ef as usize] += 1;
-                sc.undo_flow.push(eb);
-                sc.undo_flow.push(ef);
-                if ef >= n {
-                    let p = ef - n;
-                    sc.feed(in_nbr[p as usize], prev, in_edge[p as usize], p);
-                }
-                cur = prev;
-            }
+        if let Some((e, w)) = first_hit::<MASKED>(g, sc, s) {
+            apply(g, sc, v, s, e, w);
             return true;
         }
+        // The root is the only left copy at depth one, and it has had its
+        // first pass: each left copy it reaches can take its own at once.
+        // Breadth first, they would take it in the order they are queued,
+        // before any deeper copy, and the first with a hit would end the
+        // search; so the path found is the same, and no other copy of the
+        // root's is queued in vain.
+        let root = head == 1;
         // Second pass: every right copy here is saturated; continue
         // backwards to the left copies that send it flow (w itself, and the
         // nodes w tests).
@@ -336,6 +295,12 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
                 sc.seen_l[w as usize] = stamp;
                 sc.parent[w as usize] = (s, e, w);
                 sc.queue.push(w);
+                if root {
+                    if let Some((e2, w2)) = first_hit::<MASKED>(g, sc, w) {
+                        apply(g, sc, v, w, e2, w2);
+                        return true;
+                    }
+                }
             }
             // The left copies sending `R_w` flow over an edge of `w`, in
             // edge order (the order of `w`'s out-list, so the paths found,
@@ -359,11 +324,84 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
                     sc.seen_l[t as usize] = stamp;
                     sc.parent[t as usize] = (s, e, eb);
                     sc.queue.push(t);
+                    if root {
+                        if let Some((e2, w2)) = first_hit::<MASKED>(g, sc, t) {
+                            apply(g, sc, v, t, e2, w2);
+                            return true;
+                        }
+                    }
                 }
             }
         }
     }
     false
+}
+
+/// The first pass of a search at left copy `s`: the first right copy of
+/// its closed in-neighbourhood with sink capacity left (which ends the
+/// path there), with its network edge. Checking all of them before
+/// expanding any keeps the common case (a direct hop) from touching the
+/// saturated copies' sources; the cursor skips the copies already found
+/// saturated.
+fn first_hit<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, s: u32) -> Option<(u32, u32)> {
+    let n = g.node_count() as u32;
+    let crate::graph::Csr {
+        in_start, in_nbr, ..
+    } = g.csr();
+    let lo = in_start[s as usize];
+    let hi = in_start[s as usize + 1];
+    let len = hi - lo + 1;
+    let start = sc.cursor[s as usize];
+    let mut c = start;
+    let mut hit = None;
+    while c < len {
+        let (e, w) = if c == 0 {
+            (s, s)
+        } else {
+            (n + lo + c - 1, in_nbr[(lo + c - 1) as usize])
+        };
+        if sc.sink[w as usize] < 2 && e != sc.blocked && !(MASKED && sc.mask[e as usize]) {
+            hit = Some((e, w));
+            break;
+        }
+        c += 1;
+    }
+    if c != start {
+        if start == 0 {
+            sc.undo_cursor.push(s);
+        }
+        sc.cursor[s as usize] = c;
+    }
+    hit
+}
+
+/// Pushes one unit from `L_v` along the search's parents to `L_s`, then
+/// over network edge `e` to right copy `R_w` and its sink.
+fn apply(g: &DiagGraph, sc: &mut Scratch, v: u32, s: u32, e: u32, w: u32) {
+    let n = g.node_count() as u32;
+    let crate::graph::Csr {
+        in_nbr, in_edge, ..
+    } = g.csr();
+    sc.sink[w as usize] += 1;
+    sc.undo_sink.push(w);
+    sc.flow[e as usize] += 1;
+    sc.undo_flow.push(e);
+    if e >= n {
+        sc.feed(w, s, in_edge[(e - n) as usize], e - n);
+    }
+    let mut cur = s;
+    while cur != v {
+        let (prev, ef, eb) = sc.parent[cur as usize];
+        sc.flow[eb as usize] -= 1;
+        sc.flow[ef as usize] += 1;
+        sc.undo_flow.push(eb);
+        sc.undo_flow.push(ef);
+        if ef >= n {
+            let p = ef - n;
+            sc.feed(in_nbr[p as usize], prev, in_edge[p as usize], p);
+        }
+        cur = prev;
+    }
 }
 
 /// Candidate kappa from `pushed = 2 m_v` units: `ceil(m_v) - 1`.
