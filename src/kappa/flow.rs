@@ -66,6 +66,12 @@ pub(crate) struct Scratch {
     undo_feed: Vec<u32>,
     /// The feeding edges of one expansion, in edge order.
     fed: Vec<(u32, u32, u32)>,
+    /// `dead[w] == search`: `R_w` has no feeder but `L_v` in this node's
+    /// search (no flow has entered it since that was seen), so expanding
+    /// it queues nothing, from any depth.
+    dead: Vec<u32>,
+    /// This node's search (never 0).
+    search: u32,
 }
 
 impl Scratch {
@@ -92,6 +98,8 @@ impl Scratch {
             feeds: Vec::new(),
             undo_feed: Vec::new(),
             fed: Vec::new(),
+            dead: vec![0; n],
+            search: 1,
         }
     }
 
@@ -136,6 +144,11 @@ impl Scratch {
         self.undo_cursor.clear();
         self.undo_feed.clear();
         self.feeds.clear();
+        if self.search == u32::MAX {
+            self.dead.fill(0);
+            self.search = 0;
+        }
+        self.search += 1;
     }
 }
 
@@ -286,7 +299,10 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
         // nodes w tests).
         for k in std::iter::once(u32::MAX).chain(lo..hi) {
             let (e, w) = closed(k);
-            if sc.seen_r[w as usize] == stamp || e == sc.blocked || (MASKED && sc.mask[e as usize])
+            if (root && sc.dead[w as usize] == sc.search)
+                || sc.seen_r[w as usize] == stamp
+                || e == sc.blocked
+                || (MASKED && sc.mask[e as usize])
             {
                 continue;
             }
@@ -317,6 +333,9 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
             if sc.fed.len() > 1 {
                 sc.fed.sort_unstable();
                 sc.fed.dedup();
+            }
+            if root && sc.flow[w as usize] == 0 && sc.fed.iter().all(|&(_, t, _)| t == v) {
+                sc.dead[w as usize] = sc.search;
             }
             for i in 0..sc.fed.len() {
                 let (_, t, eb) = sc.fed[i];
@@ -386,6 +405,7 @@ fn apply(g: &DiagGraph, sc: &mut Scratch, v: u32, s: u32, e: u32, w: u32) {
     sc.undo_sink.push(w);
     sc.flow[e as usize] += 1;
     sc.undo_flow.push(e);
+    sc.dead[w as usize] = 0;
     if e >= n {
         sc.feed(w, s, in_edge[(e - n) as usize], e - n);
     }
@@ -398,7 +418,10 @@ fn apply(g: &DiagGraph, sc: &mut Scratch, v: u32, s: u32, e: u32, w: u32) {
         sc.undo_flow.push(ef);
         if ef >= n {
             let p = ef - n;
+            sc.dead[in_nbr[p as usize] as usize] = 0;
             sc.feed(in_nbr[p as usize], prev, in_edge[p as usize], p);
+        } else {
+            sc.dead[ef as usize] = 0;
         }
         cur = prev;
     }
