@@ -35,19 +35,17 @@ pub(crate) struct Scratch {
     /// Flow on left→right edges: entry `s < n` is `(L_s, R_s)`, entry
     /// `n + p` is `(L_s, R_w)` for the tester `w` at in-list position `p`.
     flow: Vec<u8>,
-    /// Flow from each right copy into the sink (capacity 2).
-    sink: Vec<u8>,
     undo_flow: Vec<u32>,
     undo_sink: Vec<u32>,
-    seen_l: Vec<u32>,
-    seen_r: Vec<u32>,
+    /// Per node: the marks, cursor and sink flow of its two copies side by
+    /// side (a search visiting a right copy reads several of them at once).
+    node: Vec<NodeState>,
     stamp: u32,
     parent: Vec<(u32, u32, u32)>,
     queue: Vec<u32>,
-    /// Per left copy, the first entry of its closed in-neighbourhood whose
-    /// right copy may still reach the sink. Sink flows only grow during one
-    /// node's search, so saturated entries never need a second look.
-    cursor: Vec<u32>,
+    /// The left copies whose cursor has moved in this node's search.
+    /// Sink flows only grow during one node's search, so the saturated
+    /// entries a cursor passed never need a second look.
     undo_cursor: Vec<u32>,
     /// A network edge the searches leave out (`u32::MAX`: none): the
     /// graph without one edge, searched without building it.
@@ -55,23 +53,50 @@ pub(crate) struct Scratch {
     /// Network edges the masked searches leave out (empty until one runs):
     /// the graph without a set of edges, searched without building it.
     mask: Vec<bool>,
-    /// Per right copy `R_w`, the first of the left→right edges into it
-    /// that have carried flow in this node's search (`u32::MAX`: none),
-    /// chained through `feeds`: a search expanding `R_w` visits these
-    /// instead of every edge out of `w`, nearly all of which carry none.
-    feed_head: Vec<u32>,
-    /// `(next, edge index, tested node, in-list position)` of each edge
-    /// that has carried flow, chained per right copy.
+    /// `(next, edge index, tested node, in-list position)` of each
+    /// left→right edge that has carried flow in this node's search,
+    /// chained per right copy from its `feed_head`: a search expanding
+    /// `R_w` visits these instead of every edge out of `w`, nearly all of
+    /// which carry none.
     feeds: Vec<(u32, u32, u32, u32)>,
     undo_feed: Vec<u32>,
     /// The feeding edges of one expansion, in edge order.
     fed: Vec<(u32, u32, u32)>,
-    /// `dead[w] == search`: `R_w` has no feeder but `L_v` in this node's
-    /// search (no flow has entered it since that was seen), so expanding
-    /// it queues nothing, from any depth.
-    dead: Vec<u32>,
-    /// This node's search (never 0).
+    /// This node's search (never 0). A right copy whose `dead` equals it
+    /// has no feeder but `L_v` in this search (no flow has entered it since
+    /// that was seen), so expanding it queues nothing, from any depth.
     search: u32,
+}
+
+/// One node's entries of a [`Scratch`].
+#[derive(Clone, Copy)]
+struct NodeState {
+    /// The search that last reached the left copy.
+    seen_l: u32,
+    /// The search that last reached the right copy.
+    seen_r: u32,
+    /// The left copy's first closed in-neighbour whose right copy may still
+    /// reach the sink.
+    cursor: u32,
+    /// Equal to [`Scratch::search`] while the right copy has no feeder
+    /// but the root.
+    dead: u32,
+    /// The right copy's first feeding edge in `feeds` (`u32::MAX`: none).
+    feed_head: u32,
+    /// Flow from the right copy into the sink (capacity 2).
+    sink: u8,
+}
+
+impl NodeState {
+    /// The trivial flow's state: one unit into the sink, nothing seen.
+    const FRESH: NodeState = NodeState {
+        seen_l: 0,
+        seen_r: 0,
+        cursor: 0,
+        dead: 0,
+        feed_head: u32::MAX,
+        sink: 1,
+    };
 }
 
 impl Scratch {
@@ -82,23 +107,18 @@ impl Scratch {
         flow[..n].fill(1);
         Scratch {
             flow,
-            sink: vec![1u8; n],
             undo_flow: Vec::new(),
             undo_sink: Vec::new(),
-            seen_l: vec![0; n],
-            seen_r: vec![0; n],
+            node: vec![NodeState::FRESH; n],
             stamp: 0,
             parent: vec![(0, 0, 0); n],
             queue: Vec::new(),
-            cursor: vec![0; n],
             undo_cursor: Vec::new(),
             blocked: u32::MAX,
             mask: Vec::new(),
-            feed_head: vec![u32::MAX; n],
             feeds: Vec::new(),
             undo_feed: Vec::new(),
             fed: Vec::new(),
-            dead: vec![0; n],
             search: 1,
         }
     }
@@ -106,18 +126,20 @@ impl Scratch {
     /// Notes that the edge at in-list position `p` (edge `j`, from tester
     /// `w` to `t`) carries flow now.
     fn feed(&mut self, w: u32, t: u32, j: u32, p: u32) {
-        let head = self.feed_head[w as usize];
+        let head = self.node[w as usize].feed_head;
         if head == u32::MAX {
             self.undo_feed.push(w);
         }
-        self.feed_head[w as usize] = self.feeds.len() as u32;
+        self.node[w as usize].feed_head = self.feeds.len() as u32;
         self.feeds.push((head, j, t, p));
     }
 
     fn next_stamp(&mut self) -> u32 {
         if self.stamp == u32::MAX {
-            self.seen_l.fill(0);
-            self.seen_r.fill(0);
+            for x in &mut self.node {
+                x.seen_l = 0;
+                x.seen_r = 0;
+            }
             self.stamp = 0;
         }
         self.stamp += 1;
@@ -131,13 +153,13 @@ impl Scratch {
             self.flow[e] = u8::from(e < n);
         }
         for &w in &self.undo_sink {
-            self.sink[w as usize] = 1;
+            self.node[w as usize].sink = 1;
         }
         for &s in &self.undo_cursor {
-            self.cursor[s as usize] = 0;
+            self.node[s as usize].cursor = 0;
         }
         for &w in &self.undo_feed {
-            self.feed_head[w as usize] = u32::MAX;
+            self.node[w as usize].feed_head = u32::MAX;
         }
         self.undo_flow.clear();
         self.undo_sink.clear();
@@ -145,7 +167,9 @@ impl Scratch {
         self.undo_feed.clear();
         self.feeds.clear();
         if self.search == u32::MAX {
-            self.dead.fill(0);
+            for x in &mut self.node {
+                x.dead = 0;
+            }
             self.search = 0;
         }
         self.search += 1;
@@ -269,7 +293,7 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
     let stamp = sc.next_stamp();
     sc.queue.clear();
     sc.queue.push(v);
-    sc.seen_l[v as usize] = stamp;
+    sc.node[v as usize].seen_l = stamp;
     let mut head = 0;
     while head < sc.queue.len() {
         let s = sc.queue[head];
@@ -299,16 +323,16 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
         // nodes w tests).
         for k in std::iter::once(u32::MAX).chain(lo..hi) {
             let (e, w) = closed(k);
-            if (root && sc.dead[w as usize] == sc.search)
-                || sc.seen_r[w as usize] == stamp
+            if (root && sc.node[w as usize].dead == sc.search)
+                || sc.node[w as usize].seen_r == stamp
                 || e == sc.blocked
                 || (MASKED && sc.mask[e as usize])
             {
                 continue;
             }
-            sc.seen_r[w as usize] = stamp;
-            if sc.flow[w as usize] > 0 && sc.seen_l[w as usize] != stamp {
-                sc.seen_l[w as usize] = stamp;
+            sc.node[w as usize].seen_r = stamp;
+            if sc.flow[w as usize] > 0 && sc.node[w as usize].seen_l != stamp {
+                sc.node[w as usize].seen_l = stamp;
                 sc.parent[w as usize] = (s, e, w);
                 sc.queue.push(w);
                 if root {
@@ -322,7 +346,7 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
             // edge order (the order of `w`'s out-list, so the paths found,
             // and every flow, are those of a scan of the whole list).
             sc.fed.clear();
-            let mut f = sc.feed_head[w as usize];
+            let mut f = sc.node[w as usize].feed_head;
             while f != u32::MAX {
                 let (next, j, t, p) = sc.feeds[f as usize];
                 if sc.flow[(n + p) as usize] > 0 {
@@ -335,12 +359,12 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
                 sc.fed.dedup();
             }
             if root && sc.flow[w as usize] == 0 && sc.fed.iter().all(|&(_, t, _)| t == v) {
-                sc.dead[w as usize] = sc.search;
+                sc.node[w as usize].dead = sc.search;
             }
             for i in 0..sc.fed.len() {
                 let (_, t, eb) = sc.fed[i];
-                if sc.seen_l[t as usize] != stamp {
-                    sc.seen_l[t as usize] = stamp;
+                if sc.node[t as usize].seen_l != stamp {
+                    sc.node[t as usize].seen_l = stamp;
                     sc.parent[t as usize] = (s, e, eb);
                     sc.queue.push(t);
                     if root {
@@ -370,7 +394,7 @@ fn first_hit<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, s: u32) -> Opt
     let lo = in_start[s as usize];
     let hi = in_start[s as usize + 1];
     let len = hi - lo + 1;
-    let start = sc.cursor[s as usize];
+    let start = sc.node[s as usize].cursor;
     let mut c = start;
     let mut hit = None;
     while c < len {
@@ -379,7 +403,7 @@ fn first_hit<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, s: u32) -> Opt
         } else {
             (n + lo + c - 1, in_nbr[(lo + c - 1) as usize])
         };
-        if sc.sink[w as usize] < 2 && e != sc.blocked && !(MASKED && sc.mask[e as usize]) {
+        if sc.node[w as usize].sink < 2 && e != sc.blocked && !(MASKED && sc.mask[e as usize]) {
             hit = Some((e, w));
             break;
         }
@@ -389,7 +413,7 @@ fn first_hit<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, s: u32) -> Opt
         if start == 0 {
             sc.undo_cursor.push(s);
         }
-        sc.cursor[s as usize] = c;
+        sc.node[s as usize].cursor = c;
     }
     hit
 }
@@ -401,11 +425,11 @@ fn apply(g: &DiagGraph, sc: &mut Scratch, v: u32, s: u32, e: u32, w: u32) {
     let crate::graph::Csr {
         in_nbr, in_edge, ..
     } = g.csr();
-    sc.sink[w as usize] += 1;
+    sc.node[w as usize].sink += 1;
     sc.undo_sink.push(w);
     sc.flow[e as usize] += 1;
     sc.undo_flow.push(e);
-    sc.dead[w as usize] = 0;
+    sc.node[w as usize].dead = 0;
     if e >= n {
         sc.feed(w, s, in_edge[(e - n) as usize], e - n);
     }
@@ -418,10 +442,10 @@ fn apply(g: &DiagGraph, sc: &mut Scratch, v: u32, s: u32, e: u32, w: u32) {
         sc.undo_flow.push(ef);
         if ef >= n {
             let p = ef - n;
-            sc.dead[in_nbr[p as usize] as usize] = 0;
+            sc.node[in_nbr[p as usize] as usize].dead = 0;
             sc.feed(in_nbr[p as usize], prev, in_edge[p as usize], p);
         } else {
-            sc.dead[ef as usize] = 0;
+            sc.node[ef as usize].dead = 0;
         }
         cur = prev;
     }
