@@ -89,6 +89,9 @@ pub enum GraphError {
 pub(crate) struct Csr<'a> {
     pub in_start: &'a [u32],
     pub in_nbr: &'a [u32],
+    pub out_start: &'a [u32],
+    /// Each edge `(tester, tested)`; an out-list is a run of it.
+    pub edges: &'a [(u32, u32)],
     pub out_pos: &'a [u32],
     /// Edge index of each in-list position (the inverse of `out_pos`).
     pub in_edge: &'a [u32],
@@ -317,6 +320,8 @@ impl DiagGraph {
         Csr {
             in_start: &self.in_start,
             in_nbr: &self.in_nbr,
+            out_start: &self.out_start,
+            edges: &self.edges,
             out_pos: &self.out_pos,
             in_edge: &self.in_edge,
         }

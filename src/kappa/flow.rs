@@ -36,10 +36,30 @@ pub(crate) struct Scratch {
     /// `n + p` is `(L_s, R_w)` for the tester `w` at in-list position `p`.
     flow: Vec<u8>,
     undo_flow: Vec<u32>,
+    /// Flow from each right copy into the sink (capacity 2): the first
+    /// pass of a search reads it for every closed in-neighbour, and one
+    /// byte per node keeps those reads in cache.
+    sink: Vec<u8>,
     undo_sink: Vec<u32>,
-    /// Per node: the marks, cursor and sink flow of its two copies side by
-    /// side (a search visiting a right copy reads several of them at once).
-    node: Vec<NodeState>,
+    /// Bit `w`: `w`'s out-list is longer than [`SCAN_MAX`], so `R_w` keeps
+    /// the list of its feeding edges (a bit set, read on every push).
+    long: Vec<u64>,
+    /// The search that last reached each left copy, and each right copy.
+    seen_l: Vec<u32>,
+    seen_r: Vec<u32>,
+    /// Per left copy, the first entry of its closed in-neighbourhood whose
+    /// right copy may still reach the sink.
+    cursor: Vec<u32>,
+    /// Per right copy, one more than its first feeding edge in `feeds` (0:
+    /// none), so that the array starts zeroed: the allocator hands out
+    /// fresh zeroed memory with no pass over it, where a record with a
+    /// nonzero field cost the million-execution window a third more kappa
+    /// time (one write of 20 MB per scratch).
+    feed_head: Vec<u32>,
+    /// The right copy has no feeder but the root `L_v` in this node's
+    /// search (no flow has entered it since that was seen), so expanding
+    /// it queues nothing, from any depth.
+    dead: Vec<bool>,
     stamp: u32,
     parent: Vec<(u32, u32, u32)>,
     queue: Vec<u32>,
@@ -62,41 +82,21 @@ pub(crate) struct Scratch {
     undo_feed: Vec<u32>,
     /// The feeding edges of one expansion, in edge order.
     fed: Vec<(u32, u32, u32)>,
-    /// This node's search (never 0). A right copy whose `dead` equals it
-    /// has no feeder but `L_v` in this search (no flow has entered it since
-    /// that was seen), so expanding it queues nothing, from any depth.
-    search: u32,
+    /// The right copies marked `dead` in this node's search.
+    undo_dead: Vec<u32>,
 }
 
-/// One node's entries of a [`Scratch`].
-#[derive(Clone, Copy)]
-struct NodeState {
-    /// The search that last reached the left copy.
-    seen_l: u32,
-    /// The search that last reached the right copy.
-    seen_r: u32,
-    /// The left copy's first closed in-neighbour whose right copy may still
-    /// reach the sink.
-    cursor: u32,
-    /// Equal to [`Scratch::search`] while the right copy has no feeder
-    /// but the root.
-    dead: u32,
-    /// The right copy's first feeding edge in `feeds` (`u32::MAX`: none).
-    feed_head: u32,
-    /// Flow from the right copy into the sink (capacity 2).
-    sink: u8,
-}
-
-impl NodeState {
-    /// The trivial flow's state: one unit into the sink, nothing seen.
-    const FRESH: NodeState = NodeState {
-        seen_l: 0,
-        seen_r: 0,
-        cursor: 0,
-        dead: 0,
-        feed_head: u32::MAX,
-        sink: 1,
-    };
+/// Bit `w` set when `w`'s out-list is longer than [`SCAN_MAX`].
+fn long_out_lists(g: &DiagGraph) -> Vec<u64> {
+    let out_start = g.csr().out_start;
+    let n = g.node_count();
+    let mut bits = vec![0u64; n.div_ceil(64)];
+    for w in 0..n {
+        if out_start[w + 1] - out_start[w] > SCAN_MAX {
+            bits[w / 64] |= 1 << (w % 64);
+        }
+    }
+    bits
 }
 
 impl Scratch {
@@ -108,8 +108,14 @@ impl Scratch {
         Scratch {
             flow,
             undo_flow: Vec::new(),
+            sink: vec![1u8; n],
             undo_sink: Vec::new(),
-            node: vec![NodeState::FRESH; n],
+            long: long_out_lists(g),
+            seen_l: vec![0; n],
+            seen_r: vec![0; n],
+            cursor: vec![0; n],
+            feed_head: vec![0; n],
+            dead: vec![false; n],
             stamp: 0,
             parent: vec![(0, 0, 0); n],
             queue: Vec::new(),
@@ -119,27 +125,30 @@ impl Scratch {
             feeds: Vec::new(),
             undo_feed: Vec::new(),
             fed: Vec::new(),
-            search: 1,
+            undo_dead: Vec::new(),
         }
+    }
+
+    /// Whether `R_w` keeps the list of its feeding edges.
+    fn is_long(&self, w: u32) -> bool {
+        self.long[(w / 64) as usize] >> (w % 64) & 1 == 1
     }
 
     /// Notes that the edge at in-list position `p` (edge `j`, from tester
     /// `w` to `t`) carries flow now.
     fn feed(&mut self, w: u32, t: u32, j: u32, p: u32) {
-        let head = self.node[w as usize].feed_head;
-        if head == u32::MAX {
+        let head = self.feed_head[w as usize];
+        if head == 0 {
             self.undo_feed.push(w);
         }
-        self.node[w as usize].feed_head = self.feeds.len() as u32;
         self.feeds.push((head, j, t, p));
+        self.feed_head[w as usize] = self.feeds.len() as u32;
     }
 
     fn next_stamp(&mut self) -> u32 {
         if self.stamp == u32::MAX {
-            for x in &mut self.node {
-                x.seen_l = 0;
-                x.seen_r = 0;
-            }
+            self.seen_l.fill(0);
+            self.seen_r.fill(0);
             self.stamp = 0;
         }
         self.stamp += 1;
@@ -153,26 +162,23 @@ impl Scratch {
             self.flow[e] = u8::from(e < n);
         }
         for &w in &self.undo_sink {
-            self.node[w as usize].sink = 1;
+            self.sink[w as usize] = 1;
         }
         for &s in &self.undo_cursor {
-            self.node[s as usize].cursor = 0;
+            self.cursor[s as usize] = 0;
         }
         for &w in &self.undo_feed {
-            self.node[w as usize].feed_head = u32::MAX;
+            self.feed_head[w as usize] = 0;
         }
         self.undo_flow.clear();
         self.undo_sink.clear();
         self.undo_cursor.clear();
         self.undo_feed.clear();
         self.feeds.clear();
-        if self.search == u32::MAX {
-            for x in &mut self.node {
-                x.dead = 0;
-            }
-            self.search = 0;
+        for &w in &self.undo_dead {
+            self.dead[w as usize] = false;
         }
-        self.search += 1;
+        self.undo_dead.clear();
     }
 }
 
@@ -288,12 +294,17 @@ fn augment(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
 fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bool {
     let n = g.node_count() as u32;
     let crate::graph::Csr {
-        in_start, in_nbr, ..
+        in_start,
+        in_nbr,
+        out_start,
+        edges,
+        out_pos,
+        ..
     } = g.csr();
     let stamp = sc.next_stamp();
     sc.queue.clear();
     sc.queue.push(v);
-    sc.node[v as usize].seen_l = stamp;
+    sc.seen_l[v as usize] = stamp;
     let mut head = 0;
     while head < sc.queue.len() {
         let s = sc.queue[head];
@@ -323,16 +334,16 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
         // nodes w tests).
         for k in std::iter::once(u32::MAX).chain(lo..hi) {
             let (e, w) = closed(k);
-            if (root && sc.node[w as usize].dead == sc.search)
-                || sc.node[w as usize].seen_r == stamp
+            if (root && sc.dead[w as usize])
+                || sc.seen_r[w as usize] == stamp
                 || e == sc.blocked
                 || (MASKED && sc.mask[e as usize])
             {
                 continue;
             }
-            sc.node[w as usize].seen_r = stamp;
-            if sc.flow[w as usize] > 0 && sc.node[w as usize].seen_l != stamp {
-                sc.node[w as usize].seen_l = stamp;
+            sc.seen_r[w as usize] = stamp;
+            if sc.flow[w as usize] > 0 && sc.seen_l[w as usize] != stamp {
+                sc.seen_l[w as usize] = stamp;
                 sc.parent[w as usize] = (s, e, w);
                 sc.queue.push(w);
                 if root {
@@ -346,25 +357,36 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
             // edge order (the order of `w`'s out-list, so the paths found,
             // and every flow, are those of a scan of the whole list).
             sc.fed.clear();
-            let mut f = sc.node[w as usize].feed_head;
-            while f != u32::MAX {
-                let (next, j, t, p) = sc.feeds[f as usize];
-                if sc.flow[(n + p) as usize] > 0 {
-                    sc.fed.push((j, t, n + p));
+            if !sc.is_long(w) {
+                let (a, b) = (out_start[w as usize], out_start[w as usize + 1]);
+                for j in a..b {
+                    let eb = n + out_pos[j as usize];
+                    if sc.flow[eb as usize] > 0 {
+                        sc.fed.push((j, edges[j as usize].1, eb));
+                    }
                 }
-                f = next;
-            }
-            if sc.fed.len() > 1 {
-                sc.fed.sort_unstable();
-                sc.fed.dedup();
+            } else {
+                let mut f = sc.feed_head[w as usize];
+                while f != 0 {
+                    let (next, j, t, p) = sc.feeds[f as usize - 1];
+                    if sc.flow[(n + p) as usize] > 0 {
+                        sc.fed.push((j, t, n + p));
+                    }
+                    f = next;
+                }
+                if sc.fed.len() > 1 {
+                    sc.fed.sort_unstable();
+                    sc.fed.dedup();
+                }
             }
             if root && sc.flow[w as usize] == 0 && sc.fed.iter().all(|&(_, t, _)| t == v) {
-                sc.node[w as usize].dead = sc.search;
+                sc.dead[w as usize] = true;
+                sc.undo_dead.push(w);
             }
             for i in 0..sc.fed.len() {
                 let (_, t, eb) = sc.fed[i];
-                if sc.node[t as usize].seen_l != stamp {
-                    sc.node[t as usize].seen_l = stamp;
+                if sc.seen_l[t as usize] != stamp {
+                    sc.seen_l[t as usize] = stamp;
                     sc.parent[t as usize] = (s, e, eb);
                     sc.queue.push(t);
                     if root {
@@ -386,6 +408,7 @@ fn augment_in<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32) -> bo
 /// expanding any keeps the common case (a direct hop) from touching the
 /// saturated copies' sources; the cursor skips the copies already found
 /// saturated.
+#[inline(always)]
 fn first_hit<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, s: u32) -> Option<(u32, u32)> {
     let n = g.node_count() as u32;
     let crate::graph::Csr {
@@ -394,7 +417,7 @@ fn first_hit<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, s: u32) -> Opt
     let lo = in_start[s as usize];
     let hi = in_start[s as usize + 1];
     let len = hi - lo + 1;
-    let start = sc.node[s as usize].cursor;
+    let start = sc.cursor[s as usize];
     let mut c = start;
     let mut hit = None;
     while c < len {
@@ -403,7 +426,7 @@ fn first_hit<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, s: u32) -> Opt
         } else {
             (n + lo + c - 1, in_nbr[(lo + c - 1) as usize])
         };
-        if sc.node[w as usize].sink < 2 && e != sc.blocked && !(MASKED && sc.mask[e as usize]) {
+        if sc.sink[w as usize] < 2 && e != sc.blocked && !(MASKED && sc.mask[e as usize]) {
             hit = Some((e, w));
             break;
         }
@@ -413,24 +436,26 @@ fn first_hit<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, s: u32) -> Opt
         if start == 0 {
             sc.undo_cursor.push(s);
         }
-        sc.node[s as usize].cursor = c;
+        sc.cursor[s as usize] = c;
     }
     hit
 }
 
 /// Pushes one unit from `L_v` along the search's parents to `L_s`, then
 /// over network edge `e` to right copy `R_w` and its sink.
+#[inline(always)]
 fn apply(g: &DiagGraph, sc: &mut Scratch, v: u32, s: u32, e: u32, w: u32) {
     let n = g.node_count() as u32;
     let crate::graph::Csr {
         in_nbr, in_edge, ..
     } = g.csr();
-    sc.node[w as usize].sink += 1;
+    sc.sink[w as usize] += 1;
     sc.undo_sink.push(w);
     sc.flow[e as usize] += 1;
     sc.undo_flow.push(e);
-    sc.node[w as usize].dead = 0;
-    if e >= n {
+    // `R_w` had sink capacity left, so it is no dead copy (those are
+    // saturated, and a sink's flow only grows in one node's search).
+    if e >= n && sc.is_long(w) {
         sc.feed(w, s, in_edge[(e - n) as usize], e - n);
     }
     let mut cur = s;
@@ -440,16 +465,26 @@ fn apply(g: &DiagGraph, sc: &mut Scratch, v: u32, s: u32, e: u32, w: u32) {
         sc.flow[ef as usize] += 1;
         sc.undo_flow.push(eb);
         sc.undo_flow.push(ef);
-        if ef >= n {
-            let p = ef - n;
-            sc.node[in_nbr[p as usize] as usize].dead = 0;
-            sc.feed(in_nbr[p as usize], prev, in_edge[p as usize], p);
+        let x = if ef >= n {
+            in_nbr[(ef - n) as usize]
         } else {
-            sc.node[ef as usize].dead = 0;
+            ef
+        };
+        sc.dead[x as usize] = false;
+        if ef >= n && sc.is_long(x) {
+            let p = ef - n;
+            sc.feed(x, prev, in_edge[p as usize], p);
         }
         cur = prev;
     }
 }
+
+/// The longest out-list a search stepping back from a right copy scans
+/// whole; a longer one keeps the list of its edges that carry flow. On
+/// the million-execution av-stack window (seven-odd testers per
+/// execution) the lists cost more than the scans they save; on generated
+/// specs with twenty-odd testers they save most of the search.
+const SCAN_MAX: u32 = 8;
 
 /// Candidate kappa from `pushed = 2 m_v` units: `ceil(m_v) - 1`.
 pub(crate) fn candidate(pushed: usize) -> usize {
