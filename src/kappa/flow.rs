@@ -52,9 +52,9 @@ pub(crate) struct Scratch {
     cursor: Vec<u32>,
     /// Per right copy, one more than its first feeding edge in `feeds` (0:
     /// none), so that the array starts zeroed: the allocator hands out
-    /// fresh zeroed memory with no pass over it, where a record with a
-    /// nonzero field cost the million-execution window a third more kappa
-    /// time (one write of 20 MB per scratch).
+    /// fresh zeroed memory with no pass over it, where an array with a
+    /// nonzero fill is written whole for every scratch (4 MB each on a
+    /// million-execution window).
     feed_head: Vec<u32>,
     /// The right copy has no feeder but the root `L_v` in this node's
     /// search (no flow has entered it since that was seen), so expanding
