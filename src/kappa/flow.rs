@@ -14,9 +14,9 @@
 //! testers; it usually ends within a few hops, so the work per node depends
 //! on local degrees, not on `n`. Stepping back from a right copy `R_w` to
 //! the left copies that send it flow visits only the edges of `w` that have
-//! carried flow in this node's search (a list kept per right copy), not
-//! every edge out of `w`: on a window where executions have twenty-odd
-//! testers, that scan was most of the search.
+//! carried flow in this node's search (a list kept per right copy whose
+//! tester has more than [`SCAN_MAX`] edges), not every edge out of `w`: on a window where executions have twenty-odd
+//! testers, a scan of the whole out-list makes most of the search.
 //!
 //! Complexity: `O(n · (2U + 2) · b)` where `b` is the size of the explored
 //! neighbourhood per path (at worst `O(n + |E|)`), which is within the
@@ -56,9 +56,9 @@ pub(crate) struct Scratch {
     /// nonzero fill is written whole for every scratch (4 MB each on a
     /// million-execution window).
     feed_head: Vec<u32>,
-    /// The right copy has no feeder but the root `L_v` in this node's
-    /// search (no flow has entered it since that was seen), so expanding
-    /// it queues nothing, from any depth.
+    /// Set when the root's search finds the right copy with no feeder but
+    /// `L_v` itself, cleared when flow enters it: while set, expanding it
+    /// queues nothing, from any depth.
     dead: Vec<bool>,
     stamp: u32,
     parent: Vec<(u32, u32, u32)>,
