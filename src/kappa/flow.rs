@@ -15,7 +15,7 @@
 //! on local degrees, not on `n`. Stepping back from a right copy `R_w` to
 //! the left copies that send it flow visits only the edges of `w` that have
 //! carried flow in this node's search (a list kept per right copy whose
-//! tester has more than [`SCAN_MAX`] edges), not every edge out of `w`: on a window where executions have twenty-odd
+//! tester has more than 8 edges), not every edge out of `w`: on a window where executions have twenty-odd
 //! testers, a scan of the whole out-list makes most of the search.
 //!
 //! Complexity: `O(n · (2U + 2) · b)` where `b` is the size of the explored
