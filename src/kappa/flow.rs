@@ -826,25 +826,12 @@ pub(crate) fn critical_edges(g: &DiagGraph, kappa: usize) -> Vec<usize> {
     out
 }
 
-/// kappa of `g` when `g` is a `kappa`-diagnosable graph less some edges
-/// whose heads are among `heads`: every set of value at most `kappa` holds
-/// a head, whose own minimum is then at most that value (docs/theory.md
-/// §12), so kappa is the least of `kappa` and the heads' own figures, each
-/// from a search bounded at `2 kappa + 1` units.
-pub fn kappa_after_loss(g: &DiagGraph, kappa: usize, heads: Vec<u32>) -> usize {
-    let limit = kappa.saturating_mul(2).saturating_add(1);
-    filter_nodes(g, heads, |sc, w| {
-        let r = push_from(g, sc, w, limit);
-        r.complete.then(|| candidate(r.pushed))
-    })
-    .into_iter()
-    .min()
-    .map_or(kappa, |k| k.min(kappa))
-}
-
 /// For each edge set of `losses` (edge indices of `g`), kappa of `g` less
-/// those edges, for a `kappa`-diagnosable `g`: [`kappa_after_loss`] of
-/// each, searched on `g` itself with the lost edges left out, so that no
+/// those edges, for a `kappa`-diagnosable `g`. Every set of value at most
+/// `kappa` in the smaller graph holds the head of a lost edge, whose own
+/// minimum is then at most that value (docs/theory.md §12), so kappa is the
+/// least of `kappa` and the heads' own figures, each from a search bounded
+/// at `2 kappa + 1` units, on `g` itself with the lost edges left out: no
 /// smaller graph is built (one loss per test of a 2-million-edge window
 /// would otherwise copy the window once per test).
 pub fn kappa_after_losses(g: &DiagGraph, kappa: usize, losses: &[Vec<u32>]) -> Vec<usize> {
