@@ -202,10 +202,16 @@ impl Identifier {
             }
             Ok(Some(read))
         } else if let Ok(list) = outcomes.cast::<PyList>() {
-            // A tuple copy (one C call) iterates several times faster than
-            // the list itself under the stable ABI.
+            if let Some(read) = shared_outcomes(py, list.as_any(), Items::List)? {
+                return Ok(Some(read));
+            }
+            // Any other item: a tuple copy (one C call) iterates several
+            // times faster than the list itself under the stable ABI.
             sequence_outcomes(py, &list.to_tuple()).map(Some)
         } else if let Ok(tuple) = outcomes.cast::<PyTuple>() {
+            if let Some(read) = shared_outcomes(py, tuple.as_any(), Items::Tuple)? {
+                return Ok(Some(read));
+            }
             sequence_outcomes(py, tuple).map(Some)
         } else if let Ok(dict) = outcomes.cast::<PyDict>() {
             self.pair_outcomes(py, dict).map(Some)
@@ -684,6 +690,91 @@ fn outcome_object(
     }
     let v: i64 = x.extract().map_err(|_| PyTypeError::new_err(what(&x)))?;
     outcome_int(py, i, Some(v))
+}
+
+/// Which sequence [`shared_outcomes`] reads.
+#[derive(Clone, Copy)]
+enum Items {
+    List,
+    Tuple,
+}
+
+/// The outcomes of a list or tuple whose items are all the interpreter's
+/// shared `0`, `1`, `None` or `-1` objects (what a monitor passes), read by
+/// pointer comparison alone; `None` at the first other item, for
+/// [`sequence_outcomes`] to read and explain.
+///
+/// This is the one place the package calls the C API itself. Under the
+/// stable ABI, pyo3's safe iteration copies a list into a tuple (about a
+/// third of a call on a 25-node graph) and reads each item through a
+/// checked wrapper; this reads each item with one `PyList_GetItem` or
+/// `PyTuple_GetItem` call and no reference count, and its loop has no
+/// branch on whether a test passed or failed (random outcomes would
+/// mispredict half the time). Measured: `python/benches/bench_identifier.py`.
+#[allow(unsafe_code)]
+fn shared_outcomes(
+    py: Python<'_>,
+    items: &Bound<'_, PyAny>,
+    kind: Items,
+) -> PyResult<Option<Read>> {
+    let (zero, one) = small_ints(py)?;
+    let minus_one = (-1i64).into_pyobject(py)?.into_any();
+    let (zero, one, minus_one) = (zero.as_ptr(), one.as_ptr(), minus_one.as_ptr());
+    let none = py.None();
+    let none = none.as_ptr();
+    let seq = items.as_ptr();
+    let n = match kind {
+        Items::List => items.cast::<PyList>()?.len(),
+        Items::Tuple => items.cast::<PyTuple>()?.len(),
+    };
+    if isize::try_from(n).is_err() {
+        return Ok(None);
+    }
+    let item = |i: usize| {
+        // `n` fits an `isize`, checked above, and `i < n`.
+        let at = i as pyo3::ffi::Py_ssize_t;
+        // SAFETY: `items` is a bound list or tuple (the GIL is held) and
+        // `at` is an index below its length. Nothing here runs Python code
+        // (the caller only compares pointers), so no other thread can
+        // change the sequence while it is read. The item is a borrowed
+        // reference, never dereferenced, kept or released; a null (an
+        // index error, which cannot happen here) compares equal to no
+        // outcome, and ends the fast path with the error cleared.
+        unsafe {
+            match kind {
+                Items::List => pyo3::ffi::PyList_GetItem(seq, at),
+                Items::Tuple => pyo3::ffi::PyTuple_GetItem(seq, at),
+            }
+        }
+    };
+    // First pass: whether each test failed, and whether any item is other
+    // than `0` or `1`, both without a branch on the item.
+    let mut failed = vec![false; n];
+    let mut other = false;
+    for (i, f) in failed.iter_mut().enumerate() {
+        let x = item(i);
+        *f = x == one;
+        other |= (x != one) & (x != zero);
+    }
+    let mut read = Read {
+        failed,
+        missing: Vec::new(),
+    };
+    if other {
+        // Missing outcomes, or an item for the general path.
+        for i in 0..n {
+            let x = item(i);
+            if x == none || x == minus_one {
+                read.missing.push(i);
+            } else if x != one && x != zero {
+                if x.is_null() {
+                    drop(PyErr::take(py));
+                }
+                return Ok(None);
+            }
+        }
+    }
+    Ok(Some(read))
 }
 
 /// The outcomes of a tuple of `0`, `1`, `None` or `-1`, read without a

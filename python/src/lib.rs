@@ -13,7 +13,10 @@
 //! The GIL is released around every engine call, so a monitor thread that
 //! identifies syndromes does not block the rest of the interpreter.
 
-#![forbid(unsafe_code)]
+// One function reads outcome lists through the C API
+// (`identifier::shared_outcomes`, with its safety argument); every other
+// line is safe code.
+#![deny(unsafe_code)]
 
 mod identifier;
 

@@ -191,6 +191,42 @@ def test_identifier_input_forms_agree():
     assert ident.identify(np.array([-1 if x is None else x for x in aligned], dtype=np.int8)) == m
 
 
+def test_identifier_sequences_agree_with_dicts():
+    # Lists and tuples of the shared 0, 1, None and -1 objects are read by
+    # pointer comparison; any other item (a bool, an int made at run time)
+    # takes the general path. Both must read what the dict path reads.
+    spec = pp.Spec.from_yaml(APOLLO)
+    ident = pp.Identifier(spec, bound=2)
+    edges = spec.graph.edges
+    rng = random.Random(11)
+    big = 10**30
+    for trial in range(60):
+        d = _syndrome(spec.graph, set(rng.sample(spec.graph.nodes, 2)), rng)
+        for e in rng.sample(edges, rng.randint(0, 4)):
+            d[e] = None
+        aligned = [d[e] for e in edges]
+        want = ident.identify(d)
+        assert want.missing_outcomes == aligned.count(None)
+        forms = [aligned, tuple(aligned), [-1 if x is None else x for x in aligned]]
+        if trial % 3 == 1:
+            # One item that is equal but not the shared object.
+            i = rng.randrange(len(aligned))
+            if aligned[i] is not None:
+                mixed = list(aligned)
+                mixed[i] = bool(aligned[i]) if trial % 2 else (big + aligned[i]) - big
+                forms.append(mixed)
+                forms.append(tuple(mixed))
+        for form in forms:
+            assert ident.identify(form) == want, (trial, type(form))
+    n = len(edges)
+    with pytest.raises(pp.InputError, match="outcome 2 of edge 3"):
+        ident.identify([0, 1, None, 2] + [0] * (n - 4))
+    with pytest.raises(TypeError, match=f"outcome {n - 1} must be"):
+        ident.identify([0] * (n - 1) + [big])
+    with pytest.raises(TypeError, match="outcome 1 must be"):
+        ident.identify((0, 0.0) + (0,) * (n - 2))
+
+
 def test_identification_fields_are_the_documents():
     # The per-call fields are built apart from the JSON document: every
     # status, beyond kappa too (ambiguous, exceeds bound), must agree.
