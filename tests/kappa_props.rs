@@ -118,10 +118,15 @@ proptest! {
 
     #[test]
     fn per_node_flow_matches_dinic(g in digraph(10)) {
-        use persys_plan::kappa::flow::local_minimum;
+        use persys_plan::kappa::flow::{local_minima, local_minimum};
         let mut least = usize::MAX;
+        // Every node at once, some settled without a search (a flow built
+        // directly when the node alone is a minimising set): the same
+        // values and smallest sets as one search per node.
+        let all = local_minima(&g);
         for v in g.node_ids() {
             let (twice, set) = local_minimum(&g, v).unwrap();
+            prop_assert_eq!(&all[v.index()], &(twice, set.clone()), "node {}", v.index());
             prop_assert_eq!(twice, dinic_twice_m(&g, v.index()), "node {}", v.index());
             prop_assert!(set.contains(&v));
             // The set attains the value: |S| + 2 |∂S| = 2 m_v.
