@@ -15,8 +15,9 @@ pub struct LocalKappa {
     pub witness: Vec<NodeId>,
 }
 
-/// `kappa_v` for every node, in node order (one flow per node, in
-/// parallel; the result does not depend on the thread count).
+/// `kappa_v` for every node, in node order (one maximum flow per node, in
+/// parallel, written down without a search where the node alone is a
+/// minimising set; the result does not depend on the thread count).
 pub fn local_kappas(g: &DiagGraph) -> Vec<LocalKappa> {
     local_minima(g)
         .into_iter()
