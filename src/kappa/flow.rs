@@ -256,6 +256,16 @@ fn push_from_in<const MASKED: bool>(
     v: u32,
     limit: usize,
 ) -> NodeFlow {
+    // From the trivial flow, `R_v` and each tester's `R_u` have room for
+    // one unit, so the first paths are the direct hops of `v`'s closed
+    // in-neighbourhood over the network edges still there: a search
+    // stopping within them pushes its limit, whatever it finds.
+    if limit <= direct_hops::<MASKED>(g, sc, v) {
+        return NodeFlow {
+            pushed: limit,
+            complete: false,
+        };
+    }
     let mut pushed = 0;
     loop {
         if pushed >= limit {
@@ -274,6 +284,20 @@ fn push_from_in<const MASKED: bool>(
         }
         pushed += 1;
     }
+}
+
+/// The network edges from `L_v` into its closed in-neighbourhood that the
+/// searches may use: `1 + d` for `v` with `d` testers, less those blocked
+/// or masked.
+fn direct_hops<const MASKED: bool>(g: &DiagGraph, sc: &Scratch, v: u32) -> usize {
+    let n = g.node_count() as u32;
+    let in_start = g.csr().in_start;
+    let (lo, hi) = (in_start[v as usize], in_start[v as usize + 1]);
+    let open = |e: u32| e != sc.blocked && !(MASKED && sc.mask[e as usize]);
+    if !MASKED && sc.blocked == u32::MAX {
+        return 1 + (hi - lo) as usize;
+    }
+    usize::from(open(v)) + (lo..hi).filter(|&p| open(n + p)).count()
 }
 
 /// Minimising set for `v` after a complete [`push_from`]: the left copies
@@ -792,6 +816,10 @@ pub(crate) fn critical_edges(g: &DiagGraph, kappa: usize) -> Vec<usize> {
         // the search goes on to tell whether `w` is within one of the
         // bound (`2 m_w <= need + 1`).
         let (lo, hi) = (in_start[w as usize], in_start[w as usize + 1]);
+        // `1 + d` direct hops alone make `2 m_w` at least that.
+        if 1 + (hi - lo) as usize >= need + 2 {
+            return None;
+        }
         let mut pushed = 0;
         while pushed < need && augment(g, sc, w) {
             pushed += 1;
@@ -1024,7 +1052,9 @@ mod tests {
     fn graphs() -> impl Iterator<Item = DiagGraph> {
         let mut state = 0x2545_f491_4f6c_dd1du64;
         let mut next = move || {
-            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
             (state >> 33) as u32
         };
         (0..400).map(move |_| {
@@ -1037,6 +1067,46 @@ mod tests {
             let names = (0..n).map(|i| format!("n{i}")).collect();
             DiagGraph::from_edges(names, edges).unwrap()
         })
+    }
+
+    /// A search stopped at any limit pushes what the paths one at a time
+    /// push: the limits within the direct hops end without a search. With
+    /// no edge left out, with one network edge blocked, and with a set of
+    /// them masked.
+    #[test]
+    fn a_bounded_search_pushes_what_its_paths_push() {
+        fn check<const MASKED: bool>(g: &DiagGraph, sc: &mut Scratch, v: u32, limit: usize) {
+            let r = push_from_in::<MASKED>(g, sc, v, limit);
+            let mut pushed = 0;
+            while pushed < limit && augment_in::<MASKED>(g, sc, v) {
+                pushed += 1;
+            }
+            let complete = pushed < limit;
+            sc.reset(g.node_count());
+            assert_eq!(
+                (r.pushed, r.complete),
+                (pushed, complete),
+                "node {v}, limit {limit}"
+            );
+        }
+        for (i, g) in graphs().take(150).enumerate() {
+            let mut sc = Scratch::new(&g);
+            let n = g.node_count();
+            let entries = n + g.edge_count();
+            for v in 0..n as u32 {
+                let d = g.in_edges(NodeId(v)).len();
+                for limit in 0..=2 * d + 3 {
+                    check::<false>(&g, &mut sc, v, limit);
+                    // Some network edge into the closed in-neighbourhood.
+                    sc.blocked = ((i + limit) % entries) as u32;
+                    check::<false>(&g, &mut sc, v, limit);
+                    sc.blocked = u32::MAX;
+                    sc.mask = (0..entries).map(|e| (e + i + limit) % 3 == 0).collect();
+                    check::<true>(&g, &mut sc, v, limit);
+                    sc.mask.clear();
+                }
+            }
+        }
     }
 
     /// The flow built directly for a node that is its own minimising set
@@ -1061,6 +1131,9 @@ mod tests {
                 }
             }
         }
-        assert!(found > 100 && left > 100, "{found} settled directly, {left} searched");
+        assert!(
+            found > 100 && left > 100,
+            "{found} settled directly, {left} searched"
+        );
     }
 }
