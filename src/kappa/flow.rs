@@ -1045,7 +1045,10 @@ pub fn violated_sets_among(
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use crate::graph::{DiagGraph, NodeId};
+    use crate::kappa::flow::{
+        augment_in, push_from, push_from_in, reachable_set, singleton_minimum, Scratch,
+    };
 
     /// Pseudo-random digraphs (a fixed linear congruential sequence) of 3
     /// to 12 nodes and varied density.
