@@ -115,8 +115,10 @@ fn certificate(c: &mut Criterion) {
 /// The review questions beside plain kappa, in the same run: `--local`
 /// (every execution's and module's own kappa, one flow per node) and
 /// `--critical` (kappa without each test; kappa with any one outcome
-/// missing, computed up to `CRITICAL_MAX_EDGES` edges), on av-stack and on
-/// the 100,000-node window.
+/// missing, computed up to `CRITICAL_MAX_EDGES` edges), on av-stack, on
+/// the 100,000-node window and on the start-up window of a generated
+/// 100-module spec (`gen spec --modules 100 --tests 1500 --steps 150
+/// --seed 2`: 104,100 executions with about 22 testers each).
 fn review(c: &mut Criterion) {
     use persys_plan::analysis::{criticality, local_diagnosability, Loaded};
     use persys_plan::limits::Limits;
@@ -130,6 +132,10 @@ fn review(c: &mut Criterion) {
         (
             "stack_100k_nodes",
             common::stack_yaml(20, 4, 5000).into_bytes(),
+        ),
+        (
+            "generated_100_modules",
+            persys_plan::gen::full_stack_yaml(100, 1500, 150, 2).into_bytes(),
         ),
     ];
     for (name, bytes) in cases {
