@@ -260,7 +260,7 @@ fn push_from_in<const MASKED: bool>(
     // one unit, so the first paths are the direct hops of `v`'s closed
     // in-neighbourhood over the network edges still there: a search
     // stopping within them pushes its limit, whatever it finds.
-    if limit <= direct_hops::<MASKED>(g, sc, v) {
+    if reaches_directly::<MASKED>(g, sc, v, limit) {
         return NodeFlow {
             pushed: limit,
             complete: false,
@@ -286,18 +286,72 @@ fn push_from_in<const MASKED: bool>(
     }
 }
 
-/// The network edges from `L_v` into its closed in-neighbourhood that the
-/// searches may use: `1 + d` for `v` with `d` testers, less those blocked
-/// or masked.
-fn direct_hops<const MASKED: bool>(g: &DiagGraph, sc: &Scratch, v: u32) -> usize {
+/// Whether a flow of `limit` units out of `L_v` is found without a search
+/// (docs/theory.md §3), over the network edges the searches may use (none
+/// blocked or masked). From the trivial flow, `R_v` and each tester's
+/// `R_u` have room for one unit: the direct hops. A tester `u` whose own
+/// unit moves to the right copy of a tester `x` of its own outside
+/// `N⁻[v]` (a different `x` for each `u`, picked first-fit) gives room for
+/// a second unit from `L_v`.
+fn reaches_directly<const MASKED: bool>(
+    g: &DiagGraph,
+    sc: &mut Scratch,
+    v: u32,
+    limit: usize,
+) -> bool {
     let n = g.node_count() as u32;
-    let in_start = g.csr().in_start;
+    let crate::graph::Csr {
+        in_start, in_nbr, ..
+    } = g.csr();
     let (lo, hi) = (in_start[v as usize], in_start[v as usize + 1]);
-    let open = |e: u32| e != sc.blocked && !(MASKED && sc.mask[e as usize]);
-    if !MASKED && sc.blocked == u32::MAX {
-        return 1 + (hi - lo) as usize;
+    let plain = !MASKED && sc.blocked == u32::MAX;
+    let testers = if plain {
+        (hi - lo) as usize
+    } else {
+        let (blocked, mask) = (sc.blocked, &sc.mask);
+        (lo..hi)
+            .filter(|&p| n + p != blocked && !(MASKED && mask[(n + p) as usize]))
+            .count()
+    };
+    let own = plain || (v != sc.blocked && !(MASKED && sc.mask[v as usize]));
+    let mut units = usize::from(own) + testers;
+    if units >= limit {
+        return true;
     }
-    usize::from(open(v)) + (lo..hi).filter(|&p| open(n + p)).count()
+    // Each tester adds at most one more unit.
+    if units + testers < limit {
+        return false;
+    }
+    let stamp = sc.next_stamp();
+    let Scratch {
+        blocked,
+        mask,
+        seen_r,
+        ..
+    } = sc;
+    let open = |e: u32| plain || (e != *blocked && !(MASKED && mask[e as usize]));
+    seen_r[v as usize] = stamp;
+    for p in lo..hi {
+        seen_r[in_nbr[p as usize] as usize] = stamp;
+    }
+    for p in lo..hi {
+        if !open(n + p) {
+            continue;
+        }
+        let u = in_nbr[p as usize];
+        let (a, b) = (in_start[u as usize], in_start[u as usize + 1]);
+        if let Some(q) = (a..b).find(|&q| {
+            let x = in_nbr[q as usize];
+            seen_r[x as usize] != stamp && open(n + q)
+        }) {
+            seen_r[in_nbr[q as usize] as usize] = stamp;
+            units += 1;
+            if units >= limit {
+                return true;
+            }
+        }
+    }
+    false
 }
 
 /// Minimising set for `v` after a complete [`push_from`]: the left copies
@@ -816,8 +870,8 @@ pub(crate) fn critical_edges(g: &DiagGraph, kappa: usize) -> Vec<usize> {
         // the search goes on to tell whether `w` is within one of the
         // bound (`2 m_w <= need + 1`).
         let (lo, hi) = (in_start[w as usize], in_start[w as usize + 1]);
-        // `1 + d` direct hops alone make `2 m_w` at least that.
-        if 1 + (hi - lo) as usize >= need + 2 {
+        // A flow of `need + 2` units found without a search settles it.
+        if reaches_directly::<false>(g, sc, w, need + 2) {
             return None;
         }
         let mut pushed = 0;
