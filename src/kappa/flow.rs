@@ -1044,23 +1044,13 @@ pub fn local_minima(g: &DiagGraph) -> Vec<(usize, Vec<NodeId>)> {
 /// 100-module window, where every execution is its own minimising set with
 /// twenty-odd testers, this replaces about 45 augmenting paths per node.
 fn singleton_minimum(g: &DiagGraph, sc: &mut Scratch, v: u32) -> Option<usize> {
-    let crate::graph::Csr {
-        in_start, in_nbr, ..
-    } = g.csr();
-    let testers = &in_nbr[in_start[v as usize] as usize..in_start[v as usize + 1] as usize];
-    // `seen_r` marks the right copies with no room: `N⁻[v]`, then each
-    // tester's chosen `x`.
-    let stamp = sc.next_stamp();
-    sc.seen_r[v as usize] = stamp;
-    for &u in testers {
-        sc.seen_r[u as usize] = stamp;
-    }
-    for &u in testers {
-        let of_u = &in_nbr[in_start[u as usize] as usize..in_start[u as usize + 1] as usize];
-        let x = of_u.iter().find(|&&x| sc.seen_r[x as usize] != stamp)?;
-        sc.seen_r[*x as usize] = stamp;
-    }
-    Some(1 + 2 * testers.len())
+    // The flow [`reaches_directly`] writes down: `1 + d` direct hops and
+    // one more unit per tester that moves its own unit aside, so all `d`
+    // of them when it reaches `1 + 2d`.
+    let in_start = g.csr().in_start;
+    let d = (in_start[v as usize + 1] - in_start[v as usize]) as usize;
+    let twice = 1 + 2 * d;
+    reaches_directly::<false>(g, sc, v, twice).then_some(twice)
 }
 
 /// Sets `S` that violate `target`-diagnosability (`ceil(|S|/2) + |∂S| <=
