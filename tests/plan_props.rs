@@ -648,3 +648,53 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(120))]
+
+    /// With no node for tie queries the MILP is asked none, and what the
+    /// ties then say is still true against every design: the design is
+    /// optimal and one of the optimal designs, the count never exceeds
+    /// them, it claims every design only when the required tests alone
+    /// are the design, and "first in test order" only when it is.
+    #[test]
+    fn ties_without_tie_queries_claim_no_more_than_they_found(yaml in prop_oneof![1 => random_spec(), 2 => tie_heavy_spec()], target in 1usize..=2, robust in proptest::bool::ANY) {
+        use persys_plan::plan::reference::optimal_designs_by;
+        let spec = Spec::from_yaml_str(&yaml, "random.yaml").unwrap();
+        let u = unroll(&spec, &Limits::default(), "random.yaml").unwrap();
+        let t = spec.tests().len();
+        prop_assume!(t <= 12);
+        let required: Vec<bool> = spec.tests().iter().map(|x| x.required()).collect();
+        let reaches = |sel: &[bool]| {
+            if robust {
+                robust_by_definition(&u, sel, target)
+            } else {
+                persys_plan::kappa::is_diagnosable(&u.design_graph(sel), target)
+            }
+        };
+        let p = Planner::new(&spec, &u, &PlanSettings::new().with_tie_nodes(0)).unwrap();
+        let out = if robust { p.robust() } else { p }.plan(target).unwrap();
+        let Some((cost, designs)) = optimal_designs_by(&spec, &required, &vec![false; t], reaches) else {
+            prop_assert_eq!(out.status(), PlanStatus::Unreachable, "{}", yaml);
+            return Ok(());
+        };
+        prop_assert_eq!(out.status(), PlanStatus::Optimal, "{}", yaml);
+        prop_assert!((out.cost().unwrap() - cost).abs() < 1e-6, "{}", yaml);
+        let sel = out.design().unwrap().selection(t);
+        prop_assert!(designs.contains(&sel), "not an optimal design\n{}", yaml);
+        let ties = out.ties().expect("an optimal plan counts its ties");
+        prop_assert!(ties.designs() >= 1 && ties.designs() <= designs.len(), "{}", yaml);
+        if sel == required {
+            prop_assert!(ties.all() && ties.first(), "{}", yaml);
+        } else {
+            prop_assert!(!ties.all(), "every design claimed without a query\n{}", yaml);
+        }
+        if ties.first() {
+            let mut first = designs[0].clone();
+            for d in &designs[1..] {
+                if first_in_order(d, &first) { first = d.clone(); }
+            }
+            prop_assert_eq!(sel, first, "claimed the first in test order\n{}", yaml);
+        }
+    }
+}

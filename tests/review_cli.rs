@@ -458,4 +458,11 @@ fn the_tie_flags_count_further_and_keep_the_design() {
         assert!(designs(&other) >= at_least, "{extra:?}: {}", other["ties"]);
     }
     assert!(designs(&run(&["--tie-limit", "6"])) > designs(&base));
+    // No tie query for the MILP: the same cost, the design the first of
+    // those found and said to be no more.
+    let unsettled = run(&["--tie-nodes", "0"]);
+    assert_eq!(unsettled["cost"], base["cost"]);
+    assert_eq!(base["ties"]["first_in_test_order"], true);
+    assert_eq!(unsettled["ties"]["first_in_test_order"], false);
+    assert_eq!(unsettled["ties"]["at_least"], true);
 }

@@ -458,7 +458,9 @@ def _tie_options(opts: Dict[str, Any], tie_limit: Optional[int],
                  tie_nodes: Optional[int]) -> None:
     """How far ties are counted: designs of the optimal cost up to
     ``tie_limit`` (the design included), each query within ``tie_nodes``
-    branch-and-bound nodes; unset, the library's defaults (3 and 1000)."""
+    branch-and-bound nodes (0: no query goes to the MILP, so the design is
+    the first in test order of those found); unset, the library's defaults
+    (3 and 1000)."""
     opts["tie_limit"] = _opt_count(tie_limit, "tie_limit")
     opts["tie_nodes"] = _opt_count(tie_nodes, "tie_nodes")
 

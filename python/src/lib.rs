@@ -542,11 +542,7 @@ fn plan_settings(py: Python<'_>, loaded: &LoadedSpec, o: &PlanOptions) -> PyResu
         // tests to combine: the largest count stands for it.
         settings = settings.with_tie_limit(usize::try_from(n).unwrap_or(usize::MAX));
     }
-    if let Some(n) = at_least_one(
-        o.tie_nodes,
-        "tie_nodes",
-        "each tie query needs at least one branch-and-bound node",
-    )? {
+    if let Some(n) = o.tie_nodes {
         settings = settings.with_tie_nodes(n);
     }
     Ok(settings)

@@ -616,7 +616,12 @@ def test_tie_options_count_further_and_keep_the_design():
     assert pp.plan(spec, 2, validate=False, tie_limit=1, tie_nodes=5).cost == base.cost
     with pytest.raises(pp.InputError, match="tie_limit"):
         pp.plan(spec, 2, validate=False, tie_limit=0)
+    # No tie query for the MILP: the same cost, the design the first of
+    # those found, not proven the first.
+    unsettled = pp.plan(spec, 2, validate=False, tie_nodes=0)
+    assert unsettled.cost == base.cost and base.ties.first_in_test_order
+    assert not unsettled.ties.first_in_test_order and unsettled.ties.at_least
     with pytest.raises(pp.InputError, match="tie_nodes"):
-        pp.pareto(spec, tie_nodes=0)
+        pp.pareto(spec, tie_nodes=-1)
     with pytest.raises(TypeError):
         pp.budget(spec, 20.0, validate=False, tie_limit=1.5)

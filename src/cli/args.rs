@@ -130,8 +130,9 @@ pub(crate) struct PlanOptions {
     #[arg(long, value_name = "N", default_value_t = persys_plan::plan::TIE_LIMIT as u64, value_parser = clap::value_parser!(u64).range(1..))]
     pub tie_limit: u64,
     /// Branch-and-bound nodes each tie query may explore (a limit in work,
-    /// so the answer does not depend on the machine's load).
-    #[arg(long, value_name = "N", default_value_t = persys_plan::plan::TIE_NODES, value_parser = clap::value_parser!(u64).range(1..))]
+    /// so the answer does not depend on the machine's load); 0: no tie
+    /// query goes to the MILP, so the design is the first of those found.
+    #[arg(long, value_name = "N", default_value_t = persys_plan::plan::TIE_NODES)]
     pub tie_nodes: u64,
     /// Remove a candidate test (repeatable).
     #[arg(long, value_name = "TEST")]

@@ -81,8 +81,9 @@ impl Ties {
         self.all
     }
     /// Whether the reported design is proven the first of every design of
-    /// its cost in test order (false only when the time limit or a solver
-    /// failure stopped the search; it is then the first of those found).
+    /// its cost in test order (false only when the node budget, the time
+    /// limit or a solver failure stopped the search; it is then the first
+    /// of those found).
     pub fn first(&self) -> bool {
         self.first
     }

@@ -83,10 +83,14 @@ impl PlanSettings {
         self
     }
     /// Branch-and-bound nodes each tie query may explore (default
-    /// [`TIE_NODES`]; at least 1). When a query stops at it, the
-    /// design stays optimal and its ties say what was not settled.
+    /// [`TIE_NODES`]). When a query stops at it, the design stays optimal
+    /// and its ties say what was not settled. With 0 no tie query reaches
+    /// the MILP: a robust planner's exchanges still answer the ones they
+    /// can, and the design is the first in test order of those found (on
+    /// a 100-module spec a robust plan's tie queries can take more time
+    /// than the plan itself, docs/performance.md).
     pub fn with_tie_nodes(mut self, nodes: u64) -> Self {
-        self.tie_nodes = nodes.max(1);
+        self.tie_nodes = nodes;
         self
     }
     /// Wall-clock limit in seconds for the whole loop.

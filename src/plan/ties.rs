@@ -227,6 +227,10 @@ impl Planner<'_> {
         timing: &mut PlanTiming,
         run: &Run<'_>,
     ) -> Result<Answer, PlanError> {
+        if query.max_nodes == 0 {
+            // No node to explore: the MILP is not asked.
+            return Ok(Answer::Stopped);
+        }
         let (ended, _, _) = self.row_generation(target, Some(query), timing, run)?;
         Ok(match ended {
             Ended::Proven(d) | Ended::Unproven(d) => {
