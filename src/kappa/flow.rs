@@ -73,6 +73,11 @@ pub(crate) struct Scratch {
     /// Network edges the masked searches leave out (empty until one runs):
     /// the graph without a set of edges, searched without building it.
     mask: Vec<bool>,
+    /// Per node, the in-edges a loss takes from it (empty until a loss is
+    /// checked; zero between losses).
+    lost_in: Vec<u32>,
+    /// The heads of one loss.
+    heads: Vec<u32>,
     /// `(next, edge index, tested node, in-list position)` of each
     /// left→right edge that has carried flow in this node's search,
     /// chained per right copy from its `feed_head`: a search expanding
@@ -122,6 +127,8 @@ impl Scratch {
             undo_cursor: Vec::new(),
             blocked: u32::MAX,
             mask: Vec::new(),
+            lost_in: Vec::new(),
+            heads: Vec::new(),
             feeds: Vec::new(),
             undo_feed: Vec::new(),
             fed: Vec::new(),
@@ -918,7 +925,7 @@ pub(crate) fn critical_edges(g: &DiagGraph, kappa: usize) -> Vec<usize> {
 /// would otherwise copy the window once per test).
 pub fn kappa_after_losses(g: &DiagGraph, kappa: usize, losses: &[Vec<u32>]) -> Vec<usize> {
     let limit = kappa.saturating_mul(2).saturating_add(1);
-    over_losses(g, losses, |sc, heads| {
+    over_losses(g, losses, limit, |sc, heads| {
         heads
             .iter()
             .filter_map(|&v| {
@@ -939,7 +946,7 @@ pub fn kappa_after_losses(g: &DiagGraph, kappa: usize, losses: &[Vec<u32>]) -> V
 /// loss it takes; the answer does not depend on the thread count.
 pub fn violated_after_losses(g: &DiagGraph, target: usize, losses: &[Vec<u32>]) -> Vec<bool> {
     let limit = target.saturating_mul(2).saturating_add(1);
-    over_losses(g, losses, |sc, heads| {
+    over_losses(g, losses, limit, |sc, heads| {
         heads
             .iter()
             .any(|&v| push_from_in::<true>(g, sc, v, limit).complete)
@@ -957,7 +964,7 @@ pub fn violated_sets_after_losses(
     max: usize,
 ) -> Vec<Vec<Vec<NodeId>>> {
     let limit = target.saturating_mul(2).saturating_add(1);
-    over_losses(g, losses, |sc, heads| {
+    over_losses(g, losses, limit, |sc, heads| {
         let mut sets = Vec::new();
         for &v in heads {
             if sets.len() >= max {
@@ -974,18 +981,64 @@ pub fn violated_sets_after_losses(
 }
 
 /// `each(scratch, heads)` for every edge set of `losses`, with those edges
-/// left out of the network and `heads` their distinct heads, ascending.
-/// One scratch per worker thread; the results are in the order of
-/// `losses`, whatever the thread count.
+/// left out of the network and `heads` their distinct heads that a search
+/// bounded at `limit` units must look at, ascending. A head keeping at
+/// least `limit` direct hops (its own unit and its testers' edges not
+/// lost) pushes `limit` units without a search ([`reaches_directly`]), so
+/// it is not passed: the lost in-edges are counted per head in one pass
+/// over the loss, and a loss whose heads all keep enough is answered with
+/// no head and never masked (on a generated 100-module window, most of
+/// the 1,500 tests). One scratch per worker thread; the results are in the
+/// order of `losses`, whatever the thread count.
 fn over_losses<R: Send>(
     g: &DiagGraph,
     losses: &[Vec<u32>],
+    limit: usize,
     each: impl Fn(&mut Scratch, &[u32]) -> R + Sync,
 ) -> Vec<R> {
     let n = g.node_count();
     let edges = g.edges();
-    let out_pos = g.csr().out_pos;
+    let crate::graph::Csr {
+        out_pos, in_start, ..
+    } = g.csr();
+    // Whether any head can keep `limit` direct hops: when none can, the
+    // count per head is not taken.
+    let may_settle = (0..n).any(|h| (1 + in_start[h + 1] - in_start[h]) as usize >= limit);
     let one = |sc: &mut Scratch, lost: &Vec<u32>| -> R {
+        if may_settle && sc.lost_in.is_empty() {
+            sc.lost_in = vec![0; n];
+        }
+        let mut heads = std::mem::take(&mut sc.heads);
+        heads.clear();
+        if may_settle {
+            // A repeated edge counts twice: a head then looks to have
+            // fewer hops left than it has, and is searched, which is only
+            // slower.
+            for &e in lost {
+                let h = edges[e as usize].1;
+                if sc.lost_in[h as usize] == 0 {
+                    heads.push(h);
+                }
+                sc.lost_in[h as usize] = sc.lost_in[h as usize].saturating_add(1);
+            }
+            let lost_in = &mut sc.lost_in;
+            heads.retain(|&h| {
+                let h = h as usize;
+                let left = (1 + in_start[h + 1] - in_start[h]).saturating_sub(lost_in[h]);
+                lost_in[h] = 0;
+                (left as usize) < limit
+            });
+            if heads.is_empty() {
+                // Nothing to search: the network is left as it is.
+                sc.heads = heads;
+                return each(sc, &[]);
+            }
+            heads.sort_unstable();
+        } else {
+            heads.extend(lost.iter().map(|&e| edges[e as usize].1));
+            heads.sort_unstable();
+            heads.dedup();
+        }
         if sc.mask.is_empty() {
             sc.mask = vec![false; n + g.edge_count()];
         }
@@ -994,10 +1047,8 @@ fn over_losses<R: Send>(
         for &e in lost {
             sc.mask[n + out_pos[e as usize] as usize] = true;
         }
-        let mut heads: Vec<u32> = lost.iter().map(|&e| edges[e as usize].1).collect();
-        heads.sort_unstable();
-        heads.dedup();
         let r = each(sc, &heads);
+        sc.heads = heads;
         for &e in lost {
             sc.mask[n + out_pos[e as usize] as usize] = false;
         }
