@@ -100,7 +100,13 @@ fn without_each(
     tests: &[usize],
     kappa: usize,
 ) -> Vec<usize> {
-    let losses: Vec<Vec<u32>> = tests.iter().map(|&k| removed[k].clone()).collect();
+    // Every test in order (as `--critical` asks): the lists as they are,
+    // not a copy of each edge of the window.
+    let losses: Vec<Vec<u32>> = if tests.iter().copied().eq(0..removed.len()) {
+        removed
+    } else {
+        tests.iter().map(|&k| removed[k].clone()).collect()
+    };
     kappa_after_losses(design, kappa, &losses)
 }
 
@@ -140,7 +146,15 @@ pub fn criticality(loaded: &Loaded) -> Result<Criticality, AnalysisError> {
     if let Some((spec, u)) = loaded.spec_and_graph() {
         let t = spec.tests().len();
         let all: Vec<usize> = (0..t).collect();
-        let without = kappa_without_each(u, &vec![true; t], &all);
+        let (design, removed) = u.design_losses(&vec![true; t]);
+        // The design of every test is the graph itself unless an edge
+        // has no test (a spec's unrolled edges all have one), so its
+        // kappa is the one just certified.
+        let full = match &design {
+            std::borrow::Cow::Borrowed(_) => kappa,
+            std::borrow::Cow::Owned(d) => crate::kappa::kappa(d).map_or(0, |r| r.kappa()),
+        };
+        let without = without_each(&design, removed, &all, full);
         for (k, &w) in without.iter().enumerate() {
             if w < kappa {
                 critical_tests.push((spec.tests()[k].name().to_string(), w));
