@@ -76,8 +76,6 @@ pub(crate) struct Scratch {
     /// Per node, the in-edges a loss takes from it (empty until a loss is
     /// checked; zero between losses).
     lost_in: Vec<u32>,
-    /// The heads of one loss.
-    heads: Vec<u32>,
     /// `(next, edge index, tested node, in-list position)` of each
     /// left→right edge that has carried flow in this node's search,
     /// chained per right copy from its `feed_head`: a search expanding
@@ -128,7 +126,6 @@ impl Scratch {
             blocked: u32::MAX,
             mask: Vec::new(),
             lost_in: Vec::new(),
-            heads: Vec::new(),
             feeds: Vec::new(),
             undo_feed: Vec::new(),
             fed: Vec::new(),
@@ -925,11 +922,11 @@ pub(crate) fn critical_edges(g: &DiagGraph, kappa: usize) -> Vec<usize> {
 /// would otherwise copy the window once per test).
 pub fn kappa_after_losses(g: &DiagGraph, kappa: usize, losses: &[Vec<u32>]) -> Vec<usize> {
     let limit = kappa.saturating_mul(2).saturating_add(1);
-    over_losses(g, losses, limit, |sc, heads| {
+    over_losses(g, losses, limit, |sc, heads, table| {
         heads
             .iter()
             .filter_map(|&v| {
-                let r = push_from_in::<true>(g, sc, v, limit);
+                let r = push_masked(g, sc, v, limit, table);
                 r.complete.then(|| candidate(r.pushed))
             })
             .min()
@@ -946,10 +943,10 @@ pub fn kappa_after_losses(g: &DiagGraph, kappa: usize, losses: &[Vec<u32>]) -> V
 /// loss it takes; the answer does not depend on the thread count.
 pub fn violated_after_losses(g: &DiagGraph, target: usize, losses: &[Vec<u32>]) -> Vec<bool> {
     let limit = target.saturating_mul(2).saturating_add(1);
-    over_losses(g, losses, limit, |sc, heads| {
+    over_losses(g, losses, limit, |sc, heads, table| {
         heads
             .iter()
-            .any(|&v| push_from_in::<true>(g, sc, v, limit).complete)
+            .any(|&v| push_masked(g, sc, v, limit, table).complete)
     })
 }
 
@@ -964,13 +961,13 @@ pub fn violated_sets_after_losses(
     max: usize,
 ) -> Vec<Vec<Vec<NodeId>>> {
     let limit = target.saturating_mul(2).saturating_add(1);
-    over_losses(g, losses, limit, |sc, heads| {
+    over_losses(g, losses, limit, |sc, heads, table| {
         let mut sets = Vec::new();
         for &v in heads {
             if sets.len() >= max {
                 break;
             }
-            if push_from_in::<true>(g, sc, v, limit).complete {
+            if push_masked(g, sc, v, limit, table).complete {
                 sets.push(reachable_set(sc));
             }
         }
@@ -980,21 +977,24 @@ pub fn violated_sets_after_losses(
     })
 }
 
-/// `each(scratch, heads)` for every edge set of `losses`, with those edges
-/// left out of the network and `heads` their distinct heads that a search
-/// bounded at `limit` units must look at, ascending. A head keeping at
-/// least `limit` direct hops (its own unit and its testers' edges not
-/// lost) pushes `limit` units without a search ([`reaches_directly`]), so
-/// it is not passed: the lost in-edges are counted per head in one pass
-/// over the loss, and a loss whose heads all keep enough is answered with
-/// no head and never masked (on a generated 100-module window, most of
-/// the 1,500 tests). One scratch per worker thread; the results are in the
-/// order of `losses`, whatever the thread count.
+/// `each(scratch, heads, table)` for every edge set of `losses`, with
+/// those edges left out of the network and `heads` their distinct heads
+/// that a search bounded at `limit` units must look at, ascending. A head
+/// keeping at least `limit` direct hops (its own unit and its testers'
+/// edges not lost) pushes `limit` units without a search
+/// ([`reaches_directly`]), so it is not passed: the lost in-edges are
+/// counted per head in one pass over the loss, and a loss whose heads all
+/// keep enough is answered with no head and never masked (on a generated
+/// 100-module window, most of the 1,500 tests). When the heads left are
+/// at least as many as the graph's nodes, `table` holds every node's
+/// reroutes ([`Reroutes`]) for [`push_masked`]. One scratch per worker
+/// thread; the results are in the order of `losses`, whatever the thread
+/// count.
 fn over_losses<R: Send>(
     g: &DiagGraph,
     losses: &[Vec<u32>],
     limit: usize,
-    each: impl Fn(&mut Scratch, &[u32]) -> R + Sync,
+    each: impl Fn(&mut Scratch, &[u32], Option<&Reroutes>) -> R + Sync,
 ) -> Vec<R> {
     let n = g.node_count();
     let edges = g.edges();
@@ -1004,40 +1004,40 @@ fn over_losses<R: Send>(
     // Whether any head can keep `limit` direct hops: when none can, the
     // count per head is not taken.
     let may_settle = (0..n).any(|h| (1 + in_start[h + 1] - in_start[h]) as usize >= limit);
-    let one = |sc: &mut Scratch, lost: &Vec<u32>| -> R {
-        if may_settle && sc.lost_in.is_empty() {
-            sc.lost_in = vec![0; n];
-        }
-        let mut heads = std::mem::take(&mut sc.heads);
-        heads.clear();
-        if may_settle {
-            // A repeated edge counts twice: a head then looks to have
-            // fewer hops left than it has, and is searched, which is only
-            // slower.
-            for &e in lost {
-                let h = edges[e as usize].1;
-                if sc.lost_in[h as usize] == 0 {
-                    heads.push(h);
-                }
-                sc.lost_in[h as usize] = sc.lost_in[h as usize].saturating_add(1);
-            }
-            let lost_in = &mut sc.lost_in;
-            heads.retain(|&h| {
-                let h = h as usize;
-                let left = (1 + in_start[h + 1] - in_start[h]).saturating_sub(lost_in[h]);
-                lost_in[h] = 0;
-                (left as usize) < limit
-            });
-            if heads.is_empty() {
-                // Nothing to search: the network is left as it is.
-                sc.heads = heads;
-                return each(sc, &[]);
-            }
-            heads.sort_unstable();
-        } else {
+    let heads_of = |sc: &mut Scratch, lost: &Vec<u32>| -> Vec<u32> {
+        let mut heads = Vec::new();
+        if !may_settle {
             heads.extend(lost.iter().map(|&e| edges[e as usize].1));
             heads.sort_unstable();
             heads.dedup();
+            return heads;
+        }
+        if sc.lost_in.is_empty() {
+            sc.lost_in = vec![0; n];
+        }
+        // A repeated edge counts twice: a head then looks to have fewer
+        // hops left than it has, and is searched, which is only slower.
+        for &e in lost {
+            let h = edges[e as usize].1;
+            if sc.lost_in[h as usize] == 0 {
+                heads.push(h);
+            }
+            sc.lost_in[h as usize] = sc.lost_in[h as usize].saturating_add(1);
+        }
+        let lost_in = &mut sc.lost_in;
+        heads.retain(|&h| {
+            let h = h as usize;
+            let left = (1 + in_start[h + 1] - in_start[h]).saturating_sub(lost_in[h]);
+            lost_in[h] = 0;
+            (left as usize) < limit
+        });
+        heads.sort_unstable();
+        heads
+    };
+    let one = |sc: &mut Scratch, lost: &Vec<u32>, heads: &[u32], table: Option<&Reroutes>| -> R {
+        if heads.is_empty() {
+            // Nothing to search: the network is left as it is.
+            return each(sc, &[], table);
         }
         if sc.mask.is_empty() {
             sc.mask = vec![false; n + g.edge_count()];
@@ -1047,23 +1047,111 @@ fn over_losses<R: Send>(
         for &e in lost {
             sc.mask[n + out_pos[e as usize] as usize] = true;
         }
-        let r = each(sc, &heads);
-        sc.heads = heads;
+        let r = each(sc, heads, table);
         for &e in lost {
             sc.mask[n + out_pos[e as usize] as usize] = false;
         }
         r
     };
+    // The table costs one first-fit pass over every node: worth it when
+    // the searches would make at least as many.
+    let worth = |heads: &[Vec<u32>]| heads.iter().map(Vec::len).sum::<usize>() >= n.max(1);
     if losses.len() < 2 || g.node_count() < PARALLEL_MIN_NODES {
         let mut sc = Scratch::new(g);
-        losses.iter().map(|l| one(&mut sc, l)).collect()
+        let heads: Vec<Vec<u32>> = losses.iter().map(|l| heads_of(&mut sc, l)).collect();
+        let table = worth(&heads).then(|| Reroutes::new(g, &mut sc));
+        losses
+            .iter()
+            .zip(&heads)
+            .map(|(l, h)| one(&mut sc, l, h, table.as_ref()))
+            .collect()
     } else {
         let pool = Pool::new(g);
+        let heads: Vec<Vec<u32>> = losses
+            .par_iter()
+            .map_init(|| pool.lease(), |l, loss| heads_of(l.get(), loss))
+            .collect();
+        let table = worth(&heads).then(|| Reroutes::new(g, pool.lease().get()));
         losses
             .par_iter()
-            .map_init(|| pool.lease(), |l, loss| one(l.get(), loss))
+            .zip(&heads)
+            .map_init(
+                || pool.lease(),
+                |l, (loss, h)| one(l.get(), loss, h, table.as_ref()),
+            )
             .collect()
     }
+}
+
+/// Per in-list position `p` of a node `v` (its tester `u`), the in-list
+/// position in `u`'s list of the tester `x` whose right copy takes `u`'s
+/// own unit in [`reaches_directly`]'s written-down flow, over every
+/// network edge: `x` outside `N⁻[v]`, a different one for each `u`, picked
+/// first-fit (`u32::MAX`: none). With some edges left out, the reroutes
+/// whose two edges are both still there are a flow of their own: what
+/// [`push_masked`] counts before any search.
+pub(crate) struct Reroutes(Vec<u32>);
+
+impl Reroutes {
+    fn new(g: &DiagGraph, sc: &mut Scratch) -> Self {
+        let crate::graph::Csr {
+            in_start, in_nbr, ..
+        } = g.csr();
+        let mut to = vec![u32::MAX; in_nbr.len()];
+        for v in 0..g.node_count() {
+            let (lo, hi) = (in_start[v], in_start[v + 1]);
+            let stamp = sc.next_stamp();
+            sc.seen_r[v] = stamp;
+            for p in lo..hi {
+                sc.seen_r[in_nbr[p as usize] as usize] = stamp;
+            }
+            for p in lo..hi {
+                let u = in_nbr[p as usize] as usize;
+                let (a, b) = (in_start[u], in_start[u + 1]);
+                if let Some(q) = (a..b).find(|&q| sc.seen_r[in_nbr[q as usize] as usize] != stamp) {
+                    sc.seen_r[in_nbr[q as usize] as usize] = stamp;
+                    to[p as usize] = q;
+                }
+            }
+        }
+        Reroutes(to)
+    }
+}
+
+/// [`push_from_in`] with the network edges of `sc.mask` left out, first
+/// counting the flow `table` writes down: the direct hops still there
+/// and the reroutes whose edges are. When that reaches `limit`, so would
+/// the search, which then stops: the same answer without it.
+fn push_masked(
+    g: &DiagGraph,
+    sc: &mut Scratch,
+    v: u32,
+    limit: usize,
+    table: Option<&Reroutes>,
+) -> NodeFlow {
+    if let Some(Reroutes(to)) = table {
+        let n = g.node_count();
+        let in_start = g.csr().in_start;
+        let (lo, hi) = (in_start[v as usize], in_start[v as usize + 1]);
+        let mask = &sc.mask;
+        let open = |e: usize| e != sc.blocked as usize && !mask[e];
+        let mut units = usize::from(open(v as usize));
+        let mut moved = 0;
+        for p in lo..hi {
+            if open(n + p as usize) {
+                units += 1;
+                let q = to[p as usize];
+                moved += usize::from(q != u32::MAX && open(n + q as usize));
+            }
+        }
+        if units + moved >= limit {
+            return NodeFlow {
+                pushed: limit,
+                complete: false,
+            };
+        }
+    }
+    push_from_in::<true>(g, sc, v, limit)
 }
 
 /// [`local_minimum`] of every node, in node order: one scratch per worker
@@ -1142,7 +1230,8 @@ pub fn violated_sets_among(
 mod tests {
     use crate::graph::{DiagGraph, NodeId};
     use crate::kappa::flow::{
-        augment_in, push_from, push_from_in, reachable_set, singleton_minimum, Scratch,
+        augment_in, push_from, push_from_in, push_masked, reachable_set, singleton_minimum,
+        Reroutes, Scratch,
     };
 
     /// Pseudo-random digraphs (a fixed linear congruential sequence) of 3
@@ -1205,6 +1294,50 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// With a set of network edges masked, the reroutes written down for
+    /// the whole graph settle only what the search would: at every limit
+    /// the same answer as the paths one at a time, many of them limits
+    /// past the direct hops, where the table's flow is looked at first.
+    #[test]
+    fn a_reroute_table_pushes_what_its_paths_push() {
+        let mut by_table = 0;
+        for (i, g) in graphs().take(200).enumerate() {
+            let mut sc = Scratch::new(&g);
+            let table = Reroutes::new(&g, &mut sc);
+            let n = g.node_count();
+            let entries = n + g.edge_count();
+            for k in 0..3 {
+                // Node entries stay: the losses mask edges only.
+                sc.mask = (0..entries)
+                    .map(|e| e >= n && (e + i + k) % (k + 3) == 0)
+                    .collect();
+                for v in 0..n as u32 {
+                    let lo = g.csr().in_start[v as usize] as usize;
+                    let d = g.in_edges(NodeId(v)).len();
+                    let direct = 1 + (lo..lo + d).filter(|&p| !sc.mask[n + p]).count();
+                    for limit in 0..=2 * d + 3 {
+                        let r = push_masked(&g, &mut sc, v, limit, Some(&table));
+                        let mut pushed = 0;
+                        while pushed < limit && augment_in::<true>(&g, &mut sc, v) {
+                            pushed += 1;
+                        }
+                        sc.reset(n);
+                        assert_eq!(
+                            (r.pushed, r.complete),
+                            (pushed, pushed < limit),
+                            "graph {i}, node {v}, limit {limit}"
+                        );
+                        by_table += usize::from(limit > direct && !r.complete);
+                    }
+                }
+            }
+        }
+        assert!(
+            by_table > 100,
+            "{by_table} limits past the direct hops reached"
+        );
     }
 
     /// The flow built directly for a node that is its own minimising set
