@@ -304,9 +304,7 @@ fn reaches_directly<const MASKED: bool>(
     limit: usize,
 ) -> bool {
     let n = g.node_count() as u32;
-    let crate::graph::Csr {
-        in_start, in_nbr, ..
-    } = g.csr();
+    let in_start = g.csr().in_start;
     let (lo, hi) = (in_start[v as usize], in_start[v as usize + 1]);
     let plain = !MASKED && sc.blocked == u32::MAX;
     let testers = if plain {
@@ -334,6 +332,35 @@ fn reaches_directly<const MASKED: bool>(
         ..
     } = sc;
     let open = |e: u32| plain || (e != *blocked && !(MASKED && mask[e as usize]));
+    let mut reached = false;
+    first_fit_reroutes(g, seen_r, stamp, v, open, |_, _| {
+        units += 1;
+        reached = units >= limit;
+        reached
+    });
+    reached
+}
+
+/// The first-fit reroutes of `v` (docs/theory.md §3), each given to
+/// `found(p, q)` until it returns true: for each tester `u` at in-list
+/// position `p` of `v` whose edge is `open`, the first position `q` of
+/// `u`'s in-list whose tester `x` lies outside `N⁻[v]`, is not yet taken
+/// by another tester of `v` and has its edge `open`; `u`'s own unit moves
+/// to `R_x`. Marks `N⁻[v]` and the chosen `x` in `seen_r` with `stamp`,
+/// a fresh one ([`Scratch::next_stamp`]).
+fn first_fit_reroutes(
+    g: &DiagGraph,
+    seen_r: &mut [u32],
+    stamp: u32,
+    v: u32,
+    open: impl Fn(u32) -> bool,
+    mut found: impl FnMut(u32, u32) -> bool,
+) {
+    let n = g.node_count() as u32;
+    let crate::graph::Csr {
+        in_start, in_nbr, ..
+    } = g.csr();
+    let (lo, hi) = (in_start[v as usize], in_start[v as usize + 1]);
     seen_r[v as usize] = stamp;
     for p in lo..hi {
         seen_r[in_nbr[p as usize] as usize] = stamp;
@@ -349,13 +376,11 @@ fn reaches_directly<const MASKED: bool>(
             seen_r[x as usize] != stamp && open(n + q)
         }) {
             seen_r[in_nbr[q as usize] as usize] = stamp;
-            units += 1;
-            if units >= limit {
-                return true;
+            if found(p, q) {
+                return;
             }
         }
     }
-    false
 }
 
 /// Minimising set for `v` after a complete [`push_from`]: the left copies
@@ -1094,25 +1119,20 @@ pub(crate) struct Reroutes(Vec<u32>);
 
 impl Reroutes {
     fn new(g: &DiagGraph, sc: &mut Scratch) -> Self {
-        let crate::graph::Csr {
-            in_start, in_nbr, ..
-        } = g.csr();
-        let mut to = vec![u32::MAX; in_nbr.len()];
-        for v in 0..g.node_count() {
-            let (lo, hi) = (in_start[v], in_start[v + 1]);
+        let mut to = vec![u32::MAX; g.csr().in_nbr.len()];
+        for v in 0..g.node_count() as u32 {
             let stamp = sc.next_stamp();
-            sc.seen_r[v] = stamp;
-            for p in lo..hi {
-                sc.seen_r[in_nbr[p as usize] as usize] = stamp;
-            }
-            for p in lo..hi {
-                let u = in_nbr[p as usize] as usize;
-                let (a, b) = (in_start[u], in_start[u + 1]);
-                if let Some(q) = (a..b).find(|&q| sc.seen_r[in_nbr[q as usize] as usize] != stamp) {
-                    sc.seen_r[in_nbr[q as usize] as usize] = stamp;
+            first_fit_reroutes(
+                g,
+                &mut sc.seen_r,
+                stamp,
+                v,
+                |_| true,
+                |p, q| {
                     to[p as usize] = q;
-                }
-            }
+                    false
+                },
+            );
         }
         Reroutes(to)
     }
