@@ -126,7 +126,8 @@ proptest! {
         let all = local_minima(&g);
         for v in g.node_ids() {
             let (twice, set) = local_minimum(&g, v).unwrap();
-            prop_assert_eq!(&all[v.index()], &(twice, set.clone()), "node {}", v.index());
+            let (all_twice, all_set) = &all[v.index()];
+            prop_assert_eq!((*all_twice, &all_set[..]), (twice, &set[..]), "node {}", v.index());
             prop_assert_eq!(twice, dinic_twice_m(&g, v.index()), "node {}", v.index());
             prop_assert!(set.contains(&v));
             // The set attains the value: |S| + 2 |∂S| = 2 m_v.

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use super::certify::certified_kappa;
 use super::error::AnalysisError;
 use super::load::{Loaded, LoadedSpec};
-use crate::graph::NodeId;
+use crate::graph::{NodeId, NodeSet};
 use crate::kappa::kappa_after_losses;
 use crate::kappa::local::{local_kappas, LocalKappa};
 use crate::spec::Spec;
@@ -29,7 +29,7 @@ pub struct ModuleLocal {
     /// The execution that limits it.
     pub node: NodeId,
     /// The set that limits that execution.
-    pub witness: Vec<NodeId>,
+    pub witness: NodeSet,
 }
 
 /// Local diagnosability of every node and every module.

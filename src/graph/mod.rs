@@ -34,6 +34,53 @@ impl NodeId {
     }
 }
 
+/// A set of nodes, ascending, read as a slice, with a set of one node held
+/// without an allocation: most executions of an unrolled window are the
+/// set that limits their own local diagnosability, and a per-node pass
+/// would otherwise allocate one vector per execution.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct NodeSet(smallvec::SmallVec<[NodeId; 1]>);
+
+impl NodeSet {
+    /// The set `{v}`.
+    pub fn one(v: NodeId) -> Self {
+        Self(smallvec::SmallVec::from_buf([v]))
+    }
+
+    /// The nodes of `nodes`, sorted and without repeats.
+    pub fn new(mut nodes: Vec<NodeId>) -> Self {
+        nodes.sort_unstable();
+        nodes.dedup();
+        Self(smallvec::SmallVec::from_vec(nodes))
+    }
+
+    /// The nodes as a vector.
+    pub fn into_vec(self) -> Vec<NodeId> {
+        self.0.into_vec()
+    }
+}
+
+impl std::ops::Deref for NodeSet {
+    type Target = [NodeId];
+    fn deref(&self) -> &[NodeId] {
+        &self.0
+    }
+}
+
+impl<'a> IntoIterator for &'a NodeSet {
+    type Item = &'a NodeId;
+    type IntoIter = std::slice::Iter<'a, NodeId>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.iter()
+    }
+}
+
+impl FromIterator<NodeId> for NodeSet {
+    fn from_iter<I: IntoIterator<Item = NodeId>>(iter: I) -> Self {
+        Self::new(iter.into_iter().collect())
+    }
+}
+
 /// Errors from building a graph out of raw parts.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum GraphError {
@@ -411,5 +458,17 @@ mod tests {
         assert!(
             matches!(check_size(0, max + 1), Err(GraphError::TooManyEdges { m, .. }) if m == max + 1)
         );
+    }
+
+    #[test]
+    fn a_set_is_ascending_without_repeats_however_built() {
+        let ids = |xs: &[u32]| xs.iter().map(|&x| NodeId(x)).collect::<Vec<_>>();
+        assert_eq!(&NodeSet::one(NodeId(7))[..], &ids(&[7])[..]);
+        let built = NodeSet::new(ids(&[5, 1, 5, 3]));
+        assert_eq!(&built[..], &ids(&[1, 3, 5])[..]);
+        let collected: NodeSet = ids(&[9, 2, 2]).into_iter().collect();
+        assert_eq!(collected.into_vec(), ids(&[2, 9]));
+        assert!(NodeSet::default().is_empty());
+        assert_eq!(NodeSet::new(ids(&[4])), NodeSet::one(NodeId(4)));
     }
 }

@@ -28,7 +28,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-use crate::graph::{DiagGraph, NodeId};
+use crate::graph::{DiagGraph, NodeId, NodeSet};
 
 /// Per-thread scratch space for the augmenting-path search.
 pub(crate) struct Scratch {
@@ -625,7 +625,30 @@ fn filter_nodes<T: Send>(
             .into_par_iter()
             .with_min_len(64)
             .map_init(|| pool.lease(), |l, v| visit(l.get(), v))
-            .flatten()
+            // Not `flatten`, which drives each `Option` as a parallel
+            // iterator of its own: a vector and a list node per result.
+            .flatten_iter()
+            .collect()
+    }
+}
+
+/// `visit` of every node, in node order, with one scratch per worker; on
+/// the calling thread for small graphs. The results are written in place
+/// (an indexed collect), with no per-task vectors to join.
+fn map_nodes<T: Send>(
+    g: &DiagGraph,
+    visit: impl Fn(&mut Scratch, u32) -> T + Sync + Send,
+) -> Vec<T> {
+    let n = g.node_count() as u32;
+    if g.node_count() < PARALLEL_MIN_NODES {
+        let mut sc = Scratch::new(g);
+        (0..n).map(|v| visit(&mut sc, v)).collect()
+    } else {
+        let pool = Pool::new(g);
+        (0..n)
+            .into_par_iter()
+            .with_min_len(64)
+            .map_init(|| pool.lease(), |l, v| visit(l.get(), v))
             .collect()
     }
 }
@@ -846,22 +869,16 @@ pub(crate) fn sweep_with_assignments(g: &DiagGraph, upper: usize) -> (usize, Vec
 /// [`node_assignment`] for every node, in node order (in parallel above
 /// the threshold); `None` if some node has none.
 pub(crate) fn assignments(g: &DiagGraph, k: usize) -> Option<Vec<RawAssignment>> {
-    let n = g.node_count();
     let owner = in_list_owners(g);
-    let found = filter_nodes(g, nodes(n), |sc, v| {
-        Some(node_assignment(g, sc, &owner, v, k))
-    });
+    let found = map_nodes(g, |sc, v| node_assignment(g, sc, &owner, v, k));
     found.into_iter().collect()
 }
 
 /// Each node `v`'s assignment for its own bound `ks[v]` (local
 /// diagnosability certificates), in node order; `None` where `v` has none.
 pub(crate) fn assignments_each(g: &DiagGraph, ks: &[usize]) -> Vec<Option<RawAssignment>> {
-    let n = g.node_count();
     let owner = in_list_owners(g);
-    filter_nodes(g, nodes(n), |sc, v| {
-        Some(node_assignment(g, sc, &owner, v, ks[v as usize]))
-    })
+    map_nodes(g, |sc, v| node_assignment(g, sc, &owner, v, ks[v as usize]))
 }
 
 /// The local quantity behind kappa at one node: `2 m_v`, twice the least
@@ -1177,13 +1194,13 @@ fn push_masked(
 /// [`local_minimum`] of every node, in node order: one scratch per worker
 /// thread for all its nodes (a scratch costs `O(n + |E|)` to set up, so one
 /// per node would make the whole pass quadratic).
-pub fn local_minima(g: &DiagGraph) -> Vec<(usize, Vec<NodeId>)> {
-    filter_nodes(g, nodes(g.node_count()), |sc, v| {
+pub fn local_minima(g: &DiagGraph) -> Vec<(usize, NodeSet)> {
+    map_nodes(g, |sc, v| {
         if let Some(twice) = singleton_minimum(g, sc, v) {
-            return Some((twice, vec![NodeId(v)]));
+            return (twice, NodeSet::one(NodeId(v)));
         }
         let r = push_from(g, sc, v, usize::MAX);
-        Some((r.pushed, reachable_set(sc)))
+        (r.pushed, NodeSet::new(reachable_set(sc)))
     })
 }
 

@@ -4,7 +4,7 @@
 //! common syndrome agree on `v`. kappa is the least `kappa_v`.
 
 use super::flow::local_minima;
-use crate::graph::{DiagGraph, NodeId};
+use crate::graph::{DiagGraph, NodeId, NodeSet};
 
 /// One node's local diagnosability with the set that limits it.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -12,7 +12,7 @@ pub struct LocalKappa {
     /// `kappa_v`.
     pub kappa: usize,
     /// A smallest set `S` containing `v` that attains it.
-    pub witness: Vec<NodeId>,
+    pub witness: NodeSet,
 }
 
 /// `kappa_v` for every node, in node order (one maximum flow per node, in

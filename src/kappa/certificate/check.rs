@@ -517,7 +517,7 @@ pub fn local_certificates(g: &DiagGraph) -> Vec<LocalCertificate> {
             let (units, moves) = a.unwrap_or_default();
             LocalCertificate {
                 kappa: l.kappa,
-                witness: l.witness,
+                witness: l.witness.into_vec(),
                 assignment: NodeAssignment::new(NodeId(v as u32), units, moves),
             }
         })
