@@ -47,11 +47,15 @@ impl std::fmt::Display for ChoiceError {
             Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
             None => String::new(),
         };
-        write!(
-            f,
-            "`{shown}` is not a {}: choose {choices}",
-            self.setting.replace('_', " ")
-        )
+        let what = self.setting.replace('_', " ");
+        // Every setting's name starting with a vowel letter starts with a
+        // vowel sound ("an algorithm", "an alignment").
+        let article = if what.starts_with(['a', 'e', 'i', 'o', 'u']) {
+            "an"
+        } else {
+            "a"
+        };
+        write!(f, "`{shown}` is not {article} {what}: choose {choices}")
     }
 }
 
@@ -168,5 +172,25 @@ impl Choice for crate::spec::FaultModel {
             Self::Module => "every module persistent: a module's executions fail together",
             Self::Mixed => "some of each",
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::choice::Choice;
+    use crate::plan::SolverChoice;
+    use crate::unroll::windows::Alignment;
+
+    #[test]
+    fn a_wrong_name_is_refused_with_the_choices_in_plain_words() {
+        let e = Alignment::parse("all").unwrap_err().to_string();
+        assert!(
+            e.starts_with("`all` is not an alignment: choose `start`"),
+            "{e}"
+        );
+        let e = SolverChoice::parse("cplex").unwrap_err().to_string();
+        assert!(e.starts_with("`cplex` is not a solver: choose "), "{e}");
+        let e = crate::spec::FaultModel::parse("x").unwrap_err().to_string();
+        assert!(e.starts_with("`x` is not a fault model: "), "{e}");
     }
 }
