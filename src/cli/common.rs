@@ -103,17 +103,34 @@ pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError>
 }
 
 /// Writes one JSON document to a file, compact (certificates of large
-/// windows stay small) and newline-terminated.
+/// windows stay small) and newline-terminated. The document is written as
+/// it is serialised, never held whole in memory (a local certificate of a
+/// 100,000-execution window is 133 MB of text); a regular file left
+/// unfinished by an error is removed, so no truncated certificate stays
+/// behind.
 pub(crate) fn write_json_file<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), CliError> {
-    let mut text = serde_json::to_string(value)
-        .map_err(|e| CliError::Internal(format!("cannot serialise JSON: {e}")))?;
-    text.push('\n');
-    std::fs::write(path, text).map_err(|e| {
-        CliError::Input(InputError::write(
-            &path.display().to_string(),
-            e.to_string(),
-        ))
-    })
+    let write_err = |e: String| CliError::Input(InputError::write(&path.display().to_string(), e));
+    let file = std::fs::File::create(path).map_err(|e| write_err(e.to_string()))?;
+    let mut w = std::io::BufWriter::new(file);
+    let written = serde_json::to_writer(&mut w, value)
+        .map_err(|e| match e.io_error_kind() {
+            Some(_) => write_err(e.to_string()),
+            None => CliError::Internal(format!("cannot serialise JSON: {e}")),
+        })
+        .and_then(|()| {
+            w.write_all(b"\n")
+                .and_then(|()| w.flush())
+                .map_err(|e| write_err(e.to_string()))
+        });
+    // Only a regular file is removed (never `/dev/stdout` or another
+    // link); the error above is the one to report, so a file that cannot
+    // be removed either is left as it is.
+    let regular = std::fs::symlink_metadata(path).is_ok_and(|m| m.is_file());
+    if written.is_err() && regular {
+        drop(w);
+        let _ = std::fs::remove_file(path);
+    }
+    written
 }
 
 /// The window override the flags ask for, if any.
@@ -261,5 +278,42 @@ impl Bar {
 
     pub(crate) fn finish(&self) {
         self.0.finish_and_clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::cli::common::{write_json_file, CliError};
+
+    /// A document whose serialisation fails after more than a buffer's
+    /// worth of it has reached the file.
+    struct FailsMidway;
+
+    impl serde::Serialize for FailsMidway {
+        fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            use serde::ser::{Error, SerializeSeq};
+            let mut seq = s.serialize_seq(None)?;
+            seq.serialize_element(&"x".repeat(100_000))?;
+            Err(S::Error::custom("refused midway"))
+        }
+    }
+
+    #[test]
+    fn a_document_that_fails_midway_leaves_no_file_behind() {
+        let p =
+            std::env::temp_dir().join(format!("persys-plan-midway-{}.json", std::process::id()));
+        let e = write_json_file(&p, &FailsMidway).unwrap_err();
+        assert!(
+            matches!(e, CliError::Internal(ref m) if m.contains("refused midway")),
+            "{e:?}"
+        );
+        assert!(
+            !p.exists(),
+            "a truncated document stayed at {}",
+            p.display()
+        );
+        write_json_file(&p, &[1, 2]).unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "[1,2]\n");
+        std::fs::remove_file(&p).unwrap();
     }
 }
