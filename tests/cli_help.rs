@@ -130,3 +130,90 @@ fn report_help_offers_only_what_report_accepts() {
     }
     assert!(text.contains("--target-kappa") && text.contains("--out"));
 }
+
+/// `line` with every decimal figure of seconds (`0.015 s`) as `_ s`: the
+/// times of a run are its own.
+fn times_blanked(line: &str) -> String {
+    let mut out = String::with_capacity(line.len());
+    let mut number = String::new();
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c.is_ascii_digit() || (c == '.' && !number.is_empty()) {
+            number.push(c);
+            if chars
+                .peek()
+                .is_some_and(|n| n.is_ascii_digit() || *n == '.')
+            {
+                continue;
+            }
+            let rest: String = chars.clone().take(2).collect();
+            let seconds = number.contains('.') && rest == " s";
+            out.push_str(if seconds { "_" } else { &number });
+            number.clear();
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// The README's worked example is what the tool prints for its command:
+/// every line shown appears in the output in the same order (a line
+/// ending in `...` as the start of one, `...` alone standing for lines
+/// left out), with the times blanked.
+#[test]
+fn the_readmes_worked_example_is_what_the_tool_prints() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let section = readme
+        .split("## A worked example")
+        .nth(1)
+        .expect("README.md has a worked example");
+    let block = section
+        .split("```text\n")
+        .nth(1)
+        .and_then(|b| b.split("\n```").next())
+        .expect("the worked example is a text block");
+    let mut lines = block.lines();
+    let command = lines.next().unwrap();
+    let args: Vec<&str> = command
+        .strip_prefix("$ persys-plan ")
+        .expect("the example starts with the command")
+        .split_whitespace()
+        .collect();
+    let out = bin().current_dir(root()).args(&args).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{args:?}");
+    let printed: Vec<String> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(times_blanked)
+        .collect();
+    let mut at = 0;
+    for shown in lines.filter(|l| l.trim() != "...") {
+        let shown = times_blanked(shown);
+        let found = printed[at..]
+            .iter()
+            .position(|p| match shown.strip_suffix("...") {
+                Some(start) => p.starts_with(start),
+                None => *p == shown,
+            });
+        match found {
+            Some(i) => at += i + 1,
+            None => panic!(
+                "README.md shows `{shown}`, which `{command}` does not print after line {at}:\n{}",
+                printed.join("\n")
+            ),
+        }
+    }
+}
+
+#[test]
+fn seconds_are_blanked_and_other_figures_kept() {
+    assert_eq!(
+        times_blanked("1 round, 1 cut, 0.015 s (MILP 0.012 s, kappa 2)"),
+        "1 round, 1 cut, _ s (MILP _ s, kappa 2)"
+    );
+    assert_eq!(
+        times_blanked("offset 0 s, cost 52.5"),
+        "offset 0 s, cost 52.5"
+    );
+}

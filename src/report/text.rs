@@ -608,9 +608,17 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
         let _ = writeln!(s, "\nsolver failure: {e}");
     }
     let t = o.timing();
+    // Settling ties runs MILPs and checks of its own, counted in those
+    // figures too; said apart because it can be most of a robust plan's
+    // time, and `--tie-nodes 0` leaves it out.
+    let ties = if t.ties_s > 0.0 {
+        format!("; settling ties {:.3} s of these", t.ties_s)
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         s,
-        "\nsolver {}: {} round{}, {} cut{}, {:.3} s (MILP {:.3} s, LP {:.3} s, kappa {:.3} s)",
+        "\nsolver {}: {} round{}, {} cut{}, {:.3} s (MILP {:.3} s, LP {:.3} s, kappa {:.3} s{ties})",
         solver.as_str(),
         o.rounds(),
         if o.rounds() == 1 { "" } else { "s" },
