@@ -698,3 +698,36 @@ proptest! {
         }
     }
 }
+
+/// A plan's own MILP rounds report one progress step and its tie queries
+/// another, after them: on av-stack's kappa-2 plan (at least 3 designs of
+/// its cost, so tie queries run) both are seen, in that order.
+#[test]
+fn tie_queries_report_their_own_progress_step_after_the_plan() {
+    use persys_plan::plan::{ROUND_STEP, TIES_STEP};
+    let yaml = std::fs::read_to_string("specs/av-stack.yaml").unwrap();
+    let spec = Spec::from_yaml_str(&yaml, "av-stack.yaml").unwrap();
+    let u = unroll(&spec, &Limits::default(), "av-stack.yaml").unwrap();
+    let steps = std::sync::Mutex::new(Vec::new());
+    let out = Planner::new(&spec, &u, &PlanSettings::new())
+        .unwrap()
+        .plan_observed(2, &|p| {
+            if p.step == ROUND_STEP || p.step == TIES_STEP {
+                steps.lock().unwrap().push(p.step.to_string());
+            }
+        })
+        .unwrap();
+    assert_eq!(out.status(), PlanStatus::Optimal);
+    assert!(
+        out.ties().is_some_and(|t| t.designs() > 1),
+        "{:?}",
+        out.ties()
+    );
+    let steps = steps.into_inner().unwrap();
+    let first_tie = steps.iter().position(|s| s == TIES_STEP);
+    let last_round = steps.iter().rposition(|s| s == ROUND_STEP);
+    assert!(
+        matches!((last_round, first_tie), (Some(r), Some(t)) if r < t),
+        "{steps:?}"
+    );
+}

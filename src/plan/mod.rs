@@ -95,5 +95,5 @@ mod ties;
 pub use error::{PlanError, SolverError, SolverStage};
 pub use model::{MilpStats, MilpStatus};
 pub use outcome::*;
-pub use planner::{Planner, LOST_TESTS_STEP, ROUND_STEP};
+pub use planner::{Planner, LOST_TESTS_STEP, ROUND_STEP, TIES_STEP};
 pub use settings::{PlanSettings, SolverChoice, TIE_LIMIT, TIE_NODES};

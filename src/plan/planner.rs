@@ -18,6 +18,10 @@ use crate::unroll::UnrolledGraph;
 
 /// The progress step of a MILP round (`done`: the round).
 pub const ROUND_STEP: &str = "planning, MILP round";
+/// The progress step of a tie query's MILP rounds (`done`: the round of
+/// this query): the design is optimal, and which of the designs of its
+/// cost is reported is being settled (docs/theory.md §5).
+pub const TIES_STEP: &str = "settling ties, MILP round";
 /// The progress step of a robust planner's lost-test checks (`done`: the
 /// checks left in this pass).
 pub const LOST_TESTS_STEP: &str = "planning: lost-test checks left";
@@ -27,7 +31,6 @@ pub(super) struct Run<'c> {
     /// `None`: a limit beyond what the clock can represent, so no limit.
     deadline: Option<Instant>,
     progress: ProgressFn<'c>,
-    round: std::cell::Cell<usize>,
     /// The largest best bound of the plan's own MILP rounds (tie queries
     /// excluded), rounded down: each round's rows hold for every design
     /// reaching the target, so each bound is one on the optimum.
@@ -586,7 +589,6 @@ impl<'a> Planner<'a> {
                 .ok()
                 .and_then(|d| start.checked_add(d)),
             progress: on_progress,
-            round: std::cell::Cell::new(0),
             bound: std::cell::Cell::new(f64::NEG_INFINITY),
         };
         let mut timing = PlanTiming::default();
@@ -744,9 +746,12 @@ impl<'a> Planner<'a> {
             |verified: Option<Vec<bool>>| verified.map_or(Ended::NoPoint, Ended::Unproven);
         loop {
             rounds += 1;
-            run.round.set(rounds);
             (run.progress)(Progress {
-                step: ROUND_STEP,
+                step: if query.is_some() {
+                    TIES_STEP
+                } else {
+                    ROUND_STEP
+                },
                 done: rounds as u64,
                 total: 0,
             });
@@ -1413,7 +1418,6 @@ mod tests {
         crate::plan::planner::Run {
             deadline: None,
             progress: &crate::progress::no_progress,
-            round: std::cell::Cell::new(0),
             bound: std::cell::Cell::new(f64::NEG_INFINITY),
         }
     }
