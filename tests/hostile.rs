@@ -988,8 +988,9 @@ fn a_certificate_claiming_an_enormous_kappa_is_invalid() {
 }
 
 /// A robust plan keeps its time limit: on a spec whose robust plan takes
-/// seconds in a release build (40 modules, kappa 4: 1.75 s) it stops at
-/// half a second with `time_limit`, any design it reports is robust,
+/// most of a second in a release build (40 modules, kappa 4: 0.9-1.1 s,
+/// 0.55-0.75 s before its ties) it stops at a fifth of a second with
+/// `time_limit`, any design it reports is robust,
 /// checked by recomputation (one kappa per lost test), and the lower bound
 /// it reports is at most the optimum.
 #[test]
@@ -1000,7 +1001,7 @@ fn robust_planning_keeps_its_time_limit() {
     let yaml = persys_plan::gen::full_stack_yaml(40, 400, 10, 1);
     let spec = Spec::from_yaml_str(&yaml, "gen.yaml").unwrap();
     let u = persys_plan::unroll::unroll(&spec, &Limits::default(), "gen.yaml").unwrap();
-    let settings = PlanSettings::new().with_time_limit(0.5);
+    let settings = PlanSettings::new().with_time_limit(0.2);
     let mut planner = Planner::new(&spec, &u, &settings).unwrap().robust();
     let seen = std::sync::atomic::AtomicUsize::new(0);
     let out = planner
