@@ -612,7 +612,7 @@ pub fn plan_text(spec: &Spec, u: &UnrolledGraph, o: &PlanOutcome, solver: Solver
     // figures too; said apart because it can be most of a robust plan's
     // time, and `--tie-nodes 0` leaves it out.
     let ties = if t.ties_s > 0.0 {
-        format!("; settling ties {:.3} s of these", t.ties_s)
+        format!("; settling ties took {:.3} s of the whole", t.ties_s)
     } else {
         String::new()
     };
