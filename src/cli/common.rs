@@ -94,12 +94,47 @@ pub(crate) fn out(text: &str) -> Result<(), CliError> {
     }
 }
 
-/// Prints one JSON document (pretty, newline-terminated).
+/// Prints one JSON document (pretty, newline-terminated), written to
+/// stdout as it is serialised: the local kappa of a million-execution
+/// window is 127 MB of text, which is never held whole. A closed pipe ends
+/// the output as [`out`] does.
 pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
-    let mut text = serde_json::to_string_pretty(value)
-        .map_err(|e| CliError::Internal(format!("cannot serialise JSON: {e}")))?;
-    text.push('\n');
-    out(&text)
+    STDOUT_WRITTEN.store(true, Ordering::Relaxed);
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Ok(());
+    }
+    match write_json_pretty(std::io::stdout().lock(), value) {
+        Ok(()) => Ok(()),
+        Err(JsonWrite::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            Ok(())
+        }
+        Err(JsonWrite::Io(e)) => Err(CliError::Internal(format!("cannot write to stdout: {e}"))),
+        Err(JsonWrite::Serialise(e)) => {
+            Err(CliError::Internal(format!("cannot serialise JSON: {e}")))
+        }
+    }
+}
+
+/// Why a JSON document could not be written.
+#[derive(Debug)]
+enum JsonWrite {
+    /// The writer failed.
+    Io(std::io::Error),
+    /// The value could not be serialised.
+    Serialise(serde_json::Error),
+}
+
+/// `value` as pretty JSON and a newline on `w`, through a buffer, flushed.
+fn write_json_pretty<T: serde::Serialize>(w: impl Write, value: &T) -> Result<(), JsonWrite> {
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, w);
+    serde_json::to_writer_pretty(&mut w, value).map_err(|e| match e.io_error_kind() {
+        Some(kind) => JsonWrite::Io(std::io::Error::new(kind, e)),
+        None => JsonWrite::Serialise(e),
+    })?;
+    w.write_all(b"\n")
+        .and_then(|()| w.flush())
+        .map_err(JsonWrite::Io)
 }
 
 /// Writes one JSON document to a file, compact (certificates of large
@@ -283,7 +318,7 @@ impl Bar {
 
 #[cfg(test)]
 mod tests {
-    use crate::cli::common::{write_json_file, CliError};
+    use crate::cli::common::{write_json_file, write_json_pretty, CliError, JsonWrite};
 
     /// A document whose serialisation fails after more than a buffer's
     /// worth of it has reached the file.
@@ -315,5 +350,50 @@ mod tests {
         write_json_file(&p, &[1, 2]).unwrap();
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "[1,2]\n");
         std::fs::remove_file(&p).unwrap();
+    }
+
+    /// A document printed as it is serialised is the pretty text and a
+    /// newline, byte for byte, past the buffer's size too.
+    #[test]
+    fn a_printed_document_is_the_pretty_text_and_a_newline() {
+        let value = serde_json::json!({
+            "nodes": (0..20_000).map(|i| serde_json::json!({"id": i, "name": format!("m{i}@0")})).collect::<Vec<_>>(),
+            "kappa": 2,
+        });
+        let mut bytes = Vec::new();
+        write_json_pretty(&mut bytes, &value).unwrap();
+        let mut text = serde_json::to_string_pretty(&value).unwrap();
+        text.push('\n');
+        assert!(text.len() > 1 << 16);
+        assert_eq!(String::from_utf8(bytes).unwrap(), text);
+    }
+
+    /// A reader that closed its end is told apart from a document that
+    /// cannot be serialised: the first ends the output quietly, the
+    /// second is an internal error.
+    #[test]
+    fn a_closed_reader_is_told_apart_from_a_failing_document() {
+        struct Closed;
+        impl std::io::Write for Closed {
+            fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+                Err(std::io::ErrorKind::BrokenPipe.into())
+            }
+            fn flush(&mut self) -> std::io::Result<()> {
+                Err(std::io::ErrorKind::BrokenPipe.into())
+            }
+        }
+        let big = "x".repeat(100_000);
+        assert!(matches!(
+            write_json_pretty(Closed, &big),
+            Err(JsonWrite::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe
+        ));
+        assert!(matches!(
+            write_json_pretty(Closed, &1),
+            Err(JsonWrite::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe
+        ));
+        assert!(matches!(
+            write_json_pretty(Vec::new(), &FailsMidway),
+            Err(JsonWrite::Serialise(_))
+        ));
     }
 }
