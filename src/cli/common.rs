@@ -103,7 +103,7 @@ pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError>
     if STDOUT_CLOSED.load(Ordering::Relaxed) {
         return Ok(());
     }
-    match write_json_pretty(std::io::stdout().lock(), value) {
+    match write_json(std::io::stdout().lock(), value, true) {
         Ok(()) => Ok(()),
         Err(JsonWrite::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => {
             STDOUT_CLOSED.store(true, Ordering::Relaxed);
@@ -125,10 +125,20 @@ enum JsonWrite {
     Serialise(serde_json::Error),
 }
 
-/// `value` as pretty JSON and a newline on `w`, through a buffer, flushed.
-fn write_json_pretty<T: serde::Serialize>(w: impl Write, value: &T) -> Result<(), JsonWrite> {
+/// `value` as JSON (pretty or compact) and a newline on `w`, through a
+/// buffer, flushed: written as it is serialised, never held whole.
+fn write_json<T: serde::Serialize>(
+    w: impl Write,
+    value: &T,
+    pretty: bool,
+) -> Result<(), JsonWrite> {
     let mut w = std::io::BufWriter::with_capacity(1 << 16, w);
-    serde_json::to_writer_pretty(&mut w, value).map_err(|e| match e.io_error_kind() {
+    let serialised = if pretty {
+        serde_json::to_writer_pretty(&mut w, value)
+    } else {
+        serde_json::to_writer(&mut w, value)
+    };
+    serialised.map_err(|e| match e.io_error_kind() {
         Some(kind) => JsonWrite::Io(std::io::Error::new(kind, e)),
         None => JsonWrite::Serialise(e),
     })?;
@@ -146,23 +156,16 @@ fn write_json_pretty<T: serde::Serialize>(w: impl Write, value: &T) -> Result<()
 pub(crate) fn write_json_file<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), CliError> {
     let write_err = |e: String| CliError::Input(InputError::write(&path.display().to_string(), e));
     let file = std::fs::File::create(path).map_err(|e| write_err(e.to_string()))?;
-    let mut w = std::io::BufWriter::new(file);
-    let written = serde_json::to_writer(&mut w, value)
-        .map_err(|e| match e.io_error_kind() {
-            Some(_) => write_err(e.to_string()),
-            None => CliError::Internal(format!("cannot serialise JSON: {e}")),
-        })
-        .and_then(|()| {
-            w.write_all(b"\n")
-                .and_then(|()| w.flush())
-                .map_err(|e| write_err(e.to_string()))
-        });
+    // The file is closed when `write_json` returns, before any removal.
+    let written = write_json(file, value, false).map_err(|e| match e {
+        JsonWrite::Io(e) => write_err(e.to_string()),
+        JsonWrite::Serialise(e) => CliError::Internal(format!("cannot serialise JSON: {e}")),
+    });
     // Only a regular file is removed (never `/dev/stdout` or another
     // link); the error above is the one to report, so a file that cannot
     // be removed either is left as it is.
     let regular = std::fs::symlink_metadata(path).is_ok_and(|m| m.is_file());
     if written.is_err() && regular {
-        drop(w);
         let _ = std::fs::remove_file(path);
     }
     written
@@ -318,7 +321,7 @@ impl Bar {
 
 #[cfg(test)]
 mod tests {
-    use crate::cli::common::{write_json_file, write_json_pretty, CliError, JsonWrite};
+    use crate::cli::common::{write_json, write_json_file, CliError, JsonWrite};
 
     /// A document whose serialisation fails after more than a buffer's
     /// worth of it has reached the file.
@@ -361,7 +364,7 @@ mod tests {
             "kappa": 2,
         });
         let mut bytes = Vec::new();
-        write_json_pretty(&mut bytes, &value).unwrap();
+        write_json(&mut bytes, &value, true).unwrap();
         let mut text = serde_json::to_string_pretty(&value).unwrap();
         text.push('\n');
         assert!(text.len() > 1 << 16);
@@ -384,15 +387,15 @@ mod tests {
         }
         let big = "x".repeat(100_000);
         assert!(matches!(
-            write_json_pretty(Closed, &big),
+            write_json(Closed, &big, true),
             Err(JsonWrite::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe
         ));
         assert!(matches!(
-            write_json_pretty(Closed, &1),
+            write_json(Closed, &1, true),
             Err(JsonWrite::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe
         ));
         assert!(matches!(
-            write_json_pretty(Vec::new(), &FailsMidway),
+            write_json(Vec::new(), &FailsMidway, true),
             Err(JsonWrite::Serialise(_))
         ));
     }
