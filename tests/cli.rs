@@ -527,6 +527,17 @@ fn closed_stdout_ends_quietly() {
     for args in [
         vec!["unroll", "specs/av-stack.yaml"],
         vec!["unroll", "specs/av-stack.yaml", "--format", "json"],
+        // Megabytes of text and DOT, laid out as they are written: the
+        // pipe closes while the renderer is still writing.
+        vec!["unroll", "specs/av-stack.yaml", "--steps", "2000"],
+        vec![
+            "unroll",
+            "specs/av-stack.yaml",
+            "--steps",
+            "2000",
+            "--format",
+            "dot",
+        ],
         vec!["gen", "complete", "--nodes", "300"],
     ] {
         let mut child = std::process::Command::new(&exe)

@@ -1,5 +1,6 @@
 //! The inspection commands: check, unroll, kappa.
 
+use std::fmt::Write as _;
 use std::time::Instant;
 
 use persys_plan::analysis::{
@@ -13,8 +14,8 @@ use persys_plan::unroll::windows::{Alignment, WindowSettings};
 
 use super::args::{CheckArgs, Format, KappaArgs, UnrollArgs, VerifyArgs};
 use super::common::{
-    load, load_silent, load_spec, out, parse_range, print_json, write_json_file, Bar, CliError,
-    EXIT_NEGATIVE,
+    load, load_silent, load_spec, out, out_with, parse_range, print_json, write_json_file, Bar,
+    CliError, EXIT_NEGATIVE,
 };
 
 pub(crate) fn check(a: &CheckArgs) -> Result<u8, CliError> {
@@ -76,11 +77,14 @@ pub(crate) fn unroll(a: &UnrollArgs) -> Result<u8, CliError> {
         let u = &w.unrolled;
         match format {
             Format::Json => print_json(&json::unroll_json(spec, u))?,
-            Format::Dot => out(&dot::unrolled_dot(spec, u))?,
-            Format::Text => out(&format!(
-                "window [{offset}, {offset} + W) of the running schedule (executions named by their global index)\n{}",
-                text::unroll_text(spec, u)
-            ))?,
+            Format::Dot => out_with(|w| dot::write_unrolled_dot(w, spec, u))?,
+            Format::Text => out_with(|w| {
+                writeln!(
+                    w,
+                    "window [{offset}, {offset} + W) of the running schedule (executions named by their global index)"
+                )?;
+                text::write_unroll_text(w, spec, u)
+            })?,
         }
         return Ok(0);
     }
@@ -105,9 +109,13 @@ pub(crate) fn unroll(a: &UnrollArgs) -> Result<u8, CliError> {
         (Model::Spec { spec, unrolled }, Format::Json) => {
             print_json(&json::unroll_json(spec, unrolled))?
         }
-        (Model::Spec { spec, unrolled }, Format::Dot) => out(&dot::unrolled_dot(spec, unrolled))?,
-        (Model::Spec { spec, unrolled }, Format::Text) => out(&text::unroll_text(spec, unrolled))?,
-        (Model::Graph(graph), Format::Dot) => out(&dot::graph_dot(graph))?,
+        (Model::Spec { spec, unrolled }, Format::Dot) => {
+            out_with(|w| dot::write_unrolled_dot(w, spec, unrolled))?
+        }
+        (Model::Spec { spec, unrolled }, Format::Text) => {
+            out_with(|w| text::write_unroll_text(w, spec, unrolled))?
+        }
+        (Model::Graph(graph), Format::Dot) => out_with(|w| dot::write_graph_dot(w, graph))?,
         (Model::Graph(graph), _) => {
             return Err(InputError::whole(
                 "command line",

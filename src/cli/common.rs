@@ -94,6 +94,65 @@ pub(crate) fn out(text: &str) -> Result<(), CliError> {
     }
 }
 
+/// A writer seen as a `fmt::Write`, for renderers that lay text out as
+/// they go; the I/O error behind a failed write (a `fmt::Error` carries
+/// none) is kept.
+pub(crate) struct TextOut<W: Write> {
+    out: W,
+    error: Option<std::io::Error>,
+}
+
+impl<W: Write> std::fmt::Write for TextOut<W> {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        self.out.write_all(s.as_bytes()).map_err(|e| {
+            self.error = Some(e);
+            std::fmt::Error
+        })
+    }
+}
+
+/// What `render` lays out, written to `w` through a buffer as it is laid
+/// out, flushed.
+fn write_text<W: Write>(
+    w: W,
+    render: impl FnOnce(&mut TextOut<std::io::BufWriter<W>>) -> std::fmt::Result,
+) -> std::io::Result<()> {
+    let mut t = TextOut {
+        out: std::io::BufWriter::with_capacity(1 << 16, w),
+        error: None,
+    };
+    let rendered = render(&mut t);
+    match (rendered, t.error.take()) {
+        (_, Some(e)) => Err(e),
+        (Ok(()), None) => t.out.flush(),
+        (Err(_), None) => Err(std::io::Error::other(
+            "a renderer failed without a write error",
+        )),
+    }
+}
+
+/// Writes what `render` lays out to stdout as it is laid out (the edge
+/// list of a million-execution window is 346 MB of text, never held
+/// whole). A closed pipe ends the output as [`out`] does.
+pub(crate) fn out_with(
+    render: impl FnOnce(
+        &mut TextOut<std::io::BufWriter<std::io::StdoutLock<'static>>>,
+    ) -> std::fmt::Result,
+) -> Result<(), CliError> {
+    STDOUT_WRITTEN.store(true, Ordering::Relaxed);
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Ok(());
+    }
+    match write_text(std::io::stdout().lock(), render) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            Ok(())
+        }
+        Err(e) => Err(CliError::Internal(format!("cannot write to stdout: {e}"))),
+    }
+}
+
 /// Prints one JSON document (pretty, newline-terminated), written to
 /// stdout as it is serialised: the local kappa of a million-execution
 /// window is 127 MB of text, which is never held whole. A closed pipe ends
@@ -321,7 +380,7 @@ impl Bar {
 
 #[cfg(test)]
 mod tests {
-    use crate::cli::common::{write_json, write_json_file, CliError, JsonWrite};
+    use crate::cli::common::{write_json, write_json_file, write_text, CliError, JsonWrite};
 
     /// A document whose serialisation fails after more than a buffer's
     /// worth of it has reached the file.
@@ -371,20 +430,46 @@ mod tests {
         assert_eq!(String::from_utf8(bytes).unwrap(), text);
     }
 
+    /// Text laid out into a writer is the text the renderer gives a
+    /// string, byte for byte, past the buffer's size; a closed reader's
+    /// error comes back as its own.
+    #[test]
+    fn text_laid_out_into_a_writer_is_the_rendered_string() {
+        let render = |w: &mut dyn std::fmt::Write| -> std::fmt::Result {
+            for i in 0..20_000 {
+                writeln!(w, "m{i}@0 m{}@1  # é", i + 1)?;
+            }
+            Ok(())
+        };
+        let mut text = String::new();
+        render(&mut text).unwrap();
+        assert!(text.len() > 1 << 16);
+        let mut bytes = Vec::new();
+        write_text(&mut bytes, |w| render(w)).unwrap();
+        assert_eq!(String::from_utf8(bytes).unwrap(), text);
+        let e = write_text(Closed, |w| render(w)).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::BrokenPipe);
+        let e = write_text(Vec::new(), |_| Err(std::fmt::Error)).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::Other);
+    }
+
+    /// A writer whose reader has closed its end.
+    struct Closed;
+
+    impl std::io::Write for Closed {
+        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+            Err(std::io::ErrorKind::BrokenPipe.into())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Err(std::io::ErrorKind::BrokenPipe.into())
+        }
+    }
+
     /// A reader that closed its end is told apart from a document that
     /// cannot be serialised: the first ends the output quietly, the
     /// second is an internal error.
     #[test]
     fn a_closed_reader_is_told_apart_from_a_failing_document() {
-        struct Closed;
-        impl std::io::Write for Closed {
-            fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
-                Err(std::io::ErrorKind::BrokenPipe.into())
-            }
-            fn flush(&mut self) -> std::io::Result<()> {
-                Err(std::io::ErrorKind::BrokenPipe.into())
-            }
-        }
         let big = "x".repeat(100_000);
         assert!(matches!(
             write_json(Closed, &big, true),

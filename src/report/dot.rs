@@ -9,55 +9,99 @@ use crate::unroll::UnrolledGraph;
 
 /// Quotes a string for DOT.
 pub(crate) fn q(s: &str) -> String {
-    format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
+    let mut out = String::with_capacity(s.len() + 2);
+    let _ = write_q(&mut out, s);
+    out
+}
+
+/// Writes `s` quoted for DOT, without building the quoted string.
+fn write_q(w: &mut impl Write, s: &str) -> std::fmt::Result {
+    w.write_char('"')?;
+    let mut rest = s;
+    while let Some(i) = rest.find(['\\', '"']) {
+        w.write_str(&rest[..i])?;
+        w.write_char('\\')?;
+        w.write_str(&rest[i..=i])?;
+        rest = &rest[i + 1..];
+    }
+    w.write_str(rest)?;
+    w.write_char('"')
 }
 
 /// DOT for an unrolled spec: one cluster per module, edges labelled with
 /// the names of the tests that produce them.
 pub fn unrolled_dot(spec: &Spec, u: &UnrolledGraph) -> String {
-    let g = u.graph();
     let mut s = String::new();
-    let _ = writeln!(s, "digraph {} {{", q(spec.name()));
-    let _ = writeln!(s, "  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n  edge [fontname=\"Helvetica\", fontsize=9];");
-    for (mi, m) in spec.modules().iter().enumerate() {
-        let _ = writeln!(s, "  subgraph {} {{", q(&format!("cluster_{mi}")));
-        let _ = writeln!(s, "    label={};", q(m.name()));
-        for (i, n) in u.nodes().iter().enumerate() {
-            if n.module.index() == mi {
-                let _ = writeln!(s, "    {};", q(g.name(NodeId(i as u32))));
-            }
-        }
-        let _ = writeln!(s, "  }}");
-    }
-    for (e, &(a, b)) in g.edges().iter().enumerate() {
-        let label: Vec<&str> = u
-            .edge_tests(e)
-            .iter()
-            .map(|&t| spec.test(t).name())
-            .collect();
-        let _ = writeln!(
-            s,
-            "  {} -> {} [label={}];",
-            q(g.name(NodeId(a))),
-            q(g.name(NodeId(b))),
-            q(&label.join(", "))
-        );
-    }
-    s.push_str("}\n");
+    let _ = write_unrolled_dot(&mut s, spec, u);
     s
+}
+
+/// [`unrolled_dot`] written to `w` as it is laid out: a million-execution
+/// window's drawing is hundreds of megabytes, never held whole.
+pub fn write_unrolled_dot(w: &mut impl Write, spec: &Spec, u: &UnrolledGraph) -> std::fmt::Result {
+    let g = u.graph();
+    writeln!(w, "digraph {} {{", q(spec.name()))?;
+    writeln!(w, "  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n  edge [fontname=\"Helvetica\", fontsize=9];")?;
+    // Each module's executions, in node order, gathered in one pass.
+    let mut of_module: Vec<Vec<u32>> = vec![Vec::new(); spec.modules().len()];
+    for (i, n) in u.nodes().iter().enumerate() {
+        if let Some(list) = of_module.get_mut(n.module.index()) {
+            list.push(i as u32);
+        }
+    }
+    for (mi, m) in spec.modules().iter().enumerate() {
+        writeln!(w, "  subgraph {} {{", q(&format!("cluster_{mi}")))?;
+        writeln!(w, "    label={};", q(m.name()))?;
+        for &i in &of_module[mi] {
+            w.write_str("    ")?;
+            write_q(w, g.name(NodeId(i)))?;
+            w.write_str(";\n")?;
+        }
+        writeln!(w, "  }}")?;
+    }
+    let mut label = String::new();
+    for (e, &(a, b)) in g.edges().iter().enumerate() {
+        label.clear();
+        for (i, &t) in u.edge_tests(e).iter().enumerate() {
+            if i > 0 {
+                label.push_str(", ");
+            }
+            label.push_str(spec.test(t).name());
+        }
+        w.write_str("  ")?;
+        write_q(w, g.name(NodeId(a)))?;
+        w.write_str(" -> ")?;
+        write_q(w, g.name(NodeId(b)))?;
+        w.write_str(" [label=")?;
+        write_q(w, &label)?;
+        w.write_str("];\n")?;
+    }
+    w.write_str("}\n")
 }
 
 /// DOT for a plain graph.
 pub fn graph_dot(g: &DiagGraph) -> String {
-    let mut s = String::from("digraph diagnostic {\n  node [shape=circle];\n");
+    let mut s = String::new();
+    let _ = write_graph_dot(&mut s, g);
+    s
+}
+
+/// [`graph_dot`] written to `w` as it is laid out.
+pub fn write_graph_dot(w: &mut impl Write, g: &DiagGraph) -> std::fmt::Result {
+    w.write_str("digraph diagnostic {\n  node [shape=circle];\n")?;
     for v in g.names() {
-        let _ = writeln!(s, "  {};", q(v));
+        w.write_str("  ")?;
+        write_q(w, v)?;
+        w.write_str(";\n")?;
     }
     for &(a, b) in g.edges() {
-        let _ = writeln!(s, "  {} -> {};", q(g.name(NodeId(a))), q(g.name(NodeId(b))));
+        w.write_str("  ")?;
+        write_q(w, g.name(NodeId(a)))?;
+        w.write_str(" -> ")?;
+        write_q(w, g.name(NodeId(b)))?;
+        w.write_str(";\n")?;
     }
-    s.push_str("}\n");
-    s
+    w.write_str("}\n")
 }
 
 const KIND_COLORS: [(&str, &str); 4] = [

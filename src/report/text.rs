@@ -319,30 +319,32 @@ pub fn fault_model_note(model: crate::spec::FaultModel) -> String {
     )
 }
 
-/// The `unroll` edge list of a spec, each edge with its tests.
-pub fn unroll_text(spec: &Spec, u: &UnrolledGraph) -> String {
+/// The `unroll` edge list of a spec, each edge with its tests, written to
+/// `w` as it is laid out: a million-execution window's list is hundreds of
+/// megabytes, never held whole.
+pub fn write_unroll_text(w: &mut impl Write, spec: &Spec, u: &UnrolledGraph) -> std::fmt::Result {
     let g = u.graph();
-    let mut s = format!(
-        "{}: {} nodes, {} edges\n",
+    writeln!(
+        w,
+        "{}: {} nodes, {} edges",
         spec.name(),
         g.node_count(),
         g.edge_count()
-    );
+    )?;
+    // In pieces: `write!` would run the formatting machinery for each of
+    // millions of edges.
     for (e, &(a, b)) in g.edges().iter().enumerate() {
-        let tests: Vec<&str> = u
-            .edge_tests(e)
-            .iter()
-            .map(|&t| spec.test(t).name())
-            .collect();
-        let _ = writeln!(
-            s,
-            "{} {}  # {}",
-            g.name(NodeId(a)),
-            g.name(NodeId(b)),
-            tests.join(", ")
-        );
+        w.write_str(g.name(NodeId(a)))?;
+        w.write_char(' ')?;
+        w.write_str(g.name(NodeId(b)))?;
+        w.write_str("  #")?;
+        for (i, &t) in u.edge_tests(e).iter().enumerate() {
+            w.write_str(if i == 0 { " " } else { ", " })?;
+            w.write_str(spec.test(t).name())?;
+        }
+        w.write_char('\n')?;
     }
-    s
+    Ok(())
 }
 
 /// The window sweep table.
