@@ -309,6 +309,27 @@ fn escaped_names_verify_too() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
+    /// A set's bound `ceil(|S|/2) + |∂S| - 1` on any nonempty set, in any
+    /// order, against the definition: the nodes outside `S` with an edge
+    /// into it, counted once each.
+    #[test]
+    fn a_sets_bound_is_its_definition(g in digraph(9), mask in 1u32..512, rotate in 0usize..9) {
+        use persys_plan::kappa::certificate::set_bound;
+        let nodes: Vec<_> = g.node_ids().collect();
+        let mut set: Vec<_> = nodes.iter().copied().filter(|v| mask >> v.index() & 1 == 1).collect();
+        if set.is_empty() {
+            set.push(nodes[0]);
+        }
+        let r = rotate % set.len();
+        set.rotate_left(r);
+        let boundary = nodes
+            .iter()
+            .filter(|u| !set.contains(u) && set.iter().any(|&v| g.has_edge(**u, v)))
+            .count();
+        prop_assert_eq!(set_bound(&g, &set), Some(set.len().div_ceil(2) + boundary - 1));
+        prop_assert_eq!(set_bound(&g, &[]), None);
+    }
+
     /// Local certificates: kappa_v matches the brute-force definition,
     /// both halves verify (on their own and through the file), and the
     /// least kappa_v is kappa; every single tampering is rejected.

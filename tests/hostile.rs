@@ -1321,7 +1321,7 @@ fn fuzz_windows_certificates_against_the_independent_checker() {
                 .map(|w| {
                     let f = json!({"format": "persys-plan-certificate/1", "graph": w["graph"], "kappa": 0, "upper": {"f1": [], "f2": []}, "lower": []});
                     let g: CertificateFile = serde_json::from_value(f).unwrap();
-                    let names = g.graph.nodes.clone();
+                    let names: Vec<String> = g.graph.nodes.iter().map(|s| s.to_string()).collect();
                     let idx = |s: &str| names.iter().position(|x| x == s).unwrap() as u32;
                     let edges = g.graph.edges.iter().map(|[a, b]| (idx(a), idx(b)));
                     kappa(&persys_plan::graph::DiagGraph::from_edges(names.clone(), edges).unwrap()).unwrap().kappa()

@@ -531,22 +531,19 @@ pub fn set_bound(g: &DiagGraph, set: &[NodeId]) -> Option<usize> {
     if set.is_empty() {
         return None;
     }
-    let n = g.node_count();
-    let mut inside = vec![false; n];
-    for v in set {
-        inside[v.index()] = true;
-    }
-    let mut boundary = vec![false; n];
-    let mut count = 0;
-    for v in set {
-        for &u in g.testers(*v) {
-            if !inside[u as usize] && !boundary[u as usize] {
-                boundary[u as usize] = true;
-                count += 1;
-            }
-        }
-    }
-    Some(set.len().div_ceil(2) + count - 1)
+    // Sorted lists of the nodes the set touches, no per-graph arrays: a
+    // local certificate holds one set per node, so arrays the size of the
+    // graph would make checking every node quadratic.
+    let mut inside: Vec<NodeId> = set.to_vec();
+    inside.sort_unstable();
+    let mut boundary: Vec<u32> = set
+        .iter()
+        .flat_map(|&v| g.testers(v).iter().copied())
+        .filter(|&u| inside.binary_search(&NodeId(u)).is_err())
+        .collect();
+    boundary.sort_unstable();
+    boundary.dedup();
+    Some(set.len().div_ceil(2) + boundary.len() - 1)
 }
 
 /// Checks local certificates against `g`: one per node in node order, each
@@ -560,8 +557,9 @@ pub fn check_local(g: &DiagGraph, certs: &[LocalCertificate]) -> Result<(), Cert
             found: format!("{} local certificates", certs.len()),
         });
     }
+    let mut scratch = NodeScratch::default();
     for (i, c) in certs.iter().enumerate() {
-        check_node(g, c.kappa, i, &c.assignment)?;
+        check_node_in(g, c.kappa, i, &c.assignment, &mut scratch)?;
         let v = NodeId(i as u32);
         let mut sorted = c.witness.clone();
         sorted.sort_unstable();

@@ -7,6 +7,17 @@ use super::view::{Verified, View, ViewGraph, ViewLocal, ViewNode, ViewPair};
 use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::witness::Witness;
 
+/// A node's name in a certificate file. Shared: a file names each node
+/// dozens of times (its edges, every assignment that reaches it), and one
+/// string per mention made writing a million-execution certificate cost
+/// more than computing it.
+pub type NodeName = std::sync::Arc<str>;
+
+/// Every node's name of `g`, shared, by node index.
+pub(super) fn shared_names(g: &DiagGraph) -> Vec<NodeName> {
+    g.node_ids().map(|v| NodeName::from(g.name(v))).collect()
+}
+
 /// The certificate file: a self-contained JSON document (names, never
 /// indices) that an independent checker can verify with no other input.
 #[derive(
@@ -44,15 +55,15 @@ pub struct CertificateFile {
 )]
 pub struct CertificateLocal {
     /// The node `v`.
-    pub node: String,
+    pub node: NodeName,
     /// `kappa_v`.
     pub kappa: usize,
     /// The set `S` containing `v` that limits it.
-    pub witness: Vec<String>,
+    pub witness: Vec<NodeName>,
     /// Targets of `v`'s `2 kappa + 2` units.
-    pub units: Vec<String>,
+    pub units: Vec<NodeName>,
     /// `[u, w]`: `u` sends its unit to its tester `w`.
-    pub moves: Vec<[String; 2]>,
+    pub moves: Vec<[NodeName; 2]>,
 }
 
 /// The graph of a certificate file.
@@ -61,9 +72,9 @@ pub struct CertificateLocal {
 )]
 pub struct CertificateGraph {
     /// Node names.
-    pub nodes: Vec<String>,
+    pub nodes: Vec<NodeName>,
     /// `[tester, tested]` pairs.
-    pub edges: Vec<[String; 2]>,
+    pub edges: Vec<[NodeName; 2]>,
 }
 
 /// The upper half: the pair `F1`, `F2`.
@@ -72,9 +83,9 @@ pub struct CertificateGraph {
 )]
 pub struct CertificatePair {
     /// `F1`.
-    pub f1: Vec<String>,
+    pub f1: Vec<NodeName>,
     /// `F2`.
-    pub f2: Vec<String>,
+    pub f2: Vec<NodeName>,
 }
 
 /// One node's assignment.
@@ -83,11 +94,11 @@ pub struct CertificatePair {
 )]
 pub struct CertificateNode {
     /// The node `v`.
-    pub node: String,
+    pub node: NodeName,
     /// Targets of `v`'s `2K + 2` units.
-    pub units: Vec<String>,
+    pub units: Vec<NodeName>,
     /// `[u, w]`: `u` sends its unit to its tester `w`.
-    pub moves: Vec<[String; 2]>,
+    pub moves: Vec<[NodeName; 2]>,
 }
 
 /// Provenance of a certificate (informative).
@@ -109,18 +120,19 @@ pub struct CertificateSource {
 impl CertificateFile {
     /// The file for `g` from a witness pair and a lower certificate.
     pub fn new(g: &DiagGraph, upper: &Witness, lower: &LowerCertificate) -> Self {
-        let nm = |v: NodeId| g.name(v).to_string();
+        let names = shared_names(g);
+        let nm = |v: NodeId| names[v.index()].clone();
         let set = |s: &[NodeId]| s.iter().map(|&v| nm(v)).collect();
         CertificateFile {
             format: CERTIFICATE_FORMAT.to_string(),
             schema: "persys-plan/certificate/1".to_string(),
             graph: CertificateGraph {
-                nodes: g.names().to_vec(),
                 edges: g
                     .edges()
                     .iter()
                     .map(|&(u, w)| [nm(NodeId(u)), nm(NodeId(w))])
                     .collect(),
+                nodes: names.clone(),
             },
             kappa: lower.k,
             upper: CertificatePair {
@@ -144,7 +156,17 @@ impl CertificateFile {
     /// The same file with the local certificates of `g` (one per node, in
     /// node order) added.
     pub fn with_local(mut self, g: &DiagGraph, local: &[LocalCertificate]) -> Self {
-        let nm = |v: NodeId| g.name(v).to_string();
+        // The graph's names as this file already holds them, when it is
+        // `g`'s: no second copy.
+        let names = if self.graph.nodes.len() == g.node_count()
+            && g.node_ids()
+                .all(|v| *self.graph.nodes[v.index()] == *g.name(v))
+        {
+            self.graph.nodes.clone()
+        } else {
+            shared_names(g)
+        };
+        let nm = |v: NodeId| names[v.index()].clone();
         self.local = Some(
             local
                 .iter()
@@ -216,8 +238,8 @@ impl CertificateFile {
 
 /// The owned file as a view, for the one checker of both.
 fn view_of<'a>(f: &'a CertificateFile) -> View<'a> {
-    let strs = |v: &'a [String]| v.iter().map(String::as_str).collect();
-    let pairs = |v: &'a [[String; 2]]| v.iter().map(|[a, b]| [a.as_str(), b.as_str()]).collect();
+    let strs = |v: &'a [NodeName]| v.iter().map(|s| &**s).collect();
+    let pairs = |v: &'a [[NodeName; 2]]| v.iter().map(|[a, b]| [&**a, &**b]).collect();
     View {
         format: &f.format,
         graph: ViewGraph {

@@ -11,7 +11,7 @@ use super::check::{
     check_kappa_possible, check_node, check_node_count, first_failing_node, CertificateViolation,
     LowerCertificate,
 };
-use super::file::{CertificateGraph, CertificateNode, CertificateSource};
+use super::file::{shared_names, CertificateGraph, CertificateNode, CertificateSource, NodeName};
 use super::view::{check_pair, graph_of, id, malformed, name_index, resolve_node, ViewNode};
 use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::witness::Witness;
@@ -55,9 +55,9 @@ pub struct WindowPair {
     /// The window the pair belongs to (one of `windows`).
     pub offset_s: f64,
     /// `F1`.
-    pub f1: Vec<String>,
+    pub f1: Vec<NodeName>,
     /// `F2`.
-    pub f2: Vec<String>,
+    pub f2: Vec<NodeName>,
 }
 
 /// One window with its lower certificate.
@@ -94,10 +94,10 @@ pub struct WindowPart<'a> {
     pub lower: &'a LowerCertificate,
 }
 
-fn graph_json(g: &DiagGraph) -> CertificateGraph {
-    let nm = |v: u32| g.name(NodeId(v)).to_string();
+fn graph_json(g: &DiagGraph, names: &[NodeName]) -> CertificateGraph {
+    let nm = |v: u32| names[v as usize].clone();
     CertificateGraph {
-        nodes: g.names().to_vec(),
+        nodes: names.to_vec(),
         edges: g.edges().iter().map(|&(u, w)| [nm(u), nm(w)]).collect(),
     }
 }
@@ -111,10 +111,12 @@ impl WindowsCertificateFile {
         upper_window: usize,
         upper: &Witness,
     ) -> Self {
-        let names =
-            |g: &DiagGraph, s: &[NodeId]| s.iter().map(|&v| g.name(v).to_string()).collect();
         let kappa = parts.first().map_or(0, |p| p.lower.k());
         let ug = parts[upper_window].graph;
+        let upper_names = shared_names(ug);
+        let set = |names: &[NodeName], s: &[NodeId]| {
+            s.iter().map(|&v| names[v.index()].clone()).collect()
+        };
         WindowsCertificateFile {
             format: WINDOWS_CERTIFICATE_FORMAT.to_string(),
             schema: "persys-plan/certificate/2".to_string(),
@@ -123,30 +125,28 @@ impl WindowsCertificateFile {
             alignment: None,
             upper: WindowPair {
                 offset_s: parts[upper_window].offset_s,
-                f1: names(ug, upper.f1()),
-                f2: names(ug, upper.f2()),
+                f1: set(&upper_names, upper.f1()),
+                f2: set(&upper_names, upper.f2()),
             },
             windows: parts
                 .iter()
-                .map(|p| CertificateWindow {
-                    offset_s: p.offset_s,
-                    graph: graph_json(p.graph),
-                    lower: p
-                        .lower
-                        .nodes()
-                        .iter()
-                        .map(|a| CertificateNode {
-                            node: p.graph.name(a.node()).to_string(),
-                            units: names(p.graph, a.units()),
-                            moves: a
-                                .moves()
-                                .iter()
-                                .map(|&(u, w)| {
-                                    [p.graph.name(u).to_string(), p.graph.name(w).to_string()]
-                                })
-                                .collect(),
-                        })
-                        .collect(),
+                .map(|p| {
+                    let names = shared_names(p.graph);
+                    let nm = |v: NodeId| names[v.index()].clone();
+                    CertificateWindow {
+                        offset_s: p.offset_s,
+                        graph: graph_json(p.graph, &names),
+                        lower: p
+                            .lower
+                            .nodes()
+                            .iter()
+                            .map(|a| CertificateNode {
+                                node: nm(a.node()),
+                                units: set(&names, a.units()),
+                                moves: a.moves().iter().map(|&(u, w)| [nm(u), nm(w)]).collect(),
+                            })
+                            .collect(),
+                    }
                 })
                 .collect(),
             source: None,
@@ -184,7 +184,7 @@ impl WindowsCertificateFile {
             let in_window = |e: CertificateViolation| {
                 malformed(format!("in the window at offset {} s: {e}", w.offset_s))
             };
-            let nodes: Vec<&str> = w.graph.nodes.iter().map(String::as_str).collect();
+            let nodes: Vec<&str> = w.graph.nodes.iter().map(|s| &**s).collect();
             let index = name_index(&nodes).map_err(in_window)?;
             let mut edges = Vec::with_capacity(w.graph.edges.len());
             for [u, t] in &w.graph.edges {
@@ -197,8 +197,8 @@ impl WindowsCertificateFile {
             check_kappa_possible(&g, k).map_err(in_window)?;
             if w.offset_s == self.upper.offset_s {
                 let pair = super::view::ViewPair {
-                    f1: self.upper.f1.iter().map(String::as_str).collect(),
-                    f2: self.upper.f2.iter().map(String::as_str).collect(),
+                    f1: self.upper.f1.iter().map(|s| &**s).collect(),
+                    f2: self.upper.f2.iter().map(|s| &**s).collect(),
                 };
                 check_pair(&g, &index, k, &pair).map_err(in_window)?;
                 upper_window = Some(i);
@@ -208,12 +208,8 @@ impl WindowsCertificateFile {
                 let a = &w.lower[j];
                 let view = ViewNode {
                     node: &a.node,
-                    units: a.units.iter().map(String::as_str).collect(),
-                    moves: a
-                        .moves
-                        .iter()
-                        .map(|[x, y]| [x.as_str(), y.as_str()])
-                        .collect(),
+                    units: a.units.iter().map(|s| &**s).collect(),
+                    moves: a.moves.iter().map(|[x, y]| [&**x, &**y]).collect(),
                 };
                 let resolved = resolve_node(&index, &view)?;
                 check_node(&g, k, j, &resolved)
