@@ -168,20 +168,23 @@ pub fn complete(n: usize) -> DiagGraph {
     )
 }
 
-/// An edge list in the `--graph` format.
-pub fn edge_list(g: &DiagGraph, comment: &str) -> String {
-    use std::fmt::Write;
-    let mut s = String::new();
+/// An edge list in the `--graph` format, written to `w` as it is laid out
+/// (a complete digraph has `n (n - 1)` lines).
+pub fn edge_list(w: &mut impl std::fmt::Write, g: &DiagGraph, comment: &str) -> std::fmt::Result {
     for line in comment.lines() {
-        let _ = writeln!(s, "# {line}");
+        writeln!(w, "# {line}")?;
     }
     for v in g.names() {
-        let _ = writeln!(s, "{v}");
+        w.write_str(v)?;
+        w.write_char('\n')?;
     }
     for &(u, v) in g.edges() {
-        let _ = writeln!(s, "{} {}", &g.names()[u as usize], &g.names()[v as usize]);
+        w.write_str(&g.names()[u as usize])?;
+        w.write_char(' ')?;
+        w.write_str(&g.names()[v as usize])?;
+        w.write_char('\n')?;
     }
-    s
+    Ok(())
 }
 
 /// A seeded random digraph on `p0..p{n-1}`: each ordered pair is an edge

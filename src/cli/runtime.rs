@@ -11,7 +11,7 @@ use persys_plan::limits::Limits;
 use persys_plan::report::{json, text};
 
 use super::args::{DelaysArgs, GenFamily, IdentifyArgs, RiskArgs, SimulateArgs};
-use super::common::{load, out, parse_range, print_json, Bar, CliError, EXIT_NEGATIVE};
+use super::common::{load, out, out_with, parse_range, print_json, Bar, CliError, EXIT_NEGATIVE};
 
 /// The graph of the window `[offset, offset + W)` of a loaded spec, or the
 /// loaded graph itself without an offset.
@@ -182,7 +182,7 @@ pub(crate) fn gen(family: &GenFamily, as_json: bool) -> Result<u8, CliError> {
     if as_json {
         print_json(&json::graph_json(&g, &comment))?;
     } else {
-        out(&gen::edge_list(&g, &comment))?;
+        out_with(|w| gen::edge_list(w, &g, &comment))?;
     }
     Ok(0)
 }
