@@ -596,10 +596,16 @@ pub fn write_evidence_report(
     let mut verdicts = Vec::new();
     for (name, file) in named {
         let p = dir.join(name);
-        // Compact: certificates of large windows stay small.
-        let mut text = serde_json::to_string(file).map_err(|e| io_err(&p, e))?;
-        text.push('\n');
-        std::fs::write(&p, text).map_err(|e| io_err(&p, e))?;
+        // Compact (certificates of large windows stay small), and written
+        // as it is serialised, never held whole.
+        let written = std::fs::File::create(&p).and_then(|f| {
+            use std::io::Write;
+            let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
+            serde_json::to_writer(&mut w, file)?;
+            w.write_all(b"\n")?;
+            w.flush()
+        });
+        written.map_err(|e| io_err(&p, e))?;
         if let Some(check) = independent {
             if let Some(verdict) = check(&p) {
                 verdicts.push((name, verdict));
