@@ -227,20 +227,28 @@ pub(crate) fn kappa(a: &KappaArgs) -> Result<u8, CliError> {
             }
             None => String::new(),
         };
-        let mut s = text::kappa_text(g, r, a.show_syndrome, &windows, loaded.fault_model());
-        if loaded.fault_model() != persys_plan::spec::FaultModel::Execution {
-            s += &text::fault_model_note(loaded.fault_model());
-        }
-        if let Some((lg, l)) = &run.local {
-            if every {
-                s += "over every window: each execution's kappa_v is the least over the windows that hold it\n";
+        out_with(|w| {
+            w.write_str(&text::kappa_text(
+                g,
+                r,
+                a.show_syndrome,
+                &windows,
+                loaded.fault_model(),
+            ))?;
+            if loaded.fault_model() != persys_plan::spec::FaultModel::Execution {
+                w.write_str(&text::fault_model_note(loaded.fault_model()))?;
             }
-            s += &text::local_text(lg, l);
-        }
-        if let Some(c) = &run.critical {
-            s += &text::critical_text(c);
-        }
-        out(&s)?;
+            if let Some((lg, l)) = &run.local {
+                if every {
+                    w.write_str("over every window: each execution's kappa_v is the least over the windows that hold it\n")?;
+                }
+                text::write_local_text(w, lg, l)?;
+            }
+            if let Some(c) = &run.critical {
+                w.write_str(&text::critical_text(c))?;
+            }
+            Ok(())
+        })?;
     }
     Ok(0)
 }

@@ -223,14 +223,14 @@ pub fn check_text(doc: &CheckJson, spec: &Spec) -> String {
 }
 
 /// Local diagnosability: modules weakest first, then the executions that
-/// limit them.
-pub fn local_text(g: &DiagGraph, r: &LocalReport) -> String {
-    let mut s = String::new();
+/// limit them; without modules, every node's `kappa_v`. Written to `out`
+/// as it is laid out (without modules, a line per node).
+pub fn write_local_text(out: &mut impl Write, g: &DiagGraph, r: &LocalReport) -> std::fmt::Result {
     if !r.modules.is_empty() {
-        let _ = writeln!(
-            s,
+        writeln!(
+            out,
             "local diagnosability per module (kappa_M: with at most kappa_M faults, every execution of the module is always diagnosed right):"
-        );
+        )?;
         let w = r
             .modules
             .iter()
@@ -239,22 +239,22 @@ pub fn local_text(g: &DiagGraph, r: &LocalReport) -> String {
             .unwrap_or(6)
             .max(6);
         for m in &r.modules {
-            let _ = writeln!(
-                s,
+            writeln!(
+                out,
                 "  {:<w$}  kappa_M = {:>3}   limited at {} by S = {{{}}}",
                 m.module,
                 m.kappa,
                 g.name(m.node),
                 super::format::names(g, &m.witness).join(", ")
-            );
+            )?;
         }
     } else {
-        let _ = writeln!(s, "local diagnosability per node (kappa_v):");
+        writeln!(out, "local diagnosability per node (kappa_v):")?;
         for (v, l) in g.node_ids().zip(&r.nodes) {
-            let _ = writeln!(s, "  {:<12}  kappa_v = {:>3}", g.name(v), l.kappa);
+            writeln!(out, "  {:<12}  kappa_v = {:>3}", g.name(v), l.kappa)?;
         }
     }
-    s
+    Ok(())
 }
 
 /// What losing a test or an outcome costs.
