@@ -241,3 +241,18 @@ pub fn module_dot(spec: &Spec, sel: Option<&[bool]>) -> String {
     s.push_str("}\n");
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::report::dot::q;
+
+    proptest::proptest! {
+        /// Quoting for DOT escapes every backslash and double quote, as
+        /// the replacements one after the other do, and nothing else.
+        #[test]
+        fn quoting_escapes_backslashes_and_quotes(s in "[a-z\\\\\" é@]{0,12}") {
+            let reference = format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""));
+            proptest::prop_assert_eq!(q(&s), reference);
+        }
+    }
+}

@@ -8,9 +8,10 @@ use crate::graph::{DiagGraph, NodeId};
 use crate::kappa::witness::Witness;
 
 /// A node's name in a certificate file. Shared: a file names each node
-/// dozens of times (its edges, every assignment that reaches it), and one
-/// string per mention made writing a million-execution certificate cost
-/// more than computing it.
+/// dozens of times (its edges, every assignment that reaches it); with a
+/// string per mention, writing the local certificate of a
+/// 100,000-execution window took 1.5x the wall and the peak memory
+/// (docs/performance.md).
 pub type NodeName = std::sync::Arc<str>;
 
 /// Every node's name of `g`, shared, by node index.
