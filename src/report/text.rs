@@ -337,9 +337,11 @@ pub fn write_unroll_text(w: &mut impl Write, spec: &Spec, u: &UnrolledGraph) -> 
         w.write_str(g.name(NodeId(a)))?;
         w.write_char(' ')?;
         w.write_str(g.name(NodeId(b)))?;
-        w.write_str("  #")?;
+        w.write_str("  # ")?;
         for (i, &t) in u.edge_tests(e).iter().enumerate() {
-            w.write_str(if i == 0 { " " } else { ", " })?;
+            if i > 0 {
+                w.write_str(", ")?;
+            }
             w.write_str(spec.test(t).name())?;
         }
         w.write_char('\n')?;
