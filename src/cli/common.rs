@@ -72,26 +72,39 @@ pub(crate) fn wrote_stdout() -> bool {
     STDOUT_WRITTEN.load(Ordering::Relaxed)
 }
 
-/// Writes `text` to stdout. A closed pipe (the reader exited, as `head`
-/// does) is not an error: output stops and the command finishes with the
-/// exit code it would have had. Any other write error is internal.
-pub(crate) fn out(text: &str) -> Result<(), CliError> {
+/// Runs `write` on stdout, once anything is to be written: a closed pipe
+/// (the reader exited, as `head` does) is not an error, so output stops
+/// and the command finishes with the exit code it would have had; any
+/// other failure is internal. Nothing is written once the pipe is closed.
+fn to_stdout(
+    write: impl FnOnce(std::io::StdoutLock<'static>) -> Result<(), WriteFailure>,
+) -> Result<(), CliError> {
     STDOUT_WRITTEN.store(true, Ordering::Relaxed);
     if STDOUT_CLOSED.load(Ordering::Relaxed) {
         return Ok(());
     }
-    let mut stdout = std::io::stdout().lock();
-    match stdout
-        .write_all(text.as_bytes())
-        .and_then(|()| stdout.flush())
-    {
+    match write(std::io::stdout().lock()) {
         Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+        Err(WriteFailure::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => {
             STDOUT_CLOSED.store(true, Ordering::Relaxed);
             Ok(())
         }
-        Err(e) => Err(CliError::Internal(format!("cannot write to stdout: {e}"))),
+        Err(WriteFailure::Io(e)) => Err(CliError::Internal(format!("cannot write to stdout: {e}"))),
+        Err(WriteFailure::Serialise(e)) => {
+            Err(CliError::Internal(format!("cannot serialise JSON: {e}")))
+        }
     }
+}
+
+/// Writes `text` to stdout; a closed pipe ends the output quietly
+/// ([`to_stdout`]).
+pub(crate) fn out(text: &str) -> Result<(), CliError> {
+    to_stdout(|mut stdout| {
+        stdout
+            .write_all(text.as_bytes())
+            .and_then(|()| stdout.flush())
+            .map_err(WriteFailure::Io)
+    })
 }
 
 /// A writer seen as a `fmt::Write`, for renderers that lay text out as
@@ -139,18 +152,7 @@ pub(crate) fn out_with(
         &mut TextOut<std::io::BufWriter<std::io::StdoutLock<'static>>>,
     ) -> std::fmt::Result,
 ) -> Result<(), CliError> {
-    STDOUT_WRITTEN.store(true, Ordering::Relaxed);
-    if STDOUT_CLOSED.load(Ordering::Relaxed) {
-        return Ok(());
-    }
-    match write_text(std::io::stdout().lock(), render) {
-        Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
-            STDOUT_CLOSED.store(true, Ordering::Relaxed);
-            Ok(())
-        }
-        Err(e) => Err(CliError::Internal(format!("cannot write to stdout: {e}"))),
-    }
+    to_stdout(|stdout| write_text(stdout, render).map_err(WriteFailure::Io))
 }
 
 /// Prints one JSON document (pretty, newline-terminated), written to
@@ -158,26 +160,12 @@ pub(crate) fn out_with(
 /// window is 127 MB of text, which is never held whole. A closed pipe ends
 /// the output as [`out`] does.
 pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
-    STDOUT_WRITTEN.store(true, Ordering::Relaxed);
-    if STDOUT_CLOSED.load(Ordering::Relaxed) {
-        return Ok(());
-    }
-    match write_json(std::io::stdout().lock(), value, true) {
-        Ok(()) => Ok(()),
-        Err(JsonWrite::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => {
-            STDOUT_CLOSED.store(true, Ordering::Relaxed);
-            Ok(())
-        }
-        Err(JsonWrite::Io(e)) => Err(CliError::Internal(format!("cannot write to stdout: {e}"))),
-        Err(JsonWrite::Serialise(e)) => {
-            Err(CliError::Internal(format!("cannot serialise JSON: {e}")))
-        }
-    }
+    to_stdout(|stdout| write_json(stdout, value, true))
 }
 
-/// Why a JSON document could not be written.
+/// Why output could not be written.
 #[derive(Debug)]
-enum JsonWrite {
+enum WriteFailure {
     /// The writer failed.
     Io(std::io::Error),
     /// The value could not be serialised.
@@ -190,7 +178,7 @@ fn write_json<T: serde::Serialize>(
     w: impl Write,
     value: &T,
     pretty: bool,
-) -> Result<(), JsonWrite> {
+) -> Result<(), WriteFailure> {
     let mut w = std::io::BufWriter::with_capacity(1 << 16, w);
     let serialised = if pretty {
         serde_json::to_writer_pretty(&mut w, value)
@@ -198,12 +186,12 @@ fn write_json<T: serde::Serialize>(
         serde_json::to_writer(&mut w, value)
     };
     serialised.map_err(|e| match e.io_error_kind() {
-        Some(kind) => JsonWrite::Io(std::io::Error::new(kind, e)),
-        None => JsonWrite::Serialise(e),
+        Some(kind) => WriteFailure::Io(std::io::Error::new(kind, e)),
+        None => WriteFailure::Serialise(e),
     })?;
     w.write_all(b"\n")
         .and_then(|()| w.flush())
-        .map_err(JsonWrite::Io)
+        .map_err(WriteFailure::Io)
 }
 
 /// Writes one JSON document to a file, compact (certificates of large
@@ -217,8 +205,8 @@ pub(crate) fn write_json_file<T: serde::Serialize>(path: &Path, value: &T) -> Re
     let file = std::fs::File::create(path).map_err(|e| write_err(e.to_string()))?;
     // The file is closed when `write_json` returns, before any removal.
     let written = write_json(file, value, false).map_err(|e| match e {
-        JsonWrite::Io(e) => write_err(e.to_string()),
-        JsonWrite::Serialise(e) => CliError::Internal(format!("cannot serialise JSON: {e}")),
+        WriteFailure::Io(e) => write_err(e.to_string()),
+        WriteFailure::Serialise(e) => CliError::Internal(format!("cannot serialise JSON: {e}")),
     });
     // Only a regular file is removed (never `/dev/stdout` or another
     // link); the error above is the one to report, so a file that cannot
@@ -380,7 +368,7 @@ impl Bar {
 
 #[cfg(test)]
 mod tests {
-    use crate::cli::common::{write_json, write_json_file, write_text, CliError, JsonWrite};
+    use crate::cli::common::{write_json, write_json_file, write_text, CliError, WriteFailure};
 
     /// A document whose serialisation fails after more than a buffer's
     /// worth of it has reached the file.
@@ -473,15 +461,15 @@ mod tests {
         let big = "x".repeat(100_000);
         assert!(matches!(
             write_json(Closed, &big, true),
-            Err(JsonWrite::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe
+            Err(WriteFailure::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe
         ));
         assert!(matches!(
             write_json(Closed, &1, true),
-            Err(JsonWrite::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe
+            Err(WriteFailure::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe
         ));
         assert!(matches!(
             write_json(Vec::new(), &FailsMidway, true),
-            Err(JsonWrite::Serialise(_))
+            Err(WriteFailure::Serialise(_))
         ));
     }
 }
